@@ -1,0 +1,80 @@
+#include "roadloop/geometry/road.hpp"
+
+#include <glm/geometric.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace roadloop::geometry {
+
+std::size_t Road::vertexCount() const {
+  std::size_t n = 0;
+  for (const Ring& r : rings) n += r.size();
+  return n;
+}
+
+double Bounds::diagonal() const { return empty() ? 0.0 : glm::length(max - min); }
+
+double signedArea(const Ring& ring) {
+  const std::size_t n = ring.size();
+  if (n < 3) return 0.0;
+  // Translating to the first point keeps the products small for far-off roads; Neumaier
+  // summation keeps a million-term sum accurate.
+  const glm::dvec2 o = ring[0];
+  double sum = 0.0, comp = 0.0;
+  for (std::size_t i = 1; i + 1 < n; ++i) {
+    const glm::dvec2 a = ring[i] - o, b = ring[i + 1] - o;
+    const double term = a.x * b.y - a.y * b.x;
+    const double t = sum + term;
+    comp += std::abs(sum) >= std::abs(term) ? (sum - t) + term : (term - t) + sum;
+    sum = t;
+  }
+  return 0.5 * (sum + comp);
+}
+
+double perimeter(const Ring& ring) {
+  const std::size_t n = ring.size();
+  if (n < 2) return 0.0;
+  double sum = 0.0;
+  for (std::size_t i = 0; i < n; ++i) sum += glm::distance(ring[i], ring[(i + 1) % n]);
+  return sum;
+}
+
+Orientation orientation(const Ring& ring) {
+  const double a = signedArea(ring);
+  if (a > 0) return Orientation::CounterClockwise;
+  if (a < 0) return Orientation::Clockwise;
+  return Orientation::Degenerate;
+}
+
+double area(const Road& road) {
+  if (road.rings.empty()) return 0.0;
+  double a = std::abs(signedArea(road.rings[0]));
+  for (std::size_t k = 1; k < road.rings.size(); ++k) a -= std::abs(signedArea(road.rings[k]));
+  return a;
+}
+
+double perimeter(const Road& road) {
+  double p = 0.0;
+  for (const Ring& r : road.rings) p += perimeter(r);
+  return p;
+}
+
+Bounds bounds(const Road& road) {
+  Bounds b;
+  bool first = true;
+  for (const Ring& r : road.rings) {
+    for (const glm::dvec2& p : r) {
+      if (first) {
+        b.min = b.max = p;
+        first = false;
+      } else {
+        b.min = glm::min(b.min, p);
+        b.max = glm::max(b.max, p);
+      }
+    }
+  }
+  return b;
+}
+
+}  // namespace roadloop::geometry

@@ -1,0 +1,62 @@
+#pragma once
+// The document: a road, its cars and the viewer settings, as plain copyable values.
+// Unknown keys of the file are kept per object (`extra`) so a load/save round trip keeps them.
+// Loading and saving live in io.hpp; checks that need road and cars live in checks.hpp.
+
+#include "roadloop/anim/keyframe.hpp"
+#include "roadloop/geometry/road.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace roadloop::scene {
+
+/// Unknown keys of one JSON object, in file order (an empty object when none).
+using Extra = nlohmann::ordered_json;
+
+/// One car: its track and how it is drawn.
+struct Car {
+  std::optional<std::string> name;     ///< optional display name
+  std::optional<std::string> color;    ///< optional "#rrggbb"
+  std::optional<glm::dvec2> size;      ///< optional [length, width]; see carSize()
+  anim::Track track;
+  Extra extra = Extra::object();
+  std::vector<Extra> keyframeExtra;    ///< unknown keys per keyframe (same length as keyframes, or empty)
+
+  bool operator==(const Car&) const = default;
+};
+
+/// Viewer and render settings; absent values stay absent on save.
+struct Settings {
+  std::optional<int> carsShown;     ///< `cars_shown`: render and viewer show this many cars
+  std::optional<int> previewLevel;  ///< `preview_level`: default preview level (else 3)
+  Extra extra = Extra::object();
+
+  bool operator==(const Settings&) const = default;
+};
+
+/// The whole scene file, version 1.
+struct Scene {
+  geometry::Road road;
+  std::vector<Car> cars;
+  std::optional<Settings> settings;  ///< absent when the file has no "settings"
+  Extra extra = Extra::object();      ///< unknown top-level keys
+  Extra roadExtra = Extra::object();  ///< unknown keys of "road"
+
+  bool operator==(const Scene&) const = default;
+};
+
+/// The car's [length, width]: its own size, else length 3 % of the road's bounding-box
+/// diagonal and width half of that (1 x 0.5 when the road is empty).
+glm::dvec2 carSize(const Scene& scene, const Car& car);
+
+/// The preview level to use: settings.preview_level, else 3.
+int previewLevel(const Scene& scene);
+
+/// The number of cars to show: settings.cars_shown clamped to [0, cars], else all.
+std::size_t carsShown(const Scene& scene);
+
+}  // namespace roadloop::scene
