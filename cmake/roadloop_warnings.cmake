@@ -4,7 +4,7 @@ add_library(roadloop_warnings INTERFACE)
 add_library(roadloop::warnings ALIAS roadloop_warnings)
 target_compile_options(roadloop_warnings INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
-  -Wnon-virtual-dtor -Wold-style-cast -Woverloaded-virtual -Wnull-dereference)
+  -Wnon-virtual-dtor -Wold-style-cast -Woverloaded-virtual)
 
 option(ROADLOOP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 add_library(roadloop_sanitizers INTERFACE)

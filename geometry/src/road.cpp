@@ -1,5 +1,6 @@
 #include "roadloop/geometry/road.hpp"
 
+#include <glm/common.hpp>
 #include <glm/geometric.hpp>
 
 #include <algorithm>

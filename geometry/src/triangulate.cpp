@@ -1,5 +1,134 @@
+// Constrained Delaunay triangulation of the filled road. Points go in as one spatially
+// sorted batch (inserting constraint by constraint took 84 s for 10^6 vertices; the batch
+// takes about a second), constraints then by vertex handle. Faces are marked inside by their
+// nesting depth, counted in constrained edges crossed from the infinite face (CGAL 5.5 has no
+// mark_domain_in_triangulation).
 #include "roadloop/geometry/triangulate.hpp"
 
+#include <CGAL/Constrained_Delaunay_triangulation_2.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Triangulation_face_base_with_info_2.h>
+#include <CGAL/Triangulation_vertex_base_with_info_2.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
 namespace roadloop::geometry {
-Triangulation triangulate(const Road&) { return {}; }
+
+namespace {
+
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+struct FaceInfo {
+  int nesting = -1;
+};
+using Vb = CGAL::Triangulation_vertex_base_with_info_2<std::uint32_t, K>;
+using Fbb = CGAL::Triangulation_face_base_with_info_2<FaceInfo, K>;
+using Fb = CGAL::Constrained_triangulation_face_base_2<K, Fbb>;
+using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
+// Exact_predicates_tag: crossing constraints (an invalid road) get an approximate Steiner
+// point instead of an exception, so the viewer can still fill a road being dragged.
+using Cdt = CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::Exact_predicates_tag>;
+
+bool lexLess(const glm::dvec2& a, const glm::dvec2& b) {
+  return a.x < b.x || (a.x == b.x && a.y < b.y);
+}
+
+/// Flood fill from the infinite face: crossing a constrained edge goes one level deeper.
+void markNesting(Cdt& cdt) {
+  for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) f->info().nesting = -1;
+  std::vector<Cdt::Face_handle> frontier{cdt.infinite_face()}, border, next;
+  cdt.infinite_face()->info().nesting = 0;
+  int level = 0;
+  while (!frontier.empty()) {
+    // Breadth-first within one level; faces across a constraint wait for the next level.
+    while (!frontier.empty()) {
+      const Cdt::Face_handle f = frontier.back();
+      frontier.pop_back();
+      for (int i = 0; i < 3; ++i) {
+        const Cdt::Face_handle n = f->neighbor(i);
+        if (n->info().nesting != -1) continue;
+        if (cdt.is_constrained(Cdt::Edge(f, i))) {
+          border.push_back(n);
+        } else {
+          n->info().nesting = level;
+          frontier.push_back(n);
+        }
+      }
+    }
+    ++level;
+    for (const Cdt::Face_handle& f : border) {
+      if (f->info().nesting != -1) continue;
+      f->info().nesting = level;
+      frontier.push_back(f);
+    }
+    border.clear();
+  }
+}
+
+}  // namespace
+
+Triangulation triangulate(const Road& road) {
+  Triangulation out;
+  // Distinct finite points, each ring vertex mapped to its point.
+  std::vector<glm::dvec2> points;
+  for (const Ring& ring : road.rings)
+    for (const glm::dvec2& p : ring)
+      if (std::isfinite(p.x) && std::isfinite(p.y)) points.push_back(p);
+  std::sort(points.begin(), points.end(), lexLess);
+  points.erase(std::unique(points.begin(), points.end()), points.end());
+  if (points.size() < 3) return out;
+  auto idOf = [&](const glm::dvec2& p) {
+    return static_cast<std::uint32_t>(std::lower_bound(points.begin(), points.end(), p, lexLess) -
+                                      points.begin());
+  };
+
+  std::vector<std::pair<K::Point_2, std::uint32_t>> batch;
+  batch.reserve(points.size());
+  for (std::uint32_t i = 0; i < points.size(); ++i)
+    batch.emplace_back(K::Point_2(points[i].x, points[i].y), i);
+  Cdt cdt;
+  cdt.insert(batch.begin(), batch.end());
+  if (cdt.dimension() < 2) return out;  // all points collinear: nothing to fill
+
+  std::vector<Cdt::Vertex_handle> handles(points.size());
+  for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v)
+    handles[v->info()] = v;
+  for (const Ring& ring : road.rings) {
+    const std::size_t n = ring.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      const glm::dvec2 &a = ring[i], &b = ring[(i + 1) % n];
+      if (!std::isfinite(a.x) || !std::isfinite(a.y) || !std::isfinite(b.x) ||
+          !std::isfinite(b.y) || a == b)
+        continue;
+      cdt.insert_constraint(handles[idOf(a)], handles[idOf(b)]);
+    }
+  }
+  markNesting(cdt);
+
+  // Steiner points of crossing constraints get indices after the input points.
+  out.vertices = std::move(points);
+  std::uint32_t next = static_cast<std::uint32_t>(out.vertices.size());
+  for (auto it = cdt.finite_vertices_begin(); it != cdt.finite_vertices_end(); ++it) {
+    const Cdt::Vertex_handle v = it;
+    if (v->info() < handles.size() && handles[v->info()] == v) continue;
+    v->info() = next++;
+    out.vertices.emplace_back(v->point().x(), v->point().y());
+  }
+  double sum = 0.0, comp = 0.0;
+  for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
+    if (f->info().nesting % 2 != 1) continue;
+    const std::array<std::uint32_t, 3> t{f->vertex(0)->info(), f->vertex(1)->info(),
+                                         f->vertex(2)->info()};
+    out.triangles.push_back(t);
+    const glm::dvec2 &a = out.vertices[t[0]], &b = out.vertices[t[1]], &c = out.vertices[t[2]];
+    const double term = 0.5 * ((b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x));
+    const double s = sum + term;
+    comp += std::abs(sum) >= std::abs(term) ? (sum - s) + term : (term - s) + sum;
+    sum = s;
+  }
+  out.area = sum + comp;
+  return out;
+}
+
 }  // namespace roadloop::geometry

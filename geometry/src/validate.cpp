@@ -1,4 +1,19 @@
+// Validity by exact predicates (CGAL's Epick filtered orientation). Candidate edge pairs come
+// from a uniform grid whose cells each edge is walked through, so a valid road of short edges
+// is checked in about linear time; every candidate is then decided exactly.
 #include "roadloop/geometry/validate.hpp"
+
+#include "segment_grid.hpp"
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <numeric>
+#include <set>
+#include <string>
+#include <tuple>
 
 namespace roadloop::geometry {
 
@@ -16,13 +31,559 @@ std::string_view kindName(ProblemKind kind) {
   return "unknown";
 }
 
-Validation validate(const Road& road, const ValidateOptions&) {
+namespace {
+
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using P2 = K::Point_2;
+
+int orient(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& c) {
+  return static_cast<int>(CGAL::orientation(P2(a.x, a.y), P2(b.x, b.y), P2(c.x, c.y)));
+}
+
+bool lexLess(const glm::dvec2& a, const glm::dvec2& b) {
+  return a.x < b.x || (a.x == b.x && a.y < b.y);
+}
+
+std::string pointText(const glm::dvec2& p) {
+  return "(" + std::to_string(p.x) + ", " + std::to_string(p.y) + ")";
+}
+
+std::string ringName(int ring) {
+  return ring == 0 ? std::string("the loop") : "hole " + std::to_string(ring - 1);
+}
+
+/// How two closed segments meet.
+enum class Contact { None, Cross, Touch, Overlap };
+
+struct Meeting {
+  Contact contact = Contact::None;
+  glm::dvec2 point{0.0, 0.0};
+};
+
+/// Exact classification of segments ab and cd (both non-degenerate).
+Meeting meet(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& c, const glm::dvec2& d) {
+  const int o1 = orient(a, b, c), o2 = orient(a, b, d);
+  if (o1 == 0 && o2 == 0) {
+    // Collinear: compare the lexicographic intervals along the common line.
+    glm::dvec2 lo1 = a, hi1 = b, lo2 = c, hi2 = d;
+    if (lexLess(hi1, lo1)) std::swap(lo1, hi1);
+    if (lexLess(hi2, lo2)) std::swap(lo2, hi2);
+    const glm::dvec2 lo = lexLess(lo1, lo2) ? lo2 : lo1;
+    const glm::dvec2 hi = lexLess(hi1, hi2) ? hi1 : hi2;
+    if (lexLess(lo, hi)) return {Contact::Overlap, lo};
+    if (lo == hi) return {Contact::Touch, lo};
+    return {};
+  }
+  const int o3 = orient(c, d, a), o4 = orient(c, d, b);
+  if (o1 * o2 > 0 || o3 * o4 > 0) return {};
+  if (o1 != 0 && o2 != 0 && o3 != 0 && o4 != 0) {
+    // Proper crossing; the reported point is a rounded construction.
+    const glm::dvec2 r = b - a, s = d - c;
+    const double denom = r.x * s.y - r.y * s.x;
+    const double t = ((c.x - a.x) * s.y - (c.y - a.y) * s.x) / denom;
+    return {Contact::Cross, a + std::clamp(t, 0.0, 1.0) * r};
+  }
+  if (o1 == 0) return {Contact::Touch, c};
+  if (o2 == 0) return {Contact::Touch, d};
+  if (o3 == 0) return {Contact::Touch, a};
+  return {Contact::Touch, b};
+}
+
+/// Whether q lies strictly inside the angular sector swept counter-clockwise from ray v->a1 to
+/// ray v->a2. Precondition: q is on neither ray.
+bool inSector(const glm::dvec2& v, const glm::dvec2& a1, const glm::dvec2& a2,
+              const glm::dvec2& q) {
+  const int turn = orient(v, a1, a2);
+  const int s1 = orient(v, a1, q), s2 = orient(v, a2, q);
+  if (turn > 0) return s1 > 0 && s2 < 0;
+  if (turn < 0) return s1 > 0 || s2 < 0;
+  return s1 > 0;  // a straight angle: the half-plane left of v->a1
+}
+
+/// Exact point-in-ring by crossing number: +1 inside, 0 on the boundary, -1 outside.
+int locate(const Ring& ring, const glm::dvec2& p) {
+  bool inside = false;
+  const std::size_t n = ring.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const glm::dvec2& a = ring[i];
+    const glm::dvec2& b = ring[(i + 1) % n];
+    if (a == p) return 0;
+    const bool aAbove = a.y > p.y, bAbove = b.y > p.y;
+    if (aAbove == bAbove) {
+      // A horizontal edge through p, or one above/below it: only the first can hold p.
+      if (a.y == p.y && b.y == p.y && ((a.x <= p.x && p.x <= b.x) || (b.x <= p.x && p.x <= a.x)))
+        return 0;
+      continue;
+    }
+    const int o = orient(a, b, p);
+    if (o == 0) return 0;
+    if ((b.y > a.y) == (o > 0)) inside = !inside;
+  }
+  return inside ? 1 : -1;
+}
+
+struct Edge {
+  int ring = 0;
+  int index = 0;  // edge i of its ring: vertex i to vertex i+1 mod n
+};
+
+struct Touch {
+  int ringA = 0, ringB = 0;
+  glm::dvec2 point{0.0, 0.0};
+};
+
+class Checker {
+ public:
+  Checker(const Road& road, Validation& out) : road_(road), out_(out) {}
+
+  void run() {
+    const int ringCount = static_cast<int>(road_.rings.size());
+    usable_.assign(ringCount, true);
+    crossing_.assign(ringCount, false);
+    for (int r = 0; r < ringCount; ++r) checkVertices(r);
+    checkEdges();
+    checkContainment();
+    checkConnectivity();
+  }
+
+ private:
+  void add(ProblemKind kind, std::vector<int> rings, std::vector<int> indices, glm::dvec2 point,
+           std::string message) {
+    out_.problems.push_back({kind, std::move(rings), std::move(indices), point, std::move(message)});
+  }
+
+  const Ring& ring(int r) const { return road_.rings[r]; }
+  int size(int r) const { return static_cast<int>(road_.rings[r].size()); }
+  const glm::dvec2& vertex(int r, int i) const { return road_.rings[r][i]; }
+  const glm::dvec2& edgeStart(const Edge& e) const { return vertex(e.ring, e.index); }
+  const glm::dvec2& edgeEnd(const Edge& e) const {
+    return vertex(e.ring, (e.index + 1) % size(e.ring));
+  }
+
+  /// Non-finite coordinates, repeated vertices and too few distinct vertices of ring r.
+  void checkVertices(int r) {
+    const Ring& pts = ring(r);
+    const int n = size(r);
+    for (int i = 0; i < n; ++i) {
+      if (!std::isfinite(pts[i].x) || !std::isfinite(pts[i].y)) {
+        add(ProblemKind::NonFinite, {r}, {i}, {0.0, 0.0},
+            "vertex " + std::to_string(i) + " of " + ringName(r) + " has a non-finite coordinate");
+        usable_[r] = false;
+      }
+    }
+    if (!usable_[r]) return;
+    std::vector<int> order(n);
+    std::iota(order.begin(), order.end(), 0);
+    std::sort(order.begin(), order.end(), [&](int a, int b) {
+      return lexLess(pts[a], pts[b]) || (pts[a] == pts[b] && a < b);
+    });
+    int distinct = 0;
+    for (int k = 0; k < n;) {
+      int end = k + 1;
+      while (end < n && pts[order[end]] == pts[order[k]]) ++end;
+      ++distinct;
+      for (int m = k + 1; m < end; ++m) {
+        add(ProblemKind::DuplicateVertex, {r}, {order[k], order[m]}, pts[order[k]],
+            "vertices " + std::to_string(order[k]) + " and " + std::to_string(order[m]) + " of " +
+                ringName(r) + " are both at " + pointText(pts[order[k]]));
+      }
+      k = end;
+    }
+    if (distinct < 3) {
+      add(ProblemKind::TooFewVertices, {r}, {}, n > 0 ? pts[0] : glm::dvec2{0.0, 0.0},
+          ringName(r) + " has " + std::to_string(distinct) +
+              " distinct vertices; a ring needs at least 3");
+      usable_[r] = false;
+    }
+  }
+
+  bool consecutive(const Edge& e, const Edge& f) const {
+    if (e.ring != f.ring) return false;
+    const int n = size(e.ring);
+    return (e.index + 1) % n == f.index || (f.index + 1) % n == e.index;
+  }
+
+  /// Rings cross or share an edge there, unless the touch is a real touch (checked locally).
+  bool crossesAtTouch(const Edge& e, const Edge& f, const glm::dvec2& p) const {
+    // Let A be the ring whose vertex is at p (prefer one that has a vertex there).
+    auto vertexAt = [&](const Edge& g) -> int {
+      if (edgeStart(g) == p) return g.index;
+      if (edgeEnd(g) == p) return (g.index + 1) % size(g.ring);
+      return -1;
+    };
+    const int ve = vertexAt(e), vf = vertexAt(f);
+    auto neighbours = [&](int r, int v) {
+      const int n = size(r);
+      return std::pair{vertex(r, (v + n - 1) % n), vertex(r, (v + 1) % n)};
+    };
+    if (ve >= 0 && vf >= 0) {
+      const auto [a1, a2] = neighbours(e.ring, ve);
+      const auto [b1, b2] = neighbours(f.ring, vf);
+      // A neighbour on the other ring's ray means a shared edge, reported as an overlap.
+      if (orient(p, a1, b1) == 0 || orient(p, a1, b2) == 0 || orient(p, a2, b1) == 0 ||
+          orient(p, a2, b2) == 0)
+        return false;
+      return inSector(p, a1, a2, b1) != inSector(p, a1, a2, b2);
+    }
+    const Edge& withVertex = ve >= 0 ? e : f;
+    const Edge& other = ve >= 0 ? f : e;
+    const int v = ve >= 0 ? ve : vf;
+    const auto [a1, a2] = neighbours(withVertex.ring, v);
+    const int s1 = orient(edgeStart(other), edgeEnd(other), a1);
+    const int s2 = orient(edgeStart(other), edgeEnd(other), a2);
+    return s1 * s2 < 0;
+  }
+
+  /// Decides one candidate pair exactly and records what it finds.
+  void decide(const Edge& e, const Edge& f) {
+    const glm::dvec2 &a = edgeStart(e), &b = edgeEnd(e), &c = edgeStart(f), &d = edgeEnd(f);
+    const Meeting m = meet(a, b, c, d);
+    if (m.contact == Contact::None) return;
+    if (e.ring == f.ring) {
+      if (consecutive(e, f) && m.contact != Contact::Overlap) return;
+      // Two edges meeting only at a repeated vertex: reported as duplicate_vertex already.
+      if (m.contact == Contact::Touch && (m.point == a || m.point == b) &&
+          (m.point == c || m.point == d))
+        return;
+      hits_.push_back({ProblemKind::SelfIntersection, e, f, m.point});
+      return;
+    }
+    if (m.contact == Contact::Touch && !crossesAtTouch(e, f, m.point)) {
+      touches_.push_back({e.ring, f.ring, m.point});
+      return;
+    }
+    hits_.push_back(
+        {e.ring == 0 ? ProblemKind::HoleCrossesLoop : ProblemKind::HolesIntersect, e, f, m.point});
+  }
+
+  /// Shamos-Hoey sweep over all edges that marks `bad` every edge meeting another edge in a
+  /// way simple, disjoint rings never do; a meeting pair leaves the sweep at once, so the order
+  /// stays exact and every meeting pair has at least one bad edge. O(n log n).
+  void sweep(const std::vector<Edge>& edges, const std::vector<int>& edgeOf,
+             const std::vector<int>& ringBase, std::vector<char>& bad) {
+    struct Seg {
+      glm::dvec2 left, right;
+    };
+    const std::uint32_t none = ~std::uint32_t{0};
+    std::vector<Seg> segs(edges.size());
+    for (std::size_t k = 0; k < edges.size(); ++k) {
+      glm::dvec2 a = edgeStart(edges[k]), b = edgeEnd(edges[k]);
+      if (lexLess(b, a)) std::swap(a, b);
+      segs[k] = {a, b};
+    }
+    std::uint32_t probe = none, clash = none;
+    // Orders active segments bottom to top; only ever compares the segment being inserted.
+    auto rel = [&](std::uint32_t sId, std::uint32_t tId) {
+      const Seg &sg = segs[sId], &t = segs[tId];
+      const int o = sg.left == t.left ? orient(sg.left, t.right, sg.right)
+                                      : orient(t.left, t.right, sg.left);
+      if (o == 0) clash = tId;
+      return o == 0 ? 1 : o;
+    };
+    auto below = [&](std::uint32_t a, std::uint32_t b) {
+      if (a == b) return false;
+      if (a == probe) return rel(a, b) < 0;
+      if (b == probe) return rel(b, a) > 0;
+      return a < b;
+    };
+    std::set<std::uint32_t, decltype(below)> active(below);
+    std::vector<decltype(active)::iterator> at(edges.size(), active.end());
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> pending;
+
+    auto meets = [&](std::uint32_t i, std::uint32_t j) {
+      const Edge &e = edges[i], &f = edges[j];
+      const Meeting m = meet(edgeStart(e), edgeEnd(e), edgeStart(f), edgeEnd(f));
+      if (m.contact == Contact::None) return false;
+      return !(consecutive(e, f) && m.contact != Contact::Overlap);
+    };
+    auto erase = [&](std::uint32_t id) {
+      auto it = at[id];
+      if (it == active.end()) return;
+      auto next = std::next(it);
+      if (it != active.begin() && next != active.end()) pending.emplace_back(*std::prev(it), *next);
+      active.erase(it);
+      at[id] = active.end();
+    };
+    auto settle = [&]() {
+      while (!pending.empty()) {
+        const auto [i, j] = pending.back();
+        pending.pop_back();
+        if (at[i] == active.end() || at[j] == active.end() || !meets(i, j)) continue;
+        bad[i] = bad[j] = 1;
+        erase(i);
+        erase(j);
+      }
+    };
+
+    // Events: vertices in lexicographic order; a point shared by two vertices (a repeated
+    // vertex, or rings meeting at a vertex) sends its edges straight to the exact pass.
+    std::vector<std::pair<int, int>> events;  // (ring, vertex)
+    for (int r = 0; r < static_cast<int>(road_.rings.size()); ++r)
+      if (usable_[r])
+        for (int i = 0; i < size(r); ++i) events.emplace_back(r, i);
+    std::sort(events.begin(), events.end(), [&](const auto& x, const auto& y) {
+      return lexLess(vertex(x.first, x.second), vertex(y.first, y.second));
+    });
+    auto incident = [&](int r, int i) {
+      const int n = size(r);
+      return std::pair{edgeOf[ringBase[r] + (i + n - 1) % n], edgeOf[ringBase[r] + i]};
+    };
+    for (std::size_t k = 0; k + 1 < events.size(); ++k) {
+      const auto [r, i] = events[k];
+      const auto [r2, i2] = events[k + 1];
+      if (vertex(r, i) != vertex(r2, i2)) continue;
+      for (auto [rr, ii] : {events[k], events[k + 1]}) {
+        const auto [ein, eout] = incident(rr, ii);
+        if (ein >= 0) bad[ein] = 1;
+        if (eout >= 0) bad[eout] = 1;
+      }
+    }
+    for (const auto& [r, i] : events) {
+      const glm::dvec2& v = vertex(r, i);
+      const auto [ein, eout] = incident(r, i);
+      for (int e : {ein, eout})
+        if (e >= 0 && segs[e].right == v) {
+          erase(static_cast<std::uint32_t>(e));
+          settle();
+        }
+      for (int e : {ein, eout}) {
+        if (e < 0 || bad[e] || segs[e].left != v) continue;
+        const auto id = static_cast<std::uint32_t>(e);
+        probe = id;
+        clash = none;
+        const auto it = active.insert(id).first;
+        probe = none;
+        at[id] = it;
+        if (clash != none) {
+          bad[id] = bad[clash] = 1;
+          erase(id);
+          erase(clash);
+        } else {
+          if (it != active.begin()) pending.emplace_back(*std::prev(it), id);
+          if (std::next(it) != active.end()) pending.emplace_back(id, *std::next(it));
+        }
+        settle();
+      }
+    }
+  }
+
+  void checkEdges() {
+    std::vector<Edge> edges;
+    std::vector<detail::GridSegment> segments;
+    std::vector<int> edgeOf, ringBase;  // (ring, index) -> edge id, -1 for a zero-length edge
+    for (int r = 0; r < static_cast<int>(road_.rings.size()); ++r) {
+      ringBase.push_back(static_cast<int>(edgeOf.size()));
+      for (int i = 0; i < size(r); ++i) {
+        const Edge e{r, i};
+        // Zero-length edges come from repeated vertices, already reported.
+        if (!usable_[r] || edgeStart(e) == edgeEnd(e)) {
+          edgeOf.push_back(-1);
+          continue;
+        }
+        edgeOf.push_back(static_cast<int>(edges.size()));
+        edges.push_back(e);
+        segments.push_back({edgeStart(e), edgeEnd(e)});
+      }
+    }
+    std::vector<char> bad(edges.size(), 0);
+    sweep(edges, edgeOf, ringBase, bad);
+
+    // Exact pass: every bad edge against every edge near it, through a grid over the bad ones.
+    std::vector<std::uint32_t> badIds;
+    std::vector<detail::GridSegment> badSegments;
+    for (std::uint32_t k = 0; k < edges.size(); ++k)
+      if (bad[k]) {
+        badIds.push_back(k);
+        badSegments.push_back(segments[k]);
+      }
+    detail::SegmentGrid grid;
+    grid.build(badSegments);
+    for (std::uint32_t j = 0; j < edges.size() && !badIds.empty(); ++j) {
+      grid.forEachNear(segments[j], [&](std::uint32_t k) {
+        const std::uint32_t i = badIds[k];
+        if (i == j || (bad[j] && j > i)) return;
+        const Edge &e = edges[i], &f = edges[j];
+        // Bounding boxes first: exact double comparisons, cheaper than orientations.
+        const glm::dvec2 &a = edgeStart(e), &b = edgeEnd(e), &c = edgeStart(f), &d = edgeEnd(f);
+        if (std::max(a.x, b.x) < std::min(c.x, d.x) || std::max(c.x, d.x) < std::min(a.x, b.x) ||
+            std::max(a.y, b.y) < std::min(c.y, d.y) || std::max(c.y, d.y) < std::min(a.y, b.y))
+          return;
+        if (e.ring < f.ring || (e.ring == f.ring && e.index < f.index))
+          decide(e, f);
+        else
+          decide(f, e);
+      });
+    }
+
+    // One report per defect: the same kind, rings and point are one defect.
+    std::sort(hits_.begin(), hits_.end(), [](const Hit& x, const Hit& y) {
+      return std::tie(x.kind, x.e.ring, x.f.ring, x.point.x, x.point.y, x.e.index, x.f.index) <
+             std::tie(y.kind, y.e.ring, y.f.ring, y.point.x, y.point.y, y.e.index, y.f.index);
+    });
+    for (std::size_t k = 0; k < hits_.size(); ++k) {
+      const Hit& h = hits_[k];
+      if (k > 0) {
+        const Hit& prev = hits_[k - 1];
+        if (prev.kind == h.kind && prev.e.ring == h.e.ring && prev.f.ring == h.f.ring &&
+            prev.point == h.point)
+          continue;
+      }
+      crossing_[h.e.ring] = crossing_[h.f.ring] = true;
+      if (h.kind == ProblemKind::SelfIntersection) {
+        add(h.kind, {h.e.ring}, {h.e.index, h.f.index}, h.point,
+            "edges " + std::to_string(h.e.index) + " and " + std::to_string(h.f.index) + " of " +
+                ringName(h.e.ring) + " meet at " + pointText(h.point));
+      } else {
+        add(h.kind, {h.e.ring, h.f.ring}, {h.e.index, h.f.index}, h.point,
+            ringName(h.e.ring) + " (edge " + std::to_string(h.e.index) + ") and " +
+                ringName(h.f.ring) + " (edge " + std::to_string(h.f.index) +
+                ") cross or share an edge at " + pointText(h.point));
+      }
+    }
+  }
+
+  /// A point of hole r off every other ring's boundary, to decide where the hole lies.
+  bool probe(int r, glm::dvec2& out) const {
+    auto onOtherBoundary = [&](const glm::dvec2& p) {
+      for (const Touch& t : touches_)
+        if ((t.ringA == r || t.ringB == r) && t.point == p) return true;
+      return false;
+    };
+    for (const glm::dvec2& p : ring(r))
+      if (!onOtherBoundary(p)) return out = p, true;
+    const int n = size(r);
+    for (int i = 0; i < n; ++i) {
+      const glm::dvec2 mid = 0.5 * (vertex(r, i) + vertex(r, (i + 1) % n));
+      if (!onOtherBoundary(mid)) return out = mid, true;
+    }
+    return false;
+  }
+
+  void checkContainment() {
+    const int ringCount = static_cast<int>(road_.rings.size());
+    outside_.assign(ringCount, false);
+    if (ringCount < 2 || !usable_[0]) return;
+    for (int r = 1; r < ringCount; ++r) {
+      if (!usable_[r] || crossing_[r]) continue;
+      glm::dvec2 p;
+      if (!probe(r, p)) continue;
+      if (locate(ring(0), p) < 0) {
+        outside_[r] = true;
+        add(ProblemKind::HoleOutside, {r}, {}, p, ringName(r) + " is not inside the loop");
+        continue;
+      }
+      for (int s = 1; s < ringCount; ++s) {
+        if (s == r || !usable_[s] || crossing_[s]) continue;
+        if (locate(ring(s), p) > 0) {
+          outside_[r] = true;
+          add(ProblemKind::HoleOutside, {r}, {}, p,
+              ringName(r) + " lies inside " + ringName(s) + ", outside the road");
+          break;
+        }
+      }
+    }
+  }
+
+  void checkConnectivity() {
+    // Rings touching in a cycle (two rings at two points, or three in a chain around) cut
+    // the interior; each touch point that closes a cycle is reported.
+    std::sort(touches_.begin(), touches_.end(), [](const Touch& x, const Touch& y) {
+      return std::tie(x.point.x, x.point.y, x.ringA, x.ringB) <
+             std::tie(y.point.x, y.point.y, y.ringA, y.ringB);
+    });
+    std::vector<int> parent(road_.rings.size());
+    std::iota(parent.begin(), parent.end(), 0);
+    auto find = [&](int x) {
+      while (parent[x] != x) x = parent[x] = parent[parent[x]];
+      return x;
+    };
+    std::vector<std::pair<int, int>> seenAtPoint;
+    for (std::size_t k = 0; k < touches_.size();) {
+      std::size_t end = k;
+      seenAtPoint.clear();
+      while (end < touches_.size() && touches_[end].point == touches_[k].point) {
+        seenAtPoint.emplace_back(touches_[end].ringA, touches_[end].ringB);
+        ++end;
+      }
+      std::sort(seenAtPoint.begin(), seenAtPoint.end());
+      seenAtPoint.erase(std::unique(seenAtPoint.begin(), seenAtPoint.end()), seenAtPoint.end());
+      // At one point, rings meeting there form one junction: join them to the first ring.
+      bool cycle = false;
+      std::vector<int> ringsHere;
+      for (auto [a, b] : seenAtPoint) {
+        if (outside_[a] || outside_[b] || crossing_[a] || crossing_[b]) continue;
+        ringsHere.push_back(a);
+        ringsHere.push_back(b);
+      }
+      std::sort(ringsHere.begin(), ringsHere.end());
+      ringsHere.erase(std::unique(ringsHere.begin(), ringsHere.end()), ringsHere.end());
+      for (std::size_t m = 1; m < ringsHere.size(); ++m) {
+        const int x = find(ringsHere[0]), y = find(ringsHere[m]);
+        if (x == y)
+          cycle = true;
+        else
+          parent[y] = x;
+      }
+      if (cycle)
+        add(ProblemKind::DisconnectedInterior, {}, {}, touches_[k].point,
+            "rings touch in a cycle at " + pointText(touches_[k].point) +
+                ", cutting the road's interior in two");
+      k = end;
+    }
+  }
+
+  struct Hit {
+    ProblemKind kind;
+    Edge e, f;
+    glm::dvec2 point;
+  };
+
+  const Road& road_;
+  Validation& out_;
+  std::vector<bool> usable_;  // finite and with 3 distinct vertices: its edges are checked
+  std::vector<bool> outside_;
+  std::vector<Hit> hits_;
+  std::vector<Touch> touches_;
+  std::vector<bool> crossing_;  // rings in a self-intersection or a crossing
+};
+
+}  // namespace
+
+Validation validate(const Road& road, const ValidateOptions& options) {
   Validation v;
   v.vertices = road.vertexCount();
   v.area = area(road);
   v.perimeter = perimeter(road);
-  v.valid = !road.rings.empty();
-  if (!road.rings.empty()) v.orientation = orientation(road.rings[0]);
+  if (road.rings.empty()) {
+    v.problems.push_back({ProblemKind::TooFewVertices, {0}, {}, {0.0, 0.0}, "the road has no loop"});
+    return v;
+  }
+  Checker(road, v).run();
+  std::stable_sort(v.problems.begin(), v.problems.end(), [](const Problem& a, const Problem& b) {
+    return std::tie(a.kind, a.rings, a.indices) < std::tie(b.kind, b.rings, b.indices);
+  });
+  v.valid = v.problems.empty();
+
+  const Ring& loop = road.rings[0];
+  const bool loopSimple = std::none_of(v.problems.begin(), v.problems.end(), [](const Problem& p) {
+    const bool ringLocal = p.kind == ProblemKind::NonFinite ||
+                           p.kind == ProblemKind::TooFewVertices ||
+                           p.kind == ProblemKind::DuplicateVertex ||
+                           p.kind == ProblemKind::SelfIntersection;
+    return ringLocal && p.rings[0] == 0;
+  });
+  if (loopSimple && loop.size() >= 3) {
+    // At the lexicographically smallest vertex of a simple ring the turn is strictly convex.
+    const std::size_t n = loop.size();
+    const std::size_t m = static_cast<std::size_t>(
+        std::min_element(loop.begin(), loop.end(), lexLess) - loop.begin());
+    const int o = orient(loop[(m + n - 1) % n], loop[m], loop[(m + 1) % n]);
+    v.orientation = o > 0 ? Orientation::CounterClockwise : Orientation::Clockwise;
+  } else {
+    v.orientation = orientation(loop);
+  }
+  if (options.maxProblems > 0 && v.problems.size() > options.maxProblems)
+    v.problems.resize(options.maxProblems);
   return v;
 }
 

@@ -1,0 +1,170 @@
+#pragma once
+// Candidate pairs of segments that may meet, from a uniform grid sized to about one cell per
+// segment. Each segment is walked through the cells its path crosses (not its bounding box),
+// so long thin edges stay cheap. Conservative: any two segments that meet share a cell.
+// Private to roadloop::geometry.
+
+#include <glm/common.hpp>
+#include <glm/vec2.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+namespace roadloop::geometry::detail {
+
+struct GridSegment {
+  glm::dvec2 a{0.0, 0.0};
+  glm::dvec2 b{0.0, 0.0};
+};
+
+/// Uniform grid over segments, stored as cell -> segment ids (CSR). Build once, query pairs.
+class SegmentGrid {
+ public:
+  /// Builds the grid; all coordinates must be finite.
+  void build(const std::vector<GridSegment>& segments) {
+    const std::size_t n = segments.size();
+    offsets_.clear();
+    ids_.clear();
+    if (n == 0) return;
+    glm::dvec2 lo = segments[0].a, hi = segments[0].a;
+    double scale = 0.0;
+    for (const GridSegment& s : segments) {
+      lo = glm::min(lo, glm::min(s.a, s.b));
+      hi = glm::max(hi, glm::max(s.a, s.b));
+    }
+    scale = std::max({std::abs(lo.x), std::abs(lo.y), std::abs(hi.x), std::abs(hi.y), 1e-300});
+    const double w = hi.x - lo.x, h = hi.y - lo.y;
+    double cell = std::sqrt(w * h / static_cast<double>(n));
+    if (!(cell > 0.0)) cell = std::max(w, h) / static_cast<double>(n);
+    if (!(cell > 0.0)) cell = 1.0;
+    origin_ = lo;
+    inv_ = 1.0 / cell;
+    nx_ = static_cast<std::int64_t>(std::min(std::floor(w * inv_) + 1.0, 65535.0));
+    ny_ = static_cast<std::int64_t>(std::min(std::floor(h * inv_) + 1.0, 65535.0));
+    // Rounding in the walk's constructed points stays far below this margin.
+    margin_ = 1e-9 * cell + 64.0 * 2.220446049250313e-16 * scale;
+
+    std::vector<std::uint64_t> entries;  // cell << 32 | segment
+    entries.reserve(n * 2);
+    std::vector<std::uint32_t> cells;
+    for (std::uint32_t id = 0; id < n; ++id) {
+      cells.clear();
+      cellsOf(segments[id], cells, cell);
+      for (std::uint32_t c : cells) entries.push_back(std::uint64_t{c} << 32 | id);
+    }
+    const std::size_t cellCount = static_cast<std::size_t>(nx_ * ny_);
+    offsets_.assign(cellCount + 1, 0);
+    for (std::uint64_t e : entries) ++offsets_[(e >> 32) + 1];
+    for (std::size_t c = 0; c < cellCount; ++c) offsets_[c + 1] += offsets_[c];
+    ids_.resize(entries.size());
+    std::vector<std::uint32_t> fill(offsets_.begin(), offsets_.end() - 1);
+    for (std::uint64_t e : entries) ids_[fill[e >> 32]++] = static_cast<std::uint32_t>(e);
+  }
+
+  /// Calls f(id) for every grid segment sharing a cell with s (an id may come more than once).
+  /// Only the part of s inside the grid's bounds is walked.
+  template <class F>
+  void forEachNear(const GridSegment& s, F&& f) const {
+    if (offsets_.empty()) return;
+    // Clip s to the grid's box grown by a margin (Liang-Barsky), then walk the clipped part.
+    const glm::dvec2 d = s.b - s.a;
+    const glm::dvec2 lo = origin_ - glm::dvec2(2.0 * margin_);
+    const glm::dvec2 hi = origin_ + glm::dvec2(static_cast<double>(nx_), static_cast<double>(ny_)) / inv_ +
+                          glm::dvec2(2.0 * margin_);
+    double t0 = 0.0, t1 = 1.0;
+    for (int axis = 0; axis < 2; ++axis) {
+      const double p0 = s.a[axis], dp = d[axis];
+      if (dp == 0.0) {
+        if (p0 < lo[axis] || p0 > hi[axis]) return;
+        continue;
+      }
+      double ta = (lo[axis] - p0) / dp, tb = (hi[axis] - p0) / dp;
+      if (ta > tb) std::swap(ta, tb);
+      t0 = std::max(t0, ta);
+      t1 = std::min(t1, tb);
+    }
+    if (t0 > t1) return;
+    const double len = std::max(std::abs(d.x), std::abs(d.y));
+    const double slack = len > 0.0 ? 4.0 * margin_ / len : 1.0;
+    t0 = std::max(0.0, t0 - slack);
+    t1 = std::min(1.0, t1 + slack);
+    scratch_.clear();
+    const GridSegment part{t0 == 0.0 ? s.a : s.a + t0 * d, t1 == 1.0 ? s.b : s.a + t1 * d};
+    cellsOf(part, scratch_, 1.0 / inv_);
+    for (std::uint32_t c : scratch_)
+      for (std::uint32_t x = offsets_[c]; x < offsets_[c + 1]; ++x) f(ids_[x]);
+  }
+
+  /// Calls f(i, j) with i < j for every pair sharing a cell (a pair may come more than once).
+  template <class F>
+  void forEachPair(F&& f) const {
+    if (offsets_.empty()) return;
+    for (std::size_t c = 0; c + 1 < offsets_.size(); ++c) {
+      const std::uint32_t begin = offsets_[c], end = offsets_[c + 1];
+      for (std::uint32_t x = begin; x < end; ++x)
+        for (std::uint32_t y = x + 1; y < end; ++y) {
+          const std::uint32_t i = ids_[x], j = ids_[y];
+          i < j ? f(i, j) : f(j, i);
+        }
+    }
+  }
+
+ private:
+  std::int64_t clampX(double x) const {
+    const double c = std::floor((x - origin_.x) * inv_);
+    return static_cast<std::int64_t>(std::clamp(c, 0.0, static_cast<double>(nx_ - 1)));
+  }
+  std::int64_t clampY(double y) const {
+    const double c = std::floor((y - origin_.y) * inv_);
+    return static_cast<std::int64_t>(std::clamp(c, 0.0, static_cast<double>(ny_ - 1)));
+  }
+
+  void addBox(glm::dvec2 p, glm::dvec2 q, std::vector<std::uint32_t>& out) const {
+    const std::int64_t x0 = clampX(std::min(p.x, q.x) - margin_);
+    const std::int64_t x1 = clampX(std::max(p.x, q.x) + margin_);
+    const std::int64_t y0 = clampY(std::min(p.y, q.y) - margin_);
+    const std::int64_t y1 = clampY(std::max(p.y, q.y) + margin_);
+    for (std::int64_t y = y0; y <= y1; ++y)
+      for (std::int64_t x = x0; x <= x1; ++x)
+        out.push_back(static_cast<std::uint32_t>(y * nx_ + x));
+  }
+
+  void cellsOf(const GridSegment& s, std::vector<std::uint32_t>& out, double cell) const {
+    const glm::dvec2 d = s.b - s.a;
+    const double steps = std::ceil(std::max(std::abs(d.x), std::abs(d.y)) / cell);
+    if (steps <= 1.0) {
+      addBox(s.a, s.b, out);
+    } else {
+      const auto m = static_cast<std::int64_t>(std::min(steps, 1e7));
+      glm::dvec2 prev = s.a;
+      for (std::int64_t k = 1; k <= m; ++k) {
+        const glm::dvec2 next =
+            k == m ? s.b : s.a + (static_cast<double>(k) / static_cast<double>(m)) * d;
+        addBox(prev, next, out);
+        prev = next;
+      }
+    }
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+  }
+
+  glm::dvec2 origin_{0.0, 0.0};
+  double inv_ = 1.0;
+  double margin_ = 0.0;
+  std::int64_t nx_ = 1, ny_ = 1;
+  std::vector<std::uint32_t> offsets_;
+  std::vector<std::uint32_t> ids_;
+  mutable std::vector<std::uint32_t> scratch_;
+};
+
+/// One-off: builds a grid over the segments and calls f(i, j) for each candidate pair.
+template <class F>
+void forEachCandidatePair(const std::vector<GridSegment>& segments, F&& f) {
+  SegmentGrid grid;
+  grid.build(segments);
+  grid.forEachPair(f);
+}
+
+}  // namespace roadloop::geometry::detail

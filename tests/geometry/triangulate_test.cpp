@@ -1,0 +1,88 @@
+// triangulate(): the triangles' areas sum to the road's area, and with no rings touching
+// there are V - 2 + 2H of them; degenerate inputs give no triangles rather than a crash.
+#include "roadloop/geometry/triangulate.hpp"
+#include "roadloop/geometry/validate.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+namespace roadloop::geometry {
+namespace {
+
+double triangleArea(const Triangulation& t, const std::array<std::uint32_t, 3>& f) {
+  const glm::dvec2 a = t.vertices[f[0]], b = t.vertices[f[1]], c = t.vertices[f[2]];
+  return 0.5 * ((b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x));
+}
+
+Ring star(int n, double r0, double jitter, glm::dvec2 centre, unsigned seed, bool ccw = true) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(1.0 - jitter, 1.0 + jitter);
+  Ring ring;
+  for (int i = 0; i < n; ++i) {
+    const double a = (ccw ? 1 : -1) * 2 * M_PI * i / n;
+    const double r = r0 * u(rng);
+    ring.push_back(centre + glm::dvec2(r * std::cos(a), r * std::sin(a)));
+  }
+  return ring;
+}
+
+void expectInvariants(const Road& road, std::size_t holes) {
+  ASSERT_TRUE(validate(road).valid);
+  const Triangulation t = triangulate(road);
+  EXPECT_EQ(t.triangles.size(), road.vertexCount() - 2 + 2 * holes);
+  double sum = 0.0;
+  for (const auto& f : t.triangles) {
+    const double a = triangleArea(t, f);
+    EXPECT_GT(a, 0.0) << "triangles are counter-clockwise and not degenerate";
+    sum += a;
+  }
+  EXPECT_NEAR(sum, area(road), 1e-9 * std::abs(area(road)));
+  EXPECT_NEAR(t.area, area(road), 1e-9 * std::abs(area(road)));
+}
+
+TEST(Triangulate, SquareHasTwoTriangles) {
+  expectInvariants(Road{{{{0, 0}, {1, 0}, {1, 1}, {0, 1}}}}, 0);
+}
+
+TEST(Triangulate, CollinearRunsAndClockwiseLoops) {
+  expectInvariants(Road{{{{0, 0}, {0, 10}, {5, 10}, {10, 10}, {10, 5}, {10, 0}, {5, 0}}}}, 0);
+}
+
+TEST(Triangulate, RandomStarsAndRingRoads) {
+  for (unsigned seed = 0; seed < 30; ++seed) {
+    const int n = 10 + static_cast<int>(seed) * 37;
+    expectInvariants(Road{{star(n, 100.0, 0.3, {0, 0}, seed)}}, 0);
+    expectInvariants(
+        Road{{star(n, 100.0, 0.1, {0, 0}, seed), star(n / 2 + 3, 40.0, 0.2, {0, 0}, seed + 1, false)}},
+        1);
+    expectInvariants(Road{{star(n, 100.0, 0.05, {0, 0}, seed), star(12, 20.0, 0.2, {-45, 0}, seed),
+                           star(12, 20.0, 0.2, {45, 0}, seed + 7)}},
+                     2);
+  }
+}
+
+TEST(Triangulate, TouchingRingsStillSumToTheArea) {
+  const Road road{{{{0, 0}, {10, 0}, {10, 10}, {0, 10}}, {{5, 0}, {7, 4}, {3, 4}}}};
+  ASSERT_TRUE(validate(road).valid);
+  const Triangulation t = triangulate(road);
+  EXPECT_NEAR(t.area, area(road), 1e-12);
+}
+
+TEST(Triangulate, DegenerateInputsGiveNoTriangles) {
+  EXPECT_TRUE(triangulate(Road{}).triangles.empty());
+  EXPECT_TRUE(triangulate(Road{{{{0, 0}, {1, 1}}}}).triangles.empty());
+  EXPECT_TRUE(triangulate(Road{{{{0, 0}, {1, 1}, {2, 2}, {3, 3}}}}).triangles.empty());
+  EXPECT_TRUE(triangulate(Road{{{{0, 0}, {0, 0}, {0, 0}}}}).triangles.empty());
+}
+
+TEST(Triangulate, FigureEightDoesNotThrow) {
+  const Triangulation t = triangulate(Road{{{{0, 0}, {10, 10}, {10, 0}, {0, 10}}}});
+  EXPECT_FALSE(t.triangles.empty());
+  EXPECT_EQ(t.vertices.size(), 5u);  // the crossing became a Steiner point
+  EXPECT_NEAR(t.area, 50.0, 1e-9);
+}
+
+}  // namespace
+}  // namespace roadloop::geometry
