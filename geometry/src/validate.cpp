@@ -36,7 +36,19 @@ namespace {
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 using P2 = K::Point_2;
 
+/// Exact orientation of (a, b, c): +1 counter-clockwise, -1 clockwise, 0 collinear.
+/// Shewchuk's static filter decides almost every call in double arithmetic; the rest (near
+/// collinear, or products near overflow or underflow) go to CGAL's exact filtered predicate.
 int orient(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& c) {
+  // A point equal to another is collinear, and no filter can certify an exact zero.
+  if (a == b || a == c || b == c) return 0;
+  constexpr double kEps = 1.1102230246251565e-16;  // 2^-53
+  constexpr double kBound = (3.0 + 16.0 * kEps) * kEps;
+  const double left = (b.x - a.x) * (c.y - a.y);
+  const double right = (b.y - a.y) * (c.x - a.x);
+  const double det = left - right;
+  const double sum = std::abs(left) + std::abs(right);
+  if (sum > 1e-280 && sum < 1e300 && std::abs(det) > kBound * sum) return det > 0 ? 1 : -1;
   return static_cast<int>(CGAL::orientation(P2(a.x, a.y), P2(b.x, b.y), P2(c.x, c.y)));
 }
 
@@ -127,6 +139,12 @@ struct Edge {
   int index = 0;  // edge i of its ring: vertex i to vertex i+1 mod n
 };
 
+struct VertexRef {
+  glm::dvec2 p;
+  int ring = 0;
+  int index = 0;
+};
+
 struct Touch {
   int ringA = 0, ringB = 0;
   glm::dvec2 point{0.0, 0.0};
@@ -140,7 +158,8 @@ class Checker {
     const int ringCount = static_cast<int>(road_.rings.size());
     usable_.assign(ringCount, true);
     crossing_.assign(ringCount, false);
-    for (int r = 0; r < ringCount; ++r) checkVertices(r);
+    for (int r = 0; r < ringCount; ++r) checkFinite(r);
+    sortVertices();
     checkEdges();
     checkContainment();
     checkConnectivity();
@@ -160,41 +179,55 @@ class Checker {
     return vertex(e.ring, (e.index + 1) % size(e.ring));
   }
 
-  /// Non-finite coordinates, repeated vertices and too few distinct vertices of ring r.
-  void checkVertices(int r) {
+  /// Non-finite coordinates of ring r make it unusable for every later check.
+  void checkFinite(int r) {
     const Ring& pts = ring(r);
-    const int n = size(r);
-    for (int i = 0; i < n; ++i) {
+    for (int i = 0; i < size(r); ++i) {
       if (!std::isfinite(pts[i].x) || !std::isfinite(pts[i].y)) {
         add(ProblemKind::NonFinite, {r}, {i}, {0.0, 0.0},
             "vertex " + std::to_string(i) + " of " + ringName(r) + " has a non-finite coordinate");
         usable_[r] = false;
       }
     }
-    if (!usable_[r]) return;
-    std::vector<int> order(n);
-    std::iota(order.begin(), order.end(), 0);
-    std::sort(order.begin(), order.end(), [&](int a, int b) {
-      return lexLess(pts[a], pts[b]) || (pts[a] == pts[b] && a < b);
+  }
+
+  /// All vertices of usable rings in lexicographic order (ties by ring, then index): it finds
+  /// repeated vertices and counts distinct ones, and is the sweep's event queue.
+  void sortVertices() {
+    for (int r = 0; r < static_cast<int>(road_.rings.size()); ++r)
+      if (usable_[r])
+        for (int i = 0; i < size(r); ++i) sorted_.push_back({vertex(r, i), r, i});
+    std::sort(sorted_.begin(), sorted_.end(), [](const VertexRef& x, const VertexRef& y) {
+      return lexLess(x.p, y.p) ||
+             (x.p == y.p && (x.ring < y.ring || (x.ring == y.ring && x.index < y.index)));
     });
-    int distinct = 0;
-    for (int k = 0; k < n;) {
-      int end = k + 1;
-      while (end < n && pts[order[end]] == pts[order[k]]) ++end;
-      ++distinct;
-      for (int m = k + 1; m < end; ++m) {
-        add(ProblemKind::DuplicateVertex, {r}, {order[k], order[m]}, pts[order[k]],
-            "vertices " + std::to_string(order[k]) + " and " + std::to_string(order[m]) + " of " +
-                ringName(r) + " are both at " + pointText(pts[order[k]]));
+    std::vector<int> distinct(road_.rings.size(), 0);
+    for (std::size_t k = 0; k < sorted_.size();) {
+      std::size_t end = k + 1;
+      while (end < sorted_.size() && sorted_[end].p == sorted_[k].p) ++end;
+      for (std::size_t m = k; m < end; ++m) {
+        const VertexRef& v = sorted_[m];
+        if (m > k && sorted_[m - 1].ring == v.ring) {
+          std::size_t first = m - 1;
+          while (first > k && sorted_[first - 1].ring == v.ring) --first;
+          add(ProblemKind::DuplicateVertex, {v.ring}, {sorted_[first].index, v.index}, v.p,
+              "vertices " + std::to_string(sorted_[first].index) + " and " +
+                  std::to_string(v.index) + " of " + ringName(v.ring) + " are both at " +
+                  pointText(v.p));
+        } else {
+          ++distinct[v.ring];
+        }
       }
       k = end;
     }
-    if (distinct < 3) {
-      add(ProblemKind::TooFewVertices, {r}, {}, n > 0 ? pts[0] : glm::dvec2{0.0, 0.0},
-          ringName(r) + " has " + std::to_string(distinct) +
+    for (int r = 0; r < static_cast<int>(road_.rings.size()); ++r) {
+      if (!usable_[r] || distinct[r] >= 3) continue;
+      add(ProblemKind::TooFewVertices, {r}, {}, size(r) > 0 ? vertex(r, 0) : glm::dvec2{0.0, 0.0},
+          ringName(r) + " has " + std::to_string(distinct[r]) +
               " distinct vertices; a ring needs at least 3");
       usable_[r] = false;
     }
+    std::erase_if(sorted_, [&](const VertexRef& v) { return !usable_[v.ring]; });
   }
 
   bool consecutive(const Edge& e, const Edge& f) const {
@@ -261,32 +294,33 @@ class Checker {
   /// stays exact and every meeting pair has at least one bad edge. O(n log n).
   void sweep(const std::vector<Edge>& edges, const std::vector<int>& edgeOf,
              const std::vector<int>& ringBase, std::vector<char>& bad) {
-    struct Seg {
+    // Nodes hold their endpoints, so walking the tree touches no other memory.
+    struct Key {
       glm::dvec2 left, right;
+      std::uint32_t id;
     };
     const std::uint32_t none = ~std::uint32_t{0};
-    std::vector<Seg> segs(edges.size());
+    std::vector<Key> keys(edges.size());
     for (std::size_t k = 0; k < edges.size(); ++k) {
       glm::dvec2 a = edgeStart(edges[k]), b = edgeEnd(edges[k]);
       if (lexLess(b, a)) std::swap(a, b);
-      segs[k] = {a, b};
+      keys[k] = {a, b, static_cast<std::uint32_t>(k)};
     }
     std::uint32_t probe = none, clash = none;
     // Orders active segments bottom to top; only ever compares the segment being inserted.
-    auto rel = [&](std::uint32_t sId, std::uint32_t tId) {
-      const Seg &sg = segs[sId], &t = segs[tId];
+    auto rel = [&](const Key& sg, const Key& t) {
       const int o = sg.left == t.left ? orient(sg.left, t.right, sg.right)
                                       : orient(t.left, t.right, sg.left);
-      if (o == 0) clash = tId;
+      if (o == 0) clash = t.id;
       return o == 0 ? 1 : o;
     };
-    auto below = [&](std::uint32_t a, std::uint32_t b) {
-      if (a == b) return false;
-      if (a == probe) return rel(a, b) < 0;
-      if (b == probe) return rel(b, a) > 0;
-      return a < b;
+    auto below = [&](const Key& a, const Key& b) {
+      if (a.id == b.id) return false;
+      if (a.id == probe) return rel(a, b) < 0;
+      if (b.id == probe) return rel(b, a) > 0;
+      return a.id < b.id;
     };
-    std::set<std::uint32_t, decltype(below)> active(below);
+    std::set<Key, decltype(below)> active(below);
     std::vector<decltype(active)::iterator> at(edges.size(), active.end());
     std::vector<std::pair<std::uint32_t, std::uint32_t>> pending;
 
@@ -300,7 +334,8 @@ class Checker {
       auto it = at[id];
       if (it == active.end()) return;
       auto next = std::next(it);
-      if (it != active.begin() && next != active.end()) pending.emplace_back(*std::prev(it), *next);
+      if (it != active.begin() && next != active.end())
+        pending.emplace_back(std::prev(it)->id, next->id);
       active.erase(it);
       at[id] = active.end();
     };
@@ -315,43 +350,34 @@ class Checker {
       }
     };
 
-    // Events: vertices in lexicographic order; a point shared by two vertices (a repeated
-    // vertex, or rings meeting at a vertex) sends its edges straight to the exact pass.
-    std::vector<std::pair<int, int>> events;  // (ring, vertex)
-    for (int r = 0; r < static_cast<int>(road_.rings.size()); ++r)
-      if (usable_[r])
-        for (int i = 0; i < size(r); ++i) events.emplace_back(r, i);
-    std::sort(events.begin(), events.end(), [&](const auto& x, const auto& y) {
-      return lexLess(vertex(x.first, x.second), vertex(y.first, y.second));
-    });
+    // Events: the vertices in lexicographic order; a point shared by two vertices (a
+    // repeated vertex, or rings meeting at a vertex) sends its edges straight to the exact pass.
     auto incident = [&](int r, int i) {
       const int n = size(r);
       return std::pair{edgeOf[ringBase[r] + (i + n - 1) % n], edgeOf[ringBase[r] + i]};
     };
-    for (std::size_t k = 0; k + 1 < events.size(); ++k) {
-      const auto [r, i] = events[k];
-      const auto [r2, i2] = events[k + 1];
-      if (vertex(r, i) != vertex(r2, i2)) continue;
-      for (auto [rr, ii] : {events[k], events[k + 1]}) {
-        const auto [ein, eout] = incident(rr, ii);
+    for (std::size_t k = 0; k + 1 < sorted_.size(); ++k) {
+      if (sorted_[k].p != sorted_[k + 1].p) continue;
+      for (const VertexRef& v : {sorted_[k], sorted_[k + 1]}) {
+        const auto [ein, eout] = incident(v.ring, v.index);
         if (ein >= 0) bad[ein] = 1;
         if (eout >= 0) bad[eout] = 1;
       }
     }
-    for (const auto& [r, i] : events) {
-      const glm::dvec2& v = vertex(r, i);
-      const auto [ein, eout] = incident(r, i);
+    for (const VertexRef& vr : sorted_) {
+      const glm::dvec2& v = vr.p;
+      const auto [ein, eout] = incident(vr.ring, vr.index);
       for (int e : {ein, eout})
-        if (e >= 0 && segs[e].right == v) {
+        if (e >= 0 && keys[e].right == v) {
           erase(static_cast<std::uint32_t>(e));
           settle();
         }
       for (int e : {ein, eout}) {
-        if (e < 0 || bad[e] || segs[e].left != v) continue;
+        if (e < 0 || bad[e] || keys[e].left != v) continue;
         const auto id = static_cast<std::uint32_t>(e);
         probe = id;
         clash = none;
-        const auto it = active.insert(id).first;
+        const auto it = active.insert(keys[e]).first;
         probe = none;
         at[id] = it;
         if (clash != none) {
@@ -359,8 +385,8 @@ class Checker {
           erase(id);
           erase(clash);
         } else {
-          if (it != active.begin()) pending.emplace_back(*std::prev(it), id);
-          if (std::next(it) != active.end()) pending.emplace_back(id, *std::next(it));
+          if (it != active.begin()) pending.emplace_back(std::prev(it)->id, id);
+          if (std::next(it) != active.end()) pending.emplace_back(id, std::next(it)->id);
         }
         settle();
       }
@@ -540,6 +566,7 @@ class Checker {
 
   const Road& road_;
   Validation& out_;
+  std::vector<VertexRef> sorted_;
   std::vector<bool> usable_;  // finite and with 3 distinct vertices: its edges are checked
   std::vector<bool> outside_;
   std::vector<Hit> hits_;

@@ -1,0 +1,9 @@
+# Google Benchmark programs (release build: cmake --preset bench); bench/run.sh runs them with
+# the peers and prints the table recorded in bench/RESULTS.md.
+find_package(benchmark REQUIRED)
+
+add_executable(geometry_bench geometry_bench.cpp)
+target_link_libraries(geometry_bench PRIVATE roadloop::geometry benchmark::benchmark)
+
+add_executable(bench_polygons bench_polygons.cpp)
+target_link_libraries(bench_polygons PRIVATE roadloop::geometry)
