@@ -1,0 +1,54 @@
+#!/usr/bin/python3
+"""Times the peers a user would otherwise pick on the benchmark polygons written by
+bench_polygons: GEOS validity (shapely's is_valid) and Mapbox earcut (mapbox_earcut, the C++
+earcut.hpp behind a thin binding). Prints one JSON object: {"smooth_1000": {...}, ...}.
+Usage: /usr/bin/python3 bench/peers.py DIR [--max-seconds S]
+"""
+import json
+import os
+import sys
+import time
+
+import mapbox_earcut
+import numpy as np
+from shapely.geometry import Polygon
+
+
+def timed(fn, budget):
+    """Median wall time (ms) of fn over repeats filling about `budget` seconds, at least once."""
+    times = []
+    start = time.perf_counter()
+    while True:
+        t0 = time.perf_counter()
+        fn()
+        times.append((time.perf_counter() - t0) * 1000.0)
+        if time.perf_counter() - start > budget or len(times) >= 50:
+            break
+    times.sort()
+    return times[len(times) // 2]
+
+
+def main():
+    folder = sys.argv[1]
+    out = {}
+    for name in sorted(os.listdir(folder)):
+        if not name.endswith(".f64"):
+            continue
+        pts = np.fromfile(os.path.join(folder, name), dtype="<f8").reshape(-1, 2)
+        case = name[:-4]
+        poly = Polygon(pts)
+        result = {"n": len(pts)}
+        ok = []
+        result["geos_is_valid_ms"] = timed(lambda: ok.append(poly.is_valid), 1.0)
+        result["geos_valid"] = bool(ok[0])
+        rings = np.array([len(pts)], dtype=np.uint32)
+        tri = []
+        result["earcut_ms"] = timed(lambda: tri.append(mapbox_earcut.triangulate_float64(pts, rings)), 1.0)
+        result["earcut_triangles"] = int(len(tri[0]) // 3)
+        out[case] = result
+        print(case, result, file=sys.stderr, flush=True)
+    print(json.dumps(out, indent=1))
+
+
+if __name__ == "__main__":
+    main()

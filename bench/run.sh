@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# Builds the release benchmarks, runs them and the peers (GEOS, earcut) on the same polygons,
+# and prints the Markdown table for bench/RESULTS.md. Takes a few minutes at 10^6 vertices.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/install-deps.sh
+cmake --preset bench >/dev/null
+cmake --build --preset bench -j "$(nproc)" >/dev/null
+out=build/bench/results
+mkdir -p "$out/polygons"
+build/bench/bench/bench_polygons "$out/polygons"
+build/bench/bench/geometry_bench --benchmark_out="$out/geometry.json" --benchmark_out_format=json \
+  --benchmark_min_time=0.5 "$@" >&2
+/usr/bin/python3 bench/peers.py "$out/polygons" > "$out/peers.json"
+echo "# $(date -u +%Y-%m-%d), $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs)"
+python3 bench/table.py "$out/geometry.json" "$out/peers.json"

@@ -1,0 +1,105 @@
+#include "common.hpp"
+
+#include "roadloop/scene/io.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+
+namespace roadloop::cli {
+
+void printError(std::string_view line) {
+  std::string text = "roadloop: ";
+  text += line;
+  text += '\n';
+  std::fwrite(text.data(), 1, text.size(), stderr);
+}
+
+scene::Scene load(const std::string& path) {
+  try {
+    return scene::loadScene(path);
+  } catch (const scene::FileError& e) {
+    throw Failure(kBadInput, e.what());
+  }
+}
+
+void writeOutput(const std::string& path, std::string_view bytes) {
+  if (path == "-") {
+    std::cout.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    std::cout.flush();
+    if (!std::cout) throw Failure(kCannotWrite, "<stdout>: cannot write");
+    return;
+  }
+  try {
+    scene::saveFileAtomically(path, bytes);
+  } catch (const scene::FileError& e) {
+    throw Failure(kCannotWrite, e.what());
+  }
+}
+
+std::string formatNumber(double value) {
+  if (value == 0.0) return "0";  // also -0: one spelling
+  char buffer[64];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  return std::string(buffer, result.ptr);
+}
+
+nlohmann::ordered_json orientationJson(geometry::Orientation orientation) {
+  switch (orientation) {
+    case geometry::Orientation::CounterClockwise: return "ccw";
+    case geometry::Orientation::Clockwise: return "cw";
+    case geometry::Orientation::Degenerate: break;
+  }
+  return nullptr;
+}
+
+nlohmann::ordered_json problemJson(const geometry::Problem& p) {
+  using geometry::ProblemKind;
+  nlohmann::ordered_json j;
+  j["kind"] = std::string(geometry::kindName(p.kind));
+  switch (p.kind) {
+    case ProblemKind::NonFinite:
+    case ProblemKind::DuplicateVertex:
+      j["ring"] = p.rings.at(0);
+      j["vertices"] = p.indices;
+      break;
+    case ProblemKind::TooFewVertices:
+    case ProblemKind::HoleOutside:
+      j["ring"] = p.rings.at(0);
+      break;
+    case ProblemKind::SelfIntersection:
+      j["ring"] = p.rings.at(0);
+      j["edges"] = p.indices;
+      break;
+    case ProblemKind::HoleCrossesLoop:
+    case ProblemKind::HolesIntersect:
+      j["rings"] = p.rings;
+      j["edges"] = p.indices;
+      break;
+    case ProblemKind::DisconnectedInterior:
+      break;
+  }
+  if (p.kind != ProblemKind::NonFinite) j["point"] = {p.point.x, p.point.y};
+  j["message"] = p.message;
+  return j;
+}
+
+void requireValidRoad(const std::string& file, const geometry::Validation& validation) {
+  if (validation.valid) return;
+  for (const geometry::Problem& p : validation.problems)
+    printError(file + ": invalid road: " + std::string(geometry::kindName(p.kind)) + ": " +
+               p.message);
+  throw Failure(kInvalidRoad, file + ": the road is invalid (" +
+                                  std::to_string(validation.problems.size()) +
+                                  " problems); run `roadloop validate` for details");
+}
+
+int chooseLevel(const scene::Scene& scene, int optionLevel) {
+  const int level = optionLevel >= 0 ? optionLevel : scene::previewLevel(scene);
+  if (level < 0 || level > 6)
+    throw Failure(kBadInput, "--level " + std::to_string(level) + ": must be 0..6");
+  return level;
+}
+
+}  // namespace roadloop::cli

@@ -1,0 +1,72 @@
+#pragma once
+// What the sub-commands share: loading a scene with the SPEC error line, the exit codes,
+// number formatting, JSON for validation results, and the refusal of invalid roads.
+
+#include "roadloop/geometry/preview.hpp"
+#include "roadloop/geometry/validate.hpp"
+#include "roadloop/scene/scene.hpp"
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <functional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+namespace roadloop::cli {
+
+/// SPEC section 5 exit codes.
+enum Exit : int { kDone = 0, kInvalidRoad = 1, kBadInput = 2, kCannotWrite = 3 };
+
+/// Thrown by a command to stop with one stderr line and an exit code.
+class Failure : public std::runtime_error {
+ public:
+  Failure(int code, const std::string& line) : std::runtime_error(line), code_(code) {}
+  int code() const { return code_; }
+
+ private:
+  int code_;
+};
+
+/// A sub-command: registered on the app, run when it was chosen.
+using Command = std::function<int()>;
+
+/// Prints `roadloop: LINE` on stderr.
+void printError(std::string_view line);
+
+/// Loads a scene; a FileError becomes Failure(kBadInput) with the SPEC line.
+scene::Scene load(const std::string& path);
+
+/// Writes bytes to a file atomically ("-": standard output); failure is Failure(kCannotWrite).
+void writeOutput(const std::string& path, std::string_view bytes);
+
+/// Shortest decimal form that reads back to the same double, independent of locale.
+std::string formatNumber(double value);
+
+/// The JSON object of one problem (SPEC section 4 keys).
+nlohmann::ordered_json problemJson(const geometry::Problem& problem);
+
+/// "ccw", "cw" or null.
+nlohmann::ordered_json orientationJson(geometry::Orientation orientation);
+
+/// Throws Failure(kInvalidRoad) after printing every problem of an invalid road, one line each.
+void requireValidRoad(const std::string& file, const geometry::Validation& validation);
+
+/// The preview level of --level, else the scene's; Failure(kBadInput) outside 0..6.
+int chooseLevel(const scene::Scene& scene, int optionLevel);
+
+/// The preview of a valid road at `level`: Failure(kInvalidRoad) for an invalid road,
+/// Failure(kBadInput) when it would exceed 10^7 points.
+geometry::Preview previewOf(const std::string& file, const scene::Scene& scene, int level);
+
+/// Registration of each sub-command (one file each).
+Command addValidate(CLI::App& app);
+Command addTriangulate(CLI::App& app);
+Command addPreview(CLI::App& app);
+Command addCompare(CLI::App& app);
+Command addConvert(CLI::App& app);
+Command addExport(CLI::App& app);
+Command addSample(CLI::App& app);
+
+}  // namespace roadloop::cli

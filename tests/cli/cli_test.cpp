@@ -1,0 +1,307 @@
+// The roadloop command run as a process: exit codes, stdout JSON, and the one stderr line.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace {
+
+struct Outcome {
+  int code = -1;
+  std::string out, err;
+};
+
+std::string slurp(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+std::string tempDir() {
+  static std::string dir = [] {
+    std::string pattern = ::testing::TempDir() + "roadloop_cli_XXXXXX";
+    return std::string(mkdtemp(pattern.data()));
+  }();
+  return dir;
+}
+
+/// Runs `roadloop ARGS` through the shell (ARGS is shell text), optionally feeding stdin.
+Outcome roadloop(const std::string& args, const std::string& input = "") {
+  const std::string dir = tempDir();
+  const std::string in = dir + "/stdin", out = dir + "/stdout", err = dir + "/stderr";
+  std::ofstream(in, std::ios::binary) << input;
+  const std::string cmd = std::string("cd ") + ROADLOOP_SOURCE_DIR + " && " + ROADLOOP_EXE + " " +
+                          args + " < " + in + " > " + out + " 2> " + err;
+  const int status = std::system(cmd.c_str());
+  Outcome r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  r.out = slurp(out);
+  r.err = slurp(err);
+  return r;
+}
+
+nlohmann::json json(const Outcome& r) { return nlohmann::json::parse(r.out); }
+
+/// stderr holds exactly one line, starting "roadloop: ".
+void expectOneErrorLine(const Outcome& r) {
+  ASSERT_FALSE(r.err.empty());
+  EXPECT_EQ(r.err.rfind("roadloop: ", 0), 0u) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+}
+
+std::string writeTemp(const std::string& name, const std::string& text) {
+  const std::string path = tempDir() + "/" + name;
+  std::ofstream(path, std::ios::binary) << text;
+  return path;
+}
+
+TEST(CliValidate, ValidSceneJson) {
+  const Outcome r = roadloop("validate scenes/oval.json --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(r.err.empty());
+  const auto j = json(r);
+  EXPECT_EQ(j["valid"], true);
+  EXPECT_EQ(j["orientation"], "ccw");
+  EXPECT_EQ(j["vertices"], 48);
+  EXPECT_GT(j["area"].get<double>(), 0.0);
+  EXPECT_GT(j["perimeter"].get<double>(), 0.0);
+  EXPECT_TRUE(j["problems"].empty());
+  EXPECT_TRUE(j["warnings"].is_array());
+}
+
+TEST(CliValidate, InvalidSceneExitsOneWithProblems) {
+  const Outcome r = roadloop("validate scenes/figure_eight.json --json");
+  ASSERT_EQ(r.code, 1) << r.err;
+  const auto j = json(r);
+  EXPECT_EQ(j["valid"], false);
+  ASSERT_FALSE(j["problems"].empty());
+  const auto& p = j["problems"][0];
+  EXPECT_EQ(p["kind"], "self_intersection");
+  EXPECT_EQ(p["ring"], 0);
+  EXPECT_EQ(p["edges"].size(), 2u);
+  EXPECT_EQ(p["point"].size(), 2u);
+  EXPECT_TRUE(j["orientation"].is_null() || j["orientation"].is_string());
+}
+
+TEST(CliValidate, HumanReportNamesTheScene) {
+  const Outcome r = roadloop("validate scenes/ring_road.json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("scenes/ring_road.json: valid road"), std::string::npos) << r.out;
+}
+
+TEST(CliTriangulate, CountAndAreaMatchTheRoad) {
+  const Outcome v = roadloop("validate scenes/ring_road.json --json");
+  const Outcome t = roadloop("triangulate scenes/ring_road.json --json");
+  ASSERT_EQ(t.code, 0) << t.err;
+  const auto jv = json(v), jt = json(t);
+  EXPECT_EQ(jt["triangles"].get<int>(), jv["vertices"].get<int>() - 2 + 2 * 1);
+  EXPECT_NEAR(jt["area"].get<double>(), jv["area"].get<double>(), 1e-9 * jv["area"].get<double>());
+}
+
+TEST(CliTriangulate, WritesObj) {
+  const std::string obj = tempDir() + "/oval.obj";
+  const Outcome t = roadloop("triangulate scenes/oval.json --out " + obj);
+  ASSERT_EQ(t.code, 0) << t.err;
+  const std::string text = slurp(obj);
+  EXPECT_EQ(std::count(text.begin(), text.end(), 'f'), 46);
+  EXPECT_NE(text.find("\nv 100 0 0\n"), std::string::npos);
+}
+
+TEST(CliTriangulate, RefusesInvalidRoad) {
+  const Outcome t = roadloop("triangulate scenes/figure_eight.json --json");
+  EXPECT_EQ(t.code, 1);
+  EXPECT_TRUE(t.out.empty());
+  EXPECT_EQ(t.err.rfind("roadloop: scenes/figure_eight.json: invalid road: self_intersection", 0), 0u)
+      << t.err;
+}
+
+TEST(CliTriangulate, UnwritableOutputExitsThree) {
+  const Outcome t = roadloop("triangulate scenes/oval.json --out /nonexistent-dir/x.obj");
+  EXPECT_EQ(t.code, 3);
+  expectOneErrorLine(t);
+}
+
+TEST(CliPreview, BoundariesHaveNTimesTwoToTheLevelPoints) {
+  const Outcome r = roadloop("preview scenes/ring_road.json --level 2 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = json(r);
+  EXPECT_EQ(j["level"], 2);
+  ASSERT_EQ(j["boundaries"].size(), 2u);
+  EXPECT_EQ(j["boundaries"][0].size(), 64u * 4);
+  EXPECT_EQ(j["boundaries"][1].size(), 48u * 4);
+}
+
+TEST(CliPreview, DefaultLevelComesFromTheScene) {
+  const Outcome r = roadloop("preview scenes/oval.json --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(json(r)["level"], 3);
+}
+
+TEST(CliPreview, BadLevelAndHugeOutputAreRefused) {
+  const Outcome r = roadloop("preview scenes/oval.json --level 7");
+  EXPECT_EQ(r.code, 2);
+  expectOneErrorLine(r);
+  // 200 000 vertices at level 6 would be 12.8 million points.
+  std::ostringstream s;
+  s << "{\"format\":\"roadloop-scene\",\"version\":1,\"road\":{\"loop\":[";
+  for (int i = 0; i < 200000; ++i) {
+    const double a = 2 * M_PI * i / 200000;
+    s << (i ? "," : "") << "[" << 100 * std::cos(a) << "," << 100 * std::sin(a) << "]";
+  }
+  s << "]}}";
+  const std::string big = writeTemp("big.json", s.str());
+  const Outcome h = roadloop("preview " + big + " --level 6 --json");
+  EXPECT_EQ(h.code, 2);
+  expectOneErrorLine(h);
+  EXPECT_NE(h.err.find("lower the level"), std::string::npos);
+}
+
+TEST(CliCompare, JsonHasTheContractKeys) {
+  const Outcome r = roadloop("compare scenes/oval.json --json --level 3");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = json(r);
+  for (const char* key : {"level", "hausdorff", "mean_distance", "area_control", "area_preview",
+                          "perimeter_control", "perimeter_preview", "preview_simple"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_GT(j["hausdorff"].get<double>(), 0.0);
+  EXPECT_LT(j["area_preview"].get<double>(), j["area_control"].get<double>());
+}
+
+TEST(CliConvert, GeoJsonBecomesAScene) {
+  const std::string out = tempDir() + "/plaza.json";
+  const Outcome c = roadloop("convert scenes/plaza.geojson --out " + out);
+  ASSERT_EQ(c.code, 0) << c.err;
+  const Outcome a = roadloop("validate scenes/plaza.geojson --json");
+  const Outcome b = roadloop("validate " + out + " --json");
+  ASSERT_EQ(b.code, 0) << b.err;
+  EXPECT_EQ(json(a)["area"], json(b)["area"]);
+  EXPECT_EQ(json(b)["vertices"], 12);
+  EXPECT_EQ(nlohmann::json::parse(slurp(out))["format"], "roadloop-scene");
+}
+
+TEST(CliExport, DrawsValidAndInvalidRoads) {
+  const std::string svg = tempDir() + "/oval.svg";
+  ASSERT_EQ(roadloop("export scenes/oval.json --svg " + svg).code, 0);
+  const std::string text = slurp(svg);
+  EXPECT_NE(text.find("<svg"), std::string::npos);
+  EXPECT_NE(text.find("id=\"preview\""), std::string::npos);
+  const std::string bad = tempDir() + "/eight.svg";
+  EXPECT_EQ(roadloop("export scenes/figure_eight.json --svg " + bad).code, 1);
+  EXPECT_NE(slurp(bad).find("<line"), std::string::npos) << "crossing edges are highlighted";
+}
+
+TEST(CliInput, StdinAndErrors) {
+  const std::string scene = slurp(std::string(ROADLOOP_SOURCE_DIR) + "/scenes/oval.json");
+  EXPECT_EQ(roadloop("validate -", scene).code, 0);
+
+  const Outcome syntax = roadloop("validate -", "{\"format\": \"roadloop-scene\",\n  \"version\": 1,,}");
+  EXPECT_EQ(syntax.code, 2);
+  expectOneErrorLine(syntax);
+  EXPECT_EQ(syntax.err.rfind("roadloop: <stdin>:2:", 0), 0u) << syntax.err;
+
+  const std::string badSpeed = writeTemp(
+      "speed.json",
+      "{\"format\":\"roadloop-scene\",\"version\":1,\"road\":{\"loop\":[[0,0],[1,0],[0,1]]},\n"
+      "\"cars\":[{\"keyframes\":[{\"position\":[0,0],\"speed\":-1},{\"position\":[1,1]}]}]}");
+  const Outcome speed = roadloop("validate " + badSpeed);
+  EXPECT_EQ(speed.code, 2);
+  expectOneErrorLine(speed);
+  EXPECT_NE(speed.err.find("cars[0].keyframes[0].speed"), std::string::npos) << speed.err;
+  EXPECT_NE(speed.err.find(badSpeed + ":2:"), std::string::npos) << speed.err;
+
+  const Outcome missing = roadloop("validate /no/such/file.json");
+  EXPECT_EQ(missing.code, 2);
+  expectOneErrorLine(missing);
+}
+
+std::vector<std::vector<std::string>> csv(const std::string& text) {
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> cells;
+    std::istringstream l(line);
+    for (std::string cell; std::getline(l, cell, ',');) cells.push_back(cell);
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+TEST(CliSample, OnePeriodPerCarAtSixtyHertz) {
+  const Outcome r = roadloop("sample scenes/oval.json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto rows = csv(r.out);
+  ASSERT_FALSE(rows.empty());
+  EXPECT_EQ(r.out.rfind("car,time,x,y,heading_deg,segment,mode", 0), 0u);
+  // Car 0 (red): linear, durations 2 + 1.2 + 2 + 1.2 = 6.4 s -> k = 0 .. 383.
+  std::size_t red = 0;
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    ASSERT_GE(rows[i].size(), 7u);
+    const double heading = std::stod(rows[i][4]);
+    EXPECT_GT(heading, -180.0);
+    EXPECT_LE(heading, 180.0);
+    if (rows[i][0] != "0") continue;
+    EXPECT_DOUBLE_EQ(std::stod(rows[i][1]), static_cast<double>(red) / 60.0);
+    ++red;
+  }
+  EXPECT_EQ(red, 384u);
+  // Keyframe 0 exactly at t = 0, and halfway along the first linear segment at t = 1.
+  EXPECT_EQ(rows[1][2], "-50");
+  EXPECT_EQ(rows[1][3], "-30");
+  EXPECT_EQ(rows[1][6], "linear");
+  EXPECT_EQ(rows[61][1], "1");
+  EXPECT_EQ(rows[61][2], "0");
+  EXPECT_EQ(rows[61][3], "-30");
+  EXPECT_DOUBLE_EQ(std::stod(rows[61][4]), 45.0);
+}
+
+TEST(CliSample, OneCarForAFixedDuration) {
+  const Outcome r = roadloop("sample scenes/oval.json --car 2 --duration 10 --rate 30");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto rows = csv(r.out);
+  EXPECT_EQ(rows.size(), 1u + 300u);
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    EXPECT_EQ(rows[i][0], "2");
+    EXPECT_EQ(rows[i][6], "circular");
+  }
+}
+
+TEST(CliSample, BadArgumentsExitTwo) {
+  for (const char* args : {"--rate 0", "--rate -5", "--car 7", "--car -1", "--duration -1",
+                           "--rate 1e9 --duration 1e9"}) {
+    const Outcome r = roadloop(std::string("sample scenes/oval.json ") + args);
+    EXPECT_EQ(r.code, 2) << args;
+    expectOneErrorLine(r);
+    EXPECT_TRUE(r.out.empty()) << args;
+  }
+}
+
+TEST(CliUsage, VersionHelpAndBadUsage) {
+  const Outcome v = roadloop("--version");
+  EXPECT_EQ(v.code, 0);
+  EXPECT_EQ(v.out.rfind("roadloop ", 0), 0u);
+  for (const char* sub : {"validate", "triangulate", "preview", "compare", "export", "convert", "sample"}) {
+    const Outcome h = roadloop(std::string(sub) + " --help");
+    EXPECT_EQ(h.code, 0) << sub;
+    EXPECT_NE(h.out.find("SCENE"), std::string::npos) << sub;
+  }
+  const Outcome none = roadloop("");
+  EXPECT_EQ(none.code, 2);
+  expectOneErrorLine(none);
+  const Outcome unknown = roadloop("frobnicate scenes/oval.json");
+  EXPECT_EQ(unknown.code, 2);
+  expectOneErrorLine(unknown);
+  const Outcome noArg = roadloop("validate");
+  EXPECT_EQ(noArg.code, 2);
+  expectOneErrorLine(noArg);
+}
+
+}  // namespace
