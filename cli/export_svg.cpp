@@ -118,7 +118,6 @@ Command addExport(CLI::App& app) {
              "stroke-dasharray=\"6 3\"><path d=\"" + d + "\"/></g>\n";
     }
     // Cars: each keyframe as a pale copy, keyframe 0 solid.
-    const double diag = b.diagonal();
     svg += "<g id=\"cars\">";
     for (const scene::Car& car : s.cars) {
       const glm::dvec2 size = scene::carSize(s, car) * view.scale;
@@ -133,7 +132,6 @@ Command addExport(CLI::App& app) {
                ") rotate(" + num(-kf.headingDeg) + ")\"/>";
       }
     }
-    (void)diag;
     svg += "</g>\n";
     // Problems: the edges they name in red, the point circled.
     svg += "<g id=\"problems\" stroke=\"#e0201a\" fill=\"none\" stroke-width=\"3\">";
@@ -166,7 +164,8 @@ Command addExport(CLI::App& app) {
     const std::string title =
         args->scene + ": " + (v.valid ? "valid road" : "INVALID road, " +
                                                            std::to_string(v.problems.size()) +
-                                                           " problems (red)") +
+                                                           (v.problems.size() == 1 ? " problem" : " problems") +
+                                                           " (red)") +
         ", " + std::to_string(v.vertices) + " vertices, preview level " + std::to_string(level);
     svg += "<text x=\"" + num(view.pad) + "\" y=\"24\" font-family=\"sans-serif\" font-size=\"16\" fill=\"" +
            std::string(v.valid ? "#222" : "#c01010") + "\">" + escape(title) + "</text>\n";
