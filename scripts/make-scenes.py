@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Writes the example scenes in scenes/ (deterministic; rerun after changing a design).
+"""Writes the example scenes in scenes/ (deterministic; rerun after changing a design, then
+normalise the JSON ones with `roadloop convert F --out F`, which writes one point per line).
 
 oval.json         the default: an oval road, one car per interpolation mode
 ring_road.json    a ring road (loop + one hole) with two cars driving round it

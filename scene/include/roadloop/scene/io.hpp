@@ -18,15 +18,19 @@ class FileError : public std::runtime_error {
   /// What went wrong with reading or parsing (exit code 2) or writing (exit code 3).
   enum class Kind { Read, Parse, Write };
 
+  /// what() is built from the parts: the ":LINE:COL" part only when line > 0, the path part
+  /// only when not empty, the file part only when not empty.
   FileError(Kind kind, std::string file, int line, int column, std::string path,
             std::string message);
 
-  Kind kind() const { return kind_; }
-  const std::string& file() const { return file_; }
-  int line() const { return line_; }      ///< 1-based; 0 when unknown
-  int column() const { return column_; }  ///< 1-based; 0 when unknown
-  const std::string& path() const { return path_; }  ///< e.g. "cars[2].keyframes[0].speed"; may be empty
-  const std::string& message() const { return message_; }
+  Kind kind() const { return kind_; }                ///< read, parse or write
+  const std::string& file() const { return file_; }  ///< as given; "<stdin>" for "-"
+  int line() const { return line_; }                 ///< 1-based; 0 when unknown
+  int column() const { return column_; }             ///< 1-based; 0 when unknown
+  const std::string& path() const {
+    return path_;
+  }  ///< e.g. "cars[2].keyframes[0].speed"; may be empty
+  const std::string& message() const { return message_; }  ///< what is wrong
 
  private:
   Kind kind_;
@@ -37,20 +41,43 @@ class FileError : public std::runtime_error {
   std::string message_;
 };
 
-/// Parses scene text. `name` is the file name used in errors; text is a GeoJSON Polygon
-/// (or a Feature holding one) when `geojson` is true, else a scene v1. Throws FileError.
+/// What parseScene reads the text as.
+enum class InputFormat {
+  Scene,    ///< scene v1 JSON
+  GeoJson,  ///< a GeoJSON Polygon, a Feature holding one, or a FeatureCollection of one such
+  Detect,   ///< GeoJSON when the root object has "type" and no "format", else scene v1
+};
+
+/// Parses scene text; `name` is the file name used in errors. Scene v1 as SPEC section 2;
+/// GeoJSON: ring 0 is the loop, further rings holes, a closing point equal to the first is
+/// dropped (an unclosed ring is taken as it is), coordinates beyond x, y are ignored, other
+/// members (properties, bbox, ...) are checked as JSON and dropped. A leading UTF-8 BOM is
+/// skipped. Errors carry LINE:COL (COL counts code points, 1-based) and the JSON path.
+/// Throws FileError(Parse) on the first defect.
+Scene parseScene(std::string_view text, std::string_view name, InputFormat format);
+
+/// Same as parseScene(text, name, geojson ? InputFormat::GeoJson : InputFormat::Scene).
 Scene parseScene(std::string_view text, std::string_view name, bool geojson);
 
-/// Reads a scene file ("-" reads standard input, as a scene unless it looks like GeoJSON);
-/// a name ending in ".geojson" is read as GeoJSON. Throws FileError.
+/// Reads a scene file ("-" reads standard input, as a scene unless it looks like GeoJSON;
+/// errors then name "<stdin>"); a name ending in ".geojson" (any case) is read as GeoJSON.
+/// Throws FileError(Read) `FILE: cannot read: REASON` when the file cannot be read, else as
+/// parseScene.
 Scene loadScene(const std::string& path);
 
-/// The scene as scene v1 JSON text: known keys in a stable order, then unknown keys as read.
+/// The scene as scene v1 JSON text: known keys in a stable order, then unknown keys as read
+/// (an unknown key spelled like a known one is not written); 2-space indentation, one ring
+/// point or keyframe per line, numbers in the shortest form that reads back exactly, a final
+/// newline. "cars" is always written; "holes", "settings" and optional car fields only when
+/// present. Throws FileError(Write) without a file name for a non-finite number or a string
+/// that is not UTF-8 (neither can be written as JSON).
 std::string serializeScene(const Scene& scene);
 
-/// Saves atomically: temporary file in the same folder, fsync, rename over the target (the
-/// file a symlink points to, keeping the link and the file's permissions), fsync the folder.
-/// On failure the old file is intact, the temporary file removed, and FileError(Write) thrown.
+/// Saves atomically: temporary file `.NAME.tmp.XXXXXX` in the same folder, fsync, rename over
+/// the target (the file a symlink points to, even a dangling one, keeping the link), fsync the
+/// folder. The file keeps its permissions (a new one gets 0644 minus the umask). "-" writes to
+/// standard output instead (not atomic). On failure the old file is intact, the temporary
+/// file removed, and FileError(Write) `FILE: cannot write: REASON` thrown.
 void saveScene(const Scene& scene, const std::string& path);
 
 /// Writes arbitrary bytes with the same atomic protocol as saveScene (used for OBJ, SVG, PNG).

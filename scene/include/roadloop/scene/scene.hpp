@@ -19,12 +19,14 @@ using Extra = nlohmann::ordered_json;
 
 /// One car: its track and how it is drawn.
 struct Car {
-  std::optional<std::string> name;     ///< optional display name
-  std::optional<std::string> color;    ///< optional "#rrggbb"
-  std::optional<glm::dvec2> size;      ///< optional [length, width]; see carSize()
+  std::optional<std::string> name;   ///< optional display name
+  std::optional<std::string> color;  ///< optional "#rrggbb"
+  std::optional<glm::dvec2> size;    ///< optional [length, width]; see carSize()
   anim::Track track;
   Extra extra = Extra::object();
-  std::vector<Extra> keyframeExtra;    ///< unknown keys per keyframe (same length as keyframes, or empty)
+  /// Unknown keys per keyframe: same length as the keyframes, or empty when none has any
+  /// (loading makes it empty then, so equal documents compare equal).
+  std::vector<Extra> keyframeExtra;
 
   bool operator==(const Car&) const = default;
 };
@@ -42,7 +44,7 @@ struct Settings {
 struct Scene {
   geometry::Road road;
   std::vector<Car> cars;
-  std::optional<Settings> settings;  ///< absent when the file has no "settings"
+  std::optional<Settings> settings;   ///< absent when the file has no "settings"
   Extra extra = Extra::object();      ///< unknown top-level keys
   Extra roadExtra = Extra::object();  ///< unknown keys of "road"
 

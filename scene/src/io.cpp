@@ -1,0 +1,651 @@
+// Reading: FileError, the scene v1 and GeoJSON readers on top of the JSON pull reader, and
+// reading files and standard input. Writing lives in serialize.cpp and atomic_file.cpp.
+//
+// Two passes over the text: JsonReader::validate() checks all of it as JSON first (so a
+// syntax error anywhere wins over a value error) and notes where the root object's members
+// are; then the readers below pull exactly the values they need, converting ring points
+// straight into the Road without building a tree (memory: the text plus the result).
+
+#include "roadloop/scene/io.hpp"
+
+#include "json_text.hpp"
+
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <charconv>
+#include <climits>
+#include <cmath>
+#include <cstring>
+#include <memory>
+#include <optional>
+
+namespace roadloop::scene {
+namespace {
+
+using detail::JsonContainer;
+using detail::JsonDocument;
+using detail::JsonKind;
+using detail::JsonMember;
+using detail::JsonNumber;
+using detail::JsonPath;
+using detail::jsonQuote;
+using detail::JsonReader;
+
+std::string composeWhat(const std::string& file, int line, int column, const std::string& path,
+                        const std::string& message) {
+  std::string out = file;
+  if (line > 0) out += ":" + std::to_string(line) + ":" + std::to_string(column);
+  if (!out.empty()) out += ": ";
+  if (!path.empty()) out += path + ": ";
+  out += message;
+  return out;
+}
+
+constexpr double kMaxMagnitude = 1e15;
+constexpr long long kSupportedVersion = 1;
+
+void addExtra(Extra& extra, const std::string& key, Extra value) {
+  // Keys are unique (checked by the reader): append without ordered_map's linear search.
+  extra.get_ref<Extra::object_t&>().emplace_back(key, std::move(value));
+}
+
+const JsonMember* findMember(const std::vector<JsonMember>& members, std::string_view key) {
+  const auto it = std::find_if(members.begin(), members.end(),
+                               [&](const JsonMember& m) { return m.key == key; });
+  return it == members.end() ? nullptr : &*it;
+}
+
+bool isColor(std::string_view s) {
+  if (s.size() != 7 || s[0] != '#') return false;
+  return std::all_of(s.begin() + 1, s.end(), [](char c) {
+    return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'f') || (c >= 'A' && c <= 'F');
+  });
+}
+
+/// An integer literal with where it is.
+struct Integer {
+  long long value = 0;  ///< saturated at the long long range
+  std::string_view text;
+  std::size_t offset = 0;
+};
+
+/// The value readers shared by the scene and GeoJSON readers.
+class ValueReader {
+ public:
+  explicit ValueReader(JsonReader& json) : json_(json) {}
+
+ protected:
+  void seek(const JsonMember& member) { json_.seek(member.valueOffset, member.depth); }
+
+  [[noreturn]] void missing(std::size_t objectOffset, const JsonPath& path,
+                            std::string_view hint = {}) {
+    std::string message = "required key is missing";
+    if (!hint.empty()) message += std::string(" (") + std::string(hint) + ")";
+    json_.fail(objectOffset, path, message);
+  }
+
+  /// A number with |v| <= 1e15 (the reader already refuses what a double cannot hold).
+  JsonNumber bounded(const JsonPath& path) {
+    const JsonNumber n = json_.number(path);
+    if (std::abs(n.value) > kMaxMagnitude) {
+      json_.fail(n.offset, path,
+                 "number out of range: magnitude above 1e15 (got " + std::string(n.text) + ")");
+    }
+    return n;
+  }
+
+  /// An integer literal: "6" but not "6.0" or "6e0".
+  Integer integer(const JsonPath& path, std::string_view what) {
+    if (json_.peek(path) != JsonKind::Number) json_.failKind(path, what);
+    const JsonNumber n = json_.number(path);
+    if (!n.integer) {
+      json_.fail(
+          n.offset, path,
+          "expected " + std::string(what) + ", got " + std::string(n.text) + " (not an integer)");
+    }
+    Integer result{0, n.text, n.offset};
+    const auto r = std::from_chars(n.text.data(), n.text.data() + n.text.size(), result.value);
+    if (r.ec != std::errc()) result.value = n.text[0] == '-' ? LLONG_MIN : LLONG_MAX;
+    return result;
+  }
+
+  /// [x, y]: exactly two bounded numbers.
+  glm::dvec2 point(const JsonPath& path) {
+    JsonContainer array = json_.beginArray(path, "a point [x, y]");
+    glm::dvec2 p{0.0, 0.0};
+    std::size_t n = 0;
+    while (json_.nextElement(array, path)) {
+      if (n == 2) json_.fail(array.offset, path, "a point must be [x, y]: got more than 2 numbers");
+      const double v = bounded(path.index(n)).value;
+      (n == 0 ? p.x : p.y) = v;
+      ++n;
+    }
+    if (n != 2) {
+      json_.fail(
+          array.offset, path,
+          "a point must be [x, y]: got " + std::to_string(n) + (n == 1 ? " number" : " numbers"));
+    }
+    return p;
+  }
+
+  /// An array of [x, y] points (any count: the validator judges the ring, not the reader).
+  geometry::Ring ring(const JsonPath& path) {
+    JsonContainer array = json_.beginArray(path, "an array of [x, y] points");
+    geometry::Ring ring;
+    ring.reserve(json_.sizeHint(array.offset));
+    while (json_.nextElement(array, path)) ring.push_back(point(path.index(array.index)));
+    return ring;
+  }
+
+  JsonReader& json_;
+};
+
+/// Scene v1 (SPEC section 2).
+class SceneReader : public ValueReader {
+ public:
+  using ValueReader::ValueReader;
+
+  Scene read(const JsonDocument& doc) {
+    const JsonPath root;
+    if (doc.kind != JsonKind::Object) {
+      json_.fail(doc.offset, root,
+                 "expected a scene object, got " + std::string(detail::kindName(doc.kind)));
+    }
+    checkFormat(doc);
+    const long long version = readVersion(doc);
+    // One version so far; a later one dispatches here to its reader and a migration.
+    (void)version;
+    return readVersion1(doc);
+  }
+
+ private:
+  const JsonPath root_;  // steps keep a pointer to their parent: the root must outlive them
+
+  void checkFormat(const JsonDocument& doc) {
+    const JsonPath path = root_.key("format");
+    const JsonMember* member = findMember(doc.members, "format");
+    if (!member) missing(doc.offset, path, "a scene file has \"format\": \"roadloop-scene\"");
+    seek(*member);
+    if (json_.peek(path) != JsonKind::String) json_.failKind(path, "the string \"roadloop-scene\"");
+    const std::size_t at = json_.offset();
+    const std::string format = json_.string(path);
+    if (format != "roadloop-scene") {
+      json_.fail(at, path, "unknown format " + jsonQuote(format) + "; expected \"roadloop-scene\"");
+    }
+  }
+
+  long long readVersion(const JsonDocument& doc) {
+    const JsonPath path = root_.key("version");
+    const JsonMember* member = findMember(doc.members, "version");
+    if (!member) missing(doc.offset, path, "a scene file has \"version\": 1");
+    seek(*member);
+    const Integer version = integer(path, "the integer 1");
+    if (version.value > kSupportedVersion) {
+      json_.fail(version.offset, path,
+                 "version " + std::string(version.text) +
+                     " is newer than this roadloop supports (" + std::to_string(kSupportedVersion) +
+                     ")");
+    }
+    if (version.value < 1) {
+      json_.fail(version.offset, path,
+                 "version " + std::string(version.text) + " is not a valid version (expected 1)");
+    }
+    return version.value;
+  }
+
+  Scene readVersion1(const JsonDocument& doc) {
+    const JsonPath root;
+    Scene scene;
+    bool sawRoad = false;
+    for (const JsonMember& member : doc.members) {
+      const JsonPath path = root.key(member.key);
+      seek(member);
+      if (member.key == "format" || member.key == "version") {
+        continue;
+      } else if (member.key == "road") {
+        readRoad(path, scene);
+        sawRoad = true;
+      } else if (member.key == "cars") {
+        JsonContainer array = json_.beginArray(path, "an array of cars");
+        while (json_.nextElement(array, path)) {
+          scene.cars.push_back(readCar(path.index(array.index)));
+        }
+      } else if (member.key == "settings") {
+        scene.settings = readSettings(path);
+      } else {
+        addExtra(scene.extra, member.key, json_.value(path));
+      }
+    }
+    if (!sawRoad) missing(doc.offset, root.key("road"));
+    return scene;
+  }
+
+  void readRoad(const JsonPath& path, Scene& scene) {
+    JsonContainer object = json_.beginObject(path, "a road object");
+    std::optional<geometry::Ring> loop;
+    std::vector<geometry::Ring> holes;
+    std::string key;
+    while (json_.nextMember(object, key, path)) {
+      const JsonPath child = path.key(key);
+      if (key == "loop") {
+        loop = ring(child);
+      } else if (key == "holes") {
+        JsonContainer array = json_.beginArray(child, "an array of rings");
+        while (json_.nextElement(array, child)) holes.push_back(ring(child.index(array.index)));
+      } else {
+        addExtra(scene.roadExtra, key, json_.value(child));
+      }
+    }
+    if (!loop) missing(object.offset, path.key("loop"));
+    scene.road.rings.clear();
+    scene.road.rings.reserve(1 + holes.size());
+    scene.road.rings.push_back(std::move(*loop));
+    for (geometry::Ring& hole : holes) scene.road.rings.push_back(std::move(hole));
+  }
+
+  Car readCar(const JsonPath& path) {
+    JsonContainer object = json_.beginObject(path, "a car object");
+    Car car;
+    bool sawKeyframes = false;
+    std::string key;
+    while (json_.nextMember(object, key, path)) {
+      const JsonPath child = path.key(key);
+      if (key == "name") {
+        car.name = json_.string(child);
+      } else if (key == "color") {
+        if (json_.peek(child) != JsonKind::String) json_.failKind(child, "a color \"#rrggbb\"");
+        const std::size_t at = json_.offset();
+        std::string color = json_.string(child);
+        if (!isColor(color)) {
+          json_.fail(at, child, "expected a color \"#rrggbb\", got " + jsonQuote(color));
+        }
+        car.color = std::move(color);
+      } else if (key == "closed") {
+        car.track.closed = json_.boolean(child);
+      } else if (key == "size") {
+        car.size = readSize(child);
+      } else if (key == "keyframes") {
+        readKeyframes(child, car);
+        sawKeyframes = true;
+      } else {
+        addExtra(car.extra, key, json_.value(child));
+      }
+    }
+    if (!sawKeyframes)
+      missing(object.offset, path.key("keyframes"), "a car has 2 or more keyframes");
+    return car;
+  }
+
+  glm::dvec2 readSize(const JsonPath& path) {
+    JsonContainer array = json_.beginArray(path, "a size [length, width]");
+    glm::dvec2 size{0.0, 0.0};
+    std::size_t n = 0;
+    while (json_.nextElement(array, path)) {
+      if (n == 2)
+        json_.fail(array.offset, path, "size must be [length, width]: got more than 2 numbers");
+      const JsonPath child = path.index(n);
+      const JsonNumber v = bounded(child);
+      if (!(v.value > 0.0)) {
+        json_.fail(
+            v.offset, child,
+            std::string(n == 0 ? "length" : "width") + " must be > 0, got " + std::string(v.text));
+      }
+      (n == 0 ? size.x : size.y) = v.value;
+      ++n;
+    }
+    if (n != 2) {
+      json_.fail(array.offset, path,
+                 "size must be [length, width]: got " + std::to_string(n) +
+                     (n == 1 ? " number" : " numbers"));
+    }
+    return size;
+  }
+
+  void readKeyframes(const JsonPath& path, Car& car) {
+    JsonContainer array = json_.beginArray(path, "an array of keyframes");
+    car.track.keyframes.clear();
+    car.keyframeExtra.clear();
+    bool anyExtra = false;
+    while (json_.nextElement(array, path)) {
+      Extra extra = Extra::object();
+      car.track.keyframes.push_back(readKeyframe(path.index(array.index), extra));
+      anyExtra = anyExtra || !extra.empty();
+      car.keyframeExtra.push_back(std::move(extra));
+    }
+    if (!anyExtra) car.keyframeExtra.clear();
+    const std::size_t n = car.track.keyframes.size();
+    if (n < 2) {
+      json_.fail(array.offset, path, "a car needs at least 2 keyframes, got " + std::to_string(n));
+    }
+  }
+
+  anim::Keyframe readKeyframe(const JsonPath& path, Extra& extra) {
+    JsonContainer object = json_.beginObject(path, "a keyframe object");
+    anim::Keyframe keyframe;
+    bool sawPosition = false;
+    std::string key;
+    while (json_.nextMember(object, key, path)) {
+      const JsonPath child = path.key(key);
+      if (key == "position") {
+        keyframe.position = point(child);
+        sawPosition = true;
+      } else if (key == "heading_deg") {
+        keyframe.headingDeg = bounded(child).value;
+      } else if (key == "speed") {
+        const JsonNumber v = bounded(child);
+        if (v.value < 0.0) {
+          json_.fail(v.offset, child, "speed must be >= 0, got " + std::string(v.text));
+        }
+        keyframe.speed = v.value;
+      } else if (key == "mode") {
+        if (json_.peek(child) != JsonKind::String) {
+          json_.failKind(child, "\"linear\", \"bezier\" or \"circular\"");
+        }
+        const std::size_t at = json_.offset();
+        const std::string mode = json_.string(child);
+        if (mode == "linear") {
+          keyframe.mode = anim::Mode::Linear;
+        } else if (mode == "bezier") {
+          keyframe.mode = anim::Mode::Bezier;
+        } else if (mode == "circular") {
+          keyframe.mode = anim::Mode::Circular;
+        } else {
+          json_.fail(at, child,
+                     "unknown mode " + jsonQuote(mode) +
+                         "; expected \"linear\", \"bezier\" or \"circular\"");
+        }
+      } else if (key == "duration") {
+        const JsonNumber v = bounded(child);
+        if (!(v.value > 0.0)) {
+          json_.fail(v.offset, child, "duration must be > 0, got " + std::string(v.text));
+        }
+        keyframe.duration = v.value;
+      } else {
+        addExtra(extra, key, json_.value(child));
+      }
+    }
+    if (!sawPosition) missing(object.offset, path.key("position"));
+    return keyframe;
+  }
+
+  Settings readSettings(const JsonPath& path) {
+    JsonContainer object = json_.beginObject(path, "a settings object");
+    Settings settings;
+    std::string key;
+    while (json_.nextMember(object, key, path)) {
+      const JsonPath child = path.key(key);
+      if (key == "cars_shown") {
+        const Integer n = integer(child, "an integer >= 0");
+        if (n.value < 0 || n.value > INT_MAX) {
+          json_.fail(n.offset, child,
+                     "cars_shown must be an integer >= 0, got " + std::string(n.text));
+        }
+        settings.carsShown = static_cast<int>(n.value);
+      } else if (key == "preview_level") {
+        const Integer n = integer(child, "an integer from 0 to 6");
+        if (n.value < 0 || n.value > 6) {
+          json_.fail(n.offset, child,
+                     "preview_level must be an integer from 0 to 6, got " + std::string(n.text));
+        }
+        settings.previewLevel = static_cast<int>(n.value);
+      } else {
+        addExtra(settings.extra, key, json_.value(child));
+      }
+    }
+    return settings;
+  }
+};
+
+/// GeoJSON: a Polygon, a Feature holding one, or a FeatureCollection of exactly one such
+/// Feature. Only the road comes from it; other members are checked as JSON and dropped.
+class GeoJsonReader : public ValueReader {
+ public:
+  using ValueReader::ValueReader;
+
+  Scene read(const JsonDocument& doc) {
+    const JsonPath root;
+    if (doc.kind != JsonKind::Object) {
+      json_.fail(doc.offset, root,
+                 "expected a GeoJSON object, got " + std::string(detail::kindName(doc.kind)));
+    }
+    Scene scene;
+    scene.road = readObject(doc.members, doc.offset, root, Level::Top);
+    return scene;
+  }
+
+ private:
+  enum class Level { Top, InCollection, InFeature };
+
+  geometry::Road readObject(const std::vector<JsonMember>& members, std::size_t offset,
+                            const JsonPath& path, Level level) {
+    const JsonPath typePath = path.key("type");
+    const JsonMember* type = findMember(members, "type");
+    if (!type) missing(offset, typePath, "a GeoJSON object has a \"type\"");
+    seek(*type);
+    if (json_.peek(typePath) != JsonKind::String) json_.failKind(typePath, "a GeoJSON type name");
+    const std::size_t typeAt = json_.offset();
+    const std::string name = json_.string(typePath);
+
+    if (name == "Polygon" && level != Level::InCollection) {
+      const JsonPath coordinates = path.key("coordinates");
+      const JsonMember* member = findMember(members, "coordinates");
+      if (!member) missing(offset, coordinates);
+      seek(*member);
+      return readPolygon(coordinates);
+    }
+    if (name == "Feature" && level != Level::InFeature) {
+      const JsonPath geometryPath = path.key("geometry");
+      const JsonMember* member = findMember(members, "geometry");
+      if (!member) missing(offset, geometryPath);
+      seek(*member);
+      const JsonKind kind = json_.peek(geometryPath);
+      if (kind == JsonKind::Null) {
+        json_.fail(json_.offset(), geometryPath,
+                   "the feature has no geometry (null); expected a Polygon");
+      }
+      if (kind != JsonKind::Object) json_.failKind(geometryPath, "a Polygon geometry object");
+      std::size_t geometryAt = 0;
+      const std::vector<JsonMember> geometry = json_.members(geometryPath, &geometryAt);
+      return readObject(geometry, geometryAt, geometryPath, Level::InFeature);
+    }
+    if (name == "FeatureCollection" && level == Level::Top) {
+      return readCollection(members, offset, path);
+    }
+    const char* expected = level == Level::Top            ? "a Polygon, or a Feature holding one"
+                           : level == Level::InCollection ? "a Feature holding a Polygon"
+                                                          : "a Polygon";
+    json_.fail(typeAt, typePath, jsonQuote(name) + " is not supported; expected " + expected);
+  }
+
+  geometry::Road readCollection(const std::vector<JsonMember>& members, std::size_t offset,
+                                const JsonPath& path) {
+    const JsonPath featuresPath = path.key("features");
+    const JsonMember* member = findMember(members, "features");
+    if (!member) missing(offset, featuresPath);
+    seek(*member);
+    JsonContainer array = json_.beginArray(featuresPath, "an array of features");
+    std::size_t count = 0;
+    std::size_t firstAt = 0;
+    const int elementDepth = member->depth + 1;
+    while (json_.nextElement(array, featuresPath)) {
+      const JsonPath element = featuresPath.index(array.index);
+      json_.peek(element);
+      if (count == 0) firstAt = json_.offset();
+      json_.skip(element);
+      ++count;
+    }
+    if (count != 1) {
+      json_.fail(array.offset, featuresPath,
+                 "a FeatureCollection must hold exactly one Polygon feature, got " +
+                     std::to_string(count) + " features");
+    }
+    json_.seek(firstAt, elementDepth);
+    const JsonPath feature = featuresPath.index(0);
+    if (json_.peek(feature) != JsonKind::Object) json_.failKind(feature, "a Feature object");
+    std::size_t featureAt = 0;
+    const std::vector<JsonMember> featureMembers = json_.members(feature, &featureAt);
+    return readObject(featureMembers, featureAt, feature, Level::InCollection);
+  }
+
+  geometry::Road readPolygon(const JsonPath& path) {
+    JsonContainer array = json_.beginArray(path, "an array of linear rings");
+    geometry::Road road;
+    while (json_.nextElement(array, path)) road.rings.push_back(readRing(path.index(array.index)));
+    return road;
+  }
+
+  geometry::Ring readRing(const JsonPath& path) {
+    JsonContainer array = json_.beginArray(path, "a linear ring (an array of positions)");
+    geometry::Ring ring;
+    ring.reserve(json_.sizeHint(array.offset));
+    while (json_.nextElement(array, path)) ring.push_back(readPosition(path.index(array.index)));
+    // GeoJSON repeats the first position at the end; a ring that does not is taken as it is.
+    if (ring.size() >= 2 && ring.front() == ring.back()) ring.pop_back();
+    return ring;
+  }
+
+  glm::dvec2 readPosition(const JsonPath& path) {
+    JsonContainer array = json_.beginArray(path, "a position [x, y]");
+    glm::dvec2 p{0.0, 0.0};
+    std::size_t n = 0;
+    while (json_.nextElement(array, path)) {
+      const JsonPath child = path.index(n);
+      if (n < 2) {
+        (n == 0 ? p.x : p.y) = bounded(child).value;
+      } else {
+        json_.number(child);  // altitude and beyond: any number, ignored
+      }
+      ++n;
+    }
+    if (n < 2) {
+      json_.fail(array.offset, path,
+                 "a position needs at least 2 numbers [x, y], got " + std::to_string(n));
+    }
+    return p;
+  }
+};
+
+bool endsWithGeoJson(std::string_view path) {
+  constexpr std::string_view kSuffix = ".geojson";
+  if (path.size() < kSuffix.size()) return false;
+  const std::string_view tail = path.substr(path.size() - kSuffix.size());
+  return std::equal(tail.begin(), tail.end(), kSuffix.begin(), [](char a, char b) {
+    return (a >= 'A' && a <= 'Z' ? static_cast<char>(a + 32) : a) == b;
+  });
+}
+
+[[noreturn]] void failRead(const std::string& name, int error) {
+  throw FileError(FileError::Kind::Read, name, 0, 0, "",
+                  std::string("cannot read: ") + std::strerror(error));
+}
+
+/// A file's bytes in anonymous memory mapped with MAP_POPULATE: the pages are allocated in
+/// one go instead of one fault at a time as read() fills them (which, for a large file, costs
+/// more than the read itself), and they are not zero-filled first. The file itself is not
+/// mapped: a file truncated while mapped would kill the process with SIGBUS.
+class FileBytes {
+ public:
+  FileBytes() = default;
+  FileBytes(const FileBytes&) = delete;
+  FileBytes& operator=(const FileBytes&) = delete;
+  ~FileBytes() { release(); }
+
+  std::string_view view() const { return {data_, size_}; }
+
+  /// Reads all of fd; `sizeHint` (a regular file's size) makes it one buffer and one read.
+  void readAll(int fd, const std::string& name, std::size_t sizeHint) {
+    grow(std::max<std::size_t>(sizeHint + 1, 1 << 16), name);
+    for (;;) {
+      if (size_ == capacity_) grow(2 * capacity_, name);  // pipes, files growing meanwhile
+      const ssize_t n = ::read(fd, data_ + size_, capacity_ - size_);
+      if (n < 0) {
+        if (errno == EINTR) continue;
+        failRead(name, errno);
+      }
+      if (n == 0) break;
+      size_ += static_cast<std::size_t>(n);
+    }
+  }
+
+ private:
+  void grow(std::size_t capacity, const std::string& name) {
+    void* p = ::mmap(nullptr, capacity, PROT_READ | PROT_WRITE,
+                     MAP_PRIVATE | MAP_ANONYMOUS | MAP_POPULATE, -1, 0);
+    if (p == MAP_FAILED) failRead(name, errno);
+    auto* bigger = static_cast<char*>(p);
+    if (size_ > 0) std::memcpy(bigger, data_, size_);
+    const std::size_t size = size_;
+    release();
+    data_ = bigger;
+    capacity_ = capacity;
+    size_ = size;
+  }
+  void release() {
+    if (data_) ::munmap(data_, capacity_);
+    data_ = nullptr;
+    capacity_ = size_ = 0;
+  }
+
+  char* data_ = nullptr;
+  std::size_t capacity_ = 0;
+  std::size_t size_ = 0;
+};
+
+}  // namespace
+
+FileError::FileError(Kind kind, std::string file, int line, int column, std::string path,
+                     std::string message)
+    : std::runtime_error(composeWhat(file, line, column, path, message)),
+      kind_(kind),
+      file_(std::move(file)),
+      line_(line),
+      column_(column),
+      path_(std::move(path)),
+      message_(std::move(message)) {}
+
+Scene parseScene(std::string_view text, std::string_view name, InputFormat format) {
+  JsonReader json(text, std::string(name));
+  const JsonDocument doc = json.validate();
+  if (format == InputFormat::Detect) {
+    const bool geojson = doc.kind == JsonKind::Object && findMember(doc.members, "type") &&
+                         !findMember(doc.members, "format");
+    format = geojson ? InputFormat::GeoJson : InputFormat::Scene;
+  }
+  if (format == InputFormat::GeoJson) return GeoJsonReader(json).read(doc);
+  return SceneReader(json).read(doc);
+}
+
+Scene parseScene(std::string_view text, std::string_view name, bool geojson) {
+  return parseScene(text, name, geojson ? InputFormat::GeoJson : InputFormat::Scene);
+}
+
+Scene loadScene(const std::string& path) {
+  if (path == "-") {
+    const std::string name = "<stdin>";
+    FileBytes text;
+    text.readAll(STDIN_FILENO, name, 0);
+    return parseScene(text.view(), name, InputFormat::Detect);
+  }
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) failRead(path, errno);
+  FileBytes text;
+  try {
+    struct stat st {};
+    if (::fstat(fd, &st) != 0) failRead(path, errno);
+    if (S_ISDIR(st.st_mode)) failRead(path, EISDIR);
+    text.readAll(fd, path, S_ISREG(st.st_mode) ? static_cast<std::size_t>(st.st_size) : 0);
+  } catch (...) {
+    ::close(fd);
+    throw;
+  }
+  ::close(fd);
+  return parseScene(text.view(), path,
+                    endsWithGeoJson(path) ? InputFormat::GeoJson : InputFormat::Scene);
+}
+
+}  // namespace roadloop::scene

@@ -1,0 +1,808 @@
+#include "json_text.hpp"
+
+#include "roadloop/scene/io.hpp"
+
+#include <algorithm>
+#include <cerrno>
+#include <charconv>
+#include <climits>
+#include <cstdio>
+#include <cstring>
+#include <limits>
+#include <system_error>
+#include <unordered_set>
+
+namespace roadloop::scene::detail {
+namespace {
+
+bool isDigit(char c) {
+  return c >= '0' && c <= '9';
+}
+bool isWordChar(char c) {
+  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || isDigit(c) || c == '_';
+}
+
+std::string hexByte(unsigned char c) {
+  char buf[8];
+  std::snprintf(buf, sizeof buf, "0x%02x", static_cast<unsigned>(c));
+  return buf;
+}
+
+/// Length of the UTF-8 sequence at p (1 to 4), or 0 with `problem` set when it is invalid.
+std::size_t utf8Sequence(const unsigned char* p, std::size_t available, std::string* problem) {
+  const unsigned char c = p[0];
+  if (c < 0x80) return 1;
+  auto bad = [&](std::string what) {
+    if (problem) *problem = "invalid UTF-8: " + what;
+    return std::size_t{0};
+  };
+  if (c < 0xC0) return bad("unexpected continuation byte " + hexByte(c));
+  if (c < 0xC2) return bad("overlong encoding (byte " + hexByte(c) + ")");
+  if (c >= 0xF8) return bad("byte " + hexByte(c) + " never occurs in UTF-8");
+  if (c >= 0xF5) return bad("code point above U+10FFFF (byte " + hexByte(c) + ")");
+  const std::size_t length = c < 0xE0 ? 2 : c < 0xF0 ? 3 : 4;
+  for (std::size_t i = 1; i < length; ++i) {
+    if (i >= available || (p[i] & 0xC0) != 0x80) {
+      return bad("truncated sequence (byte " + hexByte(c) + " needs " + std::to_string(length - 1) +
+                 " continuation bytes)");
+    }
+  }
+  const unsigned char b1 = p[1];
+  if ((c == 0xE0 && b1 < 0xA0) || (c == 0xF0 && b1 < 0x90)) {
+    return bad("overlong encoding (bytes " + hexByte(c) + " " + hexByte(b1) + ")");
+  }
+  if (c == 0xED && b1 >= 0xA0) return bad("encoded surrogate (U+D800 to U+DFFF)");
+  if (c == 0xF4 && b1 >= 0x90) return bad("code point above U+10FFFF");
+  return length;
+}
+
+void appendUtf8(std::string& out, unsigned cp) {
+  if (cp < 0x80) {
+    out += static_cast<char>(cp);
+  } else if (cp < 0x800) {
+    out += static_cast<char>(0xC0 | (cp >> 6));
+    out += static_cast<char>(0x80 | (cp & 0x3F));
+  } else if (cp < 0x10000) {
+    out += static_cast<char>(0xE0 | (cp >> 12));
+    out += static_cast<char>(0x80 | ((cp >> 6) & 0x3F));
+    out += static_cast<char>(0x80 | (cp & 0x3F));
+  } else {
+    out += static_cast<char>(0xF0 | (cp >> 18));
+    out += static_cast<char>(0x80 | ((cp >> 12) & 0x3F));
+    out += static_cast<char>(0x80 | ((cp >> 6) & 0x3F));
+    out += static_cast<char>(0x80 | (cp & 0x3F));
+  }
+}
+
+bool isIdentifier(std::string_view s) {
+  if (s.empty() || isDigit(s[0])) return false;
+  return std::all_of(s.begin(), s.end(), isWordChar);
+}
+
+/// The keys seen in one object: a short list while small, a hash set when large.
+class KeySet {
+ public:
+  /// False when `key` was already there.
+  bool insert(const std::string& key) {
+    if (!large_.empty()) return large_.insert(key).second;
+    if (std::find(small_.begin(), small_.end(), key) != small_.end()) return false;
+    small_.push_back(key);
+    if (small_.size() > 16) {
+      large_.insert(small_.begin(), small_.end());
+      small_.clear();
+    }
+    return true;
+  }
+
+ private:
+  std::vector<std::string> small_;
+  std::unordered_set<std::string> large_;
+};
+
+}  // namespace
+
+std::string JsonPath::str() const {
+  std::vector<const JsonPath*> steps;
+  for (const JsonPath* p = this; p->parent_ != nullptr; p = p->parent_) steps.push_back(p);
+  if (steps.empty()) return "(root)";
+  std::string out;
+  for (auto it = steps.rbegin(); it != steps.rend(); ++it) {
+    const JsonPath& step = **it;
+    if (step.isIndex_) {
+      out += '[';
+      out += std::to_string(step.index_);
+      out += ']';
+    } else if (isIdentifier(step.key_)) {
+      if (!out.empty()) out += '.';
+      out += step.key_;
+    } else {
+      out += '[';
+      appendQuoted(out, step.key_);
+      out += ']';
+    }
+  }
+  return out;
+}
+
+std::string_view kindName(JsonKind kind) {
+  switch (kind) {
+    case JsonKind::Null:
+      return "null";
+    case JsonKind::Boolean:
+      return "a boolean";
+    case JsonKind::Number:
+      return "a number";
+    case JsonKind::String:
+      return "a string";
+    case JsonKind::Array:
+      return "an array";
+    case JsonKind::Object:
+      return "an object";
+  }
+  return "a value";
+}
+
+JsonReader::JsonReader(std::string_view text, std::string file)
+    : text_(text), file_(std::move(file)) {
+  // A byte order mark is not part of the document: offsets, lines and columns start after it.
+  if (text_.substr(0, 3) == "\xEF\xBB\xBF") text_.remove_prefix(3);
+}
+
+void JsonReader::fail(std::size_t offset, const JsonPath& path, std::string_view message) const {
+  offset = std::min(offset, text_.size());
+  std::size_t line = 1;
+  std::size_t lineStart = 0;
+  const char* data = text_.data();
+  const char* end = data + offset;
+  for (const char* p = data;
+       (p = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(end - p)))) !=
+       nullptr;
+       ++p) {
+    ++line;
+    lineStart = static_cast<std::size_t>(p - data) + 1;
+  }
+  std::size_t column = 1;
+  for (std::size_t i = lineStart; i < offset; ++i) {
+    if ((static_cast<unsigned char>(text_[i]) & 0xC0) != 0x80) ++column;
+  }
+  auto clampInt = [](std::size_t v) {
+    return static_cast<int>(std::min<std::size_t>(v, static_cast<std::size_t>(INT_MAX)));
+  };
+  throw FileError(FileError::Kind::Parse, file_, clampInt(line), clampInt(column), path.str(),
+                  std::string(message));
+}
+
+void JsonReader::seek(std::size_t offset, int depth) {
+  pos_ = std::min(offset, text_.size());
+  depth_ = depth;
+}
+
+std::size_t JsonReader::sizeHint(std::size_t offset) const {
+  const auto it = arraySizes_.find(offset);
+  return it == arraySizes_.end() ? 0 : it->second;
+}
+
+void JsonReader::failLiteral(std::size_t at, const JsonPath& path) const {
+  std::size_t end = at;
+  if (end < text_.size() && (text_[end] == '-' || text_[end] == '+')) ++end;
+  while (end < text_.size() && isWordChar(text_[end]) && end - at < 40) ++end;
+  const std::string_view word = text_.substr(at, end - at);
+  std::string lower(word);
+  std::transform(lower.begin(), lower.end(), lower.begin(),
+                 [](char c) { return c >= 'A' && c <= 'Z' ? static_cast<char>(c + 32) : c; });
+  if (!lower.empty() && (lower[0] == '-' || lower[0] == '+')) lower.erase(0, 1);
+  std::string message = "invalid literal " + jsonQuote(word);
+  if (lower == "nan" || lower == "inf" || lower == "infinity" || lower == "nanq" ||
+      lower == "nans" || lower == "snan" || lower == "qnan") {
+    message += " (NaN and Infinity are not JSON numbers)";
+  } else if (lower == "none" || lower == "undefined") {
+    message += " (did you mean null?)";
+  }
+  fail(at, path, message);
+}
+
+JsonKind JsonReader::peek(const JsonPath& path) {
+  skipWhitespace();
+  if (pos_ >= text_.size()) fail(pos_, path, "unexpected end of input; expected a value");
+  const char c = text_[pos_];
+  auto literal = [&](std::string_view word, JsonKind kind) {
+    if (text_.substr(pos_, word.size()) != word ||
+        (pos_ + word.size() < text_.size() && isWordChar(text_[pos_ + word.size()]))) {
+      failLiteral(pos_, path);
+    }
+    return kind;
+  };
+  switch (c) {
+    case '{':
+      return JsonKind::Object;
+    case '[':
+      return JsonKind::Array;
+    case '"':
+      return JsonKind::String;
+    case 't':
+      return literal("true", JsonKind::Boolean);
+    case 'f':
+      return literal("false", JsonKind::Boolean);
+    case 'n':
+      return literal("null", JsonKind::Null);
+    case '-':
+      return JsonKind::Number;
+    case '+': {
+      if (pos_ + 1 < text_.size() && isDigit(text_[pos_ + 1])) {
+        fail(pos_, path, "invalid number: a leading '+' is not allowed");
+      }
+      failLiteral(pos_, path);
+    }
+    case '.':
+      fail(pos_, path, "invalid number: a digit must come before '.'");
+    case '/':
+      fail(pos_, path, "comments are not allowed in JSON");
+    case '\'':
+      fail(pos_, path, "strings must be in double quotes");
+    case ']':
+    case '}':
+    case ',':
+    case ':':
+      fail(pos_, path, std::string("expected a value, got '") + c + "'");
+    default:
+      break;
+  }
+  if (isDigit(c)) return JsonKind::Number;
+  if (isWordChar(c)) failLiteral(pos_, path);
+  const auto byte = static_cast<unsigned char>(c);
+  if (byte >= 0x80) {
+    std::string problem;
+    const std::size_t length = utf8Sequence(
+        reinterpret_cast<const unsigned char*>(text_.data() + pos_), text_.size() - pos_, &problem);
+    if (length == 0) fail(pos_, path, problem);
+    fail(pos_, path, "unexpected character '" + std::string(text_.substr(pos_, length)) + "'");
+  }
+  if (byte < 0x20 || byte == 0x7F) fail(pos_, path, "unexpected byte " + hexByte(byte));
+  fail(pos_, path, std::string("unexpected character '") + c + "'");
+}
+
+void JsonReader::failKind(const JsonPath& path, std::string_view what) {
+  const JsonKind kind = peek(path);
+  fail(pos_, path, "expected " + std::string(what) + ", got " + std::string(kindName(kind)));
+}
+
+JsonNumber JsonReader::scanNumber(const JsonPath& path) {
+  const std::size_t begin = pos_;
+  const std::size_t n = text_.size();
+  std::size_t p = pos_;
+  JsonNumber number;
+  number.offset = begin;
+  number.integer = true;
+  if (text_[p] == '-') {
+    ++p;
+    if (p >= n || !isDigit(text_[p])) {
+      if (p < n && isWordChar(text_[p])) failLiteral(begin, path);
+      fail(begin, path, "invalid number: expected a digit after '-'");
+    }
+  }
+  if (text_[p] == '0') {
+    ++p;
+    if (p < n && isDigit(text_[p]))
+      fail(begin, path, "invalid number: leading zeros are not allowed");
+  } else {
+    while (p < n && isDigit(text_[p])) ++p;
+  }
+  if (p < n && text_[p] == '.') {
+    number.integer = false;
+    ++p;
+    if (p >= n || !isDigit(text_[p])) fail(p, path, "invalid number: expected a digit after '.'");
+    while (p < n && isDigit(text_[p])) ++p;
+  }
+  if (p < n && (text_[p] == 'e' || text_[p] == 'E')) {
+    number.integer = false;
+    number.exponent = true;
+    ++p;
+    if (p < n && (text_[p] == '+' || text_[p] == '-')) ++p;
+    if (p >= n || !isDigit(text_[p]))
+      fail(p, path, "invalid number: expected a digit in the exponent");
+    while (p < n && isDigit(text_[p])) ++p;
+  }
+  if (p < n && (isWordChar(text_[p]) || text_[p] == '.')) {
+    fail(p, path, std::string("invalid number: unexpected '") + text_[p] + "'");
+  }
+  number.text = text_.substr(begin, p - begin);
+  pos_ = p;
+  return number;
+}
+
+double JsonReader::toDouble(const JsonNumber& number, const JsonPath& path) const {
+  double value = 0.0;
+  const char* first = number.text.data();
+  const char* last = first + number.text.size();
+  const auto [ptr, ec] = std::from_chars(first, last, value);
+  if (ec == std::errc() && ptr == last) return value;
+  if (ec != std::errc::result_out_of_range) fail(number.offset, path, "invalid number");
+  // Out of range: decide between overflow and underflow by the decimal magnitude.
+  std::string_view t = number.text;
+  if (!t.empty() && t[0] == '-') t.remove_prefix(1);
+  long long magnitude = 0;
+  std::size_t i = 0;
+  std::size_t intDigits = 0;
+  while (i < t.size() && isDigit(t[i])) ++i, ++intDigits;
+  if (!(intDigits == 1 && t[0] == '0')) {
+    magnitude = static_cast<long long>(intDigits) - 1;
+  } else {
+    std::size_t zeros = 0;
+    if (i < t.size() && t[i] == '.') {
+      for (std::size_t j = i + 1; j < t.size() && t[j] == '0'; ++j) ++zeros;
+    }
+    magnitude = -static_cast<long long>(zeros) - 1;
+  }
+  const std::size_t e = t.find_first_of("eE");
+  if (e != std::string_view::npos) {
+    std::size_t j = e + 1;
+    const bool negative = j < t.size() && t[j] == '-';
+    if (j < t.size() && (t[j] == '-' || t[j] == '+')) ++j;
+    long long exponent = 0;
+    for (; j < t.size(); ++j) exponent = std::min(exponent * 10 + (t[j] - '0'), 1000000000LL);
+    magnitude += negative ? -exponent : exponent;
+  }
+  fail(number.offset, path,
+       magnitude >= 0 ? "number out of range (too large for a double)"
+                      : "number out of range (too small: it would round to 0)");
+}
+
+JsonNumber JsonReader::number(const JsonPath& path) {
+  if (peek(path) != JsonKind::Number) failKind(path, "a number");
+  if (validated_) {
+    // validate() checked this number's grammar and range: from_chars reads exactly its text
+    // (the grammars agree on valid JSON numbers), which halves the work on large rings.
+    JsonNumber n;
+    n.offset = pos_;
+    const char* first = text_.data() + pos_;
+    const auto [ptr, ec] = std::from_chars(first, text_.data() + text_.size(), n.value);
+    if (ec == std::errc()) {
+      n.text = std::string_view(first, static_cast<std::size_t>(ptr - first));
+      n.integer = true;
+      for (const char c : n.text) {
+        if (c == '.' || c == 'e' || c == 'E') {
+          n.integer = false;
+          n.exponent = n.exponent || c != '.';
+        }
+      }
+      pos_ = static_cast<std::size_t>(ptr - text_.data());
+      return n;
+    }
+  }
+  JsonNumber n = scanNumber(path);
+  n.value = toDouble(n, path);
+  return n;
+}
+
+unsigned JsonReader::hex4(std::size_t at, const JsonPath& path) const {
+  unsigned value = 0;
+  for (std::size_t i = 0; i < 4; ++i) {
+    if (at + i >= text_.size()) fail(at + i, path, "invalid \\u escape: expected 4 hex digits");
+    const char c = text_[at + i];
+    unsigned digit = 0;
+    if (isDigit(c)) {
+      digit = static_cast<unsigned>(c - '0');
+    } else if (c >= 'a' && c <= 'f') {
+      digit = static_cast<unsigned>(c - 'a' + 10);
+    } else if (c >= 'A' && c <= 'F') {
+      digit = static_cast<unsigned>(c - 'A' + 10);
+    } else {
+      fail(at + i, path, "invalid \\u escape: expected 4 hex digits");
+    }
+    value = value * 16 + digit;
+  }
+  return value;
+}
+
+void JsonReader::scanEscape(std::string* out, const JsonPath& path) {
+  const std::size_t at = pos_;  // the backslash
+  const std::size_t p = at + 1;
+  if (p >= text_.size()) fail(p, path, "unexpected end of input in a string");
+  const char c = text_[p];
+  char plain = 0;
+  switch (c) {
+    case '"':
+      plain = '"';
+      break;
+    case '\\':
+      plain = '\\';
+      break;
+    case '/':
+      plain = '/';
+      break;
+    case 'b':
+      plain = '\b';
+      break;
+    case 'f':
+      plain = '\f';
+      break;
+    case 'n':
+      plain = '\n';
+      break;
+    case 'r':
+      plain = '\r';
+      break;
+    case 't':
+      plain = '\t';
+      break;
+    case 'u':
+      break;
+    default:
+      if (static_cast<unsigned char>(c) > 0x20 && static_cast<unsigned char>(c) < 0x7F) {
+        fail(at, path, std::string("invalid escape \\") + c);
+      }
+      fail(at, path, "invalid escape");
+  }
+  if (plain != 0) {
+    if (out) *out += plain;
+    pos_ = p + 1;
+    return;
+  }
+  unsigned cp = hex4(p + 1, path);
+  std::size_t end = p + 5;
+  auto unpaired = [&](unsigned unit) {
+    char buf[16];
+    std::snprintf(buf, sizeof buf, "\\u%04x", unit);
+    fail(at, path, std::string("unpaired surrogate ") + buf + " in a \\u escape");
+  };
+  if (cp >= 0xDC00 && cp <= 0xDFFF) unpaired(cp);
+  if (cp >= 0xD800 && cp <= 0xDBFF) {
+    if (end + 1 >= text_.size() || text_[end] != '\\' || text_[end + 1] != 'u') unpaired(cp);
+    const unsigned low = hex4(end + 2, path);
+    if (low < 0xDC00 || low > 0xDFFF) unpaired(cp);
+    cp = 0x10000 + ((cp - 0xD800) << 10) + (low - 0xDC00);
+    end += 6;
+  }
+  if (out) appendUtf8(*out, cp);
+  pos_ = end;
+}
+
+std::size_t JsonReader::utf8Length(std::size_t at, const JsonPath& path) const {
+  std::string problem;
+  const std::size_t length = utf8Sequence(reinterpret_cast<const unsigned char*>(text_.data() + at),
+                                          text_.size() - at, &problem);
+  if (length == 0) fail(at, path, problem);
+  return length;
+}
+
+void JsonReader::scanString(std::string* out, const JsonPath& path) {
+  const std::size_t open = pos_;
+  const std::size_t n = text_.size();
+  std::size_t p = pos_ + 1;
+  std::size_t segment = p;
+  for (;;) {
+    if (p >= n) fail(open, path, "unterminated string");
+    const auto c = static_cast<unsigned char>(text_[p]);
+    if (c == '"') {
+      if (out) out->append(text_.substr(segment, p - segment));
+      pos_ = p + 1;
+      return;
+    }
+    if (c == '\\') {
+      if (out) out->append(text_.substr(segment, p - segment));
+      pos_ = p;
+      scanEscape(out, path);
+      p = segment = pos_;
+    } else if (c < 0x20) {
+      if (c == '\n')
+        fail(open, path, "unterminated string (a line break in a string is written \\n)");
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "control character U+%04X in a string must be escaped",
+                    static_cast<unsigned>(c));
+      fail(p, path, buf);
+    } else if (c < 0x80) {
+      ++p;
+    } else {
+      p += utf8Length(p, path);
+    }
+  }
+}
+
+std::string JsonReader::string(const JsonPath& path) {
+  if (peek(path) != JsonKind::String) failKind(path, "a string");
+  std::string s;
+  scanString(&s, path);
+  return s;
+}
+
+bool JsonReader::boolean(const JsonPath& path) {
+  if (peek(path) != JsonKind::Boolean) failKind(path, "true or false");
+  const bool value = text_[pos_] == 't';
+  pos_ += value ? 4 : 5;
+  return value;
+}
+
+void JsonReader::enter(const JsonPath& path) {
+  if (depth_ >= kMaxDepth) {
+    fail(pos_, path, "nesting deeper than " + std::to_string(kMaxDepth) + " levels");
+  }
+  ++depth_;
+  ++pos_;
+}
+
+JsonContainer JsonReader::beginObject(const JsonPath& path, std::string_view what) {
+  if (peek(path) != JsonKind::Object) failKind(path, what);
+  JsonContainer object;
+  object.offset = pos_;
+  enter(path);
+  return object;
+}
+
+JsonContainer JsonReader::beginArray(const JsonPath& path, std::string_view what) {
+  if (peek(path) != JsonKind::Array) failKind(path, what);
+  JsonContainer array;
+  array.offset = pos_;
+  enter(path);
+  return array;
+}
+
+bool JsonReader::nextMember(JsonContainer& object, std::string& key, const JsonPath& path) {
+  skipWhitespace();
+  const std::size_t n = text_.size();
+  if (object.first) {
+    object.first = false;
+    if (pos_ < n && text_[pos_] == '}') {
+      ++pos_;
+      --depth_;
+      return false;
+    }
+  } else {
+    if (pos_ >= n) fail(pos_, path, "unexpected end of input; expected ',' or '}'");
+    if (text_[pos_] == '}') {
+      ++pos_;
+      --depth_;
+      return false;
+    }
+    if (text_[pos_] != ',') fail(pos_, path, "expected ',' or '}' after an object member");
+    ++pos_;
+    skipWhitespace();
+    if (pos_ < n && text_[pos_] == '}') fail(pos_, path, "trailing comma before '}'");
+  }
+  if (pos_ >= n) fail(pos_, path, "unexpected end of input; expected a key");
+  if (text_[pos_] != '"') {
+    if (text_[pos_] == '/') fail(pos_, path, "comments are not allowed in JSON");
+    fail(pos_, path, "expected a key in double quotes");
+  }
+  object.keyOffset = pos_;
+  key.clear();
+  scanString(&key, path);
+  skipWhitespace();
+  if (pos_ >= n || text_[pos_] != ':') fail(pos_, path.key(key), "expected ':' after the key");
+  ++pos_;
+  return true;
+}
+
+bool JsonReader::nextElement(JsonContainer& array, const JsonPath& path) {
+  skipWhitespace();
+  const std::size_t n = text_.size();
+  if (array.first) {
+    array.first = false;
+    if (pos_ < n && text_[pos_] == ']') {
+      ++pos_;
+      --depth_;
+      return false;
+    }
+    array.index = 0;
+    return true;
+  }
+  if (pos_ >= n) fail(pos_, path, "unexpected end of input; expected ',' or ']'");
+  if (text_[pos_] == ']') {
+    ++pos_;
+    --depth_;
+    return false;
+  }
+  if (text_[pos_] != ',') fail(pos_, path, "expected ',' or ']' after an array element");
+  ++pos_;
+  skipWhitespace();
+  if (pos_ < n && text_[pos_] == ']') fail(pos_, path, "trailing comma before ']'");
+  ++array.index;
+  return true;
+}
+
+void JsonReader::skipValue(const JsonPath& path, std::vector<JsonMember>* members) {
+  switch (peek(path)) {
+    case JsonKind::Object: {
+      JsonContainer object = beginObject(path);
+      KeySet keys;
+      std::string key;
+      while (nextMember(object, key, path)) {
+        const JsonPath child = path.key(key);
+        if (!keys.insert(key)) fail(object.keyOffset, child, "duplicate key " + jsonQuote(key));
+        if (members) {
+          skipWhitespace();
+          members->push_back({key, object.keyOffset, pos_, depth_});
+        }
+        skipValue(child, nullptr);
+      }
+      return;
+    }
+    case JsonKind::Array: {
+      JsonContainer array = beginArray(path);
+      std::size_t count = 0;
+      while (nextElement(array, path)) {
+        skipValue(path.index(array.index), nullptr);
+        ++count;
+      }
+      if (count >= 1024) arraySizes_[array.offset] = count;
+      return;
+    }
+    case JsonKind::Number: {
+      const JsonNumber number = scanNumber(path);
+      // Without an exponent, up to 300 characters can neither overflow nor underflow.
+      if (number.exponent || number.text.size() > 300) {
+        toDouble(number, path);
+      }
+      return;
+    }
+    case JsonKind::String:
+      scanString(nullptr, path);
+      return;
+    case JsonKind::Boolean:
+      pos_ += text_[pos_] == 't' ? 4 : 5;
+      return;
+    case JsonKind::Null:
+      pos_ += 4;
+      return;
+  }
+}
+
+void JsonReader::skip(const JsonPath& path) {
+  skipValue(path, nullptr);
+}
+
+JsonDocument JsonReader::validate() {
+  pos_ = 0;
+  depth_ = 0;
+  const JsonPath root;
+  JsonDocument doc;
+  doc.kind = peek(root);
+  doc.offset = pos_;
+  skipValue(root, doc.kind == JsonKind::Object ? &doc.members : nullptr);
+  skipWhitespace();
+  if (pos_ < text_.size()) fail(pos_, root, "unexpected text after the JSON document");
+  validated_ = true;
+  return doc;
+}
+
+std::vector<JsonMember> JsonReader::members(const JsonPath& path, std::size_t* objectOffset) {
+  JsonContainer object = beginObject(path);
+  if (objectOffset) *objectOffset = object.offset;
+  std::vector<JsonMember> result;
+  KeySet keys;
+  std::string key;
+  while (nextMember(object, key, path)) {
+    const JsonPath child = path.key(key);
+    if (!keys.insert(key)) fail(object.keyOffset, child, "duplicate key " + jsonQuote(key));
+    skipWhitespace();
+    result.push_back({key, object.keyOffset, pos_, depth_});
+    skipValue(child, nullptr);
+  }
+  return result;
+}
+
+nlohmann::ordered_json JsonReader::value(const JsonPath& path) {
+  using Json = nlohmann::ordered_json;
+  switch (peek(path)) {
+    case JsonKind::Object: {
+      Json j = Json::object();
+      auto& members = j.get_ref<Json::object_t&>();
+      JsonContainer object = beginObject(path);
+      KeySet keys;
+      std::string key;
+      while (nextMember(object, key, path)) {
+        const JsonPath child = path.key(key);
+        if (!keys.insert(key)) fail(object.keyOffset, child, "duplicate key " + jsonQuote(key));
+        Json member = value(child);
+        // Appended directly: ordered_map's own insertion searches linearly for the key.
+        members.emplace_back(key, std::move(member));
+      }
+      return j;
+    }
+    case JsonKind::Array: {
+      Json j = Json::array();
+      auto& elements = j.get_ref<Json::array_t&>();
+      JsonContainer array = beginArray(path);
+      while (nextElement(array, path)) elements.push_back(value(path.index(array.index)));
+      return j;
+    }
+    case JsonKind::Number: {
+      JsonNumber n = scanNumber(path);
+      if (n.integer) {
+        // Like nlohmann's own parser: non-negative integers unsigned, negative ones signed.
+        const char* first = n.text.data();
+        const char* last = first + n.text.size();
+        if (n.text[0] == '-') {
+          std::int64_t v = 0;
+          const auto r = std::from_chars(first, last, v);
+          if (r.ec == std::errc() && r.ptr == last) return Json(v);
+        } else {
+          std::uint64_t v = 0;
+          const auto r = std::from_chars(first, last, v);
+          if (r.ec == std::errc() && r.ptr == last) return Json(v);
+        }
+      }
+      return Json(toDouble(n, path));
+    }
+    case JsonKind::String: {
+      std::string s;
+      scanString(&s, path);
+      return Json(std::move(s));
+    }
+    case JsonKind::Boolean:
+      return Json(boolean(path));
+    case JsonKind::Null:
+      pos_ += 4;
+      return Json(nullptr);
+  }
+  return Json();
+}
+
+void appendQuoted(std::string& out, std::string_view s) {
+  out += '"';
+  std::size_t segment = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    if (c >= 0x20 && c != '"' && c != '\\') continue;
+    out.append(s.substr(segment, i - segment));
+    segment = i + 1;
+    switch (c) {
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\b':
+        out += "\\b";
+        break;
+      case '\f':
+        out += "\\f";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
+      default: {
+        char buf[8];
+        std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned>(c));
+        out += buf;
+      }
+    }
+  }
+  out.append(s.substr(segment));
+  out += '"';
+}
+
+std::string jsonQuote(std::string_view s) {
+  std::string out;
+  appendQuoted(out, s);
+  return out;
+}
+
+void appendNumber(std::string& out, double v) {
+  char buf[40];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  out.append(buf, r.ptr);
+}
+
+bool isValidUtf8(std::string_view s) {
+  const auto* p = reinterpret_cast<const unsigned char*>(s.data());
+  std::size_t i = 0;
+  while (i < s.size()) {
+    if (p[i] < 0x80) {
+      ++i;
+      continue;
+    }
+    const std::size_t length = utf8Sequence(p + i, s.size() - i, nullptr);
+    if (length == 0) return false;
+    i += length;
+  }
+  return true;
+}
+
+}  // namespace roadloop::scene::detail

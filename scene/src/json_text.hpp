@@ -1,0 +1,182 @@
+#pragma once
+// Private JSON text tools of the scene reader and writer: a strict RFC 8259 pull reader that
+// keeps the byte offset of every value and turns it into LINE:COL only to report an error,
+// JSON paths for error messages, and the string/number formatting the writer shares.
+// It builds no document tree and knows nothing of scenes.
+
+#include <nlohmann/json.hpp>
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <unordered_map>
+#include <vector>
+
+namespace roadloop::scene::detail {
+
+/// Containers may nest this deep (the root object or array counts as level 1).
+inline constexpr int kMaxDepth = 64;
+
+/// A JSON path as a chain of steps on the caller's stack, so building one costs nothing
+/// until an error turns it into text. A step points to its parent and views its key: both must
+/// outlive it (so never `JsonPath().key("a")` as a variable's initialiser).
+class JsonPath {
+ public:
+  /// The root value.
+  JsonPath() = default;
+  /// The member `name` of this object.
+  JsonPath key(std::string_view name) const { return JsonPath(this, name, 0, false); }
+  /// Element `i` of this array.
+  JsonPath index(std::size_t i) const { return JsonPath(this, {}, i, true); }
+  /// `road.loop[3][0]`, `cars[2].keyframes[0].speed`; keys that are not identifiers are
+  /// written `["a key"]`; the root is "(root)".
+  std::string str() const;
+
+ private:
+  JsonPath(const JsonPath* parent, std::string_view key, std::size_t index, bool isIndex)
+      : parent_(parent), key_(key), index_(index), isIndex_(isIndex) {}
+
+  const JsonPath* parent_ = nullptr;
+  std::string_view key_;
+  std::size_t index_ = 0;
+  bool isIndex_ = false;
+};
+
+/// The six kinds of JSON value.
+enum class JsonKind { Null, Boolean, Number, String, Array, Object };
+
+/// "null", "a boolean", "a number", "a string", "an array", "an object".
+std::string_view kindName(JsonKind kind);
+
+/// A number as written: its value, its text and whether the text is an integer literal
+/// (no fraction, no exponent).
+struct JsonNumber {
+  double value = 0.0;
+  std::string_view text;
+  std::size_t offset = 0;
+  bool integer = false;
+  bool exponent = false;  ///< the text has an exponent part
+};
+
+/// A member of an object found by a reading pass: where its key and value start.
+struct JsonMember {
+  std::string key;
+  std::size_t keyOffset = 0;
+  std::size_t valueOffset = 0;
+  int depth = 0;  ///< open containers around the value (1 for a member of the root object)
+};
+
+/// What the validating pass learnt about the document.
+struct JsonDocument {
+  JsonKind kind = JsonKind::Null;   ///< kind of the root value
+  std::size_t offset = 0;           ///< where the root value starts
+  std::vector<JsonMember> members;  ///< the root object's members in file order (if an object)
+};
+
+/// An open object or array being read with JsonReader::nextMember / nextElement.
+struct JsonContainer {
+  std::size_t offset = 0;     ///< where its '{' or '[' is
+  std::size_t index = 0;      ///< index of the current element (arrays)
+  std::size_t keyOffset = 0;  ///< where the current member's key starts (objects)
+  bool first = true;
+};
+
+/// Strict pull reader over JSON text held in memory. Every failure throws FileError(Parse)
+/// with the file name, LINE:COL of the offending byte or value, the JSON path and a message.
+/// Lines count '\n'; columns are 1-based and count Unicode code points (not bytes), so they
+/// match what an editor shows. A leading UTF-8 byte order mark is accepted and skipped (it
+/// does not count as a column). Refused: comments, trailing commas, leading zeros, '+',
+/// NaN/Infinity, single quotes, control characters in strings, invalid UTF-8 (overlong forms,
+/// surrogates, code points above U+10FFFF, stray or missing continuation bytes), unpaired
+/// surrogates in \u escapes, numbers that overflow or underflow a double, duplicate keys,
+/// nesting deeper than kMaxDepth and any text after the document.
+class JsonReader {
+ public:
+  /// `file` is the name errors give; the text must outlive the reader.
+  JsonReader(std::string_view text, std::string file);
+
+  /// Pass 1: checks that the whole text is exactly one valid JSON value (everything listed
+  /// above, without recursing deeper than kMaxDepth) and records the root object's members and
+  /// the length of every large array. Leaves the reader at the end.
+  JsonDocument validate();
+
+  /// Continues reading at `offset`, inside `depth` open containers (from a JsonMember).
+  void seek(std::size_t offset, int depth);
+  /// The current byte offset.
+  std::size_t offset() const { return pos_; }
+  /// The number of elements of the array starting at `offset` when validate() found it
+  /// large (>= 1024 elements), else 0: a capacity hint.
+  std::size_t sizeHint(std::size_t offset) const;
+
+  /// Skips whitespace and classifies the value starting there; fails at the end of input or
+  /// on a byte that starts no value (literals are checked whole: "nan" is no null).
+  JsonKind peek(const JsonPath& path);
+  /// Fails with "expected WHAT, got KIND" at the value here.
+  [[noreturn]] void failKind(const JsonPath& path, std::string_view what);
+
+  /// The number here (fails unless it is one).
+  JsonNumber number(const JsonPath& path);
+  /// The string here, unescaped (fails unless it is one).
+  std::string string(const JsonPath& path);
+  /// The boolean here (fails unless it is one).
+  bool boolean(const JsonPath& path);
+  /// Any value here, as nlohmann::ordered_json (integer literals stay integers).
+  nlohmann::ordered_json value(const JsonPath& path);
+  /// Skips the value here, checking it as validate() does.
+  void skip(const JsonPath& path);
+
+  /// Enters the object here; `what` names the expectation in "expected WHAT, got ...".
+  JsonContainer beginObject(const JsonPath& path, std::string_view what = "an object");
+  /// Reads the next member's key into `key` and leaves the reader at its value; false (and
+  /// the object closed) at its '}'. `path` is the object's path.
+  bool nextMember(JsonContainer& object, std::string& key, const JsonPath& path);
+  /// Enters the array here.
+  JsonContainer beginArray(const JsonPath& path, std::string_view what = "an array");
+  /// Moves to the next element (its index in `array.index`); false (and the array closed) at
+  /// its ']'. `path` is the array's path.
+  bool nextElement(JsonContainer& array, const JsonPath& path);
+  /// Reads the object here whole, skipping its values: its members in file order.
+  std::vector<JsonMember> members(const JsonPath& path, std::size_t* objectOffset = nullptr);
+
+  /// Throws FileError(Parse) for `offset` (LINE:COL), `path` and `message`.
+  [[noreturn]] void fail(std::size_t offset, const JsonPath& path, std::string_view message) const;
+
+ private:
+  void skipWhitespace() {
+    const std::size_t n = text_.size();
+    while (pos_ < n) {
+      const char c = text_[pos_];
+      if (c != ' ' && c != '\n' && c != '\r' && c != '\t') break;
+      ++pos_;
+    }
+  }
+  void enter(const JsonPath& path);
+  void skipValue(const JsonPath& path, std::vector<JsonMember>* members);
+  JsonNumber scanNumber(const JsonPath& path);
+  double toDouble(const JsonNumber& number, const JsonPath& path) const;
+  void scanString(std::string* out, const JsonPath& path);
+  void scanEscape(std::string* out, const JsonPath& path);
+  unsigned hex4(std::size_t at, const JsonPath& path) const;
+  std::size_t utf8Length(std::size_t at, const JsonPath& path) const;
+  [[noreturn]] void failLiteral(std::size_t at, const JsonPath& path) const;
+
+  std::string_view text_;
+  std::string file_;
+  std::size_t pos_ = 0;
+  int depth_ = 0;
+  bool validated_ = false;  // validate() passed: the whole text is known to be valid JSON
+  std::unordered_map<std::size_t, std::size_t> arraySizes_;
+};
+
+/// Appends `s` as a JSON string literal (quotes, escapes; UTF-8 kept as is).
+void appendQuoted(std::string& out, std::string_view s);
+/// `s` as a JSON string literal.
+std::string jsonQuote(std::string_view s);
+/// Appends the shortest text that reads back as exactly `v` (locale-independent; "3" for 3.0).
+/// Precondition: v is finite.
+void appendNumber(std::string& out, double v);
+/// Whether `s` is valid UTF-8 (no overlong forms, surrogates or code points above U+10FFFF).
+bool isValidUtf8(std::string_view s);
+
+}  // namespace roadloop::scene::detail

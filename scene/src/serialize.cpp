@@ -1,0 +1,314 @@
+// Writing scene v1 text. The JSON text is written here directly rather than by
+// nlohmann::json::dump so that ring points and keyframes sit one per line (large roads stay
+// readable and diff cleanly) and known keys come in a fixed order before the unknown ones.
+
+#include "roadloop/scene/io.hpp"
+
+#include "json_text.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <initializer_list>
+
+namespace roadloop::scene {
+namespace {
+
+using detail::JsonPath;
+
+bool isScalar(const Extra& v) {
+  return !v.is_object() && !v.is_array();
+}
+
+class Writer {
+ public:
+  std::string take() { return std::move(out_); }
+  void reserve(std::size_t bytes) { out_.reserve(bytes); }
+
+  void scene(const Scene& scene) {
+    const JsonPath root;
+    out_ += '{';
+    Members top(*this, 0, false);
+    top.key("format");
+    out_ += "\"roadloop-scene\"";
+    top.key("version");
+    out_ += '1';
+    top.key("road");
+    road(scene, 1, root.key("road"));
+    top.key("cars");
+    cars(scene.cars, 1, root.key("cars"));
+    if (scene.settings) {
+      top.key("settings");
+      settings(*scene.settings, 1, root.key("settings"));
+    }
+    extras(scene.extra, {"format", "version", "road", "cars", "settings"}, top, 0, root);
+    top.close();
+    out_ += '\n';
+  }
+
+ private:
+  /// The members of one object being written, multi-line at `level` or on one line.
+  class Members {
+   public:
+    Members(Writer& writer, int level, bool oneLine)
+        : writer_(writer), level_(level), oneLine_(oneLine) {}
+
+    /// Starts member `name`: separator, indentation and the quoted key with ": ".
+    void key(std::string_view name) {
+      std::string& out = writer_.out_;
+      if (oneLine_) {
+        if (!first_) out += ", ";
+      } else {
+        if (!first_) out += ',';
+        writer_.newline(level_ + 1);
+      }
+      first_ = false;
+      detail::appendQuoted(out, name);
+      out += ": ";
+    }
+    /// Writes the closing brace.
+    void close() {
+      if (!oneLine_ && !first_) writer_.newline(level_);
+      writer_.out_ += '}';
+    }
+
+   private:
+    Writer& writer_;
+    int level_;
+    bool oneLine_;
+    bool first_ = true;
+  };
+
+  void newline(int level) {
+    out_ += '\n';
+    out_.append(static_cast<std::size_t>(2 * level), ' ');
+  }
+
+  [[noreturn]] static void fail(const JsonPath& path, const std::string& message) {
+    throw FileError(FileError::Kind::Write, "", 0, 0, path.str(), "cannot write: " + message);
+  }
+
+  void number(double v, const JsonPath& path) {
+    if (!std::isfinite(v)) fail(path, "not a finite number");
+    detail::appendNumber(out_, v);
+  }
+
+  void string(std::string_view s, const JsonPath& path) {
+    if (!detail::isValidUtf8(s)) fail(path, "not valid UTF-8");
+    detail::appendQuoted(out_, s);
+  }
+
+  void point(glm::dvec2 p, const JsonPath& path) {
+    out_ += '[';
+    number(p.x, path.index(0));
+    out_ += ", ";
+    number(p.y, path.index(1));
+    out_ += ']';
+  }
+
+  void ring(const geometry::Ring& ring, int level, const JsonPath& path) {
+    out_ += '[';
+    for (std::size_t i = 0; i < ring.size(); ++i) {
+      if (i > 0) out_ += ',';
+      newline(level + 1);
+      point(ring[i], path.index(i));
+    }
+    if (!ring.empty()) newline(level);
+    out_ += ']';
+  }
+
+  void road(const Scene& scene, int level, const JsonPath& path) {
+    out_ += '{';
+    Members m(*this, level, false);
+    m.key("loop");
+    if (scene.road.rings.empty()) {
+      out_ += "[]";
+    } else {
+      ring(scene.road.rings[0], level + 1, path.key("loop"));
+    }
+    if (scene.road.holeCount() > 0) {
+      m.key("holes");
+      const JsonPath holes = path.key("holes");
+      out_ += '[';
+      for (std::size_t k = 1; k < scene.road.rings.size(); ++k) {
+        if (k > 1) out_ += ',';
+        newline(level + 2);
+        ring(scene.road.rings[k], level + 2, holes.index(k - 1));
+      }
+      newline(level + 1);
+      out_ += ']';
+    }
+    extras(scene.roadExtra, {"loop", "holes"}, m, level, path);
+    m.close();
+  }
+
+  void cars(const std::vector<Car>& cars, int level, const JsonPath& path) {
+    out_ += '[';
+    for (std::size_t i = 0; i < cars.size(); ++i) {
+      if (i > 0) out_ += ',';
+      newline(level + 1);
+      car(cars[i], level + 1, path.index(i));
+    }
+    if (!cars.empty()) newline(level);
+    out_ += ']';
+  }
+
+  void car(const Car& car, int level, const JsonPath& path) {
+    out_ += '{';
+    Members m(*this, level, false);
+    if (car.name) {
+      m.key("name");
+      string(*car.name, path.key("name"));
+    }
+    if (car.color) {
+      m.key("color");
+      string(*car.color, path.key("color"));
+    }
+    m.key("closed");
+    out_ += car.track.closed ? "true" : "false";
+    if (car.size) {
+      m.key("size");
+      point(*car.size, path.key("size"));
+    }
+    m.key("keyframes");
+    const JsonPath keyframes = path.key("keyframes");
+    out_ += '[';
+    const auto& list = car.track.keyframes;
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      if (i > 0) out_ += ',';
+      newline(level + 2);
+      static const Extra kNone = Extra::object();
+      keyframe(list[i], i < car.keyframeExtra.size() ? car.keyframeExtra[i] : kNone, level + 2,
+               keyframes.index(i));
+    }
+    if (!list.empty()) newline(level + 1);
+    out_ += ']';
+    extras(car.extra, {"name", "color", "closed", "size", "keyframes"}, m, level, path);
+    m.close();
+  }
+
+  void keyframe(const anim::Keyframe& k, const Extra& extra, int level, const JsonPath& path) {
+    // One line per keyframe; a keyframe with unknown keys gets a block so they stay readable.
+    const bool oneLine = !extra.is_object() || extra.empty();
+    out_ += '{';
+    Members m(*this, level, oneLine);
+    m.key("position");
+    point(k.position, path.key("position"));
+    m.key("heading_deg");
+    number(k.headingDeg, path.key("heading_deg"));
+    m.key("speed");
+    number(k.speed, path.key("speed"));
+    m.key("mode");
+    detail::appendQuoted(out_, anim::modeName(k.mode));
+    m.key("duration");
+    number(k.duration, path.key("duration"));
+    extras(extra, {"position", "heading_deg", "speed", "mode", "duration"}, m, level, path);
+    m.close();
+  }
+
+  void settings(const Settings& s, int level, const JsonPath& path) {
+    out_ += '{';
+    Members m(*this, level, false);
+    if (s.carsShown) {
+      m.key("cars_shown");
+      out_ += std::to_string(*s.carsShown);
+    }
+    if (s.previewLevel) {
+      m.key("preview_level");
+      out_ += std::to_string(*s.previewLevel);
+    }
+    extras(s.extra, {"cars_shown", "preview_level"}, m, level, path);
+    m.close();
+  }
+
+  void extras(const Extra& extra, std::initializer_list<std::string_view> known, Members& m,
+              int level, const JsonPath& path) {
+    if (!extra.is_object()) return;
+    for (const auto& [key, v] : extra.items()) {
+      bool isKnown = false;
+      for (std::string_view k : known) isKnown = isKnown || k == key;
+      if (isKnown) continue;
+      const JsonPath child = path.key(key);
+      if (!detail::isValidUtf8(key)) fail(child, "key not valid UTF-8");
+      m.key(key);
+      value(v, level + 1, false, child);
+    }
+  }
+
+  void value(const Extra& v, int level, bool oneLine, const JsonPath& path) {
+    switch (v.type()) {
+      case Extra::value_t::null:
+        out_ += "null";
+        return;
+      case Extra::value_t::boolean:
+        out_ += v.get<bool>() ? "true" : "false";
+        return;
+      case Extra::value_t::number_integer:
+        out_ += std::to_string(v.get<std::int64_t>());
+        return;
+      case Extra::value_t::number_unsigned:
+        out_ += std::to_string(v.get<std::uint64_t>());
+        return;
+      case Extra::value_t::number_float: {
+        const std::size_t start = out_.size();
+        number(v.get<double>(), path);
+        // "3.0", not "3": a float read back stays a float.
+        if (out_.find_first_of(".eE", start) == std::string::npos) out_ += ".0";
+        return;
+      }
+      case Extra::value_t::string:
+        string(v.get_ref<const std::string&>(), path);
+        return;
+      case Extra::value_t::array: {
+        if (v.empty()) {
+          out_ += "[]";
+          return;
+        }
+        const bool flat = oneLine || std::all_of(v.begin(), v.end(), isScalar);
+        out_ += '[';
+        std::size_t i = 0;
+        for (const Extra& element : v) {
+          if (i > 0) out_ += flat ? ", " : ",";
+          if (!flat) newline(level + 1);
+          value(element, level + 1, flat, path.index(i));
+          ++i;
+        }
+        if (!flat) newline(level);
+        out_ += ']';
+        return;
+      }
+      case Extra::value_t::object: {
+        out_ += '{';
+        Members m(*this, level, oneLine);
+        for (const auto& [key, member] : v.items()) {
+          const JsonPath child = path.key(key);
+          if (!detail::isValidUtf8(key)) fail(child, "key not valid UTF-8");
+          m.key(key);
+          value(member, level + 1, oneLine, child);
+        }
+        m.close();
+        return;
+      }
+      case Extra::value_t::binary:
+      case Extra::value_t::discarded:
+        break;
+    }
+    fail(path, "binary or discarded values have no JSON form");
+  }
+
+  std::string out_;
+};
+
+}  // namespace
+
+std::string serializeScene(const Scene& scene) {
+  Writer writer;
+  // Room for every ring point up front (about 50 bytes each): growing a string of hundreds of
+  // megabytes by doubling copies it again and again. Pages reserved but not written cost no
+  // memory.
+  writer.reserve(64 * scene.road.vertexCount() + (1 << 16));
+  writer.scene(scene);
+  return writer.take();
+}
+
+}  // namespace roadloop::scene
