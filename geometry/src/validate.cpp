@@ -150,6 +150,142 @@ struct Touch {
   glm::dvec2 point{0.0, 0.0};
 };
 
+/// A sweep segment: endpoints in lexicographic order.
+struct SweepKey {
+  glm::dvec2 left{0.0, 0.0}, right{0.0, 0.0};
+  std::uint32_t id = ~std::uint32_t{0};  // global edge id
+  std::uint32_t ring = 0;
+};
+
+/// Whether a lies below b where both are active; sets `clash` when they touch there (the
+/// later-starting one's left end lies on the other's line), which the caller treats as a
+/// meeting. Exact for segments that do not cross left of the sweep line.
+inline bool sweepBelow(const SweepKey& a, const SweepKey& b, bool& clash) {
+  int o;
+  if (a.left == b.left) {
+    o = orient(a.left, b.right, a.right);  // > 0: a turns left of b, above it
+  } else if (lexLess(b.left, a.left)) {
+    o = orient(b.left, b.right, a.left);
+  } else {
+    o = -orient(a.left, a.right, b.left);
+  }
+  if (o == 0) clash = true;
+  return o < 0;
+}
+
+/// The sweep's status: active segments bottom to top, in blocks of at most kBlock keys so a
+/// search touches a few cache lines (a std::set of 10^5 nodes was memory-bound).
+class SweepOrder {
+ public:
+  /// Inserts k; lo and hi get its neighbours below and above (~0 for none). Returns false,
+  /// inserting nothing, when k touches an active segment (its id in `clash`).
+  bool insert(const SweepKey& k, SweepKey& lo, SweepKey& hi, std::uint32_t& clash) {
+    if (blocks_.empty()) {
+      blocks_.emplace_back().push_back(k);
+      return true;
+    }
+    bool touched = false;
+    std::size_t b = blockOf(k, touched, &clash);
+    std::vector<SweepKey>& blk = blocks_[b];
+    std::size_t pos = 0, n = blk.size();
+    while (n > 0) {  // upper bound within the block
+      const std::size_t half = n / 2;
+      const SweepKey& other = blk[pos + half];
+      bool t = false;
+      const bool below = sweepBelow(k, other, t);
+      if (t && !touched) {
+        touched = true;
+        clash = other.id;
+      }
+      if (!below) {
+        pos += half + 1;
+        n -= half + 1;
+      } else {
+        n = half;
+      }
+    }
+    if (touched) return false;
+    blk.insert(blk.begin() + static_cast<std::ptrdiff_t>(pos), k);
+    neighbours(b, pos, lo, hi);
+    if (blk.size() > kBlock) split(b);
+    return true;
+  }
+
+  /// Removes k (found by the order); lo and hi get the keys that were below and above it.
+  /// Returns false when k is not found.
+  bool erase(const SweepKey& k, SweepKey& lo, SweepKey& hi) {
+    if (blocks_.empty()) return false;
+    bool touched = false;
+    const std::size_t b = blockOf(k, touched, nullptr);
+    for (std::size_t bb : {b, b > 0 ? b - 1 : b, b + 1 < blocks_.size() ? b + 1 : b})
+      if (eraseIn(bb, k.id, lo, hi)) return true;
+    // Not where the order says: search everything (never expected).
+    for (std::size_t bb = 0; bb < blocks_.size(); ++bb)
+      if (eraseIn(bb, k.id, lo, hi)) return true;
+    return false;
+  }
+
+  static constexpr std::size_t kBlock = 64;
+
+  /// The active key with this id (found by scanning: only after a clash, which is rare).
+  SweepKey keyOf(std::uint32_t id) const {
+    for (const auto& blk : blocks_)
+      for (const SweepKey& k : blk)
+        if (k.id == id) return k;
+    return {};
+  }
+
+ private:
+  bool eraseIn(std::size_t b, std::uint32_t id, SweepKey& lo, SweepKey& hi) {
+    std::vector<SweepKey>& blk = blocks_[b];
+    for (std::size_t pos = 0; pos < blk.size(); ++pos) {
+      if (blk[pos].id != id) continue;
+      neighbours(b, pos, lo, hi);
+      blk.erase(blk.begin() + static_cast<std::ptrdiff_t>(pos));
+      if (blk.empty()) blocks_.erase(blocks_.begin() + static_cast<std::ptrdiff_t>(b));
+      return true;
+    }
+    return false;
+  }
+
+  /// The block whose first key is the last one not above k.
+  std::size_t blockOf(const SweepKey& k, bool& touched, std::uint32_t* clash) const {
+    std::size_t lo = 0, n = blocks_.size();
+    while (n > 0) {
+      const std::size_t half = n / 2;
+      const SweepKey& first = blocks_[lo + half].front();
+      bool t = false;
+      const bool below = first.id != k.id && sweepBelow(k, first, t);
+      if (t && clash && !touched) {
+        touched = true;
+        *clash = first.id;
+      }
+      if (!below) {
+        lo += half + 1;
+        n -= half + 1;
+      } else {
+        n = half;
+      }
+    }
+    return lo > 0 ? lo - 1 : 0;
+  }
+
+  void neighbours(std::size_t b, std::size_t pos, SweepKey& lo, SweepKey& hi) const {
+    const std::vector<SweepKey>& blk = blocks_[b];
+    lo = pos > 0 ? blk[pos - 1] : (b > 0 ? blocks_[b - 1].back() : SweepKey{});
+    hi = pos + 1 < blk.size() ? blk[pos + 1]
+                              : (b + 1 < blocks_.size() ? blocks_[b + 1].front() : SweepKey{});
+  }
+
+  void split(std::size_t b) {
+    std::vector<SweepKey> upper(blocks_[b].begin() + kBlock / 2, blocks_[b].end());
+    blocks_[b].resize(kBlock / 2);
+    blocks_.insert(blocks_.begin() + static_cast<std::ptrdiff_t>(b) + 1, std::move(upper));
+  }
+
+  std::vector<std::vector<SweepKey>> blocks_;
+};
+
 class Checker {
  public:
   Checker(const Road& road, Validation& out) : road_(road), out_(out) {}
@@ -291,102 +427,84 @@ class Checker {
 
   /// Shamos-Hoey sweep over all edges that marks `bad` every edge meeting another edge in a
   /// way simple, disjoint rings never do; a meeting pair leaves the sweep at once, so the order
-  /// stays exact and every meeting pair has at least one bad edge. O(n log n).
-  void sweep(const std::vector<Edge>& edges, const std::vector<int>& edgeOf,
-             const std::vector<int>& ringBase, std::vector<char>& bad) {
-    // Nodes hold their endpoints, so walking the tree touches no other memory.
-    struct Key {
-      glm::dvec2 left, right;
-      std::uint32_t id;
-    };
-    const std::uint32_t none = ~std::uint32_t{0};
-    std::vector<Key> keys(edges.size());
-    for (std::size_t k = 0; k < edges.size(); ++k) {
-      glm::dvec2 a = edgeStart(edges[k]), b = edgeEnd(edges[k]);
-      if (lexLess(b, a)) std::swap(a, b);
-      keys[k] = {a, b, static_cast<std::uint32_t>(k)};
-    }
-    std::uint32_t probe = none, clash = none;
-    // Orders active segments bottom to top; only ever compares the segment being inserted.
-    auto rel = [&](const Key& sg, const Key& t) {
-      const int o = sg.left == t.left ? orient(sg.left, t.right, sg.right)
-                                      : orient(t.left, t.right, sg.left);
-      if (o == 0) clash = t.id;
-      return o == 0 ? 1 : o;
-    };
-    auto below = [&](const Key& a, const Key& b) {
-      if (a.id == b.id) return false;
-      if (a.id == probe) return rel(a, b) < 0;
-      if (b.id == probe) return rel(b, a) > 0;
-      return a.id < b.id;
-    };
-    std::set<Key, decltype(below)> active(below);
-    std::vector<decltype(active)::iterator> at(edges.size(), active.end());
-    std::vector<std::pair<std::uint32_t, std::uint32_t>> pending;
+  /// stays exact and every meeting pair has at least one bad edge. O(n log n). Edge ids are
+  /// global: ringBase_[r] + i. Each event reads its vertex's two neighbours and nothing else
+  /// of the input, and the status holds the endpoints, so the sweep stays in cache.
+  void sweep(std::vector<char>& bad) {
+    constexpr std::uint32_t none = ~std::uint32_t{0};
+    SweepOrder active;
+    std::vector<char> in(bad.size(), 0);
+    std::vector<std::pair<SweepKey, SweepKey>> pending;
 
-    auto meets = [&](std::uint32_t i, std::uint32_t j) {
-      const Edge &e = edges[i], &f = edges[j];
-      const Meeting m = meet(edgeStart(e), edgeEnd(e), edgeStart(f), edgeEnd(f));
+    auto meets = [&](const SweepKey& a, const SweepKey& b) {
+      const Meeting m = meet(a.left, a.right, b.left, b.right);
       if (m.contact == Contact::None) return false;
-      return !(consecutive(e, f) && m.contact != Contact::Overlap);
+      if (a.ring == b.ring && m.contact != Contact::Overlap) {
+        const std::uint32_t n = static_cast<std::uint32_t>(size(a.ring));
+        const std::uint32_t d = a.id > b.id ? a.id - b.id : b.id - a.id;
+        if (d == 1 || d == n - 1) return false;  // neighbours meeting at their shared vertex
+      }
+      return true;
     };
-    auto erase = [&](std::uint32_t id) {
-      auto it = at[id];
-      if (it == active.end()) return;
-      auto next = std::next(it);
-      if (it != active.begin() && next != active.end())
-        pending.emplace_back(std::prev(it)->id, next->id);
-      active.erase(it);
-      at[id] = active.end();
+    auto erase = [&](const SweepKey& k) {
+      if (!in[k.id]) return;
+      in[k.id] = 0;
+      SweepKey lo, hi;
+      if (!active.erase(k, lo, hi)) {
+        bad[k.id] = 1;  // cannot happen while the order is exact; the exact pass decides
+        return;
+      }
+      if (lo.id != none && hi.id != none) pending.emplace_back(lo, hi);
     };
     auto settle = [&]() {
       while (!pending.empty()) {
-        const auto [i, j] = pending.back();
+        const auto [a, b] = pending.back();
         pending.pop_back();
-        if (at[i] == active.end() || at[j] == active.end() || !meets(i, j)) continue;
-        bad[i] = bad[j] = 1;
-        erase(i);
-        erase(j);
+        if (!in[a.id] || !in[b.id] || !meets(a, b)) continue;
+        bad[a.id] = bad[b.id] = 1;
+        erase(a);
+        erase(b);
       }
     };
 
-    // Events: the vertices in lexicographic order; a point shared by two vertices (a
-    // repeated vertex, or rings meeting at a vertex) sends its edges straight to the exact pass.
-    auto incident = [&](int r, int i) {
-      const int n = size(r);
-      return std::pair{edgeOf[ringBase[r] + (i + n - 1) % n], edgeOf[ringBase[r] + i]};
-    };
+    // A point shared by two vertices (a repeated vertex, or rings meeting at a vertex)
+    // sends its edges straight to the exact pass.
     for (std::size_t k = 0; k + 1 < sorted_.size(); ++k) {
       if (sorted_[k].p != sorted_[k + 1].p) continue;
       for (const VertexRef& v : {sorted_[k], sorted_[k + 1]}) {
-        const auto [ein, eout] = incident(v.ring, v.index);
-        if (ein >= 0) bad[ein] = 1;
-        if (eout >= 0) bad[eout] = 1;
+        const int n = size(v.ring);
+        bad[ringBase_[v.ring] + (v.index + n - 1) % n] = 1;
+        bad[ringBase_[v.ring] + v.index] = 1;
       }
     }
     for (const VertexRef& vr : sorted_) {
       const glm::dvec2& v = vr.p;
-      const auto [ein, eout] = incident(vr.ring, vr.index);
-      for (int e : {ein, eout})
-        if (e >= 0 && keys[e].right == v) {
-          erase(static_cast<std::uint32_t>(e));
-          settle();
-        }
-      for (int e : {ein, eout}) {
-        if (e < 0 || bad[e] || keys[e].left != v) continue;
-        const auto id = static_cast<std::uint32_t>(e);
-        probe = id;
-        clash = none;
-        const auto it = active.insert(keys[e]).first;
-        probe = none;
-        at[id] = it;
-        if (clash != none) {
-          bad[id] = bad[clash] = 1;
-          erase(id);
-          erase(clash);
+      const int n = size(vr.ring);
+      const glm::dvec2& prev = vertex(vr.ring, (vr.index + n - 1) % n);
+      const glm::dvec2& next = vertex(vr.ring, (vr.index + 1) % n);
+      const auto ein = static_cast<std::uint32_t>(ringBase_[vr.ring] + (vr.index + n - 1) % n);
+      const auto eout = static_cast<std::uint32_t>(ringBase_[vr.ring] + vr.index);
+      const auto r = static_cast<std::uint32_t>(vr.ring);
+      // Removals first (edges ending here), then insertions (edges starting here).
+      if (lexLess(prev, v)) {
+        erase({prev, v, ein, r});
+        settle();
+      }
+      if (lexLess(next, v)) {
+        erase({next, v, eout, r});
+        settle();
+      }
+      for (const SweepKey& k : {SweepKey{v, prev, ein, r}, SweepKey{v, next, eout, r}}) {
+        if (!lexLess(v, k.right) || bad[k.id]) continue;
+        SweepKey lo, hi;
+        std::uint32_t clash = none;
+        if (!active.insert(k, lo, hi, clash)) {
+          bad[k.id] = bad[clash] = 1;
+          if (in[clash]) erase(active.keyOf(clash));
         } else {
-          if (it != active.begin()) pending.emplace_back(std::prev(it)->id, id);
-          if (std::next(it) != active.end()) pending.emplace_back(id, std::next(it)->id);
+          in[k.id] = 1;
+          if (lo.id != none) pending.emplace_back(lo, k);
+          if (hi.id != none) pending.emplace_back(k, hi);
         }
         settle();
       }
@@ -394,51 +512,61 @@ class Checker {
   }
 
   void checkEdges() {
-    std::vector<Edge> edges;
-    std::vector<detail::GridSegment> segments;
-    std::vector<int> edgeOf, ringBase;  // (ring, index) -> edge id, -1 for a zero-length edge
-    for (int r = 0; r < static_cast<int>(road_.rings.size()); ++r) {
-      ringBase.push_back(static_cast<int>(edgeOf.size()));
-      for (int i = 0; i < size(r); ++i) {
-        const Edge e{r, i};
-        // Zero-length edges come from repeated vertices, already reported.
-        if (!usable_[r] || edgeStart(e) == edgeEnd(e)) {
-          edgeOf.push_back(-1);
-          continue;
-        }
-        edgeOf.push_back(static_cast<int>(edges.size()));
-        edges.push_back(e);
-        segments.push_back({edgeStart(e), edgeEnd(e)});
-      }
+    const int ringCount = static_cast<int>(road_.rings.size());
+    for (int r = 0; r < ringCount; ++r) {
+      ringBase_.push_back(total_);
+      total_ += size(r);
     }
-    std::vector<char> bad(edges.size(), 0);
-    sweep(edges, edgeOf, ringBase, bad);
+    // Zero-length edges (repeated vertices, already reported) and unusable rings take no part.
+    std::vector<char> bad(static_cast<std::size_t>(total_), 0);
+    sweep(bad);
 
     // Exact pass: every bad edge against every edge near it, through a grid over the bad ones.
+    auto edgeAt = [&](std::uint32_t g) {
+      const int r = static_cast<int>(
+          std::upper_bound(ringBase_.begin(), ringBase_.end(), static_cast<int>(g)) -
+          ringBase_.begin() - 1);
+      return Edge{r, static_cast<int>(g) - ringBase_[r]};
+    };
+    auto usableEdge = [&](const Edge& e) {
+      return usable_[e.ring] && edgeStart(e) != edgeEnd(e);
+    };
     std::vector<std::uint32_t> badIds;
     std::vector<detail::GridSegment> badSegments;
-    for (std::uint32_t k = 0; k < edges.size(); ++k)
-      if (bad[k]) {
-        badIds.push_back(k);
-        badSegments.push_back(segments[k]);
+    for (std::uint32_t g = 0; g < bad.size(); ++g) {
+      if (!bad[g]) continue;
+      const Edge e = edgeAt(g);
+      if (!usableEdge(e)) continue;
+      badIds.push_back(g);
+      badSegments.push_back({edgeStart(e), edgeEnd(e)});
+    }
+    if (!badIds.empty()) {
+      detail::SegmentGrid grid;
+      grid.build(badSegments);
+      for (int r = 0; r < ringCount; ++r) {
+        if (!usable_[r]) continue;
+        for (int i = 0; i < size(r); ++i) {
+          const Edge f{r, i};
+          if (edgeStart(f) == edgeEnd(f)) continue;
+          const auto j = static_cast<std::uint32_t>(ringBase_[r] + i);
+          grid.forEachNear({edgeStart(f), edgeEnd(f)}, [&](std::uint32_t k) {
+            const std::uint32_t g = badIds[k];
+            if (g == j || (bad[j] && j > g)) return;
+            const Edge e = edgeAt(g);
+            // Bounding boxes first: exact double comparisons, cheaper than orientations.
+            const glm::dvec2 &a = edgeStart(e), &b = edgeEnd(e), &c = edgeStart(f),
+                             &d = edgeEnd(f);
+            if (std::max(a.x, b.x) < std::min(c.x, d.x) ||
+                std::max(c.x, d.x) < std::min(a.x, b.x) ||
+                std::max(a.y, b.y) < std::min(c.y, d.y) || std::max(c.y, d.y) < std::min(a.y, b.y))
+              return;
+            if (e.ring < f.ring || (e.ring == f.ring && e.index < f.index))
+              decide(e, f);
+            else
+              decide(f, e);
+          });
+        }
       }
-    detail::SegmentGrid grid;
-    grid.build(badSegments);
-    for (std::uint32_t j = 0; j < edges.size() && !badIds.empty(); ++j) {
-      grid.forEachNear(segments[j], [&](std::uint32_t k) {
-        const std::uint32_t i = badIds[k];
-        if (i == j || (bad[j] && j > i)) return;
-        const Edge &e = edges[i], &f = edges[j];
-        // Bounding boxes first: exact double comparisons, cheaper than orientations.
-        const glm::dvec2 &a = edgeStart(e), &b = edgeEnd(e), &c = edgeStart(f), &d = edgeEnd(f);
-        if (std::max(a.x, b.x) < std::min(c.x, d.x) || std::max(c.x, d.x) < std::min(a.x, b.x) ||
-            std::max(a.y, b.y) < std::min(c.y, d.y) || std::max(c.y, d.y) < std::min(a.y, b.y))
-          return;
-        if (e.ring < f.ring || (e.ring == f.ring && e.index < f.index))
-          decide(e, f);
-        else
-          decide(f, e);
-      });
     }
 
     // One report per defect: the same kind, rings and point are one defect.
@@ -567,6 +695,8 @@ class Checker {
   const Road& road_;
   Validation& out_;
   std::vector<VertexRef> sorted_;
+  std::vector<int> ringBase_;  // global edge id of each ring's edge 0
+  int total_ = 0;
   std::vector<bool> usable_;  // finite and with 3 distinct vertices: its edges are checked
   std::vector<bool> outside_;
   std::vector<Hit> hits_;
