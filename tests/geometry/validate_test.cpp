@@ -238,7 +238,9 @@ TEST(ValidateOracle, RandomRingsOnSmallGridsAgreeWithBruteForce) {
       ++total;
       validCount += expected;
       ASSERT_EQ(v.valid, expected) << "trial " << trial << " grid " << grid;
-      if (!expected) ASSERT_FALSE(v.problems.empty());
+      if (!expected) {
+        ASSERT_FALSE(v.problems.empty());
+      }
     }
   }
   // The generator must produce both verdicts, or the test checks nothing.
