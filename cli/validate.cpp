@@ -1,7 +1,10 @@
 // roadloop validate SCENE [--json]: the verdict, every problem, and the summary figures.
 #include "common.hpp"
 
+#include "roadloop/scene/checks.hpp"
+
 #include <iostream>
+#include <optional>
 
 namespace roadloop::cli {
 
@@ -17,6 +20,24 @@ Command addValidate(CLI::App& app) {
   return [args]() {
     const scene::Scene s = load(args->scene);
     const geometry::Validation v = geometry::validate(s.road);
+    // The road was just validated: build the locator only for a valid one, as checkScene asks.
+    std::optional<geometry::RoadLocator> locator;
+    if (v.valid) locator.emplace(s.road);
+    const std::vector<scene::Warning> warnings =
+        scene::checkScene(s, locator ? &*locator : nullptr);
+    auto warningJson = [](const scene::Warning& w) {
+      nlohmann::ordered_json j;
+      j["kind"] = std::string(scene::kindName(w.kind));
+      j["car"] = w.car;
+      if (w.kind == scene::WarningKind::OffRoad) {
+        j["intervals"] = nlohmann::ordered_json::array();
+        for (const auto& [t0, t1] : w.intervals) j["intervals"].push_back({t0, t1});
+      } else {
+        j["segment"] = w.segment;
+        j["factor"] = w.factor;
+      }
+      return j;
+    };
     if (args->json) {
       nlohmann::ordered_json j;
       j["valid"] = v.valid;
@@ -27,6 +48,7 @@ Command addValidate(CLI::App& app) {
       j["problems"] = nlohmann::ordered_json::array();
       for (const geometry::Problem& p : v.problems) j["problems"].push_back(problemJson(p));
       j["warnings"] = nlohmann::ordered_json::array();
+      for (const scene::Warning& w : warnings) j["warnings"].push_back(warningJson(w));
       j["rings"] = s.road.rings.size();
       std::cout << j.dump(2) << '\n';
     } else {
@@ -39,6 +61,18 @@ Command addValidate(CLI::App& app) {
                 << ", perimeter " << formatNumber(v.perimeter) << '\n';
       for (const geometry::Problem& p : v.problems)
         std::cout << "  " << geometry::kindName(p.kind) << ": " << p.message << '\n';
+      for (const scene::Warning& w : warnings) {
+        const std::string car = s.cars[w.car].name.value_or("car " + std::to_string(w.car));
+        if (w.kind == scene::WarningKind::OffRoad) {
+          std::cout << "  warning: off_road: " << car << " leaves the road";
+          for (const auto& [t0, t1] : w.intervals)
+            std::cout << " [" << formatNumber(t0) << " s, " << formatNumber(t1) << " s]";
+          std::cout << '\n';
+        } else {
+          std::cout << "  warning: speed_clamped: " << car << ", segment " << w.segment
+                    << ": speeds scaled by " << formatNumber(w.factor) << '\n';
+        }
+      }
     }
     return v.valid ? kDone : kInvalidRoad;
   };

@@ -1,0 +1,90 @@
+#pragma once
+// Point-in-road queries: is a point on the filled road (loop minus holes, boundary included)?
+// A locator built once answers many queries exactly from the few edges of one grid cell.
+// It does not check the road: validity is validate.hpp's job.
+
+#include "roadloop/geometry/road.hpp"
+
+#include <glm/vec2.hpp>
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace roadloop::geometry {
+
+/// Exact point-in-road queries for many points. A uniform grid of about one cell per edge stores
+/// per cell the edges meeting it and the parity of the road's crossings at the midpoint of its
+/// right border; a query counts crossings of its own cell's edges only. Verdicts come from exact
+/// orientation predicates (no tolerance). Build O(n + cells the edges cross); a query visits the
+/// edges of its cell that may reach its y, allocation-free (a spiky road whose long edges crowd
+/// the cells costs more per query). Copyable; holds its own copy of the edges.
+class RoadLocator {
+ public:
+  /// An empty locator: every point is off road.
+  RoadLocator() = default;
+
+  /// Builds the grid over all rings' edges. Precondition: validate(road).valid. Any other road
+  /// with finite coordinates gets the even-odd rule over all rings (boundary still counting as
+  /// road); a non-finite coordinate or no vertex at all gives the empty locator. Never throws
+  /// except std::bad_alloc.
+  explicit RoadLocator(const Road& road);
+
+  /// Whether p is on the road: inside the loop and not strictly inside any hole, a point on any
+  /// ring's boundary counting as road. Exact; points outside the road's bounds, and NaN, are off
+  /// road. Never fails.
+  bool onRoad(glm::dvec2 p) const;
+
+  /// Number of grid cells (0 when empty); for tests and benchmarks.
+  std::size_t cellCount() const { return cells_.empty() ? 0 : cells_.size() - 1; }
+  /// Number of (cell, edge) entries stored; for tests and benchmarks.
+  std::size_t entryCount() const { return ids_.size(); }
+
+ private:
+  struct Edge {  // `a` is the lower end (smaller y), `b` the upper one
+    glm::dvec2 a{0.0, 0.0};
+    glm::dvec2 b{0.0, 0.0};
+  };
+  // Cell c owns entries [first, cells_[c + 1].first): first its tall edges, then from
+  // shortFirst on its short ones sorted by lower y; and the odd endpoints
+  // [oddFirst, cells_[c + 1].oddFirst). cells_ ends with a sentinel.
+  struct Cell {
+    std::uint32_t first = 0;
+    std::uint32_t shortFirst = 0;
+    std::uint32_t oddFirst = 0;
+    bool base = false;         // crossing parity at the reference point, less the cell's edges'
+    double shortHeight = 0.0;  // at least the height of every short edge
+  };
+
+  std::size_t column(double x) const;
+  std::size_t row(double y) const;
+  void setGrid(double cell);
+  template <class F>
+  void forEachCell(const Edge& e, F&& f) const;
+  std::uint64_t countEntries() const;
+  void build();
+  void finishCell(std::size_t i, std::size_t j, std::vector<std::uint32_t>& ids,
+                  std::vector<double>& right);
+
+  std::vector<Edge> edges_;
+  glm::dvec2 lo_{1.0, 1.0};  // bounds of all vertices; empty when lo_ > hi_
+  glm::dvec2 hi_{-1.0, -1.0};
+  double cell_ = 1.0;         // cell size
+  double inv_ = 1.0;          // 1 / cell size
+  double margin_ = 0.0;       // absolute slack covering rounding when assigning edges to cells
+  std::size_t nx_ = 0;        // columns
+  std::size_t ny_ = 0;        // rows
+  std::vector<double> xs_;    // nx_ + 1 column borders, xs_[0] = lo_.x, xs_[nx_] >= hi_.x
+  std::vector<double> ys_;    // ny_ + 1 row borders
+  std::vector<double> ymid_;  // ny_ row midpoints: the reference points' y
+  std::vector<Cell> cells_;
+  std::vector<std::uint32_t> ids_;  // edge index per entry
+  std::vector<double> lowY_;        // lower y of the edge per entry
+  std::vector<double> oddY_;        // y of the endpoints right of the cell that count (see .cpp)
+};
+
+/// One-off form: whether p is on road by an exact O(n) crossing test over all edges, without
+/// building a grid. Same verdicts and preconditions as RoadLocator(road).onRoad(p).
+bool onRoad(const Road& road, glm::dvec2 p);
+
+}  // namespace roadloop::geometry

@@ -1,0 +1,286 @@
+// Exact point-in-road location on a uniform grid (CGAL's Epick filtered orientation).
+//
+// Crossing number: N(x) counts the edges whose half-open y-range [ymin, ymax) holds x.y and
+// that pass strictly right of x; x off the boundary is on road iff N(x) is odd. For a query p in
+// cell C with reference point r = (X, yr) on C's right border, follow p -> q = (X, p.y) -> r,
+// a path inside C. Edges not meeting C do not meet the path, so on p -> q they change nothing,
+// and on q -> r they only enter or leave the half-open y-range at a vertex v right of X with
+// v.y in the band (min(p.y, yr), max(p.y, yr)]. Each vertex has two edges, so such a vertex
+// changes the parity once per edge of it that does meet C. Hence, with E(C) the edges meeting C:
+//   N(p) = N(r) + sum over E(C) of [crosses(p)] + [crosses(r)] + #(ends right of X in the band)
+// (mod 2). Per cell the grid stores N(r) + sum over E(C) of [crosses(r)] (Cell::base; a
+// scanline pass gives N(r) for every cell at once) and the y of the ends right of X, less pairs
+// of equal y (they cancel). Only edges whose y-range holds p.y can cross or hold p, so a query
+// visits a cell's tall edges and, by binary search, the short edges that may reach p.y.
+#include "roadloop/geometry/locate.hpp"
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <glm/common.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace roadloop::geometry {
+
+namespace {
+
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+
+/// Exact sign of the turn a -> b -> c: 1 left, -1 right, 0 collinear.
+int orient(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& c) {
+  return static_cast<int>(
+      CGAL::orientation(K::Point_2(a.x, a.y), K::Point_2(b.x, b.y), K::Point_2(c.x, c.y)));
+}
+
+/// Whether the edge lower -> upper crosses the rightward ray from p (half-open in y).
+bool crosses(const glm::dvec2& lower, const glm::dvec2& upper, const glm::dvec2& p) {
+  return lower.y <= p.y && p.y < upper.y && orient(lower, upper, p) > 0;
+}
+
+/// One edge's part of a query (a the lower end): true when p is on the edge; otherwise flips
+/// inside when the edge crosses p's rightward ray.
+bool visit(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& p, bool& inside) {
+  if (p.y < a.y || p.y > b.y) return false;
+  if (p.y < b.y) {
+    const int o = orient(a, b, p);
+    if (o == 0) return true;  // collinear within the edge's y-range: on the edge
+    inside ^= o > 0;
+    return false;
+  }
+  if (a.y == b.y) return p.x >= std::min(a.x, b.x) && p.x <= std::max(a.x, b.x);  // horizontal
+  return p.x == b.x;  // the upper end itself
+}
+
+bool finiteRoad(const Road& road) {
+  for (const Ring& ring : road.rings)
+    for (const glm::dvec2& v : ring)
+      if (!std::isfinite(v.x) || !std::isfinite(v.y)) return false;
+  return true;
+}
+
+/// Calls f(lower, upper) for every edge of every ring (in no particular order).
+template <class F>
+void forEachEdge(const Road& road, F&& f) {
+  for (const Ring& ring : road.rings) {
+    for (std::size_t i = 0, prev = ring.size() - 1; i < ring.size(); prev = i++) {
+      const glm::dvec2& a = ring[prev];
+      const glm::dvec2& b = ring[i];
+      a.y <= b.y ? f(a, b) : f(b, a);
+    }
+  }
+}
+
+}  // namespace
+
+RoadLocator::RoadLocator(const Road& road) {
+  if (!finiteRoad(road)) return;
+  forEachEdge(road, [&](const glm::dvec2& a, const glm::dvec2& b) { edges_.push_back({a, b}); });
+  if (edges_.empty()) return;
+  lo_ = hi_ = edges_[0].a;
+  for (const Edge& e : edges_) {
+    lo_ = glm::min(lo_, glm::min(e.a, e.b));
+    hi_ = glm::max(hi_, glm::max(e.a, e.b));
+  }
+  // About one cell per edge, never more columns or rows than edges (a thin road stays O(n)).
+  const double n = static_cast<double>(edges_.size());
+  const double w = hi_.x - lo_.x, h = hi_.y - lo_.y;
+  double cell = std::max(std::sqrt(w * h / n), std::max(w, h) / n);
+  if (!(cell > 0.0) || !std::isfinite(cell)) cell = 1.0;
+  setGrid(cell);
+  // Entries are counted in 32 bits: coarsen in the (pathological) case that they would overflow.
+  while (countEntries() > std::numeric_limits<std::uint32_t>::max()) setGrid(cell *= 2.0);
+  build();
+}
+
+std::size_t RoadLocator::column(double x) const {
+  const double estimate = std::floor((x - lo_.x) * inv_);
+  std::size_t j = static_cast<std::size_t>(std::clamp(estimate, 0.0, static_cast<double>(nx_ - 1)));
+  while (j > 0 && x < xs_[j]) --j;
+  while (j + 1 < nx_ && x > xs_[j + 1]) ++j;
+  return j;
+}
+
+std::size_t RoadLocator::row(double y) const {
+  const double estimate = std::floor((y - lo_.y) * inv_);
+  std::size_t i = static_cast<std::size_t>(std::clamp(estimate, 0.0, static_cast<double>(ny_ - 1)));
+  while (i > 0 && y < ys_[i]) --i;
+  while (i + 1 < ny_ && y > ys_[i + 1]) ++i;
+  return i;
+}
+
+void RoadLocator::setGrid(double cell) {
+  const double w = hi_.x - lo_.x, h = hi_.y - lo_.y;
+  cell_ = cell;
+  inv_ = 1.0 / cell;
+  nx_ = static_cast<std::size_t>(std::floor(w * inv_)) + 1;
+  ny_ = static_cast<std::size_t>(std::floor(h * inv_)) + 1;
+  const double scale =
+      std::max({std::abs(lo_.x), std::abs(lo_.y), std::abs(hi_.x), std::abs(hi_.y), 1e-300});
+  // Rounding in the clipped edge ends, cell indices and heights stays far below this margin;
+  // the margin only adds candidates, which never changes a verdict.
+  margin_ = 1e-9 * cell + 64.0 * std::numeric_limits<double>::epsilon() * scale;
+  xs_.resize(nx_ + 1);
+  ys_.resize(ny_ + 1);
+  for (std::size_t j = 0; j <= nx_; ++j) xs_[j] = lo_.x + static_cast<double>(j) * cell;
+  for (std::size_t i = 0; i <= ny_; ++i) ys_[i] = lo_.y + static_cast<double>(i) * cell;
+  xs_[nx_] = std::max(xs_[nx_], hi_.x);
+  ys_[ny_] = std::max(ys_[ny_], hi_.y);
+  ymid_.resize(ny_);
+  for (std::size_t i = 0; i < ny_; ++i) ymid_[i] = 0.5 * (ys_[i] + ys_[i + 1]);
+}
+
+// Calls f(cell index) for each cell the edge meets, grown by the margin, row by row.
+template <class F>
+void RoadLocator::forEachCell(const Edge& e, F&& f) const {
+  const double m = margin_;
+  const std::size_t i0 = row(e.a.y - m), i1 = row(e.b.y + m);
+  for (std::size_t i = i0; i <= i1; ++i) {
+    const double y0 = std::max(e.a.y, ys_[i] - m), y1 = std::min(e.b.y, ys_[i + 1] + m);
+    if (y0 > y1) continue;
+    // At the edge's own ends exactly (this also covers a horizontal edge), else interpolated.
+    const auto xAt = [&](double y) {
+      return e.a.x + (y - e.a.y) / (e.b.y - e.a.y) * (e.b.x - e.a.x);
+    };
+    const double xa = y0 == e.a.y ? e.a.x : xAt(y0), xb = y1 == e.b.y ? e.b.x : xAt(y1);
+    const std::size_t j0 = column(std::min(xa, xb) - m), j1 = column(std::max(xa, xb) + m);
+    for (std::size_t j = j0; j <= j1; ++j) f(i * nx_ + j);
+  }
+}
+
+std::uint64_t RoadLocator::countEntries() const {
+  std::uint64_t count = 0;
+  for (const Edge& e : edges_) forEachCell(e, [&](std::size_t) { ++count; });
+  return count;
+}
+
+void RoadLocator::build() {
+  const std::size_t cellCount = nx_ * ny_;
+  std::vector<std::uint64_t> offsets(cellCount + 1, 0);
+  for (const Edge& e : edges_) forEachCell(e, [&](std::size_t c) { ++offsets[c + 1]; });
+  for (std::size_t c = 0; c < cellCount; ++c) offsets[c + 1] += offsets[c];
+  std::vector<std::uint32_t> ids(offsets[cellCount]);
+  {
+    std::vector<std::uint64_t> fill(offsets.begin(), offsets.end() - 1);
+    for (std::uint32_t id = 0; id < edges_.size(); ++id)
+      forEachCell(edges_[id], [&](std::size_t c) { ids[fill[c]++] = id; });
+  }
+  cells_.assign(cellCount + 1, Cell{});
+  for (std::size_t c = 0; c <= cellCount; ++c)
+    cells_[c].first = static_cast<std::uint32_t>(offsets[c]);
+
+  // Scanline: N(r) at every reference point r = (xs_[j + 1], ymid_[i]). An edge crossing row i's
+  // line counts for the cells j < k whose r lies strictly left of it; toggle a difference row.
+  std::vector<std::vector<std::uint32_t>> rowEdges(ny_);
+  for (std::uint32_t id = 0; id < edges_.size(); ++id) {
+    const Edge& e = edges_[id];
+    std::size_t i = row(e.a.y);
+    while (i > 0 && ymid_[i - 1] >= e.a.y) --i;
+    while (i < ny_ && ymid_[i] < e.a.y) ++i;
+    for (; i < ny_ && ymid_[i] < e.b.y; ++i) rowEdges[i].push_back(id);
+  }
+  std::vector<std::uint8_t> diff(nx_ + 1);
+  for (std::size_t i = 0; i < ny_; ++i) {
+    std::fill(diff.begin(), diff.end(), std::uint8_t{0});
+    const double y = ymid_[i];
+    for (std::uint32_t id : rowEdges[i]) {
+      const Edge& e = edges_[id];
+      const auto left = [&](std::size_t j) { return orient(e.a, e.b, {xs_[j + 1], y}) > 0; };
+      const double x = e.a.x + (y - e.a.y) / (e.b.y - e.a.y) * (e.b.x - e.a.x);
+      const double estimate = std::floor((x - lo_.x) * inv_);
+      std::size_t k = static_cast<std::size_t>(std::clamp(estimate, 0.0, static_cast<double>(nx_)));
+      while (k > 0 && !left(k - 1)) --k;
+      while (k < nx_ && left(k)) ++k;
+      diff[0] ^= 1;
+      diff[k] ^= 1;
+    }
+    std::vector<std::uint32_t>().swap(rowEdges[i]);
+    std::uint8_t parity = 0;
+    for (std::size_t j = 0; j < nx_; ++j) {
+      parity ^= diff[j];
+      cells_[i * nx_ + j].base = parity != 0;
+    }
+  }
+
+  lowY_.resize(ids.size());
+  oddY_.clear();
+  std::vector<double> scratch;
+  for (std::size_t i = 0; i < ny_; ++i)
+    for (std::size_t j = 0; j < nx_; ++j) finishCell(i, j, ids, scratch);
+  cells_[cellCount].oddFirst = static_cast<std::uint32_t>(oddY_.size());
+  ids_ = std::move(ids);
+}
+
+void RoadLocator::finishCell(std::size_t i, std::size_t j, std::vector<std::uint32_t>& ids,
+                             std::vector<double>& right) {
+  Cell& cell = cells_[i * nx_ + j];
+  const std::uint32_t end = cells_[i * nx_ + j + 1].first;
+  const glm::dvec2 r{xs_[j + 1], ymid_[i]};
+  // Take out the cell's own edges' crossings at r, which the query adds back for p.
+  right.clear();
+  for (std::uint32_t k = cell.first; k < end; ++k) {
+    const Edge& e = edges_[ids[k]];
+    if (crosses(e.a, e.b, r)) cell.base = !cell.base;
+    if (e.a.x > r.x) right.push_back(e.a.y);
+    if (e.b.x > r.x) right.push_back(e.b.y);
+  }
+  // Endpoints right of r with y in the query's band each flip the parity; only y matters, so
+  // equal y values cancel in pairs (a vertex both of whose edges meet the cell among them).
+  std::sort(right.begin(), right.end());
+  cell.oddFirst = static_cast<std::uint32_t>(oddY_.size());
+  for (std::size_t k = 0; k < right.size(); ++k) {
+    if (k + 1 < right.size() && right[k] == right[k + 1]) {
+      ++k;
+    } else {
+      oddY_.push_back(right[k]);
+    }
+  }
+  // Tall edges first, scanned in full; short ones by lower y, so a query scans only those
+  // whose y-range may hold its y.
+  const double tall = 0.25 * cell_;
+  const auto isTall = [&](std::uint32_t id) { return edges_[id].b.y - edges_[id].a.y > tall; };
+  const auto mid = std::partition(ids.begin() + cell.first, ids.begin() + end, isTall);
+  std::sort(mid, ids.begin() + end,
+            [&](std::uint32_t x, std::uint32_t y) { return edges_[x].a.y < edges_[y].a.y; });
+  cell.shortFirst = static_cast<std::uint32_t>(mid - ids.begin());
+  double height = 0.0;
+  for (std::uint32_t k = cell.first; k < end; ++k) {
+    const Edge& e = edges_[ids[k]];
+    lowY_[k] = e.a.y;
+    if (k >= cell.shortFirst) height = std::max(height, e.b.y - e.a.y);
+  }
+  cell.shortHeight = height + margin_;
+}
+
+bool RoadLocator::onRoad(glm::dvec2 p) const {
+  if (!(p.x >= lo_.x && p.x <= hi_.x && p.y >= lo_.y && p.y <= hi_.y)) return false;
+  const std::size_t j = column(p.x), i = row(p.y);
+  const Cell& cell = cells_[i * nx_ + j];
+  const Cell& next = cells_[i * nx_ + j + 1];
+  const double bandLo = std::min(p.y, ymid_[i]), bandHi = std::max(p.y, ymid_[i]);
+  bool inside = cell.base;
+  for (std::uint32_t k = cell.oddFirst; k < next.oddFirst; ++k)
+    inside ^= oddY_[k] > bandLo && oddY_[k] <= bandHi;
+  for (std::uint32_t k = cell.first; k < cell.shortFirst; ++k)
+    if (visit(edges_[ids_[k]].a, edges_[ids_[k]].b, p, inside)) return true;
+  // Short edges with lower y <= p.y, down to those too low to reach p.y.
+  const double* begin = lowY_.data() + cell.shortFirst;
+  const double* it = std::upper_bound(begin, lowY_.data() + next.first, p.y);
+  const double stop = p.y - cell.shortHeight;
+  while (it != begin && *--it >= stop) {
+    const Edge& e = edges_[ids_[static_cast<std::size_t>(it - lowY_.data())]];
+    if (visit(e.a, e.b, p, inside)) return true;
+  }
+  return inside;
+}
+
+bool onRoad(const Road& road, glm::dvec2 p) {
+  if (!finiteRoad(road) || !std::isfinite(p.x) || !std::isfinite(p.y)) return false;
+  bool inside = false, boundary = false;
+  forEachEdge(road, [&](const glm::dvec2& a, const glm::dvec2& b) {
+    boundary = boundary || visit(a, b, p, inside);
+  });
+  return boundary || inside;
+}
+
+}  // namespace roadloop::geometry
