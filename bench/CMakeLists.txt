@@ -7,3 +7,6 @@ target_link_libraries(geometry_bench PRIVATE roadloop::geometry benchmark::bench
 
 add_executable(bench_polygons bench_polygons.cpp)
 target_link_libraries(bench_polygons PRIVATE roadloop::geometry)
+
+add_executable(anim_bench anim_bench.cpp)
+target_link_libraries(anim_bench PRIVATE roadloop::scene benchmark::benchmark)

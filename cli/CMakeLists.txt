@@ -11,7 +11,7 @@ target_sources(roadloop PRIVATE ${_cli_sources})
 
 # 4. dependencies
 find_package(CLI11 REQUIRED)
-target_link_libraries(roadloop PRIVATE roadloop::scene roadloop::geometry roadloop::anim CLI11::CLI11)
+target_link_libraries(roadloop PRIVATE roadloop::render roadloop::scene roadloop::geometry roadloop::anim CLI11::CLI11)
 target_compile_definitions(roadloop PRIVATE ROADLOOP_VERSION="${PROJECT_VERSION}")
 roadloop_target_defaults(roadloop)
 

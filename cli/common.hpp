@@ -68,5 +68,6 @@ Command addCompare(CLI::App& app);
 Command addConvert(CLI::App& app);
 Command addExport(CLI::App& app);
 Command addSample(CLI::App& app);
+Command addRender(CLI::App& app);
 
 }  // namespace roadloop::cli

@@ -19,8 +19,33 @@ endfunction()
 roadloop_test_suite(geometry roadloop::geometry)
 roadloop_test_suite(anim roadloop::anim)
 roadloop_test_suite(scene roadloop::scene)
+roadloop_test_suite(render roadloop::render)
+if(TARGET render_tests)
+  add_dependencies(render_tests roadloop)
+  target_compile_definitions(render_tests PRIVATE ROADLOOP_EXE="$<TARGET_FILE:roadloop>")
+endif()
 roadloop_test_suite(cli roadloop::scene)
 if(TARGET cli_tests)
   add_dependencies(cli_tests roadloop)
   target_compile_definitions(cli_tests PRIVATE ROADLOOP_EXE="$<TARGET_FILE:roadloop>")
+endif()
+roadloop_test_suite(hardening roadloop::scene)
+if(TARGET hardening_tests)
+  add_dependencies(hardening_tests roadloop)
+  target_compile_definitions(hardening_tests PRIVATE ROADLOOP_EXE="$<TARGET_FILE:roadloop>")
+endif()
+
+# The viewer without a window: keys and mouse -> document edits (tests/viewer/*_test.cpp).
+if(TARGET roadloop_viewer_core)
+  roadloop_test_suite(viewer roadloop_viewer_core)
+endif()
+
+# The viewer in a real window: xvfb-run + xdotool drive roadloop-view (skipped without them).
+if(TARGET roadloop-view)
+  find_package(Python3 COMPONENTS Interpreter)
+  add_test(NAME viewer_window
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/viewer/window_test.sh
+                   $<TARGET_FILE:roadloop-view> ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/viewer_window)
+  set_tests_properties(viewer_window PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77 LABELS window)
 endif()

@@ -48,7 +48,9 @@ glm::dvec2 direction(double headingDeg) {
 }
 
 double turnDeg(const Keyframe& k0, const Keyframe& k1) {
-  return wrapDeg(k1.headingDeg - k0.headingDeg);
+  const double d = k1.headingDeg - k0.headingDeg;
+  // Headings near the double range overflow the difference; the same turn mod 360 then.
+  return std::isfinite(d) ? wrapDeg(d) : wrapDeg(wrapDeg(k1.headingDeg) - wrapDeg(k0.headingDeg));
 }
 
 std::array<glm::dvec2, 4> bezierControls(const Keyframe& k0, const Keyframe& k1) {

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 namespace roadloop::geometry::detail {
@@ -36,15 +37,23 @@ class SegmentGrid {
     }
     scale = std::max({std::abs(lo.x), std::abs(lo.y), std::abs(hi.x), std::abs(hi.y), 1e-300});
     const double w = hi.x - lo.x, h = hi.y - lo.y;
-    double cell = std::sqrt(w * h / static_cast<double>(n));
-    if (!(cell > 0.0)) cell = std::max(w, h) / static_cast<double>(n);
-    if (!(cell > 0.0)) cell = 1.0;
+    const double count = static_cast<double>(n);
+    // About one cell per segment, but never more than ~5n cells: a thin box gets a strip.
+    double cell = std::max(std::sqrt(w * h / count), std::max(w, h) / (2.0 * count + 2.0));
     origin_ = lo;
-    inv_ = 1.0 / cell;
-    nx_ = static_cast<std::int64_t>(std::min(std::floor(w * inv_) + 1.0, 65535.0));
-    ny_ = static_cast<std::int64_t>(std::min(std::floor(h * inv_) + 1.0, 65535.0));
+    if (!std::isnormal(cell) || !std::isnormal(1.0 / cell) || !std::isfinite(w) ||
+        !std::isfinite(h)) {
+      // Degenerate, subnormal or overflowing bounds: one cell holds everything.
+      cell = std::numeric_limits<double>::infinity();
+      inv_ = 0.0;
+      nx_ = ny_ = 1;
+    } else {
+      inv_ = 1.0 / cell;
+      nx_ = static_cast<std::int64_t>(std::min(std::floor(w * inv_) + 1.0, 65535.0));
+      ny_ = static_cast<std::int64_t>(std::min(std::floor(h * inv_) + 1.0, 65535.0));
+    }
     // Rounding in the walk's constructed points stays far below this margin.
-    margin_ = 1e-9 * cell + 64.0 * 2.220446049250313e-16 * scale;
+    margin_ = inv_ > 0.0 ? 1e-9 * cell + 64.0 * 2.220446049250313e-16 * scale : 0.0;
 
     std::vector<std::uint64_t> entries;  // cell << 32 | segment
     entries.reserve(n * 2);
@@ -113,11 +122,13 @@ class SegmentGrid {
 
  private:
   std::int64_t clampX(double x) const {
-    const double c = std::floor((x - origin_.x) * inv_);
+    double c = std::floor((x - origin_.x) * inv_);
+    if (!(c >= 0.0)) c = 0.0;  // also NaN
     return static_cast<std::int64_t>(std::clamp(c, 0.0, static_cast<double>(nx_ - 1)));
   }
   std::int64_t clampY(double y) const {
-    const double c = std::floor((y - origin_.y) * inv_);
+    double c = std::floor((y - origin_.y) * inv_);
+    if (!(c >= 0.0)) c = 0.0;  // also NaN
     return static_cast<std::int64_t>(std::clamp(c, 0.0, static_cast<double>(ny_ - 1)));
   }
 

@@ -164,7 +164,7 @@ class SceneReader : public ValueReader {
   }
 
  private:
-  const JsonPath root_;  // steps keep a pointer to their parent: the root must outlive them
+  const JsonPath root_{};  // steps keep a pointer to their parent: the root must outlive them
 
   void checkFormat(const JsonDocument& doc) {
     const JsonPath path = root_.key("format");
@@ -496,6 +496,8 @@ class GeoJsonReader : public ValueReader {
     JsonContainer array = json_.beginArray(path, "an array of linear rings");
     geometry::Road road;
     while (json_.nextElement(array, path)) road.rings.push_back(readRing(path.index(array.index)));
+    // A scene always has a loop; a Polygon without rings would not read back the same.
+    if (road.rings.empty()) road.rings.emplace_back();
     return road;
   }
 

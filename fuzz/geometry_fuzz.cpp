@@ -1,0 +1,234 @@
+// Geometry harness: bytes become a small road (1-4 rings of 0-64 points) whose coordinates mix
+// small integers (exact touching and collinear cases), huge (up to 1e15), tiny (1e-300) and
+// near-degenerate values (ulp steps, rounded points on earlier edges, repeats). validate()
+// runs on every road; triangulate(), preview() and compare() on valid ones, with cheap
+// invariants: triangle areas sum to the road's area, preview points stay in the control
+// points' bounds (a B-spline is a convex combination).
+#include "fuzz_util.hpp"
+
+#include "roadloop/geometry/compare.hpp"
+#include "roadloop/geometry/preview.hpp"
+#include "roadloop/geometry/triangulate.hpp"
+#include "roadloop/geometry/validate.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+namespace {
+
+using roadloop::fuzz::Bytes;
+using roadloop::geometry::Ring;
+using roadloop::geometry::Road;
+
+constexpr double kMax = 1e15;
+
+double clampFinite(double v) {
+  if (!std::isfinite(v)) return 0.0;
+  return std::fabs(v) > kMax ? std::fmod(v, kMax) : v;
+}
+
+/// One coordinate pair; `ring` is the ring being built, `road` the rings before it.
+glm::dvec2 point(Bytes& in, const Ring& ring, const Road& road, double offset, bool nonFinite) {
+  const std::uint8_t kind = in.byte() % 8;
+  switch (kind) {
+    case 0:
+    case 1:
+      return {offset + in.small(8), offset + in.small(8)};
+    case 2: {  // huge: multiples of 1e15 / 8, so coordinates reach the 1e15 limit exactly
+      const double unit = kMax / 8.0;
+      return {unit * in.small(8), unit * in.small(8)};
+    }
+    case 3:
+      return {1e-300 * in.small(8), 1e-300 * in.small(8)};
+    case 4: {  // a few ulps away from the previous point
+      const glm::dvec2 p = ring.empty() ? glm::dvec2{offset, offset} : ring.back();
+      return {roadloop::fuzz::ulps(p.x, in.small(2)), roadloop::fuzz::ulps(p.y, in.small(2))};
+    }
+    case 5: {  // on (after rounding) an edge between two earlier points of this ring
+      if (ring.size() < 2) return {offset + in.small(8), offset + in.small(8)};
+      const glm::dvec2 a = ring[in.byte() % ring.size()];
+      const glm::dvec2 b = ring[in.byte() % ring.size()];
+      const double s = in.byte() / 255.0;
+      return a + s * (b - a);
+    }
+    case 6: {  // an exact repeat of any earlier point, of this ring or an earlier one
+      const std::uint8_t r = in.byte();
+      const Ring& from =
+          road.rings.empty() || r % 2 == 0 ? ring : road.rings[r % road.rings.size()];
+      if (from.empty()) return {offset, offset};
+      return from[in.byte() % from.size()];
+    }
+    default: {
+      const double x = in.raw(), y = in.raw();
+      if (nonFinite) return {x, y};
+      return {clampFinite(x), clampFinite(y)};
+    }
+  }
+}
+
+Road makeRoad(Bytes& in, bool nonFinite) {
+  constexpr double kOffsets[] = {0.0, 1e6, 562949953421312.0 /* 2^49 */, kMax - 16.0};
+  Road road;
+  const int rings = 1 + in.byte() % 4;
+  for (int k = 0; k < rings; ++k) {
+    const int n = in.byte() % 65;
+    const double offset = kOffsets[in.byte() % 4];
+    Ring ring;
+    for (int i = 0; i < n; ++i) ring.push_back(point(in, ring, road, offset, nonFinite));
+    road.rings.push_back(std::move(ring));
+  }
+  return road;
+}
+
+// Quad precision: a product of two doubles is exact in __float128, so the shoelace and the
+// triangles' cross products below carry no cancellation error worth speaking of. The
+// library's own areas are doubles: they may differ by the rounding of their products.
+__extension__ typedef __float128 Quad;
+
+struct QuadArea {
+  Quad area = 0;           ///< |loop| - sum |holes|
+  double magnitude = 0.0;  ///< sum of |products|: what a double area's rounding scales with
+  double fan = 0.0;        ///< the same for products of differences from each ring's vertex 0
+};
+
+QuadArea quadArea(const Road& road) {
+  QuadArea out;
+  for (std::size_t k = 0; k < road.rings.size(); ++k) {
+    const Ring& r = road.rings[k];
+    Quad twice = 0;
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      const glm::dvec2 p = r[i], q = r[(i + 1) % r.size()];
+      twice += Quad(p.x) * Quad(q.y) - Quad(q.x) * Quad(p.y);
+      out.magnitude += std::fabs(p.x * q.y) + std::fabs(q.x * p.y);
+      const glm::dvec2 d = p - r[0], e = q - r[0];
+      out.fan += std::fabs(d.x * e.y) + std::fabs(e.x * d.y) + std::fabs(d.x) + std::fabs(d.y);
+    }
+    const Quad a = (twice < 0 ? -twice : twice) / 2;
+    out.area += k == 0 ? a : -a;
+  }
+  return out;
+}
+
+bool close(Quad a, Quad b, double relative, double absolute) {
+  const Quad d = a > b ? a - b : b - a;
+  const Quad m = (a < 0 ? -a : a) > (b < 0 ? -b : b) ? (a < 0 ? -a : a) : (b < 0 ? -b : b);
+  return d <= Quad(relative) * m + Quad(absolute);
+}
+
+void checkTriangulation(const Road& road, const roadloop::geometry::Validation& v) {
+  const auto t = roadloop::geometry::triangulate(road);
+  const QuadArea exact = quadArea(road);
+  Quad sum = 0;
+  double magnitude = 0.0;
+  for (const auto& tri : t.triangles) {
+    for (const auto i : tri) ROADLOOP_FUZZ_CHECK(i < t.vertices.size());
+    const glm::dvec2 a = t.vertices[tri[0]], b = t.vertices[tri[1]], c = t.vertices[tri[2]];
+    // Twice the area as a x b + b x c + c x a: exact products, no differences.
+    const Quad cross = Quad(a.x) * Quad(b.y) - Quad(b.x) * Quad(a.y) + Quad(b.x) * Quad(c.y) -
+                       Quad(c.x) * Quad(b.y) + Quad(c.x) * Quad(a.y) - Quad(a.x) * Quad(c.y);
+    const double products =
+        std::fabs((b.x - a.x) * (c.y - a.y)) + std::fabs((b.y - a.y) * (c.x - a.x));
+    ROADLOOP_FUZZ_CHECK(cross >= -1e-25 * Quad(products));  // counter-clockwise
+    sum += cross / 2;
+    magnitude += products;
+  }
+  // Below ~1e-290 the products are subnormal or zero and carry no relative precision.
+  if (exact.area > Quad(1e-290)) {
+    ROADLOOP_FUZZ_CHECK(!t.triangles.empty());
+    ROADLOOP_FUZZ_CHECK(close(sum, exact.area, 1e-6, 1e-30 * exact.magnitude));
+    // validate()'s area sums products of differences (FUZZING.md, finding 5): allow their
+    // rounding, and the absorption of small coordinates into the differences.
+    ROADLOOP_FUZZ_CHECK(close(Quad(v.area), exact.area, 1e-6,
+                              1e-14 * (exact.magnitude + exact.fan * (1.0 + exact.fan))));
+    ROADLOOP_FUZZ_CHECK(
+        close(Quad(t.area), exact.area, 1e-6, 1e-14 * (magnitude + exact.magnitude)));
+  }
+}
+
+void checkPreview(const Road& road, int level) {
+  const auto p = roadloop::geometry::preview(road, {level});
+  ROADLOOP_FUZZ_CHECK(p.level == level);
+  ROADLOOP_FUZZ_CHECK(p.rings.size() == road.rings.size());
+  const auto box = roadloop::geometry::bounds(road);
+  const double slack = 1e-9 * std::max({1.0, std::fabs(box.min.x), std::fabs(box.min.y),
+                                        std::fabs(box.max.x), std::fabs(box.max.y)});
+  for (std::size_t k = 0; k < p.rings.size(); ++k) {
+    ROADLOOP_FUZZ_CHECK(p.rings[k].size() == road.rings[k].size() << level);
+    for (const auto& q : p.rings[k]) {
+      ROADLOOP_FUZZ_CHECK(std::isfinite(q.x) && std::isfinite(q.y));
+      ROADLOOP_FUZZ_CHECK(q.x >= box.min.x - slack && q.x <= box.max.x + slack);
+      ROADLOOP_FUZZ_CHECK(q.y >= box.min.y - slack && q.y <= box.max.y + slack);
+    }
+  }
+  const auto c = roadloop::geometry::compare(road, p);
+  ROADLOOP_FUZZ_CHECK(c.level == level);
+  ROADLOOP_FUZZ_CHECK(std::isfinite(c.hausdorff) && c.hausdorff >= 0.0);
+  ROADLOOP_FUZZ_CHECK(std::isfinite(c.meanDistance) && c.meanDistance <= c.hausdorff * (1 + 1e-12));
+}
+
+/// ROADLOOP_FUZZ_SKIP_KNOWN=1 skips roads that hit the open validate() bugs of FUZZING.md
+/// (segment grid: a bounding box, of the road or of one ring, with a side below 1e-280, an aspect
+/// ratio above 1e6, or an area that overflows), so a fuzz run can look for others. Never set in the
+/// replay ctest.
+bool degenerateBox(const std::vector<const Ring*>& rings) {
+  glm::dvec2 lo{INFINITY, INFINITY}, hi{-INFINITY, -INFINITY};
+  for (const Ring* r : rings) {
+    for (const glm::dvec2& p : *r) {
+      if (!std::isfinite(p.x) || !std::isfinite(p.y)) continue;
+      lo = {std::min(lo.x, p.x), std::min(lo.y, p.y)};
+      hi = {std::max(hi.x, p.x), std::max(hi.y, p.y)};
+    }
+  }
+  if (lo.x > hi.x) return false;
+  const double w = hi.x - lo.x, h = hi.y - lo.y;
+  const double big = std::max(w, h), small = std::min(w, h);
+  return !std::isfinite(w * h) || (big > 0.0 && big < 1e-280) || (small > 0.0 && big / small > 1e6);
+}
+
+bool knownBug(const Road& road) {
+  static const bool skip = [] {
+    const char* env = std::getenv("ROADLOOP_FUZZ_SKIP_KNOWN");
+    return env && env[0] == '1';
+  }();
+  if (!skip) return false;
+  std::vector<const Ring*> all;
+  for (const Ring& r : road.rings) {
+    all.push_back(&r);
+    if (degenerateBox({&r})) return true;  // the grid is also built per ring
+  }
+  return degenerateBox(all);
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  Bytes in(data, size);
+  const std::uint8_t flags = in.byte();
+  const int level = flags % 3;
+  const bool nonFinite = (flags & 0x80) != 0;
+  const Road road = makeRoad(in, nonFinite);
+  if (knownBug(road)) return 0;
+
+  const auto v = roadloop::geometry::validate(road);
+  ROADLOOP_FUZZ_CHECK(v.valid == v.problems.empty());
+  ROADLOOP_FUZZ_CHECK(v.vertices == road.vertexCount());
+  if (!v.valid) {
+    // preview() needs no validity, only rings of 3 or more points; fewer is invalid_argument.
+    const bool shortRing = std::any_of(road.rings.begin(), road.rings.end(),
+                                       [](const Ring& r) { return r.size() < 3; });
+    try {
+      (void)roadloop::geometry::preview(road, {level});
+      ROADLOOP_FUZZ_CHECK(!shortRing);
+    } catch (const std::invalid_argument&) {
+      ROADLOOP_FUZZ_CHECK(shortRing);
+    }
+    return 0;
+  }
+  // The orientation of a simple loop is exact, even where its float area underflows to 0.
+  ROADLOOP_FUZZ_CHECK(v.orientation != roadloop::geometry::Orientation::Degenerate);
+  checkTriangulation(road, v);
+  checkPreview(road, level);
+  return 0;
+}

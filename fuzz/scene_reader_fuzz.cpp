@@ -1,0 +1,46 @@
+// Scene reader harness: byte 0 picks the format (scene v1, GeoJSON, detect), the rest is the
+// text. Any input either loads or throws one FileError(Parse) with a one-line message; a loaded
+// scene serializes, re-parses to an equal scene, and serializes again to the same text.
+#include "fuzz_util.hpp"
+
+#include "roadloop/scene/io.hpp"
+
+#include <string>
+#include <string_view>
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  using roadloop::scene::FileError;
+  using roadloop::scene::InputFormat;
+  if (size == 0) return 0;
+  constexpr InputFormat kFormats[] = {InputFormat::Scene, InputFormat::GeoJson,
+                                      InputFormat::Detect};
+  const InputFormat format = kFormats[data[0] % 3];
+  const std::string_view text(reinterpret_cast<const char*>(data) + 1, size - 1);
+
+  roadloop::scene::Scene scene;
+  try {
+    scene = roadloop::scene::parseScene(text, "fuzz.json", format);
+  } catch (const FileError& e) {
+    ROADLOOP_FUZZ_CHECK(e.kind() == FileError::Kind::Parse);
+    const std::string_view what = e.what();
+    ROADLOOP_FUZZ_CHECK(what.rfind("fuzz.json", 0) == 0);
+    ROADLOOP_FUZZ_CHECK(what.find('\n') == std::string_view::npos);
+    ROADLOOP_FUZZ_CHECK(what.find('\r') == std::string_view::npos);
+    return 0;
+  }
+
+  // A loaded scene holds only finite numbers and UTF-8 strings: serializing cannot fail.
+  const std::string saved = roadloop::scene::serializeScene(scene);
+  roadloop::scene::Scene again;
+  bool reparsed = false;
+  try {
+    again = roadloop::scene::parseScene(saved, "round-trip.json", InputFormat::Scene);
+    reparsed = true;
+  } catch (const FileError& e) {
+    std::fprintf(stderr, "re-parse failed: %s\n%s\n", e.what(), saved.c_str());
+  }
+  ROADLOOP_FUZZ_CHECK(reparsed);
+  ROADLOOP_FUZZ_CHECK(again == scene);
+  ROADLOOP_FUZZ_CHECK(roadloop::scene::serializeScene(again) == saved);
+  return 0;
+}

@@ -1,0 +1,134 @@
+#pragma once
+// The pure half of rendering: a document plus its derived data becomes a list of plain
+// primitives in world coordinates (y up). No GL here: tests check draw lists without a window,
+// and both the window (roadloop-view) and the headless renderer (roadloop render) draw them.
+
+#include "roadloop/anim/timeline.hpp"
+#include "roadloop/geometry/preview.hpp"
+#include "roadloop/geometry/triangulate.hpp"
+#include "roadloop/geometry/validate.hpp"
+#include "roadloop/scene/scene.hpp"
+
+#include <glm/vec2.hpp>
+#include <glm/vec4.hpp>
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace roadloop::render {
+
+/// Straight RGBA, 0..1.
+using Color = glm::vec4;
+
+/// The colour of "#rrggbb" (or "#rgb"), opaque; `fallback` when the text is anything else.
+Color parseColor(const std::string& text, Color fallback);
+
+/// Car i's colour when the scene gives none: a fixed palette, repeating.
+Color paletteColor(std::size_t i);
+
+/// Filled triangles, one color per batch (the road's fill, problem highlights).
+struct TriangleBatch {
+  std::vector<glm::vec2> vertices;  ///< 3 per triangle, world coordinates
+  Color color{1.0f};
+};
+
+/// A polyline of constant width in pixels (the control loop, the preview, trajectories).
+struct Polyline {
+  std::vector<glm::vec2> points;  ///< world coordinates
+  bool closed = false;            ///< the last point joins the first (default false)
+  float widthPx = 1.0f;           ///< width in pixels (default 1)
+  Color color{1.0f};              ///< default white
+  bool dashed = false;            ///< dashes of 8 px with gaps of 5 px (default solid)
+};
+
+/// A screen-sized marker at a world point (vertices, problem points, handles).
+struct Marker {
+  /// Filled disc, ring (circle outline), filled square, or an x-shaped cross.
+  enum class Shape { Disc, Ring, Square, Cross };
+  glm::vec2 position{0.0f};   ///< world coordinates
+  float sizePx = 6.0f;        ///< outer diameter (side, for a square) in pixels (default 6)
+  Shape shape = Shape::Disc;  ///< default disc
+  Color color{1.0f};          ///< default white
+};
+
+/// One car body: a rectangle of `size` (length along the heading, width across) at `position`.
+/// Drawn with a darker windscreen towards its front, and never smaller than a few pixels.
+struct CarInstance {
+  glm::vec2 position{0.0f};    ///< centre, world coordinates
+  float headingRad = 0.0f;     ///< direction of the front, radians counter-clockwise from +x
+  glm::vec2 size{1.0f, 0.5f};  ///< length, width in world units
+  Color color{1.0f};           ///< body colour; its alpha fades the whole car
+  bool offRoad = false;        ///< drawn with a warning outline (default false)
+};
+
+/// Everything one frame draws, back to front: triangles, polylines, cars, markers.
+struct DrawList {
+  Color background{0.933f, 0.953f, 0.902f, 1.0f};  ///< default #eef3e6, as the SVG export
+  std::vector<TriangleBatch> triangles;
+  std::vector<Polyline> polylines;
+  std::vector<CarInstance> cars;
+  std::vector<Marker> markers;
+
+  std::size_t primitiveCount() const;  ///< total triangles, line points, cars and markers
+};
+
+/// The world rectangle shown: centre and world units per pixel (the same on both axes). The
+/// pixels are the viewport's logical ones (window coordinates; see Renderer's pixelScale).
+struct Camera {
+  glm::dvec2 centre{0.0, 0.0};  ///< world point at the viewport's centre
+  double unitsPerPixel = 1.0;   ///< world units per pixel, > 0
+  /// A camera showing `bounds` with a margin (a fraction of the viewport on each side) in a
+  /// viewport of width x height pixels. Empty or non-finite bounds show the unit square
+  /// [0, 1]^2; a single point is shown one unit wide.
+  static Camera fit(const geometry::Bounds& bounds, int width, int height, double margin = 0.08);
+  /// World point of a pixel (origin top-left, y down) in a viewport of width x height.
+  glm::dvec2 toWorld(glm::dvec2 pixel, int width, int height) const;
+  /// Pixel (origin top-left, y down) of a world point.
+  glm::dvec2 toPixel(glm::dvec2 world, int width, int height) const;
+};
+
+/// What a picture of the scene should show: the road's bounds grown to hold the keyframes of
+/// the first carsShown(scene) cars and half a car length round them. Empty for an empty scene.
+geometry::Bounds sceneBounds(const scene::Scene& scene);
+
+/// What a frame derives from the document (recomputed when the document changes).
+struct Derived {
+  geometry::Validation validation;
+  geometry::Triangulation triangulation;  ///< empty when the road cannot be filled
+  geometry::Preview preview;              ///< empty rings when not shown or not computable
+  std::vector<std::vector<glm::dvec2>> trajectories;  ///< per car, may be empty
+  /// Per car: its precomputed timeline, or nullopt when the track cannot be driven (it is then
+  /// not drawn posed). When the size differs from the scene's cars, buildDrawList builds them.
+  std::vector<std::optional<anim::Timeline>> timelines;
+};
+
+/// What to draw beyond the document itself.
+struct DrawOptions {
+  double time = 0.0;             ///< animation time, seconds
+  bool showPreview = true;       ///< the smooth preview (default on)
+  bool showTrajectories = true;  ///< each car's path (default on)
+  bool showKeyframes = true;     ///< keyframes as paler copies of their car (default on)
+  bool showVertices = true;      ///< control vertices as markers (default on; skipped above 20 000)
+  int selectedCar = -1;          ///< highlighted car, -1 for none
+  int selectedKeyframe = -1;     ///< highlighted keyframe of the selected car, -1 for none
+  std::vector<bool> offRoad;     ///< per car, from scene checks (empty: none off road)
+};
+
+/// Builds the draw list of a scene: filled road (from derived.triangulation), control rings,
+/// preview, problems (crossing edges in red, points ringed), trajectories, keyframes and the
+/// first carsShown(scene) cars posed at options.time. Only those cars' trajectories and
+/// keyframes are drawn; a car whose track cannot be driven shows its keyframes only. Pure;
+/// never throws on any scene (except std::bad_alloc).
+DrawList buildDrawList(const scene::Scene& scene, const Derived& derived,
+                       const DrawOptions& options = {});
+
+/// Computes the derived data of a scene for drawing (validate, triangulate when valid or
+/// when the loop can still be filled, preview at `previewLevel` when valid and `withPreview`,
+/// timelines of all cars, trajectories of the first carsShown(scene) cars). A preview that fails or
+/// would exceed 10^7 points is left empty. Never throws (except std::bad_alloc).
+Derived derive(const scene::Scene& scene, int previewLevel, bool withPreview = true);
+
+}  // namespace roadloop::render

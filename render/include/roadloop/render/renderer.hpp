@@ -1,0 +1,37 @@
+#pragma once
+// The OpenGL 3.3 core backend: draws a DrawList with a Camera into the current GL context
+// (a GLFW window's, or the headless EGL one of offscreen.hpp). GL is loaded by libepoxy.
+// Keeps its buffers between frames; uploading reuses them (no allocation per frame at steady
+// state). Polylines become mitred quads on the CPU (points under half a pixel apart merged
+// first); cars and markers are instanced quads shaped in the fragment shader.
+
+#include "roadloop/render/draw_list.hpp"
+
+#include <memory>
+
+namespace roadloop::render {
+
+/// Draws draw lists. Create and use it only while a GL 3.3+ core context is current.
+class Renderer {
+ public:
+  /// Compiles the shaders. Throws std::runtime_error with the GL log when they fail.
+  Renderer();
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  /// Clears the framebuffer-sized viewport (pixels) to the list's background and draws the list
+  /// seen through the camera, with alpha blending. `pixelScale` is framebuffer pixels per
+  /// logical pixel (2 on a HiDPI window): the camera's unitsPerPixel, widthPx and sizePx are
+  /// in logical pixels. Non-finite primitives are skipped; a zero-sized viewport draws nothing.
+  /// Changes GL state (viewport, blending, bound program and VAO); never throws except
+  /// std::bad_alloc.
+  void draw(const DrawList& list, const Camera& camera, int framebufferWidth, int framebufferHeight,
+            float pixelScale = 1.0f);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace roadloop::render

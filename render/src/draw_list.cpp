@@ -1,0 +1,369 @@
+#include "roadloop/render/draw_list.hpp"
+
+#include "roadloop/anim/trajectory.hpp"
+#include "roadloop/anim/validation.hpp"
+
+#include <glm/common.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <exception>
+#include <numbers>
+
+namespace roadloop::render {
+
+namespace {
+
+// The SVG export's colours, so a PNG and an SVG of one scene look alike.
+constexpr Color kRoadFill{0.604f, 0.604f, 0.604f, 1.0f};  // #9a9a9a
+constexpr Color kControl{0.169f, 0.169f, 0.169f, 1.0f};   // #2b2b2b
+constexpr Color kPreview{0.122f, 0.435f, 0.816f, 1.0f};   // #1f6fd0
+constexpr Color kProblem{0.878f, 0.125f, 0.102f, 1.0f};   // #e0201a
+constexpr Color kSelection{0.05f, 0.05f, 0.05f, 1.0f};
+
+constexpr std::size_t kMaxVertexMarkers = 20000;
+constexpr float kKeyframeAlpha = 0.35f;
+constexpr float kTrajectoryAlpha = 0.45f;
+constexpr double kMaxPreviewPoints = 1e7;
+
+glm::vec2 toFloat(glm::dvec2 p) {
+  return {static_cast<float>(p.x), static_cast<float>(p.y)};
+}
+
+bool finite(glm::dvec2 p) {
+  return std::isfinite(p.x) && std::isfinite(p.y);
+}
+
+Color withAlpha(Color c, float alpha) {
+  return {c.r, c.g, c.b, c.a * alpha};
+}
+
+int hexDigit(char c) {
+  if (c >= '0' && c <= '9') return c - '0';
+  if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+  if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+  return -1;
+}
+
+// Radians of an unwrapped heading in degrees, reduced first so large turns keep float precision.
+float headingRadians(double degrees) {
+  return static_cast<float>(std::remainder(degrees, 360.0) * (std::numbers::pi / 180.0));
+}
+
+Color carColor(const scene::Car& car, std::size_t index) {
+  const Color fallback = paletteColor(index);
+  return car.color ? parseColor(*car.color, fallback) : fallback;
+}
+
+// Whether the ring has at least three distinct points (so a triangulation can fill something).
+bool hasThreeDistinct(const geometry::Ring& ring) {
+  if (ring.size() < 3) return false;
+  const glm::dvec2 a = ring[0];
+  std::size_t j = 1;
+  while (j < ring.size() && ring[j] == a) ++j;
+  if (j == ring.size()) return false;
+  const glm::dvec2 b = ring[j];
+  for (std::size_t k = j + 1; k < ring.size(); ++k)
+    if (ring[k] != a && ring[k] != b) return true;
+  return false;
+}
+
+std::optional<anim::Timeline> timelineOf(const scene::Car& car) {
+  if (!anim::validateTrack(car.track).empty()) return std::nullopt;
+  return anim::Timeline(car.track);
+}
+
+Polyline ringPolyline(const geometry::Ring& ring, float widthPx, Color color, bool dashed) {
+  Polyline line;
+  line.points.reserve(ring.size());
+  for (const glm::dvec2& p : ring)
+    if (finite(p)) line.points.push_back(toFloat(p));
+  line.closed = true;
+  line.widthPx = widthPx;
+  line.color = color;
+  line.dashed = dashed;
+  return line;
+}
+
+void addProblem(const geometry::Road& road, const geometry::Problem& p, DrawList& list) {
+  using geometry::ProblemKind;
+  const auto ringAt = [&](int r) -> const geometry::Ring* {
+    if (r < 0 || static_cast<std::size_t>(r) >= road.rings.size()) return nullptr;
+    return &road.rings[static_cast<std::size_t>(r)];
+  };
+  const bool edgesNamed = p.kind == ProblemKind::SelfIntersection ||
+                          p.kind == ProblemKind::HoleCrossesLoop ||
+                          p.kind == ProblemKind::HolesIntersect;
+  if (edgesNamed && !p.rings.empty()) {
+    for (std::size_t k = 0; k < 2 && k < p.indices.size(); ++k) {
+      const geometry::Ring* ring = ringAt(p.rings.size() >= 2 ? p.rings[k] : p.rings[0]);
+      const int i = p.indices[k];
+      if (!ring || ring->size() < 2 || i < 0 || static_cast<std::size_t>(i) >= ring->size())
+        continue;
+      const glm::dvec2 a = (*ring)[static_cast<std::size_t>(i)];
+      const glm::dvec2 b = (*ring)[(static_cast<std::size_t>(i) + 1) % ring->size()];
+      if (!finite(a) || !finite(b)) continue;
+      Polyline edge;
+      edge.points = {toFloat(a), toFloat(b)};
+      edge.widthPx = 4.0f;
+      edge.color = kProblem;
+      list.polylines.push_back(std::move(edge));
+    }
+  }
+  if (p.kind == ProblemKind::HoleOutside && !p.rings.empty())
+    if (const geometry::Ring* ring = ringAt(p.rings[0]))
+      list.polylines.push_back(ringPolyline(*ring, 3.0f, kProblem, false));
+  if (p.kind != ProblemKind::NonFinite && finite(p.point)) {
+    Marker m;
+    m.position = toFloat(p.point);
+    m.sizePx = 18.0f;
+    m.shape = Marker::Shape::Ring;
+    m.color = kProblem;
+    list.markers.push_back(m);
+    // A dot on the point itself, over any vertex marker there.
+    list.markers.push_back({m.position, 5.0f, Marker::Shape::Disc, kProblem});
+  }
+}
+
+}  // namespace
+
+Color parseColor(const std::string& text, Color fallback) {
+  if ((text.size() != 7 && text.size() != 4) || text[0] != '#') return fallback;
+  std::array<int, 6> d{};
+  const std::size_t n = text.size() - 1;
+  for (std::size_t i = 0; i < n; ++i) {
+    d[i] = hexDigit(text[i + 1]);
+    if (d[i] < 0) return fallback;
+  }
+  const auto channel = [&](std::size_t c) {
+    const int v = n == 6 ? d[2 * c] * 16 + d[2 * c + 1] : d[c] * 17;
+    return static_cast<float>(v) / 255.0f;
+  };
+  return {channel(0), channel(1), channel(2), 1.0f};
+}
+
+Color paletteColor(std::size_t i) {
+  static constexpr std::array<Color, 6> kPalette{{
+      {0.816f, 0.188f, 0.188f, 1.0f},  // #d03030, the SVG export's default
+      {0.184f, 0.435f, 0.847f, 1.0f},  // #2f6fd8
+      {0.184f, 0.659f, 0.310f, 1.0f},  // #2fa84f
+      {0.878f, 0.482f, 0.102f, 1.0f},  // #e07b1a
+      {0.541f, 0.247f, 0.816f, 1.0f},  // #8a3fd0
+      {0.102f, 0.639f, 0.639f, 1.0f},  // #1aa3a3
+  }};
+  return kPalette[i % kPalette.size()];
+}
+
+std::size_t DrawList::primitiveCount() const {
+  std::size_t n = cars.size() + markers.size();
+  for (const TriangleBatch& b : triangles) n += b.vertices.size() / 3;
+  for (const Polyline& l : polylines) n += l.points.size();
+  return n;
+}
+
+Camera Camera::fit(const geometry::Bounds& bounds, int width, int height, double margin) {
+  const double w = std::max(width, 1), h = std::max(height, 1);
+  const double m = std::isfinite(margin) ? std::clamp(margin, 0.0, 0.45) : 0.0;
+  Camera camera;
+  if (bounds.empty() || !finite(bounds.min) || !finite(bounds.max)) {
+    camera.unitsPerPixel = 1.0 / (std::min(w, h) * (1.0 - 2.0 * m));
+    camera.centre = {0.5, 0.5};
+    return camera;
+  }
+  const glm::dvec2 size = bounds.max - bounds.min;
+  camera.centre = bounds.min + 0.5 * size;
+  double upp = std::max(size.x / (w * (1.0 - 2.0 * m)), size.y / (h * (1.0 - 2.0 * m)));
+  if (!(upp > 0.0) || !std::isfinite(upp)) upp = 1.0 / (std::min(w, h) * (1.0 - 2.0 * m));
+  camera.unitsPerPixel = upp;
+  return camera;
+}
+
+glm::dvec2 Camera::toWorld(glm::dvec2 pixel, int width, int height) const {
+  return {centre.x + (pixel.x - 0.5 * width) * unitsPerPixel,
+          centre.y - (pixel.y - 0.5 * height) * unitsPerPixel};
+}
+
+glm::dvec2 Camera::toPixel(glm::dvec2 world, int width, int height) const {
+  return {0.5 * width + (world.x - centre.x) / unitsPerPixel,
+          0.5 * height - (world.y - centre.y) / unitsPerPixel};
+}
+
+geometry::Bounds sceneBounds(const scene::Scene& scene) {
+  geometry::Bounds b;
+  const auto add = [&b](glm::dvec2 p) {
+    if (!finite(p)) return;
+    if (b.empty()) {
+      b.min = b.max = p;
+    } else {
+      b.min = glm::min(b.min, p);
+      b.max = glm::max(b.max, p);
+    }
+  };
+  for (const geometry::Ring& ring : scene.road.rings)
+    for (const glm::dvec2& p : ring) add(p);
+  const std::size_t shown = scene::carsShown(scene);
+  double reach = 0.0;
+  geometry::Bounds keys;
+  for (std::size_t i = 0; i < shown; ++i) {
+    const scene::Car& car = scene.cars[i];
+    if (car.track.keyframes.empty()) continue;
+    const glm::dvec2 size = scene::carSize(scene, car);
+    if (finite(size)) reach = std::max(reach, 0.5 * std::max(size.x, size.y));
+    for (const anim::Keyframe& k : car.track.keyframes) add(k.position);
+  }
+  if (!b.empty() && std::isfinite(reach) && reach > 0.0) {
+    b.min -= glm::dvec2(reach);
+    b.max += glm::dvec2(reach);
+  }
+  return b;
+}
+
+Derived derive(const scene::Scene& scene, int previewLevel, bool withPreview) {
+  Derived d;
+  const geometry::Road& road = scene.road;
+  d.validation = geometry::validate(road);
+  const bool nonFinite = std::any_of(
+      d.validation.problems.begin(), d.validation.problems.end(),
+      [](const geometry::Problem& p) { return p.kind == geometry::ProblemKind::NonFinite; });
+  // An invalid road is filled too, so the fill follows a drag that makes it cross itself.
+  if (!road.rings.empty() && !nonFinite && hasThreeDistinct(road.loop())) {
+    try {
+      d.triangulation = geometry::triangulate(road);
+    } catch (const std::bad_alloc&) {
+      throw;
+    } catch (const std::exception&) {
+      d.triangulation = {};
+    }
+  }
+  const bool levelOk = previewLevel >= 0 && previewLevel <= geometry::kMaxPreviewLevel;
+  if (withPreview && d.validation.valid && levelOk &&
+      static_cast<double>(road.vertexCount()) * static_cast<double>(1 << previewLevel) <=
+          kMaxPreviewPoints) {
+    try {
+      geometry::PreviewOptions options;
+      options.level = previewLevel;
+      d.preview = geometry::preview(road, options);
+    } catch (const std::bad_alloc&) {
+      throw;
+    } catch (const std::exception&) {
+      d.preview = {};
+    }
+  }
+  const std::size_t shown = scene::carsShown(scene);
+  d.timelines.reserve(scene.cars.size());
+  d.trajectories.resize(scene.cars.size());
+  for (std::size_t i = 0; i < scene.cars.size(); ++i) {
+    d.timelines.push_back(timelineOf(scene.cars[i]));
+    if (i < shown && d.timelines.back())
+      d.trajectories[i] = anim::trajectory(*d.timelines.back()).points;
+  }
+  return d;
+}
+
+DrawList buildDrawList(const scene::Scene& scene, const Derived& derived,
+                       const DrawOptions& options) {
+  DrawList list;
+  const geometry::Road& road = scene.road;
+
+  // The filled road.
+  const geometry::Triangulation& tri = derived.triangulation;
+  if (!tri.triangles.empty()) {
+    TriangleBatch fill;
+    fill.color = kRoadFill;
+    fill.vertices.reserve(3 * tri.triangles.size());
+    for (const auto& t : tri.triangles) {
+      if (t[0] >= tri.vertices.size() || t[1] >= tri.vertices.size() || t[2] >= tri.vertices.size())
+        continue;
+      for (std::uint32_t v : t) fill.vertices.push_back(toFloat(tri.vertices[v]));
+    }
+    list.triangles.push_back(std::move(fill));
+  }
+
+  const std::size_t shown = scene::carsShown(scene);
+
+  // Trajectories under the road's lines: thin, in the car's colour.
+  if (options.showTrajectories) {
+    for (std::size_t i = 0; i < shown && i < derived.trajectories.size(); ++i) {
+      const auto& path = derived.trajectories[i];
+      if (path.size() < 2) continue;
+      Polyline line;
+      line.widthPx = 1.5f;
+      line.color = withAlpha(carColor(scene.cars[i], i), kTrajectoryAlpha);
+      line.points.reserve(path.size());
+      for (const glm::dvec2& p : path)
+        if (finite(p)) line.points.push_back(toFloat(p));
+      list.polylines.push_back(std::move(line));
+    }
+  }
+
+  // Control rings, then the smooth preview over them.
+  for (const geometry::Ring& ring : road.rings)
+    list.polylines.push_back(ringPolyline(ring, 1.5f, kControl, false));
+  if (options.showPreview)
+    for (const geometry::Ring& ring : derived.preview.rings)
+      if (ring.size() >= 2) list.polylines.push_back(ringPolyline(ring, 2.0f, kPreview, true));
+
+  if (options.showVertices && road.vertexCount() <= kMaxVertexMarkers) {
+    list.markers.reserve(road.vertexCount());
+    for (const geometry::Ring& ring : road.rings)
+      for (const glm::dvec2& p : ring)
+        if (finite(p)) list.markers.push_back({toFloat(p), 5.0f, Marker::Shape::Disc, kControl});
+  }
+
+  // Keyframes as pale copies of their car; the selected car's keyframes marked.
+  for (std::size_t i = 0; i < shown; ++i) {
+    const scene::Car& car = scene.cars[i];
+    const Color color = carColor(car, i);
+    const glm::dvec2 size = scene::carSize(scene, car);
+    const bool selected =
+        options.selectedCar >= 0 && static_cast<std::size_t>(options.selectedCar) == i;
+    for (std::size_t k = 0; k < car.track.keyframes.size(); ++k) {
+      const anim::Keyframe& kf = car.track.keyframes[k];
+      if (!finite(kf.position) || !std::isfinite(kf.headingDeg)) continue;
+      if (options.showKeyframes || selected) {
+        list.cars.push_back({toFloat(kf.position), headingRadians(kf.headingDeg), toFloat(size),
+                             withAlpha(color, kKeyframeAlpha), false});
+      }
+      if (!selected) continue;
+      // Keyframe 0 is a square, the others rings: with the trajectory this reads as an order.
+      list.markers.push_back({toFloat(kf.position), 12.0f,
+                              k == 0 ? Marker::Shape::Square : Marker::Shape::Ring, color});
+      if (options.selectedKeyframe >= 0 &&
+          static_cast<std::size_t>(options.selectedKeyframe) == k) {
+        list.markers.push_back({toFloat(kf.position), 22.0f, Marker::Shape::Ring, kSelection});
+        const double a = kf.headingDeg * std::numbers::pi / 180.0;
+        const glm::dvec2 tip = kf.position + 1.2 * size.x * glm::dvec2(std::cos(a), std::sin(a));
+        if (finite(tip)) {
+          Polyline handle;
+          handle.points = {toFloat(kf.position), toFloat(tip)};
+          handle.widthPx = 2.0f;
+          handle.color = kSelection;
+          list.polylines.push_back(std::move(handle));
+          list.markers.push_back({toFloat(tip), 8.0f, Marker::Shape::Disc, kSelection});
+        }
+      }
+    }
+  }
+
+  // Problems last among lines and markers, so nothing hides them.
+  for (const geometry::Problem& p : derived.validation.problems) addProblem(road, p, list);
+
+  // The cars themselves, posed at options.time.
+  const bool precomputed = derived.timelines.size() == scene.cars.size();
+  for (std::size_t i = 0; i < shown; ++i) {
+    const scene::Car& car = scene.cars[i];
+    std::optional<anim::Timeline> local;
+    if (!precomputed) local = timelineOf(car);
+    const std::optional<anim::Timeline>& timeline = precomputed ? derived.timelines[i] : local;
+    if (!timeline) continue;
+    const anim::Pose pose = timeline->at(options.time).pose;
+    if (!finite(pose.position) || !std::isfinite(pose.headingDeg)) continue;
+    const bool offRoad = i < options.offRoad.size() && options.offRoad[i];
+    list.cars.push_back({toFloat(pose.position), headingRadians(pose.headingDeg),
+                         toFloat(scene::carSize(scene, car)), carColor(car, i), offRoad});
+  }
+  return list;
+}
+
+}  // namespace roadloop::render

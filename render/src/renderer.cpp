@@ -1,0 +1,562 @@
+#include "roadloop/render/renderer.hpp"
+
+#include <epoxy/gl.h>
+
+#include <glm/geometric.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace roadloop::render {
+
+namespace {
+
+// Everything is positioned as world point + offset in logical pixels, so one uniform set maps
+// all three programs: clip = (world - centre) * worldToClip + offsetPx * pxToClip.
+constexpr const char* kCommonVertex = R"(#version 330 core
+uniform vec2 uCentre;
+uniform vec2 uWorldToClip;
+uniform vec2 uPxToClip;
+uniform float uUnitsPerPixel;
+vec4 place(vec2 world, vec2 offsetPx) {
+  return vec4((world - uCentre) * uWorldToClip + offsetPx * uPxToClip, 0.0, 1.0);
+}
+)";
+
+// Filled triangles and polylines expanded to quads. aLine = (signed distance from the centre
+// line in px, half width in px, arc length in world units or -1 when solid).
+constexpr const char* kShapeVertex = R"(
+layout(location = 0) in vec2 aWorld;
+layout(location = 1) in vec2 aOffset;
+layout(location = 2) in vec3 aLine;
+layout(location = 3) in vec4 aColor;
+out vec4 vColor;
+out vec3 vLine;
+void main() {
+  gl_Position = place(aWorld, aOffset);
+  vColor = aColor;
+  vLine = aLine;
+}
+)";
+
+constexpr const char* kShapeFragment = R"(#version 330 core
+uniform float uUnitsPerPixel;
+in vec4 vColor;
+in vec3 vLine;
+out vec4 fragColor;
+void main() {
+  float cover = clamp(vLine.y + 0.5 - abs(vLine.x), 0.0, 1.0);
+  if (vLine.z >= 0.0 && mod(vLine.z / uUnitsPerPixel, 13.0) > 8.0) discard;
+  fragColor = vec4(vColor.rgb, vColor.a * cover);
+}
+)";
+
+// Cars: one unit quad, instanced; the body is a rounded rectangle measured in pixels.
+constexpr const char* kCarVertex = R"(
+layout(location = 0) in vec2 aCorner;
+layout(location = 1) in vec2 iPosition;
+layout(location = 2) in float iHeading;
+layout(location = 3) in vec2 iSize;
+layout(location = 4) in float iOffRoad;
+layout(location = 5) in vec4 iColor;
+out vec2 vLocal;
+out vec2 vHalf;
+out vec4 vColor;
+out float vOffRoad;
+void main() {
+  vec2 halfPx = max(0.5 * iSize / uUnitsPerPixel, vec2(3.0, 1.5));
+  float margin = iOffRoad > 0.5 ? 6.0 : 1.5;
+  vec2 local = aCorner * (halfPx + margin);
+  vec2 dir = vec2(cos(iHeading), sin(iHeading));
+  vec2 turned = vec2(local.x * dir.x - local.y * dir.y, local.x * dir.y + local.y * dir.x);
+  gl_Position = place(iPosition, turned);
+  vLocal = local;
+  vHalf = halfPx;
+  vColor = iColor;
+  vOffRoad = iOffRoad;
+}
+)";
+
+constexpr const char* kCarFragment = R"(#version 330 core
+in vec2 vLocal;
+in vec2 vHalf;
+in vec4 vColor;
+in float vOffRoad;
+out vec4 fragColor;
+float box(vec2 p, vec2 halfSize, float radius) {
+  vec2 q = abs(p) - (halfSize - radius);
+  return length(max(q, 0.0)) + min(max(q.x, q.y), 0.0) - radius;
+}
+void main() {
+  float radius = 0.3 * min(vHalf.x, vHalf.y);
+  float d = box(vLocal, vHalf, radius);
+  vec3 body = vColor.rgb;
+  // A darker windscreen in the front third shows where the car is heading.
+  vec2 u = vLocal / vHalf;
+  if (u.x > 0.2 && u.x < 0.6 && abs(u.y) < 0.7) body *= 0.45;
+  // A dark rim, thinner on cars only a few pixels across so their colour still shows.
+  float rim = clamp(0.25 * min(vHalf.x, vHalf.y), 0.4, 1.2);
+  body = mix(body, body * 0.35, clamp(d + rim + 0.5, 0.0, 1.0));
+  float a = clamp(0.5 - d, 0.0, 1.0);
+  vec3 rgb = body;
+  if (vOffRoad > 0.5) {
+    // Warning halo: orange, with a dark rim so it reads on grey road and pale grass alike.
+    float h = clamp(5.5 - d, 0.0, 1.0);
+    vec3 halo = mix(vec3(1.0, 0.6, 0.0), vec3(0.15, 0.05, 0.0), clamp(d - 3.5, 0.0, 1.0));
+    float outA = a + h * (1.0 - a);
+    rgb = outA > 0.0 ? (body * a + halo * h * (1.0 - a)) / outA : body;
+    a = outA;
+  }
+  if (a <= 0.0) discard;
+  fragColor = vec4(rgb, a * vColor.a);
+}
+)";
+
+// Markers: one unit quad, instanced; the shape is cut out in the fragment shader.
+constexpr const char* kMarkerVertex = R"(
+layout(location = 0) in vec2 aCorner;
+layout(location = 1) in vec2 iPosition;
+layout(location = 2) in float iSize;
+layout(location = 3) in float iShape;
+layout(location = 4) in vec4 iColor;
+out vec2 vLocal;
+flat out float vRadius;
+flat out int vShape;
+out vec4 vColor;
+void main() {
+  vRadius = 0.5 * iSize;
+  vLocal = aCorner * (vRadius + 1.0);
+  gl_Position = place(iPosition, vLocal);
+  vShape = int(iShape + 0.5);
+  vColor = iColor;
+}
+)";
+
+constexpr const char* kMarkerFragment = R"(#version 330 core
+in vec2 vLocal;
+flat in float vRadius;
+flat in int vShape;
+in vec4 vColor;
+out vec4 fragColor;
+void main() {
+  float r = vRadius;
+  float t = max(2.0, 0.18 * r);
+  float d;
+  if (vShape == 0) {
+    d = length(vLocal) - r;
+  } else if (vShape == 1) {
+    d = abs(length(vLocal) - (r - 0.5 * t)) - 0.5 * t;
+  } else if (vShape == 2) {
+    d = max(abs(vLocal.x), abs(vLocal.y)) - r;
+  } else {
+    float line = min(abs(vLocal.x - vLocal.y), abs(vLocal.x + vLocal.y)) * 0.70710678 - 0.5 * t;
+    d = max(line, max(abs(vLocal.x), abs(vLocal.y)) - r * 0.70710678);
+  }
+  float a = clamp(0.5 - d, 0.0, 1.0);
+  if (a <= 0.0) discard;
+  fragColor = vec4(vColor.rgb, vColor.a * a);
+}
+)";
+
+struct ShapeVertex {
+  float world[2];
+  float offset[2];
+  float line[3];
+  std::uint8_t color[4];
+};
+
+struct CarVertex {
+  float position[2];
+  float heading;
+  float size[2];
+  float offRoad;
+  std::uint8_t color[4];
+};
+
+struct MarkerVertex {
+  float position[2];
+  float size;
+  float shape;
+  std::uint8_t color[4];
+};
+
+void packColor(const Color& c, std::uint8_t out[4]) {
+  for (int i = 0; i < 4; ++i) {
+    const float v = std::isfinite(c[i]) ? std::clamp(c[i], 0.0f, 1.0f) : 0.0f;
+    out[i] = static_cast<std::uint8_t>(std::lround(v * 255.0f));
+  }
+}
+
+bool finite(glm::vec2 p) {
+  return std::isfinite(p.x) && std::isfinite(p.y);
+}
+
+GLuint compile(GLenum type, const std::string& source, const char* name) {
+  const GLuint shader = glCreateShader(type);
+  const char* text = source.c_str();
+  glShaderSource(shader, 1, &text, nullptr);
+  glCompileShader(shader);
+  GLint ok = GL_FALSE;
+  glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
+  if (ok != GL_TRUE) {
+    GLint length = 0;
+    glGetShaderiv(shader, GL_INFO_LOG_LENGTH, &length);
+    std::string log(static_cast<std::size_t>(std::max(length, 1)), '\0');
+    glGetShaderInfoLog(shader, length, nullptr, log.data());
+    glDeleteShader(shader);
+    throw std::runtime_error(std::string("cannot compile the ") + name + " shader: " + log.c_str());
+  }
+  return shader;
+}
+
+GLuint link(const char* vertexBody, const char* fragment, const char* name) {
+  const GLuint vs = compile(GL_VERTEX_SHADER, std::string(kCommonVertex) + vertexBody, name);
+  GLuint fs = 0;
+  try {
+    fs = compile(GL_FRAGMENT_SHADER, fragment, name);
+  } catch (...) {
+    glDeleteShader(vs);
+    throw;
+  }
+  const GLuint program = glCreateProgram();
+  glAttachShader(program, vs);
+  glAttachShader(program, fs);
+  glLinkProgram(program);
+  glDeleteShader(vs);
+  glDeleteShader(fs);
+  GLint ok = GL_FALSE;
+  glGetProgramiv(program, GL_LINK_STATUS, &ok);
+  if (ok != GL_TRUE) {
+    GLint length = 0;
+    glGetProgramiv(program, GL_INFO_LOG_LENGTH, &length);
+    std::string log(static_cast<std::size_t>(std::max(length, 1)), '\0');
+    glGetProgramInfoLog(program, length, nullptr, log.data());
+    glDeleteProgram(program);
+    throw std::runtime_error(std::string("cannot link the ") + name + " shader: " + log.c_str());
+  }
+  return program;
+}
+
+/// A GL buffer that keeps its storage: it grows (glBufferData) only when the data outgrows it.
+struct Buffer {
+  GLuint id = 0;
+  GLenum target = GL_ARRAY_BUFFER;
+  std::size_t capacity = 0;
+
+  void upload(const void* data, std::size_t bytes) {
+    glBindBuffer(target, id);
+    if (bytes > capacity) {
+      capacity = std::max(bytes, capacity + capacity / 2);
+      glBufferData(target, static_cast<GLsizeiptr>(capacity), nullptr, GL_DYNAMIC_DRAW);
+    }
+    if (bytes > 0) glBufferSubData(target, 0, static_cast<GLsizeiptr>(bytes), data);
+  }
+};
+
+void attribute(GLuint index, GLint count, GLenum type, bool normalized, GLsizei stride,
+               std::size_t offset, GLuint divisor) {
+  glEnableVertexAttribArray(index);
+  glVertexAttribPointer(index, count, type, normalized ? GL_TRUE : GL_FALSE, stride,
+                        reinterpret_cast<const void*>(offset));
+  glVertexAttribDivisor(index, divisor);
+}
+
+struct Uniforms {
+  GLint centre = -1, worldToClip = -1, pxToClip = -1, unitsPerPixel = -1;
+
+  explicit Uniforms(GLuint program = 0) {
+    if (program == 0) return;
+    centre = glGetUniformLocation(program, "uCentre");
+    worldToClip = glGetUniformLocation(program, "uWorldToClip");
+    pxToClip = glGetUniformLocation(program, "uPxToClip");
+    unitsPerPixel = glGetUniformLocation(program, "uUnitsPerPixel");
+  }
+};
+
+}  // namespace
+
+struct Renderer::Impl {
+  GLuint shapeProgram = 0, carProgram = 0, markerProgram = 0;
+  Uniforms shapeUniforms, carUniforms, markerUniforms;
+  GLuint shapeVao = 0, carVao = 0, markerVao = 0;
+  Buffer shapeVertices, shapeIndices, carInstances, markerInstances, quad;
+  // CPU staging, kept between frames so a steady scene allocates nothing.
+  std::vector<ShapeVertex> shapes;
+  std::vector<std::uint32_t> indices;
+  std::vector<CarVertex> cars;
+  std::vector<MarkerVertex> markers;
+  std::vector<glm::vec2> points;
+  std::vector<float> arcs;
+
+  Impl() {
+    if (!epoxy_is_desktop_gl() || epoxy_gl_version() < 33)
+      throw std::runtime_error("the current GL context is not OpenGL 3.3 or later (version " +
+                               std::to_string(epoxy_gl_version()) + ")");
+    try {
+      shapeProgram = link(kShapeVertex, kShapeFragment, "shape");
+      carProgram = link(kCarVertex, kCarFragment, "car");
+      markerProgram = link(kMarkerVertex, kMarkerFragment, "marker");
+    } catch (...) {
+      release();
+      throw;
+    }
+    shapeUniforms = Uniforms(shapeProgram);
+    carUniforms = Uniforms(carProgram);
+    markerUniforms = Uniforms(markerProgram);
+
+    GLuint buffers[5];
+    glGenBuffers(5, buffers);
+    shapeVertices.id = buffers[0];
+    shapeIndices.id = buffers[1];
+    shapeIndices.target = GL_ELEMENT_ARRAY_BUFFER;
+    carInstances.id = buffers[2];
+    markerInstances.id = buffers[3];
+    quad.id = buffers[4];
+    GLuint vaos[3];
+    glGenVertexArrays(3, vaos);
+    shapeVao = vaos[0];
+    carVao = vaos[1];
+    markerVao = vaos[2];
+
+    glBindVertexArray(shapeVao);
+    glBindBuffer(GL_ARRAY_BUFFER, shapeVertices.id);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, shapeIndices.id);
+    constexpr GLsizei kShape = sizeof(ShapeVertex);
+    attribute(0, 2, GL_FLOAT, false, kShape, offsetof(ShapeVertex, world), 0);
+    attribute(1, 2, GL_FLOAT, false, kShape, offsetof(ShapeVertex, offset), 0);
+    attribute(2, 3, GL_FLOAT, false, kShape, offsetof(ShapeVertex, line), 0);
+    attribute(3, 4, GL_UNSIGNED_BYTE, true, kShape, offsetof(ShapeVertex, color), 0);
+
+    const float corners[8] = {-1.0f, -1.0f, 1.0f, -1.0f, -1.0f, 1.0f, 1.0f, 1.0f};
+    quad.upload(corners, sizeof corners);
+
+    glBindVertexArray(carVao);
+    glBindBuffer(GL_ARRAY_BUFFER, quad.id);
+    attribute(0, 2, GL_FLOAT, false, 2 * sizeof(float), 0, 0);
+    glBindBuffer(GL_ARRAY_BUFFER, carInstances.id);
+    constexpr GLsizei kCar = sizeof(CarVertex);
+    attribute(1, 2, GL_FLOAT, false, kCar, offsetof(CarVertex, position), 1);
+    attribute(2, 1, GL_FLOAT, false, kCar, offsetof(CarVertex, heading), 1);
+    attribute(3, 2, GL_FLOAT, false, kCar, offsetof(CarVertex, size), 1);
+    attribute(4, 1, GL_FLOAT, false, kCar, offsetof(CarVertex, offRoad), 1);
+    attribute(5, 4, GL_UNSIGNED_BYTE, true, kCar, offsetof(CarVertex, color), 1);
+
+    glBindVertexArray(markerVao);
+    glBindBuffer(GL_ARRAY_BUFFER, quad.id);
+    attribute(0, 2, GL_FLOAT, false, 2 * sizeof(float), 0, 0);
+    glBindBuffer(GL_ARRAY_BUFFER, markerInstances.id);
+    constexpr GLsizei kMarker = sizeof(MarkerVertex);
+    attribute(1, 2, GL_FLOAT, false, kMarker, offsetof(MarkerVertex, position), 1);
+    attribute(2, 1, GL_FLOAT, false, kMarker, offsetof(MarkerVertex, size), 1);
+    attribute(3, 1, GL_FLOAT, false, kMarker, offsetof(MarkerVertex, shape), 1);
+    attribute(4, 4, GL_UNSIGNED_BYTE, true, kMarker, offsetof(MarkerVertex, color), 1);
+    glBindVertexArray(0);
+  }
+
+  ~Impl() { release(); }
+
+  void release() {
+    const GLuint vaos[3] = {shapeVao, carVao, markerVao};
+    if (shapeVao) glDeleteVertexArrays(3, vaos);
+    const GLuint buffers[5] = {shapeVertices.id, shapeIndices.id, carInstances.id,
+                               markerInstances.id, quad.id};
+    if (quad.id) glDeleteBuffers(5, buffers);
+    for (GLuint p : {shapeProgram, carProgram, markerProgram})
+      if (p) glDeleteProgram(p);
+    shapeVao = carVao = markerVao = 0;
+    shapeVertices.id = shapeIndices.id = carInstances.id = markerInstances.id = quad.id = 0;
+    shapeProgram = carProgram = markerProgram = 0;
+  }
+
+  void addTriangles(const TriangleBatch& batch) {
+    ShapeVertex v{};
+    packColor(batch.color, v.color);
+    v.line[1] = 1e9f;  // no edge: fully covered everywhere
+    v.line[2] = -1.0f;
+    const std::size_t n = batch.vertices.size() / 3 * 3;
+    for (std::size_t i = 0; i < n; i += 3) {
+      if (!finite(batch.vertices[i]) || !finite(batch.vertices[i + 1]) ||
+          !finite(batch.vertices[i + 2]))
+        continue;
+      for (std::size_t k = 0; k < 3; ++k) {
+        v.world[0] = batch.vertices[i + k].x;
+        v.world[1] = batch.vertices[i + k].y;
+        shapes.push_back(v);
+      }
+    }
+  }
+
+  // Expands a polyline to quads with mitred joins. Points closer than half a pixel to the last
+  // kept one are dropped first: a ring of 10^6 vertices becomes what the screen can show.
+  void addPolyline(const Polyline& line, double unitsPerPixel) {
+    points.clear();
+    const double minStep = 0.5 * unitsPerPixel;
+    for (const glm::vec2& p : line.points) {
+      if (!finite(p)) continue;
+      if (!points.empty() && glm::distance(glm::dvec2(points.back()), glm::dvec2(p)) < minStep)
+        continue;
+      points.push_back(p);
+    }
+    if (!line.points.empty() && finite(line.points.back()) && !points.empty() &&
+        points.back() != line.points.back() && points.size() >= 2)
+      points.back() = line.points.back();
+    const bool closed = line.closed && points.size() >= 3;
+    if (closed && points.front() == points.back()) points.pop_back();
+    if (points.size() < 2) return;
+    const std::size_t n = points.size();
+    const float half = std::max(0.5f * line.widthPx, 0.25f);
+    const float reach = half + 1.0f;  // one pixel of feathering beyond the edge
+
+    ShapeVertex v{};
+    packColor(line.color, v.color);
+    v.line[1] = half;
+    const auto direction = [&](std::size_t from, std::size_t to) {
+      const glm::vec2 d = points[to % n] - points[from % n];
+      const float length = glm::length(d);
+      return length > 0.0f ? d / length : glm::vec2(1.0f, 0.0f);
+    };
+    // Arc length along the line, in world units, for the dash pattern.
+    arcs.assign(n + 1, 0.0f);
+    for (std::size_t i = 1; i <= n; ++i)
+      arcs[i] = arcs[i - 1] + glm::length(points[i % n] - points[i - 1]);
+
+    const std::size_t count = closed ? n + 1 : n;  // a closed line repeats point 0 at its end
+    const std::uint32_t base = static_cast<std::uint32_t>(shapes.size());
+    for (std::size_t i = 0; i < count; ++i) {
+      const std::size_t at = i % n;
+      glm::vec2 in, out;
+      if (closed) {
+        in = direction(at + n - 1, at);
+        out = direction(at, at + 1);
+      } else {
+        in = i == 0 ? direction(0, 1) : direction(i - 1, i);
+        out = i + 1 == n ? in : direction(i, i + 1);
+      }
+      const glm::vec2 nIn{-in.y, in.x}, nOut{-out.y, out.x};
+      glm::vec2 miter = nIn + nOut;
+      const float m = glm::length(miter);
+      float scale = 1.0f;
+      if (m > 1e-3f) {
+        miter /= m;
+        scale = std::min(1.0f / std::max(glm::dot(miter, nIn), 1e-3f), 3.0f);
+      } else {
+        miter = nIn;
+      }
+      v.world[0] = points[at].x;
+      v.world[1] = points[at].y;
+      v.line[2] = line.dashed ? arcs[i] : -1.0f;
+      for (const float side : {1.0f, -1.0f}) {
+        v.offset[0] = side * miter.x * scale * reach;
+        v.offset[1] = side * miter.y * scale * reach;
+        v.line[0] = side * reach;
+        shapes.push_back(v);
+      }
+    }
+    for (std::uint32_t s = 0; s + 1 < count; ++s) {
+      const std::uint32_t a = base + 2 * s;
+      for (std::uint32_t k : {a, a + 1, a + 2, a + 1, a + 3, a + 2}) indices.push_back(k);
+    }
+  }
+
+  void setUniforms(const Uniforms& u, const Camera& camera, int width, int height, float scale) {
+    const double logicalW = width / static_cast<double>(scale);
+    const double logicalH = height / static_cast<double>(scale);
+    glUniform2f(u.centre, static_cast<float>(camera.centre.x), static_cast<float>(camera.centre.y));
+    glUniform2f(u.worldToClip, static_cast<float>(2.0 / (camera.unitsPerPixel * logicalW)),
+                static_cast<float>(2.0 / (camera.unitsPerPixel * logicalH)));
+    glUniform2f(u.pxToClip, static_cast<float>(2.0 / logicalW), static_cast<float>(2.0 / logicalH));
+    glUniform1f(u.unitsPerPixel, static_cast<float>(camera.unitsPerPixel));
+  }
+
+  void draw(const DrawList& list, const Camera& camera, int width, int height, float scale) {
+    glViewport(0, 0, width, height);
+    glDisable(GL_DEPTH_TEST);
+    glDisable(GL_CULL_FACE);
+    glDisable(GL_SCISSOR_TEST);
+    glClearColor(list.background.r, list.background.g, list.background.b, list.background.a);
+    glClear(GL_COLOR_BUFFER_BIT);
+    if (!(camera.unitsPerPixel > 0.0) || !std::isfinite(camera.unitsPerPixel) ||
+        !std::isfinite(camera.centre.x) || !std::isfinite(camera.centre.y))
+      return;
+    glEnable(GL_BLEND);
+    glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+
+    shapes.clear();
+    indices.clear();
+    for (const TriangleBatch& batch : list.triangles) addTriangles(batch);
+    const GLsizei fillCount = static_cast<GLsizei>(shapes.size());
+    for (const Polyline& line : list.polylines) addPolyline(line, camera.unitsPerPixel);
+    if (!shapes.empty()) {
+      glUseProgram(shapeProgram);
+      setUniforms(shapeUniforms, camera, width, height, scale);
+      glBindVertexArray(shapeVao);
+      shapeVertices.upload(shapes.data(), shapes.size() * sizeof(ShapeVertex));
+      if (fillCount > 0) glDrawArrays(GL_TRIANGLES, 0, fillCount);
+      if (!indices.empty()) {
+        shapeIndices.upload(indices.data(), indices.size() * sizeof(std::uint32_t));
+        glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(indices.size()), GL_UNSIGNED_INT,
+                       nullptr);
+      }
+    }
+
+    cars.clear();
+    for (const CarInstance& c : list.cars) {
+      if (!finite(c.position) || !std::isfinite(c.headingRad) || !finite(c.size)) continue;
+      CarVertex v{};
+      v.position[0] = c.position.x;
+      v.position[1] = c.position.y;
+      v.heading = c.headingRad;
+      v.size[0] = c.size.x;
+      v.size[1] = c.size.y;
+      v.offRoad = c.offRoad ? 1.0f : 0.0f;
+      packColor(c.color, v.color);
+      cars.push_back(v);
+    }
+    if (!cars.empty()) {
+      glUseProgram(carProgram);
+      setUniforms(carUniforms, camera, width, height, scale);
+      glBindVertexArray(carVao);
+      carInstances.upload(cars.data(), cars.size() * sizeof(CarVertex));
+      glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, static_cast<GLsizei>(cars.size()));
+    }
+
+    markers.clear();
+    for (const Marker& m : list.markers) {
+      if (!finite(m.position) || !std::isfinite(m.sizePx)) continue;
+      MarkerVertex v{};
+      v.position[0] = m.position.x;
+      v.position[1] = m.position.y;
+      v.size = std::max(m.sizePx, 0.0f);
+      v.shape = static_cast<float>(static_cast<int>(m.shape));
+      packColor(m.color, v.color);
+      markers.push_back(v);
+    }
+    if (!markers.empty()) {
+      glUseProgram(markerProgram);
+      setUniforms(markerUniforms, camera, width, height, scale);
+      glBindVertexArray(markerVao);
+      markerInstances.upload(markers.data(), markers.size() * sizeof(MarkerVertex));
+      glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, static_cast<GLsizei>(markers.size()));
+    }
+    glBindVertexArray(0);
+    glUseProgram(0);
+  }
+};
+
+Renderer::Renderer() : impl_(std::make_unique<Impl>()) {}
+
+Renderer::~Renderer() = default;
+
+void Renderer::draw(const DrawList& list, const Camera& camera, int framebufferWidth,
+                    int framebufferHeight, float pixelScale) {
+  if (framebufferWidth <= 0 || framebufferHeight <= 0) return;
+  const float scale = std::isfinite(pixelScale) && pixelScale > 0.0f ? pixelScale : 1.0f;
+  impl_->draw(list, camera, framebufferWidth, framebufferHeight, scale);
+}
+
+}  // namespace roadloop::render

@@ -1,0 +1,139 @@
+#pragma once
+// The viewer's document: a scene plus its edit commands, undo/redo of whole scene values, the
+// file it came from, and the "as loaded" copy that `h` returns to. Pure: no GL, no window;
+// the viewer turns input into these commands and redraws when revision() changes.
+
+#include "roadloop/anim/keyframe.hpp"
+#include "roadloop/scene/scene.hpp"
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace roadloop::scene {
+
+/// Presets of the viewer's `3`..`6` keys and `Shift+1`..`6` keys.
+inline constexpr int kMinKeyframesPerCar = 3;
+inline constexpr int kMaxKeyframesPerCar = 6;
+inline constexpr int kMaxCarsShown = 6;
+
+/// A scene being edited. Every command returns whether it changed the scene; a command that
+/// changes nothing (same value, index out of range, refused) leaves undo and revision alone.
+/// Outside a gesture each change is one undo step; inside beginGesture()/endGesture() all
+/// changes together are one step (a mouse drag, a slider drag).
+class Document {
+ public:
+  /// An empty document (no road, no cars, no file).
+  Document() = default;
+  /// A document holding `scene`, read from (and saved to) `path` (may be empty: no file).
+  explicit Document(Scene scene, std::string path = {});
+
+  /// Reads `path` with loadScene. Throws FileError as loadScene does.
+  static Document load(const std::string& path);
+
+  const Scene& scene() const { return scene_; }        ///< the scene as it is now
+  const Scene& asLoaded() const { return asLoaded_; }  ///< the scene as last loaded
+  const std::string& path() const { return path_; }    ///< the file; empty when none
+  /// Increases on every change (edits, undo, redo, load, reset): recompute derived data when it
+  /// differs from the one last seen.
+  std::uint64_t revision() const { return revision_; }
+  /// The scene differs from what was last loaded or saved (undoing back to it makes it clean).
+  bool dirty() const { return stateId_ != savedStateId_; }
+
+  // --- undo -----------------------------------------------------------------------------
+  bool canUndo() const { return !undo_.empty(); }  ///< there is a step to undo
+  bool canRedo() const { return !redo_.empty(); }  ///< there is a step to redo
+  /// Returns to the scene before the last step (ends an open gesture first). False when none.
+  bool undo();
+  /// Re-applies the last undone step. False when none.
+  bool redo();
+  /// Starts coalescing changes into one undo step (nesting is not counted: a second begin is
+  /// ignored).
+  void beginGesture();
+  /// Ends the gesture: one undo step when the scene changed during it, none otherwise.
+  void endGesture();
+  bool inGesture() const { return inGesture_; }  ///< between beginGesture and endGesture
+  /// Most undo steps kept (default 200); older ones are dropped.
+  static constexpr std::size_t kMaxUndoSteps = 200;
+
+  // --- road edits (ring 0 is the loop, ring k hole k-1) ----------------------------------
+  /// Moves vertex i of ring to p. False for an index out of range or a non-finite p.
+  bool moveVertex(int ring, int i, glm::dvec2 p);
+  /// Inserts p as a new vertex after vertex `edge` (on edge `edge`, which runs from vertex edge
+  /// to edge+1 mod n); it becomes vertex edge+1. False for an index out of range.
+  bool insertVertex(int ring, int edge, glm::dvec2 p);
+  /// Deletes vertex i of ring. Refused (false) when the ring would keep fewer than 3 vertices.
+  bool deleteVertex(int ring, int i);
+
+  // --- car edits (car index in file order, k keyframe index) -----------------------------
+  /// Moves keyframe k of car to p. False for indices out of range or a non-finite p.
+  bool moveKeyframe(int car, int k, glm::dvec2 p);
+  /// Sets keyframe k's heading, degrees counter-clockwise from +x (any finite value).
+  bool setHeading(int car, int k, double headingDeg);
+  /// Sets keyframe k's speed, road units per second; negative or non-finite is refused.
+  bool setSpeed(int car, int k, double speed);
+  /// Sets keyframe k's segment duration, seconds; <= 0 or non-finite is refused.
+  bool setDuration(int car, int k, double seconds);
+  /// Sets the mode of keyframe k of car; k = -1: every keyframe of car; car = -1: every car.
+  bool setMode(int car, int k, anim::Mode mode);
+  /// settings.cars_shown = n (1..kMaxCarsShown). When the scene has fewer than n cars, new ones
+  /// are added: a copy of an existing car started one keyframe later (so it drives the same
+  /// path elsewhere) in a new colour, or, without cars, one driving round the loop.
+  bool setCarsShown(int n);
+  /// Gives every car n keyframes (kMinKeyframesPerCar..kMaxKeyframesPerCar). Growing splits
+  /// the car's last segment (last keyframe back to the first; for an open car the one into
+  /// the last keyframe) at equal times: the new keyframes lie on the current path, face along
+  /// the motion, take the car's mean speed and the split segment's mode, and the period stays.
+  /// Shrinking keeps the first n keyframes.
+  bool setKeyframeCount(int n);
+  /// settings.preview_level = level (0..6).
+  bool setPreviewLevel(int level);
+
+  // --- file ------------------------------------------------------------------------------
+  /// Sets the file that save() and reload() use (a "save as"); the scene is unchanged.
+  void setPath(std::string path) { path_ = std::move(path); }
+  /// Saves to path() atomically (saveScene) and marks the document clean. Throws FileError
+  /// (the document stays dirty) or std::logic_error when there is no path.
+  void save();
+  /// Re-reads path(): the file's scene becomes the current one (one undo step) and the new
+  /// "as loaded" copy; the document is clean. Throws FileError, leaving the document as it was.
+  void reload();
+  /// Returns to the scene as loaded (one undo step). False when it is already that scene.
+  bool resetToLoaded();
+  /// Replaces the whole scene (one undo step); for callers with an edit the commands lack.
+  bool replaceScene(Scene scene);
+
+ private:
+  struct Snapshot {
+    Scene scene;
+    std::uint64_t stateId = 0;
+  };
+  Car* carAt(int car);
+  anim::Keyframe* keyframeAt(int car, int k);
+  // Call before mutating scene_: records the undo step (outside a gesture).
+  void willChange();
+  // Call after mutating scene_: a new revision and a new state.
+  void changed();
+
+  Scene scene_;
+  Scene asLoaded_;
+  std::string path_;
+  std::uint64_t revision_ = 0;
+  std::uint64_t stateId_ = 0;
+  std::uint64_t savedStateId_ = 0;
+  std::uint64_t loadedStateId_ = 0;
+  std::uint64_t nextStateId_ = 1;
+  std::vector<Snapshot> undo_;
+  std::vector<Snapshot> redo_;
+  bool inGesture_ = false;
+  bool gestureChanged_ = false;
+  Snapshot gestureStart_;
+};
+
+/// The car's keyframes grown or shrunk to n (n >= 2) as Document::setKeyframeCount describes;
+/// keyframeExtra follows. Unchanged when it already has n or fewer than 2 keyframes.
+Car withKeyframeCount(const Car& car, int n);
+
+}  // namespace roadloop::scene

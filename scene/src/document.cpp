@@ -1,0 +1,436 @@
+#include "roadloop/scene/document.hpp"
+
+#include "roadloop/anim/interpolate.hpp"
+#include "roadloop/anim/timeline.hpp"
+#include "roadloop/geometry/preview.hpp"
+#include "roadloop/scene/io.hpp"
+
+#include <glm/geometric.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <string_view>
+#include <utility>
+
+namespace roadloop::scene {
+namespace {
+
+struct PaletteEntry {
+  std::string_view name;
+  std::string_view color;
+};
+
+// Colours for cars the viewer adds; the first one not already used is taken.
+constexpr std::array<PaletteEntry, 6> kPalette{{{"red", "#d03030"},
+                                                {"blue", "#3060d0"},
+                                                {"green", "#30a040"},
+                                                {"amber", "#e0a020"},
+                                                {"purple", "#9040c0"},
+                                                {"teal", "#20a0b0"}}};
+
+bool finite(glm::dvec2 p) {
+  return std::isfinite(p.x) && std::isfinite(p.y);
+}
+
+std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+PaletteEntry freeColour(const std::vector<Car>& cars) {
+  for (const PaletteEntry& entry : kPalette) {
+    const bool used = std::any_of(cars.begin(), cars.end(), [&](const Car& car) {
+      return car.color && lower(*car.color) == entry.color;
+    });
+    if (!used) return entry;
+  }
+  return kPalette[cars.size() % kPalette.size()];
+}
+
+double meanSpeed(const anim::Track& track) {
+  if (track.keyframes.empty()) return 0.0;
+  double sum = 0.0;
+  for (const anim::Keyframe& k : track.keyframes) sum += k.speed;
+  return sum / static_cast<double>(track.keyframes.size());
+}
+
+// The direction of motion at t as a heading near `near` (degrees), or `near` when standing.
+double motionHeading(const anim::Timeline& timeline, double t, double dt, double near) {
+  const glm::dvec2 a = timeline.at(t - dt).pose.position;
+  const glm::dvec2 b = timeline.at(t + dt).pose.position;
+  const glm::dvec2 d = b - a;
+  if (!(std::hypot(d.x, d.y) > 0.0)) return near;
+  const double angle = std::atan2(d.y, d.x) * 180.0 / std::numbers::pi;
+  return near + anim::wrapDeg(angle - near);
+}
+
+// A car driving round the loop in four bezier segments of 2 s, a little inside it.
+Car carAroundLoop(const Scene& scene) {
+  Car car;
+  car.track.closed = true;
+  const PaletteEntry colour = freeColour(scene.cars);
+  car.name = std::string(colour.name);
+  car.color = std::string(colour.color);
+  const geometry::Ring* loop = nullptr;
+  if (!scene.road.rings.empty() && scene.road.rings.front().size() >= 3) {
+    loop = &scene.road.rings.front();
+  }
+  const double loopLength =
+      geometry::perimeter(scene.road.rings.empty() ? geometry::Ring{} : scene.road.rings.front());
+  if (loop == nullptr || !(loopLength > 0.0) || !std::isfinite(loopLength)) {
+    // No usable loop: a small square round the origin.
+    const std::array<glm::dvec2, 4> square{{{5, 0}, {0, 5}, {-5, 0}, {0, -5}}};
+    for (std::size_t j = 0; j < square.size(); ++j) {
+      anim::Keyframe k;
+      k.position = square[j];
+      k.headingDeg = 90.0 + 90.0 * static_cast<double>(j);
+      k.speed = 5.0;
+      k.mode = anim::Mode::Circular;
+      k.duration = 1.5;
+      car.track.keyframes.push_back(k);
+    }
+    return car;
+  }
+  const double side = geometry::signedArea(*loop) >= 0.0 ? 1.0 : -1.0;
+  const double inset = carSize(scene, car).x;
+  const std::size_t n = loop->size();
+  double previous = 0.0;
+  for (int j = 0; j < 4; ++j) {
+    double target = loopLength * (j + 0.5) / 4.0;  // mid-edge on a square, not a corner
+    std::size_t e = 0;
+    for (; e < n; ++e) {
+      const double edge = glm::length((*loop)[(e + 1) % n] - (*loop)[e]);
+      if (target <= edge || e + 1 == n) break;
+      target -= edge;
+    }
+    const glm::dvec2 a = (*loop)[e];
+    const glm::dvec2 b = (*loop)[(e + 1) % n];
+    const double edge = glm::length(b - a);
+    const glm::dvec2 d = edge > 0.0 ? (b - a) / edge : glm::dvec2{1.0, 0.0};
+    const glm::dvec2 inward = side * glm::dvec2{-d.y, d.x};
+    anim::Keyframe k;
+    k.position = a + std::min(target, edge) * d + inset * inward;
+    const double angle = std::atan2(d.y, d.x) * 180.0 / std::numbers::pi;
+    k.headingDeg = j == 0 ? angle : previous + anim::wrapDeg(angle - previous);
+    previous = k.headingDeg;
+    k.speed = loopLength / 8.0;
+    k.mode = anim::Mode::Bezier;
+    k.duration = 2.0;
+    car.track.keyframes.push_back(k);
+  }
+  return car;
+}
+
+// A copy of `car` that starts `shift` keyframes later (closed tracks: the same path).
+Car shiftedCopy(const Car& car, std::size_t shift, const std::vector<Car>& cars) {
+  Car copy = car;
+  const std::size_t n = copy.track.keyframes.size();
+  if (copy.track.closed && n > 0) {
+    const auto by = static_cast<std::ptrdiff_t>(shift % n);
+    std::rotate(copy.track.keyframes.begin(), copy.track.keyframes.begin() + by,
+                copy.track.keyframes.end());
+    if (copy.keyframeExtra.size() == n) {
+      std::rotate(copy.keyframeExtra.begin(), copy.keyframeExtra.begin() + by,
+                  copy.keyframeExtra.end());
+    }
+  }
+  const PaletteEntry colour = freeColour(cars);
+  copy.name = std::string(colour.name);
+  copy.color = std::string(colour.color);
+  return copy;
+}
+
+}  // namespace
+
+Car withKeyframeCount(const Car& car, int n) {
+  const std::vector<anim::Keyframe>& keys = car.track.keyframes;
+  const std::size_t have = keys.size();
+  if (n < 2 || have < 2 || static_cast<std::size_t>(n) == have) return car;
+  Car out = car;
+  const auto want = static_cast<std::size_t>(n);
+  if (want < have) {
+    out.track.keyframes.resize(want);
+    if (!out.keyframeExtra.empty()) out.keyframeExtra.resize(want);
+    return out;
+  }
+  const anim::Timeline timeline(car.track);
+  const std::size_t split = car.track.closed ? have - 1 : have - 2;
+  const std::size_t added = want - have;
+  const double start = timeline.segmentStart(split);
+  const double duration = keys[split].duration;
+  const double step = duration / static_cast<double>(added + 1);
+  const double speed = meanSpeed(car.track);
+  std::vector<anim::Keyframe> fresh;
+  for (std::size_t j = 1; j <= added; ++j) {
+    const double t = start + step * static_cast<double>(j);
+    const anim::TrackState state = timeline.at(t);
+    anim::Keyframe k;
+    k.position = state.pose.position;
+    k.headingDeg = motionHeading(timeline, t, step * 1e-3, state.pose.headingDeg);
+    k.speed = speed;
+    k.mode = keys[split].mode;
+    k.duration = step;
+    fresh.push_back(k);
+  }
+  out.track.keyframes[split].duration = step;
+  const auto at = static_cast<std::ptrdiff_t>(split + 1);
+  out.track.keyframes.insert(out.track.keyframes.begin() + at, fresh.begin(), fresh.end());
+  if (!out.keyframeExtra.empty()) {
+    out.keyframeExtra.insert(out.keyframeExtra.begin() + at, added, Extra::object());
+  }
+  return out;
+}
+
+Document::Document(Scene scene, std::string path)
+    : scene_(std::move(scene)), asLoaded_(scene_), path_(std::move(path)) {}
+
+Document Document::load(const std::string& path) {
+  return Document(loadScene(path), path);
+}
+
+bool Document::undo() {
+  if (inGesture_) endGesture();
+  if (undo_.empty()) return false;
+  redo_.push_back({std::move(scene_), stateId_});
+  scene_ = std::move(undo_.back().scene);
+  stateId_ = undo_.back().stateId;
+  undo_.pop_back();
+  ++revision_;
+  return true;
+}
+
+bool Document::redo() {
+  if (inGesture_) endGesture();
+  if (redo_.empty()) return false;
+  undo_.push_back({std::move(scene_), stateId_});
+  scene_ = std::move(redo_.back().scene);
+  stateId_ = redo_.back().stateId;
+  redo_.pop_back();
+  ++revision_;
+  return true;
+}
+
+void Document::beginGesture() {
+  if (inGesture_) return;
+  inGesture_ = true;
+  gestureChanged_ = false;
+  gestureStart_ = {scene_, stateId_};
+}
+
+void Document::endGesture() {
+  if (!inGesture_) return;
+  inGesture_ = false;
+  if (!gestureChanged_) return;
+  if (scene_ == gestureStart_.scene) {
+    // Dragged back to where it started: no step, and the state is the old one again.
+    stateId_ = gestureStart_.stateId;
+    ++revision_;
+  } else {
+    undo_.push_back(std::move(gestureStart_));
+    if (undo_.size() > kMaxUndoSteps) undo_.erase(undo_.begin());
+    redo_.clear();
+  }
+  gestureStart_ = {};
+}
+
+void Document::willChange() {
+  if (inGesture_) {
+    gestureChanged_ = true;
+    return;
+  }
+  undo_.push_back({scene_, stateId_});
+  if (undo_.size() > kMaxUndoSteps) undo_.erase(undo_.begin());
+  redo_.clear();
+}
+
+void Document::changed() {
+  ++revision_;
+  stateId_ = nextStateId_++;
+}
+
+Car* Document::carAt(int car) {
+  if (car < 0 || static_cast<std::size_t>(car) >= scene_.cars.size()) return nullptr;
+  return &scene_.cars[static_cast<std::size_t>(car)];
+}
+
+anim::Keyframe* Document::keyframeAt(int car, int k) {
+  Car* c = carAt(car);
+  if (c == nullptr || k < 0 || static_cast<std::size_t>(k) >= c->track.keyframes.size()) {
+    return nullptr;
+  }
+  return &c->track.keyframes[static_cast<std::size_t>(k)];
+}
+
+bool Document::moveVertex(int ring, int i, glm::dvec2 p) {
+  if (ring < 0 || static_cast<std::size_t>(ring) >= scene_.road.rings.size() || !finite(p)) {
+    return false;
+  }
+  geometry::Ring& r = scene_.road.rings[static_cast<std::size_t>(ring)];
+  if (i < 0 || static_cast<std::size_t>(i) >= r.size() || r[static_cast<std::size_t>(i)] == p) {
+    return false;
+  }
+  willChange();
+  r[static_cast<std::size_t>(i)] = p;
+  changed();
+  return true;
+}
+
+bool Document::insertVertex(int ring, int edge, glm::dvec2 p) {
+  if (ring < 0 || static_cast<std::size_t>(ring) >= scene_.road.rings.size() || !finite(p)) {
+    return false;
+  }
+  geometry::Ring& r = scene_.road.rings[static_cast<std::size_t>(ring)];
+  if (edge < 0 || static_cast<std::size_t>(edge) >= r.size()) return false;
+  willChange();
+  r.insert(r.begin() + edge + 1, p);
+  changed();
+  return true;
+}
+
+bool Document::deleteVertex(int ring, int i) {
+  if (ring < 0 || static_cast<std::size_t>(ring) >= scene_.road.rings.size()) return false;
+  geometry::Ring& r = scene_.road.rings[static_cast<std::size_t>(ring)];
+  if (i < 0 || static_cast<std::size_t>(i) >= r.size() || r.size() <= 3) return false;
+  willChange();
+  r.erase(r.begin() + i);
+  changed();
+  return true;
+}
+
+bool Document::moveKeyframe(int car, int k, glm::dvec2 p) {
+  anim::Keyframe* key = keyframeAt(car, k);
+  if (key == nullptr || !finite(p) || key->position == p) return false;
+  willChange();
+  keyframeAt(car, k)->position = p;
+  changed();
+  return true;
+}
+
+bool Document::setHeading(int car, int k, double headingDeg) {
+  anim::Keyframe* key = keyframeAt(car, k);
+  if (key == nullptr || !std::isfinite(headingDeg) || key->headingDeg == headingDeg) return false;
+  willChange();
+  keyframeAt(car, k)->headingDeg = headingDeg;
+  changed();
+  return true;
+}
+
+bool Document::setSpeed(int car, int k, double speed) {
+  anim::Keyframe* key = keyframeAt(car, k);
+  if (key == nullptr || !std::isfinite(speed) || speed < 0.0 || key->speed == speed) return false;
+  willChange();
+  keyframeAt(car, k)->speed = speed;
+  changed();
+  return true;
+}
+
+bool Document::setDuration(int car, int k, double seconds) {
+  anim::Keyframe* key = keyframeAt(car, k);
+  if (key == nullptr || !std::isfinite(seconds) || !(seconds > 0.0) || key->duration == seconds) {
+    return false;
+  }
+  willChange();
+  keyframeAt(car, k)->duration = seconds;
+  changed();
+  return true;
+}
+
+bool Document::setMode(int car, int k, anim::Mode mode) {
+  // Collect the keyframes first so that nothing is recorded when nothing changes.
+  std::vector<std::pair<std::size_t, std::size_t>> targets;
+  for (std::size_t c = 0; c < scene_.cars.size(); ++c) {
+    if (car >= 0 && c != static_cast<std::size_t>(car)) continue;
+    const auto& keys = scene_.cars[c].track.keyframes;
+    for (std::size_t i = 0; i < keys.size(); ++i) {
+      if (k >= 0 && i != static_cast<std::size_t>(k)) continue;
+      if (keys[i].mode != mode) targets.emplace_back(c, i);
+    }
+  }
+  if (targets.empty()) return false;
+  willChange();
+  for (const auto& [c, i] : targets) scene_.cars[c].track.keyframes[i].mode = mode;
+  changed();
+  return true;
+}
+
+bool Document::setCarsShown(int n) {
+  if (n < 1 || n > kMaxCarsShown) return false;
+  const auto want = static_cast<std::size_t>(n);
+  const bool same = scene_.settings && scene_.settings->carsShown == n;
+  if (same && scene_.cars.size() >= want) return false;
+  willChange();
+  if (!scene_.settings) scene_.settings = Settings{};
+  scene_.settings->carsShown = n;
+  if (scene_.cars.empty()) scene_.cars.push_back(carAroundLoop(scene_));
+  const std::size_t existing = scene_.cars.size();
+  for (std::size_t i = existing; i < want; ++i) {
+    const std::size_t round = i / existing;
+    scene_.cars.push_back(shiftedCopy(scene_.cars[i % existing], round, scene_.cars));
+  }
+  changed();
+  return true;
+}
+
+bool Document::setKeyframeCount(int n) {
+  if (n < kMinKeyframesPerCar || n > kMaxKeyframesPerCar) return false;
+  std::vector<Car> cars;
+  cars.reserve(scene_.cars.size());
+  for (const Car& car : scene_.cars) cars.push_back(withKeyframeCount(car, n));
+  if (cars == scene_.cars) return false;
+  willChange();
+  scene_.cars = std::move(cars);
+  changed();
+  return true;
+}
+
+bool Document::setPreviewLevel(int level) {
+  if (level < 0 || level > geometry::kMaxPreviewLevel) return false;
+  if (scene_.settings && scene_.settings->previewLevel == level) return false;
+  willChange();
+  if (!scene_.settings) scene_.settings = Settings{};
+  scene_.settings->previewLevel = level;
+  changed();
+  return true;
+}
+
+void Document::save() {
+  if (path_.empty()) throw std::logic_error("the document has no file to save to");
+  saveScene(scene_, path_);
+  savedStateId_ = stateId_;
+}
+
+void Document::reload() {
+  if (path_.empty()) throw std::logic_error("the document has no file to load");
+  Scene loaded = loadScene(path_);
+  if (inGesture_) endGesture();
+  willChange();
+  scene_ = loaded;
+  asLoaded_ = std::move(loaded);
+  changed();
+  savedStateId_ = stateId_;
+  loadedStateId_ = stateId_;
+}
+
+bool Document::resetToLoaded() {
+  if (inGesture_) endGesture();
+  if (scene_ == asLoaded_) return false;
+  willChange();
+  scene_ = asLoaded_;
+  ++revision_;
+  stateId_ = loadedStateId_;
+  return true;
+}
+
+bool Document::replaceScene(Scene scene) {
+  if (scene == scene_) return false;
+  willChange();
+  scene_ = std::move(scene);
+  changed();
+  return true;
+}
+
+}  // namespace roadloop::scene

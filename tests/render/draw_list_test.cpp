@@ -1,0 +1,335 @@
+// Draw lists without a window: what a scene turns into, primitive by primitive.
+#include "roadloop/render/draw_list.hpp"
+
+#include "roadloop/scene/io.hpp"
+
+#include <gtest/gtest.h>
+
+#include <glm/vec3.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <string>
+
+namespace {
+
+using roadloop::anim::Keyframe;
+using roadloop::anim::Mode;
+using roadloop::render::CarInstance;
+using roadloop::render::Color;
+using roadloop::render::DrawList;
+using roadloop::render::Marker;
+using roadloop::render::Polyline;
+namespace render = roadloop::render;
+namespace scene = roadloop::scene;
+namespace geometry = roadloop::geometry;
+
+scene::Scene loadExample(const std::string& name) {
+  return scene::loadScene(std::string(ROADLOOP_SOURCE_DIR) + "/scenes/" + name);
+}
+
+bool isProblemRed(const Color& c) {
+  return c.r > 0.85f && c.g < 0.2f && c.b < 0.2f && c.a > 0.99f;
+}
+
+std::vector<Polyline> redPolylines(const DrawList& list) {
+  std::vector<Polyline> out;
+  for (const Polyline& p : list.polylines)
+    if (isProblemRed(p.color)) out.push_back(p);
+  return out;
+}
+
+std::vector<CarInstance> carsWithAlpha(const DrawList& list, float lo, float hi) {
+  std::vector<CarInstance> out;
+  for (const CarInstance& c : list.cars)
+    if (c.color.a >= lo && c.color.a <= hi) out.push_back(c);
+  return out;
+}
+
+std::vector<CarInstance> solidCars(const DrawList& list) {
+  return carsWithAlpha(list, 0.99f, 1.0f);
+}
+std::vector<CarInstance> paleCars(const DrawList& list) {
+  return carsWithAlpha(list, 0.2f, 0.5f);
+}
+
+/// A square road of side 100 and `cars` cars of three keyframes each inside it.
+scene::Scene squareScene(int cars) {
+  scene::Scene s;
+  s.road.rings = {{{0, 0}, {100, 0}, {100, 100}, {0, 100}}};
+  for (int i = 0; i < cars; ++i) {
+    scene::Car car;
+    const double y = 20.0 + 10.0 * i;
+    car.track.keyframes = {Keyframe{{20, y}, 0.0, 5.0, Mode::Linear, 1.0},
+                           Keyframe{{80, y}, 90.0, 5.0, Mode::Bezier, 1.0},
+                           Keyframe{{50, y + 5}, 180.0, 5.0, Mode::Circular, 1.0}};
+    s.cars.push_back(car);
+  }
+  return s;
+}
+
+TEST(DrawList, FillHasTheTriangulationsTriangles) {
+  const scene::Scene s = loadExample("oval.json");
+  const render::Derived d = render::derive(s, 3);
+  ASSERT_TRUE(d.validation.valid);
+  ASSERT_FALSE(d.triangulation.triangles.empty());
+  const DrawList list = render::buildDrawList(s, d);
+  ASSERT_EQ(list.triangles.size(), 1u);
+  EXPECT_EQ(list.triangles[0].vertices.size(), 3 * d.triangulation.triangles.size());
+  // Control ring and preview ring both drawn; one vertex marker per control vertex.
+  EXPECT_EQ(d.preview.rings.size(), 1u);
+  EXPECT_EQ(std::count_if(list.polylines.begin(), list.polylines.end(),
+                          [](const Polyline& p) { return p.dashed; }),
+            1);
+  EXPECT_GE(list.markers.size(), s.road.vertexCount());
+  EXPECT_GT(list.primitiveCount(), list.triangles[0].vertices.size() / 3);
+}
+
+TEST(DrawList, FigureEightShowsCrossingEdgesAndPoint) {
+  const scene::Scene s = loadExample("figure_eight.json");
+  const render::Derived d = render::derive(s, 3);
+  ASSERT_FALSE(d.validation.valid);
+  ASSERT_EQ(d.validation.problems.size(), 1u);
+  const geometry::Problem& p = d.validation.problems[0];
+  ASSERT_EQ(p.kind, geometry::ProblemKind::SelfIntersection);
+  // Still filled (the fill follows a drag that breaks the road), but no preview.
+  EXPECT_FALSE(d.triangulation.triangles.empty());
+  EXPECT_TRUE(d.preview.rings.empty());
+
+  const DrawList list = render::buildDrawList(s, d);
+  const std::vector<Polyline> red = redPolylines(list);
+  ASSERT_EQ(red.size(), 2u);
+  const geometry::Ring& loop = s.road.loop();
+  for (std::size_t k = 0; k < 2; ++k) {
+    const std::size_t i = static_cast<std::size_t>(p.indices[k]);
+    ASSERT_EQ(red[k].points.size(), 2u);
+    EXPECT_EQ(glm::dvec2(red[k].points[0]), loop[i]);
+    EXPECT_EQ(glm::dvec2(red[k].points[1]), loop[(i + 1) % loop.size()]);
+    EXPECT_GT(red[k].widthPx, 2.0f);
+  }
+  const auto ringed = std::find_if(list.markers.begin(), list.markers.end(), [&](const Marker& m) {
+    return m.shape == Marker::Shape::Ring && isProblemRed(m.color);
+  });
+  ASSERT_NE(ringed, list.markers.end());
+  EXPECT_NEAR(ringed->position.x, p.point.x, 1e-6);
+  EXPECT_NEAR(ringed->position.y, p.point.y, 1e-6);
+  EXPECT_NEAR(p.point.x, 0.495868, 1e-6);
+}
+
+TEST(DrawList, HoleOutsideIsDrawnRed) {
+  scene::Scene s;
+  s.road.rings = {{{0, 0}, {10, 0}, {10, 10}, {0, 10}}, {{20, 20}, {24, 20}, {24, 24}, {20, 24}}};
+  const render::Derived d = render::derive(s, 3);
+  ASSERT_FALSE(d.validation.valid);
+  const DrawList list = render::buildDrawList(s, d);
+  const std::vector<Polyline> red = redPolylines(list);
+  ASSERT_EQ(red.size(), 1u);
+  EXPECT_TRUE(red[0].closed);
+  EXPECT_EQ(red[0].points.size(), 4u);
+  EXPECT_EQ(red[0].points[0], glm::vec2(20, 20));
+}
+
+TEST(DrawList, CarsShownLimitsTheCars) {
+  scene::Scene s = squareScene(3);
+  s.settings = scene::Settings{};
+  s.settings->carsShown = 2;
+  const DrawList list = render::buildDrawList(s, render::derive(s, 3));
+  EXPECT_EQ(solidCars(list).size(), 2u);
+  EXPECT_EQ(paleCars(list).size(), 6u);  // three keyframes each of the two cars shown
+  std::size_t trajectories = 0;
+  for (const Polyline& p : list.polylines) trajectories += p.color.a > 0.3f && p.color.a < 0.6f;
+  EXPECT_EQ(trajectories, 2u);
+
+  s.settings->carsShown = 0;
+  EXPECT_TRUE(render::buildDrawList(s, render::derive(s, 3)).cars.empty());
+  s.settings.reset();  // absent: all cars
+  EXPECT_EQ(solidCars(render::buildDrawList(s, render::derive(s, 3))).size(), 3u);
+}
+
+TEST(DrawList, KeyframesArePaleCopiesOfTheirCar) {
+  scene::Scene s = squareScene(1);
+  s.cars[0].color = "#2f6fd8";
+  s.cars[0].size = glm::dvec2(6.0, 3.0);
+  const DrawList list = render::buildDrawList(s, render::derive(s, 3));
+  const std::vector<CarInstance> pale = paleCars(list);
+  ASSERT_EQ(pale.size(), 3u);
+  const std::vector<CarInstance> solid = solidCars(list);
+  ASSERT_EQ(solid.size(), 1u);
+  for (std::size_t k = 0; k < 3; ++k) {
+    const Keyframe& kf = s.cars[0].track.keyframes[k];
+    EXPECT_EQ(glm::dvec2(pale[k].position), kf.position);
+    EXPECT_NEAR(pale[k].headingRad, kf.headingDeg * std::numbers::pi / 180.0, 1e-6);
+    EXPECT_NEAR(pale[k].color.a, 0.35f, 1e-6f);
+    EXPECT_EQ(glm::vec3(pale[k].color), glm::vec3(solid[0].color));
+    EXPECT_EQ(pale[k].size, glm::vec2(6.0f, 3.0f));
+  }
+  EXPECT_NEAR(solid[0].color.r, 0x2f / 255.0f, 1e-6f);
+  EXPECT_NEAR(solid[0].color.g, 0x6f / 255.0f, 1e-6f);
+  EXPECT_NEAR(solid[0].color.b, 0xd8 / 255.0f, 1e-6f);
+
+  render::DrawOptions hidden;
+  hidden.showKeyframes = false;
+  EXPECT_TRUE(paleCars(render::buildDrawList(s, render::derive(s, 3), hidden)).empty());
+}
+
+TEST(DrawList, CarsArePosedAtTheTime) {
+  const scene::Scene s = squareScene(1);
+  const render::Derived d = render::derive(s, 3);
+  render::DrawOptions options;
+  for (std::size_t k = 0; k < 3; ++k) {
+    options.time = static_cast<double>(k);  // every segment lasts one second
+    const std::vector<CarInstance> solid = solidCars(render::buildDrawList(s, d, options));
+    ASSERT_EQ(solid.size(), 1u);
+    const Keyframe& kf = s.cars[0].track.keyframes[k];
+    EXPECT_EQ(glm::dvec2(solid[0].position), kf.position);
+    EXPECT_NEAR(std::remainder(solid[0].headingRad - kf.headingDeg * std::numbers::pi / 180.0,
+                               2 * std::numbers::pi),
+                0.0, 1e-6);
+  }
+  // Without precomputed timelines the same poses come out.
+  render::Derived bare = d;
+  bare.timelines.clear();
+  options.time = 0.4;
+  EXPECT_EQ(solidCars(render::buildDrawList(s, bare, options))[0].position,
+            solidCars(render::buildDrawList(s, d, options))[0].position);
+  // Default size: 3 % of the road's diagonal long, half that wide.
+  const float length = static_cast<float>(0.03 * std::sqrt(2.0) * 100.0);
+  EXPECT_NEAR(solidCars(render::buildDrawList(s, d))[0].size.x, length, 1e-4f);
+  EXPECT_NEAR(solidCars(render::buildDrawList(s, d))[0].size.y, 0.5f * length, 1e-4f);
+}
+
+TEST(DrawList, OffRoadFlagReachesTheCar) {
+  const scene::Scene s = squareScene(2);
+  render::DrawOptions options;
+  options.offRoad = {false, true};
+  const std::vector<CarInstance> solid =
+      solidCars(render::buildDrawList(s, render::derive(s, 3), options));
+  ASSERT_EQ(solid.size(), 2u);
+  EXPECT_FALSE(solid[0].offRoad);
+  EXPECT_TRUE(solid[1].offRoad);
+  for (const CarInstance& c : paleCars(render::buildDrawList(s, render::derive(s, 3), options)))
+    EXPECT_FALSE(c.offRoad);
+}
+
+TEST(DrawList, SelectedCarAndKeyframeAreMarked) {
+  const scene::Scene s = squareScene(2);
+  render::DrawOptions options;
+  const std::size_t plain = render::buildDrawList(s, render::derive(s, 3), options).markers.size();
+  options.selectedCar = 1;
+  options.selectedKeyframe = 2;
+  const DrawList list = render::buildDrawList(s, render::derive(s, 3), options);
+  // One marker per keyframe, plus the selected keyframe's ring and heading handle tip.
+  EXPECT_EQ(list.markers.size(), plain + 3 + 2);
+  const glm::vec2 selected(s.cars[1].track.keyframes[2].position);
+  EXPECT_TRUE(std::any_of(list.markers.begin(), list.markers.end(), [&](const Marker& m) {
+    return m.position == selected && m.shape == Marker::Shape::Ring && m.sizePx > 15.0f;
+  }));
+}
+
+TEST(DrawList, NeverThrows) {
+  const scene::Scene empty;
+  render::Derived d;
+  ASSERT_NO_THROW(d = render::derive(empty, 3));
+  DrawList list;
+  ASSERT_NO_THROW(list = render::buildDrawList(empty, d));
+  EXPECT_TRUE(list.triangles.empty());
+  EXPECT_TRUE(list.cars.empty());
+
+  // One keyframe: no track to drive, so no posed car; the keyframe itself is still shown.
+  scene::Scene one = squareScene(1);
+  one.cars[0].track.keyframes.resize(1);
+  ASSERT_NO_THROW(d = render::derive(one, 3));
+  ASSERT_NO_THROW(list = render::buildDrawList(one, d));
+  EXPECT_TRUE(solidCars(list).empty());
+  EXPECT_EQ(paleCars(list).size(), 1u);
+
+  // No keyframes, NaN coordinates, a bad level, a mismatched Derived: still nothing thrown.
+  scene::Scene bad = squareScene(2);
+  bad.cars[0].track.keyframes.clear();
+  bad.cars[1].track.keyframes[1].position.x = std::nan("");
+  bad.road.rings[0][2].y = std::numeric_limits<double>::infinity();
+  bad.road.rings.push_back({{1, 1}, {1, 1}});
+  ASSERT_NO_THROW(d = render::derive(bad, 9));
+  EXPECT_TRUE(d.triangulation.triangles.empty());
+  ASSERT_NO_THROW(list = render::buildDrawList(bad, d));
+  ASSERT_NO_THROW(list = render::buildDrawList(bad, render::Derived{}));
+  for (const Polyline& p : list.polylines)
+    for (const glm::vec2& q : p.points) EXPECT_TRUE(std::isfinite(q.x) && std::isfinite(q.y));
+}
+
+TEST(DrawList, VertexMarkersSkippedForHugeRoads) {
+  scene::Scene s;
+  geometry::Ring ring;
+  for (int i = 0; i < 20001; ++i) {
+    const double a = 2 * std::numbers::pi * i / 20001.0;
+    ring.push_back({std::cos(a), std::sin(a)});
+  }
+  s.road.rings = {ring};
+  EXPECT_TRUE(render::buildDrawList(s, render::Derived{}).markers.empty());
+  s.road.rings[0].resize(20000);
+  EXPECT_EQ(render::buildDrawList(s, render::Derived{}).markers.size(), 20000u);
+}
+
+TEST(Color, ParsesHexAndFallsBack) {
+  const Color fallback{0.1f, 0.2f, 0.3f, 1.0f};
+  EXPECT_EQ(render::parseColor("#ff0080", fallback), Color(1.0f, 0.0f, 128 / 255.0f, 1.0f));
+  EXPECT_EQ(render::parseColor("#F00", fallback), Color(1.0f, 0.0f, 0.0f, 1.0f));
+  EXPECT_EQ(render::parseColor("red", fallback), fallback);
+  EXPECT_EQ(render::parseColor("#12345g", fallback), fallback);
+  EXPECT_EQ(render::parseColor("", fallback), fallback);
+  EXPECT_NE(render::paletteColor(0), render::paletteColor(1));
+  EXPECT_EQ(render::paletteColor(0), render::paletteColor(6));
+}
+
+TEST(Camera, FitShowsTheBounds) {
+  const geometry::Bounds b{{-100, -60}, {100, 60}};
+  const render::Camera c = render::Camera::fit(b, 800, 600);
+  EXPECT_EQ(c.centre, glm::dvec2(0, 0));
+  for (const glm::dvec2 corner : {b.min, b.max, glm::dvec2(b.min.x, b.max.y)}) {
+    const glm::dvec2 px = c.toPixel(corner, 800, 600);
+    EXPECT_GE(px.x, 0.0);
+    EXPECT_LE(px.x, 800.0);
+    EXPECT_GE(px.y, 0.0);
+    EXPECT_LE(px.y, 600.0);
+  }
+  // The width is the tight side: 200 units over 800 px less 8 % margins.
+  EXPECT_NEAR(c.unitsPerPixel, 200.0 / (800.0 * 0.84), 1e-12);
+  // y up: a higher world point is a smaller pixel row.
+  EXPECT_LT(c.toPixel({0, 50}, 800, 600).y, c.toPixel({0, -50}, 800, 600).y);
+  EXPECT_EQ(c.toPixel({0, 0}, 800, 600), glm::dvec2(400, 300));
+
+  // Degenerate bounds still give a usable camera.
+  for (const geometry::Bounds& d : {geometry::Bounds{}, geometry::Bounds{{5, 5}, {5, 5}}}) {
+    const render::Camera e = render::Camera::fit(d, 100, 50);
+    EXPECT_GT(e.unitsPerPixel, 0.0);
+    EXPECT_TRUE(std::isfinite(e.unitsPerPixel));
+  }
+}
+
+TEST(Camera, PixelWorldRoundTrip) {
+  render::Camera c;
+  c.centre = {12.5, -3.25};
+  c.unitsPerPixel = 0.37;
+  for (const glm::dvec2 px : {glm::dvec2(0, 0), glm::dvec2(640, 480), glm::dvec2(17.5, 301.25)}) {
+    const glm::dvec2 back = c.toPixel(c.toWorld(px, 640, 480), 640, 480);
+    EXPECT_NEAR(back.x, px.x, 1e-9);
+    EXPECT_NEAR(back.y, px.y, 1e-9);
+  }
+  const glm::dvec2 w{100.0, -40.0};
+  const glm::dvec2 back = c.toWorld(c.toPixel(w, 640, 480), 640, 480);
+  EXPECT_NEAR(back.x, w.x, 1e-9);
+  EXPECT_NEAR(back.y, w.y, 1e-9);
+}
+
+TEST(SceneBounds, HoldsRoadAndKeyframes) {
+  scene::Scene s = squareScene(1);
+  s.cars[0].track.keyframes[1].position = {150, 50};
+  const geometry::Bounds b = render::sceneBounds(s);
+  EXPECT_GT(b.max.x, 150.0);
+  EXPECT_LE(b.min.x, 0.0);
+  EXPECT_TRUE(render::sceneBounds(scene::Scene{}).empty());
+}
+
+}  // namespace

@@ -1,0 +1,227 @@
+// Real GL through the EGL surfaceless context: what must be where in the picture.
+#include "roadloop/render/offscreen.hpp"
+
+#include "roadloop/anim/timeline.hpp"
+#include "roadloop/scene/io.hpp"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wconversion"
+#pragma GCC diagnostic ignored "-Wold-style-cast"
+#pragma GCC diagnostic ignored "-Wsign-conversion"
+#pragma GCC diagnostic ignored "-Wunused-function"
+#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
+#define STBI_ONLY_PNG
+#define STB_IMAGE_STATIC
+#define STB_IMAGE_IMPLEMENTATION
+#include <stb/stb_image.h>
+#pragma GCC diagnostic pop
+
+namespace {
+
+namespace render = roadloop::render;
+namespace scene = roadloop::scene;
+
+struct Rgb {
+  int r = 0, g = 0, b = 0;
+};
+
+Rgb pixel(const render::Image& image, glm::dvec2 at) {
+  const int x = static_cast<int>(std::floor(at.x)), y = static_cast<int>(std::floor(at.y));
+  EXPECT_TRUE(x >= 0 && y >= 0 && x < image.width && y < image.height) << x << "," << y;
+  const std::size_t i = (static_cast<std::size_t>(y) * static_cast<std::size_t>(image.width) +
+                         static_cast<std::size_t>(x)) *
+                        4;
+  return {image.rgba[i], image.rgba[i + 1], image.rgba[i + 2]};
+}
+
+bool near(Rgb a, Rgb b, int tolerance) {
+  return std::abs(a.r - b.r) <= tolerance && std::abs(a.g - b.g) <= tolerance &&
+         std::abs(a.b - b.b) <= tolerance;
+}
+
+std::string show(Rgb c) {
+  return "(" + std::to_string(c.r) + ", " + std::to_string(c.g) + ", " + std::to_string(c.b) + ")";
+}
+
+constexpr Rgb kBackground{0xee, 0xf3, 0xe6};
+constexpr Rgb kRoad{0x9a, 0x9a, 0x9a};
+
+/// The context, or a skip with the reason when this machine has no EGL surfaceless GL.
+std::unique_ptr<render::OffscreenContext> makeContext(int width, int height, std::string& why) {
+  try {
+    return std::make_unique<render::OffscreenContext>(width, height);
+  } catch (const std::runtime_error& e) {
+    why = e.what();
+    return nullptr;
+  }
+}
+
+#define ROADLOOP_CONTEXT(name, w, h)         \
+  std::string why_##name;                    \
+  auto name = makeContext(w, h, why_##name); \
+  if (!name) GTEST_SKIP() << "no offscreen GL: " << why_##name
+
+scene::Scene loadExample(const std::string& name) {
+  return scene::loadScene(std::string(ROADLOOP_SOURCE_DIR) + "/scenes/" + name);
+}
+
+/// Writes the picture next to the test binary for a person to look at.
+void keep(const render::Image& image, const std::string& name) {
+  const std::string png = render::encodePng(image);
+  if (FILE* f = std::fopen(name.c_str(), "wb")) {
+    std::fwrite(png.data(), 1, png.size(), f);
+    std::fclose(f);
+  }
+}
+
+TEST(Offscreen, OvalShowsRoadBackgroundAndCar) {
+  constexpr int kW = 400, kH = 300;
+  ROADLOOP_CONTEXT(context, kW, kH);
+  const scene::Scene s = loadExample("oval.json");
+  const render::Derived d = render::derive(s, scene::previewLevel(s));
+  const render::Camera camera = render::Camera::fit(render::sceneBounds(s), kW, kH);
+  const render::Image image = context->render(render::buildDrawList(s, d), camera);
+  keep(image, "offscreen_oval.png");
+  ASSERT_EQ(image.width, kW);
+  ASSERT_EQ(image.height, kH);
+  ASSERT_EQ(image.rgba.size(), static_cast<std::size_t>(kW * kH * 4));
+
+  EXPECT_TRUE(near(pixel(image, {kW / 2 + 0.5, kH / 2 + 0.5}), kRoad, 3))
+      << show(pixel(image, {kW / 2 + 0.5, kH / 2 + 0.5}));
+  EXPECT_TRUE(near(pixel(image, {1.5, 1.5}), kBackground, 2)) << show(pixel(image, {1.5, 1.5}));
+  EXPECT_TRUE(near(pixel(image, {kW - 1.5, kH - 1.5}), kBackground, 2));
+  // Car 0 ("#d03030") at time 0 is at its keyframe 0, (-50, -30): below and left of the centre.
+  const glm::dvec2 car = camera.toPixel(s.cars[0].track.keyframes[0].position, kW, kH);
+  EXPECT_GT(car.y, kH / 2.0);
+  EXPECT_TRUE(near(pixel(image, car), {0xd0, 0x30, 0x30}, 12)) << show(pixel(image, car));
+  EXPECT_EQ(image.rgba[3], 255);  // opaque
+}
+
+TEST(Offscreen, CarsMoveWithTime) {
+  constexpr int kW = 400, kH = 300;
+  ROADLOOP_CONTEXT(context, kW, kH);
+  const scene::Scene s = loadExample("oval.json");
+  const render::Derived d = render::derive(s, 3);
+  const render::Camera camera = render::Camera::fit(render::sceneBounds(s), kW, kH);
+  render::DrawOptions options;
+  options.time = 0.5;  // car 0 drives 100 units in 2 s: at (-25, -30)
+  options.showKeyframes = false;
+  options.showTrajectories = false;
+  const render::Image image = context->render(render::buildDrawList(s, d, options), camera);
+  const glm::dvec2 at = roadloop::anim::evaluateTrack(s.cars[0].track, 0.5).pose.position;
+  EXPECT_NEAR(at.x, -25.0, 1e-9);
+  EXPECT_TRUE(near(pixel(image, camera.toPixel(at, kW, kH)), {0xd0, 0x30, 0x30}, 12));
+  // Where it was at time 0 is plain road now.
+  const glm::dvec2 before = camera.toPixel(s.cars[0].track.keyframes[0].position, kW, kH);
+  EXPECT_TRUE(near(pixel(image, before), kRoad, 3)) << show(pixel(image, before));
+}
+
+TEST(Offscreen, FigureEightIsRedAtTheCrossing) {
+  constexpr int kW = 500, kH = 320;
+  ROADLOOP_CONTEXT(context, kW, kH);
+  const scene::Scene s = loadExample("figure_eight.json");
+  const render::Derived d = render::derive(s, 3);
+  ASSERT_EQ(d.validation.problems.size(), 1u);
+  const render::Camera camera = render::Camera::fit(render::sceneBounds(s), kW, kH);
+  const render::Image image = context->render(render::buildDrawList(s, d), camera);
+  keep(image, "offscreen_figure_eight.png");
+  const glm::dvec2 crossing = camera.toPixel(d.validation.problems[0].point, kW, kH);
+  const Rgb red{0xe0, 0x20, 0x1a};
+  EXPECT_TRUE(near(pixel(image, crossing), red, 16)) << show(pixel(image, crossing));
+  // The ring round it: red 8 px above the point, clear of the crossing edges.
+  EXPECT_TRUE(near(pixel(image, crossing + glm::dvec2(0, -8)), red, 40))
+      << show(pixel(image, crossing + glm::dvec2(0, -8)));
+  // Both lobes are filled.
+  const glm::dvec2 left = camera.toPixel({-60, 0}, kW, kH), right = camera.toPixel({60, 0}, kW, kH);
+  EXPECT_TRUE(near(pixel(image, left), kRoad, 3)) << show(pixel(image, left));
+  EXPECT_TRUE(near(pixel(image, right), kRoad, 3)) << show(pixel(image, right));
+}
+
+TEST(Offscreen, RingRoadHoleShowsBackground) {
+  constexpr int kW = 320, kH = 240;
+  ROADLOOP_CONTEXT(context, kW, kH);
+  const scene::Scene s = loadExample("ring_road.json");
+  const render::Camera camera = render::Camera::fit(render::sceneBounds(s), kW, kH);
+  const render::Image image =
+      context->render(render::buildDrawList(s, render::derive(s, 3)), camera);
+  EXPECT_TRUE(near(pixel(image, {kW / 2 + 0.5, kH / 2 + 0.5}), kBackground, 2));
+}
+
+TEST(Offscreen, ManyCarsAndRepeatableFrames) {
+  constexpr int kW = 1024, kH = 1024;
+  ROADLOOP_CONTEXT(context, kW, kH);
+  render::DrawList list;
+  for (int i = 0; i < 10000; ++i) {
+    render::CarInstance car;
+    car.position = {static_cast<float>(i % 100), static_cast<float>(i / 100)};
+    car.headingRad = 0.01f * static_cast<float>(i);
+    car.size = {0.8f, 0.4f};
+    car.color = {0.2f, 0.4f, 0.9f, 1.0f};
+    car.offRoad = i >= 5000 && i % 7 == 0;
+    list.cars.push_back(car);
+  }
+  const render::Camera camera = render::Camera::fit({{0, 0}, {99, 99}}, kW, kH);
+  const auto start = std::chrono::steady_clock::now();
+  const render::Image a = context->render(list, camera);
+  const render::Image b = context->render(list, camera);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_EQ(a.rgba, b.rgba);
+  EXPECT_LT(seconds, 10.0);
+  // A car's centre has the car's colour.
+  const glm::dvec2 at = camera.toPixel({1, 0}, kW, kH);
+  EXPECT_TRUE(near(pixel(a, at), {51, 102, 230}, 30)) << show(pixel(a, at));
+  keep(a, "offscreen_many_cars.png");
+}
+
+TEST(Offscreen, TwoContextsLiveTogether) {
+  ROADLOOP_CONTEXT(first, 64, 48);
+  std::string why;
+  {
+    auto second = makeContext(32, 32, why);
+    ASSERT_TRUE(second) << why;
+    EXPECT_EQ(second->render(render::DrawList{}, render::Camera{}).width, 32);
+  }
+  const render::Image image = first->render(render::DrawList{}, render::Camera{});
+  EXPECT_EQ(image.width, 64);
+  EXPECT_TRUE(near(pixel(image, {3, 3}), kBackground, 2));
+}
+
+TEST(Offscreen, BadSizeThrows) {
+  EXPECT_THROW(render::OffscreenContext(0, 10), std::runtime_error);
+  EXPECT_THROW(render::OffscreenContext(10, -1), std::runtime_error);
+}
+
+TEST(Png, RoundTripsThePixels) {
+  render::Image image;
+  image.width = 5;
+  image.height = 3;
+  for (int i = 0; i < 15; ++i)
+    for (int c = 0; c < 4; ++c) image.rgba.push_back(static_cast<std::uint8_t>(i * 16 + c * 3));
+  const std::string png = render::encodePng(image);
+  ASSERT_GT(png.size(), 8u);
+  EXPECT_EQ(png.substr(1, 3), "PNG");
+  int w = 0, h = 0, channels = 0;
+  unsigned char* decoded =
+      stbi_load_from_memory(reinterpret_cast<const unsigned char*>(png.data()),
+                            static_cast<int>(png.size()), &w, &h, &channels, 4);
+  ASSERT_NE(decoded, nullptr);
+  EXPECT_EQ(w, 5);
+  EXPECT_EQ(h, 3);
+  EXPECT_TRUE(std::equal(image.rgba.begin(), image.rgba.end(), decoded));
+  stbi_image_free(decoded);
+
+  image.rgba.pop_back();
+  EXPECT_THROW(render::encodePng(image), std::runtime_error);
+}
+
+}  // namespace

@@ -1,0 +1,407 @@
+// The viewer's document: every edit command, its refusals, undo/redo (one step per command or
+// gesture), dirty tracking against the file, reload and reset.
+
+#include "roadloop/scene/document.hpp"
+
+#include "roadloop/anim/timeline.hpp"
+#include "roadloop/scene/io.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <string>
+
+namespace roadloop::scene {
+namespace {
+
+using anim::Mode;
+
+Scene square() {
+  Scene s;
+  s.road.rings.push_back({{0, 0}, {10, 0}, {10, 10}, {0, 10}});
+  Car car;
+  car.color = "#d03030";
+  for (int i = 0; i < 3; ++i) {
+    anim::Keyframe k;
+    k.position = {2.0 + 3.0 * i, 2.0 + i};
+    k.headingDeg = 30.0 * i;
+    k.speed = 1.0 + i;
+    k.mode = Mode::Linear;
+    k.duration = 1.0 + i;
+    car.track.keyframes.push_back(k);
+  }
+  s.cars.push_back(car);
+  return s;
+}
+
+std::string ovalPath() {
+  return std::string(ROADLOOP_SOURCE_DIR) + "/scenes/oval.json";
+}
+
+class DocumentFile : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("roadloop-document-test-" +
+            std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "-" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+  std::filesystem::path dir_;
+};
+
+TEST(Document, StartsCleanWithoutHistory) {
+  Document doc(square());
+  EXPECT_FALSE(doc.dirty());
+  EXPECT_FALSE(doc.canUndo());
+  EXPECT_FALSE(doc.canRedo());
+  EXPECT_EQ(doc.scene(), square());
+  EXPECT_EQ(doc.asLoaded(), square());
+}
+
+TEST(Document, MoveVertexUndoRedo) {
+  Document doc(square());
+  const auto r0 = doc.revision();
+  ASSERT_TRUE(doc.moveVertex(0, 1, {12, -1}));
+  EXPECT_EQ(doc.scene().road.rings[0][1], glm::dvec2(12, -1));
+  EXPECT_GT(doc.revision(), r0);
+  EXPECT_TRUE(doc.dirty());
+  ASSERT_TRUE(doc.undo());
+  EXPECT_EQ(doc.scene(), square());
+  EXPECT_FALSE(doc.dirty());
+  ASSERT_TRUE(doc.redo());
+  EXPECT_EQ(doc.scene().road.rings[0][1], glm::dvec2(12, -1));
+  EXPECT_TRUE(doc.dirty());
+  EXPECT_FALSE(doc.redo());
+}
+
+TEST(Document, RefusedEditsChangeNothing) {
+  Document doc(square());
+  const auto r0 = doc.revision();
+  EXPECT_FALSE(doc.moveVertex(1, 0, {1, 1}));
+  EXPECT_FALSE(doc.moveVertex(0, 4, {1, 1}));
+  EXPECT_FALSE(doc.moveVertex(0, 0, {0, 0}));  // same place
+  EXPECT_FALSE(doc.moveVertex(0, 0, {NAN, 0}));
+  EXPECT_FALSE(doc.insertVertex(0, 4, {1, 1}));
+  EXPECT_FALSE(doc.moveKeyframe(1, 0, {1, 1}));
+  EXPECT_FALSE(doc.moveKeyframe(0, 3, {1, 1}));
+  EXPECT_FALSE(doc.setSpeed(0, 0, -1.0));
+  EXPECT_FALSE(doc.setDuration(0, 0, 0.0));
+  EXPECT_FALSE(doc.setHeading(0, 0, INFINITY));
+  EXPECT_FALSE(doc.setCarsShown(0));
+  EXPECT_FALSE(doc.setCarsShown(7));
+  EXPECT_FALSE(doc.setKeyframeCount(2));
+  EXPECT_FALSE(doc.setKeyframeCount(7));
+  EXPECT_FALSE(doc.setKeyframeCount(3));  // already 3
+  EXPECT_FALSE(doc.setPreviewLevel(7));
+  EXPECT_FALSE(doc.setMode(0, 0, Mode::Linear));  // already linear
+  EXPECT_EQ(doc.revision(), r0);
+  EXPECT_FALSE(doc.canUndo());
+  EXPECT_FALSE(doc.dirty());
+}
+
+TEST(Document, InsertVertexGoesAfterTheEdgeStart) {
+  Document doc(square());
+  ASSERT_TRUE(doc.insertVertex(0, 3, {0, 5}));  // the closing edge, vertex 3 -> vertex 0
+  ASSERT_EQ(doc.scene().road.rings[0].size(), 5u);
+  EXPECT_EQ(doc.scene().road.rings[0][4], glm::dvec2(0, 5));
+  ASSERT_TRUE(doc.insertVertex(0, 0, {5, 0}));
+  EXPECT_EQ(doc.scene().road.rings[0][1], glm::dvec2(5, 0));
+  EXPECT_EQ(doc.scene().road.rings[0].size(), 6u);
+  ASSERT_TRUE(doc.undo());
+  ASSERT_TRUE(doc.undo());
+  EXPECT_EQ(doc.scene(), square());
+}
+
+TEST(Document, DeleteVertexKeepsThree) {
+  Document doc(square());
+  ASSERT_TRUE(doc.deleteVertex(0, 2));
+  EXPECT_EQ(doc.scene().road.rings[0], (geometry::Ring{{0, 0}, {10, 0}, {0, 10}}));
+  EXPECT_FALSE(doc.deleteVertex(0, 0));
+  EXPECT_EQ(doc.scene().road.rings[0].size(), 3u);
+  ASSERT_TRUE(doc.undo());
+  EXPECT_EQ(doc.scene(), square());
+}
+
+TEST(Document, HolesAreEditedLikeTheLoop) {
+  Scene s = square();
+  s.road.rings.push_back({{4, 4}, {4, 6}, {6, 6}, {6, 4}});
+  Document doc(s);
+  ASSERT_TRUE(doc.moveVertex(1, 0, {3, 3}));
+  ASSERT_TRUE(doc.insertVertex(1, 1, {5, 7}));
+  ASSERT_TRUE(doc.deleteVertex(1, 3));
+  EXPECT_EQ(doc.scene().road.rings[1], (geometry::Ring{{3, 3}, {4, 6}, {5, 7}, {6, 4}}));
+  EXPECT_EQ(doc.scene().road.rings[0], s.road.rings[0]);
+}
+
+TEST(Document, KeyframeFields) {
+  Document doc(square());
+  ASSERT_TRUE(doc.moveKeyframe(0, 1, {7, 7}));
+  ASSERT_TRUE(doc.setHeading(0, 1, 400.0));
+  ASSERT_TRUE(doc.setSpeed(0, 1, 0.0));
+  ASSERT_TRUE(doc.setDuration(0, 1, 0.25));
+  const anim::Keyframe& k = doc.scene().cars[0].track.keyframes[1];
+  EXPECT_EQ(k.position, glm::dvec2(7, 7));
+  EXPECT_EQ(k.headingDeg, 400.0);
+  EXPECT_EQ(k.speed, 0.0);
+  EXPECT_EQ(k.duration, 0.25);
+  for (int i = 0; i < 4; ++i) ASSERT_TRUE(doc.undo());
+  EXPECT_EQ(doc.scene(), square());
+  EXPECT_FALSE(doc.undo());
+}
+
+TEST(Document, SetModeOneKeyframeOneCarOrAll) {
+  Scene s = square();
+  s.cars.push_back(s.cars[0]);
+  Document doc(s);
+  ASSERT_TRUE(doc.setMode(0, 1, Mode::Bezier));
+  EXPECT_EQ(doc.scene().cars[0].track.keyframes[1].mode, Mode::Bezier);
+  EXPECT_EQ(doc.scene().cars[0].track.keyframes[0].mode, Mode::Linear);
+  EXPECT_EQ(doc.scene().cars[1].track.keyframes[1].mode, Mode::Linear);
+  ASSERT_TRUE(doc.setMode(1, -1, Mode::Circular));
+  for (const auto& k : doc.scene().cars[1].track.keyframes) EXPECT_EQ(k.mode, Mode::Circular);
+  ASSERT_TRUE(doc.setMode(-1, -1, Mode::Bezier));
+  for (const auto& car : doc.scene().cars) {
+    for (const auto& k : car.track.keyframes) EXPECT_EQ(k.mode, Mode::Bezier);
+  }
+  EXPECT_FALSE(doc.setMode(-1, -1, Mode::Bezier));
+  ASSERT_TRUE(doc.undo());
+  ASSERT_TRUE(doc.undo());
+  ASSERT_TRUE(doc.undo());
+  EXPECT_EQ(doc.scene(), s);
+}
+
+TEST(Document, SetCarsShownWritesTheSettingAndAddsCars) {
+  Document doc(square());
+  ASSERT_TRUE(doc.setCarsShown(1));
+  ASSERT_TRUE(doc.scene().settings.has_value());
+  EXPECT_EQ(doc.scene().settings->carsShown, 1);
+  EXPECT_EQ(doc.scene().cars.size(), 1u);
+  EXPECT_FALSE(doc.setCarsShown(1));
+  ASSERT_TRUE(doc.setCarsShown(4));
+  EXPECT_EQ(doc.scene().settings->carsShown, 4);
+  ASSERT_EQ(doc.scene().cars.size(), 4u);
+  EXPECT_EQ(carsShown(doc.scene()), 4u);
+  // The copies drive the same closed path, started one keyframe later, in distinct colours.
+  const auto& original = doc.scene().cars[0].track.keyframes;
+  const auto& copy = doc.scene().cars[1].track.keyframes;
+  ASSERT_EQ(copy.size(), original.size());
+  EXPECT_EQ(copy[0], original[1]);
+  EXPECT_EQ(copy[2], original[0]);
+  for (std::size_t i = 0; i < 4; ++i) {
+    for (std::size_t j = i + 1; j < 4; ++j) {
+      EXPECT_NE(doc.scene().cars[i].color, doc.scene().cars[j].color);
+    }
+  }
+  // Fewer again keeps the cars in the file, only shows fewer.
+  ASSERT_TRUE(doc.setCarsShown(2));
+  EXPECT_EQ(doc.scene().cars.size(), 4u);
+  EXPECT_EQ(carsShown(doc.scene()), 2u);
+  ASSERT_TRUE(doc.undo());
+  ASSERT_TRUE(doc.undo());
+  ASSERT_TRUE(doc.undo());
+  EXPECT_EQ(doc.scene(), square());
+}
+
+TEST(Document, SetCarsShownWithoutCarsDrivesRoundTheLoop) {
+  Scene s = square();
+  s.cars.clear();
+  Document doc(s);
+  ASSERT_TRUE(doc.setCarsShown(2));
+  ASSERT_EQ(doc.scene().cars.size(), 2u);
+  for (const auto& k : doc.scene().cars[0].track.keyframes) {
+    EXPECT_GT(k.position.x, 0.0);
+    EXPECT_LT(k.position.x, 10.0);
+    EXPECT_GT(k.position.y, 0.0);
+    EXPECT_LT(k.position.y, 10.0);
+    EXPECT_GT(k.speed, 0.0);
+  }
+}
+
+TEST(Document, KeyframeCountGrowsAlongThePathAndKeepsThePeriod) {
+  Document doc(Document::load(ovalPath()).scene());
+  const Scene before = doc.scene();
+  ASSERT_TRUE(doc.setKeyframeCount(6));
+  for (std::size_t c = 0; c < before.cars.size(); ++c) {
+    const Car& old = before.cars[c];
+    const Car& car = doc.scene().cars[c];
+    const std::size_t had = old.track.keyframes.size();
+    ASSERT_EQ(car.track.keyframes.size(), 6u);
+    // The first keyframes stay (but the split one's duration), the period stays.
+    for (std::size_t i = 0; i + 1 < had; ++i)
+      EXPECT_EQ(car.track.keyframes[i], old.track.keyframes[i]);
+    const anim::Timeline oldTimeline(old.track);
+    const anim::Timeline newTimeline(car.track);
+    EXPECT_NEAR(newTimeline.period(), oldTimeline.period(), 1e-9 * oldTimeline.period());
+    if (old.track.closed) {
+      // New keyframes are on the old path at their start times.
+      for (std::size_t i = had; i < 6; ++i) {
+        const double t = newTimeline.segmentStart(i);
+        const glm::dvec2 p = oldTimeline.at(t).pose.position;
+        EXPECT_NEAR(car.track.keyframes[i].position.x, p.x, 1e-9 * (1 + std::abs(p.x)));
+        EXPECT_NEAR(car.track.keyframes[i].position.y, p.y, 1e-9 * (1 + std::abs(p.y)));
+        EXPECT_EQ(car.track.keyframes[i].mode, old.track.keyframes[had - 1].mode);
+        EXPECT_GE(car.track.keyframes[i].speed, 0.0);
+      }
+    }
+  }
+  ASSERT_TRUE(doc.setKeyframeCount(4));
+  for (std::size_t c = 0; c < before.cars.size(); ++c) {
+    ASSERT_EQ(doc.scene().cars[c].track.keyframes.size(), 4u);
+  }
+  ASSERT_TRUE(doc.undo());
+  ASSERT_TRUE(doc.undo());
+  EXPECT_EQ(doc.scene(), before);
+}
+
+TEST(Document, KeyframeCountOfAnOpenCarSplitsTheLastSegment) {
+  Scene s = square();
+  s.cars[0].track.closed = false;
+  Document doc(s);
+  ASSERT_TRUE(doc.setKeyframeCount(5));
+  const auto& keys = doc.scene().cars[0].track.keyframes;
+  ASSERT_EQ(keys.size(), 5u);
+  EXPECT_EQ(keys.front(), s.cars[0].track.keyframes.front());
+  EXPECT_EQ(keys.back(), s.cars[0].track.keyframes.back());
+  // Linear segment from (5, 3) to (8, 4) split in three: on the line, facing along it.
+  EXPECT_NEAR(keys[2].position.x, 6.0, 1e-12);
+  EXPECT_NEAR(keys[2].position.y, 3.0 + 1.0 / 3.0, 1e-12);
+  EXPECT_NEAR(keys[2].headingDeg, std::atan2(1.0, 3.0) * 180.0 / M_PI, 1e-6);
+  EXPECT_NEAR(keys[1].duration + keys[2].duration + keys[3].duration, 2.0, 1e-12);
+  EXPECT_NEAR(keys[2].speed, 2.0, 1e-12);  // the mean of 1, 2, 3
+}
+
+TEST(Document, KeyframeExtraFollowsTheKeyframes) {
+  Scene s = square();
+  s.cars[0].keyframeExtra = {Extra::object(), Extra::object(), Extra::object()};
+  s.cars[0].keyframeExtra[2]["note"] = "x";
+  Document doc(s);
+  ASSERT_TRUE(doc.setKeyframeCount(5));
+  EXPECT_EQ(doc.scene().cars[0].keyframeExtra.size(), 5u);
+  EXPECT_EQ(doc.scene().cars[0].keyframeExtra[2]["note"], "x");
+  ASSERT_TRUE(doc.setKeyframeCount(3));
+  EXPECT_EQ(doc.scene().cars[0].keyframeExtra.size(), 3u);
+}
+
+TEST(Document, SetPreviewLevel) {
+  Document doc(square());
+  ASSERT_TRUE(doc.setPreviewLevel(0));
+  EXPECT_EQ(previewLevel(doc.scene()), 0);
+  EXPECT_FALSE(doc.setPreviewLevel(0));
+  ASSERT_TRUE(doc.setPreviewLevel(6));
+  EXPECT_EQ(previewLevel(doc.scene()), 6);
+  ASSERT_TRUE(doc.undo());
+  EXPECT_EQ(previewLevel(doc.scene()), 0);
+}
+
+TEST(Document, GestureIsOneUndoStep) {
+  Document doc(square());
+  doc.beginGesture();
+  EXPECT_TRUE(doc.inGesture());
+  for (int i = 1; i <= 10; ++i) ASSERT_TRUE(doc.moveVertex(0, 2, {10.0 + i, 10.0 + i}));
+  ASSERT_TRUE(doc.deleteVertex(0, 0));
+  doc.endGesture();
+  EXPECT_FALSE(doc.inGesture());
+  EXPECT_EQ(doc.scene().road.rings[0].size(), 3u);
+  ASSERT_TRUE(doc.undo());
+  EXPECT_EQ(doc.scene(), square());
+  EXPECT_FALSE(doc.canUndo());
+  ASSERT_TRUE(doc.redo());
+  EXPECT_EQ(doc.scene().road.rings[0][1], glm::dvec2(20, 20));
+}
+
+TEST(Document, GestureBackToTheStartLeavesNoStep) {
+  Document doc(square());
+  doc.beginGesture();
+  ASSERT_TRUE(doc.moveVertex(0, 2, {11, 11}));
+  ASSERT_TRUE(doc.moveVertex(0, 2, {10, 10}));
+  doc.endGesture();
+  EXPECT_FALSE(doc.canUndo());
+  EXPECT_FALSE(doc.dirty());
+  doc.beginGesture();
+  doc.endGesture();
+  EXPECT_FALSE(doc.canUndo());
+}
+
+TEST(Document, NewEditDropsRedo) {
+  Document doc(square());
+  ASSERT_TRUE(doc.moveVertex(0, 0, {1, 1}));
+  ASSERT_TRUE(doc.undo());
+  EXPECT_TRUE(doc.canRedo());
+  ASSERT_TRUE(doc.moveVertex(0, 0, {2, 2}));
+  EXPECT_FALSE(doc.canRedo());
+}
+
+TEST(Document, UndoHistoryIsBounded) {
+  Document doc(square());
+  for (std::size_t i = 0; i < Document::kMaxUndoSteps + 20; ++i) {
+    ASSERT_TRUE(doc.moveVertex(0, 0, {0.0, -1.0 - static_cast<double>(i)}));
+  }
+  std::size_t steps = 0;
+  while (doc.undo()) ++steps;
+  EXPECT_EQ(steps, Document::kMaxUndoSteps);
+}
+
+TEST_F(DocumentFile, SaveReloadAndReset) {
+  const std::string path = (dir_ / "oval.json").string();
+  std::filesystem::copy_file(ovalPath(), path);
+  Document doc = Document::load(path);
+  EXPECT_EQ(doc.path(), path);
+  const Scene loaded = doc.scene();
+  ASSERT_TRUE(doc.setKeyframeCount(4));
+  ASSERT_TRUE(doc.setCarsShown(2));
+  ASSERT_TRUE(doc.setMode(-1, -1, Mode::Circular));
+  EXPECT_TRUE(doc.dirty());
+  doc.save();
+  EXPECT_FALSE(doc.dirty());
+  const Scene saved = loadScene(path);
+  EXPECT_EQ(saved, doc.scene());
+  EXPECT_EQ(saved.settings->carsShown, 2);
+  for (const auto& car : saved.cars) {
+    ASSERT_EQ(car.track.keyframes.size(), 4u);
+    for (const auto& k : car.track.keyframes) EXPECT_EQ(k.mode, Mode::Circular);
+  }
+  // h returns to the scene as loaded, and that is dirty now (the file holds the saved one).
+  ASSERT_TRUE(doc.resetToLoaded());
+  EXPECT_EQ(doc.scene(), loaded);
+  EXPECT_TRUE(doc.dirty());
+  EXPECT_FALSE(doc.resetToLoaded());
+  // l reads the file back: the saved scene, clean, and it is the new "as loaded".
+  doc.reload();
+  EXPECT_EQ(doc.scene(), saved);
+  EXPECT_EQ(doc.asLoaded(), saved);
+  EXPECT_FALSE(doc.dirty());
+  // Both were undoable steps.
+  ASSERT_TRUE(doc.undo());
+  EXPECT_EQ(doc.scene(), loaded);
+}
+
+TEST_F(DocumentFile, ResetToLoadedWithoutSavingIsClean) {
+  const std::string path = (dir_ / "oval.json").string();
+  std::filesystem::copy_file(ovalPath(), path);
+  Document doc = Document::load(path);
+  ASSERT_TRUE(doc.moveVertex(0, 0, {101, 1}));
+  EXPECT_TRUE(doc.dirty());
+  ASSERT_TRUE(doc.resetToLoaded());
+  EXPECT_FALSE(doc.dirty());
+}
+
+TEST_F(DocumentFile, FailedSaveAndLoadKeepTheDocument) {
+  const std::string path = (dir_ / "missing" / "oval.json").string();
+  Document doc(square(), path);
+  ASSERT_TRUE(doc.moveVertex(0, 0, {1, 1}));
+  EXPECT_THROW(doc.save(), FileError);
+  EXPECT_TRUE(doc.dirty());
+  const Scene now = doc.scene();
+  EXPECT_THROW(doc.reload(), FileError);
+  EXPECT_EQ(doc.scene(), now);
+  EXPECT_TRUE(doc.dirty());
+  Document none(square());
+  EXPECT_THROW(none.save(), std::logic_error);
+}
+
+}  // namespace
+}  // namespace roadloop::scene

@@ -1,0 +1,262 @@
+// The viewer without a window: every key of SPEC section 6 and the mouse edits, as the App
+// turns them into document commands (the window test checks the same through X).
+
+#include "app.hpp"
+
+#include "roadloop/scene/io.hpp"
+
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+#include <glm/geometric.hpp>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <set>
+#include <string>
+
+namespace roadloop::viewer {
+namespace {
+
+class AppTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("roadloop-app-test-" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+    path_ = (dir_ / "oval.json").string();
+    std::filesystem::copy_file(std::string(ROADLOOP_SOURCE_DIR) + "/scenes/oval.json", path_);
+    app_.open(path_);
+    app_.view.width = 900;
+    app_.view.height = 680;
+    app_.windowWidthPx = 900;
+    app_.windowHeightPx = 680;
+    app_.fitView();
+    app_.updateDerived();
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+
+  void key(int k, int mods = 0) { app_.onKey(k, mods, false, false); }
+  glm::dvec2 pixel(glm::dvec2 world) const { return app_.view.toPixel(world); }
+  void press(glm::dvec2 at) {
+    app_.onCursor(at);
+    app_.onMouseButton(GLFW_MOUSE_BUTTON_LEFT, true, 0, false);
+  }
+  void release() { app_.onMouseButton(GLFW_MOUSE_BUTTON_LEFT, false, 0, false); }
+  void drag(glm::dvec2 from, glm::dvec2 to) {
+    press(from);
+    for (int i = 1; i <= 4; ++i) app_.onCursor(from + (to - from) * (i / 4.0));
+    release();
+  }
+  const scene::Scene& scene() const { return app_.doc.scene(); }
+  std::set<anim::Mode> modes() const {
+    std::set<anim::Mode> m;
+    for (const auto& car : scene().cars) {
+      for (const auto& k : car.track.keyframes) m.insert(k.mode);
+    }
+    return m;
+  }
+
+  std::filesystem::path dir_;
+  std::string path_;
+  App app_;
+};
+
+TEST_F(AppTest, ModeKeysSetEveryKeyframeOrTheSelectedOne) {
+  key(GLFW_KEY_1);
+  EXPECT_EQ(modes(), std::set<anim::Mode>{anim::Mode::Bezier});
+  key(GLFW_KEY_2);
+  EXPECT_EQ(modes(), std::set<anim::Mode>{anim::Mode::Circular});
+  key(GLFW_KEY_0);
+  EXPECT_EQ(modes(), std::set<anim::Mode>{anim::Mode::Linear});
+  app_.selectedCar = 1;
+  app_.selectedKeyframe = 2;
+  key(GLFW_KEY_2);
+  EXPECT_EQ(scene().cars[1].track.keyframes[2].mode, anim::Mode::Circular);
+  EXPECT_EQ(scene().cars[1].track.keyframes[1].mode, anim::Mode::Linear);
+  EXPECT_EQ(scene().cars[0].track.keyframes[2].mode, anim::Mode::Linear);
+  key(GLFW_KEY_ESCAPE);
+  EXPECT_EQ(app_.selectedCar, -1);
+}
+
+TEST_F(AppTest, ShiftDigitsShowCarsAndDigitsSetKeyframes) {
+  key(GLFW_KEY_1, GLFW_MOD_SHIFT);
+  EXPECT_EQ(scene::carsShown(scene()), 1u);
+  key(GLFW_KEY_6, GLFW_MOD_SHIFT);
+  EXPECT_EQ(scene::carsShown(scene()), 6u);
+  EXPECT_EQ(scene().settings->carsShown, 6);
+  for (int n = 3; n <= 6; ++n) {
+    key(GLFW_KEY_0 + n);
+    for (const auto& car : scene().cars) EXPECT_EQ(car.track.keyframes.size(), std::size_t(n));
+  }
+  key(GLFW_KEY_KP_4);
+  for (const auto& car : scene().cars) EXPECT_EQ(car.track.keyframes.size(), 4u);
+}
+
+TEST_F(AppTest, ToggleKeys) {
+  EXPECT_FALSE(app_.roadEditor);
+  key(GLFW_KEY_R);
+  EXPECT_TRUE(app_.roadEditor);
+  key(GLFW_KEY_SPACE);
+  EXPECT_TRUE(app_.playing);
+  app_.advance(0.5);
+  EXPECT_DOUBLE_EQ(app_.time, 0.5);
+  key(GLFW_KEY_SPACE);
+  EXPECT_FALSE(app_.playing);
+  key(GLFW_KEY_P);
+  EXPECT_FALSE(app_.showPreview);
+  key(GLFW_KEY_C);
+  EXPECT_TRUE(app_.showComparison);
+  EXPECT_TRUE(app_.showPreview);
+  app_.updateDerived();
+  ASSERT_TRUE(app_.comparison.has_value());
+  EXPECT_GT(app_.comparison->hausdorff, 0.0);
+  key(GLFW_KEY_F1);
+  EXPECT_TRUE(app_.showHelp);
+  key(GLFW_KEY_SLASH, GLFW_MOD_SHIFT);
+  EXPECT_FALSE(app_.showHelp);
+  const int level = scene::previewLevel(scene());
+  key(GLFW_KEY_RIGHT_BRACKET);
+  EXPECT_EQ(scene::previewLevel(scene()), level + 1);
+  key(GLFW_KEY_LEFT_BRACKET);
+  EXPECT_EQ(scene::previewLevel(scene()), level);
+}
+
+TEST_F(AppTest, KeysAreIgnoredWhileTheUiHasTheKeyboard) {
+  app_.onKey(GLFW_KEY_1, 0, false, true);
+  app_.onKey(GLFW_KEY_R, 0, false, true);
+  EXPECT_FALSE(app_.doc.dirty());
+  EXPECT_FALSE(app_.roadEditor);
+}
+
+TEST_F(AppTest, SaveLoadResetUndoRedo) {
+  const scene::Scene loaded = scene();
+  key(GLFW_KEY_5);
+  key(GLFW_KEY_S);
+  EXPECT_FALSE(app_.doc.dirty());
+  EXPECT_EQ(scene::loadScene(path_), scene());
+  key(GLFW_KEY_H);
+  EXPECT_EQ(scene(), loaded);
+  key(GLFW_KEY_L);
+  EXPECT_EQ(scene().cars[0].track.keyframes.size(), 5u);
+  key(GLFW_KEY_Z, GLFW_MOD_CONTROL);
+  EXPECT_EQ(scene(), loaded);
+  key(GLFW_KEY_Z, GLFW_MOD_CONTROL | GLFW_MOD_SHIFT);
+  EXPECT_EQ(scene().cars[0].track.keyframes.size(), 5u);
+  key(GLFW_KEY_Z, GLFW_MOD_CONTROL);
+  key(GLFW_KEY_Y, GLFW_MOD_CONTROL);
+  EXPECT_EQ(scene().cars[0].track.keyframes.size(), 5u);
+}
+
+TEST_F(AppTest, QuittingWithUnsavedChangesAsks) {
+  app_.requestQuit();
+  EXPECT_TRUE(app_.quit);  // nothing to save
+  app_.quit = false;
+  key(GLFW_KEY_4);
+  key(GLFW_KEY_Q, GLFW_MOD_CONTROL);
+  EXPECT_TRUE(app_.askingToQuit);
+  EXPECT_FALSE(app_.quit);
+  key(GLFW_KEY_ESCAPE);
+  EXPECT_FALSE(app_.askingToQuit);
+  EXPECT_FALSE(app_.quit);
+  key(GLFW_KEY_Q, GLFW_MOD_CONTROL);
+  key(GLFW_KEY_D);
+  EXPECT_TRUE(app_.quit);
+  EXPECT_NE(scene::loadScene(path_), scene());  // discarded
+  app_.quit = false;
+  key(GLFW_KEY_Q, GLFW_MOD_CONTROL);
+  key(GLFW_KEY_S);
+  EXPECT_TRUE(app_.quit);
+  EXPECT_EQ(scene::loadScene(path_), scene());  // saved
+}
+
+TEST_F(AppTest, RoadEditorDragsInsertsAndDeletes) {
+  const geometry::Ring loop = scene().road.rings[0];
+  // Locked: dragging a vertex pans instead.
+  drag(pixel(loop[0]), pixel(loop[0]) + glm::dvec2(20, 0));
+  EXPECT_EQ(scene().road.rings[0], loop);
+  app_.fitView();
+  key(GLFW_KEY_R);
+  const glm::dvec2 target = pixel(loop[0]) + glm::dvec2(30, -10);
+  drag(pixel(loop[0]), target);
+  EXPECT_NEAR(glm::distance(scene().road.rings[0][0], app_.view.toWorld(target)), 0.0, 1e-9);
+  EXPECT_EQ(scene().road.rings[0].size(), loop.size());
+  key(GLFW_KEY_Z, GLFW_MOD_CONTROL);  // the whole drag is one step
+  EXPECT_EQ(scene().road.rings[0], loop);
+  // Click the middle of edge 5: a vertex there, after vertex 5.
+  const glm::dvec2 middle = 0.5 * (loop[5] + loop[6]);
+  press(pixel(middle));
+  release();
+  ASSERT_EQ(scene().road.rings[0].size(), loop.size() + 1);
+  EXPECT_NEAR(glm::distance(scene().road.rings[0][6], middle), 0.0, 1e-6);
+  // Off the window: deleted.
+  drag(pixel(loop[20]), glm::dvec2(-40, 300));
+  EXPECT_EQ(scene().road.rings[0].size(), loop.size());
+  for (const glm::dvec2& p : scene().road.rings[0]) EXPECT_NE(p, loop[20]);
+  key(GLFW_KEY_Z, GLFW_MOD_CONTROL);
+  EXPECT_EQ(scene().road.rings[0].size(), loop.size() + 1);
+}
+
+TEST_F(AppTest, DeletingBelowThreeVerticesPutsTheVertexBack) {
+  scene::Scene s = scene();
+  s.road.rings[0] = {{-100, -60}, {100, -60}, {0, 60}};
+  app_.doc.replaceScene(s);
+  app_.fitView();
+  key(GLFW_KEY_R);
+  drag(pixel({0, 60}), glm::dvec2(450, -50));
+  EXPECT_EQ(scene().road.rings[0], s.road.rings[0]);
+}
+
+TEST_F(AppTest, CarsAreSelectedThenTheirKeyframesDraggedAndTurned) {
+  const scene::Car car = scene().cars[0];
+  const glm::dvec2 k0 = car.track.keyframes[0].position;
+  const glm::dvec2 k1 = car.track.keyframes[1].position;
+  press(pixel(k0));
+  release();
+  EXPECT_EQ(app_.selectedCar, 0);
+  EXPECT_FALSE(app_.doc.dirty());  // selecting changes nothing
+  const glm::dvec2 target = pixel(k1) + glm::dvec2(15, 10);
+  drag(pixel(k1), target);
+  EXPECT_EQ(app_.selectedKeyframe, 1);
+  const glm::dvec2 moved = scene().cars[0].track.keyframes[1].position;
+  EXPECT_NEAR(glm::distance(moved, app_.view.toWorld(target)), 0.0, 1e-9);
+  EXPECT_EQ(scene().cars[0].track.keyframes[0], car.track.keyframes[0]);
+  // The heading dot: drag it a quarter turn round the keyframe.
+  const double h = scene().cars[0].track.keyframes[1].headingDeg;
+  const glm::dvec2 tip = headingHandle(scene(), 0, 1);
+  const glm::dvec2 arm = tip - moved;
+  drag(pixel(tip), pixel(moved + glm::dvec2(-arm.y, arm.x)));
+  EXPECT_NEAR(scene().cars[0].track.keyframes[1].headingDeg, h + 90.0, 1e-6);
+  // Clicking empty space deselects.
+  press(glm::dvec2(890, 670));
+  release();
+  EXPECT_EQ(app_.selectedCar, -1);
+}
+
+TEST_F(AppTest, WheelZoomsAroundTheCursor) {
+  const glm::dvec2 at{700, 200};
+  app_.onCursor(at);
+  const glm::dvec2 before = app_.view.toWorld(at);
+  const double upp = app_.view.camera.unitsPerPixel;
+  app_.onScroll(2.0, false);
+  EXPECT_LT(app_.view.camera.unitsPerPixel, upp);
+  const glm::dvec2 after = app_.view.toWorld(at);
+  EXPECT_NEAR(after.x, before.x, 1e-9);
+  EXPECT_NEAR(after.y, before.y, 1e-9);
+  app_.onScroll(1.0, true);  // over a panel: ignored
+  EXPECT_NEAR(app_.view.toWorld(at).x, before.x, 1e-9);
+}
+
+TEST_F(AppTest, SelectionSurvivesFewerCarsAndKeyframes) {
+  app_.selectedCar = 2;
+  app_.selectedKeyframe = 4;
+  key(GLFW_KEY_1, GLFW_MOD_SHIFT);
+  EXPECT_EQ(app_.selectedCar, -1);
+  EXPECT_EQ(app_.selectedKeyframe, -1);
+  const render::DrawList list = app_.drawList();
+  EXPECT_FALSE(list.cars.empty());
+}
+
+}  // namespace
+}  // namespace roadloop::viewer

@@ -1,0 +1,563 @@
+#include "app.hpp"
+
+#include "roadloop/anim/interpolate.hpp"
+#include "roadloop/anim/timeline.hpp"
+#include "roadloop/scene/io.hpp"
+
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+
+#include <glm/geometric.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <numbers>
+#include <stdexcept>
+
+namespace roadloop::viewer {
+namespace {
+
+constexpr double kPickRadiusPx = 8.0;     // vertices, edge middles (window pixels)
+constexpr double kHandleRadiusPx = 10.0;  // heading handle, keyframes
+constexpr double kZoomPerNotch = 1.2;
+constexpr double kStatusSeconds = 4.0;
+constexpr std::size_t kLargeRoadVertices = 20000;
+constexpr render::Color kHover{1.0f, 0.55f, 0.0f, 1.0f};
+
+#ifdef ROADLOOP_DEFAULT_SCENE
+constexpr const char* kDefaultScene = ROADLOOP_DEFAULT_SCENE;
+#else
+constexpr const char* kDefaultScene = "";
+#endif
+
+// A heading (degrees) pointing from `from` to `to`, the turn nearest to `near`.
+double headingTowards(glm::dvec2 from, glm::dvec2 to, double near) {
+  const glm::dvec2 d = to - from;
+  if (!(glm::length(d) > 0.0)) return near;
+  const double angle = std::atan2(d.y, d.x) * 180.0 / std::numbers::pi;
+  return near + anim::wrapDeg(angle - near);
+}
+
+}  // namespace
+
+void App::open(const std::string& path) {
+  if (!path.empty()) {
+    doc = scene::Document::load(path);
+  } else if (std::filesystem::exists(kDefaultScene)) {
+    doc = scene::Document(scene::loadScene(kDefaultScene));
+  } else {
+    doc = scene::Document();
+  }
+  selectedCar = -1;
+  selectedKeyframe = -1;
+  time = 0.0;
+  derivedRevision = ~std::uint64_t{0};
+}
+
+void App::fitView() {
+  geometry::Bounds b = render::sceneBounds(doc.scene());
+  if (b.empty()) b = {{-10.0, -10.0}, {10.0, 10.0}};
+  // Frame the part of the window the panel leaves free, when enough of it is left.
+  const int panel = static_cast<int>(panelWidthPx);
+  const int free = view.width - panel;
+  if (panel > 0 && free >= view.width / 2) {
+    view.camera = render::Camera::fit(b, free, view.height);
+    view.camera.centre.x -= 0.5 * panel * view.camera.unitsPerPixel;
+  } else {
+    view.camera = render::Camera::fit(b, view.width, view.height);
+  }
+}
+
+void App::updateDerived() {
+  // While a vertex of a large road is dragged the preview waits for the release: the filled
+  // road and the problems follow the drag, the smooth curve (n * 2^level points) catches up.
+  const bool big = doc.scene().road.vertexCount() > kLargeRoadVertices;
+  const bool withPreview = showPreview && !(big && drag.kind == Drag::Kind::Vertex);
+  const bool stale = doc.revision() != derivedRevision || withPreview != derivedWithPreview;
+  if (stale) {
+    const auto start = std::chrono::steady_clock::now();
+    derived = render::derive(doc.scene(), scene::previewLevel(doc.scene()), withPreview);
+    locator.reset();
+    if (derived.validation.valid) locator.emplace(doc.scene().road);
+    warnings = scene::checkScene(doc.scene(), locator ? &*locator : nullptr);
+    derivedRevision = doc.revision();
+    derivedWithPreview = withPreview;
+    comparison.reset();
+    comparisonError.clear();
+    deriveMs =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  }
+  if (showComparison && !comparison && comparisonError.empty()) {
+    const geometry::Preview& preview = derived.preview;
+    const bool ready = !preview.rings.empty() &&
+                       preview.rings.size() == doc.scene().road.rings.size() &&
+                       std::all_of(preview.rings.begin(), preview.rings.end(),
+                                   [](const geometry::Ring& r) { return !r.empty(); });
+    if (!ready) {
+      comparisonError = derived.validation.valid ? "no preview (press p to show it)"
+                                                 : "the road is invalid: no preview to compare";
+    } else {
+      try {
+        comparison = geometry::compare(doc.scene().road, preview);
+      } catch (const std::exception& e) {
+        comparisonError = e.what();
+      }
+    }
+  }
+}
+
+void App::advance(double dt) {
+  if (!playing) return;
+  time += dt * playbackSpeed;
+  const double p = period();
+  // Keep the clock within a period so the slider stays meaningful; cars loop by themselves.
+  if (p > 0.0 && time >= p) time = std::fmod(time, p);
+}
+
+double App::period() const {
+  double longest = 0.0;
+  const std::size_t shown = scene::carsShown(doc.scene());
+  for (std::size_t i = 0; i < shown && i < derived.timelines.size(); ++i) {
+    if (derived.timelines[i]) longest = std::max(longest, derived.timelines[i]->period());
+  }
+  return longest;
+}
+
+render::DrawList App::drawList() const {
+  render::DrawOptions options;
+  options.time = time;
+  options.showPreview = showPreview;
+  options.showVertices = roadEditor;
+  options.selectedCar = selectedCar;
+  options.selectedKeyframe = selectedKeyframe;
+  if (locator) {
+    std::vector<anim::Pose> poses;
+    for (std::size_t i = 0; i < scene::carsShown(doc.scene()); ++i) {
+      const bool drivable = i < derived.timelines.size() && derived.timelines[i];
+      // A car that cannot be driven is not drawn posed; its dummy pose is never looked at.
+      poses.push_back(drivable ? derived.timelines[i]->at(time).pose : anim::Pose{});
+    }
+    options.offRoad = scene::offRoadNow(*locator, poses);
+  }
+  render::DrawList list = render::buildDrawList(doc.scene(), derived, options);
+  if (roadEditor) {
+    const auto& rings = doc.scene().road.rings;
+    auto point = [&](const VertexHit& h, int offset) {
+      const geometry::Ring& ring = rings[static_cast<std::size_t>(h.ring)];
+      const std::size_t i =
+          (static_cast<std::size_t>(h.index) + static_cast<std::size_t>(offset)) % ring.size();
+      return ring[i];
+    };
+    if (drag.kind == Drag::Kind::Vertex) {
+      const glm::dvec2 p = point({drag.ring, drag.index, 0.0}, 0);
+      const bool off =
+          cursor.x < 0 || cursor.y < 0 || cursor.x >= view.width || cursor.y >= view.height;
+      list.markers.push_back({glm::vec2(p), 16.0f,
+                              off ? render::Marker::Shape::Cross : render::Marker::Shape::Ring,
+                              kHover});
+    } else if (hoverVertex && static_cast<std::size_t>(hoverVertex->ring) < rings.size() &&
+               static_cast<std::size_t>(hoverVertex->index) <
+                   rings[static_cast<std::size_t>(hoverVertex->ring)].size()) {
+      list.markers.push_back(
+          {glm::vec2(point(*hoverVertex, 0)), 14.0f, render::Marker::Shape::Ring, kHover});
+    } else if (hoverEdge && static_cast<std::size_t>(hoverEdge->ring) < rings.size() &&
+               static_cast<std::size_t>(hoverEdge->index) <
+                   rings[static_cast<std::size_t>(hoverEdge->ring)].size()) {
+      const glm::dvec2 a = point(*hoverEdge, 0);
+      const glm::dvec2 b = point(*hoverEdge, 1);
+      render::Polyline edge;
+      edge.points = {glm::vec2(a), glm::vec2(b)};
+      edge.widthPx = 3.0f;
+      edge.color = kHover;
+      list.polylines.push_back(edge);
+      list.markers.push_back(
+          {glm::vec2(cursorWorldOn(a, b)), 9.0f, render::Marker::Shape::Disc, kHover});
+    }
+  }
+  return list;
+}
+
+glm::dvec2 App::cursorWorldOn(glm::dvec2 a, glm::dvec2 b) const {
+  const glm::dvec2 p = view.toWorld(cursor);
+  const glm::dvec2 ab = b - a;
+  const double length2 = glm::dot(ab, ab);
+  if (!(length2 > 0.0)) return a;
+  const double t = std::clamp(glm::dot(p - a, ab) / length2, 0.0, 1.0);
+  return a + t * ab;
+}
+
+void App::clampSelection() {
+  const auto& cars = doc.scene().cars;
+  if (selectedCar >= static_cast<int>(scene::carsShown(doc.scene())) ||
+      selectedCar >= static_cast<int>(cars.size())) {
+    selectedCar = -1;
+  }
+  if (selectedCar < 0) {
+    selectedKeyframe = -1;
+  } else if (selectedKeyframe >=
+             static_cast<int>(cars[static_cast<std::size_t>(selectedCar)].track.keyframes.size())) {
+    selectedKeyframe = -1;
+  }
+  const auto& rings = doc.scene().road.rings;
+  auto valid = [&](const std::optional<VertexHit>& h) {
+    return h && static_cast<std::size_t>(h->ring) < rings.size() &&
+           static_cast<std::size_t>(h->index) < rings[static_cast<std::size_t>(h->ring)].size();
+  };
+  if (!valid(hoverVertex)) hoverVertex.reset();
+  if (!valid(hoverEdge)) hoverEdge.reset();
+}
+
+void App::save() {
+  try {
+    if (doc.path().empty()) doc.setPath("roadloop-untitled.json");
+    doc.save();
+    say("saved " + doc.path());
+  } catch (const std::exception& e) {
+    say(std::string("cannot save: ") + e.what());
+    std::fprintf(stderr, "roadloop-view: %s\n", e.what());
+  }
+}
+
+std::string App::title() const {
+  std::string t = "roadloop \xE2\x80\x94 ";
+  t += doc.path().empty() ? "(untitled)" : std::filesystem::path(doc.path()).filename().string();
+  if (doc.dirty()) t += " *";
+  return t;
+}
+
+void App::say(std::string text) {
+  status = std::move(text);
+  statusUntil = clock + kStatusSeconds;
+}
+
+void App::onKey(int key, int mods, bool repeat, bool uiWantsKeyboard) {
+  if (askingToQuit) {
+    if (repeat) return;
+    if (key == GLFW_KEY_S || key == GLFW_KEY_ENTER || key == GLFW_KEY_KP_ENTER) {
+      answerQuit(QuitAnswer::Save);
+    } else if (key == GLFW_KEY_D || key == GLFW_KEY_N) {
+      answerQuit(QuitAnswer::Discard);
+    } else if (key == GLFW_KEY_ESCAPE || key == GLFW_KEY_C) {
+      answerQuit(QuitAnswer::Cancel);
+    }
+    return;
+  }
+  const bool shift = (mods & GLFW_MOD_SHIFT) != 0;
+  const bool ctrl = (mods & (GLFW_MOD_CONTROL | GLFW_MOD_SUPER)) != 0;
+  // F12 and Ctrl+Q work even while a field has the keyboard.
+  if (key == GLFW_KEY_F12 && !repeat) {
+    screenshotRequested = true;
+    return;
+  }
+  if (ctrl && key == GLFW_KEY_Q && !repeat) {
+    requestQuit();
+    return;
+  }
+  if (uiWantsKeyboard) return;
+  if (key >= GLFW_KEY_LEFT_SHIFT && key <= GLFW_KEY_RIGHT_SUPER) return;  // modifiers alone
+  // A key ends a drag of the document first, so undo, reset or load never race with it.
+  if (drag.kind != Drag::Kind::None && drag.kind != Drag::Kind::Pan) {
+    doc.endGesture();
+    drag = {};
+  }
+  if (ctrl) {
+    if ((key == GLFW_KEY_Z && shift) || key == GLFW_KEY_Y) {
+      say(doc.redo() ? "redo" : "nothing to redo");
+    } else if (key == GLFW_KEY_Z) {
+      say(doc.undo() ? "undo" : "nothing to undo");
+    } else if (key == GLFW_KEY_S && !repeat) {
+      save();
+    }
+    clampSelection();
+    return;
+  }
+  // Digits by their key position (GLFW key codes), main row or keypad.
+  int digit = -1;
+  if (key >= GLFW_KEY_0 && key <= GLFW_KEY_9) digit = key - GLFW_KEY_0;
+  if (key >= GLFW_KEY_KP_0 && key <= GLFW_KEY_KP_9) digit = key - GLFW_KEY_KP_0;
+  if (digit >= 0) {
+    if (repeat) return;
+    if (shift) {
+      if (digit >= 1 && digit <= scene::kMaxCarsShown) {
+        doc.setCarsShown(digit);
+        say("showing " + std::to_string(digit) + (digit == 1 ? " car" : " cars"));
+        clampSelection();
+      }
+    } else if (digit <= 2) {
+      const anim::Mode mode = digit == 0   ? anim::Mode::Linear
+                              : digit == 1 ? anim::Mode::Bezier
+                                           : anim::Mode::Circular;
+      const std::string name(anim::modeName(mode));
+      if (selectedCar >= 0 && selectedKeyframe >= 0) {
+        doc.setMode(selectedCar, selectedKeyframe, mode);
+        say("keyframe " + std::to_string(selectedKeyframe) + ": " + name);
+      } else {
+        doc.setMode(-1, -1, mode);
+        say("every keyframe: " + name);
+      }
+    } else if (digit <= scene::kMaxKeyframesPerCar) {
+      doc.setKeyframeCount(digit);
+      say(std::to_string(digit) + " keyframes per car");
+      clampSelection();
+    }
+    return;
+  }
+  const bool press = !repeat;
+  switch (key) {
+    case GLFW_KEY_R:
+      if (!press) break;
+      roadEditor = !roadEditor;
+      hoverVertex.reset();
+      hoverEdge.reset();
+      say(roadEditor ? "road editor on" : "road editor off (road locked)");
+      break;
+    case GLFW_KEY_SPACE:
+      if (!press) break;
+      playing = !playing;
+      say(playing ? "playing" : "paused");
+      break;
+    case GLFW_KEY_S:
+      if (press) save();
+      break;
+    case GLFW_KEY_L:
+      if (!press) break;
+      if (doc.path().empty()) {
+        say("no file to load: the scene was never saved");
+        break;
+      }
+      try {
+        doc.reload();
+        say("loaded " + doc.path());
+      } catch (const std::exception& e) {
+        say(std::string("cannot load: ") + e.what());
+        std::fprintf(stderr, "roadloop-view: %s\n", e.what());
+      }
+      clampSelection();
+      break;
+    case GLFW_KEY_H:
+      if (!press) break;
+      doc.resetToLoaded();
+      time = 0.0;
+      say("reset to the scene as loaded");
+      clampSelection();
+      break;
+    case GLFW_KEY_P:
+      if (!press) break;
+      showPreview = !showPreview;
+      say(showPreview ? "preview on" : "preview off");
+      break;
+    case GLFW_KEY_LEFT_BRACKET:
+    case GLFW_KEY_RIGHT_BRACKET: {
+      const int level = scene::previewLevel(doc.scene()) + (key == GLFW_KEY_LEFT_BRACKET ? -1 : 1);
+      if (doc.setPreviewLevel(level)) say("preview level " + std::to_string(level));
+      break;
+    }
+    case GLFW_KEY_C:
+      if (!press) break;
+      showComparison = !showComparison;
+      if (showComparison && !showPreview) showPreview = true;
+      break;
+    case GLFW_KEY_F1:
+      if (press) showHelp = !showHelp;
+      break;
+    case GLFW_KEY_SLASH:
+      if (press && shift) showHelp = !showHelp;
+      break;
+    case GLFW_KEY_F:
+      if (press) fitView();
+      break;
+    case GLFW_KEY_DELETE:
+    case GLFW_KEY_BACKSPACE:
+      if (press && roadEditor && hoverVertex && drag.kind == Drag::Kind::None) {
+        if (!doc.deleteVertex(hoverVertex->ring, hoverVertex->index)) {
+          say("a ring keeps at least 3 vertices");
+        }
+        hoverVertex.reset();
+        clampSelection();
+      }
+      break;
+    case GLFW_KEY_ESCAPE:
+      if (!press) break;
+      if (showHelp) {
+        showHelp = false;
+      } else {
+        selectedCar = -1;
+        selectedKeyframe = -1;
+      }
+      break;
+    default:
+      break;
+  }
+}
+
+void App::onMouseButton(int button, bool pressed, int /*mods*/, bool uiWantsMouse) {
+  if (!pressed) {
+    if (drag.kind == Drag::Kind::Vertex) {
+      const bool off =
+          cursor.x < 0 || cursor.y < 0 || cursor.x >= view.width || cursor.y >= view.height;
+      if (off) {
+        if (doc.deleteVertex(drag.ring, drag.index)) {
+          say("vertex deleted");
+        } else {
+          doc.moveVertex(drag.ring, drag.index, drag.grabOffset);  // back where it was
+          say("a ring keeps at least 3 vertices");
+        }
+      }
+    }
+    if (drag.kind != Drag::Kind::None) doc.endGesture();
+    drag = {};
+    clampSelection();
+    return;
+  }
+  if (askingToQuit || uiWantsMouse || drag.kind != Drag::Kind::None) return;
+  const glm::dvec2 world = view.toWorld(cursor);
+  if (button == GLFW_MOUSE_BUTTON_RIGHT || button == GLFW_MOUSE_BUTTON_MIDDLE) {
+    drag.kind = Drag::Kind::Pan;
+    drag.lastPixel = cursor;
+    return;
+  }
+  if (button != GLFW_MOUSE_BUTTON_LEFT) return;
+  const double pick = kPickRadiusPx * pixelScale;
+  const scene::Scene& s = doc.scene();
+  if (roadEditor) {
+    if (auto v = pickVertex(s, view, cursor, pick)) {
+      doc.beginGesture();
+      drag.kind = Drag::Kind::Vertex;
+      drag.ring = v->ring;
+      drag.index = v->index;
+      // For a vertex drag, grabOffset keeps the vertex's start (to put it back when refused).
+      drag.grabOffset =
+          s.road.rings[static_cast<std::size_t>(v->ring)][static_cast<std::size_t>(v->index)];
+      return;
+    }
+    if (auto e = pickEdgeMiddle(s, view, cursor, pick)) {
+      const geometry::Ring& ring = s.road.rings[static_cast<std::size_t>(e->ring)];
+      const glm::dvec2 a = ring[static_cast<std::size_t>(e->index)];
+      const glm::dvec2 b = ring[(static_cast<std::size_t>(e->index) + 1) % ring.size()];
+      const glm::dvec2 p = cursorWorldOn(a, b);
+      doc.beginGesture();
+      if (doc.insertVertex(e->ring, e->index, p)) {
+        drag.kind = Drag::Kind::Vertex;
+        drag.ring = e->ring;
+        drag.index = e->index + 1;
+        drag.grabOffset = p;
+        hoverEdge.reset();
+        say("vertex inserted");
+      } else {
+        doc.endGesture();
+      }
+      return;
+    }
+  } else {
+    const double handle = kHandleRadiusPx * pixelScale;
+    if (selectedCar >= 0 && selectedKeyframe >= 0) {
+      const glm::dvec2 tip = view.toPixel(headingHandle(s, selectedCar, selectedKeyframe));
+      if (glm::distance(tip, cursor) <= handle) {
+        doc.beginGesture();
+        drag.kind = Drag::Kind::Heading;
+        drag.index = selectedKeyframe;
+        return;
+      }
+    }
+    if (selectedCar >= 0) {
+      const int k = pickKeyframe(s, view, selectedCar, cursor, handle);
+      if (k >= 0) {
+        selectedKeyframe = k;
+        doc.beginGesture();
+        drag.kind = Drag::Kind::Keyframe;
+        drag.index = k;
+        const auto& key = s.cars[static_cast<std::size_t>(selectedCar)]
+                              .track.keyframes[static_cast<std::size_t>(k)];
+        drag.grabOffset = key.position - world;
+        return;
+      }
+    }
+    const int car = pickCar(s, view, cursor, time, 3.0 * pixelScale);
+    if (car >= 0) {
+      if (car != selectedCar) selectedKeyframe = -1;
+      selectedCar = car;
+      const std::string name =
+          s.cars[static_cast<std::size_t>(car)].name.value_or("car " + std::to_string(car));
+      say("editing " + name + ": drag its keyframes (0 first)");
+      return;
+    }
+    selectedCar = -1;
+    selectedKeyframe = -1;
+  }
+  // Nothing under the cursor: the left button pans too.
+  drag.kind = Drag::Kind::Pan;
+  drag.lastPixel = cursor;
+}
+
+void App::onCursor(glm::dvec2 pixel) {
+  cursor = pixel;
+  const glm::dvec2 world = view.toWorld(pixel);
+  switch (drag.kind) {
+    case Drag::Kind::Vertex:
+      doc.moveVertex(drag.ring, drag.index, world);
+      return;
+    case Drag::Kind::Keyframe:
+      doc.moveKeyframe(selectedCar, drag.index, world + drag.grabOffset);
+      return;
+    case Drag::Kind::Heading: {
+      const auto& key = doc.scene()
+                            .cars[static_cast<std::size_t>(selectedCar)]
+                            .track.keyframes[static_cast<std::size_t>(drag.index)];
+      doc.setHeading(selectedCar, drag.index, headingTowards(key.position, world, key.headingDeg));
+      return;
+    }
+    case Drag::Kind::Pan: {
+      const glm::dvec2 d = pixel - drag.lastPixel;
+      view.camera.centre += glm::dvec2(-d.x, d.y) * view.camera.unitsPerPixel;
+      drag.lastPixel = pixel;
+      return;
+    }
+    case Drag::Kind::None:
+      break;
+  }
+  if (roadEditor) {
+    const double pick = kPickRadiusPx * pixelScale;
+    hoverVertex = pickVertex(doc.scene(), view, pixel, pick);
+    hoverEdge = hoverVertex ? std::nullopt : pickEdgeMiddle(doc.scene(), view, pixel, pick);
+  }
+}
+
+void App::onScroll(double steps, bool uiWantsMouse) {
+  if (uiWantsMouse || steps == 0.0) return;
+  const glm::dvec2 before = view.toWorld(cursor);
+  view.camera.unitsPerPixel /= std::pow(kZoomPerNotch, steps);
+  view.camera.unitsPerPixel = std::clamp(view.camera.unitsPerPixel, 1e-9, 1e12);
+  view.camera.centre += before - view.toWorld(cursor);
+}
+
+void App::requestQuit() {
+  if (drag.kind != Drag::Kind::None) {
+    doc.endGesture();
+    drag = {};
+  }
+  if (doc.dirty()) {
+    askingToQuit = true;
+  } else {
+    quit = true;
+  }
+}
+
+void App::answerQuit(QuitAnswer answer) {
+  askingToQuit = false;
+  switch (answer) {
+    case QuitAnswer::Save:
+      save();
+      quit = !doc.dirty();
+      break;
+    case QuitAnswer::Discard:
+      quit = true;
+      break;
+    case QuitAnswer::Cancel:
+      break;
+  }
+}
+
+}  // namespace roadloop::viewer

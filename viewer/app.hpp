@@ -1,0 +1,121 @@
+#pragma once
+// The viewer's state and its reactions to input: keys and mouse become document commands,
+// camera moves and selection changes. No GL and no ImGui here (panels.hpp draws the panels);
+// key codes and modifier bits are GLFW's, passed as plain ints.
+
+#include "picking.hpp"
+
+#include "roadloop/geometry/compare.hpp"
+#include "roadloop/geometry/locate.hpp"
+#include "roadloop/render/draw_list.hpp"
+#include "roadloop/scene/checks.hpp"
+#include "roadloop/scene/document.hpp"
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace roadloop::viewer {
+
+/// What the left mouse button is doing.
+struct Drag {
+  enum class Kind { None, Vertex, Keyframe, Heading, Pan };
+  Kind kind = Kind::None;
+  int ring = -1;         ///< Vertex: the ring
+  int index = -1;        ///< Vertex: the vertex; Keyframe/Heading: the keyframe
+  glm::dvec2 lastPixel;  ///< Pan: where the cursor was
+  /// Keyframe: world offset from the cursor to the keyframe; Vertex: the vertex's start.
+  glm::dvec2 grabOffset{0.0};
+};
+
+/// The whole viewer: document, derived data, view, selection and toggles.
+struct App {
+  scene::Document doc;
+  View view;
+  double pixelScale = 1.0;  ///< framebuffer pixels per window coordinate (HiDPI)
+
+  // Derived data, recomputed when the document's revision (or what is derived) changes.
+  render::Derived derived;
+  std::uint64_t derivedRevision = ~std::uint64_t{0};
+  bool derivedWithPreview = true;
+  std::optional<geometry::RoadLocator> locator;    ///< when the road is valid (off-road tests)
+  std::vector<scene::Warning> warnings;            ///< off_road, speed_clamped
+  std::optional<geometry::Comparison> comparison;  ///< when the preview exists and is shown
+  std::string comparisonError;
+  double deriveMs = 0.0;
+
+  // Selection: a car of the scene and one of its keyframes, -1 for none.
+  int selectedCar = -1;
+  int selectedKeyframe = -1;
+  std::optional<VertexHit> hoverVertex;
+  std::optional<VertexHit> hoverEdge;
+
+  // Toggles.
+  bool roadEditor = false;      ///< `r`: off = the road is locked
+  bool playing = false;         ///< space
+  bool showPreview = true;      ///< `p`
+  bool showComparison = false;  ///< `c`
+  bool showHelp = false;        ///< F1 or `?`
+  double time = 0.0;            ///< animation time, seconds
+  double playbackSpeed = 1.0;
+
+  // Quitting with unsaved changes asks first.
+  bool quitRequested = false;        ///< the user wants to quit: ask when dirty
+  bool askingToQuit = false;         ///< the "Save changes?" modal is open
+  bool quit = false;                 ///< leave the frame loop now
+  bool screenshotRequested = false;  ///< F12: write the next frame as PNG
+
+  /// Width the main panel covers at the left, framebuffer pixels (fitView frames the rest).
+  double panelWidthPx = 0.0;
+
+  Drag drag;
+  glm::dvec2 cursor{0.0};  ///< last cursor position, framebuffer pixels
+  std::string status;      ///< one line for the status bar (last action or error)
+  double statusUntil = 0.0;
+
+  /// Loads `path` (empty: the built-in default scene, unsaved). Throws scene::FileError.
+  void open(const std::string& path);
+  /// Frames the road and the keyframes of every car in the current viewport.
+  void fitView();
+  /// Recomputes derived data when the document changed since the last call.
+  void updateDerived();
+  /// Advances the animation clock by dt seconds of real time when playing.
+  void advance(double dt);
+  /// The longest period of the shown cars (the timeline's length), seconds; 0 without cars.
+  double period() const;
+  /// The draw list of the current frame, with the viewer's own overlays (hover, edit marks).
+  render::DrawList drawList() const;
+  /// The point of segment a-b nearest to the cursor, world units.
+  glm::dvec2 cursorWorldOn(glm::dvec2 a, glm::dvec2 b) const;
+  /// Selection kept within the document after undo, reload, fewer cars…
+  void clampSelection();
+  /// Writes the document to its file; the result goes to the status line (and stderr).
+  void save();
+  /// The window title: "roadloop — FILE" and " *" when unsaved.
+  std::string title() const;
+  /// Sets the status line for a few seconds.
+  void say(std::string text);
+
+  // Input. key/mods are GLFW's; pixel positions are framebuffer pixels, origin top-left.
+  /// A key press (or repeat). uiWantsKeyboard: ImGui has the keyboard (typing in a field).
+  void onKey(int key, int mods, bool repeat, bool uiWantsKeyboard);
+  /// A mouse button press (action 1) or release (0) at the cursor; uiWantsMouse: over a panel.
+  void onMouseButton(int button, bool pressed, int mods, bool uiWantsMouse);
+  /// The cursor moved; inside: within the window.
+  void onCursor(glm::dvec2 pixel);
+  /// The wheel turned by `steps` notches at the cursor (positive: zoom in).
+  void onScroll(double steps, bool uiWantsMouse);
+  /// The window (not the framebuffer) size, for "dragged off the window".
+  int windowWidthPx = 1, windowHeightPx = 1;
+  /// The user asked to close the window: quits, or asks first when there are unsaved changes.
+  void requestQuit();
+  /// The answer of the "Save changes?" question: save (then quit if it worked), discard, cancel.
+  enum class QuitAnswer { Save, Discard, Cancel };
+  void answerQuit(QuitAnswer answer);
+
+  int framesToDraw = 0;  ///< frames still to draw after the last event (0: wait for one)
+  double clock = 0.0;    ///< seconds since start (glfwGetTime), for status timeouts
+};
+
+}  // namespace roadloop::viewer

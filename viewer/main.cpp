@@ -1,0 +1,319 @@
+// roadloop-view [SCENE]: edit a road and animate its cars in a window (SPEC section 6).
+// The frame loop is here, short and in one place (Dear ImGui's example style); input handling
+// lives in app.cpp, panels in panels.cpp, drawing in roadloop::render.
+
+#include "app.hpp"
+#include "panels.hpp"
+
+#include "roadloop/render/offscreen.hpp"
+#include "roadloop/render/renderer.hpp"
+#include "roadloop/scene/io.hpp"
+
+#include <epoxy/gl.h>
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+#include <imgui_impl_glfw.h>
+#include <imgui_impl_opengl3.h>
+
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <exception>
+#include <filesystem>
+#include <string>
+
+namespace {
+
+// SIGTERM / SIGINT / SIGHUP: leave the loop, keeping unsaved changes in a recovery copy.
+volatile std::sig_atomic_t gStopSignal = 0;
+extern "C" void onStopSignal(int signal) {
+  gStopSignal = signal;
+}
+
+using roadloop::viewer::App;
+
+// Frames to draw after an event: ImGui settles within a few (hover, popups opening).
+constexpr int kFramesAfterEvent = 4;
+
+// The app of a window, noting that something happened (so the next frames are drawn).
+App& appOf(GLFWwindow* window) {
+  App& app = *static_cast<App*>(glfwGetWindowUserPointer(window));
+  app.framesToDraw = kFramesAfterEvent;
+  return app;
+}
+
+void onChar(GLFWwindow* window, unsigned int /*codepoint*/) {
+  appOf(window);
+}
+void onWindowChange(GLFWwindow* window, int /*a*/, int /*b*/) {
+  appOf(window);
+}
+void onRefresh(GLFWwindow* window) {
+  appOf(window);
+}
+void onFocusOrEnter(GLFWwindow* window, int /*flag*/) {
+  appOf(window);
+}
+
+// Window coordinates to framebuffer pixels (HiDPI: they differ).
+glm::dvec2 toPixels(GLFWwindow* window, double x, double y) {
+  int ww = 0, wh = 0, fw = 0, fh = 0;
+  glfwGetWindowSize(window, &ww, &wh);
+  glfwGetFramebufferSize(window, &fw, &fh);
+  const double sx = ww > 0 ? static_cast<double>(fw) / ww : 1.0;
+  const double sy = wh > 0 ? static_cast<double>(fh) / wh : 1.0;
+  return {x * sx, y * sy};
+}
+
+void onKey(GLFWwindow* window, int key, int /*scancode*/, int action, int mods) {
+  if (action == GLFW_RELEASE) return;
+  appOf(window).onKey(key, mods, action == GLFW_REPEAT, ImGui::GetIO().WantCaptureKeyboard);
+}
+
+void onMouseButton(GLFWwindow* window, int button, int action, int mods) {
+  appOf(window).onMouseButton(button, action == GLFW_PRESS, mods, ImGui::GetIO().WantCaptureMouse);
+}
+
+void onCursor(GLFWwindow* window, double x, double y) {
+  appOf(window).onCursor(toPixels(window, x, y));
+}
+
+void onScroll(GLFWwindow* window, double /*dx*/, double dy) {
+  appOf(window).onScroll(dy, ImGui::GetIO().WantCaptureMouse);
+}
+
+void onClose(GLFWwindow* window) {
+  // Intercepted: the app decides (quit now, or ask about unsaved changes first).
+  glfwSetWindowShouldClose(window, GLFW_FALSE);
+  appOf(window).requestQuit();
+}
+
+void onGlfwError(int code, const char* description) {
+  std::fprintf(stderr, "roadloop-view: GLFW error %d: %s\n", code, description);
+}
+
+// The framebuffer as PNG: ROADLOOP_VIEW_SCREENSHOT_DIR (or the current folder) /
+// roadloop-view-screenshot-N.png, N the first free number.
+void writeScreenshot(App& app, int width, int height) {
+  roadloop::render::Image image;
+  image.width = width;
+  image.height = height;
+  image.rgba.resize(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 4);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadBuffer(GL_BACK);
+  glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, image.rgba.data());
+  const std::size_t row = static_cast<std::size_t>(width) * 4;
+  for (int y = 0; y < height / 2; ++y) {  // GL's rows run bottom to top
+    std::swap_ranges(
+        image.rgba.begin() + static_cast<std::ptrdiff_t>(row * static_cast<std::size_t>(y)),
+        image.rgba.begin() + static_cast<std::ptrdiff_t>(row * static_cast<std::size_t>(y + 1)),
+        image.rgba.begin() +
+            static_cast<std::ptrdiff_t>(row * static_cast<std::size_t>(height - 1 - y)));
+  }
+  for (std::size_t i = 3; i < image.rgba.size(); i += 4) image.rgba[i] = 255;
+  const char* env = std::getenv("ROADLOOP_VIEW_SCREENSHOT_DIR");
+  const std::filesystem::path dir = env != nullptr && *env != '\0' ? env : ".";
+  std::filesystem::path file;
+  for (int n = 0;; ++n) {
+    file = dir / ("roadloop-view-screenshot-" + std::to_string(n) + ".png");
+    if (!std::filesystem::exists(file)) break;
+  }
+  try {
+    roadloop::scene::saveFileAtomically(file.string(), roadloop::render::encodePng(image));
+    // The camera too, so a test driving the window can aim at world points.
+    std::printf(
+        "roadloop-view: screenshot %s (camera centre %.17g %.17g, %.17g units per pixel, %dx%d)\n",
+        file.c_str(), app.view.camera.centre.x, app.view.camera.centre.y,
+        app.view.camera.unitsPerPixel, width, height);
+    std::fflush(stdout);
+    app.say("screenshot " + file.string());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "roadloop-view: %s\n", e.what());
+    app.say(std::string("cannot write the screenshot: ") + e.what());
+  }
+}
+
+// Stopped by a signal with unsaved changes: FILE.recovery.json beside the file (or in the
+// current folder), never the file itself.
+void writeRecoveryCopy(const App& app) {
+  if (!app.doc.dirty()) return;
+  const std::string base = app.doc.path().empty() ? "roadloop-untitled.json" : app.doc.path();
+  const std::string recovery = base + ".recovery.json";
+  try {
+    roadloop::scene::saveScene(app.doc.scene(), recovery);
+    std::fprintf(stderr, "roadloop-view: stopped with unsaved changes; they are in %s\n",
+                 recovery.c_str());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "roadloop-view: %s\n", e.what());
+  }
+}
+
+int run(const std::string& path) {
+  App app;
+  try {
+    app.open(path);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "roadloop-view: %s\n", e.what());
+    return 2;
+  }
+
+  std::signal(SIGTERM, onStopSignal);
+  std::signal(SIGINT, onStopSignal);
+  std::signal(SIGHUP, onStopSignal);
+  glfwSetErrorCallback(onGlfwError);
+  if (glfwInit() == GLFW_FALSE) {
+    std::fprintf(stderr, "roadloop-view: cannot initialise GLFW (no display?)\n");
+    return 1;
+  }
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
+  glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+  glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
+  glfwWindowHint(GLFW_SCALE_TO_MONITOR, GLFW_TRUE);
+  GLFWwindow* window = glfwCreateWindow(900, 680, app.title().c_str(), nullptr, nullptr);
+  if (window == nullptr) {
+    std::fprintf(stderr, "roadloop-view: cannot open a window with OpenGL 3.3 core\n");
+    glfwTerminate();
+    return 1;
+  }
+  glfwMakeContextCurrent(window);
+  glfwSwapInterval(1);
+  glfwSetWindowUserPointer(window, &app);
+  // Ours first: ImGui's backend chains to them from its own callbacks.
+  glfwSetKeyCallback(window, onKey);
+  glfwSetMouseButtonCallback(window, onMouseButton);
+  glfwSetCursorPosCallback(window, onCursor);
+  glfwSetScrollCallback(window, onScroll);
+  glfwSetWindowCloseCallback(window, onClose);
+  glfwSetCharCallback(window, onChar);
+  glfwSetFramebufferSizeCallback(window, onWindowChange);
+  glfwSetWindowSizeCallback(window, onWindowChange);
+  glfwSetWindowRefreshCallback(window, onRefresh);
+  glfwSetWindowFocusCallback(window, onFocusOrEnter);
+  glfwSetCursorEnterCallback(window, onFocusOrEnter);
+
+  IMGUI_CHECKVERSION();
+  ImGui::CreateContext();
+  ImGui::GetIO().IniFilename = nullptr;  // no imgui.ini next to the user's files
+  ImGui::StyleColorsLight();
+  float xscale = 1.0f, yscale = 1.0f;
+  glfwGetWindowContentScale(window, &xscale, &yscale);
+  if (xscale > 1.0f) ImGui::GetStyle().ScaleAllSizes(xscale);
+  ImGui::GetIO().FontGlobalScale = xscale > 1.0f ? xscale : 1.0f;
+  ImGui_ImplGlfw_InitForOpenGL(window, true);
+  ImGui_ImplOpenGL3_Init("#version 330");
+
+  int status = 0;
+  try {
+    roadloop::render::Renderer renderer;
+    bool fitted = false;  // the first frame frames the scene, once the panel's size is known
+    std::string title = app.title();
+    double last = glfwGetTime();
+    bool statusWasShown = false;
+    app.framesToDraw = kFramesAfterEvent;
+    while (!app.quit) {
+      // About 60 frames a second while something moves; otherwise frames are drawn only after
+      // events (no busy loop where swapping does not wait for the display, as under Xvfb, and
+      // no redrawing a large scene for nothing).
+      const bool moving = app.playing || app.drag.kind != roadloop::viewer::Drag::Kind::None;
+      const double budget = moving                 ? 1.0 / 60.0 - (glfwGetTime() - last)
+                            : app.framesToDraw > 0 ? 1.0 / 60.0
+                                                   : 0.5;
+      if (budget > 0.0) {
+        glfwWaitEventsTimeout(budget);
+      } else {
+        glfwPollEvents();
+      }
+      if (gStopSignal != 0) {
+        writeRecoveryCopy(app);
+        break;
+      }
+      const bool statusShown = glfwGetTime() < app.statusUntil;
+      if (!moving && app.framesToDraw == 0 && statusShown == statusWasShown && !app.quit) {
+        last = glfwGetTime();
+        continue;
+      }
+      statusWasShown = statusShown;
+      if (app.framesToDraw > 0) --app.framesToDraw;
+      const double now = glfwGetTime();
+      app.clock = now;
+      app.advance(now - last);
+      last = now;
+
+      int fw = 0, fh = 0, ww = 0, wh = 0;
+      glfwGetFramebufferSize(window, &fw, &fh);
+      glfwGetWindowSize(window, &ww, &wh);
+      app.view.width = std::max(fw, 1);
+      app.view.height = std::max(fh, 1);
+      app.windowWidthPx = std::max(ww, 1);
+      app.windowHeightPx = std::max(wh, 1);
+      app.pixelScale = ww > 0 ? static_cast<double>(fw) / ww : 1.0;
+
+      app.clampSelection();
+      app.updateDerived();  // only does work when the document's revision changed
+      if (app.title() != title) {
+        title = app.title();
+        glfwSetWindowTitle(window, title.c_str());
+      }
+
+      ImGui_ImplOpenGL3_NewFrame();
+      ImGui_ImplGlfw_NewFrame();
+      ImGui::NewFrame();
+      roadloop::viewer::drawPanels(app);
+      ImGui::Render();
+      if (!fitted) {
+        app.fitView();
+        fitted = true;
+      }
+
+      renderer.draw(app.drawList(), app.view.camera, app.view.width, app.view.height,
+                    static_cast<float>(app.pixelScale));
+      ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+      if (app.screenshotRequested) {
+        app.screenshotRequested = false;
+        writeScreenshot(app, app.view.width, app.view.height);
+      }
+      glfwSwapBuffers(window);
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "roadloop-view: %s\n", e.what());
+    status = 1;
+  }
+
+  ImGui_ImplOpenGL3_Shutdown();
+  ImGui_ImplGlfw_Shutdown();
+  ImGui::DestroyContext();
+  glfwDestroyWindow(window);
+  glfwTerminate();
+  return status;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string path;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--help" || arg == "-h") {
+      std::printf("usage: roadloop-view [SCENE]\n\nEdit a road and animate its cars. Keys:\n");
+      std::string help = roadloop::viewer::helpText();
+      for (char& c : help) {
+        if (c == '\t') c = ' ';
+      }
+      std::printf("%s\n", help.c_str());
+      return 0;
+    }
+    if (arg == "--version") {
+      std::printf("roadloop-view %s\n", ROADLOOP_VERSION);
+      return 0;
+    }
+    if (!path.empty() || (arg.size() > 1 && arg[0] == '-')) {
+      std::fprintf(stderr, "roadloop-view: usage: roadloop-view [SCENE]\n");
+      return 2;
+    }
+    path = arg;
+  }
+  return run(path);
+}

@@ -1,0 +1,375 @@
+#include "panels.hpp"
+
+#include "roadloop/anim/retiming.hpp"
+#include "roadloop/geometry/preview.hpp"
+
+#include <imgui.h>
+
+#include <algorithm>
+#include <array>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+namespace roadloop::viewer {
+namespace {
+
+constexpr const char* kQuitPopup = "Save changes?";
+
+// Begin/end the document gesture around the last ImGui item, so dragging a field is one undo.
+void beginIfActivated(App& app) {
+  if (ImGui::IsItemActivated()) app.doc.beginGesture();
+}
+void endIfDeactivated(App& app) {
+  if (ImGui::IsItemDeactivated()) app.doc.endGesture();
+}
+
+bool dragDouble(App& app, const char* label, double* value, float speed, double min, double max,
+                const char* format) {
+  const bool changed =
+      ImGui::DragScalar(label, ImGuiDataType_Double, value, speed, &min, &max, format);
+  beginIfActivated(app);
+  return changed;
+}
+
+void problemsSection(App& app) {
+  const geometry::Validation& v = app.derived.validation;
+  if (v.valid) {
+    ImGui::TextColored(ImVec4(0.2f, 0.6f, 0.2f, 1.0f), "valid road");
+  } else {
+    ImGui::TextColored(ImVec4(0.85f, 0.15f, 0.1f, 1.0f), "INVALID road: %zu problem%s",
+                       v.problems.size(), v.problems.size() == 1 ? "" : "s");
+  }
+  ImGui::Text("%zu vertices, area %.6g, perimeter %.6g", v.vertices, v.area, v.perimeter);
+  for (const scene::Warning& w : app.warnings) {
+    const std::string name = std::string(scene::kindName(w.kind));
+    if (w.kind == scene::WarningKind::SpeedClamped) {
+      ImGui::TextColored(ImVec4(0.8f, 0.45f, 0.05f, 1.0f), "%s: car %zu segment %zu, factor %.3g",
+                         name.c_str(), w.car, w.segment, w.factor);
+    } else {
+      double total = 0.0;
+      for (const auto& interval : w.intervals) total += interval.second - interval.first;
+      ImGui::TextColored(ImVec4(0.8f, 0.45f, 0.05f, 1.0f), "%s: car %zu, %zu time%s, %.3g s in all",
+                         name.c_str(), w.car, w.intervals.size(),
+                         w.intervals.size() == 1 ? "" : "s", total);
+    }
+  }
+  if (v.problems.empty()) return;
+  ImGui::TextDisabled("click a problem to centre the view on it");
+  ImGui::BeginChild(
+      "problems", ImVec2(0, std::min(160.0f, 22.0f * static_cast<float>(v.problems.size()) + 8.0f)),
+      true);
+  for (std::size_t i = 0; i < v.problems.size(); ++i) {
+    const geometry::Problem& p = v.problems[i];
+    const std::string label =
+        std::string(geometry::kindName(p.kind)) + ": " + p.message + "##" + std::to_string(i);
+    if (ImGui::Selectable(label.c_str())) app.view.camera.centre = p.point;
+  }
+  ImGui::EndChild();
+}
+
+void timelineSection(App& app) {
+  if (ImGui::Button(app.playing ? "Pause" : "Play")) app.playing = !app.playing;
+  ImGui::SameLine();
+  if (ImGui::Button("Rewind")) app.time = 0.0;
+  ImGui::SameLine();
+  ImGui::TextDisabled("(space)");
+  const double period = app.period();
+  double t = app.time;
+  const double zero = 0.0;
+  const double end = std::max(period, 1e-9);
+  if (ImGui::SliderScalar("time (s)", ImGuiDataType_Double, &t, &zero, &end, "%.3f")) {
+    app.time = t;
+  }
+  float speed = static_cast<float>(app.playbackSpeed);
+  if (ImGui::SliderFloat("playback", &speed, 0.0f, 4.0f, "%.2fx")) app.playbackSpeed = speed;
+}
+
+void carSection(App& app) {
+  const scene::Scene& s = app.doc.scene();
+  const std::size_t shown = scene::carsShown(s);
+  ImGui::Text("%zu of %zu cars shown (Shift+1..6)", shown, s.cars.size());
+  for (std::size_t i = 0; i < shown; ++i) {
+    const scene::Car& car = s.cars[i];
+    const std::string label = car.name.value_or("car " + std::to_string(i)) + " (" +
+                              std::to_string(car.track.keyframes.size()) + " keyframes)##car" +
+                              std::to_string(i);
+    if (ImGui::Selectable(label.c_str(), app.selectedCar == static_cast<int>(i))) {
+      if (app.selectedCar != static_cast<int>(i)) app.selectedKeyframe = -1;
+      app.selectedCar = static_cast<int>(i);
+    }
+  }
+  if (app.selectedCar < 0) {
+    ImGui::TextDisabled("road editor off: click a car to edit it");
+    return;
+  }
+  const int c = app.selectedCar;
+  const scene::Car& car = s.cars[static_cast<std::size_t>(c)];
+  ImGui::Separator();
+  ImGui::Text("keyframe:");
+  for (std::size_t k = 0; k < car.track.keyframes.size(); ++k) {
+    ImGui::SameLine();
+    const std::string label = std::to_string(k) + "##kf";
+    const bool selected = app.selectedKeyframe == static_cast<int>(k);
+    if (selected)
+      ImGui::PushStyleColor(ImGuiCol_Button, ImGui::GetStyleColorVec4(ImGuiCol_ButtonActive));
+    if (ImGui::SmallButton(label.c_str())) app.selectedKeyframe = static_cast<int>(k);
+    if (selected) ImGui::PopStyleColor();
+  }
+  const int k = app.selectedKeyframe;
+  if (k < 0) {
+    ImGui::TextDisabled("drag a keyframe (0 first) or pick one above");
+    return;
+  }
+  const anim::Keyframe key = car.track.keyframes[static_cast<std::size_t>(k)];
+  int mode = static_cast<int>(key.mode);
+  const std::array<const char*, 3> modes{"linear (0)", "bezier (1)", "circular (2)"};
+  if (ImGui::Combo("mode", &mode, modes.data(), static_cast<int>(modes.size()))) {
+    app.doc.setMode(c, k, static_cast<anim::Mode>(mode));
+  }
+  double heading = key.headingDeg;
+  if (dragDouble(app, "heading (deg)", &heading, 0.5f, -1e6, 1e6, "%.2f")) {
+    app.doc.setHeading(c, k, heading);
+  }
+  endIfDeactivated(app);
+  double speed = key.speed;
+  if (dragDouble(app, "speed (units/s)", &speed, 0.1f, 0.0, 1e6, "%.3f")) {
+    app.doc.setSpeed(c, k, std::max(0.0, speed));
+  }
+  endIfDeactivated(app);
+  double duration = key.duration;
+  if (dragDouble(app, "duration (s)", &duration, 0.01f, 0.01, 1e6, "%.3f")) {
+    app.doc.setDuration(c, k, std::max(0.01, duration));
+  }
+  endIfDeactivated(app);
+  ImGui::Text("position (%.4g, %.4g)", key.position.x, key.position.y);
+}
+
+void speedGraphSection(App& app) {
+  const scene::Scene& s = app.doc.scene();
+  if (app.selectedCar < 0 || app.selectedKeyframe < 0) {
+    ImGui::TextDisabled("select a keyframe: the graph shows its segment");
+    return;
+  }
+  const scene::Car& car = s.cars[static_cast<std::size_t>(app.selectedCar)];
+  const std::size_t n = car.track.keyframes.size();
+  const auto k = static_cast<std::size_t>(app.selectedKeyframe);
+  if (n < 2 || (!car.track.closed && k + 1 >= n)) {
+    ImGui::TextDisabled("the last keyframe of an open car starts no segment");
+    return;
+  }
+  const anim::Keyframe& k0 = car.track.keyframes[k];
+  const anim::Keyframe& k1 = car.track.keyframes[(k + 1) % n];
+  const anim::Retiming r = anim::segmentRetiming(k0, k1);
+  const std::vector<anim::RetimingSample> samples = anim::sampleRetiming(r, 64);
+  std::vector<float> arc;
+  std::vector<float> speed;
+  float top = 0.0f;
+  for (const anim::RetimingSample& sample : samples) {
+    arc.push_back(static_cast<float>(sample.s));
+    speed.push_back(static_cast<float>(sample.speed));
+    top = std::max(top, static_cast<float>(sample.speed));
+  }
+  ImGui::Text("segment %zu -> %zu (%s), arc length %.4g", k, (k + 1) % n,
+              std::string(anim::modeName(k0.mode)).c_str(), r.arcLength);
+  if (k0.mode != anim::Mode::Circular) {
+    ImGui::TextDisabled("re-timing applies when the mode is circular (2)");
+  }
+  ImGui::PlotLines("s(u)", arc.data(), static_cast<int>(arc.size()), 0, "arc parameter s vs u",
+                   0.0f, 1.0f, ImVec2(0, 70));
+  ImGui::PlotLines("speed", speed.data(), static_cast<int>(speed.size()), 0, "speed vs u", 0.0f,
+                   std::max(top * 1.1f, 1e-6f), ImVec2(0, 50));
+  if (r.clamped) {
+    ImGui::TextColored(ImVec4(0.85f, 0.45f, 0.1f, 1.0f), "speed_clamped: factor %.4g", r.factor);
+  }
+}
+
+void previewSection(App& app) {
+  ImGui::Checkbox("smooth preview (p)", &app.showPreview);
+  int level = scene::previewLevel(app.doc.scene());
+  if (ImGui::SliderInt("level ([ ])", &level, 0, geometry::kMaxPreviewLevel)) {
+    app.doc.setPreviewLevel(level);
+  }
+  ImGui::Checkbox("compare with the control loop (c)", &app.showComparison);
+  if (!app.showComparison) return;
+  if (app.comparison) {
+    const geometry::Comparison& c = *app.comparison;
+    ImGui::Text("hausdorff       %.6g", c.hausdorff);
+    ImGui::Text("mean distance   %.6g", c.meanDistance);
+    ImGui::Text("area            %.6g -> %.6g", c.areaControl, c.areaPreview);
+    ImGui::Text("perimeter       %.6g -> %.6g", c.perimeterControl, c.perimeterPreview);
+    ImGui::Text("preview simple  %s", c.previewSimple ? "yes" : "NO");
+  } else if (!app.comparisonError.empty()) {
+    ImGui::TextDisabled("%s", app.comparisonError.c_str());
+  }
+}
+
+void mainPanel(App& app) {
+  ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_FirstUseEver);
+  // As tall as its content, up to the window's height (then it scrolls).
+  const float width = 330.0f * ImGui::GetIO().FontGlobalScale;
+  const float tallest = std::max(100.0f, ImGui::GetMainViewport()->WorkSize.y - 60.0f);
+  ImGui::SetNextWindowSizeConstraints(ImVec2(width, 0.0f), ImVec2(width, tallest));
+  ImGui::SetNextWindowCollapsed(false, ImGuiCond_FirstUseEver);
+  const bool open = ImGui::Begin("roadloop", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
+  // What the panel covers, in framebuffer pixels (ImGui works in window coordinates).
+  app.panelWidthPx =
+      open ? (ImGui::GetWindowPos().x + ImGui::GetWindowWidth()) * app.pixelScale : 0.0;
+  if (!open) {
+    ImGui::End();
+    return;
+  }
+  ImGui::Text("road editor: %s (r)", app.roadEditor ? "ON" : "off, road locked");
+  ImGui::SameLine();
+  ImGui::TextDisabled("F1: help");
+  if (ImGui::Button("Undo")) app.doc.undo();
+  ImGui::SameLine();
+  if (ImGui::Button("Redo")) app.doc.redo();
+  ImGui::SameLine();
+  if (ImGui::Button("Save")) app.save();
+  ImGui::SameLine();
+  if (ImGui::Button("Fit")) app.fitView();
+  if (ImGui::CollapsingHeader("Road", ImGuiTreeNodeFlags_DefaultOpen)) problemsSection(app);
+  if (ImGui::CollapsingHeader("Timeline", ImGuiTreeNodeFlags_DefaultOpen)) timelineSection(app);
+  if (ImGui::CollapsingHeader("Cars", ImGuiTreeNodeFlags_DefaultOpen)) carSection(app);
+  if (ImGui::CollapsingHeader("Speed graph")) speedGraphSection(app);
+  if (ImGui::CollapsingHeader("Preview")) previewSection(app);
+  ImGui::End();
+  app.clampSelection();
+}
+
+void comparisonOverlay(App& app) {
+  if (!app.showComparison) return;
+  const ImGuiViewport* vp = ImGui::GetMainViewport();
+  ImGui::SetNextWindowPos(ImVec2(vp->WorkPos.x + vp->WorkSize.x - 8, vp->WorkPos.y + 8),
+                          ImGuiCond_Always, ImVec2(1, 0));
+  ImGui::SetNextWindowBgAlpha(0.8f);
+  const ImGuiWindowFlags flags = ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize |
+                                 ImGuiWindowFlags_NoSavedSettings |
+                                 ImGuiWindowFlags_NoFocusOnAppearing | ImGuiWindowFlags_NoNav;
+  if (ImGui::Begin("comparison", nullptr, flags)) {
+    ImGui::Text("control vs preview, level %d (c)", scene::previewLevel(app.doc.scene()));
+    ImGui::Separator();
+    if (app.comparison) {
+      const geometry::Comparison& c = *app.comparison;
+      ImGui::Text("hausdorff       %.6g", c.hausdorff);
+      ImGui::Text("mean distance   %.6g", c.meanDistance);
+      ImGui::Text("area            %.6g -> %.6g", c.areaControl, c.areaPreview);
+      ImGui::Text("perimeter       %.6g -> %.6g", c.perimeterControl, c.perimeterPreview);
+      ImGui::Text("preview simple  %s", c.previewSimple ? "yes" : "NO");
+    } else {
+      ImGui::TextDisabled("%s", app.comparisonError.c_str());
+    }
+  }
+  ImGui::End();
+}
+
+void helpOverlay(App& app) {
+  if (!app.showHelp) return;
+  const ImGuiViewport* vp = ImGui::GetMainViewport();
+  ImGui::SetNextWindowPos(
+      ImVec2(vp->WorkPos.x + vp->WorkSize.x * 0.5f, vp->WorkPos.y + vp->WorkSize.y * 0.5f),
+      ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
+  if (ImGui::Begin("Help (F1 or ? to close)", &app.showHelp,
+                   ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoSavedSettings)) {
+    if (ImGui::BeginTable("keys", 2, ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerV)) {
+      const std::string text = helpText();
+      std::size_t start = 0;
+      while (start < text.size()) {
+        std::size_t end = text.find('\n', start);
+        if (end == std::string::npos) end = text.size();
+        const std::string line = text.substr(start, end - start);
+        const std::size_t tab = line.find('\t');
+        ImGui::TableNextRow();
+        ImGui::TableSetColumnIndex(0);
+        ImGui::TextUnformatted(line.substr(0, tab).c_str());
+        ImGui::TableSetColumnIndex(1);
+        ImGui::TextUnformatted(tab == std::string::npos ? "" : line.substr(tab + 1).c_str());
+        start = end + 1;
+      }
+      ImGui::EndTable();
+    }
+  }
+  ImGui::End();
+}
+
+void statusBar(App& app) {
+  const ImGuiViewport* vp = ImGui::GetMainViewport();
+  ImGui::SetNextWindowPos(ImVec2(vp->WorkPos.x + 8, vp->WorkPos.y + vp->WorkSize.y - 8),
+                          ImGuiCond_Always, ImVec2(0, 1));
+  ImGui::SetNextWindowBgAlpha(0.7f);
+  const ImGuiWindowFlags flags = ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize |
+                                 ImGuiWindowFlags_NoSavedSettings |
+                                 ImGuiWindowFlags_NoFocusOnAppearing | ImGuiWindowFlags_NoNav |
+                                 ImGuiWindowFlags_NoInputs;
+  if (ImGui::Begin("status", nullptr, flags)) {
+    ImGui::Text("%s | t = %.2f s %s | %s%s", app.roadEditor ? "road editor ON" : "road locked",
+                app.time, app.playing ? "playing" : "paused",
+                app.doc.dirty() ? "unsaved changes" : "saved",
+                app.clock < app.statusUntil ? (" | " + app.status).c_str() : "");
+  }
+  ImGui::End();
+}
+
+void quitModal(App& app) {
+  if (app.askingToQuit && !ImGui::IsPopupOpen(kQuitPopup)) ImGui::OpenPopup(kQuitPopup);
+  if (!ImGui::BeginPopupModal(kQuitPopup, nullptr, ImGuiWindowFlags_AlwaysAutoResize)) return;
+  if (!app.askingToQuit) {
+    ImGui::CloseCurrentPopup();
+    ImGui::EndPopup();
+    return;
+  }
+  ImGui::Text("%s has unsaved changes.",
+              app.doc.path().empty() ? "The scene" : app.doc.path().c_str());
+  ImGui::Spacing();
+  if (ImGui::Button("Save (S)")) app.answerQuit(App::QuitAnswer::Save);
+  ImGui::SameLine();
+  if (ImGui::Button("Discard (D)")) app.answerQuit(App::QuitAnswer::Discard);
+  ImGui::SameLine();
+  if (ImGui::Button("Cancel (Esc)")) app.answerQuit(App::QuitAnswer::Cancel);
+  if (!app.askingToQuit) ImGui::CloseCurrentPopup();
+  ImGui::EndPopup();
+}
+
+}  // namespace
+
+const char* helpText() {
+  return "0 / 1 / 2\tmode linear / bezier / circular: the selected keyframe, else all keyframes\n"
+         "r\troad editor on / off (off: the road is locked)\n"
+         "Shift+1 .. Shift+6\tshow 1 .. 6 cars (adds cars when there are fewer)\n"
+         "3 4 5 6\tuse 3 .. 6 keyframes per car\n"
+         "space\tstart / stop the animation\n"
+         "s\tsave to the scene file (atomic)\n"
+         "l\tload the scene file again\n"
+         "h\treset to the scene as loaded\n"
+         "Ctrl+Z\tundo\n"
+         "Ctrl+Shift+Z, Ctrl+Y\tredo\n"
+         "p\tsmooth preview on / off\n"
+         "[ ]\tpreview level down / up (0..6)\n"
+         "c\tcomparison of control loop and preview\n"
+         "f\tfit the view to the scene\n"
+         "F1, ?\tthis help\n"
+         "Esc\tdeselect (or close this help)\n"
+         "F12\tscreenshot (PNG in $ROADLOOP_VIEW_SCREENSHOT_DIR or here)\n"
+         "Ctrl+Q, close\tquit (asks to save unsaved changes: S save, D discard, Esc cancel)\n"
+         "road editor on: drag a vertex\tmove it (the filled road follows)\n"
+         "road editor on: drag off the window\tdelete the vertex\n"
+         "road editor on: click an edge's middle\tinsert a vertex there (and drag it)\n"
+         "road editor on: Delete\tdelete the vertex under the cursor\n"
+         "road editor off: click a car\tedit it (its current pose or keyframe 0)\n"
+         "road editor off: drag a keyframe\tmove it (stacked ones: 0 first)\n"
+         "road editor off: drag the heading dot\tturn the selected keyframe\n"
+         "panel\tspeed, duration, mode of the selected keyframe; speed graph\n"
+         "right or middle drag, left drag on empty space\tpan\n"
+         "wheel\tzoom around the cursor";
+}
+
+void drawPanels(App& app) {
+  mainPanel(app);
+  comparisonOverlay(app);
+  helpOverlay(app);
+  statusBar(app);
+  quitModal(app);
+}
+
+}  // namespace roadloop::viewer
