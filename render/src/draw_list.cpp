@@ -204,7 +204,6 @@ geometry::Bounds sceneBounds(const scene::Scene& scene) {
     for (const glm::dvec2& p : ring) add(p);
   const std::size_t shown = scene::carsShown(scene);
   double reach = 0.0;
-  geometry::Bounds keys;
   for (std::size_t i = 0; i < shown; ++i) {
     const scene::Car& car = scene.cars[i];
     if (car.track.keyframes.empty()) continue;

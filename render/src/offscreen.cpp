@@ -32,13 +32,15 @@ std::string eglError(const char* step) {
   return std::string("cannot render: ") + step + " failed (EGL error " + code + ")";
 }
 
-// The surfaceless display is one per process: it is initialised by the first context and
-// terminated when the last one goes, so contexts may come and go independently.
+// The surfaceless display is one per process, initialised by the first context and kept
+// until exit: contexts then come and go cheaply, and Mesa's eglTerminate leaks a few blocks
+// that LeakSanitizer would report.
 std::mutex displayMutex;
-int displayUsers = 0;
 
 EGLDisplay acquireDisplay() {
   const std::lock_guard<std::mutex> lock(displayMutex);
+  static EGLDisplay initialised = EGL_NO_DISPLAY;
+  if (initialised != EGL_NO_DISPLAY) return initialised;
   const char* client = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
   if (!hasExtension(client, "EGL_MESA_platform_surfaceless"))
     throw std::runtime_error(
@@ -56,13 +58,8 @@ EGLDisplay acquireDisplay() {
   EGLint major = 0, minor = 0;
   if (eglInitialize(display, &major, &minor) != EGL_TRUE)
     throw std::runtime_error(eglError("eglInitialize"));
-  ++displayUsers;
+  initialised = display;
   return display;
-}
-
-void releaseDisplay(EGLDisplay display) {
-  const std::lock_guard<std::mutex> lock(displayMutex);
-  if (--displayUsers == 0) eglTerminate(display);
 }
 
 }  // namespace
@@ -150,10 +147,6 @@ struct OffscreenContext::Impl {
       eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
       eglDestroyContext(display, context);
       context = EGL_NO_CONTEXT;
-    }
-    if (display != EGL_NO_DISPLAY) {
-      releaseDisplay(display);
-      display = EGL_NO_DISPLAY;
     }
   }
 
