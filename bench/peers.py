@@ -28,23 +28,39 @@ def timed(fn, budget):
     return times[len(times) // 2]
 
 
+def size_of(name):
+    return int(name[:-4].split("_")[1])
+
+
 def main():
     folder = sys.argv[1]
     out = {}
-    for name in sorted(os.listdir(folder)):
+    last = {}  # (shape, peer) -> ms at the previous size
+    # A peer whose previous size took over 1 s would take minutes at 10x: it is skipped and
+    # reported as at least 10x that time (a lower bound, its growth being at least linear).
+    for name in sorted(os.listdir(folder), key=lambda n: (n.split("_")[0], size_of(n) if n.endswith(".f64") else 0)):
         if not name.endswith(".f64"):
             continue
         pts = np.fromfile(os.path.join(folder, name), dtype="<f8").reshape(-1, 2)
         case = name[:-4]
         poly = Polygon(pts)
+        shape = case.split("_")[0]
         result = {"n": len(pts)}
         ok = []
-        result["geos_is_valid_ms"] = timed(lambda: ok.append(poly.is_valid), 1.0)
-        result["geos_valid"] = bool(ok[0])
+        if last.get((shape, "geos"), 0) > 1000:
+            result["geos_is_valid_ms_at_least"] = 10 * last[(shape, "geos")]
+        else:
+            result["geos_is_valid_ms"] = timed(lambda: ok.append(poly.is_valid), 1.0)
+            result["geos_valid"] = bool(ok[0])
+            last[(shape, "geos")] = result["geos_is_valid_ms"]
         rings = np.array([len(pts)], dtype=np.uint32)
         tri = []
-        result["earcut_ms"] = timed(lambda: tri.append(mapbox_earcut.triangulate_float64(pts, rings)), 1.0)
-        result["earcut_triangles"] = int(len(tri[0]) // 3)
+        if last.get((shape, "earcut"), 0) > 1000:
+            result["earcut_ms_at_least"] = 10 * last[(shape, "earcut")]
+        else:
+            result["earcut_ms"] = timed(lambda: tri.append(mapbox_earcut.triangulate_float64(pts, rings)), 1.0)
+            result["earcut_triangles"] = int(len(tri[0]) // 3)
+            last[(shape, "earcut")] = result["earcut_ms"]
         out[case] = result
         print(case, result, file=sys.stderr, flush=True)
     print(json.dumps(out, indent=1))

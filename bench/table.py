@@ -33,8 +33,13 @@ def main():
 
         v, g = r.get("Validate"), p.get("geos_is_valid_ms")
         t, e = r.get("Triangulate"), p.get("earcut_ms")
+        g_low, e_low = p.get("geos_is_valid_ms_at_least"), p.get("earcut_ms_at_least")
         mv = r.get("PreviewMoveOneVertex")
-        print(f"| {shape} | {n:,} | {fmt(v)} | {fmt(g)} | {ratio(g, v)} | {fmt(t)} | {fmt(e)} | {ratio(e, t)} |"
+        gs = fmt(g) if g_low is None else f"> {fmt(g_low)} (skipped)"
+        es = fmt(e) if e_low is None else f"> {fmt(e_low)} (skipped)"
+        gr = ratio(g, v) if g_low is None else "> " + ratio(g_low, v)
+        er = ratio(e, t) if e_low is None else "> " + ratio(e_low, t)
+        print(f"| {shape} | {n:,} | {fmt(v)} | {gs} | {gr} | {fmt(t)} | {es} | {er} |"
               f" {fmt(r.get('PreviewLevel3'))} | {fmt(r.get('PreviewReevaluate'))} |"
               f" {fmt(None if mv is None else mv * 1000)} |")
 
