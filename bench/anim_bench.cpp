@@ -23,7 +23,9 @@ std::vector<anim::Timeline> cars(std::size_t n) {
   for (std::size_t c = 0; c < n; ++c) {
     anim::Track track;
     for (int k = 0; k < 6; ++k)
-      track.keyframes.push_back({{pos(rng), pos(rng)}, head(rng), speed(rng),
+      track.keyframes.push_back({{pos(rng), pos(rng)},
+                                 head(rng),
+                                 speed(rng),
                                  static_cast<anim::Mode>((c + static_cast<std::size_t>(k)) % 3),
                                  dur(rng)});
     out.emplace_back(track);

@@ -18,7 +18,8 @@ void sizes(benchmark::internal::Benchmark* b) {
 }
 
 void BM_Validate(benchmark::State& state) {
-  const geometry::Road road{{starPolygon(static_cast<std::size_t>(state.range(0)), state.range(1))}};
+  const geometry::Road road{
+      {starPolygon(static_cast<std::size_t>(state.range(0)), state.range(1))}};
   for (auto _ : state) {
     const geometry::Validation v = geometry::validate(road);
     if (!v.valid) state.SkipWithError("benchmark polygon is invalid");
@@ -29,7 +30,8 @@ void BM_Validate(benchmark::State& state) {
 BENCHMARK(BM_Validate)->Apply(sizes);
 
 void BM_Triangulate(benchmark::State& state) {
-  const geometry::Road road{{starPolygon(static_cast<std::size_t>(state.range(0)), state.range(1))}};
+  const geometry::Road road{
+      {starPolygon(static_cast<std::size_t>(state.range(0)), state.range(1))}};
   for (auto _ : state) {
     const geometry::Triangulation t = geometry::triangulate(road);
     if (t.triangles.size() != road.vertexCount() - 2) state.SkipWithError("wrong triangle count");
@@ -40,7 +42,8 @@ void BM_Triangulate(benchmark::State& state) {
 BENCHMARK(BM_Triangulate)->Apply(sizes);
 
 void BM_PreviewLevel3(benchmark::State& state) {
-  const geometry::Road road{{starPolygon(static_cast<std::size_t>(state.range(0)), state.range(1))}};
+  const geometry::Road road{
+      {starPolygon(static_cast<std::size_t>(state.range(0)), state.range(1))}};
   for (auto _ : state) benchmark::DoNotOptimize(geometry::preview(road));
   state.SetLabel(state.range(1) ? "jittered" : "smooth");
 }

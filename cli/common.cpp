@@ -47,9 +47,12 @@ std::string formatNumber(double value) {
 
 nlohmann::ordered_json orientationJson(geometry::Orientation orientation) {
   switch (orientation) {
-    case geometry::Orientation::CounterClockwise: return "ccw";
-    case geometry::Orientation::Clockwise: return "cw";
-    case geometry::Orientation::Degenerate: break;
+    case geometry::Orientation::CounterClockwise:
+      return "ccw";
+    case geometry::Orientation::Clockwise:
+      return "cw";
+    case geometry::Orientation::Degenerate:
+      break;
   }
   return nullptr;
 }

@@ -50,11 +50,16 @@ std::string ringPath(const View& view, const geometry::Ring& ring) {
 std::string escape(const std::string& text) {
   std::string out;
   for (char c : text) {
-    if (c == '<') out += "&lt;";
-    else if (c == '>') out += "&gt;";
-    else if (c == '&') out += "&amp;";
-    else if (c == '"') out += "&quot;";
-    else out += c;
+    if (c == '<')
+      out += "&lt;";
+    else if (c == '>')
+      out += "&gt;";
+    else if (c == '&')
+      out += "&amp;";
+    else if (c == '"')
+      out += "&quot;";
+    else
+      out += c;
   }
   return out;
 }
@@ -67,7 +72,8 @@ Command addExport(CLI::App& app) {
     int level = -1;
   };
   auto args = std::make_shared<Args>();
-  CLI::App* sub = app.add_subcommand("export", "Draw the road, its preview and its problems as SVG");
+  CLI::App* sub =
+      app.add_subcommand("export", "Draw the road, its preview and its problems as SVG");
   sub->add_option("SCENE", args->scene, "scene file (.json, .geojson, or - for stdin)")->required();
   sub->add_option("--svg", args->svg, "SVG file to write (- for stdout)")->required();
   sub->add_option("--level", args->level, "preview level 0..6 (default: the scene's, else 3)");
@@ -80,9 +86,9 @@ Command addExport(CLI::App& app) {
     const View view(b);
 
     std::string svg = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-    svg += "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + num(view.width) +
-           "\" height=\"" + num(view.height) + "\" viewBox=\"0 0 " + num(view.width) + " " +
-           num(view.height) + "\">\n";
+    svg += "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + num(view.width) + "\" height=\"" +
+           num(view.height) + "\" viewBox=\"0 0 " + num(view.width) + " " + num(view.height) +
+           "\">\n";
     svg += "<rect width=\"100%\" height=\"100%\" fill=\"#eef3e6\"/>\n";
     std::string road;
     for (const geometry::Ring& ring : s.road.rings) road += ringPath(view, ring);
@@ -114,8 +120,10 @@ Command addExport(CLI::App& app) {
           // A ring OpenSubdiv cannot take is drawn without its preview.
         }
       }
-      svg += "<g id=\"preview\" fill=\"none\" stroke=\"#1f6fd0\" stroke-width=\"2\" "
-             "stroke-dasharray=\"6 3\"><path d=\"" + d + "\"/></g>\n";
+      svg +=
+          "<g id=\"preview\" fill=\"none\" stroke=\"#1f6fd0\" stroke-width=\"2\" "
+          "stroke-dasharray=\"6 3\"><path d=\"" +
+          d + "\"/></g>\n";
     }
     // Cars: each keyframe as a pale copy, keyframe 0 solid.
     svg += "<g id=\"cars\">";
@@ -127,9 +135,10 @@ Command addExport(CLI::App& app) {
         const glm::dvec2 c = view.map(kf.position);
         svg += "<rect x=\"" + num(-size.x / 2) + "\" y=\"" + num(-size.y / 2) + "\" width=\"" +
                num(size.x) + "\" height=\"" + num(size.y) + "\" fill=\"" + escape(color) +
-               "\" fill-opacity=\"" + (k == 0 ? "1" : "0.35") + "\" stroke=\"#000\" "
-               "stroke-width=\"0.5\" transform=\"translate(" + num(c.x) + " " + num(c.y) +
-               ") rotate(" + num(-kf.headingDeg) + ")\"/>";
+               "\" fill-opacity=\"" + (k == 0 ? "1" : "0.35") +
+               "\" stroke=\"#000\" "
+               "stroke-width=\"0.5\" transform=\"translate(" +
+               num(c.x) + " " + num(c.y) + ") rotate(" + num(-kf.headingDeg) + ")\"/>";
       }
     }
     svg += "</g>\n";
@@ -162,12 +171,13 @@ Command addExport(CLI::App& app) {
     }
     svg += "</g>\n";
     const std::string title =
-        args->scene + ": " + (v.valid ? "valid road" : "INVALID road, " +
-                                                           std::to_string(v.problems.size()) +
-                                                           (v.problems.size() == 1 ? " problem" : " problems") +
-                                                           " (red)") +
+        args->scene + ": " +
+        (v.valid ? "valid road"
+                 : "INVALID road, " + std::to_string(v.problems.size()) +
+                       (v.problems.size() == 1 ? " problem" : " problems") + " (red)") +
         ", " + std::to_string(v.vertices) + " vertices, preview level " + std::to_string(level);
-    svg += "<text x=\"" + num(view.pad) + "\" y=\"24\" font-family=\"sans-serif\" font-size=\"16\" fill=\"" +
+    svg += "<text x=\"" + num(view.pad) +
+           "\" y=\"24\" font-family=\"sans-serif\" font-size=\"16\" fill=\"" +
            std::string(v.valid ? "#222" : "#c01010") + "\">" + escape(title) + "</text>\n";
     svg += "</svg>\n";
     writeOutput(args->svg, svg);

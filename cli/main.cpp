@@ -15,8 +15,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   const std::vector<std::pair<CLI::App*, Command>> commands = [&] {
     std::vector<std::pair<CLI::App*, Command>> list;
-    for (auto add : {addValidate, addTriangulate, addPreview, addCompare, addExport, addConvert, addSample,
-                      addRender}) {
+    for (auto add : {addValidate, addTriangulate, addPreview, addCompare, addExport, addConvert,
+                     addSample, addRender}) {
       Command run = add(app);
       list.emplace_back(app.get_subcommands({}).back(), std::move(run));
     }

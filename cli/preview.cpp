@@ -41,7 +41,8 @@ Command addPreview(CLI::App& app) {
     const int level = chooseLevel(s, args->level);
     const geometry::Preview p = previewOf(args->scene, s, level);
     if (!args->out.empty()) {
-      std::string obj = "# roadloop preview " + args->scene + " level " + std::to_string(level) + "\n";
+      std::string obj =
+          "# roadloop preview " + args->scene + " level " + std::to_string(level) + "\n";
       for (const geometry::Ring& ring : p.rings)
         for (const glm::dvec2& v : ring)
           obj += "v " + formatNumber(v.x) + " " + formatNumber(v.y) + " 0\n";

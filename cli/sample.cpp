@@ -27,14 +27,15 @@ Command addSample(CLI::App& app) {
   sub->add_option("SCENE", args->scene, "scene file (.json, .geojson, or - for stdin)")->required();
   sub->add_option("--car", args->car, "only this car (0-based index, file order)");
   sub->add_option("--rate", args->rate, "samples per second (default 60)");
-  sub->add_option("--duration", args->duration,
-                  "sample t < S seconds (a closed car repeats, an open one holds); default: one period");
+  sub->add_option(
+      "--duration", args->duration,
+      "sample t < S seconds (a closed car repeats, an open one holds); default: one period");
   return [args]() {
     const scene::Scene s = load(args->scene);
     if (!std::isfinite(args->rate) || args->rate <= 0.0 || args->rate > 1e15)
       throw Failure(kBadInput, "--rate " + formatNumber(args->rate) + ": must be > 0 and finite");
-    if (args->duration && (!std::isfinite(*args->duration) || *args->duration < 0.0 ||
-                           *args->duration > 1e15))
+    if (args->duration &&
+        (!std::isfinite(*args->duration) || *args->duration < 0.0 || *args->duration > 1e15))
       throw Failure(kBadInput,
                     "--duration " + formatNumber(*args->duration) + ": must be >= 0 and finite");
     std::size_t first = 0, last = s.cars.size();

@@ -13,7 +13,8 @@ Command addTriangulate(CLI::App& app) {
     bool json = false;
   };
   auto args = std::make_shared<Args>();
-  CLI::App* sub = app.add_subcommand("triangulate", "Fill the road: constrained Delaunay triangles");
+  CLI::App* sub =
+      app.add_subcommand("triangulate", "Fill the road: constrained Delaunay triangles");
   sub->add_option("SCENE", args->scene, "scene file (.json, .geojson, or - for stdin)")->required();
   sub->add_flag("--json", args->json, "print one JSON object");
   sub->add_option("--out", args->out, "write the triangles as Wavefront OBJ");

@@ -54,7 +54,7 @@ Command addValidate(CLI::App& app) {
     } else {
       const char* orient = v.orientation == geometry::Orientation::CounterClockwise ? "ccw"
                            : v.orientation == geometry::Orientation::Clockwise      ? "cw"
-                                                                                    : "no orientation";
+                                                                               : "no orientation";
       std::cout << args->scene << ": " << (v.valid ? "valid" : "INVALID") << " road, "
                 << s.road.rings.size() << (s.road.rings.size() == 1 ? " ring, " : " rings, ")
                 << v.vertices << " vertices, " << orient << ", area " << formatNumber(v.area)

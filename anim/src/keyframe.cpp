@@ -4,9 +4,12 @@ namespace roadloop::anim {
 
 std::string_view modeName(Mode mode) {
   switch (mode) {
-    case Mode::Linear: return "linear";
-    case Mode::Bezier: return "bezier";
-    case Mode::Circular: return "circular";
+    case Mode::Linear:
+      return "linear";
+    case Mode::Bezier:
+      return "bezier";
+    case Mode::Circular:
+      return "circular";
   }
   return "linear";
 }

@@ -14,7 +14,9 @@ std::size_t Road::vertexCount() const {
   return n;
 }
 
-double Bounds::diagonal() const { return empty() ? 0.0 : glm::length(max - min); }
+double Bounds::diagonal() const {
+  return empty() ? 0.0 : glm::length(max - min);
+}
 
 double signedArea(const Ring& ring) {
   const std::size_t n = ring.size();

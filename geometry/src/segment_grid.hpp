@@ -80,7 +80,8 @@ class SegmentGrid {
     // Clip s to the grid's box grown by a margin (Liang-Barsky), then walk the clipped part.
     const glm::dvec2 d = s.b - s.a;
     const glm::dvec2 lo = origin_ - glm::dvec2(2.0 * margin_);
-    const glm::dvec2 hi = origin_ + glm::dvec2(static_cast<double>(nx_), static_cast<double>(ny_)) / inv_ +
+    const glm::dvec2 hi = origin_ +
+                          glm::dvec2(static_cast<double>(nx_), static_cast<double>(ny_)) / inv_ +
                           glm::dvec2(2.0 * margin_);
     double t0 = 0.0, t1 = 1.0;
     for (int axis = 0; axis < 2; ++axis) {

@@ -19,14 +19,22 @@ namespace roadloop::geometry {
 
 std::string_view kindName(ProblemKind kind) {
   switch (kind) {
-    case ProblemKind::NonFinite: return "non_finite";
-    case ProblemKind::TooFewVertices: return "too_few_vertices";
-    case ProblemKind::DuplicateVertex: return "duplicate_vertex";
-    case ProblemKind::SelfIntersection: return "self_intersection";
-    case ProblemKind::HoleOutside: return "hole_outside";
-    case ProblemKind::HoleCrossesLoop: return "hole_crosses_loop";
-    case ProblemKind::HolesIntersect: return "holes_intersect";
-    case ProblemKind::DisconnectedInterior: return "disconnected_interior";
+    case ProblemKind::NonFinite:
+      return "non_finite";
+    case ProblemKind::TooFewVertices:
+      return "too_few_vertices";
+    case ProblemKind::DuplicateVertex:
+      return "duplicate_vertex";
+    case ProblemKind::SelfIntersection:
+      return "self_intersection";
+    case ProblemKind::HoleOutside:
+      return "hole_outside";
+    case ProblemKind::HoleCrossesLoop:
+      return "hole_crosses_loop";
+    case ProblemKind::HolesIntersect:
+      return "holes_intersect";
+    case ProblemKind::DisconnectedInterior:
+      return "disconnected_interior";
   }
   return "unknown";
 }
@@ -304,7 +312,8 @@ class Checker {
  private:
   void add(ProblemKind kind, std::vector<int> rings, std::vector<int> indices, glm::dvec2 point,
            std::string message) {
-    out_.problems.push_back({kind, std::move(rings), std::move(indices), point, std::move(message)});
+    out_.problems.push_back(
+        {kind, std::move(rings), std::move(indices), point, std::move(message)});
   }
 
   const Ring& ring(int r) const { return road_.rings[r]; }
@@ -528,9 +537,7 @@ class Checker {
           ringBase_.begin() - 1);
       return Edge{r, static_cast<int>(g) - ringBase_[r]};
     };
-    auto usableEdge = [&](const Edge& e) {
-      return usable_[e.ring] && edgeStart(e) != edgeEnd(e);
-    };
+    auto usableEdge = [&](const Edge& e) { return usable_[e.ring] && edgeStart(e) != edgeEnd(e); };
     std::vector<std::uint32_t> badIds;
     std::vector<detail::GridSegment> badSegments;
     for (std::uint32_t g = 0; g < bad.size(); ++g) {
@@ -554,8 +561,7 @@ class Checker {
             if (g == j || (bad[j] && j > g)) return;
             const Edge e = edgeAt(g);
             // Bounding boxes first: exact double comparisons, cheaper than orientations.
-            const glm::dvec2 &a = edgeStart(e), &b = edgeEnd(e), &c = edgeStart(f),
-                             &d = edgeEnd(f);
+            const glm::dvec2 &a = edgeStart(e), &b = edgeEnd(e), &c = edgeStart(f), &d = edgeEnd(f);
             if (std::max(a.x, b.x) < std::min(c.x, d.x) ||
                 std::max(c.x, d.x) < std::min(a.x, b.x) ||
                 std::max(a.y, b.y) < std::min(c.y, d.y) || std::max(c.y, d.y) < std::min(a.y, b.y))
@@ -712,7 +718,8 @@ Validation validate(const Road& road, const ValidateOptions& options) {
   v.area = area(road);
   v.perimeter = perimeter(road);
   if (road.rings.empty()) {
-    v.problems.push_back({ProblemKind::TooFewVertices, {0}, {}, {0.0, 0.0}, "the road has no loop"});
+    v.problems.push_back(
+        {ProblemKind::TooFewVertices, {0}, {}, {0.0, 0.0}, "the road has no loop"});
     return v;
   }
   Checker(road, v).run();
@@ -723,10 +730,9 @@ Validation validate(const Road& road, const ValidateOptions& options) {
 
   const Ring& loop = road.rings[0];
   const bool loopSimple = std::none_of(v.problems.begin(), v.problems.end(), [](const Problem& p) {
-    const bool ringLocal = p.kind == ProblemKind::NonFinite ||
-                           p.kind == ProblemKind::TooFewVertices ||
-                           p.kind == ProblemKind::DuplicateVertex ||
-                           p.kind == ProblemKind::SelfIntersection;
+    const bool ringLocal =
+        p.kind == ProblemKind::NonFinite || p.kind == ProblemKind::TooFewVertices ||
+        p.kind == ProblemKind::DuplicateVertex || p.kind == ProblemKind::SelfIntersection;
     return ringLocal && p.rings[0] == 0;
   });
   if (loopSimple && loop.size() >= 3) {

@@ -49,7 +49,9 @@ Outcome roadloop(const std::string& args, const std::string& input = "") {
   return r;
 }
 
-nlohmann::json json(const Outcome& r) { return nlohmann::json::parse(r.out); }
+nlohmann::json json(const Outcome& r) {
+  return nlohmann::json::parse(r.out);
+}
 
 /// stderr holds exactly one line, starting "roadloop: ".
 void expectOneErrorLine(const Outcome& r) {
@@ -120,7 +122,8 @@ TEST(CliTriangulate, RefusesInvalidRoad) {
   const Outcome t = roadloop("triangulate scenes/figure_eight.json --json");
   EXPECT_EQ(t.code, 1);
   EXPECT_TRUE(t.out.empty());
-  EXPECT_EQ(t.err.rfind("roadloop: scenes/figure_eight.json: invalid road: self_intersection", 0), 0u)
+  EXPECT_EQ(t.err.rfind("roadloop: scenes/figure_eight.json: invalid road: self_intersection", 0),
+            0u)
       << t.err;
 }
 
@@ -203,7 +206,8 @@ TEST(CliInput, StdinAndErrors) {
   const std::string scene = slurp(std::string(ROADLOOP_SOURCE_DIR) + "/scenes/oval.json");
   EXPECT_EQ(roadloop("validate -", scene).code, 0);
 
-  const Outcome syntax = roadloop("validate -", "{\"format\": \"roadloop-scene\",\n  \"version\": 1,,}");
+  const Outcome syntax =
+      roadloop("validate -", "{\"format\": \"roadloop-scene\",\n  \"version\": 1,,}");
   EXPECT_EQ(syntax.code, 2);
   expectOneErrorLine(syntax);
   EXPECT_EQ(syntax.err.rfind("roadloop: <stdin>:2:", 0), 0u) << syntax.err;
@@ -288,7 +292,8 @@ TEST(CliUsage, VersionHelpAndBadUsage) {
   const Outcome v = roadloop("--version");
   EXPECT_EQ(v.code, 0);
   EXPECT_EQ(v.out.rfind("roadloop ", 0), 0u);
-  for (const char* sub : {"validate", "triangulate", "preview", "compare", "export", "convert", "sample"}) {
+  for (const char* sub :
+       {"validate", "triangulate", "preview", "compare", "export", "convert", "sample"}) {
     const Outcome h = roadloop(std::string(sub) + " --help");
     EXPECT_EQ(h.code, 0) << sub;
     EXPECT_NE(h.out.find("SCENE"), std::string::npos) << sub;

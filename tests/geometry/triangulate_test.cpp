@@ -54,9 +54,9 @@ TEST(Triangulate, RandomStarsAndRingRoads) {
   for (unsigned seed = 0; seed < 30; ++seed) {
     const int n = 10 + static_cast<int>(seed) * 37;
     expectInvariants(Road{{star(n, 100.0, 0.3, {0, 0}, seed)}}, 0);
-    expectInvariants(
-        Road{{star(n, 100.0, 0.1, {0, 0}, seed), star(n / 2 + 3, 40.0, 0.2, {0, 0}, seed + 1, false)}},
-        1);
+    expectInvariants(Road{{star(n, 100.0, 0.1, {0, 0}, seed),
+                           star(n / 2 + 3, 40.0, 0.2, {0, 0}, seed + 1, false)}},
+                     1);
     expectInvariants(Road{{star(n, 100.0, 0.05, {0, 0}, seed), star(12, 20.0, 0.2, {-45, 0}, seed),
                            star(12, 20.0, 0.2, {45, 0}, seed + 7)}},
                      2);

@@ -18,7 +18,9 @@
 namespace roadloop::geometry {
 namespace {
 
-Road road(std::vector<Ring> rings) { return Road{std::move(rings)}; }
+Road road(std::vector<Ring> rings) {
+  return Road{std::move(rings)};
+}
 
 std::multiset<std::string> kinds(const Validation& v) {
   std::multiset<std::string> out;
@@ -59,8 +61,8 @@ TEST(Validate, CollinearRunIsValid) {
 
 TEST(Validate, SpikeOverlapsItsNeighbour) {
   // Vertex 2 goes out to (15, 5) and straight back along the same line.
-  const Validation v = validate(road({{{0, 0}, {10, 0}, {10, 5}, {15, 5}, {12, 5}, {10, 6},
-                                       {10, 10}, {0, 10}}}));
+  const Validation v =
+      validate(road({{{0, 0}, {10, 0}, {10, 5}, {15, 5}, {12, 5}, {10, 6}, {10, 10}, {0, 10}}}));
   ASSERT_FALSE(v.valid);
   EXPECT_EQ(kinds(v), std::multiset<std::string>{"self_intersection"});
   EXPECT_EQ(v.problems[0].indices, (std::vector<int>{2, 3}));
@@ -177,8 +179,8 @@ TEST(Validate, HolesCrossingEachOther) {
 
 TEST(Validate, EveryProblemIsReported) {
   // Two separate crossings in one ring and a duplicate elsewhere.
-  const Validation v = validate(road({{{0, 0}, {4, 4}, {4, 0}, {0, 4}, {0, 10}, {10, 10},
-                                       {10, 6}, {6, 10}, {6, 6}, {0, 10}}}));
+  const Validation v = validate(road(
+      {{{0, 0}, {4, 4}, {4, 0}, {0, 4}, {0, 10}, {10, 10}, {10, 6}, {6, 10}, {6, 6}, {0, 10}}}));
   EXPECT_EQ(kinds(v).count("duplicate_vertex"), 1u);
   EXPECT_GE(kinds(v).count("self_intersection"), 2u);
 }
@@ -186,7 +188,9 @@ TEST(Validate, EveryProblemIsReported) {
 // ---- brute-force oracle on integer grids -------------------------------------------------
 
 using I = long long;
-int sgn(I v) { return (v > 0) - (v < 0); }
+int sgn(I v) {
+  return (v > 0) - (v < 0);
+}
 int orientI(glm::dvec2 a, glm::dvec2 b, glm::dvec2 c) {
   return sgn(static_cast<I>(b.x - a.x) * static_cast<I>(c.y - a.y) -
              static_cast<I>(b.y - a.y) * static_cast<I>(c.x - a.x));
@@ -321,13 +325,15 @@ TEST(ValidateOracle, RoadsWithHolesAgreeWithGeos) {
     std::ofstream f(in);
     for (const Road& rd : roads) {
       f << "POLYGON (";
-      for (std::size_t k = 0; k < rd.rings.size(); ++k) f << (k ? ", " : "") << wktRing(rd.rings[k]);
+      for (std::size_t k = 0; k < rd.rings.size(); ++k)
+        f << (k ? ", " : "") << wktRing(rd.rings[k]);
       f << ")\n";
     }
   }
-  const std::string cmd = "/usr/bin/python3 -c \"import sys; from shapely import wkt\n"
-                          "for line in open(sys.argv[1]): print(int(wkt.loads(line).is_valid))\" " +
-                          in + " > " + out;
+  const std::string cmd =
+      "/usr/bin/python3 -c \"import sys; from shapely import wkt\n"
+      "for line in open(sys.argv[1]): print(int(wkt.loads(line).is_valid))\" " +
+      in + " > " + out;
   ASSERT_EQ(std::system(cmd.c_str()), 0);
   std::ifstream f(out);
   int agree = 0, valid = 0;

@@ -29,8 +29,8 @@ TEST(Scenes, EveryExampleRoundTrips) {
     EXPECT_EQ(loadScene(copy.string()), loaded);
     seen.insert(name);
   }
-  for (const char* required : {"oval.json", "ring_road.json", "figure_eight.json",
-                               "plaza.geojson", "large_star.json"})
+  for (const char* required :
+       {"oval.json", "ring_road.json", "figure_eight.json", "plaza.geojson", "large_star.json"})
     EXPECT_TRUE(seen.count(required)) << required;
 }
 

@@ -26,10 +26,10 @@ struct Pose {
 /// One keyframe: a pose, the speed there, and the segment that starts here.
 struct Keyframe {
   glm::dvec2 position{0.0, 0.0};
-  double headingDeg = 0.0;    ///< any finite value; turns use wrap(h1 - h0)
-  double speed = 0.0;         ///< road units per second, >= 0 (default 0)
-  Mode mode = Mode::Linear;   ///< mode of the segment from this keyframe to the next
-  double duration = 1.0;      ///< seconds of that segment, > 0 (default 1)
+  double headingDeg = 0.0;   ///< any finite value; turns use wrap(h1 - h0)
+  double speed = 0.0;        ///< road units per second, >= 0 (default 0)
+  Mode mode = Mode::Linear;  ///< mode of the segment from this keyframe to the next
+  double duration = 1.0;     ///< seconds of that segment, > 0 (default 1)
 
   bool operator==(const Keyframe&) const = default;
 };

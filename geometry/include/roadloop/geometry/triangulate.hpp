@@ -13,9 +13,9 @@ namespace roadloop::geometry {
 
 /// Triangles of the filled road over their own vertex array.
 struct Triangulation {
-  std::vector<glm::dvec2> vertices;                   ///< distinct input points
+  std::vector<glm::dvec2> vertices;                     ///< distinct input points
   std::vector<std::array<std::uint32_t, 3>> triangles;  ///< counter-clockwise, inside only
-  double area = 0.0;                                  ///< sum of the triangles' areas
+  double area = 0.0;                                    ///< sum of the triangles' areas
 
   bool operator==(const Triangulation&) const = default;
 };

@@ -41,11 +41,11 @@ struct Problem {
 
 /// The verdict and the summary figures of SPEC section 4.
 struct Validation {
-  bool valid = false;                             ///< no problems
-  std::vector<Problem> problems;                  ///< ordered by kind, then rings, then indices
-  std::size_t vertices = 0;                       ///< over all rings
-  double area = 0.0;                              ///< |loop| - sum |holes|
-  double perimeter = 0.0;                         ///< over all rings
+  bool valid = false;                                 ///< no problems
+  std::vector<Problem> problems;                      ///< ordered by kind, then rings, then indices
+  std::size_t vertices = 0;                           ///< over all rings
+  double area = 0.0;                                  ///< |loop| - sum |holes|
+  double perimeter = 0.0;                             ///< over all rings
   Orientation orientation = Orientation::Degenerate;  ///< of the loop; exact when it is simple
 };
 
