@@ -1,7 +1,8 @@
 #pragma once
-// Candidate pairs of segments that may meet, from a uniform grid sized to about one cell per
-// segment. Each segment is walked through the cells its path crosses (not its bounding box),
-// so long thin edges stay cheap. Conservative: any two segments that meet share a cell.
+// Segments near a query segment, from a uniform grid sized to about one cell per segment
+// (validate's exact pass: the edges the sweep flagged, queried with every edge). Each segment
+// is walked through the cells its path crosses (not its bounding box), so long thin edges stay
+// cheap. Conservative: any two segments that meet share a cell.
 // Private to roadloop::geometry.
 
 #include <glm/common.hpp>
@@ -107,20 +108,6 @@ class SegmentGrid {
       for (std::uint32_t x = offsets_[c]; x < offsets_[c + 1]; ++x) f(ids_[x]);
   }
 
-  /// Calls f(i, j) with i < j for every pair sharing a cell (a pair may come more than once).
-  template <class F>
-  void forEachPair(F&& f) const {
-    if (offsets_.empty()) return;
-    for (std::size_t c = 0; c + 1 < offsets_.size(); ++c) {
-      const std::uint32_t begin = offsets_[c], end = offsets_[c + 1];
-      for (std::uint32_t x = begin; x < end; ++x)
-        for (std::uint32_t y = x + 1; y < end; ++y) {
-          const std::uint32_t i = ids_[x], j = ids_[y];
-          i < j ? f(i, j) : f(j, i);
-        }
-    }
-  }
-
  private:
   std::int64_t clampX(double x) const {
     double c = std::floor((x - origin_.x) * inv_);
@@ -170,13 +157,5 @@ class SegmentGrid {
   std::vector<std::uint32_t> ids_;
   mutable std::vector<std::uint32_t> scratch_;
 };
-
-/// One-off: builds a grid over the segments and calls f(i, j) for each candidate pair.
-template <class F>
-void forEachCandidatePair(const std::vector<GridSegment>& segments, F&& f) {
-  SegmentGrid grid;
-  grid.build(segments);
-  grid.forEachPair(f);
-}
 
 }  // namespace roadloop::geometry::detail
