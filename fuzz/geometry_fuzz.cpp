@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <vector>
 
@@ -134,8 +135,12 @@ void checkTriangulation(const Road& road, const roadloop::geometry::Validation& 
     sum += cross / 2;
     magnitude += products;
   }
-  // Below ~1e-290 the products are subnormal or zero and carry no relative precision.
-  if (exact.area > Quad(1e-290)) {
+  // Below ~1e-290 the products are subnormal or zero and carry no relative precision; above
+  // ~1e150 (coordinates only the API allows: files stop at 1e15) double products overflow.
+  const auto box = roadloop::geometry::bounds(road);
+  const double largest = std::max({std::fabs(box.min.x), std::fabs(box.min.y),
+                                   std::fabs(box.max.x), std::fabs(box.max.y)});
+  if (exact.area > Quad(1e-290) && largest <= 1e150) {
     ROADLOOP_FUZZ_CHECK(!t.triangles.empty());
     ROADLOOP_FUZZ_CHECK(close(sum, exact.area, 1e-6, 1e-30 * exact.magnitude));
     // validate()'s area sums products of differences (FUZZING.md, finding 5): allow their
@@ -164,8 +169,14 @@ void checkPreview(const Road& road, int level) {
   }
   const auto c = roadloop::geometry::compare(road, p);
   ROADLOOP_FUZZ_CHECK(c.level == level);
-  ROADLOOP_FUZZ_CHECK(std::isfinite(c.hausdorff) && c.hausdorff >= 0.0);
-  ROADLOOP_FUZZ_CHECK(std::isfinite(c.meanDistance) && c.meanDistance <= c.hausdorff * (1 + 1e-12));
+  // Distances are finite whenever they can be: all points lie in a box of half-side 2^1021.
+  const double largest = std::max({std::fabs(box.min.x), std::fabs(box.min.y),
+                                   std::fabs(box.max.x), std::fabs(box.max.y)});
+  ROADLOOP_FUZZ_CHECK(c.hausdorff >= 0.0 && c.meanDistance >= 0.0);
+  if (largest < 0x1p1021) {
+    ROADLOOP_FUZZ_CHECK(std::isfinite(c.hausdorff) && std::isfinite(c.meanDistance));
+  }
+  ROADLOOP_FUZZ_CHECK(c.meanDistance <= c.hausdorff * (1 + 1e-12));
 }
 
 /// ROADLOOP_FUZZ_SKIP_KNOWN=1 skips roads that hit the open validate() bugs of FUZZING.md
@@ -210,6 +221,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const bool nonFinite = (flags & 0x80) != 0;
   const Road road = makeRoad(in, nonFinite);
   if (knownBug(road)) return 0;
+  if (const char* print = std::getenv("ROADLOOP_FUZZ_PRINT"); print && print[0] == '1') {
+    // The road in full precision, to look at a finding.
+    std::fprintf(stderr, "level %d\n", level);
+    for (const Ring& r : road.rings) {
+      std::fprintf(stderr, "ring:");
+      for (const glm::dvec2& p : r) std::fprintf(stderr, " (%.17g, %.17g)", p.x, p.y);
+      std::fprintf(stderr, "\n");
+    }
+  }
 
   const auto v = roadloop::geometry::validate(road);
   ROADLOOP_FUZZ_CHECK(v.valid == v.problems.empty());

@@ -12,6 +12,8 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 namespace roadloop::geometry {
@@ -149,18 +151,9 @@ class NearestEdge {
   std::vector<Node> nodes_;
 };
 
-}  // namespace
-
-Comparison compare(const Road& road, const Preview& preview) {
-  if (road.rings.size() != preview.rings.size())
-    throw std::invalid_argument("compare: the road has " + std::to_string(road.rings.size()) +
-                                " rings, the preview " + std::to_string(preview.rings.size()));
-  for (std::size_t k = 0; k < road.rings.size(); ++k)
-    if (road.rings[k].empty() || preview.rings[k].empty())
-      throw std::invalid_argument("compare: ring " + std::to_string(k) + " is empty");
-
-  Comparison c;
-  c.level = preview.level;
+/// Hausdorff distance and mean preview-to-control distance (the squared distances of the
+/// search overflow beyond about 1e154: compare() scales such roads first).
+std::pair<double, double> distances(const Road& road, const Preview& preview) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
   double hausdorff2 = 0.0, distanceSum = 0.0;
   std::size_t pointCount = 0;
@@ -198,8 +191,57 @@ Comparison compare(const Road& road, const Preview& preview) {
       hausdorff2 = std::max(hausdorff2, toPreview.distanceSquared(control[i], bound));
     }
   }
-  c.hausdorff = std::sqrt(hausdorff2);
-  c.meanDistance = pointCount > 0 ? distanceSum / static_cast<double>(pointCount) : 0.0;
+  return {std::sqrt(hausdorff2),
+          pointCount > 0 ? distanceSum / static_cast<double>(pointCount) : 0.0};
+}
+
+/// The power of two that brings the largest finite coordinate of both to about 1, or 1 when
+/// squares cannot overflow or underflow (|x| within 2^-400..2^400).
+double distanceScale(const Road& road, const Preview& preview) {
+  double largest = 0.0;
+  auto scan = [&](const std::vector<Ring>& rings) {
+    for (const Ring& r : rings)
+      for (const glm::dvec2& p : r)
+        largest = std::max({largest, std::isfinite(p.x) ? std::abs(p.x) : 0.0,
+                            std::isfinite(p.y) ? std::abs(p.y) : 0.0});
+  };
+  scan(road.rings);
+  scan(preview.rings);
+  if (largest == 0.0 || (largest < 0x1p400 && largest > 0x1p-400)) return 1.0;
+  return std::ldexp(1.0, std::clamp(-std::ilogb(largest), -1020, 1020));
+}
+
+std::vector<Ring> scaled(const std::vector<Ring>& rings, double s) {
+  std::vector<Ring> out = rings;
+  for (Ring& r : out)
+    for (glm::dvec2& p : r) p *= s;
+  return out;
+}
+
+}  // namespace
+
+Comparison compare(const Road& road, const Preview& preview) {
+  if (road.rings.size() != preview.rings.size())
+    throw std::invalid_argument("compare: the road has " + std::to_string(road.rings.size()) +
+                                " rings, the preview " + std::to_string(preview.rings.size()));
+  for (std::size_t k = 0; k < road.rings.size(); ++k)
+    if (road.rings[k].empty() || preview.rings[k].empty())
+      throw std::invalid_argument("compare: ring " + std::to_string(k) + " is empty");
+
+  Comparison c;
+  c.level = preview.level;
+  if (const double s = distanceScale(road, preview); s != 1.0) {
+    // Power-of-two scaling is exact (but for coordinates it pushes below the normal range).
+    const Road roadScaled{scaled(road.rings, s)};
+    Preview previewScaled;
+    previewScaled.level = preview.level;
+    previewScaled.rings = scaled(preview.rings, s);
+    const auto [h, mean] = distances(roadScaled, previewScaled);
+    c.hausdorff = h / s;
+    c.meanDistance = mean / s;
+  } else {
+    std::tie(c.hausdorff, c.meanDistance) = distances(road, preview);
+  }
 
   const Road previewRoad{preview.rings};
   c.areaControl = area(road);
