@@ -108,6 +108,23 @@ class SegmentGrid {
       for (std::uint32_t x = offsets_[c]; x < offsets_[c + 1]; ++x) f(ids_[x]);
   }
 
+  /// Calls f(id) for every grid segment in a cell that meets the box [lo, hi] (an id may come
+  /// more than once). Parts of the box outside the grid's bounds fold onto its border cells.
+  template <class F>
+  void forEachInBox(glm::dvec2 lo, glm::dvec2 hi, F&& f) const {
+    if (offsets_.empty()) return;
+    const std::int64_t x0 = clampX(lo.x - margin_), x1 = clampX(hi.x + margin_);
+    const std::int64_t y0 = clampY(lo.y - margin_), y1 = clampY(hi.y + margin_);
+    for (std::int64_t y = y0; y <= y1; ++y)
+      for (std::int64_t x = x0; x <= x1; ++x) {
+        const auto c = static_cast<std::size_t>(y * nx_ + x);
+        for (std::uint32_t i = offsets_[c]; i < offsets_[c + 1]; ++i) f(ids_[i]);
+      }
+  }
+
+  /// Whether build() was given any segment.
+  bool empty() const { return offsets_.empty(); }
+
  private:
   std::int64_t clampX(double x) const {
     double c = std::floor((x - origin_.x) * inv_);

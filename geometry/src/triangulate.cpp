@@ -5,6 +5,8 @@
 // mark_domain_in_triangulation).
 #include "roadloop/geometry/triangulate.hpp"
 
+#include "live_fill.hpp"
+
 #include <CGAL/Constrained_Delaunay_triangulation_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Triangulation_face_base_with_info_2.h>
@@ -32,6 +34,19 @@ using Cdt = CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::Exact_predi
 
 bool lexLess(const glm::dvec2& a, const glm::dvec2& b) {
   return a.x < b.x || (a.x == b.x && a.y < b.y);
+}
+
+/// Sum of the triangles' areas, compensated.
+double areaOf(const Triangulation& t) {
+  double sum = 0.0, comp = 0.0;
+  for (const auto& tri : t.triangles) {
+    const glm::dvec2 &a = t.vertices[tri[0]], &b = t.vertices[tri[1]], &c = t.vertices[tri[2]];
+    const double term = 0.5 * ((b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x));
+    const double s = sum + term;
+    comp += std::abs(sum) >= std::abs(term) ? (sum - s) + term : (term - s) + sum;
+    sum = s;
+  }
+  return sum + comp;
 }
 
 /// Flood fill from the infinite face: crossing a constrained edge goes one level deeper.
@@ -115,20 +130,131 @@ Triangulation triangulate(const Road& road) {
     v->info() = next++;
     out.vertices.emplace_back(v->point().x(), v->point().y());
   }
-  double sum = 0.0, comp = 0.0;
   for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
     if (f->info().nesting % 2 != 1) continue;
-    const std::array<std::uint32_t, 3> t{f->vertex(0)->info(), f->vertex(1)->info(),
-                                         f->vertex(2)->info()};
-    out.triangles.push_back(t);
-    const glm::dvec2 &a = out.vertices[t[0]], &b = out.vertices[t[1]], &c = out.vertices[t[2]];
-    const double term = 0.5 * ((b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x));
-    const double s = sum + term;
-    comp += std::abs(sum) >= std::abs(term) ? (sum - s) + term : (term - s) + sum;
-    sum = s;
+    out.triangles.push_back({f->vertex(0)->info(), f->vertex(1)->info(), f->vertex(2)->info()});
   }
-  out.area = sum + comp;
+  out.area = areaOf(out);
   return out;
 }
+
+namespace detail {
+
+struct LiveFill::Impl {
+  Cdt cdt;
+  std::vector<Cdt::Vertex_handle> handles;  // by flat index
+  std::vector<std::uint32_t> offsets;       // ring k starts at offsets[k]
+  std::vector<char> shared;                 // by flat index: its point is another's too
+  bool ready = false;
+
+  void extract(Triangulation& out) {
+    markNesting(cdt);
+    out.triangles.clear();
+    for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
+      if (f->info().nesting % 2 != 1) continue;
+      out.triangles.push_back({f->vertex(0)->info(), f->vertex(1)->info(), f->vertex(2)->info()});
+    }
+    out.area = areaOf(out);
+  }
+};
+
+LiveFill::LiveFill() : impl_(std::make_unique<Impl>()) {}
+LiveFill::~LiveFill() = default;
+LiveFill::LiveFill(LiveFill&&) noexcept = default;
+LiveFill& LiveFill::operator=(LiveFill&&) noexcept = default;
+
+bool LiveFill::ready() const { return impl_->ready; }
+
+void LiveFill::reset(const Road& road, Triangulation& out) {
+  Impl& m = *impl_;
+  m.cdt.clear();
+  m.ready = false;
+  m.offsets.clear();
+  out.vertices.clear();
+  out.triangles.clear();
+  out.area = 0.0;
+  for (const Ring& ring : road.rings) {
+    m.offsets.push_back(static_cast<std::uint32_t>(out.vertices.size()));
+    out.vertices.insert(out.vertices.end(), ring.begin(), ring.end());
+  }
+  m.offsets.push_back(static_cast<std::uint32_t>(out.vertices.size()));
+  std::vector<std::pair<K::Point_2, std::uint32_t>> batch;
+  batch.reserve(out.vertices.size());
+  for (std::uint32_t i = 0; i < out.vertices.size(); ++i)
+    batch.emplace_back(K::Point_2(out.vertices[i].x, out.vertices[i].y), i);
+  m.cdt.insert(batch.begin(), batch.end());
+  if (m.cdt.dimension() < 2) {
+    out.vertices.clear();
+    return;  // collinear: nothing to fill
+  }
+  m.handles.assign(out.vertices.size(), {});
+  for (auto v = m.cdt.finite_vertices_begin(); v != m.cdt.finite_vertices_end(); ++v)
+    m.handles[v->info()] = v;
+  // A point shared by two rings (a touch, which a valid road may have) is one vertex; moving
+  // either copy rebuilds the fill.
+  m.shared.assign(out.vertices.size(), 0);
+  if (m.cdt.number_of_vertices() != out.vertices.size()) {
+    for (std::uint32_t i = 0; i < out.vertices.size(); ++i) {
+      if (m.handles[i] != Cdt::Vertex_handle()) continue;
+      m.handles[i] = m.cdt.insert(K::Point_2(out.vertices[i].x, out.vertices[i].y));
+      m.shared[i] = 1;
+      m.shared[m.handles[i]->info()] = 1;
+    }
+  }
+  for (std::size_t k = 0; k + 1 < m.offsets.size(); ++k) {
+    const std::uint32_t begin = m.offsets[k], end = m.offsets[k + 1];
+    for (std::uint32_t i = begin; i < end; ++i)
+      m.cdt.insert_constraint(m.handles[i], m.handles[i + 1 == end ? begin : i + 1]);
+  }
+  m.extract(out);
+  m.ready = true;
+}
+
+void LiveFill::moveVertex(const Road& road, int ring, int index, Triangulation& out) {
+  Impl& m = *impl_;
+  const auto k = static_cast<std::size_t>(ring);
+  const Ring& r = road.rings[k];
+  const auto n = static_cast<std::uint32_t>(r.size());
+  const auto i = static_cast<std::uint32_t>(index);
+  const std::uint32_t base = m.offsets[k];
+  const std::uint32_t flat = base + i;
+  const glm::dvec2 p = r[i];
+  out.vertices[flat] = p;
+
+  Cdt::Vertex_handle v = m.handles[flat];
+  const Cdt::Vertex_handle prev = m.handles[base + (i + n - 1) % n];
+  const Cdt::Vertex_handle next = m.handles[base + (i + 1) % n];
+  // Only the vertex's own two constraints may go: a shared point, or a constraint of another
+  // ring through it (or of its own edges through another ring's vertex), rebuilds the fill.
+  bool own = !m.shared[flat];
+  for (auto e = m.cdt.incident_edges(v), done = e; own; ) {
+    if (m.cdt.is_constrained(*e)) {
+      const Cdt::Face_handle f = e->first;
+      const Cdt::Vertex_handle a = f->vertex(Cdt::ccw(e->second)), b = f->vertex(Cdt::cw(e->second));
+      const Cdt::Vertex_handle other = a == v ? b : a;
+      own = other == prev || other == next;
+    }
+    if (++e == done) break;
+  }
+  if (!own) {
+    reset(road, out);
+    return;
+  }
+  m.cdt.remove_incident_constraints(v);
+  m.cdt.remove(v);
+  if (m.cdt.dimension() < 2) {
+    // The other vertices are collinear (a triangle with its base subdivided): start over.
+    reset(road, out);
+    return;
+  }
+  v = m.cdt.insert(K::Point_2(p.x, p.y), prev->face());
+  v->info() = flat;
+  m.handles[flat] = v;
+  m.cdt.insert_constraint(prev, v);
+  m.cdt.insert_constraint(v, next);
+  m.extract(out);
+}
+
+}  // namespace detail
 
 }  // namespace roadloop::geometry

@@ -3,6 +3,7 @@
 // is checked in about linear time; every candidate is then decided exactly.
 #include "roadloop/geometry/validate.hpp"
 
+#include "predicates.hpp"
 #include "segment_grid.hpp"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -39,7 +40,7 @@ std::string_view kindName(ProblemKind kind) {
   return "unknown";
 }
 
-namespace {
+namespace detail {
 
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 using P2 = K::Point_2;
@@ -59,26 +60,6 @@ int orient(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& c) {
   if (sum > 1e-280 && sum < 1e300 && std::abs(det) > kBound * sum) return det > 0 ? 1 : -1;
   return static_cast<int>(CGAL::orientation(P2(a.x, a.y), P2(b.x, b.y), P2(c.x, c.y)));
 }
-
-bool lexLess(const glm::dvec2& a, const glm::dvec2& b) {
-  return a.x < b.x || (a.x == b.x && a.y < b.y);
-}
-
-std::string pointText(const glm::dvec2& p) {
-  return "(" + std::to_string(p.x) + ", " + std::to_string(p.y) + ")";
-}
-
-std::string ringName(int ring) {
-  return ring == 0 ? std::string("the loop") : "hole " + std::to_string(ring - 1);
-}
-
-/// How two closed segments meet.
-enum class Contact { None, Cross, Touch, Overlap };
-
-struct Meeting {
-  Contact contact = Contact::None;
-  glm::dvec2 point{0.0, 0.0};
-};
 
 /// Exact classification of segments ab and cd (both non-degenerate).
 Meeting meet(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& c, const glm::dvec2& d) {
@@ -107,6 +88,34 @@ Meeting meet(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& c, cons
   if (o2 == 0) return {Contact::Touch, d};
   if (o3 == 0) return {Contact::Touch, a};
   return {Contact::Touch, b};
+}
+
+
+Orientation simpleRingOrientation(const Ring& ring) {
+  const std::size_t n = ring.size();
+  const std::size_t m = static_cast<std::size_t>(
+      std::min_element(ring.begin(), ring.end(), lexLess) - ring.begin());
+  const int o = orient(ring[(m + n - 1) % n], ring[m], ring[(m + 1) % n]);
+  return o > 0 ? Orientation::CounterClockwise : Orientation::Clockwise;
+}
+
+}  // namespace detail
+
+namespace {
+
+
+using detail::Contact;
+using detail::lexLess;
+using detail::meet;
+using detail::Meeting;
+using detail::orient;
+
+std::string pointText(const glm::dvec2& p) {
+  return "(" + std::to_string(p.x) + ", " + std::to_string(p.y) + ")";
+}
+
+std::string ringName(int ring) {
+  return ring == 0 ? std::string("the loop") : "hole " + std::to_string(ring - 1);
 }
 
 /// Whether q lies strictly inside the angular sector swept counter-clockwise from ray v->a1 to
@@ -737,11 +746,7 @@ Validation validate(const Road& road, const ValidateOptions& options) {
   });
   if (loopSimple && loop.size() >= 3) {
     // At the lexicographically smallest vertex of a simple ring the turn is strictly convex.
-    const std::size_t n = loop.size();
-    const std::size_t m = static_cast<std::size_t>(
-        std::min_element(loop.begin(), loop.end(), lexLess) - loop.begin());
-    const int o = orient(loop[(m + n - 1) % n], loop[m], loop[(m + 1) % n]);
-    v.orientation = o > 0 ? Orientation::CounterClockwise : Orientation::Clockwise;
+    v.orientation = detail::simpleRingOrientation(loop);
   } else {
     v.orientation = orientation(loop);
   }

@@ -2,6 +2,7 @@
 
 #include "roadloop/anim/trajectory.hpp"
 #include "roadloop/anim/validation.hpp"
+#include "roadloop/geometry/live.hpp"
 
 #include <glm/common.hpp>
 
@@ -56,26 +57,14 @@ Color carColor(const scene::Car& car, std::size_t index) {
   return car.color ? parseColor(*car.color, fallback) : fallback;
 }
 
-// Whether the ring has at least three distinct points (so a triangulation can fill something).
-bool hasThreeDistinct(const geometry::Ring& ring) {
-  if (ring.size() < 3) return false;
-  const glm::dvec2 a = ring[0];
-  std::size_t j = 1;
-  while (j < ring.size() && ring[j] == a) ++j;
-  if (j == ring.size()) return false;
-  const glm::dvec2 b = ring[j];
-  for (std::size_t k = j + 1; k < ring.size(); ++k)
-    if (ring[k] != a && ring[k] != b) return true;
-  return false;
-}
-
 std::optional<anim::Timeline> timelineOf(const scene::Car& car) {
   if (!anim::validateTrack(car.track).empty()) return std::nullopt;
   return anim::Timeline(car.track);
 }
 
-Polyline ringPolyline(const geometry::Ring& ring, float widthPx, Color color, bool dashed) {
-  Polyline line;
+void ringPolyline(const geometry::Ring& ring, float widthPx, Color color, bool dashed,
+                  Polyline& line) {
+  line.points.clear();
   line.points.reserve(ring.size());
   for (const glm::dvec2& p : ring)
     if (finite(p)) line.points.push_back(toFloat(p));
@@ -83,10 +72,49 @@ Polyline ringPolyline(const geometry::Ring& ring, float widthPx, Color color, bo
   line.widthPx = widthPx;
   line.color = color;
   line.dashed = dashed;
-  return line;
 }
 
-void addProblem(const geometry::Road& road, const geometry::Problem& p, DrawList& list) {
+/// Writes primitives into a DrawList whose vectors are reused: elements beyond those written
+/// are dropped at the end, the rest keep their storage (no allocation per frame).
+class Writer {
+ public:
+  explicit Writer(DrawList& out) : out_(out) {
+    out_.cars.clear();
+    out_.markers.clear();
+  }
+  ~Writer() {
+    out_.triangles.resize(batches_);
+    out_.polylines.resize(lines_);
+  }
+  Writer(const Writer&) = delete;
+  Writer& operator=(const Writer&) = delete;
+
+  TriangleBatch& batch() {
+    if (batches_ == out_.triangles.size()) out_.triangles.emplace_back();
+    TriangleBatch& b = out_.triangles[batches_++];
+    b.vertices.clear();
+    return b;
+  }
+  /// A polyline reset to the defaults, its points' storage kept.
+  Polyline& line() {
+    if (lines_ == out_.polylines.size()) out_.polylines.emplace_back();
+    Polyline& l = out_.polylines[lines_++];
+    l.points.clear();
+    l.closed = false;
+    l.widthPx = 1.0f;
+    l.color = Color{1.0f};
+    l.dashed = false;
+    return l;
+  }
+  DrawList& list() { return out_; }
+
+ private:
+  DrawList& out_;
+  std::size_t batches_ = 0, lines_ = 0;
+};
+
+void addProblem(const geometry::Road& road, const geometry::Problem& p, Writer& w) {
+  DrawList& list = w.list();
   using geometry::ProblemKind;
   const auto ringAt = [&](int r) -> const geometry::Ring* {
     if (r < 0 || static_cast<std::size_t>(r) >= road.rings.size()) return nullptr;
@@ -104,16 +132,16 @@ void addProblem(const geometry::Road& road, const geometry::Problem& p, DrawList
       const glm::dvec2 a = (*ring)[static_cast<std::size_t>(i)];
       const glm::dvec2 b = (*ring)[(static_cast<std::size_t>(i) + 1) % ring->size()];
       if (!finite(a) || !finite(b)) continue;
-      Polyline edge;
-      edge.points = {toFloat(a), toFloat(b)};
+      Polyline& edge = w.line();
+      edge.points.push_back(toFloat(a));
+      edge.points.push_back(toFloat(b));
       edge.widthPx = 4.0f;
       edge.color = kProblem;
-      list.polylines.push_back(std::move(edge));
     }
   }
   if (p.kind == ProblemKind::HoleOutside && !p.rings.empty())
     if (const geometry::Ring* ring = ringAt(p.rings[0]))
-      list.polylines.push_back(ringPolyline(*ring, 3.0f, kProblem, false));
+      ringPolyline(*ring, 3.0f, kProblem, false, w.line());
   if (p.kind != ProblemKind::NonFinite && finite(p.point)) {
     Marker m;
     m.position = toFloat(p.point);
@@ -218,57 +246,56 @@ geometry::Bounds sceneBounds(const scene::Scene& scene) {
   return b;
 }
 
-Derived derive(const scene::Scene& scene, int previewLevel, bool withPreview) {
-  Derived d;
-  const geometry::Road& road = scene.road;
-  d.validation = geometry::validate(road);
-  const bool nonFinite = std::any_of(
-      d.validation.problems.begin(), d.validation.problems.end(),
-      [](const geometry::Problem& p) { return p.kind == geometry::ProblemKind::NonFinite; });
-  // An invalid road is filled too, so the fill follows a drag that makes it cross itself.
-  if (!road.rings.empty() && !nonFinite && hasThreeDistinct(road.loop())) {
-    try {
-      d.triangulation = geometry::triangulate(road);
-    } catch (const std::bad_alloc&) {
-      throw;
-    } catch (const std::exception&) {
-      d.triangulation = {};
-    }
-  }
-  const bool levelOk = previewLevel >= 0 && previewLevel <= geometry::kMaxPreviewLevel;
-  if (withPreview && d.validation.valid && levelOk &&
-      static_cast<double>(road.vertexCount()) * static_cast<double>(1 << previewLevel) <=
-          kMaxPreviewPoints) {
-    try {
-      geometry::PreviewOptions options;
-      options.level = previewLevel;
-      d.preview = geometry::preview(road, options);
-    } catch (const std::bad_alloc&) {
-      throw;
-    } catch (const std::exception&) {
-      d.preview = {};
-    }
-  }
+void deriveCars(const scene::Scene& scene, Derived& d) {
   const std::size_t shown = scene::carsShown(scene);
+  d.timelines.clear();
   d.timelines.reserve(scene.cars.size());
   d.trajectories.resize(scene.cars.size());
   for (std::size_t i = 0; i < scene.cars.size(); ++i) {
     d.timelines.push_back(timelineOf(scene.cars[i]));
     if (i < shown && d.timelines.back())
       d.trajectories[i] = anim::trajectory(*d.timelines.back()).points;
+    else
+      d.trajectories[i].clear();
   }
+}
+
+geometry::LiveOptions liveOptions(int previewLevel, bool withPreview) {
+  geometry::LiveOptions o;
+  o.fill = true;
+  o.preview = withPreview;
+  o.previewLevel = previewLevel;
+  o.maxPreviewPoints = static_cast<std::size_t>(kMaxPreviewPoints);
+  return o;
+}
+
+Derived derive(const scene::Scene& scene, int previewLevel, bool withPreview) {
+  Derived d;
+  geometry::LiveRoad live;
+  live.reset(scene.road, liveOptions(previewLevel, withPreview), d);
+  deriveCars(scene, d);
   return d;
 }
 
 DrawList buildDrawList(const scene::Scene& scene, const Derived& derived,
                        const DrawOptions& options) {
   DrawList list;
+  buildDrawList(scene, derived, options, list);
+  return list;
+}
+
+void buildDrawList(const scene::Scene& scene, const Derived& derived, const DrawOptions& options,
+                   DrawList& out, Layers layers) {
+  Writer w(out);
+  DrawList& list = out;
   const geometry::Road& road = scene.road;
+  const std::size_t shown = scene::carsShown(scene);
+  if (layers != Layers::Cars) {
 
   // The filled road.
   const geometry::Triangulation& tri = derived.triangulation;
   if (!tri.triangles.empty()) {
-    TriangleBatch fill;
+    TriangleBatch& fill = w.batch();
     fill.color = kRoadFill;
     fill.vertices.reserve(3 * tri.triangles.size());
     for (const auto& t : tri.triangles) {
@@ -276,32 +303,27 @@ DrawList buildDrawList(const scene::Scene& scene, const Derived& derived,
         continue;
       for (std::uint32_t v : t) fill.vertices.push_back(toFloat(tri.vertices[v]));
     }
-    list.triangles.push_back(std::move(fill));
   }
-
-  const std::size_t shown = scene::carsShown(scene);
 
   // Trajectories under the road's lines: thin, in the car's colour.
   if (options.showTrajectories) {
     for (std::size_t i = 0; i < shown && i < derived.trajectories.size(); ++i) {
       const auto& path = derived.trajectories[i];
       if (path.size() < 2) continue;
-      Polyline line;
+      Polyline& line = w.line();
       line.widthPx = 1.5f;
       line.color = withAlpha(carColor(scene.cars[i], i), kTrajectoryAlpha);
       line.points.reserve(path.size());
       for (const glm::dvec2& p : path)
         if (finite(p)) line.points.push_back(toFloat(p));
-      list.polylines.push_back(std::move(line));
     }
   }
 
   // Control rings, then the smooth preview over them.
-  for (const geometry::Ring& ring : road.rings)
-    list.polylines.push_back(ringPolyline(ring, 1.5f, kControl, false));
+  for (const geometry::Ring& ring : road.rings) ringPolyline(ring, 1.5f, kControl, false, w.line());
   if (options.showPreview)
     for (const geometry::Ring& ring : derived.preview.rings)
-      if (ring.size() >= 2) list.polylines.push_back(ringPolyline(ring, 2.0f, kPreview, true));
+      if (ring.size() >= 2) ringPolyline(ring, 2.0f, kPreview, true, w.line());
 
   if (options.showVertices && road.vertexCount() <= kMaxVertexMarkers) {
     list.markers.reserve(road.vertexCount());
@@ -334,11 +356,11 @@ DrawList buildDrawList(const scene::Scene& scene, const Derived& derived,
         const double a = kf.headingDeg * std::numbers::pi / 180.0;
         const glm::dvec2 tip = kf.position + 1.2 * size.x * glm::dvec2(std::cos(a), std::sin(a));
         if (finite(tip)) {
-          Polyline handle;
-          handle.points = {toFloat(kf.position), toFloat(tip)};
+          Polyline& handle = w.line();
+          handle.points.push_back(toFloat(kf.position));
+          handle.points.push_back(toFloat(tip));
           handle.widthPx = 2.0f;
           handle.color = kSelection;
-          list.polylines.push_back(std::move(handle));
           list.markers.push_back({toFloat(tip), 8.0f, Marker::Shape::Disc, kSelection});
         }
       }
@@ -346,7 +368,9 @@ DrawList buildDrawList(const scene::Scene& scene, const Derived& derived,
   }
 
   // Problems last among lines and markers, so nothing hides them.
-  for (const geometry::Problem& p : derived.validation.problems) addProblem(road, p, list);
+  for (const geometry::Problem& p : derived.validation.problems) addProblem(road, p, w);
+  }
+  if (layers == Layers::Scene) return;
 
   // The cars themselves, posed at options.time.
   const bool precomputed = derived.timelines.size() == scene.cars.size();
@@ -362,7 +386,6 @@ DrawList buildDrawList(const scene::Scene& scene, const Derived& derived,
     list.cars.push_back({toFloat(pose.position), headingRadians(pose.headingDeg),
                          toFloat(scene::carSize(scene, car)), carColor(car, i), offRoad});
   }
-  return list;
 }
 
 }  // namespace roadloop::render

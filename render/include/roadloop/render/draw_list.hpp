@@ -4,6 +4,7 @@
 // and both the window (roadloop-view) and the headless renderer (roadloop render) draw them.
 
 #include "roadloop/anim/timeline.hpp"
+#include "roadloop/geometry/live.hpp"
 #include "roadloop/geometry/preview.hpp"
 #include "roadloop/geometry/triangulate.hpp"
 #include "roadloop/geometry/validate.hpp"
@@ -94,11 +95,10 @@ struct Camera {
 /// the first carsShown(scene) cars and half a car length round them. Empty for an empty scene.
 geometry::Bounds sceneBounds(const scene::Scene& scene);
 
-/// What a frame derives from the document (recomputed when the document changes).
-struct Derived {
-  geometry::Validation validation;
-  geometry::Triangulation triangulation;  ///< empty when the road cannot be filled
-  geometry::Preview preview;              ///< empty rings when not shown or not computable
+/// What a frame derives from the document (recomputed when the document changes): the road's
+/// validation, fill and preview (a geometry::LiveRoad keeps them current in the viewer), and
+/// the cars' timelines and trajectories.
+struct Derived : geometry::LiveResults {
   std::vector<std::vector<glm::dvec2>> trajectories;  ///< per car, may be empty
   /// Per car: its precomputed timeline, or nullopt when the track cannot be driven (it is then
   /// not drawn posed). When the size differs from the scene's cars, buildDrawList builds them.
@@ -125,10 +125,28 @@ struct DrawOptions {
 DrawList buildDrawList(const scene::Scene& scene, const Derived& derived,
                        const DrawOptions& options = {});
 
+/// Which part of the picture to build: everything, everything but the posed cars (it changes
+/// only with the document and the options), or the posed cars alone (every frame).
+enum class Layers { All, Scene, Cars };
+
+/// The same into `out`, reusing its storage: a caller that keeps its lists between frames
+/// allocates nothing at steady state. With Layers::Scene and Layers::Cars, drawing the scene
+/// list and then the cars list shows what Layers::All shows, except that problem markers lie
+/// under the posed cars.
+void buildDrawList(const scene::Scene& scene, const Derived& derived, const DrawOptions& options,
+                   DrawList& out, Layers layers = Layers::All);
+
 /// Computes the derived data of a scene for drawing (validate, triangulate when valid or
 /// when the loop can still be filled, preview at `previewLevel` when valid and `withPreview`,
 /// timelines of all cars, trajectories of the first carsShown(scene) cars). A preview that fails or
 /// would exceed 10^7 points is left empty. Never throws (except std::bad_alloc).
 Derived derive(const scene::Scene& scene, int previewLevel, bool withPreview = true);
+
+/// The LiveRoad options derive() uses (fill on, preview as asked, at most 10^7 preview points).
+geometry::LiveOptions liveOptions(int previewLevel, bool withPreview);
+
+/// Recomputes the cars' part of `d` (timelines of all cars, trajectories of the first
+/// carsShown(scene)), leaving the road's part alone.
+void deriveCars(const scene::Scene& scene, Derived& d);
 
 }  // namespace roadloop::render

@@ -1,0 +1,72 @@
+#pragma once
+// A road under edit and what is derived from it (validation, fill, smooth preview), kept
+// current as single vertices move. While the road stays valid a move costs about the size of
+// the neighbourhood it touches: the two moved edges are checked exactly against the edges a
+// spatial index finds near them, the fill is re-triangulated around the vertex, and the
+// preview re-applies the stencils of the 4 * 2^level points the vertex influences. Everything
+// else (the road becomes or was invalid, another edit) recomputes from scratch, exactly as
+// validate(), triangulate() and preview() do.
+
+#include "roadloop/geometry/preview.hpp"
+#include "roadloop/geometry/road.hpp"
+#include "roadloop/geometry/triangulate.hpp"
+#include "roadloop/geometry/validate.hpp"
+
+#include <cstddef>
+#include <memory>
+
+namespace roadloop::geometry {
+
+/// What a LiveRoad keeps current. The caller owns it (and can draw it without copies); only
+/// the LiveRoad that last wrote it may update it.
+struct LiveResults {
+  Validation validation;
+  /// The filled road; empty when not wanted or the loop cannot be filled. Invalid roads are
+  /// filled too (as triangulate() does), so the fill follows a drag that makes the road cross.
+  Triangulation triangulation;
+  /// Empty rings when not wanted, the road is invalid, or it would exceed maxPreviewPoints.
+  Preview preview;
+};
+
+/// What a LiveRoad computes.
+struct LiveOptions {
+  bool fill = true;                            ///< triangulate (default on)
+  bool preview = true;                         ///< evaluate the preview (default on)
+  int previewLevel = 3;                        ///< 0..kMaxPreviewLevel; others: no preview
+  std::size_t maxPreviewPoints = 10'000'000;   ///< larger previews are left empty
+};
+
+/// How an update was done.
+enum class LiveUpdate {
+  Full,         ///< from scratch
+  Incremental,  ///< around the moved vertex only
+};
+
+class LiveRoad {
+ public:
+  LiveRoad();
+  ~LiveRoad();
+  LiveRoad(LiveRoad&&) noexcept;
+  LiveRoad& operator=(LiveRoad&&) noexcept;
+
+  /// Computes everything for `road` into `out`. Never throws on bad geometry (NaN included;
+  /// std::bad_alloc passes).
+  void reset(const Road& road, const LiveOptions& options, LiveResults& out);
+
+  /// Vertex `index` of ring `ring` moved to `p`; `out` holds what the last call wrote. The
+  /// results equal a reset() of the moved road (the fill as a set of triangles; its vertex
+  /// order may differ from triangulate()'s). Indices out of range or a non-finite p change
+  /// nothing and return Full.
+  LiveUpdate moveVertex(int ring, int index, glm::dvec2 p, LiveResults& out);
+
+  /// The road as of the last call (empty before the first reset).
+  const Road& road() const;
+  /// The options of the last reset.
+  const LiveOptions& options() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace roadloop::geometry

@@ -1,0 +1,289 @@
+// LiveRoad: the road's derived data kept current under vertex moves. The fast path needs the
+// road valid before and after the move, and proves "after" from "before" locally:
+//  1. the two new edges meet no other edge (adjacent edges only at their shared vertex), so
+//     every ring stays simple and the rings stay pairwise disjoint, except for touches that
+//     were there before and did not involve the moved edges (fewer touches cannot disconnect
+//     the interior);
+//  2. no vertex of another ring lies in the region the two edges swept (the triangles
+//     (a, p0, p1) and (p0, p1, b) for a vertex moving from p0 to p1 between neighbours a and
+//     b), so which ring lies inside which is unchanged.
+// Anything else (a meeting, a swept vertex) falls back to validate(), which then reports the
+// problems exactly. Edges are found through a segment grid built at the last full update; the
+// few edges moved since are kept aside and checked directly until the grid is rebuilt.
+#include "roadloop/geometry/live.hpp"
+
+#include "live_fill.hpp"
+#include "predicates.hpp"
+#include "segment_grid.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <exception>
+#include <new>
+#include <optional>
+#include <vector>
+
+namespace roadloop::geometry {
+
+namespace {
+
+using detail::Contact;
+using detail::meet;
+using detail::orient;
+
+/// Moved edges kept aside before the grid is rebuilt.
+constexpr std::size_t kMaxMovedEdges = 256;
+
+bool finite(glm::dvec2 p) { return std::isfinite(p.x) && std::isfinite(p.y); }
+
+bool hasThreeDistinct(const Ring& ring) {
+  std::size_t found = 0;
+  glm::dvec2 seen[2];
+  for (const glm::dvec2& p : ring) {
+    if (!finite(p)) continue;
+    if (found > 0 && p == seen[0]) continue;
+    if (found > 1 && p == seen[1]) continue;
+    if (found == 2) return true;
+    seen[found++] = p;
+  }
+  return false;
+}
+
+/// Whether q lies in the closed triangle abc (a segment or a point when abc is degenerate).
+bool inClosedTriangle(glm::dvec2 a, glm::dvec2 b, glm::dvec2 c, glm::dvec2 q) {
+  const int o1 = orient(a, b, q), o2 = orient(b, c, q), o3 = orient(c, a, q);
+  const bool pos = o1 > 0 || o2 > 0 || o3 > 0, neg = o1 < 0 || o2 < 0 || o3 < 0;
+  if (pos && neg) return false;
+  if (pos || neg) return true;
+  // q on the line of a degenerate triangle: within its extent.
+  const glm::dvec2 lo = glm::min(a, glm::min(b, c)), hi = glm::max(a, glm::max(b, c));
+  return q.x >= lo.x && q.x <= hi.x && q.y >= lo.y && q.y <= hi.y;
+}
+
+}  // namespace
+
+struct LiveRoad::Impl {
+  Road road;
+  LiveOptions options;
+  bool valid = false;
+  bool gridReady = false;
+  std::vector<std::uint32_t> offsets;  // ring k's edges are ids offsets[k] .. offsets[k+1]-1
+  std::vector<std::uint32_t> ringOf;   // edge id -> ring
+  detail::SegmentGrid grid;
+  std::vector<char> moved;  // edge id -> its grid entry is stale
+  std::vector<std::uint32_t> movedList;
+  std::vector<std::uint32_t> seen;  // edge id -> stamp of the last query that saw it
+  std::uint32_t stamp = 0;
+  detail::LiveFill fill;
+  bool liveFill = false;  // the fill is LiveFill's (valid road), updatable in place
+  std::optional<PreviewEvaluator> evaluator;
+
+  glm::dvec2 edgeStart(std::uint32_t id) const {
+    const std::uint32_t k = ringOf[id];
+    return road.rings[k][id - offsets[k]];
+  }
+  glm::dvec2 edgeEnd(std::uint32_t id) const {
+    const std::uint32_t k = ringOf[id];
+    const Ring& r = road.rings[k];
+    const std::uint32_t i = id - offsets[k] + 1;
+    return r[i == r.size() ? 0 : i];
+  }
+
+  void buildIndex() {
+    offsets.clear();
+    ringOf.clear();
+    std::vector<detail::GridSegment> segments;
+    segments.reserve(road.vertexCount());
+    for (std::size_t k = 0; k < road.rings.size(); ++k) {
+      const Ring& r = road.rings[k];
+      offsets.push_back(static_cast<std::uint32_t>(segments.size()));
+      for (std::size_t i = 0; i < r.size(); ++i) {
+        segments.push_back({r[i], r[i + 1 == r.size() ? 0 : i + 1]});
+        ringOf.push_back(static_cast<std::uint32_t>(k));
+      }
+    }
+    offsets.push_back(static_cast<std::uint32_t>(segments.size()));
+    grid.build(segments);
+    moved.assign(segments.size(), 0);
+    movedList.clear();
+    seen.assign(segments.size(), 0);
+    stamp = 0;
+    gridReady = true;
+  }
+
+  /// Calls f(id) once for every edge whose current geometry may share a grid cell with the
+  /// segment (or, for a box query, the box).
+  template <class Query, class F>
+  void forCandidates(Query&& query, F&& f) {
+    if (++stamp == 0) {
+      std::fill(seen.begin(), seen.end(), 0);
+      stamp = 1;
+    }
+    auto visit = [&](std::uint32_t id) {
+      if (seen[id] == stamp) return;
+      seen[id] = stamp;
+      f(id);
+    };
+    query([&](std::uint32_t id) {
+      if (!moved[id]) visit(id);
+    });
+    for (std::uint32_t id : movedList) visit(id);
+  }
+
+  /// Whether edge `e` (current geometry) meets any other edge other than at the vertex it
+  /// shares with an adjacent edge.
+  bool edgeMeetsOthers(std::uint32_t e) {
+    const glm::dvec2 a = edgeStart(e), b = edgeEnd(e);
+    if (a == b) return true;
+    const std::uint32_t k = ringOf[e];
+    const std::uint32_t begin = offsets[k], end = offsets[k + 1];
+    const std::uint32_t prev = e == begin ? end - 1 : e - 1;
+    const std::uint32_t next = e + 1 == end ? begin : e + 1;
+    bool meets = false;
+    forCandidates([&](auto&& f) { grid.forEachNear({a, b}, f); },
+                  [&](std::uint32_t c) {
+                    if (meets || c == e) return;
+                    const detail::Meeting m = meet(a, b, edgeStart(c), edgeEnd(c));
+                    if (m.contact == Contact::None) return;
+                    // Adjacent edges share a vertex: only a fold back onto each other counts.
+                    if ((c == prev || c == next) && m.contact == Contact::Touch) return;
+                    meets = true;
+                  });
+    return meets;
+  }
+
+  /// Whether a vertex of a ring other than `ring` lies in the closed triangles (a, p0, p1) or
+  /// (p0, p1, b).
+  bool sweptOverOtherRing(std::uint32_t ring, glm::dvec2 a, glm::dvec2 p0, glm::dvec2 p1,
+                          glm::dvec2 b) {
+    const glm::dvec2 lo = glm::min(glm::min(a, b), glm::min(p0, p1));
+    const glm::dvec2 hi = glm::max(glm::max(a, b), glm::max(p0, p1));
+    bool swept = false;
+    forCandidates([&](auto&& f) { grid.forEachInBox(lo, hi, f); },
+                  [&](std::uint32_t c) {
+                    if (swept || ringOf[c] == ring) return;
+                    const glm::dvec2 q = edgeStart(c);
+                    swept = inClosedTriangle(a, p0, p1, q) || inClosedTriangle(p0, p1, b, q);
+                  });
+    return swept;
+  }
+
+  void markMoved(std::uint32_t id) {
+    if (moved[id]) return;
+    moved[id] = 1;
+    movedList.push_back(id);
+  }
+
+  void full(LiveResults& out) {
+    out.validation = validate(road);
+    valid = out.validation.valid;
+    gridReady = false;
+    liveFill = false;
+
+    const bool nonFinite = std::any_of(
+        out.validation.problems.begin(), out.validation.problems.end(),
+        [](const Problem& p) { return p.kind == ProblemKind::NonFinite; });
+    out.triangulation = {};
+    if (options.fill && !road.rings.empty() && !nonFinite && hasThreeDistinct(road.loop())) {
+      if (valid) {
+        fill.reset(road, out.triangulation);
+        liveFill = fill.ready();
+      } else {
+        try {
+          out.triangulation = triangulate(road);
+        } catch (const std::bad_alloc&) {
+          throw;
+        } catch (const std::exception&) {
+          out.triangulation = {};
+        }
+      }
+    }
+
+    out.preview.rings.clear();
+    out.preview.level = options.previewLevel;
+    const bool levelOk = options.previewLevel >= 0 && options.previewLevel <= kMaxPreviewLevel;
+    if (options.preview && valid && levelOk &&
+        static_cast<double>(road.vertexCount()) * std::ldexp(1.0, options.previewLevel) <=
+            static_cast<double>(options.maxPreviewPoints)) {
+      try {
+        if (!evaluator || evaluator->level() != options.previewLevel) {
+          PreviewOptions po;
+          po.level = options.previewLevel;
+          evaluator.emplace(po);
+        }
+        evaluator->evaluate(road, out.preview);
+      } catch (const std::bad_alloc&) {
+        throw;
+      } catch (const std::exception&) {
+        out.preview.rings.clear();
+      }
+    }
+    if (valid) buildIndex();
+  }
+};
+
+LiveRoad::LiveRoad() : impl_(std::make_unique<Impl>()) {}
+LiveRoad::~LiveRoad() = default;
+LiveRoad::LiveRoad(LiveRoad&&) noexcept = default;
+LiveRoad& LiveRoad::operator=(LiveRoad&&) noexcept = default;
+
+const Road& LiveRoad::road() const { return impl_->road; }
+const LiveOptions& LiveRoad::options() const { return impl_->options; }
+
+void LiveRoad::reset(const Road& road, const LiveOptions& options, LiveResults& out) {
+  impl_->road = road;
+  impl_->options = options;
+  impl_->full(out);
+}
+
+LiveUpdate LiveRoad::moveVertex(int ring, int index, glm::dvec2 p, LiveResults& out) {
+  Impl& m = *impl_;
+  if (ring < 0 || static_cast<std::size_t>(ring) >= m.road.rings.size() || index < 0 ||
+      static_cast<std::size_t>(index) >= m.road.rings[static_cast<std::size_t>(ring)].size() ||
+      !finite(p))
+    return LiveUpdate::Full;
+  Ring& r = m.road.rings[static_cast<std::size_t>(ring)];
+  const auto i = static_cast<std::size_t>(index);
+  const glm::dvec2 p0 = r[i];
+  if (p0 == p) return LiveUpdate::Incremental;
+  r[i] = p;
+  if (!m.valid || !m.gridReady || r.size() < 3) {
+    m.full(out);
+    return LiveUpdate::Full;
+  }
+
+  const auto k = static_cast<std::uint32_t>(ring);
+  const std::uint32_t begin = m.offsets[k], end = m.offsets[k + 1];
+  const std::uint32_t e2 = begin + static_cast<std::uint32_t>(i);  // p -> next
+  const std::uint32_t e1 = e2 == begin ? end - 1 : e2 - 1;         // prev -> p
+  m.markMoved(e1);
+  m.markMoved(e2);
+  const glm::dvec2 a = m.edgeStart(e1), b = m.edgeEnd(e2);
+  const bool stillValid = !m.edgeMeetsOthers(e1) && !m.edgeMeetsOthers(e2) &&
+                          !(m.road.rings.size() > 1 && m.sweptOverOtherRing(k, a, p0, p, b));
+  if (!stillValid) {
+    m.full(out);
+    return LiveUpdate::Full;
+  }
+
+  // Still valid: the figures by the same formulas as validate(), the fill and preview locally.
+  Validation& v = out.validation;
+  v.area = area(m.road);
+  v.perimeter = perimeter(m.road);
+  if (ring == 0) v.orientation = detail::simpleRingOrientation(m.road.rings[0]);
+  if (m.liveFill) m.fill.moveVertex(m.road, ring, index, out.triangulation);
+  if (!out.preview.rings.empty() && m.evaluator) {
+    try {
+      m.evaluator->updateVertex(m.road, ring, index, out.preview);
+    } catch (const std::bad_alloc&) {
+      throw;
+    } catch (const std::exception&) {
+      out.preview.rings.clear();
+    }
+  }
+  if (m.movedList.size() > kMaxMovedEdges) m.buildIndex();
+  return LiveUpdate::Incremental;
+}
+
+}  // namespace roadloop::geometry

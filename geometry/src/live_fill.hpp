@@ -1,0 +1,38 @@
+#pragma once
+// The fill of a valid road kept between edits: a CGAL constrained Delaunay triangulation that
+// a vertex move updates in place (the vertex and its two constraints out, the new point and its
+// constraints in) instead of triangulating the whole road again. Defined in triangulate.cpp,
+// beside triangulate(); no CGAL type here. Private to roadloop::geometry.
+
+#include "roadloop/geometry/road.hpp"
+#include "roadloop/geometry/triangulate.hpp"
+
+#include <memory>
+
+namespace roadloop::geometry::detail {
+
+class LiveFill {
+ public:
+  LiveFill();
+  ~LiveFill();
+  LiveFill(LiveFill&&) noexcept;
+  LiveFill& operator=(LiveFill&&) noexcept;
+
+  /// Triangulates a valid road (finite, distinct points, simple rings that do not cross) into
+  /// `out`, whose vertices are the road's vertices ring by ring (vertex i of ring k at
+  /// offset(k) + i). On any other road the result is undefined (but memory-safe).
+  void reset(const Road& road, Triangulation& out);
+
+  /// Vertex `index` of ring `ring` moved; `road` is the road after the move, still valid, and
+  /// otherwise the road of the last call. `out` must hold what the last call wrote.
+  void moveVertex(const Road& road, int ring, int index, Triangulation& out);
+
+  /// Whether reset() built a triangulation that moveVertex() can update.
+  bool ready() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace roadloop::geometry::detail

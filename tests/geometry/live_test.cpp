@@ -1,0 +1,351 @@
+// LiveRoad against the from-scratch functions: after every move its validation must equal
+// validate() of the moved road, its fill cover the same triangles as triangulate(), its
+// preview equal preview(). Random drags on jittered roads with holes exercise both the
+// incremental path and the fall-backs; hand-made moves hit the cases the fast path must not
+// get wrong (a hole swept over without any crossing, a touch, a fold, an orientation flip).
+#include "roadloop/geometry/live.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cstdio>
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <vector>
+
+namespace {
+
+using roadloop::geometry::LiveOptions;
+using roadloop::geometry::LiveResults;
+using roadloop::geometry::LiveRoad;
+using roadloop::geometry::LiveUpdate;
+using roadloop::geometry::Orientation;
+using roadloop::geometry::ProblemKind;
+using roadloop::geometry::Ring;
+using roadloop::geometry::Road;
+using roadloop::geometry::Triangulation;
+using Tri = std::array<glm::dvec2, 3>;
+
+bool lexLess(const glm::dvec2& a, const glm::dvec2& b) {
+  return a.x < b.x || (a.x == b.x && a.y < b.y);
+}
+
+/// The triangles as coordinates, each rotated to start at its smallest corner, sorted.
+std::vector<Tri> canonical(const Triangulation& t) {
+  std::vector<Tri> out;
+  for (const auto& ids : t.triangles) {
+    Tri tri{t.vertices[ids[0]], t.vertices[ids[1]], t.vertices[ids[2]]};
+    const auto m = std::min_element(tri.begin(), tri.end(), lexLess) - tri.begin();
+    std::rotate(tri.begin(), tri.begin() + m, tri.end());
+    out.push_back(tri);
+  }
+  std::sort(out.begin(), out.end(), [](const Tri& a, const Tri& b) {
+    return std::lexicographical_compare(a.begin(), a.end(), b.begin(), b.end(), lexLess);
+  });
+  return out;
+}
+
+/// A jittered circle of n points, counter-clockwise or clockwise.
+Ring circle(glm::dvec2 centre, double radius, int n, bool ccw, std::mt19937& rng) {
+  std::uniform_real_distribution<double> jitter(0.93, 1.07);
+  Ring r;
+  for (int i = 0; i < n; ++i) {
+    const double a = 2.0 * std::numbers::pi * i / n * (ccw ? 1.0 : -1.0);
+    const double s = radius * jitter(rng);
+    r.push_back(centre + s * glm::dvec2(std::cos(a), std::sin(a)));
+  }
+  return r;
+}
+
+/// Checks the live results against the from-scratch functions on the live road.
+/// `exactFill`: compare the triangles themselves (no four cocircular points), else the area.
+void expectSameAsFresh(const LiveRoad& live, const LiveResults& out, bool exactFill) {
+  const Road& road = live.road();
+  const auto v = roadloop::geometry::validate(road);
+  ASSERT_EQ(out.validation.valid, v.valid);
+  ASSERT_EQ(out.validation.problems, v.problems);
+  EXPECT_EQ(out.validation.vertices, v.vertices);
+  EXPECT_EQ(out.validation.area, v.area);
+  EXPECT_EQ(out.validation.perimeter, v.perimeter);
+  EXPECT_EQ(out.validation.orientation, v.orientation);
+
+  const Triangulation fresh = roadloop::geometry::triangulate(road);
+  if (v.valid) {
+    if (exactFill) {
+      ASSERT_EQ(canonical(out.triangulation), canonical(fresh));
+    } else {
+      EXPECT_EQ(out.triangulation.triangles.size(), fresh.triangles.size());
+    }
+    EXPECT_NEAR(out.triangulation.area, v.area, 1e-9 * std::abs(v.area));
+    const auto p = roadloop::geometry::preview(road, {live.options().previewLevel});
+    ASSERT_EQ(out.preview.rings.size(), p.rings.size());
+    for (std::size_t k = 0; k < p.rings.size(); ++k) {
+      ASSERT_EQ(out.preview.rings[k].size(), p.rings[k].size());
+      for (std::size_t j = 0; j < p.rings[k].size(); ++j) {
+        EXPECT_NEAR(out.preview.rings[k][j].x, p.rings[k][j].x, 1e-9);
+        EXPECT_NEAR(out.preview.rings[k][j].y, p.rings[k][j].y, 1e-9);
+      }
+    }
+  } else {
+    EXPECT_TRUE(out.preview.rings.empty());
+    EXPECT_EQ(out.triangulation.triangles.size(), fresh.triangles.size());
+  }
+}
+
+TEST(LiveRoad, ResetEqualsFreshFunctions) {
+  std::mt19937 rng(7);
+  Road road{{circle({0, 0}, 100, 60, true, rng), circle({-40, 0}, 15, 12, false, rng),
+             circle({40, 0}, 15, 12, false, rng)}};
+  LiveRoad live;
+  LiveResults out;
+  live.reset(road, {}, out);
+  ASSERT_TRUE(out.validation.valid);
+  EXPECT_EQ(live.road(), road);
+  expectSameAsFresh(live, out, true);
+}
+
+TEST(LiveRoad, RandomDragsMatchFreshFunctions) {
+  std::mt19937 rng(42);
+  Road road{{circle({0, 0}, 100, 80, true, rng), circle({-45, 0}, 18, 10, false, rng),
+             circle({45, 10}, 14, 9, true, rng), circle({0, -50}, 10, 7, false, rng)}};
+  LiveRoad live;
+  LiveResults out;
+  LiveOptions options;
+  options.previewLevel = 2;
+  live.reset(road, options, out);
+  ASSERT_TRUE(out.validation.valid);
+
+  std::uniform_int_distribution<int> pickRing(0, 3);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  int incremental = 0, invalidSeen = 0;
+  struct Undo {
+    int ring, index;
+    glm::dvec2 from;
+  };
+  std::vector<Undo> sinceValid;  // the moves since the road was last valid
+  for (int step = 0; step < 2000; ++step) {
+    int ring = pickRing(rng);
+    const Ring& r = live.road().rings[static_cast<std::size_t>(ring)];
+    int index = std::uniform_int_distribution<int>(0, static_cast<int>(r.size()) - 1)(rng);
+    // Steps of up to about an edge's length, now and then a long jump.
+    const double reach = unit(rng) < 0.1 ? 60.0 : 5.0 * unit(rng);
+    const double angle = 2.0 * std::numbers::pi * unit(rng);
+    glm::dvec2 p = r[static_cast<std::size_t>(index)] +
+                   reach * glm::dvec2(std::cos(angle), std::sin(angle));
+    if (out.validation.valid) sinceValid.clear();
+    // Mostly, as a user would, take back a move that broke the road.
+    if (!sinceValid.empty() && unit(rng) < 0.8) {
+      ring = sinceValid.back().ring;
+      index = sinceValid.back().index;
+      p = sinceValid.back().from;
+      sinceValid.pop_back();
+    } else {
+      sinceValid.push_back(
+          {ring, index, live.road().rings[static_cast<std::size_t>(ring)][static_cast<std::size_t>(index)]});
+    }
+    if (live.moveVertex(ring, index, p, out) == LiveUpdate::Incremental) ++incremental;
+    if (!out.validation.valid) ++invalidSeen;
+    ASSERT_EQ(live.road().rings[static_cast<std::size_t>(ring)][static_cast<std::size_t>(index)], p);
+    SCOPED_TRACE("step " + std::to_string(step));
+    expectSameAsFresh(live, out, true);
+    if (HasFatalFailure()) return;
+  }
+  // Both paths ran many times.
+  std::printf("incremental %d of 2000, invalid after %d\n", incremental, invalidSeen);
+  EXPECT_GT(incremental, 1000);
+  EXPECT_GT(invalidSeen, 100);
+}
+
+TEST(LiveRoad, DragsAlongAValidRoadStayIncremental) {
+  std::mt19937 rng(3);
+  Road road{{circle({0, 0}, 100, 200, true, rng), circle({0, 0}, 40, 50, false, rng)}};
+  LiveRoad live;
+  LiveResults out;
+  live.reset(road, {}, out);
+  ASSERT_TRUE(out.validation.valid);
+  // A mouse drag: one vertex in small steps outwards and back.
+  for (int step = 0; step < 40; ++step) {
+    const glm::dvec2 p0 = live.road().rings[0][17];
+    const glm::dvec2 p = p0 * (step < 20 ? 1.004 : 1.0 / 1.004);
+    EXPECT_EQ(live.moveVertex(0, 17, p, out), LiveUpdate::Incremental);
+  }
+  expectSameAsFresh(live, out, true);
+}
+
+TEST(LiveRoad, SweepingOverAWholeHoleWithoutCrossingMakesItOutside) {
+  // The loop's top vertex jumps to just above the bottom: its two new edges cross nothing, but
+  // the small hole below the old top is now outside the loop.
+  Road road{{{{0, 0}, {10, 0}, {10, 10}, {5, 10}, {0, 10}},
+             {{4.9, 7.9}, {5.1, 7.9}, {5.0, 8.1}}}};
+  LiveRoad live;
+  LiveResults out;
+  live.reset(road, {}, out);
+  ASSERT_TRUE(out.validation.valid);
+  live.moveVertex(0, 3, {5, 2}, out);
+  EXPECT_FALSE(out.validation.valid);
+  ASSERT_FALSE(out.validation.problems.empty());
+  EXPECT_EQ(out.validation.problems[0].kind, ProblemKind::HoleOutside);
+  expectSameAsFresh(live, out, false);
+  // And back: valid again, filled again.
+  live.moveVertex(0, 3, {5, 10}, out);
+  EXPECT_TRUE(out.validation.valid);
+  expectSameAsFresh(live, out, false);
+}
+
+TEST(LiveRoad, AHoleDraggedOutOfTheLoopCrossesIt) {
+  Road road{{{{0, 0}, {10, 0}, {10, 10}, {0, 10}}, {{4, 4}, {4, 6}, {6, 6}, {6, 4}}}};
+  LiveRoad live;
+  LiveResults out;
+  live.reset(road, {}, out);
+  live.moveVertex(1, 2, {12, 6}, out);
+  EXPECT_FALSE(out.validation.valid);
+  expectSameAsFresh(live, out, false);
+}
+
+TEST(LiveRoad, FlippingATriangleReportsTheNewOrientation) {
+  Road road{{{{0, 0}, {10, 0}, {5, 10}}}};
+  LiveRoad live;
+  LiveResults out;
+  live.reset(road, {}, out);
+  EXPECT_EQ(out.validation.orientation, Orientation::CounterClockwise);
+  live.moveVertex(0, 2, {5, -10}, out);
+  EXPECT_TRUE(out.validation.valid);
+  EXPECT_EQ(out.validation.orientation, Orientation::Clockwise);
+  expectSameAsFresh(live, out, false);
+  EXPECT_NEAR(out.triangulation.area, 50.0, 1e-12);
+}
+
+TEST(LiveRoad, TouchesFoldsAndRepeatsAreProblems) {
+  const Road square{{{{0, 0}, {10, 0}, {10, 10}, {0, 10}}, {{3, 3}, {3, 7}, {7, 7}, {7, 3}}}};
+  struct Case {
+    const char* name;
+    int ring, index;
+    glm::dvec2 p;
+  };
+  const Case cases[] = {
+      {"onto the next vertex", 0, 1, {10, 10}},
+      {"onto a hole's edge", 0, 2, {5, 7}},
+      {"folding back onto the previous edge", 0, 1, {5, 0}},
+      {"folding beyond the previous vertex", 0, 1, {-5, 0}},
+      {"crossing the opposite edge", 0, 2, {-1, 5}},
+      {"onto the vertex after next", 0, 1, {0, 10}},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    LiveRoad live;
+    LiveResults out;
+    live.reset(square, {}, out);
+    ASSERT_TRUE(out.validation.valid);
+    live.moveVertex(c.ring, c.index, c.p, out);
+    EXPECT_FALSE(out.validation.valid);
+    expectSameAsFresh(live, out, false);
+  }
+}
+
+TEST(LiveRoad, AHoleTouchingTheLoopAtOnePointIsValid) {
+  // OGC: a hole may touch the loop at a point. The fast path leaves touches to validate().
+  const Road square{{{{0, 0}, {10, 0}, {10, 10}, {0, 10}}, {{3, 3}, {3, 7}, {7, 7}, {7, 3}}}};
+  {
+    // The loop's corner onto a hole's corner: one shared point.
+    LiveRoad live;
+    LiveResults out;
+    live.reset(square, {}, out);
+    live.moveVertex(0, 2, {7, 7}, out);
+    EXPECT_TRUE(out.validation.valid);
+    expectSameAsFresh(live, out, false);
+    live.moveVertex(1, 2, {6, 6}, out);  // the hole's copy moves away
+    EXPECT_TRUE(out.validation.valid);
+    expectSameAsFresh(live, out, false);
+  }
+  for (const glm::dvec2 p : {glm::dvec2(0, 3), glm::dvec2(0, 0)}) {
+    LiveRoad live;
+    LiveResults out;
+    live.reset(square, {}, out);
+    live.moveVertex(1, 0, p, out);
+    EXPECT_TRUE(out.validation.valid);
+    expectSameAsFresh(live, out, false);
+    // Moving it away again is a valid road throughout.
+    live.moveVertex(1, 0, {2, 2}, out);
+    EXPECT_TRUE(out.validation.valid);
+    expectSameAsFresh(live, out, false);
+  }
+}
+
+TEST(LiveRoad, ACollinearVertexStaysValid) {
+  // A vertex moved onto the line of its neighbours (a straight angle) is valid.
+  Road road{{{{0, 0}, {5, 1}, {10, 0}, {10, 10}, {0, 10}}}};
+  LiveRoad live;
+  LiveResults out;
+  live.reset(road, {}, out);
+  EXPECT_EQ(live.moveVertex(0, 1, {5, 0}, out), LiveUpdate::Incremental);
+  EXPECT_TRUE(out.validation.valid);
+  expectSameAsFresh(live, out, false);
+  EXPECT_NEAR(out.triangulation.area, 100.0, 1e-12);
+}
+
+TEST(LiveRoad, TheFillSurvivesItsOtherPointsBeingCollinear) {
+  // Removing the apex leaves only collinear points in the triangulation.
+  Road road{{{{0, 0}, {1, 0}, {2, 0}, {3, 0}, {1.5, 2}}}};
+  LiveRoad live;
+  LiveResults out;
+  live.reset(road, {}, out);
+  live.moveVertex(0, 4, {1.5, 3}, out);
+  EXPECT_TRUE(out.validation.valid);
+  EXPECT_NEAR(out.triangulation.area, 4.5, 1e-12);
+  expectSameAsFresh(live, out, false);
+}
+
+TEST(LiveRoad, BadMovesChangeNothing) {
+  Road road{{{{0, 0}, {10, 0}, {5, 10}}}};
+  LiveRoad live;
+  LiveResults out;
+  live.reset(road, {}, out);
+  EXPECT_EQ(live.moveVertex(1, 0, {1, 1}, out), LiveUpdate::Full);
+  EXPECT_EQ(live.moveVertex(0, 3, {1, 1}, out), LiveUpdate::Full);
+  EXPECT_EQ(live.moveVertex(0, -1, {1, 1}, out), LiveUpdate::Full);
+  EXPECT_EQ(live.moveVertex(0, 0, {NAN, 1}, out), LiveUpdate::Full);
+  EXPECT_EQ(live.moveVertex(0, 0, {INFINITY, 1}, out), LiveUpdate::Full);
+  EXPECT_EQ(live.road(), road);
+  expectSameAsFresh(live, out, false);
+}
+
+TEST(LiveRoad, AnInvalidStartIsRecomputedUntilValid) {
+  // A bow tie: every move is a full update until the road is simple.
+  Road road{{{{0, 0}, {10, 10}, {10, 0}, {0, 10}}}};
+  LiveRoad live;
+  LiveResults out;
+  live.reset(road, {}, out);
+  EXPECT_FALSE(out.validation.valid);
+  EXPECT_FALSE(out.triangulation.triangles.empty());  // filled anyway, as the viewer shows it
+  EXPECT_EQ(live.moveVertex(0, 1, {10, 10.5}, out), LiveUpdate::Full);
+  EXPECT_FALSE(out.validation.valid);
+  live.moveVertex(0, 1, {10, 0}, out);  // now a duplicate of vertex 2
+  EXPECT_FALSE(out.validation.valid);
+  expectSameAsFresh(live, out, false);
+  live.moveVertex(0, 2, {10, 10}, out);  // a square
+  EXPECT_TRUE(out.validation.valid);
+  expectSameAsFresh(live, out, false);
+  EXPECT_EQ(live.moveVertex(0, 0, {-1, -1}, out), LiveUpdate::Incremental);
+  expectSameAsFresh(live, out, false);
+}
+
+TEST(LiveRoad, WithoutFillOrPreviewOnlyValidates) {
+  std::mt19937 rng(5);
+  Road road{{circle({0, 0}, 10, 30, true, rng)}};
+  LiveOptions options;
+  options.fill = false;
+  options.preview = false;
+  LiveRoad live;
+  LiveResults out;
+  live.reset(road, options, out);
+  EXPECT_TRUE(out.validation.valid);
+  EXPECT_TRUE(out.triangulation.triangles.empty());
+  EXPECT_TRUE(out.preview.rings.empty());
+  EXPECT_EQ(live.moveVertex(0, 3, road.rings[0][3] * 1.01, out), LiveUpdate::Incremental);
+  EXPECT_TRUE(out.triangulation.triangles.empty());
+  EXPECT_TRUE(out.preview.rings.empty());
+}
+
+}  // namespace
