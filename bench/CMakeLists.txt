@@ -10,3 +10,9 @@ target_link_libraries(bench_polygons PRIVATE roadloop::geometry)
 
 add_executable(anim_bench anim_bench.cpp)
 target_link_libraries(anim_bench PRIVATE roadloop::scene benchmark::benchmark)
+
+# The viewer's frame loop without a window (viewer/app.hpp): drag steps and playback.
+if(TARGET roadloop_viewer_core)
+  add_executable(frame_bench frame_bench.cpp)
+  target_link_libraries(frame_bench PRIVATE roadloop_viewer_core benchmark::benchmark)
+endif()

@@ -127,8 +127,9 @@ Command addExport(CLI::App& app) {
     }
     // Cars: each keyframe as a pale copy, keyframe 0 solid.
     svg += "<g id=\"cars\">";
+    const glm::dvec2 defaultSize = scene::defaultCarSize(s);
     for (const scene::Car& car : s.cars) {
-      const glm::dvec2 size = scene::carSize(s, car) * view.scale;
+      const glm::dvec2 size = scene::carSize(car, defaultSize) * view.scale;
       const std::string color = car.color.value_or("#d03030");
       for (std::size_t k = 0; k < car.track.keyframes.size(); ++k) {
         const anim::Keyframe& kf = car.track.keyframes[k];

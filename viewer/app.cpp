@@ -55,6 +55,9 @@ void App::open(const std::string& path) {
   selectedKeyframe = -1;
   time = 0.0;
   derivedRevision = ~std::uint64_t{0};
+  liveReady = false;
+  derivedCarsValid = false;
+  sceneLayerKey_.reset();
 }
 
 void App::fitView() {
@@ -71,29 +74,104 @@ void App::fitView() {
   }
 }
 
+namespace {
+
+/// How road b differs from road a: not at all, in one vertex (ring, index), or otherwise.
+struct RoadChange {
+  enum class Kind { None, OneVertex, Other } kind = Kind::Other;
+  int ring = -1, index = -1;
+};
+
+RoadChange roadChange(const geometry::Road& a, const geometry::Road& b) {
+  RoadChange c;
+  if (a.rings.size() != b.rings.size()) return c;
+  int found = 0;
+  for (std::size_t k = 0; k < a.rings.size(); ++k) {
+    const geometry::Ring &ra = a.rings[k], &rb = b.rings[k];
+    if (ra.size() != rb.size()) return c;
+    // Compare in blocks: a drag changes one vertex, so almost every block is equal.
+    constexpr std::size_t kBlock = 256;
+    for (std::size_t i = 0; i < ra.size(); i += kBlock) {
+      const std::size_t n = std::min(kBlock, ra.size() - i);
+      if (std::equal(ra.begin() + static_cast<std::ptrdiff_t>(i),
+                     ra.begin() + static_cast<std::ptrdiff_t>(i + n),
+                     rb.begin() + static_cast<std::ptrdiff_t>(i)))
+        continue;
+      for (std::size_t j = i; j < i + n; ++j) {
+        if (ra[j] == rb[j]) continue;
+        if (++found > 1) return c;
+        c.ring = static_cast<int>(k);
+        c.index = static_cast<int>(j);
+      }
+    }
+  }
+  c.kind = found == 0 ? RoadChange::Kind::None : RoadChange::Kind::OneVertex;
+  return c;
+}
+
+}  // namespace
+
 void App::updateDerived() {
-  // While a vertex of a large road is dragged the preview waits for the release: the filled
-  // road and the problems follow the drag, the smooth curve (n * 2^level points) catches up.
-  const bool big = doc.scene().road.vertexCount() > kLargeRoadVertices;
-  const bool withPreview = showPreview && !(big && drag.kind == Drag::Kind::Vertex);
-  const bool stale = doc.revision() != derivedRevision || withPreview != derivedWithPreview;
+  const scene::Scene& s = doc.scene();
+  // While a vertex of a large road is dragged, the off-road warnings and the comparison wait for
+  // the release; validity, fill and preview follow every step.
+  const bool big = s.road.vertexCount() > kLargeRoadVertices;
+  const bool dragging = drag.kind == Drag::Kind::Vertex;
+  const geometry::LiveOptions options =
+      render::liveOptions(scene::previewLevel(s), showPreview);
+  const bool stale = doc.revision() != derivedRevision || showPreview != derivedWithPreview ||
+                     options.previewLevel != live.options().previewLevel;
   if (stale) {
     const auto start = std::chrono::steady_clock::now();
-    derived = render::derive(doc.scene(), scene::previewLevel(doc.scene()), withPreview);
-    locator.reset();
-    if (derived.validation.valid) locator.emplace(doc.scene().road);
-    warnings = scene::checkScene(doc.scene(), locator ? &*locator : nullptr);
+    bool roadChanged = true;
+    const bool sameOptions = liveReady && live.options().preview == options.preview &&
+                             live.options().previewLevel == options.previewLevel;
+    const RoadChange change =
+        sameOptions ? roadChange(live.road(), s.road) : RoadChange{};
+    if (change.kind == RoadChange::Kind::None) {
+      roadChanged = false;
+    } else if (change.kind == RoadChange::Kind::OneVertex) {
+      const glm::dvec2 p =
+          s.road.rings[static_cast<std::size_t>(change.ring)][static_cast<std::size_t>(change.index)];
+      lastUpdate = live.moveVertex(change.ring, change.index, p, derived);
+    } else {
+      live.reset(s.road, options, derived);
+      liveReady = true;
+      lastUpdate = geometry::LiveUpdate::Full;
+    }
+    const std::size_t shown = scene::carsShown(s);
+    const bool carsChanged = !derivedCarsValid || s.cars != derivedCars || shown != derivedCarsShown;
+    if (carsChanged) {
+      render::deriveCars(s, derived);
+      derivedCars = s.cars;
+      derivedCarsShown = shown;
+      derivedCarsValid = true;
+    }
+    if (roadChanged) {
+      locatorStale = true;
+      comparison.reset();
+      comparisonError.clear();
+    }
+    if (roadChanged || carsChanged) warningsStale = true;
     derivedRevision = doc.revision();
-    derivedWithPreview = withPreview;
-    comparison.reset();
-    comparisonError.clear();
+    derivedWithPreview = showPreview;
+    ++derivedVersion;
     deriveMs =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   }
-  if (showComparison && !comparison && comparisonError.empty()) {
+  if (warningsStale && !(big && dragging)) {
+    if (locatorStale) {
+      locator.reset();
+      if (derived.validation.valid) locator.emplace(s.road);
+      locatorStale = false;
+    }
+    warnings = scene::checkScene(s, locator ? &*locator : nullptr);
+    warningsStale = false;
+    ++derivedVersion;
+  }
+  if (showComparison && !comparison && comparisonError.empty() && !(big && dragging)) {
     const geometry::Preview& preview = derived.preview;
-    const bool ready = !preview.rings.empty() &&
-                       preview.rings.size() == doc.scene().road.rings.size() &&
+    const bool ready = !preview.rings.empty() && preview.rings.size() == s.road.rings.size() &&
                        std::all_of(preview.rings.begin(), preview.rings.end(),
                                    [](const geometry::Ring& r) { return !r.empty(); });
     if (!ready) {
@@ -101,7 +179,7 @@ void App::updateDerived() {
                                                  : "the road is invalid: no preview to compare";
     } else {
       try {
-        comparison = geometry::compare(doc.scene().road, preview);
+        comparison = geometry::compare(s.road, preview);
       } catch (const std::exception& e) {
         comparisonError = e.what();
       }
@@ -126,23 +204,37 @@ double App::period() const {
   return longest;
 }
 
-render::DrawList App::drawList() const {
+const render::DrawList& App::sceneLayer() {
+  const SceneLayerKey key{derivedVersion, showPreview, roadEditor, selectedCar, selectedKeyframe};
+  if (!sceneLayerKey_ || !(*sceneLayerKey_ == key)) {
+    render::DrawOptions options;
+    options.showPreview = showPreview;
+    options.showVertices = roadEditor;
+    options.selectedCar = selectedCar;
+    options.selectedKeyframe = selectedKeyframe;
+    render::buildDrawList(doc.scene(), derived, options, sceneLayer_, render::Layers::Scene);
+    sceneLayerKey_ = key;
+  }
+  return sceneLayer_;
+}
+
+const render::DrawList& App::carLayer() {
   render::DrawOptions options;
   options.time = time;
-  options.showPreview = showPreview;
-  options.showVertices = roadEditor;
   options.selectedCar = selectedCar;
   options.selectedKeyframe = selectedKeyframe;
   if (locator) {
-    std::vector<anim::Pose> poses;
+    poses_.clear();
     for (std::size_t i = 0; i < scene::carsShown(doc.scene()); ++i) {
       const bool drivable = i < derived.timelines.size() && derived.timelines[i];
       // A car that cannot be driven is not drawn posed; its dummy pose is never looked at.
-      poses.push_back(drivable ? derived.timelines[i]->at(time).pose : anim::Pose{});
+      poses_.push_back(drivable ? derived.timelines[i]->at(time).pose : anim::Pose{});
     }
-    options.offRoad = scene::offRoadNow(*locator, poses);
+    options.offRoad = scene::offRoadNow(*locator, poses_);
   }
-  render::DrawList list = render::buildDrawList(doc.scene(), derived, options);
+  render::DrawList& list = carLayer_;
+  render::buildDrawList(doc.scene(), derived, options, list, render::Layers::Cars);
+  list.background = sceneLayer_.background;
   if (roadEditor) {
     const auto& rings = doc.scene().road.rings;
     auto point = [&](const VertexHit& h, int offset) {
@@ -177,6 +269,15 @@ render::DrawList App::drawList() const {
           {glm::vec2(cursorWorldOn(a, b)), 9.0f, render::Marker::Shape::Disc, kHover});
     }
   }
+  return list;
+}
+
+render::DrawList App::drawList() {
+  render::DrawList list = sceneLayer();
+  const render::DrawList& cars = carLayer();
+  list.polylines.insert(list.polylines.end(), cars.polylines.begin(), cars.polylines.end());
+  list.cars.insert(list.cars.end(), cars.cars.begin(), cars.cars.end());
+  list.markers.insert(list.markers.end(), cars.markers.begin(), cars.markers.end());
   return list;
 }
 

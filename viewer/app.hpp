@@ -6,6 +6,7 @@
 #include "picking.hpp"
 
 #include "roadloop/geometry/compare.hpp"
+#include "roadloop/geometry/live.hpp"
 #include "roadloop/geometry/locate.hpp"
 #include "roadloop/render/draw_list.hpp"
 #include "roadloop/scene/checks.hpp"
@@ -35,15 +36,25 @@ struct App {
   View view;
   double pixelScale = 1.0;  ///< framebuffer pixels per window coordinate (HiDPI)
 
-  // Derived data, recomputed when the document's revision (or what is derived) changes.
+  // Derived data, recomputed when the document's revision (or what is derived) changes. The
+  // road's part is kept current by `live`: a drag moving one vertex updates it incrementally.
   render::Derived derived;
+  geometry::LiveRoad live;
+  bool liveReady = false;
+  geometry::LiveUpdate lastUpdate = geometry::LiveUpdate::Full;  ///< how the road last updated
+  std::vector<scene::Car> derivedCars;  ///< the cars `derived` was computed for
+  std::size_t derivedCarsShown = 0;
+  bool derivedCarsValid = false;
   std::uint64_t derivedRevision = ~std::uint64_t{0};
+  std::uint64_t derivedVersion = 0;  ///< increases whenever derived data or warnings change
   bool derivedWithPreview = true;
   std::optional<geometry::RoadLocator> locator;    ///< when the road is valid (off-road tests)
+  bool locatorStale = true;
   std::vector<scene::Warning> warnings;            ///< off_road, speed_clamped
+  bool warningsStale = true;  ///< large roads: recomputed when a vertex drag ends
   std::optional<geometry::Comparison> comparison;  ///< when the preview exists and is shown
   std::string comparisonError;
-  double deriveMs = 0.0;
+  double deriveMs = 0.0;  ///< the last update of derived data, milliseconds
 
   // Selection: a car of the scene and one of its keyframes, -1 for none.
   int selectedCar = -1;
@@ -84,8 +95,14 @@ struct App {
   void advance(double dt);
   /// The longest period of the shown cars (the timeline's length), seconds; 0 without cars.
   double period() const;
-  /// The draw list of the current frame, with the viewer's own overlays (hover, edit marks).
-  render::DrawList drawList() const;
+  /// The picture without the posed cars: rebuilt only when derived data or what it shows
+  /// changed (kept between frames, so a still scene costs nothing to rebuild).
+  const render::DrawList& sceneLayer();
+  /// The posed cars at `time` and the viewer's overlays (hover, edit marks), drawn over the
+  /// scene layer; rebuilt every frame into reused storage.
+  const render::DrawList& carLayer();
+  /// Both layers as one list (for tests and screenshots).
+  render::DrawList drawList();
   /// The point of segment a-b nearest to the cursor, world units.
   glm::dvec2 cursorWorldOn(glm::dvec2 a, glm::dvec2 b) const;
   /// Selection kept within the document after undo, reload, fewer cars…
@@ -114,7 +131,20 @@ struct App {
   enum class QuitAnswer { Save, Discard, Cancel };
   void answerQuit(QuitAnswer answer);
 
-  int framesToDraw = 0;  ///< frames still to draw after the last event (0: wait for one)
+  int framesToDraw = 0;
+
+ private:
+  struct SceneLayerKey {
+    std::uint64_t version;
+    bool preview, vertices;
+    int car, keyframe;
+    bool operator==(const SceneLayerKey&) const = default;
+  };
+  std::optional<SceneLayerKey> sceneLayerKey_;
+  render::DrawList sceneLayer_, carLayer_;
+  std::vector<anim::Pose> poses_;
+
+ public:  ///< frames still to draw after the last event (0: wait for one)
   double clock = 0.0;    ///< seconds since start (glfwGetTime), for status timeouts
 };
 

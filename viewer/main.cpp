@@ -268,8 +268,10 @@ int run(const std::string& path) {
         fitted = true;
       }
 
-      renderer.draw(app.drawList(), app.view.camera, app.view.width, app.view.height,
+      renderer.draw(app.sceneLayer(), app.view.camera, app.view.width, app.view.height,
                     static_cast<float>(app.pixelScale));
+      renderer.draw(app.carLayer(), app.view.camera, app.view.width, app.view.height,
+                    static_cast<float>(app.pixelScale), /*clear=*/false);
       ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
       if (app.screenshotRequested) {
         app.screenshotRequested = false;

@@ -74,10 +74,11 @@ std::optional<VertexHit> pickEdgeMiddle(const scene::Scene& scene, const View& v
 int pickCar(const scene::Scene& scene, const View& view, glm::dvec2 pixel, double time,
             double slackPx) {
   const std::size_t shown = scene::carsShown(scene);
+  const glm::dvec2 defaultSize = scene::defaultCarSize(scene);
   for (std::size_t i = 0; i < shown; ++i) {
     const scene::Car& car = scene.cars[i];
     if (car.track.keyframes.empty()) continue;
-    const glm::dvec2 size = scene::carSize(scene, car);
+    const glm::dvec2 size = scene::carSize(car, defaultSize);
     const anim::Pose now = anim::evaluateTrack(car.track, time).pose;
     const anim::Keyframe& k0 = car.track.keyframes.front();
     if (inBody(view, size, now, pixel, slackPx) ||

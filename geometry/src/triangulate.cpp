@@ -6,6 +6,7 @@
 #include "roadloop/geometry/triangulate.hpp"
 
 #include "live_fill.hpp"
+#include "predicates.hpp"
 
 #include <CGAL/Constrained_Delaunay_triangulation_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -144,11 +145,73 @@ struct LiveFill::Impl {
   Cdt cdt;
   std::vector<Cdt::Vertex_handle> handles;  // by flat index
   std::vector<std::uint32_t> offsets;       // ring k starts at offsets[k]
+  std::vector<std::uint32_t> ringOf;        // by flat index
+  std::vector<char> ccw;                    // by ring: counter-clockwise
   std::vector<char> shared;                 // by flat index: its point is another's too
+  std::vector<Cdt::Face_handle> pending, queue;
+  bool anyShared = false;
   bool ready = false;
 
+  std::uint32_t next(std::uint32_t flat) const {
+    const std::uint32_t k = ringOf[flat];
+    return flat + 1 == offsets[k + 1] ? offsets[k] : flat + 1;
+  }
+
+  /// Marks every face inside (1) or outside (0) from the ring edges alone: a face beside an edge
+  /// of ring k lies on its interior side when it is left of the edge's direction and the ring is
+  /// counter-clockwise (or right and clockwise); the road is the loop's interior outside the
+  /// holes. Faces without a constrained edge take a neighbour's mark. One pass, no flood from
+  /// the infinite face. False when a constraint is not one ring edge (a touch split it).
+  bool markFromRingEdges() {
+    pending.clear();
+    for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
+      int mark = -1;
+      for (int i = 0; i < 3 && mark < 0; ++i) {
+        if (!f->is_constrained(i)) continue;
+        const std::uint32_t u = f->vertex(Cdt::ccw(i))->info(), w = f->vertex(Cdt::cw(i))->info();
+        bool left;
+        if (next(u) == w) {
+          left = true;
+        } else if (next(w) == u) {
+          left = false;
+        } else {
+          return false;
+        }
+        const std::uint32_t k = ringOf[u];
+        const bool interior = left == (ccw[k] != 0);
+        mark = (k == 0) == interior ? 1 : 0;
+      }
+      f->info().nesting = mark;
+      if (mark < 0) pending.push_back(f);
+    }
+    // Breadth-first from the pending faces next to a marked one (or to the infinite face).
+    queue.clear();
+    for (const Cdt::Face_handle& f : pending) {
+      for (int i = 0; i < 3; ++i) {
+        const Cdt::Face_handle n = f->neighbor(i);
+        const int mark = cdt.is_infinite(n) ? 0 : n->info().nesting;
+        if (mark < 0) continue;
+        f->info().nesting = mark;
+        queue.push_back(f);
+        break;
+      }
+    }
+    for (std::size_t head = 0; head < queue.size(); ++head) {
+      const Cdt::Face_handle f = queue[head];
+      for (int i = 0; i < 3; ++i) {
+        const Cdt::Face_handle n = f->neighbor(i);
+        if (cdt.is_infinite(n) || n->info().nesting >= 0) continue;
+        n->info().nesting = f->info().nesting;
+        queue.push_back(n);
+      }
+    }
+    for (const Cdt::Face_handle& f : pending)
+      if (f->info().nesting < 0) f->info().nesting = 0;  // unreachable: not in the road
+    return true;
+  }
+
   void extract(Triangulation& out) {
-    markNesting(cdt);
+    if (anyShared || !markFromRingEdges()) markNesting(cdt);
     out.triangles.clear();
     for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
       if (f->info().nesting % 2 != 1) continue;
@@ -178,6 +241,14 @@ void LiveFill::reset(const Road& road, Triangulation& out) {
     out.vertices.insert(out.vertices.end(), ring.begin(), ring.end());
   }
   m.offsets.push_back(static_cast<std::uint32_t>(out.vertices.size()));
+  m.ringOf.resize(out.vertices.size());
+  m.ccw.assign(road.rings.size(), 1);
+  for (std::size_t k = 0; k < road.rings.size(); ++k) {
+    std::fill(m.ringOf.begin() + m.offsets[k], m.ringOf.begin() + m.offsets[k + 1],
+              static_cast<std::uint32_t>(k));
+    if (road.rings[k].size() >= 3)
+      m.ccw[k] = simpleRingOrientation(road.rings[k]) == Orientation::CounterClockwise;
+  }
   std::vector<std::pair<K::Point_2, std::uint32_t>> batch;
   batch.reserve(out.vertices.size());
   for (std::uint32_t i = 0; i < out.vertices.size(); ++i)
@@ -193,7 +264,8 @@ void LiveFill::reset(const Road& road, Triangulation& out) {
   // A point shared by two rings (a touch, which a valid road may have) is one vertex; moving
   // either copy rebuilds the fill.
   m.shared.assign(out.vertices.size(), 0);
-  if (m.cdt.number_of_vertices() != out.vertices.size()) {
+  m.anyShared = m.cdt.number_of_vertices() != out.vertices.size();
+  if (m.anyShared) {
     for (std::uint32_t i = 0; i < out.vertices.size(); ++i) {
       if (m.handles[i] != Cdt::Vertex_handle()) continue;
       m.handles[i] = m.cdt.insert(K::Point_2(out.vertices[i].x, out.vertices[i].y));
@@ -252,6 +324,8 @@ void LiveFill::moveVertex(const Road& road, int ring, int index, Triangulation& 
   m.handles[flat] = v;
   m.cdt.insert_constraint(prev, v);
   m.cdt.insert_constraint(v, next);
+  // A vertex move can turn its ring inside out (a triangle's apex across its base).
+  m.ccw[k] = simpleRingOrientation(r) == Orientation::CounterClockwise;
   m.extract(out);
 }
 

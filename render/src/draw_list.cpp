@@ -231,11 +231,12 @@ geometry::Bounds sceneBounds(const scene::Scene& scene) {
   for (const geometry::Ring& ring : scene.road.rings)
     for (const glm::dvec2& p : ring) add(p);
   const std::size_t shown = scene::carsShown(scene);
+  const glm::dvec2 defaultSize = scene::defaultCarSize(scene);
   double reach = 0.0;
   for (std::size_t i = 0; i < shown; ++i) {
     const scene::Car& car = scene.cars[i];
     if (car.track.keyframes.empty()) continue;
-    const glm::dvec2 size = scene::carSize(scene, car);
+    const glm::dvec2 size = scene::carSize(car, defaultSize);
     if (finite(size)) reach = std::max(reach, 0.5 * std::max(size.x, size.y));
     for (const anim::Keyframe& k : car.track.keyframes) add(k.position);
   }
@@ -290,6 +291,7 @@ void buildDrawList(const scene::Scene& scene, const Derived& derived, const Draw
   DrawList& list = out;
   const geometry::Road& road = scene.road;
   const std::size_t shown = scene::carsShown(scene);
+  const glm::dvec2 defaultSize = scene::defaultCarSize(scene);
   if (layers != Layers::Cars) {
 
   // The filled road.
@@ -336,7 +338,7 @@ void buildDrawList(const scene::Scene& scene, const Derived& derived, const Draw
   for (std::size_t i = 0; i < shown; ++i) {
     const scene::Car& car = scene.cars[i];
     const Color color = carColor(car, i);
-    const glm::dvec2 size = scene::carSize(scene, car);
+    const glm::dvec2 size = scene::carSize(car, defaultSize);
     const bool selected =
         options.selectedCar >= 0 && static_cast<std::size_t>(options.selectedCar) == i;
     for (std::size_t k = 0; k < car.track.keyframes.size(); ++k) {
@@ -384,7 +386,7 @@ void buildDrawList(const scene::Scene& scene, const Derived& derived, const Draw
     if (!finite(pose.position) || !std::isfinite(pose.headingDeg)) continue;
     const bool offRoad = i < options.offRoad.size() && options.offRoad[i];
     list.cars.push_back({toFloat(pose.position), headingRadians(pose.headingDeg),
-                         toFloat(scene::carSize(scene, car)), carColor(car, i), offRoad});
+                         toFloat(scene::carSize(car, defaultSize)), carColor(car, i), offRoad});
   }
 }
 

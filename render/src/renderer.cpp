@@ -473,13 +473,16 @@ struct Renderer::Impl {
     glUniform1f(u.unitsPerPixel, static_cast<float>(camera.unitsPerPixel));
   }
 
-  void draw(const DrawList& list, const Camera& camera, int width, int height, float scale) {
+  void draw(const DrawList& list, const Camera& camera, int width, int height, float scale,
+            bool clear) {
     glViewport(0, 0, width, height);
     glDisable(GL_DEPTH_TEST);
     glDisable(GL_CULL_FACE);
     glDisable(GL_SCISSOR_TEST);
-    glClearColor(list.background.r, list.background.g, list.background.b, list.background.a);
-    glClear(GL_COLOR_BUFFER_BIT);
+    if (clear) {
+      glClearColor(list.background.r, list.background.g, list.background.b, list.background.a);
+      glClear(GL_COLOR_BUFFER_BIT);
+    }
     if (!(camera.unitsPerPixel > 0.0) || !std::isfinite(camera.unitsPerPixel) ||
         !std::isfinite(camera.centre.x) || !std::isfinite(camera.centre.y))
       return;
@@ -553,10 +556,10 @@ Renderer::Renderer() : impl_(std::make_unique<Impl>()) {}
 Renderer::~Renderer() = default;
 
 void Renderer::draw(const DrawList& list, const Camera& camera, int framebufferWidth,
-                    int framebufferHeight, float pixelScale) {
+                    int framebufferHeight, float pixelScale, bool clear) {
   if (framebufferWidth <= 0 || framebufferHeight <= 0) return;
   const float scale = std::isfinite(pixelScale) && pixelScale > 0.0f ? pixelScale : 1.0f;
-  impl_->draw(list, camera, framebufferWidth, framebufferHeight, scale);
+  impl_->draw(list, camera, framebufferWidth, framebufferHeight, scale, clear);
 }
 
 }  // namespace roadloop::render

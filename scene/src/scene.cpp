@@ -4,11 +4,14 @@
 
 namespace roadloop::scene {
 
-glm::dvec2 carSize(const Scene& scene, const Car& car) {
-  if (car.size) return *car.size;
+glm::dvec2 defaultCarSize(const Scene& scene) {
   const double diagonal = geometry::bounds(scene.road).diagonal();
   const double length = diagonal > 0.0 ? 0.03 * diagonal : 1.0;
   return {length, 0.5 * length};
+}
+
+glm::dvec2 carSize(const Scene& scene, const Car& car) {
+  return car.size ? *car.size : defaultCarSize(scene);
 }
 
 int previewLevel(const Scene& scene) {

@@ -25,9 +25,10 @@ class Renderer {
   /// logical pixel (2 on a HiDPI window): the camera's unitsPerPixel, widthPx and sizePx are
   /// in logical pixels. Non-finite primitives are skipped; a zero-sized viewport draws nothing.
   /// Changes GL state (viewport, blending, bound program and VAO); never throws except
-  /// std::bad_alloc.
+  /// std::bad_alloc. With `clear` false the list is drawn over what the framebuffer holds (a
+  /// second layer, e.g. the posed cars over the scene).
   void draw(const DrawList& list, const Camera& camera, int framebufferWidth, int framebufferHeight,
-            float pixelScale = 1.0f);
+            float pixelScale = 1.0f, bool clear = true);
 
  private:
   struct Impl;

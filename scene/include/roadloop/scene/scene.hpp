@@ -54,6 +54,13 @@ struct Scene {
 /// The car's [length, width]: its own size, else length 3 % of the road's bounding-box
 /// diagonal and width half of that (1 x 0.5 when the road is empty).
 glm::dvec2 carSize(const Scene& scene, const Car& car);
+/// The size of a car that gives none: length 3 % of the road's bounding-box diagonal, width
+/// half of that (1 x 0.5 when the road is empty). O(road vertices): compute it once per pass.
+glm::dvec2 defaultCarSize(const Scene& scene);
+/// The car's own size, else `defaultSize` (from defaultCarSize()).
+inline glm::dvec2 carSize(const Car& car, glm::dvec2 defaultSize) {
+  return car.size ? *car.size : defaultSize;
+}
 
 /// The preview level to use: settings.preview_level, else 3.
 int previewLevel(const Scene& scene);

@@ -1,0 +1,172 @@
+// The viewer's frame loop without a window: the same App the window drives (viewer/app.hpp),
+// fed mouse events, then updateDerived() and the two draw-list layers, as main.cpp does every
+// frame. What is timed is roadloop's own code (update and draw-list build); the GL driver is
+// not in the loop. Targets (issue 4): one drag step on a 10^5-vertex road <= 16 ms, a frame of
+// 10^4 animated cars <= 4 ms.
+#include "polygons.hpp"
+
+#include "app.hpp"
+
+#include <benchmark/benchmark.h>
+#include <glm/geometric.hpp>
+
+#include <cmath>
+#include <random>
+
+namespace roadloop::bench {
+namespace {
+
+constexpr int kLeftButton = 0;  // GLFW_MOUSE_BUTTON_LEFT
+
+/// A star road of n vertices with a hole of n / 20 (at least 8) vertices, three cars.
+scene::Scene roadScene(std::size_t n, bool jittered) {
+  scene::Scene s;
+  s.road.rings.push_back(starPolygon(n, jittered));
+  geometry::Ring hole;
+  const std::size_t m = std::max<std::size_t>(8, n / 20);
+  for (std::size_t i = 0; i < m; ++i) {
+    const double t = -2.0 * M_PI * static_cast<double>(i) / static_cast<double>(m);
+    hole.push_back({250.0 * std::cos(t), 250.0 * std::sin(t)});
+  }
+  s.road.rings.push_back(hole);
+  for (int c = 0; c < 3; ++c) {
+    scene::Car car;
+    for (int k = 0; k < 4; ++k) {
+      const double t = M_PI / 2.0 * k + 0.3 * c;
+      car.track.keyframes.push_back({{600.0 * std::cos(t), 600.0 * std::sin(t)},
+                                     t * 180.0 / M_PI + 90.0,
+                                     20.0,
+                                     static_cast<anim::Mode>(c),
+                                     2.0});
+    }
+    s.cars.push_back(car);
+  }
+  return s;
+}
+
+/// An app on `scene` in a 1280 x 800 window, road editor on, derived data and layers built.
+void openApp(viewer::App& app, scene::Scene scene) {
+  app.doc = scene::Document(std::move(scene));
+  app.view.width = app.windowWidthPx = 1280;
+  app.view.height = app.windowHeightPx = 800;
+  app.roadEditor = true;
+  app.fitView();
+  app.updateDerived();
+  app.sceneLayer();
+  app.carLayer();
+}
+
+/// One frame as main.cpp runs it, without GL.
+void frame(viewer::App& app) {
+  app.updateDerived();
+  benchmark::DoNotOptimize(&app.sceneLayer());
+  benchmark::DoNotOptimize(&app.carLayer());
+}
+
+/// Drags vertex `index` of the loop: zoomed in so its edges are ~6 px long, the cursor goes
+/// out from the vertex and back, 1 px per step (the road stays valid), one frame per step.
+void dragLoop(benchmark::State& state, bool jittered) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  viewer::App app;
+  openApp(app, roadScene(n, jittered));
+  const std::size_t index = n / 7;
+  const glm::dvec2 v = app.doc.scene().road.rings[0][index];
+  const double edge = glm::length(app.doc.scene().road.rings[0][index + 1] - v);
+  app.view.camera.centre = v;
+  app.view.camera.unitsPerPixel = edge / 6.0;
+  const glm::dvec2 start = app.view.toPixel(v);
+  const glm::dvec2 out = glm::normalize(glm::dvec2(v.x, -v.y));  // outwards, in pixels (y down)
+  app.onCursor(start);
+  app.onMouseButton(kLeftButton, true, 0, false);
+  if (app.drag.kind != viewer::Drag::Kind::Vertex) {
+    state.SkipWithError("the vertex was not picked");
+    return;
+  }
+  int step = 0, incremental = 0, frames = 0;
+  for (auto _ : state) {
+    step = (step + 1) % 40;
+    const double reach = step < 20 ? step : 40 - step;
+    app.onCursor(start + reach * out);
+    frame(app);
+    ++frames;
+    if (app.lastUpdate == geometry::LiveUpdate::Incremental) ++incremental;
+  }
+  if (!app.derived.validation.valid) state.SkipWithError("the drag made the road invalid");
+  state.counters["incremental"] =
+      benchmark::Counter(frames > 0 ? static_cast<double>(incremental) / frames : 0.0);
+  state.SetLabel(std::string(jittered ? "jittered" : "smooth") +
+                 " star + hole, fill + preview level 3");
+}
+
+void BM_DragStep(benchmark::State& state) { dragLoop(state, false); }
+BENCHMARK(BM_DragStep)->Arg(10000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
+
+void BM_DragStepJittered(benchmark::State& state) { dragLoop(state, true); }
+BENCHMARK(BM_DragStepJittered)->Arg(100000)->Unit(benchmark::kMillisecond);
+
+/// For comparison: the same step recomputed from scratch (render::derive), as before LiveRoad.
+void BM_DragStepFromScratch(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  scene::Scene s = roadScene(n, false);
+  const std::size_t index = n / 7;
+  const glm::dvec2 v = s.road.rings[0][index];
+  int step = 0;
+  for (auto _ : state) {
+    step = (step + 1) % 40;
+    s.road.rings[0][index] = v * (1.0 + 1e-5 * (step < 20 ? step : 40 - step));
+    render::Derived d = render::derive(s, 3);
+    benchmark::DoNotOptimize(render::buildDrawList(s, d));
+  }
+  state.SetLabel("validate + triangulate + preview + draw list, every step");
+}
+BENCHMARK(BM_DragStepFromScratch)->Arg(100000)->Unit(benchmark::kMillisecond)->Iterations(5);
+
+/// n cars of 6 keyframes over the star's disc, every mode mixed, on a 10^5-vertex road.
+scene::Scene carScene(std::size_t n) {
+  scene::Scene s;
+  s.road.rings.push_back(starPolygon(100000, false));
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> pos(-900.0, 900.0), head(-180.0, 180.0), speed(0.0, 50.0),
+      dur(0.5, 2.0);
+  for (std::size_t c = 0; c < n; ++c) {
+    scene::Car car;
+    for (int k = 0; k < 6; ++k)
+      car.track.keyframes.push_back({{pos(rng), pos(rng)},
+                                     head(rng),
+                                     speed(rng),
+                                     static_cast<anim::Mode>((c + static_cast<std::size_t>(k)) % 3),
+                                     dur(rng)});
+    s.cars.push_back(car);
+  }
+  return s;
+}
+
+/// Playback: the clock advances 1/60 s per frame; the scene layer is kept, the cars are posed,
+/// tested off road and listed for instanced drawing.
+void BM_PlayCars(benchmark::State& state) {
+  viewer::App app;
+  openApp(app, carScene(static_cast<std::size_t>(state.range(0))));
+  app.roadEditor = false;
+  app.playing = true;
+  frame(app);
+  for (auto _ : state) {
+    app.advance(1.0 / 60.0);
+    frame(app);
+  }
+  state.SetLabel("cars x 6 keyframes on a 10^5-vertex road, off-road tests on");
+}
+BENCHMARK(BM_PlayCars)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond);
+
+/// A frame where nothing changed (the window redraws on an event): everything is cached.
+void BM_IdleFrame(benchmark::State& state) {
+  viewer::App app;
+  openApp(app, roadScene(static_cast<std::size_t>(state.range(0)), false));
+  for (auto _ : state) frame(app);
+  state.SetLabel("star + hole, nothing changed");
+}
+BENCHMARK(BM_IdleFrame)->Arg(100000)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace roadloop::bench
+
+BENCHMARK_MAIN();
