@@ -131,7 +131,13 @@ void checkTriangulation(const Road& road, const roadloop::geometry::Validation& 
                        Quad(c.x) * Quad(b.y) + Quad(c.x) * Quad(a.y) - Quad(a.x) * Quad(c.y);
     const double products =
         std::fabs((b.x - a.x) * (c.y - a.y)) + std::fabs((b.y - a.y) * (c.x - a.x));
-    ROADLOOP_FUZZ_CHECK(cross >= -1e-25 * Quad(products));  // counter-clockwise
+    // Counter-clockwise, up to the quad rounding of the six products' sum (a sliver near a
+    // point of 1e15 has a true cross product far below that rounding).
+    const auto absq = [](Quad q) { return q < 0 ? -q : q; };
+    const Quad form = absq(Quad(a.x) * Quad(b.y)) + absq(Quad(b.x) * Quad(a.y)) +
+                      absq(Quad(b.x) * Quad(c.y)) + absq(Quad(c.x) * Quad(b.y)) +
+                      absq(Quad(c.x) * Quad(a.y)) + absq(Quad(a.x) * Quad(c.y));
+    ROADLOOP_FUZZ_CHECK(cross >= -1e-25 * Quad(products) - Quad(1e-30) * form);
     sum += cross / 2;
     magnitude += products;
   }

@@ -153,7 +153,10 @@ class SegmentGrid {
     if (steps <= 1.0) {
       addBox(s.a, s.b, out);
     } else {
-      const auto m = static_cast<std::int64_t>(std::min(steps, 1e7));
+      // More steps than the grid has cells across buy nothing (the boxes are clamped to the
+      // grid), and a segment clipped in a frame far larger than the grid may still be huge.
+      const double cap = 4.0 * static_cast<double>(nx_ + ny_) + 4.0;
+      const auto m = static_cast<std::int64_t>(std::min(steps, cap));
       glm::dvec2 prev = s.a;
       for (std::int64_t k = 1; k <= m; ++k) {
         const glm::dvec2 next =
