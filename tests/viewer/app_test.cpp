@@ -3,6 +3,7 @@
 
 #include "app.hpp"
 
+#include "roadloop/geometry/validate.hpp"
 #include "roadloop/scene/io.hpp"
 
 #define GLFW_INCLUDE_NONE
@@ -10,6 +11,8 @@
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <set>
 #include <string>
@@ -256,6 +259,86 @@ TEST_F(AppTest, SelectionSurvivesFewerCarsAndKeyframes) {
   EXPECT_EQ(app_.selectedKeyframe, -1);
   const render::DrawList list = app_.drawList();
   EXPECT_FALSE(list.cars.empty());
+}
+
+/// The derived data the app holds equals what render::derive() computes from scratch.
+void expectDerivedFresh(App& app) {
+  app.updateDerived();
+  const render::Derived fresh = render::derive(app.doc.scene(), scene::previewLevel(app.doc.scene()),
+                                               app.showPreview);
+  EXPECT_EQ(app.derived.validation.valid, fresh.validation.valid);
+  EXPECT_EQ(app.derived.validation.problems, fresh.validation.problems);
+  EXPECT_EQ(app.derived.validation.area, fresh.validation.area);
+  EXPECT_EQ(app.derived.validation.perimeter, fresh.validation.perimeter);
+  EXPECT_EQ(app.derived.validation.orientation, fresh.validation.orientation);
+  EXPECT_EQ(app.derived.triangulation.triangles.size(), fresh.triangulation.triangles.size());
+  EXPECT_NEAR(app.derived.triangulation.area, fresh.triangulation.area,
+              1e-9 * std::abs(fresh.triangulation.area) + 1e-12);
+  ASSERT_EQ(app.derived.preview.rings.size(), fresh.preview.rings.size());
+  for (std::size_t k = 0; k < fresh.preview.rings.size(); ++k) {
+    ASSERT_EQ(app.derived.preview.rings[k].size(), fresh.preview.rings[k].size());
+    for (std::size_t j = 0; j < fresh.preview.rings[k].size(); ++j)
+      EXPECT_NEAR(glm::distance(app.derived.preview.rings[k][j], fresh.preview.rings[k][j]), 0.0,
+                  1e-9);
+  }
+  EXPECT_EQ(app.derived.trajectories, fresh.trajectories);
+}
+
+TEST_F(AppTest, AVertexDragUpdatesDerivedDataIncrementally) {
+  key(GLFW_KEY_R);
+  const geometry::Ring loop = scene().road.rings[0];
+  const std::uint64_t before = app_.derivedVersion;
+  press(pixel(loop[3]));
+  ASSERT_EQ(app_.drag.kind, Drag::Kind::Vertex);
+  for (int i = 1; i <= 6; ++i) {
+    app_.onCursor(pixel(loop[3]) + glm::dvec2(3.0 * i, -2.0 * i));
+    app_.updateDerived();
+    EXPECT_EQ(app_.lastUpdate, geometry::LiveUpdate::Incremental);
+    expectDerivedFresh(app_);
+  }
+  EXPECT_GT(app_.derivedVersion, before);
+  // Across the road: invalid (a full update), the crossing listed and drawn.
+  app_.onCursor(pixel(loop[30]) + glm::dvec2(0, 40));
+  app_.updateDerived();
+  EXPECT_FALSE(app_.derived.validation.valid);
+  expectDerivedFresh(app_);
+  const render::DrawList& layer = app_.sceneLayer();
+  EXPECT_FALSE(layer.markers.empty());  // the problem points
+  release();
+  // Undo is a whole-road change: recomputed, equal again.
+  key(GLFW_KEY_Z, GLFW_MOD_CONTROL);
+  EXPECT_EQ(scene().road.rings[0], loop);
+  expectDerivedFresh(app_);
+  EXPECT_TRUE(app_.derived.validation.valid);
+  // Cars edited, road alone: the road's part stays, the cars' part follows.
+  app_.selectedCar = 0;
+  key(GLFW_KEY_2);
+  expectDerivedFresh(app_);
+}
+
+TEST_F(AppTest, LayersAreKeptUntilSomethingChanges) {
+  const render::DrawList* first = &app_.sceneLayer();
+  const std::size_t lines = first->polylines.size();
+  app_.updateDerived();
+  EXPECT_EQ(&app_.sceneLayer(), first);
+  EXPECT_EQ(app_.sceneLayer().polylines.size(), lines);
+  // The cars move with the clock, the scene layer does not change.
+  app_.playing = true;
+  const render::DrawList cars0 = app_.carLayer();
+  app_.advance(0.5);
+  const render::DrawList& cars1 = app_.carLayer();
+  ASSERT_EQ(cars0.cars.size(), cars1.cars.size());
+  ASSERT_FALSE(cars1.cars.empty());
+  EXPECT_NE(cars0.cars[0].position, cars1.cars[0].position);
+  // Toggling the preview rebuilds the scene layer without the dashed preview lines.
+  auto dashed = [](const render::DrawList& l) {
+    return std::count_if(l.polylines.begin(), l.polylines.end(),
+                         [](const render::Polyline& p) { return p.dashed; });
+  };
+  EXPECT_GT(dashed(app_.sceneLayer()), 0);
+  key(GLFW_KEY_P);
+  app_.updateDerived();
+  EXPECT_EQ(dashed(app_.sceneLayer()), 0);
 }
 
 }  // namespace
