@@ -148,6 +148,7 @@ void App::updateDerived() {
       derivedCarsValid = true;
     }
     if (roadChanged) {
+      defaultCarSize_ = scene::defaultCarSize(s);
       locatorStale = true;
       comparison.reset();
       comparisonError.clear();
@@ -208,6 +209,7 @@ const render::DrawList& App::sceneLayer() {
   const SceneLayerKey key{derivedVersion, showPreview, roadEditor, selectedCar, selectedKeyframe};
   if (!sceneLayerKey_ || !(*sceneLayerKey_ == key)) {
     render::DrawOptions options;
+    options.defaultCarSize = defaultCarSize_;
     options.showPreview = showPreview;
     options.showVertices = roadEditor;
     options.selectedCar = selectedCar;
@@ -231,9 +233,12 @@ const render::DrawList& App::carLayer() {
       poses_.push_back(drivable ? derived.timelines[i]->at(time).pose : anim::Pose{});
     }
     options.offRoad = scene::offRoadNow(*locator, poses_);
+    options.poses.swap(poses_);  // evaluated once per frame; swapped back below
   }
+  options.defaultCarSize = defaultCarSize_;
   render::DrawList& list = carLayer_;
   render::buildDrawList(doc.scene(), derived, options, list, render::Layers::Cars);
+  poses_.swap(options.poses);
   list.background = sceneLayer_.background;
   if (roadEditor) {
     const auto& rings = doc.scene().road.rings;

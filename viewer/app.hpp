@@ -143,6 +143,7 @@ struct App {
   std::optional<SceneLayerKey> sceneLayerKey_;
   render::DrawList sceneLayer_, carLayer_;
   std::vector<anim::Pose> poses_;
+  glm::dvec2 defaultCarSize_{1.0, 0.5};
 
  public:  ///< frames still to draw after the last event (0: wait for one)
   double clock = 0.0;    ///< seconds since start (glfwGetTime), for status timeouts

@@ -291,7 +291,8 @@ void buildDrawList(const scene::Scene& scene, const Derived& derived, const Draw
   DrawList& list = out;
   const geometry::Road& road = scene.road;
   const std::size_t shown = scene::carsShown(scene);
-  const glm::dvec2 defaultSize = scene::defaultCarSize(scene);
+  const glm::dvec2 defaultSize =
+      options.defaultCarSize ? *options.defaultCarSize : scene::defaultCarSize(scene);
   if (layers != Layers::Cars) {
 
   // The filled road.
@@ -376,13 +377,15 @@ void buildDrawList(const scene::Scene& scene, const Derived& derived, const Draw
 
   // The cars themselves, posed at options.time.
   const bool precomputed = derived.timelines.size() == scene.cars.size();
+  list.cars.reserve(list.cars.size() + shown);
   for (std::size_t i = 0; i < shown; ++i) {
     const scene::Car& car = scene.cars[i];
     std::optional<anim::Timeline> local;
     if (!precomputed) local = timelineOf(car);
     const std::optional<anim::Timeline>& timeline = precomputed ? derived.timelines[i] : local;
     if (!timeline) continue;
-    const anim::Pose pose = timeline->at(options.time).pose;
+    const anim::Pose pose =
+        options.poses.size() == shown ? options.poses[i] : timeline->at(options.time).pose;
     if (!finite(pose.position) || !std::isfinite(pose.headingDeg)) continue;
     const bool offRoad = i < options.offRoad.size() && options.offRoad[i];
     list.cars.push_back({toFloat(pose.position), headingRadians(pose.headingDeg),

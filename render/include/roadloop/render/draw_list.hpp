@@ -115,6 +115,12 @@ struct DrawOptions {
   int selectedCar = -1;          ///< highlighted car, -1 for none
   int selectedKeyframe = -1;     ///< highlighted keyframe of the selected car, -1 for none
   std::vector<bool> offRoad;     ///< per car, from scene checks (empty: none off road)
+  /// Per shown car, its pose at `time` when the caller has it already (the viewer computes
+  /// them for the off-road test); empty: buildDrawList evaluates the timelines.
+  std::vector<anim::Pose> poses;
+  /// The size of cars without their own (scene::defaultCarSize, O(road) to compute); unset:
+  /// computed here.
+  std::optional<glm::dvec2> defaultCarSize;
 };
 
 /// Builds the draw list of a scene: filled road (from derived.triangulation), control rings,
