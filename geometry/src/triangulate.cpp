@@ -157,13 +157,15 @@ struct LiveFill::Impl {
     return flat + 1 == offsets[k + 1] ? offsets[k] : flat + 1;
   }
 
-  /// Marks every face inside (1) or outside (0) from the ring edges alone: a face beside an edge
-  /// of ring k lies on its interior side when it is left of the edge's direction and the ring is
-  /// counter-clockwise (or right and clockwise); the road is the loop's interior outside the
-  /// holes. Faces without a constrained edge take a neighbour's mark. One pass, no flood from
-  /// the infinite face. False when a constraint is not one ring edge (a touch split it).
-  bool markFromRingEdges() {
+  /// Marks every face inside (1) or outside (0) from the ring edges alone and lists the inside
+  /// ones in `out` as it goes: a face beside an edge of ring k lies on its interior side when it
+  /// is left of the edge's direction and the ring is counter-clockwise (or right and
+  /// clockwise); the road is the loop's interior outside the holes. Faces without a constrained
+  /// edge take a neighbour's mark. One pass over the faces, no flood from the infinite face.
+  /// False when a constraint is not one ring edge (a touch split it); `out` is then partial.
+  bool markFromRingEdges(Triangulation& out) {
     pending.clear();
+    out.triangles.clear();
     for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
       int mark = -1;
       for (int i = 0; i < 3 && mark < 0; ++i) {
@@ -182,7 +184,12 @@ struct LiveFill::Impl {
         mark = (k == 0) == interior ? 1 : 0;
       }
       f->info().nesting = mark;
-      if (mark < 0) pending.push_back(f);
+      if (mark < 0) {
+        pending.push_back(f);
+      } else if (mark == 1) {
+        out.triangles.push_back(
+            {f->vertex(0)->info(), f->vertex(1)->info(), f->vertex(2)->info()});
+      }
     }
     // Breadth-first from the pending faces next to a marked one (or to the infinite face).
     queue.clear();
@@ -205,17 +212,23 @@ struct LiveFill::Impl {
         queue.push_back(n);
       }
     }
-    for (const Cdt::Face_handle& f : pending)
+    for (const Cdt::Face_handle& f : pending) {
       if (f->info().nesting < 0) f->info().nesting = 0;  // unreachable: not in the road
+      if (f->info().nesting == 1)
+        out.triangles.push_back(
+            {f->vertex(0)->info(), f->vertex(1)->info(), f->vertex(2)->info()});
+    }
     return true;
   }
 
   void extract(Triangulation& out) {
-    if (anyShared || !markFromRingEdges()) markNesting(cdt);
-    out.triangles.clear();
-    for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
-      if (f->info().nesting % 2 != 1) continue;
-      out.triangles.push_back({f->vertex(0)->info(), f->vertex(1)->info(), f->vertex(2)->info()});
+    if (anyShared || !markFromRingEdges(out)) {
+      markNesting(cdt);
+      out.triangles.clear();
+      for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
+        if (f->info().nesting % 2 != 1) continue;
+        out.triangles.push_back({f->vertex(0)->info(), f->vertex(1)->info(), f->vertex(2)->info()});
+      }
     }
     out.area = areaOf(out);
   }
