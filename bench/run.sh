@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Builds the release benchmarks, runs them and the peers (GEOS, earcut) on the same polygons,
-# and prints the Markdown table for bench/RESULTS.md. Takes a few minutes at 10^6 vertices.
+# and prints the Markdown table for bench/RESULTS.md, then the animation and viewer frame-loop
+# benchmarks (anim_bench, frame_bench) as Google Benchmark prints them. Takes a few minutes at
+# 10^6 vertices.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
@@ -14,3 +16,5 @@ build/bench/bench/geometry_bench --benchmark_out="$out/geometry.json" --benchmar
 /usr/bin/python3 bench/peers.py "$out/polygons" > "$out/peers.json"
 echo "# $(date -u +%Y-%m-%d), $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs)"
 python3 bench/table.py "$out/geometry.json" "$out/peers.json"
+build/bench/bench/anim_bench
+build/bench/bench/frame_bench --benchmark_min_time=1
