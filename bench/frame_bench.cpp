@@ -98,10 +98,14 @@ void dragLoop(benchmark::State& state, bool jittered) {
                  " star + hole, fill + preview level 3");
 }
 
-void BM_DragStep(benchmark::State& state) { dragLoop(state, false); }
+void BM_DragStep(benchmark::State& state) {
+  dragLoop(state, false);
+}
 BENCHMARK(BM_DragStep)->Arg(10000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
 
-void BM_DragStepJittered(benchmark::State& state) { dragLoop(state, true); }
+void BM_DragStepJittered(benchmark::State& state) {
+  dragLoop(state, true);
+}
 BENCHMARK(BM_DragStepJittered)->Arg(100000)->Unit(benchmark::kMillisecond);
 
 /// For comparison: the same step recomputed from scratch (render::derive), as before LiveRoad.

@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 
 namespace roadloop::cli {
@@ -16,9 +17,41 @@ void printError(std::string_view line) {
   std::fwrite(text.data(), 1, text.size(), stderr);
 }
 
+namespace {
+bool progressFlag = false;
+constexpr std::uintmax_t kLargeFileBytes = 16u << 20;
+constexpr std::size_t kLargeRoadVertices = 1000000;
+}  // namespace
+
+bool progressOn() {
+  return progressFlag;
+}
+
+void progress(std::string_view text) {
+  if (!progressFlag) return;
+  std::string line = "roadloop: progress: ";
+  line += text;
+  line += '\n';
+  std::fwrite(line.data(), 1, line.size(), stderr);
+  std::fflush(stderr);
+}
+
 scene::Scene load(const std::string& path) {
+  if (path != "-") {
+    std::error_code ec;
+    const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
+    if (!ec && bytes >= kLargeFileBytes) {
+      progressFlag = true;
+      progress("reading " + path + " (" + std::to_string(bytes >> 20) + " MiB)");
+    }
+  }
   try {
-    return scene::loadScene(path);
+    scene::Scene s = timed("read", [&] { return scene::loadScene(path); });
+    const std::size_t n = s.road.vertexCount();
+    if (n >= kLargeRoadVertices) progressFlag = true;
+    progress("the road has " + std::to_string(n) + " vertices in " +
+             std::to_string(s.road.rings.size()) + " rings");
+    return s;
   } catch (const scene::FileError& e) {
     throw Failure(kBadInput, e.what());
   }

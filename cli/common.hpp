@@ -9,6 +9,8 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <chrono>
+#include <cstdio>
 #include <functional>
 #include <stdexcept>
 #include <string>
@@ -35,8 +37,28 @@ using Command = std::function<int()>;
 /// Prints `roadloop: LINE` on stderr.
 void printError(std::string_view line);
 
-/// Loads a scene; a FileError becomes Failure(kBadInput) with the SPEC line.
+/// Loads a scene; a FileError becomes Failure(kBadInput) with the SPEC line. A file of 16 MiB
+/// or more, or a road of 10^6 vertices or more, turns progress lines on.
 scene::Scene load(const std::string& path);
+
+/// Whether progress lines are printed (large inputs; SPEC: stderr carries errors and progress).
+bool progressOn();
+/// Prints `roadloop: progress: TEXT` on stderr when progress is on.
+void progress(std::string_view text);
+/// Runs f() and, when progress is on, prints `roadloop: progress: WHAT in S s` after it.
+template <class F>
+decltype(auto) timed(std::string_view what, F&& f) {
+  const auto start = std::chrono::steady_clock::now();
+  decltype(auto) result = f();
+  if (progressOn()) {
+    const double s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    char text[64];
+    std::snprintf(text, sizeof text, " in %.1f s", s);
+    progress(std::string(what) + text);
+  }
+  return result;
+}
 
 /// Writes bytes to a file atomically ("-": standard output); failure is Failure(kCannotWrite).
 void writeOutput(const std::string& path, std::string_view bytes);

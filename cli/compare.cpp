@@ -21,7 +21,8 @@ Command addCompare(CLI::App& app) {
   return [args]() {
     const scene::Scene s = load(args->scene);
     const int level = chooseLevel(s, args->level);
-    const geometry::Comparison c = geometry::compare(s.road, previewOf(args->scene, s, level));
+    const geometry::Preview p = previewOf(args->scene, s, level);
+    const geometry::Comparison c = timed("compare", [&] { return geometry::compare(s.road, p); });
     if (args->json) {
       nlohmann::ordered_json j;
       j["level"] = c.level;

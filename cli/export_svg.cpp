@@ -80,7 +80,7 @@ Command addExport(CLI::App& app) {
   return [args]() {
     const scene::Scene s = load(args->scene);
     const int level = chooseLevel(s, args->level);
-    const geometry::Validation v = geometry::validate(s.road);
+    const geometry::Validation v = timed("validate", [&] { return geometry::validate(s.road); });
     geometry::Bounds b = geometry::bounds(s.road);
     if (b.empty()) b = {{0.0, 0.0}, {1.0, 1.0}};
     const View view(b);

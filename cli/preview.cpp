@@ -13,7 +13,7 @@ constexpr double kMaxPreviewPoints = 1e7;
 
 /// The preview of a valid road at the chosen level, refusing outputs over 10^7 points.
 geometry::Preview previewOf(const std::string& file, const scene::Scene& s, int level) {
-  requireValidRoad(file, geometry::validate(s.road));
+  requireValidRoad(file, timed("validate", [&] { return geometry::validate(s.road); }));
   const double points = static_cast<double>(s.road.vertexCount()) * static_cast<double>(1 << level);
   if (points > kMaxPreviewPoints)
     throw Failure(kBadInput, file + ": --level " + std::to_string(level) + " gives " +
@@ -21,7 +21,7 @@ geometry::Preview previewOf(const std::string& file, const scene::Scene& s, int 
                                  " preview points, more than 10^7: lower the level");
   geometry::PreviewOptions options;
   options.level = level;
-  return geometry::preview(s.road, options);
+  return timed("preview", [&] { return geometry::preview(s.road, options); });
 }
 
 Command addPreview(CLI::App& app) {

@@ -20,8 +20,9 @@ Command addTriangulate(CLI::App& app) {
   sub->add_option("--out", args->out, "write the triangles as Wavefront OBJ");
   return [args]() {
     const scene::Scene s = load(args->scene);
-    requireValidRoad(args->scene, geometry::validate(s.road));
-    const geometry::Triangulation t = geometry::triangulate(s.road);
+    requireValidRoad(args->scene, timed("validate", [&] { return geometry::validate(s.road); }));
+    const geometry::Triangulation t =
+        timed("triangulate", [&] { return geometry::triangulate(s.road); });
     if (!args->out.empty()) {
       std::string obj = "# roadloop triangulate " + args->scene + "\n";
       obj.reserve(obj.size() + t.vertices.size() * 40 + t.triangles.size() * 24);

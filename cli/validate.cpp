@@ -19,7 +19,7 @@ Command addValidate(CLI::App& app) {
   sub->add_flag("--json", args->json, "print one JSON object");
   return [args]() {
     const scene::Scene s = load(args->scene);
-    const geometry::Validation v = geometry::validate(s.road);
+    const geometry::Validation v = timed("validate", [&] { return geometry::validate(s.road); });
     // The road was just validated: build the locator only for a valid one, as checkScene asks.
     std::optional<geometry::RoadLocator> locator;
     if (v.valid) locator.emplace(s.road);

@@ -144,8 +144,8 @@ void checkTriangulation(const Road& road, const roadloop::geometry::Validation& 
   // Below ~1e-290 the products are subnormal or zero and carry no relative precision; above
   // ~1e150 (coordinates only the API allows: files stop at 1e15) double products overflow.
   const auto box = roadloop::geometry::bounds(road);
-  const double largest = std::max({std::fabs(box.min.x), std::fabs(box.min.y),
-                                   std::fabs(box.max.x), std::fabs(box.max.y)});
+  const double largest = std::max(
+      {std::fabs(box.min.x), std::fabs(box.min.y), std::fabs(box.max.x), std::fabs(box.max.y)});
   if (exact.area > Quad(1e-290) && largest <= 1e150) {
     ROADLOOP_FUZZ_CHECK(!t.triangles.empty());
     ROADLOOP_FUZZ_CHECK(close(sum, exact.area, 1e-6, 1e-30 * exact.magnitude));
@@ -176,8 +176,8 @@ void checkPreview(const Road& road, int level) {
   const auto c = roadloop::geometry::compare(road, p);
   ROADLOOP_FUZZ_CHECK(c.level == level);
   // Distances are finite whenever they can be: all points lie in a box of half-side 2^1021.
-  const double largest = std::max({std::fabs(box.min.x), std::fabs(box.min.y),
-                                   std::fabs(box.max.x), std::fabs(box.max.y)});
+  const double largest = std::max(
+      {std::fabs(box.min.x), std::fabs(box.min.y), std::fabs(box.max.x), std::fabs(box.max.y)});
   ROADLOOP_FUZZ_CHECK(c.hausdorff >= 0.0 && c.meanDistance >= 0.0);
   if (largest < 0x1p1021) {
     ROADLOOP_FUZZ_CHECK(std::isfinite(c.hausdorff) && std::isfinite(c.meanDistance));

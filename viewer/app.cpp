@@ -117,8 +117,7 @@ void App::updateDerived() {
   // the release; validity, fill and preview follow every step.
   const bool big = s.road.vertexCount() > kLargeRoadVertices;
   const bool dragging = drag.kind == Drag::Kind::Vertex;
-  const geometry::LiveOptions options =
-      render::liveOptions(scene::previewLevel(s), showPreview);
+  const geometry::LiveOptions options = render::liveOptions(scene::previewLevel(s), showPreview);
   const bool stale = doc.revision() != derivedRevision || showPreview != derivedWithPreview ||
                      options.previewLevel != live.options().previewLevel;
   if (stale) {
@@ -126,13 +125,13 @@ void App::updateDerived() {
     bool roadChanged = true;
     const bool sameOptions = liveReady && live.options().preview == options.preview &&
                              live.options().previewLevel == options.previewLevel;
-    const RoadChange change =
-        sameOptions ? roadChange(live.road(), s.road) : RoadChange{};
+    const RoadChange change = sameOptions ? roadChange(live.road(), s.road) : RoadChange{};
     if (change.kind == RoadChange::Kind::None) {
       roadChanged = false;
     } else if (change.kind == RoadChange::Kind::OneVertex) {
       const glm::dvec2 p =
-          s.road.rings[static_cast<std::size_t>(change.ring)][static_cast<std::size_t>(change.index)];
+          s.road
+              .rings[static_cast<std::size_t>(change.ring)][static_cast<std::size_t>(change.index)];
       lastUpdate = live.moveVertex(change.ring, change.index, p, derived);
     } else {
       live.reset(s.road, options, derived);
@@ -140,7 +139,8 @@ void App::updateDerived() {
       lastUpdate = geometry::LiveUpdate::Full;
     }
     const std::size_t shown = scene::carsShown(s);
-    const bool carsChanged = !derivedCarsValid || s.cars != derivedCars || shown != derivedCarsShown;
+    const bool carsChanged =
+        !derivedCarsValid || s.cars != derivedCars || shown != derivedCarsShown;
     if (carsChanged) {
       render::deriveCars(s, derived);
       derivedCars = s.cars;

@@ -48,10 +48,10 @@ struct App {
   std::uint64_t derivedRevision = ~std::uint64_t{0};
   std::uint64_t derivedVersion = 0;  ///< increases whenever derived data or warnings change
   bool derivedWithPreview = true;
-  std::optional<geometry::RoadLocator> locator;    ///< when the road is valid (off-road tests)
+  std::optional<geometry::RoadLocator> locator;  ///< when the road is valid (off-road tests)
   bool locatorStale = true;
-  std::vector<scene::Warning> warnings;            ///< off_road, speed_clamped
-  bool warningsStale = true;  ///< large roads: recomputed when a vertex drag ends
+  std::vector<scene::Warning> warnings;  ///< off_road, speed_clamped
+  bool warningsStale = true;             ///< large roads: recomputed when a vertex drag ends
   std::optional<geometry::Comparison> comparison;  ///< when the preview exists and is shown
   std::string comparisonError;
   double deriveMs = 0.0;  ///< the last update of derived data, milliseconds
@@ -145,8 +145,8 @@ struct App {
   std::vector<anim::Pose> poses_;
   glm::dvec2 defaultCarSize_{1.0, 0.5};
 
- public:  ///< frames still to draw after the last event (0: wait for one)
-  double clock = 0.0;    ///< seconds since start (glfwGetTime), for status timeouts
+ public:               ///< frames still to draw after the last event (0: wait for one)
+  double clock = 0.0;  ///< seconds since start (glfwGetTime), for status timeouts
 };
 
 }  // namespace roadloop::viewer

@@ -35,7 +35,9 @@ using detail::orient;
 /// Moved edges kept aside before the grid is rebuilt.
 constexpr std::size_t kMaxMovedEdges = 256;
 
-bool finite(glm::dvec2 p) { return std::isfinite(p.x) && std::isfinite(p.y); }
+bool finite(glm::dvec2 p) {
+  return std::isfinite(p.x) && std::isfinite(p.y);
+}
 
 bool hasThreeDistinct(const Ring& ring) {
   std::size_t found = 0;
@@ -141,15 +143,18 @@ struct LiveRoad::Impl {
     const std::uint32_t prev = e == begin ? end - 1 : e - 1;
     const std::uint32_t next = e + 1 == end ? begin : e + 1;
     bool meets = false;
-    forCandidates([&](auto&& f) { grid.forEachNear({a, b}, f); },
-                  [&](std::uint32_t c) {
-                    if (meets || c == e) return;
-                    const detail::Meeting m = meet(a, b, edgeStart(c), edgeEnd(c));
-                    if (m.contact == Contact::None) return;
-                    // Adjacent edges share a vertex: only a fold back onto each other counts.
-                    if ((c == prev || c == next) && m.contact == Contact::Touch) return;
-                    meets = true;
-                  });
+    forCandidates(
+        [&](auto&& f) {
+          grid.forEachNear({a, b}, f);
+        },
+        [&](std::uint32_t c) {
+          if (meets || c == e) return;
+          const detail::Meeting m = meet(a, b, edgeStart(c), edgeEnd(c));
+          if (m.contact == Contact::None) return;
+          // Adjacent edges share a vertex: only a fold back onto each other counts.
+          if ((c == prev || c == next) && m.contact == Contact::Touch) return;
+          meets = true;
+        });
     return meets;
   }
 
@@ -181,9 +186,9 @@ struct LiveRoad::Impl {
     gridReady = false;
     liveFill = false;
 
-    const bool nonFinite = std::any_of(
-        out.validation.problems.begin(), out.validation.problems.end(),
-        [](const Problem& p) { return p.kind == ProblemKind::NonFinite; });
+    const bool nonFinite =
+        std::any_of(out.validation.problems.begin(), out.validation.problems.end(),
+                    [](const Problem& p) { return p.kind == ProblemKind::NonFinite; });
     out.triangulation = {};
     if (options.fill && !road.rings.empty() && !nonFinite && hasThreeDistinct(road.loop())) {
       if (valid) {
@@ -228,8 +233,12 @@ LiveRoad::~LiveRoad() = default;
 LiveRoad::LiveRoad(LiveRoad&&) noexcept = default;
 LiveRoad& LiveRoad::operator=(LiveRoad&&) noexcept = default;
 
-const Road& LiveRoad::road() const { return impl_->road; }
-const LiveOptions& LiveRoad::options() const { return impl_->options; }
+const Road& LiveRoad::road() const {
+  return impl_->road;
+}
+const LiveOptions& LiveRoad::options() const {
+  return impl_->options;
+}
 
 void LiveRoad::reset(const Road& road, const LiveOptions& options, LiveResults& out) {
   impl_->road = road;

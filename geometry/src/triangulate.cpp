@@ -187,8 +187,7 @@ struct LiveFill::Impl {
       if (mark < 0) {
         pending.push_back(f);
       } else if (mark == 1) {
-        out.triangles.push_back(
-            {f->vertex(0)->info(), f->vertex(1)->info(), f->vertex(2)->info()});
+        out.triangles.push_back({f->vertex(0)->info(), f->vertex(1)->info(), f->vertex(2)->info()});
       }
     }
     // Breadth-first from the pending faces next to a marked one (or to the infinite face).
@@ -215,8 +214,7 @@ struct LiveFill::Impl {
     for (const Cdt::Face_handle& f : pending) {
       if (f->info().nesting < 0) f->info().nesting = 0;  // unreachable: not in the road
       if (f->info().nesting == 1)
-        out.triangles.push_back(
-            {f->vertex(0)->info(), f->vertex(1)->info(), f->vertex(2)->info()});
+        out.triangles.push_back({f->vertex(0)->info(), f->vertex(1)->info(), f->vertex(2)->info()});
     }
     return true;
   }
@@ -239,7 +237,9 @@ LiveFill::~LiveFill() = default;
 LiveFill::LiveFill(LiveFill&&) noexcept = default;
 LiveFill& LiveFill::operator=(LiveFill&&) noexcept = default;
 
-bool LiveFill::ready() const { return impl_->ready; }
+bool LiveFill::ready() const {
+  return impl_->ready;
+}
 
 void LiveFill::reset(const Road& road, Triangulation& out) {
   Impl& m = *impl_;
@@ -312,10 +312,11 @@ void LiveFill::moveVertex(const Road& road, int ring, int index, Triangulation& 
   // Only the vertex's own two constraints may go: a shared point, or a constraint of another
   // ring through it (or of its own edges through another ring's vertex), rebuilds the fill.
   bool own = !m.shared[flat];
-  for (auto e = m.cdt.incident_edges(v), done = e; own; ) {
+  for (auto e = m.cdt.incident_edges(v), done = e; own;) {
     if (m.cdt.is_constrained(*e)) {
       const Cdt::Face_handle f = e->first;
-      const Cdt::Vertex_handle a = f->vertex(Cdt::ccw(e->second)), b = f->vertex(Cdt::cw(e->second));
+      const Cdt::Vertex_handle a = f->vertex(Cdt::ccw(e->second)),
+                               b = f->vertex(Cdt::cw(e->second));
       const Cdt::Vertex_handle other = a == v ? b : a;
       own = other == prev || other == next;
     }

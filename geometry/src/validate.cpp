@@ -90,11 +90,10 @@ Meeting meet(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& c, cons
   return {Contact::Touch, b};
 }
 
-
 Orientation simpleRingOrientation(const Ring& ring) {
   const std::size_t n = ring.size();
-  const std::size_t m = static_cast<std::size_t>(
-      std::min_element(ring.begin(), ring.end(), lexLess) - ring.begin());
+  const std::size_t m =
+      static_cast<std::size_t>(std::min_element(ring.begin(), ring.end(), lexLess) - ring.begin());
   const int o = orient(ring[(m + n - 1) % n], ring[m], ring[(m + 1) % n]);
   return o > 0 ? Orientation::CounterClockwise : Orientation::Clockwise;
 }
@@ -102,7 +101,6 @@ Orientation simpleRingOrientation(const Ring& ring) {
 }  // namespace detail
 
 namespace {
-
 
 using detail::Contact;
 using detail::lexLess;

@@ -294,84 +294,85 @@ void buildDrawList(const scene::Scene& scene, const Derived& derived, const Draw
   const glm::dvec2 defaultSize =
       options.defaultCarSize ? *options.defaultCarSize : scene::defaultCarSize(scene);
   if (layers != Layers::Cars) {
-
-  // The filled road.
-  const geometry::Triangulation& tri = derived.triangulation;
-  if (!tri.triangles.empty()) {
-    TriangleBatch& fill = w.batch();
-    fill.color = kRoadFill;
-    fill.vertices.reserve(3 * tri.triangles.size());
-    for (const auto& t : tri.triangles) {
-      if (t[0] >= tri.vertices.size() || t[1] >= tri.vertices.size() || t[2] >= tri.vertices.size())
-        continue;
-      for (std::uint32_t v : t) fill.vertices.push_back(toFloat(tri.vertices[v]));
-    }
-  }
-
-  // Trajectories under the road's lines: thin, in the car's colour.
-  if (options.showTrajectories) {
-    for (std::size_t i = 0; i < shown && i < derived.trajectories.size(); ++i) {
-      const auto& path = derived.trajectories[i];
-      if (path.size() < 2) continue;
-      Polyline& line = w.line();
-      line.widthPx = 1.5f;
-      line.color = withAlpha(carColor(scene.cars[i], i), kTrajectoryAlpha);
-      line.points.reserve(path.size());
-      for (const glm::dvec2& p : path)
-        if (finite(p)) line.points.push_back(toFloat(p));
-    }
-  }
-
-  // Control rings, then the smooth preview over them.
-  for (const geometry::Ring& ring : road.rings) ringPolyline(ring, 1.5f, kControl, false, w.line());
-  if (options.showPreview)
-    for (const geometry::Ring& ring : derived.preview.rings)
-      if (ring.size() >= 2) ringPolyline(ring, 2.0f, kPreview, true, w.line());
-
-  if (options.showVertices && road.vertexCount() <= kMaxVertexMarkers) {
-    list.markers.reserve(road.vertexCount());
-    for (const geometry::Ring& ring : road.rings)
-      for (const glm::dvec2& p : ring)
-        if (finite(p)) list.markers.push_back({toFloat(p), 5.0f, Marker::Shape::Disc, kControl});
-  }
-
-  // Keyframes as pale copies of their car; the selected car's keyframes marked.
-  for (std::size_t i = 0; i < shown; ++i) {
-    const scene::Car& car = scene.cars[i];
-    const Color color = carColor(car, i);
-    const glm::dvec2 size = scene::carSize(car, defaultSize);
-    const bool selected =
-        options.selectedCar >= 0 && static_cast<std::size_t>(options.selectedCar) == i;
-    for (std::size_t k = 0; k < car.track.keyframes.size(); ++k) {
-      const anim::Keyframe& kf = car.track.keyframes[k];
-      if (!finite(kf.position) || !std::isfinite(kf.headingDeg)) continue;
-      if (options.showKeyframes || selected) {
-        list.cars.push_back({toFloat(kf.position), headingRadians(kf.headingDeg), toFloat(size),
-                             withAlpha(color, kKeyframeAlpha), false});
+    // The filled road.
+    const geometry::Triangulation& tri = derived.triangulation;
+    if (!tri.triangles.empty()) {
+      TriangleBatch& fill = w.batch();
+      fill.color = kRoadFill;
+      fill.vertices.reserve(3 * tri.triangles.size());
+      for (const auto& t : tri.triangles) {
+        if (t[0] >= tri.vertices.size() || t[1] >= tri.vertices.size() ||
+            t[2] >= tri.vertices.size())
+          continue;
+        for (std::uint32_t v : t) fill.vertices.push_back(toFloat(tri.vertices[v]));
       }
-      if (!selected) continue;
-      // Keyframe 0 is a square, the others rings: with the trajectory this reads as an order.
-      list.markers.push_back({toFloat(kf.position), 12.0f,
-                              k == 0 ? Marker::Shape::Square : Marker::Shape::Ring, color});
-      if (options.selectedKeyframe >= 0 &&
-          static_cast<std::size_t>(options.selectedKeyframe) == k) {
-        list.markers.push_back({toFloat(kf.position), 22.0f, Marker::Shape::Ring, kSelection});
-        const double a = kf.headingDeg * std::numbers::pi / 180.0;
-        const glm::dvec2 tip = kf.position + 1.2 * size.x * glm::dvec2(std::cos(a), std::sin(a));
-        if (finite(tip)) {
-          Polyline& handle = w.line();
-          handle.points.push_back(toFloat(kf.position));
-          handle.points.push_back(toFloat(tip));
-          handle.widthPx = 2.0f;
-          handle.color = kSelection;
-          list.markers.push_back({toFloat(tip), 8.0f, Marker::Shape::Disc, kSelection});
+    }
+
+    // Trajectories under the road's lines: thin, in the car's colour.
+    if (options.showTrajectories) {
+      for (std::size_t i = 0; i < shown && i < derived.trajectories.size(); ++i) {
+        const auto& path = derived.trajectories[i];
+        if (path.size() < 2) continue;
+        Polyline& line = w.line();
+        line.widthPx = 1.5f;
+        line.color = withAlpha(carColor(scene.cars[i], i), kTrajectoryAlpha);
+        line.points.reserve(path.size());
+        for (const glm::dvec2& p : path)
+          if (finite(p)) line.points.push_back(toFloat(p));
+      }
+    }
+
+    // Control rings, then the smooth preview over them.
+    for (const geometry::Ring& ring : road.rings)
+      ringPolyline(ring, 1.5f, kControl, false, w.line());
+    if (options.showPreview)
+      for (const geometry::Ring& ring : derived.preview.rings)
+        if (ring.size() >= 2) ringPolyline(ring, 2.0f, kPreview, true, w.line());
+
+    if (options.showVertices && road.vertexCount() <= kMaxVertexMarkers) {
+      list.markers.reserve(road.vertexCount());
+      for (const geometry::Ring& ring : road.rings)
+        for (const glm::dvec2& p : ring)
+          if (finite(p)) list.markers.push_back({toFloat(p), 5.0f, Marker::Shape::Disc, kControl});
+    }
+
+    // Keyframes as pale copies of their car; the selected car's keyframes marked.
+    for (std::size_t i = 0; i < shown; ++i) {
+      const scene::Car& car = scene.cars[i];
+      const Color color = carColor(car, i);
+      const glm::dvec2 size = scene::carSize(car, defaultSize);
+      const bool selected =
+          options.selectedCar >= 0 && static_cast<std::size_t>(options.selectedCar) == i;
+      for (std::size_t k = 0; k < car.track.keyframes.size(); ++k) {
+        const anim::Keyframe& kf = car.track.keyframes[k];
+        if (!finite(kf.position) || !std::isfinite(kf.headingDeg)) continue;
+        if (options.showKeyframes || selected) {
+          list.cars.push_back({toFloat(kf.position), headingRadians(kf.headingDeg), toFloat(size),
+                               withAlpha(color, kKeyframeAlpha), false});
+        }
+        if (!selected) continue;
+        // Keyframe 0 is a square, the others rings: with the trajectory this reads as an order.
+        list.markers.push_back({toFloat(kf.position), 12.0f,
+                                k == 0 ? Marker::Shape::Square : Marker::Shape::Ring, color});
+        if (options.selectedKeyframe >= 0 &&
+            static_cast<std::size_t>(options.selectedKeyframe) == k) {
+          list.markers.push_back({toFloat(kf.position), 22.0f, Marker::Shape::Ring, kSelection});
+          const double a = kf.headingDeg * std::numbers::pi / 180.0;
+          const glm::dvec2 tip = kf.position + 1.2 * size.x * glm::dvec2(std::cos(a), std::sin(a));
+          if (finite(tip)) {
+            Polyline& handle = w.line();
+            handle.points.push_back(toFloat(kf.position));
+            handle.points.push_back(toFloat(tip));
+            handle.widthPx = 2.0f;
+            handle.color = kSelection;
+            list.markers.push_back({toFloat(tip), 8.0f, Marker::Shape::Disc, kSelection});
+          }
         }
       }
     }
-  }
 
-  // Problems last among lines and markers, so nothing hides them.
-  for (const geometry::Problem& p : derived.validation.problems) addProblem(road, p, w);
+    // Problems last among lines and markers, so nothing hides them.
+    for (const geometry::Problem& p : derived.validation.problems) addProblem(road, p, w);
   }
   if (layers == Layers::Scene) return;
 

@@ -168,6 +168,40 @@ TEST(CliPreview, BadLevelAndHugeOutputAreRefused) {
   EXPECT_NE(h.err.find("lower the level"), std::string::npos);
 }
 
+TEST(CliProgress, LargeInputsReportProgressOnStderr) {
+  // 17 MiB of blank padding after a small scene: large enough for progress, quick to read.
+  const std::string scene = slurp(std::string(ROADLOOP_SOURCE_DIR) + "/scenes/ring_road.json");
+  const std::string padded = writeTemp("padded.json", scene + std::string(17u << 20, ' '));
+  const Outcome r = roadloop("validate " + padded + " --json");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(json(r)["valid"].get<bool>());
+  std::istringstream lines(r.err);
+  std::string line;
+  int count = 0;
+  while (std::getline(lines, line)) {
+    ++count;
+    EXPECT_EQ(line.rfind("roadloop: progress: ", 0), 0u) << line;
+  }
+  EXPECT_GE(count, 3) << r.err;
+  EXPECT_NE(r.err.find("progress: reading " + padded + " (17 MiB)"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("progress: read in "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("progress: validate in "), std::string::npos) << r.err;
+
+  // A large bad file: progress, then still exactly one error line naming the place.
+  const std::string bad =
+      writeTemp("bad_large.json", std::string(17u << 20, ' ') + "{\"format\": 1");
+  const Outcome b = roadloop("validate " + bad);
+  EXPECT_EQ(b.code, 2);
+  std::istringstream badLines(b.err);
+  int errors = 0;
+  while (std::getline(badLines, line)) {
+    if (line.rfind("roadloop: progress: ", 0) == 0) continue;
+    ++errors;
+    EXPECT_EQ(line.rfind("roadloop: " + bad + ":", 0), 0u) << line;
+  }
+  EXPECT_EQ(errors, 1) << b.err;
+}
+
 TEST(CliCompare, JsonHasTheContractKeys) {
   const Outcome r = roadloop("compare scenes/oval.json --json --level 3");
   ASSERT_EQ(r.code, 0) << r.err;

@@ -9,8 +9,8 @@
 
 #include <algorithm>
 #include <array>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <random>
 #include <vector>
@@ -132,8 +132,8 @@ TEST(LiveRoad, RandomDragsMatchFreshFunctions) {
     // Steps of up to about an edge's length, now and then a long jump.
     const double reach = unit(rng) < 0.1 ? 60.0 : 5.0 * unit(rng);
     const double angle = 2.0 * std::numbers::pi * unit(rng);
-    glm::dvec2 p = r[static_cast<std::size_t>(index)] +
-                   reach * glm::dvec2(std::cos(angle), std::sin(angle));
+    glm::dvec2 p =
+        r[static_cast<std::size_t>(index)] + reach * glm::dvec2(std::cos(angle), std::sin(angle));
     if (out.validation.valid) sinceValid.clear();
     // Mostly, as a user would, take back a move that broke the road.
     if (!sinceValid.empty() && unit(rng) < 0.8) {
@@ -143,11 +143,13 @@ TEST(LiveRoad, RandomDragsMatchFreshFunctions) {
       sinceValid.pop_back();
     } else {
       sinceValid.push_back(
-          {ring, index, live.road().rings[static_cast<std::size_t>(ring)][static_cast<std::size_t>(index)]});
+          {ring, index,
+           live.road().rings[static_cast<std::size_t>(ring)][static_cast<std::size_t>(index)]});
     }
     if (live.moveVertex(ring, index, p, out) == LiveUpdate::Incremental) ++incremental;
     if (!out.validation.valid) ++invalidSeen;
-    ASSERT_EQ(live.road().rings[static_cast<std::size_t>(ring)][static_cast<std::size_t>(index)], p);
+    ASSERT_EQ(live.road().rings[static_cast<std::size_t>(ring)][static_cast<std::size_t>(index)],
+              p);
     SCOPED_TRACE("step " + std::to_string(step));
     expectSameAsFresh(live, out, true);
     if (HasFatalFailure()) return;
@@ -177,8 +179,7 @@ TEST(LiveRoad, DragsAlongAValidRoadStayIncremental) {
 TEST(LiveRoad, SweepingOverAWholeHoleWithoutCrossingMakesItOutside) {
   // The loop's top vertex jumps to just above the bottom: its two new edges cross nothing, but
   // the small hole below the old top is now outside the loop.
-  Road road{{{{0, 0}, {10, 0}, {10, 10}, {5, 10}, {0, 10}},
-             {{4.9, 7.9}, {5.1, 7.9}, {5.0, 8.1}}}};
+  Road road{{{{0, 0}, {10, 0}, {10, 10}, {5, 10}, {0, 10}}, {{4.9, 7.9}, {5.1, 7.9}, {5.0, 8.1}}}};
   LiveRoad live;
   LiveResults out;
   live.reset(road, {}, out);

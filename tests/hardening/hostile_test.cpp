@@ -350,6 +350,11 @@ TEST(HostileInput, TenMillionVertexRoadInBoundedMemory) {
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("\"vertices\": 10000000"), std::string::npos) << r.out.substr(0, 200);
   EXPECT_LT(r.maxRssKb / 1024, rssLimitMb);
+  // Progress on stderr while it works (SPEC: the only other thing stderr carries).
+  EXPECT_NE(r.err.find("roadloop: progress: reading huge.json"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("roadloop: progress: the road has 10000000 vertices"), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("roadloop: progress: validate in "), std::string::npos) << r.err;
 }
 
 }  // namespace

@@ -264,8 +264,8 @@ TEST_F(AppTest, SelectionSurvivesFewerCarsAndKeyframes) {
 /// The derived data the app holds equals what render::derive() computes from scratch.
 void expectDerivedFresh(App& app) {
   app.updateDerived();
-  const render::Derived fresh = render::derive(app.doc.scene(), scene::previewLevel(app.doc.scene()),
-                                               app.showPreview);
+  const render::Derived fresh =
+      render::derive(app.doc.scene(), scene::previewLevel(app.doc.scene()), app.showPreview);
   EXPECT_EQ(app.derived.validation.valid, fresh.validation.valid);
   EXPECT_EQ(app.derived.validation.problems, fresh.validation.problems);
   EXPECT_EQ(app.derived.validation.area, fresh.validation.area);

@@ -30,10 +30,10 @@ struct LiveResults {
 
 /// What a LiveRoad computes.
 struct LiveOptions {
-  bool fill = true;                            ///< triangulate (default on)
-  bool preview = true;                         ///< evaluate the preview (default on)
-  int previewLevel = 3;                        ///< 0..kMaxPreviewLevel; others: no preview
-  std::size_t maxPreviewPoints = 10'000'000;   ///< larger previews are left empty
+  bool fill = true;                           ///< triangulate (default on)
+  bool preview = true;                        ///< evaluate the preview (default on)
+  int previewLevel = 3;                       ///< 0..kMaxPreviewLevel; others: no preview
+  std::size_t maxPreviewPoints = 10'000'000;  ///< larger previews are left empty
 };
 
 /// How an update was done.
