@@ -125,8 +125,20 @@ void App::updateDerived() {
     bool roadChanged = true;
     const bool sameOptions = liveReady && live.options().preview == options.preview &&
                              live.options().previewLevel == options.previewLevel;
-    const RoadChange change = sameOptions ? roadChange(live.road(), s.road) : RoadChange{};
-    if (change.kind == RoadChange::Kind::None) {
+    const RoadChange change = liveReady ? roadChange(live.road(), s.road) : RoadChange{};
+    if (!sameOptions && change.kind == RoadChange::Kind::None) {
+      // The preview switched or changed level on the same road: re-evaluate it alone (the
+      // comparison, made from the preview, goes too).
+      live.setOptions(options, derived);
+      lastUpdate = geometry::LiveUpdate::Full;
+      comparison.reset();
+      comparisonError.clear();
+      roadChanged = false;
+    } else if (!sameOptions) {
+      live.reset(s.road, options, derived);
+      liveReady = true;
+      lastUpdate = geometry::LiveUpdate::Full;
+    } else if (change.kind == RoadChange::Kind::None) {
       roadChanged = false;
     } else if (change.kind == RoadChange::Kind::OneVertex) {
       const glm::dvec2 p =

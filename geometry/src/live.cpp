@@ -205,6 +205,11 @@ struct LiveRoad::Impl {
       }
     }
 
+    updatePreview(out);
+    if (valid) buildIndex();
+  }
+
+  void updatePreview(LiveResults& out) {
     out.preview.rings.clear();
     out.preview.level = options.previewLevel;
     const bool levelOk = options.previewLevel >= 0 && options.previewLevel <= kMaxPreviewLevel;
@@ -224,7 +229,6 @@ struct LiveRoad::Impl {
         out.preview.rings.clear();
       }
     }
-    if (valid) buildIndex();
   }
 };
 
@@ -244,6 +248,19 @@ void LiveRoad::reset(const Road& road, const LiveOptions& options, LiveResults& 
   impl_->road = road;
   impl_->options = options;
   impl_->full(out);
+}
+
+void LiveRoad::setOptions(const LiveOptions& options, LiveResults& out) {
+  Impl& m = *impl_;
+  const LiveOptions old = m.options;
+  m.options = options;
+  if (old.fill != options.fill) {
+    m.full(out);
+    return;
+  }
+  if (old.preview != options.preview || old.previewLevel != options.previewLevel ||
+      old.maxPreviewPoints != options.maxPreviewPoints)
+    m.updatePreview(out);
 }
 
 LiveUpdate LiveRoad::moveVertex(int ring, int index, glm::dvec2 p, LiveResults& out) {

@@ -79,6 +79,10 @@ void expectSameAsFresh(const LiveRoad& live, const LiveResults& out, bool exactF
       EXPECT_EQ(out.triangulation.triangles.size(), fresh.triangles.size());
     }
     EXPECT_NEAR(out.triangulation.area, v.area, 1e-9 * std::abs(v.area));
+    if (!live.options().preview) {
+      EXPECT_TRUE(out.preview.rings.empty());
+      return;
+    }
     const auto p = roadloop::geometry::preview(road, {live.options().previewLevel});
     ASSERT_EQ(out.preview.rings.size(), p.rings.size());
     for (std::size_t k = 0; k < p.rings.size(); ++k) {
@@ -330,6 +334,31 @@ TEST(LiveRoad, AnInvalidStartIsRecomputedUntilValid) {
   expectSameAsFresh(live, out, false);
   EXPECT_EQ(live.moveVertex(0, 0, {-1, -1}, out), LiveUpdate::Incremental);
   expectSameAsFresh(live, out, false);
+}
+
+TEST(LiveRoad, NewPreviewOptionsReevaluateThePreviewAlone) {
+  std::mt19937 rng(9);
+  Road road{{circle({0, 0}, 50, 40, true, rng), circle({0, 0}, 20, 12, false, rng)}};
+  LiveRoad live;
+  LiveResults out;
+  live.reset(road, {}, out);
+  const Triangulation fill = out.triangulation;
+  LiveOptions options;
+  options.previewLevel = 5;
+  live.setOptions(options, out);
+  EXPECT_EQ(out.triangulation, fill);
+  EXPECT_EQ(out.preview, roadloop::geometry::preview(road, {5}));
+  options.preview = false;
+  live.setOptions(options, out);
+  EXPECT_TRUE(out.preview.rings.empty());
+  // Still incremental afterwards, and still equal to the fresh functions.
+  EXPECT_EQ(live.moveVertex(0, 4, road.rings[0][4] * 1.01, out), LiveUpdate::Incremental);
+  expectSameAsFresh(live, out, true);
+  options.preview = true;
+  options.fill = false;
+  live.setOptions(options, out);
+  EXPECT_TRUE(out.triangulation.triangles.empty());
+  EXPECT_EQ(out.preview, roadloop::geometry::preview(live.road(), {5}));
 }
 
 TEST(LiveRoad, WithoutFillOrPreviewOnlyValidates) {

@@ -314,6 +314,18 @@ TEST_F(AppTest, AVertexDragUpdatesDerivedDataIncrementally) {
   app_.selectedCar = 0;
   key(GLFW_KEY_2);
   expectDerivedFresh(app_);
+  // Preview level and preview off / on: the preview alone is re-evaluated.
+  const int level = scene::previewLevel(scene());
+  key(GLFW_KEY_RIGHT_BRACKET);
+  EXPECT_EQ(scene::previewLevel(scene()), level + 1);
+  expectDerivedFresh(app_);
+  EXPECT_EQ(app_.derived.preview.level, level + 1);
+  key(GLFW_KEY_P);
+  expectDerivedFresh(app_);
+  EXPECT_TRUE(app_.derived.preview.rings.empty());
+  key(GLFW_KEY_P);
+  expectDerivedFresh(app_);
+  EXPECT_FALSE(app_.derived.preview.rings.empty());
 }
 
 TEST_F(AppTest, LayersAreKeptUntilSomethingChanges) {

@@ -59,6 +59,11 @@ class LiveRoad {
   /// nothing and return Full.
   LiveUpdate moveVertex(int ring, int index, glm::dvec2 p, LiveResults& out);
 
+  /// New options for the same road: only what they change is recomputed (a preview level or
+  /// the preview switched on or off re-evaluates the preview alone). `out` holds what the
+  /// last call wrote.
+  void setOptions(const LiveOptions& options, LiveResults& out);
+
   /// The road as of the last call (empty before the first reset).
   const Road& road() const;
   /// The options of the last reset.
