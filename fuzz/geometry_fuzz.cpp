@@ -149,12 +149,10 @@ void checkTriangulation(const Road& road, const roadloop::geometry::Validation& 
   if (exact.area > Quad(1e-290) && largest <= 1e150) {
     ROADLOOP_FUZZ_CHECK(!t.triangles.empty());
     ROADLOOP_FUZZ_CHECK(close(sum, exact.area, 1e-6, 1e-30 * exact.magnitude));
-    // validate()'s area sums products of differences (FUZZING.md, finding 5): allow their
-    // rounding, and the absorption of small coordinates into the differences.
-    ROADLOOP_FUZZ_CHECK(close(Quad(v.area), exact.area, 1e-6,
-                              1e-14 * (exact.magnitude + exact.fan * (1.0 + exact.fan))));
-    ROADLOOP_FUZZ_CHECK(
-        close(Quad(t.area), exact.area, 1e-6, 1e-14 * (magnitude + exact.magnitude)));
+    // validate() and triangulate() sum cross products of exact (double-double) differences
+    // (FUZZING.md, finding 5, fixed): within about 2^-100 of the coordinates' products.
+    ROADLOOP_FUZZ_CHECK(close(Quad(v.area), exact.area, 1e-12, 1e-28 * exact.magnitude + 1e-290));
+    ROADLOOP_FUZZ_CHECK(close(Quad(t.area), exact.area, 1e-12, 1e-28 * exact.magnitude + 1e-290));
   }
 }
 

@@ -1,5 +1,7 @@
 #include "roadloop/geometry/road.hpp"
 
+#include "area_sum.hpp"
+
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
 
@@ -21,18 +23,11 @@ double Bounds::diagonal() const {
 double signedArea(const Ring& ring) {
   const std::size_t n = ring.size();
   if (n < 3) return 0.0;
-  // Translating to the first point keeps the products small for far-off roads; Neumaier
-  // summation keeps a million-term sum accurate.
+  // A fan from the first point (small products for far-off roads), in double-double.
   const glm::dvec2 o = ring[0];
-  double sum = 0.0, comp = 0.0;
-  for (std::size_t i = 1; i + 1 < n; ++i) {
-    const glm::dvec2 a = ring[i] - o, b = ring[i + 1] - o;
-    const double term = a.x * b.y - a.y * b.x;
-    const double t = sum + term;
-    comp += std::abs(sum) >= std::abs(term) ? (sum - t) + term : (term - t) + sum;
-    sum = t;
-  }
-  return 0.5 * (sum + comp);
+  detail::CrossSum sum;
+  for (std::size_t i = 1; i + 1 < n; ++i) sum.add(o, ring[i], ring[i + 1]);
+  return 0.5 * sum.value();
 }
 
 double perimeter(const Ring& ring) {

@@ -5,6 +5,7 @@
 // mark_domain_in_triangulation).
 #include "roadloop/geometry/triangulate.hpp"
 
+#include "area_sum.hpp"
 #include "live_fill.hpp"
 #include "predicates.hpp"
 
@@ -39,15 +40,10 @@ bool lexLess(const glm::dvec2& a, const glm::dvec2& b) {
 
 /// Sum of the triangles' areas, compensated.
 double areaOf(const Triangulation& t) {
-  double sum = 0.0, comp = 0.0;
-  for (const auto& tri : t.triangles) {
-    const glm::dvec2 &a = t.vertices[tri[0]], &b = t.vertices[tri[1]], &c = t.vertices[tri[2]];
-    const double term = 0.5 * ((b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x));
-    const double s = sum + term;
-    comp += std::abs(sum) >= std::abs(term) ? (sum - s) + term : (term - s) + sum;
-    sum = s;
-  }
-  return sum + comp;
+  detail::CrossSum sum;
+  for (const auto& tri : t.triangles)
+    sum.add(t.vertices[tri[0]], t.vertices[tri[1]], t.vertices[tri[2]]);
+  return 0.5 * sum.value();
 }
 
 /// Flood fill from the infinite face: crossing a constrained edge goes one level deeper.

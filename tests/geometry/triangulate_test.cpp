@@ -86,3 +86,28 @@ TEST(Triangulate, FigureEightDoesNotThrow) {
 
 }  // namespace
 }  // namespace roadloop::geometry
+
+namespace {
+
+// A sliver whose corners reach 1e15: its area, (1e15 + 2) / 2, is a small difference of
+// products near 1e30, where one rounding of a double product is 1.4e14 (FUZZING.md, finding 5).
+TEST(Areas, ASliverNearTheCoordinateLimitIsExact) {
+  using roadloop::geometry::Ring;
+  const Ring cw{{0, 0}, {1e15, 1e15 + 2}, {1e15 + 1, 1e15 + 2}};
+  EXPECT_EQ(roadloop::geometry::signedArea(cw), -(1e15 + 2) / 2);
+  const Ring ccw{cw[0], cw[2], cw[1]};
+  const roadloop::geometry::Road road{{ccw}};
+  EXPECT_EQ(roadloop::geometry::validate(road).area, (1e15 + 2) / 2);
+  EXPECT_EQ(roadloop::geometry::triangulate(road).area, (1e15 + 2) / 2);
+}
+
+// Far from the origin and tiny: the differences are exact and so is the area.
+TEST(Areas, ATinyTriangleFarOffIsExact) {
+  using roadloop::geometry::Ring;
+  const double x = 123456789012345.0;
+  const Ring r{{x, x}, {x + 0.5, x}, {x, x + 0.25}};
+  EXPECT_EQ(roadloop::geometry::signedArea(r), 0.0625);
+  EXPECT_EQ(roadloop::geometry::triangulate(roadloop::geometry::Road{{r}}).area, 0.0625);
+}
+
+}  // namespace

@@ -1,0 +1,43 @@
+#pragma once
+// Sums of cross products (twice the signed areas of triangles) accurate to about 2^-100 of the
+// magnitudes involved: the differences from the fan's centre are kept exactly as double-double
+// pairs, products split exactly by fma, and the sum is compensated. Plain double differences
+// lose everything on a sliver near 1e15 (FUZZING.md, finding 5). Private to roadloop::geometry.
+
+#include <glm/vec2.hpp>
+
+#include <cmath>
+
+namespace roadloop::geometry::detail {
+
+class CrossSum {
+ public:
+  /// Adds cross(p - o, q - o).
+  void add(const glm::dvec2& o, const glm::dvec2& p, const glm::dvec2& q) {
+    double ex, ey, fx, fy;
+    const double ax = twoSum(p.x, -o.x, ex), ay = twoSum(p.y, -o.y, ey);
+    const double bx = twoSum(q.x, -o.x, fx), by = twoSum(q.y, -o.y, fy);
+    // (ax + ex)(by + fy) - (ay + ey)(bx + fx), the second-order terms dropped.
+    const double p1 = ax * by, e1 = std::fma(ax, by, -p1);
+    const double p2 = ay * bx, e2 = std::fma(ay, bx, -p2);
+    double e3;
+    const double main = twoSum(p1, -p2, e3);
+    const double small = (e1 - e2 + e3) + ((ax * fy + ex * by) - (ay * fx + ey * bx));
+    double e4;
+    hi_ = twoSum(hi_, main, e4);
+    lo_ += e4 + small;
+  }
+  /// The sum, rounded once.
+  double value() const { return hi_ + lo_; }
+
+ private:
+  static double twoSum(double a, double b, double& err) {
+    const double s = a + b;
+    const double bb = s - a;
+    err = (a - (s - bb)) + (b - bb);
+    return s;
+  }
+  double hi_ = 0.0, lo_ = 0.0;
+};
+
+}  // namespace roadloop::geometry::detail
