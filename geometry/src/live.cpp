@@ -298,7 +298,13 @@ LiveUpdate LiveRoad::moveVertex(int ring, int index, glm::dvec2 p, LiveResults& 
   v.area = area(m.road);
   v.perimeter = perimeter(m.road);
   if (ring == 0) v.orientation = detail::simpleRingOrientation(m.road.rings[0]);
-  if (m.liveFill) m.fill.moveVertex(m.road, ring, index, out.triangulation);
+  if (m.liveFill) {
+    m.fill.moveVertex(m.road, ring, index, out.triangulation);
+    // Both areas are sums of exact-difference cross products: they agree to ~1e-15 unless a
+    // face was marked on the wrong side. Never seen; cheap to check, and then rebuilt.
+    if (!(std::abs(out.triangulation.area - v.area) <= 1e-9 * std::abs(v.area) + 1e-300))
+      m.fill.reset(m.road, out.triangulation);
+  }
   if (!out.preview.rings.empty() && m.evaluator) {
     try {
       m.evaluator->updateVertex(m.road, ring, index, out.preview);

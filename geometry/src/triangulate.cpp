@@ -25,6 +25,10 @@ namespace {
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 struct FaceInfo {
   int nesting = -1;
+  // LiveFill only: the face's vertex ids when it was last marked (a face CGAL flipped or
+  // rebuilt no longer matches them), and the pass that last visited it.
+  std::array<std::uint32_t, 3> ids{~0u, ~0u, ~0u};
+  std::uint32_t visit = 0;
 };
 using Vb = CGAL::Triangulation_vertex_base_with_info_2<std::uint32_t, K>;
 using Fbb = CGAL::Triangulation_face_base_with_info_2<FaceInfo, K>;
@@ -144,7 +148,8 @@ struct LiveFill::Impl {
   std::vector<std::uint32_t> ringOf;        // by flat index
   std::vector<char> ccw;                    // by ring: counter-clockwise
   std::vector<char> shared;                 // by flat index: its point is another's too
-  std::vector<Cdt::Face_handle> pending, queue;
+  std::vector<Cdt::Face_handle> pending, queue, touched;
+  std::uint32_t epoch = 0;
   bool anyShared = false;
   bool ready = false;
 
@@ -180,10 +185,11 @@ struct LiveFill::Impl {
         mark = (k == 0) == interior ? 1 : 0;
       }
       f->info().nesting = mark;
+      f->info().ids = idsOf(f);
       if (mark < 0) {
         pending.push_back(f);
       } else if (mark == 1) {
-        out.triangles.push_back({f->vertex(0)->info(), f->vertex(1)->info(), f->vertex(2)->info()});
+        out.triangles.push_back(f->info().ids);
       }
     }
     // Breadth-first from the pending faces next to a marked one (or to the infinite face).
@@ -209,10 +215,126 @@ struct LiveFill::Impl {
     }
     for (const Cdt::Face_handle& f : pending) {
       if (f->info().nesting < 0) f->info().nesting = 0;  // unreachable: not in the road
-      if (f->info().nesting == 1)
-        out.triangles.push_back({f->vertex(0)->info(), f->vertex(1)->info(), f->vertex(2)->info()});
+      if (f->info().nesting == 1) out.triangles.push_back(f->info().ids);
     }
     return true;
+  }
+
+  static std::array<std::uint32_t, 3> idsOf(const Cdt::Face_handle& f) {
+    return {f->vertex(0)->info(), f->vertex(1)->info(), f->vertex(2)->info()};
+  }
+
+  /// The mark of a face by the ring-edge rule: 1 inside, 0 outside, -1 no constrained edge,
+  /// -2 a constraint that is not one ring edge.
+  int ruleMark(const Cdt::Face_handle& f) const {
+    for (int i = 0; i < 3; ++i) {
+      if (!f->is_constrained(i)) continue;
+      const std::uint32_t u = f->vertex(Cdt::ccw(i))->info(), w = f->vertex(Cdt::cw(i))->info();
+      bool left;
+      if (next(u) == w) {
+        left = true;
+      } else if (next(w) == u) {
+        left = false;
+      } else {
+        return -2;
+      }
+      const std::uint32_t k = ringOf[u];
+      const bool interior = left == (ccw[k] != 0);
+      return (k == 0) == interior ? 1 : 0;
+    }
+    return -1;
+  }
+
+  /// After a vertex move (the moved vertex and its ring neighbours given), re-marks only the
+  /// faces CGAL created or changed (their ids no longer match; found breadth-first from the
+  /// three vertices' faces), then the unchanged faces whose side the move swapped (they border
+  /// a re-marked face across an unconstrained edge with the other mark). Every wrong face is
+  /// reached: two unchanged faces keep the edge between them, across which they had one mark
+  /// before, so a wrong region borders a changed face. False when this cannot decide (a touch,
+  /// a changed face cut off from every ring edge): the caller marks everything.
+  bool markAround(const std::array<Cdt::Vertex_handle, 3>& seeds) {
+    if (++epoch == 0) {
+      for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) f->info().visit = 0;
+      epoch = 1;
+    }
+    touched.clear();
+    auto take = [&](const Cdt::Face_handle& f) {
+      if (cdt.is_infinite(f) || f->info().visit == epoch) return;
+      f->info().visit = epoch;
+      touched.push_back(f);
+    };
+    for (const Cdt::Vertex_handle& s : seeds) {
+      auto fc = cdt.incident_faces(s);
+      const auto done = fc;
+      do take(fc);
+      while (++fc != done);
+    }
+    for (std::size_t j = 0; j < touched.size(); ++j) {
+      const Cdt::Face_handle f = touched[j];
+      for (int i = 0; i < 3; ++i) {
+        const Cdt::Face_handle n = f->neighbor(i);
+        if (cdt.is_infinite(n) || n->info().visit == epoch) continue;
+        if (n->info().nesting < 0 || n->info().ids != idsOf(n)) take(n);
+      }
+    }
+    pending.clear();
+    for (const Cdt::Face_handle& f : touched) {
+      const int mark = ruleMark(f);
+      if (mark == -2) return false;
+      f->info().nesting = mark;
+      f->info().ids = idsOf(f);
+      if (mark < 0) pending.push_back(f);
+    }
+    // Changed faces without a ring edge take a marked changed neighbour's mark (or outside,
+    // next to the infinite face).
+    queue.clear();
+    for (const Cdt::Face_handle& f : pending) {
+      for (int i = 0; i < 3; ++i) {
+        if (f->is_constrained(i)) continue;
+        const Cdt::Face_handle n = f->neighbor(i);
+        const bool infinite = cdt.is_infinite(n);
+        if (!infinite && (n->info().visit != epoch || n->info().nesting < 0)) continue;
+        f->info().nesting = infinite ? 0 : n->info().nesting;
+        queue.push_back(f);
+        break;
+      }
+    }
+    for (std::size_t head = 0; head < queue.size(); ++head) {
+      const Cdt::Face_handle f = queue[head];
+      for (int i = 0; i < 3; ++i) {
+        if (f->is_constrained(i)) continue;
+        const Cdt::Face_handle n = f->neighbor(i);
+        if (cdt.is_infinite(n) || n->info().visit != epoch || n->info().nesting >= 0) continue;
+        n->info().nesting = f->info().nesting;
+        queue.push_back(n);
+      }
+    }
+    for (const Cdt::Face_handle& f : pending)
+      if (f->info().nesting < 0) return false;
+    // Unchanged faces on the wrong side now: flood from the changed faces across unconstrained
+    // edges into faces with the other mark.
+    queue.assign(touched.begin(), touched.end());
+    for (std::size_t head = 0; head < queue.size(); ++head) {
+      const Cdt::Face_handle f = queue[head];
+      for (int i = 0; i < 3; ++i) {
+        if (f->is_constrained(i)) continue;
+        const Cdt::Face_handle n = f->neighbor(i);
+        if (cdt.is_infinite(n) || n->info().visit == epoch) continue;
+        if (n->info().nesting == f->info().nesting) continue;
+        n->info().nesting = f->info().nesting;
+        n->info().visit = epoch;
+        queue.push_back(n);
+      }
+    }
+    return true;
+  }
+
+  /// The inside faces' ids, read from the faces alone (no vertex is read).
+  void listInside(Triangulation& out) {
+    out.triangles.clear();
+    for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f)
+      if (f->info().nesting == 1) out.triangles.push_back(f->info().ids);
+    out.area = areaOf(out);
   }
 
   void extract(Triangulation& out) {
@@ -220,8 +342,10 @@ struct LiveFill::Impl {
       markNesting(cdt);
       out.triangles.clear();
       for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
-        if (f->info().nesting % 2 != 1) continue;
-        out.triangles.push_back({f->vertex(0)->info(), f->vertex(1)->info(), f->vertex(2)->info()});
+        f->info().ids = idsOf(f);
+        f->info().nesting %= 2;  // a mark, as markAround keeps them
+        if (f->info().nesting != 1) continue;
+        out.triangles.push_back(f->info().ids);
       }
     }
     out.area = areaOf(out);
@@ -334,9 +458,15 @@ void LiveFill::moveVertex(const Road& road, int ring, int index, Triangulation& 
   m.handles[flat] = v;
   m.cdt.insert_constraint(prev, v);
   m.cdt.insert_constraint(v, next);
-  // A vertex move can turn its ring inside out (a triangle's apex across its base).
-  m.ccw[k] = simpleRingOrientation(r) == Orientation::CounterClockwise;
-  m.extract(out);
+  // A vertex move can turn its ring inside out (a triangle's apex across its base): every face
+  // beside that ring changes side, so everything is marked again.
+  const char ccw = simpleRingOrientation(r) == Orientation::CounterClockwise;
+  if (ccw != m.ccw[k] || m.anyShared || !m.markAround({v, prev, next})) {
+    m.ccw[k] = ccw;
+    m.extract(out);
+    return;
+  }
+  m.listInside(out);
 }
 
 }  // namespace detail
