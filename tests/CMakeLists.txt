@@ -9,6 +9,7 @@ function(roadloop_test_suite name)
   endif()
   add_executable(${name}_tests ${_sources})
   target_link_libraries(${name}_tests PRIVATE ${ARGN} GTest::gtest_main)
+  target_include_directories(${name}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # support/
   target_compile_definitions(${name}_tests PRIVATE
     ROADLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     ROADLOOP_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")

@@ -1,4 +1,6 @@
 // The roadloop command run as a process: exit codes, stdout JSON, and the one stderr line.
+#include "support/process.hpp"
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -14,17 +16,9 @@
 
 namespace {
 
-struct Outcome {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+using roadloop::test::expectOneErrorLine;
+using roadloop::test::Outcome;
+using roadloop::test::slurp;
 
 std::string tempDir() {
   static std::string dir = [] {
@@ -34,30 +28,13 @@ std::string tempDir() {
   return dir;
 }
 
-/// Runs `roadloop ARGS` through the shell (ARGS is shell text), optionally feeding stdin.
+/// Runs `roadloop ARGS` (shell text) from the source folder, optionally feeding stdin.
 Outcome roadloop(const std::string& args, const std::string& input = "") {
-  const std::string dir = tempDir();
-  const std::string in = dir + "/stdin", out = dir + "/stdout", err = dir + "/stderr";
-  std::ofstream(in, std::ios::binary) << input;
-  const std::string cmd = std::string("cd ") + ROADLOOP_SOURCE_DIR + " && " + ROADLOOP_EXE + " " +
-                          args + " < " + in + " > " + out + " 2> " + err;
-  const int status = std::system(cmd.c_str());
-  Outcome r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  r.out = slurp(out);
-  r.err = slurp(err);
-  return r;
+  return roadloop::test::roadloopShell(args, input);
 }
 
 nlohmann::json json(const Outcome& r) {
   return nlohmann::json::parse(r.out);
-}
-
-/// stderr holds exactly one line, starting "roadloop: ".
-void expectOneErrorLine(const Outcome& r) {
-  ASSERT_FALSE(r.err.empty());
-  EXPECT_EQ(r.err.rfind("roadloop: ", 0), 0u) << r.err;
-  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
 }
 
 std::string writeTemp(const std::string& name, const std::string& text) {

@@ -1,7 +1,7 @@
 // Hostile scene files fed to `roadloop validate` as a process: every one is refused with exit
 // code 2 and exactly one stderr line `roadloop: FILE:LINE:COL: PATH: what`, without crash or
 // hang. The 10^7-vertex road (ROADLOOP_HEAVY_TESTS=1) must load in bounded memory and time.
-#include "process.hpp"
+#include "support/process.hpp"
 
 #include <gtest/gtest.h>
 
@@ -15,12 +15,12 @@
 
 namespace {
 
-using roadloop::hardening::freshDir;
-using roadloop::hardening::oneErrorLine;
-using roadloop::hardening::Outcome;
-using roadloop::hardening::roadloop;
-using roadloop::hardening::slurp;
-using roadloop::hardening::spit;
+using roadloop::test::freshDir;
+using roadloop::test::oneErrorLine;
+using roadloop::test::Outcome;
+using roadloop::test::roadloop;
+using roadloop::test::slurp;
+using roadloop::test::spit;
 
 /// One hostile file: its name (the extension picks the reader), its bytes, and the JSON path
 /// the error line must name (empty: any).

@@ -4,7 +4,7 @@
 // must stay intact and complete, a failure is exit code 3 with one stderr line, and no
 // temporary file may remain except after a kill. No test ever aims a save at /dev/full (the
 // rename of an atomic save would replace the device node).
-#include "process.hpp"
+#include "support/process.hpp"
 
 #include "roadloop/scene/io.hpp"
 
@@ -22,13 +22,13 @@
 namespace {
 
 namespace fs = std::filesystem;
-using roadloop::hardening::freshDir;
-using roadloop::hardening::oneErrorLine;
-using roadloop::hardening::Outcome;
-using roadloop::hardening::roadloop;
-using roadloop::hardening::run;
-using roadloop::hardening::slurp;
-using roadloop::hardening::spit;
+using roadloop::test::freshDir;
+using roadloop::test::oneErrorLine;
+using roadloop::test::Outcome;
+using roadloop::test::roadloop;
+using roadloop::test::run;
+using roadloop::test::slurp;
+using roadloop::test::spit;
 
 const std::string kSource = ROADLOOP_SOURCE_DIR;
 

@@ -1,4 +1,6 @@
 // `roadloop render` run as a process: the PNGs it writes, its exit codes and its stderr.
+#include "support/process.hpp"
+
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
@@ -14,17 +16,9 @@
 
 namespace {
 
-struct Outcome {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+using roadloop::test::expectOneErrorLine;
+using roadloop::test::Outcome;
+using roadloop::test::slurp;
 
 std::string tempDir() {
   static std::string dir = [] {
@@ -36,22 +30,7 @@ std::string tempDir() {
 
 /// Runs `roadloop ARGS` (shell text) from the source folder.
 Outcome roadloop(const std::string& args) {
-  const std::string dir = tempDir();
-  const std::string out = dir + "/stdout", err = dir + "/stderr";
-  const std::string cmd = std::string("cd ") + ROADLOOP_SOURCE_DIR + " && " + ROADLOOP_EXE + " " +
-                          args + " < /dev/null > " + out + " 2> " + err;
-  const int status = std::system(cmd.c_str());
-  Outcome r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  r.out = slurp(out);
-  r.err = slurp(err);
-  return r;
-}
-
-void expectOneErrorLine(const Outcome& r) {
-  ASSERT_FALSE(r.err.empty());
-  EXPECT_EQ(r.err.rfind("roadloop: ", 0), 0u) << r.err;
-  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  return roadloop::test::roadloopShell(args);
 }
 
 struct PngSize {

@@ -1,7 +1,9 @@
 #pragma once
-// Runs roadloop (or a shell script) as a child process for the hardening tests: arguments
-// without a shell, stdout and stderr to files, a wall-clock limit (the child is SIGKILLed when
-// it runs over), and the child's own resource usage (peak RSS) from wait4.
+// Runs roadloop (or a shell script) as a child process, for every test that runs the command:
+// arguments without a shell (or shell text through /bin/sh for the simple cases), stdout and
+// stderr to files, a wall-clock limit (the child is SIGKILLed when it runs over), and the
+// child's own resource usage (peak RSS) from wait4. Needs ROADLOOP_EXE (and ROADLOOP_SOURCE_DIR
+// for roadloopShell).
 
 #include <gtest/gtest.h>
 
@@ -21,7 +23,7 @@
 #include <thread>
 #include <vector>
 
-namespace roadloop::hardening {
+namespace roadloop::test {
 
 /// What a child did.
 struct Outcome {
@@ -51,10 +53,13 @@ inline std::string freshDir(const std::string& stem) {
 }
 
 /// Runs argv[0] with argv (no shell), stdin from `input`, in `dir`; SIGKILL after `limit`.
+/// stdin, stdout and stderr go through files in `captureDir` (default: `dir`).
 inline Outcome run(const std::vector<std::string>& argv, const std::string& dir,
                    const std::string& input = "",
-                   std::chrono::seconds limit = std::chrono::seconds(120)) {
-  const std::string in = dir + "/.stdin", out = dir + "/.stdout", err = dir + "/.stderr";
+                   std::chrono::seconds limit = std::chrono::seconds(120),
+                   const std::string& captureDir = "") {
+  const std::string at = captureDir.empty() ? dir : captureDir;
+  const std::string in = at + "/.stdin", out = at + "/.stdout", err = at + "/.stderr";
   spit(in, input);
   std::vector<char*> args;
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
@@ -102,6 +107,15 @@ inline Outcome roadloop(const std::vector<std::string>& args, const std::string&
   return run(argv, dir, input, limit);
 }
 
+/// Runs `roadloop ARGS` with ARGS as shell text (paths without spaces, quoting as in sh), from
+/// the source folder so `scenes/...` works; captures in a folder of its own.
+inline Outcome roadloopShell(const std::string& args, const std::string& input = "",
+                             std::chrono::seconds limit = std::chrono::seconds(300)) {
+  static const std::string capture = freshDir("shell");
+  return run({"/bin/sh", "-c", std::string("exec ") + ROADLOOP_EXE + " " + args},
+             ROADLOOP_SOURCE_DIR, input, limit, capture);
+}
+
 /// stderr is exactly one line starting "roadloop: ".
 inline ::testing::AssertionResult oneErrorLine(const Outcome& r) {
   if (r.err.rfind("roadloop: ", 0) != 0)
@@ -111,4 +125,8 @@ inline ::testing::AssertionResult oneErrorLine(const Outcome& r) {
   return ::testing::AssertionSuccess();
 }
 
-}  // namespace roadloop::hardening
+inline void expectOneErrorLine(const Outcome& r) {
+  EXPECT_TRUE(oneErrorLine(r));
+}
+
+}  // namespace roadloop::test
