@@ -7,6 +7,7 @@
 #include "fuzz_util.hpp"
 
 #include "roadloop/geometry/compare.hpp"
+#include "roadloop/geometry/live.hpp"
 #include "roadloop/geometry/preview.hpp"
 #include "roadloop/geometry/triangulate.hpp"
 #include "roadloop/geometry/validate.hpp"
@@ -151,6 +152,9 @@ void checkTriangulation(const Road& road, const roadloop::geometry::Validation& 
     ROADLOOP_FUZZ_CHECK(close(sum, exact.area, 1e-6, 1e-30 * exact.magnitude));
     // validate() and triangulate() sum cross products of exact (double-double) differences
     // (FUZZING.md, finding 5, fixed): within about 2^-100 of the coordinates' products.
+    if (const char* print = std::getenv("ROADLOOP_FUZZ_PRINT"); print && print[0] == '1')
+      std::fprintf(stderr, "areas: validate %.17g, triangulate %.17g, exact %.17g, magnitude %g\n",
+                   v.area, t.area, static_cast<double>(exact.area), exact.magnitude);
     ROADLOOP_FUZZ_CHECK(close(Quad(v.area), exact.area, 1e-12, 1e-28 * exact.magnitude + 1e-290));
     ROADLOOP_FUZZ_CHECK(close(Quad(t.area), exact.area, 1e-12, 1e-28 * exact.magnitude + 1e-290));
   }
@@ -183,37 +187,68 @@ void checkPreview(const Road& road, int level) {
   ROADLOOP_FUZZ_CHECK(c.meanDistance <= c.hausdorff * (1 + 1e-12));
 }
 
-/// ROADLOOP_FUZZ_SKIP_KNOWN=1 skips roads that hit the open validate() bugs of FUZZING.md
-/// (segment grid: a bounding box, of the road or of one ring, with a side below 1e-280, an aspect
-/// ratio above 1e6, or an area that overflows), so a fuzz run can look for others. Never set in the
-/// replay ctest.
-bool degenerateBox(const std::vector<const Ring*>& rings) {
-  glm::dvec2 lo{INFINITY, INFINITY}, hi{-INFINITY, -INFINITY};
-  for (const Ring* r : rings) {
-    for (const glm::dvec2& p : *r) {
-      if (!std::isfinite(p.x) || !std::isfinite(p.y)) continue;
-      lo = {std::min(lo.x, p.x), std::min(lo.y, p.y)};
-      hi = {std::max(hi.x, p.x), std::max(hi.y, p.y)};
+/// LiveRoad from a valid road, then up to 4 vertex moves read from the input: after each, its
+/// results must be those of validate() / triangulate() / preview() on the moved road.
+void checkLive(const Road& road, int level, Bytes& in) {
+  roadloop::geometry::LiveRoad live;
+  roadloop::geometry::LiveResults out;
+  roadloop::geometry::LiveOptions options;
+  options.previewLevel = level;
+  live.reset(road, options, out);
+  const auto same = [](double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)); };
+  for (int move = 0; move < 4 && !in.empty(); ++move) {
+    const Road& now = live.road();
+    const int ring = in.byte() % static_cast<int>(now.rings.size());
+    const Ring& r = now.rings[static_cast<std::size_t>(ring)];
+    if (r.empty()) continue;
+    const int index = in.byte() % static_cast<int>(r.size());
+    const glm::dvec2 p = point(in, r, now, 0.0, false);
+    live.moveVertex(ring, index, p, out);
+    ROADLOOP_FUZZ_CHECK(
+        live.road().rings[static_cast<std::size_t>(ring)][static_cast<std::size_t>(index)] == p);
+    const Road& moved = live.road();
+    const auto v = roadloop::geometry::validate(moved);
+    if (const char* print = std::getenv("ROADLOOP_FUZZ_PRINT"); print && print[0] == '1') {
+      std::fprintf(
+          stderr, "move ring %d vertex %d to (%.17g, %.17g): live %s %zu problems, fresh %s %zu\n",
+          ring, index, p.x, p.y, out.validation.valid ? "valid" : "invalid",
+          out.validation.problems.size(), v.valid ? "valid" : "invalid", v.problems.size());
+      for (const auto& q : out.validation.problems)
+        std::fprintf(stderr, "  live: %s\n", q.message.c_str());
+      for (const auto& q : v.problems) std::fprintf(stderr, "  fresh: %s\n", q.message.c_str());
+    }
+    ROADLOOP_FUZZ_CHECK(out.validation.valid == v.valid);
+    ROADLOOP_FUZZ_CHECK(out.validation.problems == v.problems);
+    ROADLOOP_FUZZ_CHECK(same(out.validation.area, v.area));
+    ROADLOOP_FUZZ_CHECK(same(out.validation.perimeter, v.perimeter));
+    ROADLOOP_FUZZ_CHECK(out.validation.orientation == v.orientation);
+    if (!v.valid) {
+      ROADLOOP_FUZZ_CHECK(out.preview.rings.empty());
+      continue;
+    }
+    const auto box = roadloop::geometry::bounds(moved);
+    const double largest = std::max(
+        {std::fabs(box.min.x), std::fabs(box.min.y), std::fabs(box.max.x), std::fabs(box.max.y)});
+    if (largest > 1e150) continue;  // areas overflow there (see checkTriangulation)
+    // Any triangulation of a valid road has the same number of triangles.
+    ROADLOOP_FUZZ_CHECK(out.triangulation.triangles.size() ==
+                        roadloop::geometry::triangulate(moved).triangles.size());
+    ROADLOOP_FUZZ_CHECK(close(Quad(out.triangulation.area), Quad(v.area), 1e-9, 1e-290));
+    for (const auto& t : out.triangulation.triangles)
+      for (const auto i : t) ROADLOOP_FUZZ_CHECK(i < out.triangulation.vertices.size());
+    const auto fresh = roadloop::geometry::preview(moved, {level});
+    ROADLOOP_FUZZ_CHECK(out.preview.rings.size() == fresh.rings.size());
+    const double tolerance = 1e-12 * std::max(1.0, largest);
+    for (std::size_t k = 0; k < fresh.rings.size(); ++k) {
+      ROADLOOP_FUZZ_CHECK(out.preview.rings[k].size() == fresh.rings[k].size());
+      for (std::size_t j = 0; j < fresh.rings[k].size(); ++j) {
+        ROADLOOP_FUZZ_CHECK(std::fabs(out.preview.rings[k][j].x - fresh.rings[k][j].x) <=
+                            tolerance);
+        ROADLOOP_FUZZ_CHECK(std::fabs(out.preview.rings[k][j].y - fresh.rings[k][j].y) <=
+                            tolerance);
+      }
     }
   }
-  if (lo.x > hi.x) return false;
-  const double w = hi.x - lo.x, h = hi.y - lo.y;
-  const double big = std::max(w, h), small = std::min(w, h);
-  return !std::isfinite(w * h) || (big > 0.0 && big < 1e-280) || (small > 0.0 && big / small > 1e6);
-}
-
-bool knownBug(const Road& road) {
-  static const bool skip = [] {
-    const char* env = std::getenv("ROADLOOP_FUZZ_SKIP_KNOWN");
-    return env && env[0] == '1';
-  }();
-  if (!skip) return false;
-  std::vector<const Ring*> all;
-  for (const Ring& r : road.rings) {
-    all.push_back(&r);
-    if (degenerateBox({&r})) return true;  // the grid is also built per ring
-  }
-  return degenerateBox(all);
 }
 
 }  // namespace
@@ -224,7 +259,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const int level = flags % 3;
   const bool nonFinite = (flags & 0x80) != 0;
   const Road road = makeRoad(in, nonFinite);
-  if (knownBug(road)) return 0;
   if (const char* print = std::getenv("ROADLOOP_FUZZ_PRINT"); print && print[0] == '1') {
     // The road in full precision, to look at a finding.
     std::fprintf(stderr, "level %d\n", level);
@@ -238,6 +272,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const auto v = roadloop::geometry::validate(road);
   ROADLOOP_FUZZ_CHECK(v.valid == v.problems.empty());
   ROADLOOP_FUZZ_CHECK(v.vertices == road.vertexCount());
+  // Every reported point is a real place (a crossing is a construction: it must not be NaN).
+  for (const auto& problem : v.problems)
+    if (problem.kind != roadloop::geometry::ProblemKind::NonFinite)
+      ROADLOOP_FUZZ_CHECK(std::isfinite(problem.point.x) && std::isfinite(problem.point.y));
   if (!v.valid) {
     // preview() needs no validity, only rings of 3 or more points; fewer is invalid_argument.
     const bool shortRing = std::any_of(road.rings.begin(), road.rings.end(),
@@ -254,5 +292,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   ROADLOOP_FUZZ_CHECK(v.orientation != roadloop::geometry::Orientation::Degenerate);
   checkTriangulation(road, v);
   checkPreview(road, level);
+  checkLive(road, level, in);
   return 0;
 }

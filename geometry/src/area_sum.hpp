@@ -26,9 +26,12 @@ class CrossSum {
     double e4;
     hi_ = twoSum(hi_, main, e4);
     lo_ += e4 + small;
+    magnitude_ += std::abs(p1) + std::abs(p2);
   }
   /// The sum, rounded once.
   double value() const { return hi_ + lo_; }
+  /// The sum of the magnitudes of the added cross products: the error is about 2^-100 of it.
+  double magnitude() const { return magnitude_; }
 
  private:
   static double twoSum(double a, double b, double& err) {
@@ -37,7 +40,7 @@ class CrossSum {
     err = (a - (s - bb)) + (b - bb);
     return s;
   }
-  double hi_ = 0.0, lo_ = 0.0;
+  double hi_ = 0.0, lo_ = 0.0, magnitude_ = 0.0;
 };
 
 }  // namespace roadloop::geometry::detail

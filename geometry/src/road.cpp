@@ -23,11 +23,15 @@ double Bounds::diagonal() const {
 double signedArea(const Ring& ring) {
   const std::size_t n = ring.size();
   if (n < 3) return 0.0;
-  // A fan from the first point (small products for far-off roads), in double-double.
+  // In double-double, twice: as a fan from the first point (small products for a far-off
+  // ring) and as the shoelace about the origin (small products for a sliver at the origin
+  // whose first point is far from where its area is); the one with the smaller products wins.
   const glm::dvec2 o = ring[0];
-  detail::CrossSum sum;
-  for (std::size_t i = 1; i + 1 < n; ++i) sum.add(o, ring[i], ring[i + 1]);
-  return 0.5 * sum.value();
+  detail::CrossSum fan, shoelace;
+  for (std::size_t i = 1; i + 1 < n; ++i) fan.add(o, ring[i], ring[i + 1]);
+  for (std::size_t i = 0; i < n; ++i)
+    shoelace.add({0.0, 0.0}, ring[i], ring[i + 1 == n ? 0 : i + 1]);
+  return 0.5 * (fan.magnitude() <= shoelace.magnitude() ? fan.value() : shoelace.value());
 }
 
 double perimeter(const Ring& ring) {

@@ -79,10 +79,24 @@ Meeting meet(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& c, cons
   if (o1 * o2 > 0 || o3 * o4 > 0) return {};
   if (o1 != 0 && o2 != 0 && o3 != 0 && o4 != 0) {
     // Proper crossing; the reported point is a rounded construction.
-    const glm::dvec2 r = b - a, s = d - c;
-    const double denom = r.x * s.y - r.y * s.x;
-    const double t = ((c.x - a.x) * s.y - (c.y - a.y) * s.x) / denom;
-    return {Contact::Cross, a + std::clamp(t, 0.0, 1.0) * r};
+    const glm::dvec2 r = b - a, s = d - c, e = c - a;
+    double t = (e.x * s.y - e.y * s.x) / (r.x * s.y - r.y * s.x);
+    if (!std::isfinite(t)) {
+      // The products over- or underflowed (coordinates near 1e300 or 1e-300): the same in a
+      // frame scaled by a power of two, where they are near 1.
+      const double big = std::max({std::abs(r.x), std::abs(r.y), std::abs(s.x), std::abs(s.y),
+                                   std::abs(e.x), std::abs(e.y)});
+      const double k = big > 0.0 && std::isfinite(big)
+                           ? std::ldexp(1.0, std::clamp(-std::ilogb(big), -1020, 1020))
+                           : 1.0;
+      const glm::dvec2 rs = r * k, ss = s * k, es = e * k;
+      t = (es.x * ss.y - es.y * ss.x) / (rs.x * ss.y - rs.y * ss.x);
+      if (!std::isfinite(t)) t = 0.5;
+    }
+    const glm::dvec2 p = a + std::clamp(t, 0.0, 1.0) * r;
+    // Differences beyond the double range (r infinite): a point between the segments' ends.
+    if (!std::isfinite(p.x) || !std::isfinite(p.y)) return {Contact::Cross, 0.5 * a + 0.5 * b};
+    return {Contact::Cross, p};
   }
   if (o1 == 0) return {Contact::Touch, c};
   if (o2 == 0) return {Contact::Touch, d};
