@@ -168,22 +168,8 @@ struct LiveFill::Impl {
     pending.clear();
     out.triangles.clear();
     for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
-      int mark = -1;
-      for (int i = 0; i < 3 && mark < 0; ++i) {
-        if (!f->is_constrained(i)) continue;
-        const std::uint32_t u = f->vertex(Cdt::ccw(i))->info(), w = f->vertex(Cdt::cw(i))->info();
-        bool left;
-        if (next(u) == w) {
-          left = true;
-        } else if (next(w) == u) {
-          left = false;
-        } else {
-          return false;
-        }
-        const std::uint32_t k = ringOf[u];
-        const bool interior = left == (ccw[k] != 0);
-        mark = (k == 0) == interior ? 1 : 0;
-      }
+      const int mark = ruleMark(f);
+      if (mark == -2) return false;
       f->info().nesting = mark;
       f->info().ids = idsOf(f);
       if (mark < 0) {
