@@ -149,6 +149,9 @@ void checkTriangulation(const Road& road, const roadloop::geometry::Validation& 
       {std::fabs(box.min.x), std::fabs(box.min.y), std::fabs(box.max.x), std::fabs(box.max.y)});
   if (exact.area > Quad(1e-290) && largest <= 1e150) {
     ROADLOOP_FUZZ_CHECK(!t.triangles.empty());
+    if (const char* print = std::getenv("ROADLOOP_FUZZ_PRINT"); print && print[0] == '1')
+      std::fprintf(stderr, "tiling: triangles sum %.17g, exact %.17g, %zu triangles\n",
+                   static_cast<double>(sum), static_cast<double>(exact.area), t.triangles.size());
     ROADLOOP_FUZZ_CHECK(close(sum, exact.area, 1e-6, 1e-30 * exact.magnitude));
     // validate() and triangulate() sum cross products of exact (double-double) differences
     // (FUZZING.md, finding 5, fixed): within about 2^-100 of the coordinates' products.

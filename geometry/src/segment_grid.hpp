@@ -98,6 +98,12 @@ class SegmentGrid {
     }
     if (t0 > t1) return;
     const double len = std::max(std::abs(d.x), std::abs(d.y));
+    if (inv_ > 0.0 && len * 0x1p-40 * inv_ > 1.0) {
+      // So much longer than a cell that the clip's parameters (2^-53 of len) cannot place the
+      // part inside the grid: every cell under the segment's box instead (conservative).
+      forEachInBox(glm::min(s.a, s.b), glm::max(s.a, s.b), f);
+      return;
+    }
     const double slack = len > 0.0 ? 4.0 * margin_ / len : 1.0;
     t0 = std::max(0.0, t0 - slack);
     t1 = std::min(1.0, t1 + slack);

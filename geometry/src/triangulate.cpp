@@ -44,9 +44,22 @@ bool lexLess(const glm::dvec2& a, const glm::dvec2& b) {
 
 /// Sum of the triangles' areas, compensated.
 double areaOf(const Triangulation& t) {
+  // Each triangle as a fan from its corner nearest the origin: its differences, and so the
+  // products, are then at most a few times those of any other way of writing its area (a
+  // sliver with one corner at 1e15 and two near 0 loses everything from the far corner).
+  const auto size = [](const glm::dvec2& p) { return std::max(std::abs(p.x), std::abs(p.y)); };
   detail::CrossSum sum;
-  for (const auto& tri : t.triangles)
-    sum.add(t.vertices[tri[0]], t.vertices[tri[1]], t.vertices[tri[2]]);
+  for (const auto& tri : t.triangles) {
+    const glm::dvec2 &a = t.vertices[tri[0]], &b = t.vertices[tri[1]], &c = t.vertices[tri[2]];
+    const double sa = size(a), sb = size(b), sc = size(c);
+    if (sa <= sb && sa <= sc) {
+      sum.add(a, b, c);
+    } else if (sb <= sc) {
+      sum.add(b, c, a);
+    } else {
+      sum.add(c, a, b);
+    }
+  }
   return 0.5 * sum.value();
 }
 
