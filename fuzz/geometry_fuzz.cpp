@@ -236,7 +236,10 @@ void checkLive(const Road& road, int level, Bytes& in) {
     // Any triangulation of a valid road has the same number of triangles.
     ROADLOOP_FUZZ_CHECK(out.triangulation.triangles.size() ==
                         roadloop::geometry::triangulate(moved).triangles.size());
-    ROADLOOP_FUZZ_CHECK(close(Quad(out.triangulation.area), Quad(v.area), 1e-9, 1e-290));
+    // Both are double-double sums: exact to about 2^-100 of the products involved (a sliver's
+    // area can be far below that).
+    ROADLOOP_FUZZ_CHECK(close(Quad(out.triangulation.area), Quad(v.area), 1e-9,
+                              1e-28 * quadArea(moved).magnitude + 1e-290));
     for (const auto& t : out.triangulation.triangles)
       for (const auto i : t) ROADLOOP_FUZZ_CHECK(i < out.triangulation.vertices.size());
     const auto fresh = roadloop::geometry::preview(moved, {level});
