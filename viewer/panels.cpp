@@ -184,6 +184,15 @@ void speedGraphSection(App& app) {
   }
 }
 
+/// The figures of SPEC section 4 `compare`, one per line.
+void comparisonFigures(const geometry::Comparison& c) {
+  ImGui::Text("hausdorff       %.6g", c.hausdorff);
+  ImGui::Text("mean distance   %.6g", c.meanDistance);
+  ImGui::Text("area            %.6g -> %.6g", c.areaControl, c.areaPreview);
+  ImGui::Text("perimeter       %.6g -> %.6g", c.perimeterControl, c.perimeterPreview);
+  ImGui::Text("preview simple  %s", c.previewSimple ? "yes" : "NO");
+}
+
 void previewSection(App& app) {
   ImGui::Checkbox("smooth preview (p)", &app.showPreview);
   int level = scene::previewLevel(app.doc.scene());
@@ -193,12 +202,7 @@ void previewSection(App& app) {
   ImGui::Checkbox("compare with the control loop (c)", &app.showComparison);
   if (!app.showComparison) return;
   if (app.comparison) {
-    const geometry::Comparison& c = *app.comparison;
-    ImGui::Text("hausdorff       %.6g", c.hausdorff);
-    ImGui::Text("mean distance   %.6g", c.meanDistance);
-    ImGui::Text("area            %.6g -> %.6g", c.areaControl, c.areaPreview);
-    ImGui::Text("perimeter       %.6g -> %.6g", c.perimeterControl, c.perimeterPreview);
-    ImGui::Text("preview simple  %s", c.previewSimple ? "yes" : "NO");
+    comparisonFigures(*app.comparison);
   } else if (!app.comparisonError.empty()) {
     ImGui::TextDisabled("%s", app.comparisonError.c_str());
   }
@@ -251,12 +255,7 @@ void comparisonOverlay(App& app) {
     ImGui::Text("control vs preview, level %d (c)", scene::previewLevel(app.doc.scene()));
     ImGui::Separator();
     if (app.comparison) {
-      const geometry::Comparison& c = *app.comparison;
-      ImGui::Text("hausdorff       %.6g", c.hausdorff);
-      ImGui::Text("mean distance   %.6g", c.meanDistance);
-      ImGui::Text("area            %.6g -> %.6g", c.areaControl, c.areaPreview);
-      ImGui::Text("perimeter       %.6g -> %.6g", c.perimeterControl, c.perimeterPreview);
-      ImGui::Text("preview simple  %s", c.previewSimple ? "yes" : "NO");
+      comparisonFigures(*app.comparison);
     } else {
       ImGui::TextDisabled("%s", app.comparisonError.c_str());
     }

@@ -21,10 +21,7 @@ using roadloop::test::Outcome;
 using roadloop::test::slurp;
 
 std::string tempDir() {
-  static std::string dir = [] {
-    std::string pattern = ::testing::TempDir() + "roadloop_render_cli_XXXXXX";
-    return std::string(mkdtemp(pattern.data()));
-  }();
+  static const std::string dir = roadloop::test::freshDir("render_cli");
   return dir;
 }
 

@@ -329,11 +329,22 @@ TEST_F(AppTest, AVertexDragUpdatesDerivedDataIncrementally) {
 }
 
 TEST_F(AppTest, LayersAreKeptUntilSomethingChanges) {
-  const render::DrawList* first = &app_.sceneLayer();
-  const std::size_t lines = first->polylines.size();
+  // Nothing changed: the same picture. A vertex moved: the kept layer shows it.
+  const render::DrawList before = app_.sceneLayer();
   app_.updateDerived();
-  EXPECT_EQ(&app_.sceneLayer(), first);
-  EXPECT_EQ(app_.sceneLayer().polylines.size(), lines);
+  EXPECT_EQ(app_.sceneLayer().polylines.size(), before.polylines.size());
+  const glm::dvec2 v = scene().road.rings[0][7];
+  const glm::vec2 moved(v + glm::dvec2(0.5, 0.25));
+  auto shows = [&](const render::DrawList& l) {
+    for (const render::Polyline& p : l.polylines)
+      if (!p.dashed && std::find(p.points.begin(), p.points.end(), moved) != p.points.end())
+        return true;
+    return false;
+  };
+  EXPECT_FALSE(shows(before));
+  ASSERT_TRUE(app_.doc.moveVertex(0, 7, glm::dvec2(moved)));
+  app_.updateDerived();
+  EXPECT_TRUE(shows(app_.sceneLayer()));
   // The cars move with the clock, the scene layer does not change.
   app_.playing = true;
   const render::DrawList cars0 = app_.carLayer();
