@@ -14,9 +14,15 @@ Command addConvert(CLI::App& app) {
   sub->add_option("SCENE", args->scene, "input (.json, .geojson, or - for stdin)")->required();
   sub->add_option("--out", args->out, "scene file to write (- for stdout)")->required();
   return [args]() {
+    // A scene v1 file named .geojson would be read back as GeoJSON, and fail.
+    if (scene::isGeoJsonPath(args->out)) {
+      throw Failure(kBadInput, "--out " + args->out +
+                                   ": convert writes scene v1 JSON; a name ending in .geojson "
+                                   "is read as GeoJSON (use .json)");
+    }
     const scene::Scene s = load(args->scene);
     try {
-      scene::saveScene(s, args->out);
+      scene::saveScene(s, args->out, scene::SaveFormat::SceneV1);
     } catch (const scene::FileError& e) {
       throw Failure(kCannotWrite, e.what());
     }

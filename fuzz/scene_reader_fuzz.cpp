@@ -1,6 +1,7 @@
 // Scene reader harness: byte 0 picks the format (scene v1, GeoJSON, detect), the rest is the
 // text. Any input either loads or throws one FileError(Parse) with a one-line message; a loaded
-// scene serializes, re-parses to an equal scene, and serializes again to the same text.
+// scene serializes in its own format (scene v1 or GeoJSON), re-parses to an equal scene, and
+// serializes again to the same text; a GeoJSON scene also converts to an equal scene v1.
 #include "fuzz_util.hpp"
 
 #include "roadloop/scene/io.hpp"
@@ -29,18 +30,30 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     return 0;
   }
 
-  // A loaded scene holds only finite numbers and UTF-8 strings: serializing cannot fail.
-  const std::string saved = roadloop::scene::serializeScene(scene);
+  // A loaded scene holds only finite numbers and UTF-8 strings: serializing cannot fail. It is
+  // written in its own format (GeoJSON read saves as GeoJSON) and reads back equal.
+  const bool geojson = scene.geojson.has_value();
+  const std::string saved =
+      geojson ? roadloop::scene::serializeGeoJson(scene) : roadloop::scene::serializeScene(scene);
   roadloop::scene::Scene again;
   bool reparsed = false;
   try {
-    again = roadloop::scene::parseScene(saved, "round-trip.json", InputFormat::Scene);
+    again = roadloop::scene::parseScene(saved, "round-trip.json",
+                                        geojson ? InputFormat::GeoJson : InputFormat::Scene);
     reparsed = true;
   } catch (const FileError& e) {
     std::fprintf(stderr, "re-parse failed: %s\n%s\n", e.what(), saved.c_str());
   }
   ROADLOOP_FUZZ_CHECK(reparsed);
   ROADLOOP_FUZZ_CHECK(again == scene);
-  ROADLOOP_FUZZ_CHECK(roadloop::scene::serializeScene(again) == saved);
+  ROADLOOP_FUZZ_CHECK((geojson ? roadloop::scene::serializeGeoJson(again)
+                               : roadloop::scene::serializeScene(again)) == saved);
+  if (geojson) {
+    // convert: the same road, cars and settings as scene v1.
+    const roadloop::scene::Scene v1 = roadloop::scene::parseScene(
+        roadloop::scene::serializeScene(scene), "convert.json", InputFormat::Scene);
+    ROADLOOP_FUZZ_CHECK(v1.road == scene.road && v1.cars == scene.cars &&
+                        v1.settings == scene.settings && v1.roadExtra == scene.roadExtra);
+  }
   return 0;
 }

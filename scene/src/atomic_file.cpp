@@ -164,10 +164,20 @@ void saveFileAtomically(const std::string& path, std::string_view bytes) {
   }
 }
 
+SaveFormat formatFor(const std::string& path, const Scene& scene) {
+  if (path == "-") return scene.geojson ? SaveFormat::GeoJson : SaveFormat::SceneV1;
+  return isGeoJsonPath(path) ? SaveFormat::GeoJson : SaveFormat::SceneV1;
+}
+
 void saveScene(const Scene& scene, const std::string& path) {
+  saveScene(scene, path, formatFor(path, scene));
+}
+
+void saveScene(const Scene& scene, const std::string& path, SaveFormat format) {
+  const bool geojson = format == SaveFormat::GeoJson;
   std::string text;
   try {
-    text = serializeScene(scene);
+    text = geojson ? serializeGeoJson(scene) : serializeScene(scene);
   } catch (const FileError& e) {
     throw FileError(FileError::Kind::Write, path == "-" ? "<stdout>" : path, 0, 0, e.path(),
                     e.message());

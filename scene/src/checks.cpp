@@ -1,5 +1,5 @@
-// off_road by sampling each car's centre against a RoadLocator, with bisection at the interval
-// ends; speed_clamped straight from the anim Timeline.
+// off_road by sampling each car's centre against a RoadLocator at k / 60 s; speed_clamped
+// straight from the anim Timeline.
 #include "roadloop/scene/checks.hpp"
 
 #include "roadloop/anim/validation.hpp"
@@ -27,14 +27,13 @@ struct SampleTimes {
   double end = 0.0;  // period (closed) or end time (open)
   bool closed = true;
   bool uniform = false;  // too many 60 Hz samples: evenly spaced instead
-  std::size_t grid = 0;  // open, 60 Hz: samples on the grid k / 60; a last one at `end` follows
 
   double time(std::size_t k) const {
     if (uniform) {
       return closed ? end * static_cast<double>(k) / static_cast<double>(count)
                     : end * static_cast<double>(k) / static_cast<double>(count - 1);
     }
-    return k < grid || closed ? static_cast<double>(k) / kOffRoadRateHz : end;
+    return static_cast<double>(k) / kOffRoadRateHz;
   }
 };
 
@@ -58,12 +57,7 @@ SampleTimes sampleTimes(const anim::Timeline& timeline) {
   };
   while (k > 0 && !inside(k - 1)) --k;
   while (inside(k)) ++k;
-  if (s.closed) {
-    s.count = k;
-  } else {
-    s.grid = k;
-    s.count = static_cast<double>(k - 1) / kOffRoadRateHz < s.end ? k + 1 : k;
-  }
+  s.count = k;
   return s;
 }
 
@@ -74,29 +68,13 @@ std::vector<std::pair<double, double>> offRoadIntervals(const geometry::RoadLoca
   std::vector<std::pair<double, double>> out;
   const SampleTimes times = sampleTimes(timeline);
   const auto off = [&](double t) { return !locator.onRoad(timeline.at(t).pose.position); };
-  // Bisection between an on-road time and an off-road one; returns the off-road end.
-  const auto refine = [&](double on, double offTime) {
-    for (int i = 0; i < 200; ++i) {
-      const double mid = on + 0.5 * (offTime - on);
-      if (mid == on || mid == offTime) break;
-      (off(mid) ? offTime : on) = mid;
-    }
-    return offTime;
-  };
   bool previousOff = false;
-  double previous = 0.0;
   for (std::size_t k = 0; k < times.count; ++k) {
     const double t = times.time(k);
     const bool now = off(t);
-    if (now && !previousOff) out.push_back({k == 0 ? t : refine(previous, t), t});
-    if (!now && previousOff) out.back().second = refine(t, previous);
+    if (now && !previousOff) out.push_back({t, t});
     if (now) out.back().second = t;
     previousOff = now;
-    previous = t;
-  }
-  // A closed track wraps: after the last sample comes t = period, the pose at 0.
-  if (previousOff && times.closed && !off(times.end)) {
-    out.back().second = refine(times.end, previous);
   }
   return out;
 }

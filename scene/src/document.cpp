@@ -399,6 +399,11 @@ bool Document::setPreviewLevel(int level) {
 
 void Document::save() {
   if (path_.empty()) throw std::logic_error("the document has no file to save to");
+  // SPEC section 6: `s` writes settings.cars_shown and settings.preview_level always. They get
+  // the values in effect, so the scene means the same: no undo step, no new revision.
+  if (!scene_.settings) scene_.settings = Settings{};
+  if (!scene_.settings->carsShown) scene_.settings->carsShown = static_cast<int>(carsShown(scene_));
+  if (!scene_.settings->previewLevel) scene_.settings->previewLevel = previewLevel(scene_);
   saveScene(scene_, path_);
   savedStateId_ = stateId_;
 }

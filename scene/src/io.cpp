@@ -142,110 +142,10 @@ class ValueReader {
     return ring;
   }
 
-  JsonReader& json_;
-};
-
-/// Scene v1 (SPEC section 2).
-class SceneReader : public ValueReader {
- public:
-  using ValueReader::ValueReader;
-
-  Scene read(const JsonDocument& doc) {
-    const JsonPath root;
-    if (doc.kind != JsonKind::Object) {
-      json_.fail(doc.offset, root,
-                 "expected a scene object, got " + std::string(detail::kindName(doc.kind)));
-    }
-    checkFormat(doc);
-    const long long version = readVersion(doc);
-    // One version so far; a later one dispatches here to its reader and a migration.
-    (void)version;
-    return readVersion1(doc);
-  }
-
- private:
-  const JsonPath root_{};  // steps keep a pointer to their parent: the root must outlive them
-
-  void checkFormat(const JsonDocument& doc) {
-    const JsonPath path = root_.key("format");
-    const JsonMember* member = findMember(doc.members, "format");
-    if (!member) missing(doc.offset, path, "a scene file has \"format\": \"roadloop-scene\"");
-    seek(*member);
-    if (json_.peek(path) != JsonKind::String) json_.failKind(path, "the string \"roadloop-scene\"");
-    const std::size_t at = json_.offset();
-    const std::string format = json_.string(path);
-    if (format != "roadloop-scene") {
-      json_.fail(at, path, "unknown format " + jsonQuote(format) + "; expected \"roadloop-scene\"");
-    }
-  }
-
-  long long readVersion(const JsonDocument& doc) {
-    const JsonPath path = root_.key("version");
-    const JsonMember* member = findMember(doc.members, "version");
-    if (!member) missing(doc.offset, path, "a scene file has \"version\": 1");
-    seek(*member);
-    const Integer version = integer(path, "the integer 1");
-    if (version.value > kSupportedVersion) {
-      json_.fail(version.offset, path,
-                 "version " + std::string(version.text) +
-                     " is newer than this roadloop supports (" + std::to_string(kSupportedVersion) +
-                     ")");
-    }
-    if (version.value < 1) {
-      json_.fail(version.offset, path,
-                 "version " + std::string(version.text) + " is not a valid version (expected 1)");
-    }
-    return version.value;
-  }
-
-  Scene readVersion1(const JsonDocument& doc) {
-    const JsonPath root;
-    Scene scene;
-    bool sawRoad = false;
-    for (const JsonMember& member : doc.members) {
-      const JsonPath path = root.key(member.key);
-      seek(member);
-      if (member.key == "format" || member.key == "version") {
-        continue;
-      } else if (member.key == "road") {
-        readRoad(path, scene);
-        sawRoad = true;
-      } else if (member.key == "cars") {
-        JsonContainer array = json_.beginArray(path, "an array of cars");
-        while (json_.nextElement(array, path)) {
-          scene.cars.push_back(readCar(path.index(array.index)));
-        }
-      } else if (member.key == "settings") {
-        scene.settings = readSettings(path);
-      } else {
-        addExtra(scene.extra, member.key, json_.value(path));
-      }
-    }
-    if (!sawRoad) missing(doc.offset, root.key("road"));
-    return scene;
-  }
-
-  void readRoad(const JsonPath& path, Scene& scene) {
-    JsonContainer object = json_.beginObject(path, "a road object");
-    std::optional<geometry::Ring> loop;
-    std::vector<geometry::Ring> holes;
-    std::string key;
-    while (json_.nextMember(object, key, path)) {
-      const JsonPath child = path.key(key);
-      if (key == "loop") {
-        loop = ring(child);
-      } else if (key == "holes") {
-        JsonContainer array = json_.beginArray(child, "an array of rings");
-        while (json_.nextElement(array, child)) holes.push_back(ring(child.index(array.index)));
-      } else {
-        addExtra(scene.roadExtra, key, json_.value(child));
-      }
-    }
-    if (!loop) missing(object.offset, path.key("loop"));
-    scene.road.rings.clear();
-    scene.road.rings.reserve(1 + holes.size());
-    scene.road.rings.push_back(std::move(*loop));
-    for (geometry::Ring& hole : holes) scene.road.rings.push_back(std::move(hole));
+  // Cars and settings: scene v1's top level, and GeoJSON's `roadloop` member.
+  void readCars(const JsonPath& path, std::vector<Car>& cars) {
+    JsonContainer array = json_.beginArray(path, "an array of cars");
+    while (json_.nextElement(array, path)) cars.push_back(readCar(path.index(array.index)));
   }
 
   Car readCar(const JsonPath& path) {
@@ -335,7 +235,8 @@ class SceneReader : public ValueReader {
         keyframe.position = point(child);
         sawPosition = true;
       } else if (key == "heading_deg") {
-        keyframe.headingDeg = bounded(child).value;
+        // Any finite value (SPEC section 2: the 1e15 limit does not apply to headings).
+        keyframe.headingDeg = json_.number(child).value;
       } else if (key == "speed") {
         const JsonNumber v = bounded(child);
         if (v.value < 0.0) {
@@ -399,10 +300,115 @@ class SceneReader : public ValueReader {
     }
     return settings;
   }
+
+  JsonReader& json_;
+};
+
+/// Scene v1 (SPEC section 2).
+class SceneReader : public ValueReader {
+ public:
+  using ValueReader::ValueReader;
+
+  Scene read(const JsonDocument& doc) {
+    const JsonPath root;
+    if (doc.kind != JsonKind::Object) {
+      json_.fail(doc.offset, root,
+                 "expected a scene object, got " + std::string(detail::kindName(doc.kind)));
+    }
+    checkFormat(doc);
+    const long long version = readVersion(doc);
+    // One version so far; a later one dispatches here to its reader and a migration.
+    (void)version;
+    return readVersion1(doc);
+  }
+
+ private:
+  const JsonPath root_{};  // steps keep a pointer to their parent: the root must outlive them
+
+  void checkFormat(const JsonDocument& doc) {
+    const JsonPath path = root_.key("format");
+    const JsonMember* member = findMember(doc.members, "format");
+    if (!member) missing(doc.offset, path, "a scene file has \"format\": \"roadloop-scene\"");
+    seek(*member);
+    if (json_.peek(path) != JsonKind::String) json_.failKind(path, "the string \"roadloop-scene\"");
+    const std::size_t at = json_.offset();
+    const std::string format = json_.string(path);
+    if (format != "roadloop-scene") {
+      json_.fail(at, path, "unknown format " + jsonQuote(format) + "; expected \"roadloop-scene\"");
+    }
+  }
+
+  long long readVersion(const JsonDocument& doc) {
+    const JsonPath path = root_.key("version");
+    const JsonMember* member = findMember(doc.members, "version");
+    if (!member) missing(doc.offset, path, "a scene file has \"version\": 1");
+    seek(*member);
+    const Integer version = integer(path, "the integer 1");
+    if (version.value > kSupportedVersion) {
+      json_.fail(version.offset, path,
+                 "version " + std::string(version.text) +
+                     " is newer than this roadloop supports (" + std::to_string(kSupportedVersion) +
+                     ")");
+    }
+    if (version.value < 1) {
+      json_.fail(version.offset, path,
+                 "version " + std::string(version.text) + " is not a valid version (expected 1)");
+    }
+    return version.value;
+  }
+
+  Scene readVersion1(const JsonDocument& doc) {
+    const JsonPath root;
+    Scene scene;
+    bool sawRoad = false;
+    for (const JsonMember& member : doc.members) {
+      const JsonPath path = root.key(member.key);
+      seek(member);
+      if (member.key == "format" || member.key == "version") {
+        continue;
+      } else if (member.key == "road") {
+        readRoad(path, scene);
+        sawRoad = true;
+      } else if (member.key == "cars") {
+        readCars(path, scene.cars);
+      } else if (member.key == "settings") {
+        scene.settings = readSettings(path);
+      } else {
+        addExtra(scene.extra, member.key, json_.value(path));
+      }
+    }
+    if (!sawRoad) missing(doc.offset, root.key("road"));
+    return scene;
+  }
+
+  void readRoad(const JsonPath& path, Scene& scene) {
+    JsonContainer object = json_.beginObject(path, "a road object");
+    std::optional<geometry::Ring> loop;
+    std::vector<geometry::Ring> holes;
+    std::string key;
+    while (json_.nextMember(object, key, path)) {
+      const JsonPath child = path.key(key);
+      if (key == "loop") {
+        loop = ring(child);
+      } else if (key == "holes") {
+        JsonContainer array = json_.beginArray(child, "an array of rings");
+        while (json_.nextElement(array, child)) holes.push_back(ring(child.index(array.index)));
+      } else {
+        addExtra(scene.roadExtra, key, json_.value(child));
+      }
+    }
+    if (!loop) missing(object.offset, path.key("loop"));
+    scene.road.rings.clear();
+    scene.road.rings.reserve(1 + holes.size());
+    scene.road.rings.push_back(std::move(*loop));
+    for (geometry::Ring& hole : holes) scene.road.rings.push_back(std::move(hole));
+  }
 };
 
 /// GeoJSON: a Polygon, a Feature holding one, or a FeatureCollection of exactly one such
-/// Feature. Only the road comes from it; other members are checked as JSON and dropped.
+/// Feature. The road comes from the Polygon, cars, settings and corners from the `roadloop`
+/// member of the Feature (or of a bare Polygon); every other member is kept, in order, in
+/// the scene's GeoJsonSource so that saving writes the same object back.
 class GeoJsonReader : public ValueReader {
  public:
   using ValueReader::ValueReader;
@@ -414,15 +420,17 @@ class GeoJsonReader : public ValueReader {
                  "expected a GeoJSON object, got " + std::string(detail::kindName(doc.kind)));
     }
     Scene scene;
-    scene.road = readObject(doc.members, doc.offset, root, Level::Top);
+    GeoJsonSource source;
+    readObject(doc.members, doc.offset, root, Level::Top, scene, source);
+    scene.geojson = std::move(source);
     return scene;
   }
 
  private:
   enum class Level { Top, InCollection, InFeature };
 
-  geometry::Road readObject(const std::vector<JsonMember>& members, std::size_t offset,
-                            const JsonPath& path, Level level) {
+  void readObject(const std::vector<JsonMember>& members, std::size_t offset, const JsonPath& path,
+                  Level level, Scene& scene, GeoJsonSource& source) {
     const JsonPath typePath = path.key("type");
     const JsonMember* type = findMember(members, "type");
     if (!type) missing(offset, typePath, "a GeoJSON object has a \"type\"");
@@ -432,13 +440,20 @@ class GeoJsonReader : public ValueReader {
     const std::string name = json_.string(typePath);
 
     if (name == "Polygon" && level != Level::InCollection) {
+      const bool bare = level == Level::Top;
+      if (bare) source.kind = GeoJsonSource::Kind::Polygon;
+      source.polygon = keep(members, path, "coordinates", /*carriesRoadloop=*/bare);
       const JsonPath coordinates = path.key("coordinates");
       const JsonMember* member = findMember(members, "coordinates");
       if (!member) missing(offset, coordinates);
       seek(*member);
-      return readPolygon(coordinates);
+      scene.road = readPolygon(coordinates);
+      if (bare) readRoadloop(members, path, scene, source);
+      return;
     }
     if (name == "Feature" && level != Level::InFeature) {
+      if (level == Level::Top) source.kind = GeoJsonSource::Kind::Feature;
+      source.feature = keep(members, path, "geometry", /*carriesRoadloop=*/true);
       const JsonPath geometryPath = path.key("geometry");
       const JsonMember* member = findMember(members, "geometry");
       if (!member) missing(offset, geometryPath);
@@ -451,10 +466,15 @@ class GeoJsonReader : public ValueReader {
       if (kind != JsonKind::Object) json_.failKind(geometryPath, "a Polygon geometry object");
       std::size_t geometryAt = 0;
       const std::vector<JsonMember> geometry = json_.members(geometryPath, &geometryAt);
-      return readObject(geometry, geometryAt, geometryPath, Level::InFeature);
+      readObject(geometry, geometryAt, geometryPath, Level::InFeature, scene, source);
+      readRoadloop(members, path, scene, source);
+      return;
     }
     if (name == "FeatureCollection" && level == Level::Top) {
-      return readCollection(members, offset, path);
+      source.kind = GeoJsonSource::Kind::FeatureCollection;
+      source.collection = keep(members, path, "features", /*carriesRoadloop=*/false);
+      readCollection(members, offset, path, scene, source);
+      return;
     }
     const char* expected = level == Level::Top            ? "a Polygon, or a Feature holding one"
                            : level == Level::InCollection ? "a Feature holding a Polygon"
@@ -462,8 +482,53 @@ class GeoJsonReader : public ValueReader {
     json_.fail(typeAt, typePath, jsonQuote(name) + " is not supported; expected " + expected);
   }
 
-  geometry::Road readCollection(const std::vector<JsonMember>& members, std::size_t offset,
-                                const JsonPath& path) {
+  /// The object's members in order: null placeholders for those the writer fills in (type,
+  /// bbox, `child`: features, geometry or coordinates), every other member's value as read,
+  /// but not the roadloop member where the object carries it (read into the scene; the
+  /// writer puts it last, so a saved file reads back to an equal scene).
+  Extra keep(const std::vector<JsonMember>& members, const JsonPath& path, std::string_view child,
+             bool carriesRoadloop) {
+    Extra kept = Extra::object();
+    for (const JsonMember& member : members) {
+      const std::string& key = member.key;
+      if (carriesRoadloop && key == "roadloop") continue;
+      const bool filled = key == "type" || key == "bbox" || key == child;
+      if (filled) {
+        addExtra(kept, key, nullptr);
+      } else {
+        seek(member);
+        addExtra(kept, key, json_.value(path.key(key)));
+      }
+    }
+    return kept;
+  }
+
+  /// The `roadloop` member: cars and settings as in scene v1, corners kept as the road's.
+  void readRoadloop(const std::vector<JsonMember>& members, const JsonPath& path, Scene& scene,
+                    GeoJsonSource& source) {
+    const JsonMember* member = findMember(members, "roadloop");
+    if (!member) return;
+    const JsonPath roadloop = path.key("roadloop");
+    seek(*member);
+    JsonContainer object =
+        json_.beginObject(roadloop, "the roadloop member, an object with cars and settings");
+    std::string key;
+    while (json_.nextMember(object, key, roadloop)) {
+      const JsonPath child = roadloop.key(key);
+      if (key == "cars") {
+        readCars(child, scene.cars);
+      } else if (key == "settings") {
+        scene.settings = readSettings(child);
+      } else if (key == "corners") {
+        addExtra(scene.roadExtra, key, json_.value(child));
+      } else {
+        addExtra(source.roadloop, key, json_.value(child));
+      }
+    }
+  }
+
+  void readCollection(const std::vector<JsonMember>& members, std::size_t offset,
+                      const JsonPath& path, Scene& scene, GeoJsonSource& source) {
     const JsonPath featuresPath = path.key("features");
     const JsonMember* member = findMember(members, "features");
     if (!member) missing(offset, featuresPath);
@@ -489,7 +554,7 @@ class GeoJsonReader : public ValueReader {
     if (json_.peek(feature) != JsonKind::Object) json_.failKind(feature, "a Feature object");
     std::size_t featureAt = 0;
     const std::vector<JsonMember> featureMembers = json_.members(feature, &featureAt);
-    return readObject(featureMembers, featureAt, feature, Level::InCollection);
+    readObject(featureMembers, featureAt, feature, Level::InCollection, scene, source);
   }
 
   geometry::Road readPolygon(const JsonPath& path) {
@@ -531,15 +596,6 @@ class GeoJsonReader : public ValueReader {
     return p;
   }
 };
-
-bool endsWithGeoJson(std::string_view path) {
-  constexpr std::string_view kSuffix = ".geojson";
-  if (path.size() < kSuffix.size()) return false;
-  const std::string_view tail = path.substr(path.size() - kSuffix.size());
-  return std::equal(tail.begin(), tail.end(), kSuffix.begin(), [](char a, char b) {
-    return (a >= 'A' && a <= 'Z' ? static_cast<char>(a + 32) : a) == b;
-  });
-}
 
 [[noreturn]] void failRead(const std::string& name, int error) {
   throw FileError(FileError::Kind::Read, name, 0, 0, "",
@@ -600,6 +656,15 @@ class FileBytes {
 
 }  // namespace
 
+bool isGeoJsonPath(std::string_view path) {
+  constexpr std::string_view kSuffix = ".geojson";
+  if (path.size() < kSuffix.size()) return false;
+  const std::string_view tail = path.substr(path.size() - kSuffix.size());
+  return std::equal(tail.begin(), tail.end(), kSuffix.begin(), [](char a, char b) {
+    return (a >= 'A' && a <= 'Z' ? static_cast<char>(a + 32) : a) == b;
+  });
+}
+
 FileError::FileError(Kind kind, std::string file, int line, int column, std::string path,
                      std::string message)
     : std::runtime_error(composeWhat(file, line, column, path, message)),
@@ -627,11 +692,16 @@ Scene parseScene(std::string_view text, std::string_view name, bool geojson) {
 }
 
 Scene loadScene(const std::string& path) {
+  if (path == "-") return loadScene(path, InputFormat::Detect);
+  return loadScene(path, isGeoJsonPath(path) ? InputFormat::GeoJson : InputFormat::Scene);
+}
+
+Scene loadScene(const std::string& path, InputFormat format) {
   if (path == "-") {
     const std::string name = "<stdin>";
     FileBytes text;
     text.readAll(STDIN_FILENO, name, 0);
-    return parseScene(text.view(), name, InputFormat::Detect);
+    return parseScene(text.view(), name, format);
   }
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) failRead(path, errno);
@@ -646,8 +716,7 @@ Scene loadScene(const std::string& path) {
     throw;
   }
   ::close(fd);
-  return parseScene(text.view(), path,
-                    endsWithGeoJson(path) ? InputFormat::GeoJson : InputFormat::Scene);
+  return parseScene(text.view(), path, format);
 }
 
 }  // namespace roadloop::scene

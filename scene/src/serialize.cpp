@@ -1,6 +1,7 @@
-// Writing scene v1 text. The JSON text is written here directly rather than by
+// Writing scene v1 and GeoJSON text. The JSON text is written here directly rather than by
 // nlohmann::json::dump so that ring points and keyframes sit one per line (large roads stay
 // readable and diff cleanly) and known keys come in a fixed order before the unknown ones.
+// GeoJSON is written in the shape it was read in (GeoJsonSource), members in their order.
 
 #include "roadloop/scene/io.hpp"
 
@@ -10,6 +11,7 @@
 #include <cmath>
 #include <cstdint>
 #include <initializer_list>
+#include <limits>
 
 namespace roadloop::scene {
 namespace {
@@ -46,6 +48,16 @@ class Writer {
     out_ += '\n';
   }
 
+  void geojson(const Scene& scene) {
+    const GeoJsonSource source = scene.geojson ? *scene.geojson : defaultSource();
+    const JsonPath root;
+    const Extra* members = &source.polygon;
+    if (source.kind == GeoJsonSource::Kind::Feature) members = &source.feature;
+    if (source.kind == GeoJsonSource::Kind::FeatureCollection) members = &source.collection;
+    geoObject(scene, source, source.kind, *members, 0, root);
+    out_ += '\n';
+  }
+
  private:
   /// The members of one object being written, multi-line at `level` or on one line.
   class Members {
@@ -78,6 +90,127 @@ class Writer {
     bool oneLine_;
     bool first_ = true;
   };
+
+  /// A Feature with empty properties, for a scene that was not read from GeoJSON.
+  static GeoJsonSource defaultSource() {
+    GeoJsonSource source;
+    source.kind = GeoJsonSource::Kind::Feature;
+    source.feature = {{"type", nullptr}, {"properties", Extra::object()}, {"geometry", nullptr}};
+    source.polygon = {{"type", nullptr}, {"coordinates", nullptr}};
+    return source;
+  }
+
+  /// One GeoJSON object of the kind `kind` (the FeatureCollection, the Feature or the
+  /// Polygon), its members in their kept order; type, the child and the roadloop member are
+  /// added when the kept members lack them.
+  void geoObject(const Scene& scene, const GeoJsonSource& source, GeoJsonSource::Kind kind,
+                 const Extra& kept, int level, const JsonPath& path) {
+    using Kind = GeoJsonSource::Kind;
+    const char* type = kind == Kind::FeatureCollection ? "FeatureCollection"
+                       : kind == Kind::Feature         ? "Feature"
+                                                       : "Polygon";
+    const std::string_view child = kind == Kind::FeatureCollection ? "features"
+                                   : kind == Kind::Feature         ? "geometry"
+                                                                   : "coordinates";
+    const bool carrier = kind == Kind::Feature || source.kind == Kind::Polygon;
+    const bool wantsRoadloop = !scene.cars.empty() || scene.settings.has_value() ||
+                               scene.roadExtra.contains("corners") || !source.roadloop.empty();
+    std::vector<std::string_view> keys;
+    if (kept.is_object()) {
+      for (const auto& item : kept.items()) keys.push_back(item.key());
+    }
+    auto has = [&](std::string_view key) {
+      return std::find(keys.begin(), keys.end(), key) != keys.end();
+    };
+    if (!has("type")) keys.insert(keys.begin(), "type");
+    if (!has(child)) keys.insert(keys.begin() + 1, child);
+    if (carrier) std::erase(keys, std::string_view("roadloop"));  // not kept; in case
+    if (carrier && wantsRoadloop) keys.push_back("roadloop");
+
+    out_ += '{';
+    Members m(*this, level, false);
+    for (const std::string_view key : keys) {
+      const JsonPath member = path.key(key);
+      if (key == "type") {
+        m.key(key);
+        detail::appendQuoted(out_, type);
+      } else if (key == child) {
+        m.key(key);
+        if (kind == Kind::FeatureCollection) {
+          out_ += '[';
+          newline(level + 2);
+          geoObject(scene, source, Kind::Feature, source.feature, level + 2, member.index(0));
+          newline(level + 1);
+          out_ += ']';
+        } else if (kind == Kind::Feature) {
+          geoObject(scene, source, Kind::Polygon, source.polygon, level + 1, member);
+        } else {
+          coordinates(scene.road, level + 1, member);
+        }
+      } else if (key == "bbox") {
+        const geometry::Bounds b = geometry::bounds(scene.road);
+        if (b.empty()) continue;  // no points, no box
+        m.key(key);
+        out_ += '[';
+        number(b.min.x, member.index(0));
+        out_ += ", ";
+        number(b.min.y, member.index(1));
+        out_ += ", ";
+        number(b.max.x, member.index(2));
+        out_ += ", ";
+        number(b.max.y, member.index(3));
+        out_ += ']';
+      } else if (key == "roadloop" && carrier) {
+        m.key(key);
+        roadloopMember(scene, source, level + 1, member);
+      } else {
+        if (!detail::isValidUtf8(key)) fail(member, "key not valid UTF-8");
+        m.key(key);
+        value(kept.at(std::string(key)), level + 1, false, member);
+      }
+    }
+    m.close();
+  }
+
+  /// A Polygon's coordinates: each ring closed by repeating its first position.
+  void coordinates(const geometry::Road& road, int level, const JsonPath& path) {
+    out_ += '[';
+    for (std::size_t k = 0; k < road.rings.size(); ++k) {
+      const geometry::Ring& ring = road.rings[k];
+      const JsonPath ringPath = path.index(k);
+      if (k > 0) out_ += ',';
+      newline(level + 1);
+      out_ += '[';
+      for (std::size_t i = 0; i <= ring.size() && !ring.empty(); ++i) {
+        if (i > 0) out_ += ',';
+        newline(level + 2);
+        point(ring[i % ring.size()], ringPath.index(i));
+      }
+      if (!ring.empty()) newline(level + 1);
+      out_ += ']';
+    }
+    if (!road.rings.empty()) newline(level);
+    out_ += ']';
+  }
+
+  /// The `roadloop` foreign member: cars, settings and corners, then its unknown keys.
+  void roadloopMember(const Scene& scene, const GeoJsonSource& source, int level,
+                      const JsonPath& path) {
+    out_ += '{';
+    Members m(*this, level, false);
+    m.key("cars");
+    cars(scene.cars, level + 1, path.key("cars"));
+    if (scene.settings) {
+      m.key("settings");
+      settings(*scene.settings, level + 1, path.key("settings"));
+    }
+    if (scene.roadExtra.contains("corners")) {
+      m.key("corners");
+      value(scene.roadExtra.at("corners"), level + 1, false, path.key("corners"));
+    }
+    extras(source.roadloop, {"cars", "settings", "corners"}, m, level, path);
+    m.close();
+  }
 
   void newline(int level) {
     out_ += '\n';
@@ -308,6 +441,13 @@ std::string serializeScene(const Scene& scene) {
   // memory.
   writer.reserve(64 * scene.road.vertexCount() + (1 << 16));
   writer.scene(scene);
+  return writer.take();
+}
+
+std::string serializeGeoJson(const Scene& scene) {
+  Writer writer;
+  writer.reserve(64 * scene.road.vertexCount() + (1 << 16));
+  writer.geojson(scene);
   return writer.take();
 }
 

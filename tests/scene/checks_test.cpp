@@ -61,9 +61,29 @@ TEST(Checks, KindNamesAreSpecs) {
   EXPECT_EQ(kindName(WarningKind::SpeedClamped), "speed_clamped");
 }
 
-TEST(Checks, CarAcrossANotchGetsTheAnalyticCrossingTimes) {
+/// Sample k's time, k / 60 s, computed as the check computes it.
+double sampleTime(long k) {
+  return static_cast<double>(k) / 60.0;
+}
+
+/// The first sample time after t and the last one before it (t itself not being one).
+double firstSampleAfter(double t) {
+  long k = static_cast<long>(std::floor(t * 60.0));
+  while (sampleTime(k) <= t) ++k;
+  while (k > 0 && sampleTime(k - 1) > t) --k;
+  return sampleTime(k);
+}
+double lastSampleBefore(double t) {
+  long k = static_cast<long>(std::ceil(t * 60.0));
+  while (sampleTime(k) >= t) --k;
+  while (sampleTime(k + 1) < t) ++k;
+  return sampleTime(k);
+}
+
+TEST(Checks, CarAcrossANotchGetsTheSampleTimesAroundTheCrossings) {
   // A U-shaped loop: the notch 10 < x < 20, y > 5 is not road. The car drives y = 10 from
-  // x = 5.3 to 25.3 in 4 s, so it is off road exactly for 0.94 < t < 2.94.
+  // x = 5.3 to 25.3 in 4 s, so it is off road exactly for 0.94 < t < 2.94; the interval's ends
+  // are the first and last samples k / 60 inside that (SPEC section 4: no refinement).
   const Ring u{{0, 0}, {30, 0}, {30, 20}, {20, 20}, {20, 5}, {10, 5}, {10, 20}, {0, 20}};
   const Scene s = scene(Road{{u}}, {car({key({5.3, 10}, 4.0), key({25.3, 10})}, false)});
   const std::vector<Warning> warnings = checkScene(s);
@@ -72,19 +92,13 @@ TEST(Checks, CarAcrossANotchGetsTheAnalyticCrossingTimes) {
   EXPECT_EQ(warnings[0].car, 0u);
   ASSERT_EQ(warnings[0].intervals.size(), 1u);
   const auto [t0, t1] = warnings[0].intervals[0];
-  const double ta = 4.0 * (10.0 - 5.3) / 20.0, tb = 4.0 * (20.0 - 5.3) / 20.0;
-  EXPECT_NEAR(t0, ta, 1e-9);
-  EXPECT_NEAR(t1, tb, 1e-9);
-  // Within the samples that bracket the crossings: refinement only moves the ends outwards.
-  EXPECT_LE(t0, std::ceil(ta * 60.0) / 60.0);
-  EXPECT_GT(t0, std::floor(ta * 60.0) / 60.0);
-  EXPECT_GE(t1, std::floor(tb * 60.0) / 60.0);
-  EXPECT_LT(t1, std::ceil(tb * 60.0) / 60.0);
+  EXPECT_EQ(t0, sampleTime(57));   // 0.94 s is sample 56.4
+  EXPECT_EQ(t1, sampleTime(176));  // 2.94 s is sample 176.4
 }
 
 TEST(Checks, RandomLinearExitsMatchTheAnalyticTime) {
   // Open tracks from inside the square across its right edge x = 10 to outside: off road from
-  // t = T (10 - x0) / (x1 - x0) to the end of the run.
+  // t = T (10 - x0) / (x1 - x0) to the end of the run, sampled at k / 60 up to the end.
   std::mt19937 rng(31);
   std::uniform_real_distribution<double> in(1.0, 9.0), out(10.5, 30.0), dur(0.2, 7.0);
   for (int trial = 0; trial < 200; ++trial) {
@@ -93,31 +107,36 @@ TEST(Checks, RandomLinearExitsMatchTheAnalyticTime) {
     const Scene s = scene(Road{{kSquare}}, {car({key(p0, T), key(p1)}, false)});
     const Intervals got = offRoad(checkScene(s), 0);
     ASSERT_EQ(got.size(), 1u) << trial;
-    EXPECT_NEAR(got[0].first, T * (10.0 - p0.x) / (p1.x - p0.x), 1e-9) << trial;
-    EXPECT_EQ(got[0].second, T) << trial;  // the end time is sampled
+    const double exit = T * (10.0 - p0.x) / (p1.x - p0.x);
+    EXPECT_EQ(got[0].first, firstSampleAfter(exit)) << trial;
+    long last = static_cast<long>(std::floor(T * 60.0));
+    while (sampleTime(last + 1) <= T) ++last;
+    while (sampleTime(last) > T) --last;
+    EXPECT_EQ(got[0].second, sampleTime(last)) << trial;  // the last sample of the run
   }
 }
 
 TEST(Checks, ClosedTrackOutsideTheLoopAndBack) {
-  // Out to x = 15 in 2 s and back in 2 s: off road for 1 < t < 3 of the 4 s period.
+  // Out to x = 15 in 2 s and back in 2 s: off road for 1 < t < 3 of the 4 s period; at t = 1
+  // and t = 3 it is on the edge, which is road.
   const Scene s = scene(Road{{kSquare}}, {car({key({5, 5}, 2.0), key({15, 5}, 2.0)})});
   const Intervals got = offRoad(checkScene(s), 0);
   ASSERT_EQ(got.size(), 1u);
-  EXPECT_NEAR(got[0].first, 1.0, 1e-9);
-  EXPECT_NEAR(got[0].second, 3.0, 1e-9);
-  EXPECT_GT(got[0].first, 1.0);  // at t = 1 it is on the edge: road
-  EXPECT_LT(got[0].second, 3.0);
+  EXPECT_EQ(got[0].first, sampleTime(61));
+  EXPECT_EQ(got[0].second, sampleTime(179));
+  EXPECT_EQ(got[0].first, firstSampleAfter(1.0));
+  EXPECT_EQ(got[0].second, lastSampleBefore(3.0));
 }
 
-TEST(Checks, OffRoadAcrossTheWrapOfAClosedTrackIsRefinedAtBothInnerEnds) {
+TEST(Checks, OffRoadAcrossTheWrapOfAClosedTrackIsTwoIntervals) {
   // Starts outside: off for t < 1 and for t > 3 of the period 4; the wrap is not merged.
   const Scene s = scene(Road{{kSquare}}, {car({key({15, 5}, 2.0), key({5, 5}, 2.0)})});
   const Intervals got = offRoad(checkScene(s), 0);
   ASSERT_EQ(got.size(), 2u);
   EXPECT_EQ(got[0].first, 0.0);
-  EXPECT_NEAR(got[0].second, 1.0, 1e-9);
-  EXPECT_NEAR(got[1].first, 3.0, 1e-9);
-  EXPECT_EQ(got[1].second, 239.0 / 60.0);  // the last sample; the pose at 4 = pose at 0 is off
+  EXPECT_EQ(got[0].second, sampleTime(59));
+  EXPECT_EQ(got[1].first, sampleTime(181));
+  EXPECT_EQ(got[1].second, sampleTime(239));  // the last sample below the period 4
 }
 
 TEST(Checks, CarWhollyInsideGetsNoWarnings) {

@@ -379,6 +379,28 @@ TEST_F(DocumentFile, SaveReloadAndReset) {
   EXPECT_EQ(doc.scene(), loaded);
 }
 
+TEST_F(DocumentFile, SaveWritesTheSettingsInEffect) {
+  // SPEC section 6: `s` writes settings.cars_shown and settings.preview_level always.
+  const std::string path = (dir_ / "square.json").string();
+  Document doc(square(), path);
+  ASSERT_FALSE(doc.scene().settings);
+  const std::uint64_t revision = doc.revision();
+  doc.save();
+  const Scene saved = loadScene(path);
+  ASSERT_TRUE(saved.settings);
+  EXPECT_EQ(saved.settings->carsShown, 1);
+  EXPECT_EQ(saved.settings->previewLevel, 3);
+  EXPECT_EQ(saved, doc.scene());
+  EXPECT_EQ(doc.revision(), revision);  // the same scene in effect: nothing to redraw or undo
+  EXPECT_FALSE(doc.canUndo());
+  EXPECT_FALSE(doc.dirty());
+  // Values already set are kept as they are.
+  ASSERT_TRUE(doc.setPreviewLevel(5));
+  doc.save();
+  EXPECT_EQ(loadScene(path).settings->previewLevel, 5);
+  EXPECT_EQ(loadScene(path).settings->carsShown, 1);
+}
+
 TEST_F(DocumentFile, ResetToLoadedWithoutSavingIsClean) {
   const std::string path = (dir_ / "oval.json").string();
   std::filesystem::copy_file(ovalPath(), path);

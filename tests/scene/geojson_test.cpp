@@ -51,8 +51,10 @@ TEST(GeoJson, FeatureWithHoleInAnyKeyOrder) {
   ASSERT_EQ(s.road.rings.size(), 2u);
   EXPECT_EQ(s.road.rings[0], (geometry::Ring{{0, 0}, {100, 0}, {100, 100}, {0, 100}}));
   EXPECT_EQ(s.road.rings[1], (geometry::Ring{{25, 25}, {25, 75}, {75, 75}, {75, 25}}));
-  // GeoJSON members other than the geometry are not scene data.
+  // GeoJSON members other than the geometry are not scene data: they are kept with the source.
   EXPECT_TRUE(s.extra.empty());
+  ASSERT_TRUE(s.geojson);
+  EXPECT_EQ(s.geojson->kind, GeoJsonSource::Kind::Feature);
 }
 
 TEST(GeoJson, CollectionOfOneFeatureWith3dCoordinates) {
@@ -72,8 +74,10 @@ TEST(GeoJson, UnclosedRingIsTakenAsItIs) {
 }
 
 TEST(GeoJson, ConvertedRoadSavesAsAScene) {
-  const Scene s = loadScene(dataPath("feature_with_hole.geojson"));
+  Scene s = loadScene(dataPath("feature_with_hole.geojson"));
   const Scene back = parseScene(serializeScene(s), "t.json", InputFormat::Scene);
+  ASSERT_TRUE(s.geojson);
+  s.geojson.reset();  // scene v1 has no GeoJSON wrapper
   EXPECT_EQ(back, s);
 }
 

@@ -24,9 +24,11 @@ TEST(Scenes, EveryExampleRoundTrips) {
     const geometry::Validation v = geometry::validate(loaded.road);
     // The figure-eight is the one example that is meant to be invalid.
     EXPECT_EQ(v.valid, name != "figure_eight.json");
-    const fs::path copy = tmp / (entry.path().stem().string() + ".json");
+    // Saved under its own name: a GeoJSON example stays GeoJSON.
+    const fs::path copy = tmp / name;
     saveScene(loaded, copy.string());
     EXPECT_EQ(loadScene(copy.string()), loaded);
+    EXPECT_EQ(loaded.geojson.has_value(), name.ends_with(".geojson"));
     seen.insert(name);
   }
   for (const char* required :

@@ -29,8 +29,8 @@ std::string_view kindName(WarningKind kind);
 struct Warning {
   WarningKind kind = WarningKind::OffRoad;
   std::size_t car = 0;  ///< 0-based car index, file order
-  /// OffRoad: closed intervals [t0, t1] of seconds within one period (closed track) or the whole
-  /// run (open track), in time order, disjoint, t0 <= t1 (see offRoadIntervals).
+  /// OffRoad: intervals [t0, t1] of sample times k / 60 s within one period (closed track) or
+  /// the whole run (open track), in time order, disjoint, t0 <= t1 (see offRoadIntervals).
   std::vector<std::pair<double, double>> intervals;
   std::size_t segment = 0;  ///< SpeedClamped: the segment index (keyframe i to i + 1)
   double factor = 1.0;      ///< SpeedClamped: 3 L / (v0 T + v1 T), in (0, 1)
@@ -45,15 +45,12 @@ inline constexpr double kOffRoadRateHz = 60.0;
 /// instead of at kOffRoadRateHz (10^7, i.e. beyond about 46 hours of driving).
 inline constexpr std::size_t kMaxOffRoadSamples = 10'000'000;
 
-/// Where the car of `timeline` is off road. Samples t = k / 60 s, k = 0, 1, ...: while t < period
-/// for a closed track, while t <= end for an open one, plus the end time itself. Consecutive
-/// off-road samples form one interval, whose ends are then refined by bisection on the continuous
-/// pose against the neighbouring on-road sample (to within a few ulps of the crossing): t0 is the
-/// earliest off-road time found after the last on-road sample, t1 the latest before the next one.
-/// An interval that starts at the first sample or ends at the last one (with no on-road
-/// neighbour; for a closed track the neighbour after the last sample is t = period, the pose at
-/// 0) keeps that sample's time. A car leaving and re-entering between two samples is missed.
-/// Deterministic, never fails; empty when the timeline has no segments.
+/// Where the car of `timeline` is off road (SPEC section 4). Samples t = k / 60 s, k = 0, 1, ...:
+/// while t < period for a closed track, while t <= end for an open one (beyond
+/// kMaxOffRoadSamples, that many evenly spaced times instead). Each run of consecutive off-road
+/// samples is one interval [t0, t1], its first and last sample times (no refinement between
+/// samples: a car leaving and re-entering between two samples is missed). Deterministic,
+/// never fails; empty when the timeline has no segments.
 std::vector<std::pair<double, double>> offRoadIntervals(const geometry::RoadLocator& locator,
                                                         const anim::Timeline& timeline);
 

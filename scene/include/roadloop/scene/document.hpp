@@ -94,7 +94,9 @@ class Document {
   // --- file ------------------------------------------------------------------------------
   /// Sets the file that save() and reload() use (a "save as"); the scene is unchanged.
   void setPath(std::string path) { path_ = std::move(path); }
-  /// Saves to path() atomically (saveScene) and marks the document clean. Throws FileError
+  /// Saves to path() atomically (saveScene, in the file's own format) and marks the document
+  /// clean. settings.cars_shown and settings.preview_level are always written: absent ones
+  /// are first set to the values in effect (no undo step). Throws FileError
   /// (the document stays dirty) or std::logic_error when there is no path.
   void save();
   /// Re-reads path(): the file's scene becomes the current one (one undo step) and the new

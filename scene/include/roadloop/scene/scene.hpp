@@ -40,13 +40,34 @@ struct Settings {
   bool operator==(const Settings&) const = default;
 };
 
+/// How a scene read from GeoJSON was wrapped, so that saving writes the same object back
+/// (SPEC section 2: saving never changes a file's format). Each object around the road keeps
+/// its members in file order; the members the writer fills in (`type`, `features`,
+/// `geometry`, `coordinates`, `bbox`) are null placeholders holding their place; a `bbox` is
+/// recomputed from the road on save. The `roadloop` member is not kept here (its cars,
+/// settings and corners are the scene's): it is written last in the object that carries it
+/// (the Feature, or a bare Polygon) when the scene has any of them, so that a saved file
+/// reads back to an equal scene.
+struct GeoJsonSource {
+  enum class Kind { Polygon, Feature, FeatureCollection };
+  Kind kind = Kind::Feature;
+  Extra collection = Extra::object();  ///< FeatureCollection members (kind FeatureCollection)
+  Extra feature = Extra::object();     ///< Feature members (kind Feature or FeatureCollection)
+  Extra polygon = Extra::object();     ///< the Polygon's members
+  Extra roadloop = Extra::object();    ///< unknown keys of the `roadloop` member
+
+  bool operator==(const GeoJsonSource&) const = default;
+};
+
 /// The whole scene file, version 1.
 struct Scene {
   geometry::Road road;
   std::vector<Car> cars;
   std::optional<Settings> settings;   ///< absent when the file has no "settings"
   Extra extra = Extra::object();      ///< unknown top-level keys
-  Extra roadExtra = Extra::object();  ///< unknown keys of "road"
+  Extra roadExtra = Extra::object();  ///< unknown keys of "road" (GeoJSON: `corners`)
+  /// Set when the scene was read from GeoJSON: it is saved as GeoJSON again, in this shape.
+  std::optional<GeoJsonSource> geojson;
 
   bool operator==(const Scene&) const = default;
 };
