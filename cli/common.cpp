@@ -131,8 +131,24 @@ void requireValidRoad(const std::string& file, const geometry::Validation& valid
                                   " problems); run `roadloop validate` for details");
 }
 
-int chooseLevel(const scene::Scene& scene, int optionLevel) {
-  const int level = optionLevel >= 0 ? optionLevel : scene::previewLevel(scene);
+CLI::Option* addLevelOption(CLI::App& sub, std::optional<int>& level) {
+  // Checked on the text, before conversion: "abc", "2147483648" and "-1" get the same answer,
+  // and before the scene is read.
+  const CLI::Validator levelRange(
+      [](std::string& text) -> std::string {
+        int value = -1;
+        const char* last = text.data() + text.size();
+        const auto [end, error] = std::from_chars(text.data(), last, value);
+        if (error == std::errc() && end == last && value >= 0 && value <= 6) return "";
+        return text + " is not a level: must be an integer 0..6";
+      },
+      "0..6");
+  return sub.add_option("--level", level, "preview level 0..6 (default: the scene's, else 3)")
+      ->check(levelRange);
+}
+
+int chooseLevel(const scene::Scene& scene, std::optional<int> optionLevel) {
+  const int level = optionLevel ? *optionLevel : scene::previewLevel(scene);
   if (level < 0 || level > 6)
     throw Failure(kBadInput, "--level " + std::to_string(level) + ": must be 0..6");
   return level;

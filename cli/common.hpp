@@ -12,6 +12,7 @@
 #include <chrono>
 #include <cstdio>
 #include <functional>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -75,8 +76,11 @@ nlohmann::ordered_json orientationJson(geometry::Orientation orientation);
 /// Throws Failure(kInvalidRoad) after printing every problem of an invalid road, one line each.
 void requireValidRoad(const std::string& file, const geometry::Validation& validation);
 
+/// Adds `--level K` to a sub-command: K must be an integer 0..6, else parsing fails (exit 2).
+CLI::Option* addLevelOption(CLI::App& sub, std::optional<int>& level);
+
 /// The preview level of --level, else the scene's; Failure(kBadInput) outside 0..6.
-int chooseLevel(const scene::Scene& scene, int optionLevel);
+int chooseLevel(const scene::Scene& scene, std::optional<int> optionLevel);
 
 /// The preview of a valid road at `level`: Failure(kInvalidRoad) for an invalid road,
 /// Failure(kBadInput) when it would exceed 10^7 points.

@@ -4,19 +4,20 @@
 #include "roadloop/geometry/compare.hpp"
 
 #include <iostream>
+#include <optional>
 
 namespace roadloop::cli {
 
 Command addCompare(CLI::App& app) {
   struct Args {
     std::string scene;
-    int level = -1;
+    std::optional<int> level;
     bool json = false;
   };
   auto args = std::make_shared<Args>();
   CLI::App* sub = app.add_subcommand("compare", "Compare the control loop with its smooth preview");
   sub->add_option("SCENE", args->scene, "scene file (.json, .geojson, or - for stdin)")->required();
-  sub->add_option("--level", args->level, "subdivision level 0..6 (default: the scene's, else 3)");
+  addLevelOption(*sub, args->level);
   sub->add_flag("--json", args->json, "print one JSON object");
   return [args]() {
     const scene::Scene s = load(args->scene);

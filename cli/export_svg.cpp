@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 namespace roadloop::cli {
 
@@ -69,14 +70,14 @@ std::string escape(const std::string& text) {
 Command addExport(CLI::App& app) {
   struct Args {
     std::string scene, svg;
-    int level = -1;
+    std::optional<int> level;
   };
   auto args = std::make_shared<Args>();
   CLI::App* sub =
       app.add_subcommand("export", "Draw the road, its preview and its problems as SVG");
   sub->add_option("SCENE", args->scene, "scene file (.json, .geojson, or - for stdin)")->required();
   sub->add_option("--svg", args->svg, "SVG file to write (- for stdout)")->required();
-  sub->add_option("--level", args->level, "preview level 0..6 (default: the scene's, else 3)");
+  addLevelOption(*sub, args->level);
   return [args]() {
     const scene::Scene s = load(args->scene);
     const int level = chooseLevel(s, args->level);

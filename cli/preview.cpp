@@ -4,6 +4,7 @@
 #include "roadloop/geometry/preview.hpp"
 
 #include <iostream>
+#include <optional>
 
 namespace roadloop::cli {
 
@@ -27,13 +28,13 @@ geometry::Preview previewOf(const std::string& file, const scene::Scene& s, int 
 Command addPreview(CLI::App& app) {
   struct Args {
     std::string scene, out;
-    int level = -1;
+    std::optional<int> level;
     bool json = false;
   };
   auto args = std::make_shared<Args>();
   CLI::App* sub = app.add_subcommand("preview", "Smooth the road: OpenSubdiv limit boundaries");
   sub->add_option("SCENE", args->scene, "scene file (.json, .geojson, or - for stdin)")->required();
-  sub->add_option("--level", args->level, "subdivision level 0..6 (default: the scene's, else 3)");
+  addLevelOption(*sub, args->level);
   sub->add_flag("--json", args->json, "print one JSON object");
   sub->add_option("--out", args->out, "write the preview rings as Wavefront OBJ polylines");
   return [args]() {

@@ -55,7 +55,7 @@ Command addRender(CLI::App& app) {
     std::string scene, out, outDir, size = "800x600";
     std::optional<long> frames;
     double fps = 30.0, time = 0.0;
-    int level = -1;
+    std::optional<int> level;
   };
   auto args = std::make_shared<Args>();
   CLI::App* sub = app.add_subcommand(
@@ -71,7 +71,7 @@ Command addRender(CLI::App& app) {
   sub->add_option("--time", args->time, "animation time T in seconds (default 0)");
   sub->add_option("--size", args->size,
                   "image size WxH in pixels, each 1..16384 (default 800x600)");
-  sub->add_option("--level", args->level, "preview level 0..6 (default: the scene's, else 3)");
+  addLevelOption(*sub, args->level);
   out->excludes(outDir);
   outDir->needs(frames);
   frames->needs(outDir);

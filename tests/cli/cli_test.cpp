@@ -13,6 +13,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -185,6 +186,48 @@ TEST(CliCompare, JsonHasTheContractKeys) {
     EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_GT(j["hausdorff"].get<double>(), 0.0);
   EXPECT_LT(j["area_preview"].get<double>(), j["area_control"].get<double>());
+}
+
+// SPEC section 5: --level K outside 0..6, negative included, is bad usage (exit 2). A negative
+// level once meant "not given" and silently used the scene's level.
+TEST(CliLevel, OutOfRangeIsBadUsageForEveryCommand) {
+  const std::string svg = tempDir() + "/level.svg";
+  for (const std::string& command : std::vector<std::string>{
+           "preview scenes/oval.json", "preview scenes/oval.json --json",
+           "compare scenes/oval.json --json", "export scenes/oval.json --svg " + svg}) {
+    for (const char* level : {"-1", "-100", "7", "2147483648", "abc", "1.5", ""}) {
+      for (const std::string& option :
+           {std::string("--level ") + level, std::string("--level=") + level}) {
+        const std::string args = command + " " + option;
+        const Outcome r = roadloop(args);
+        EXPECT_EQ(r.code, 2) << args << "\n" << r.out << r.err;
+        EXPECT_TRUE(roadloop::test::oneErrorLine(r)) << args;
+        EXPECT_NE(r.err.find("--level"), std::string::npos) << args << ": " << r.err;
+        EXPECT_TRUE(r.out.empty()) << args << ": " << r.out.substr(0, 200);
+        EXPECT_FALSE(std::ifstream(svg).good()) << args << ": the SVG was written";
+      }
+    }
+  }
+  // The option comes after the scene or before it, and -3 is a value, not an option.
+  const Outcome before = roadloop("preview --level -3 scenes/oval.json --json");
+  EXPECT_EQ(before.code, 2) << before.err;
+  EXPECT_TRUE(roadloop::test::oneErrorLine(before));
+  EXPECT_NE(before.err.find("-3"), std::string::npos) << before.err;
+}
+
+TEST(CliLevel, EveryLevelFromZeroToSixIsTaken) {
+  for (int level = 0; level <= 6; ++level) {
+    const std::string k = std::to_string(level);
+    const Outcome p = roadloop("preview scenes/oval.json --json --level=" + k);
+    ASSERT_EQ(p.code, 0) << k << ": " << p.err;
+    EXPECT_EQ(json(p)["level"], level);
+    const Outcome c = roadloop("compare scenes/oval.json --json --level " + k);
+    ASSERT_EQ(c.code, 0) << k << ": " << c.err;
+    EXPECT_EQ(json(c)["level"], level);
+    const Outcome e = roadloop("export scenes/oval.json --svg - --level " + k);
+    ASSERT_EQ(e.code, 0) << k << ": " << e.err;
+    EXPECT_NE(e.out.find("preview level " + k + "</text>"), std::string::npos) << k;
+  }
 }
 
 TEST(CliConvert, GeoJsonBecomesAScene) {

@@ -125,6 +125,9 @@ TEST(CliRender, BadOptionsAreUsageErrors) {
                                 "render scenes/oval.json --out-dir " + dir + " --frames 2 --fps 0",
                                 "render scenes/oval.json --out " + dir + "/a.png --time nan",
                                 "render scenes/oval.json --out " + dir + "/a.png --level 7",
+                                "render scenes/oval.json --out " + dir + "/a.png --level -1",
+                                "render scenes/oval.json --out " + dir + "/a.png --level=-3",
+                                "render scenes/oval.json --out " + dir + "/a.png --level abc",
                                 "render scenes/oval.json --out " + dir + "/a.png --frames 2",
                                 "render missing.json --out " + dir + "/a.png"}) {
     const Outcome r = roadloop(args);
