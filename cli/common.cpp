@@ -28,7 +28,10 @@ bool progressOn() {
 }
 
 void progress(std::string_view text) {
-  if (!progressFlag) return;
+  if (progressFlag) printProgress(text);
+}
+
+void printProgress(std::string_view text) {
   std::string line = "roadloop: progress: ";
   line += text;
   line += '\n';

@@ -46,6 +46,8 @@ scene::Scene load(const std::string& path);
 bool progressOn();
 /// Prints `roadloop: progress: TEXT` on stderr when progress is on.
 void progress(std::string_view text);
+/// Prints `roadloop: progress: TEXT` on stderr whether progress is on or not (render's frames).
+void printProgress(std::string_view text);
 /// Runs f() and, when progress is on, prints `roadloop: progress: WHAT in S s` after it.
 template <class F>
 decltype(auto) timed(std::string_view what, F&& f) {

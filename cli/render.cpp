@@ -135,7 +135,7 @@ Command addRender(CLI::App& app) {
         writeOutput(args->out, png);
       } else {
         writeOutput((std::filesystem::path(args->outDir) / frameName(i)).string(), png);
-        printError("frame " + std::to_string(i + 1) + "/" + std::to_string(count));
+        printProgress("frame " + std::to_string(i + 1) + "/" + std::to_string(count));
       }
     }
     return derived.validation.valid ? kDone : kInvalidRoad;

@@ -30,6 +30,18 @@ Outcome roadloop(const std::string& args) {
   return roadloop::test::roadloopShell(args);
 }
 
+/// Every stderr line is a progress line (SPEC section 5: stderr carries errors and progress,
+/// and a run that succeeds has no error).
+::testing::AssertionResult onlyProgress(const Outcome& r) {
+  std::istringstream lines(r.err);
+  for (std::string line; std::getline(lines, line);)
+    if (line.rfind("roadloop: progress: ", 0) != 0)
+      return ::testing::AssertionFailure() << "not a progress line: " << line;
+  if (!r.err.empty() && r.err.back() != '\n')
+    return ::testing::AssertionFailure() << "stderr does not end a line: " << r.err;
+  return ::testing::AssertionSuccess();
+}
+
 struct PngSize {
   bool ok = false;
   std::uint32_t width = 0, height = 0;
@@ -69,6 +81,7 @@ TEST(CliRender, WritesPngOfTheRequestedSize) {
 TEST(CliRender, DefaultSizeAndStdout) {
   const Outcome r = roadloop("render scenes/ring_road.json --out -");
   ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << r.err;
   const PngSize s = pngSize(r.out);
   ASSERT_TRUE(s.ok);
   EXPECT_EQ(s.width, 800u);
@@ -88,12 +101,11 @@ TEST(CliRender, FrameSequence) {
     EXPECT_EQ(s.height, 48u);
   }
   EXPECT_FALSE(std::filesystem::exists(dir + "/frame_00003.png"));
-  // Progress only, one line per frame.
-  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 3) << r.err;
-  std::istringstream lines(r.err);
-  for (std::string line; std::getline(lines, line);)
-    EXPECT_EQ(line.rfind("roadloop: frame ", 0), 0u) << line;
-  EXPECT_NE(r.err.find("roadloop: frame 3/3"), std::string::npos) << r.err;
+  // Progress only, one line per frame, in the same form as the other commands' progress.
+  EXPECT_TRUE(onlyProgress(r));
+  EXPECT_EQ(r.err,
+            "roadloop: progress: frame 1/3\nroadloop: progress: frame 2/3\n"
+            "roadloop: progress: frame 3/3\n");
   // Frames differ: the cars move.
   EXPECT_NE(slurp(dir + "/frame_00000.png"), slurp(dir + "/frame_00002.png"));
 }
@@ -103,6 +115,15 @@ TEST(CliRender, InvalidRoadIsDrawnWithExitOne) {
   const Outcome r = roadloop("render scenes/figure_eight.json --out " + file + " --size 100x80");
   EXPECT_EQ(r.code, 1);
   EXPECT_TRUE(pngSize(slurp(file)).ok);
+  EXPECT_TRUE(r.err.empty()) << r.err;
+  // As frames: still progress lines only.
+  const std::string dir = tempDir() + "/eight_frames";
+  std::filesystem::create_directories(dir);
+  const Outcome f =
+      roadloop("render scenes/figure_eight.json --out-dir " + dir + " --frames 2 --size 32x24");
+  EXPECT_EQ(f.code, 1);
+  EXPECT_TRUE(onlyProgress(f));
+  EXPECT_EQ(std::count(f.err.begin(), f.err.end(), '\n'), 2) << f.err;
 }
 
 TEST(CliRender, BadSizeIsUsageError) {
