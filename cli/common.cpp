@@ -74,6 +74,12 @@ void writeOutput(const std::string& path, std::string_view bytes) {
   }
 }
 
+void refuseObjInJson(const std::string& out, bool json) {
+  if (json && out == "-")
+    throw Failure(kBadInput,
+                  "--out - with --json would mix OBJ into the JSON on stdout; give a file name");
+}
+
 std::string formatNumber(double value) {
   if (value == 0.0) return "0";  // also -0: one spelling
   char buffer[64];

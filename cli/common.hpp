@@ -66,6 +66,9 @@ decltype(auto) timed(std::string_view what, F&& f) {
 /// Writes bytes to a file atomically ("-": standard output); failure is Failure(kCannotWrite).
 void writeOutput(const std::string& path, std::string_view bytes);
 
+/// Failure(kBadInput) for `--out -` with `--json`: the OBJ and the JSON would share stdout.
+void refuseObjInJson(const std::string& out, bool json);
+
 /// Shortest decimal form that reads back to the same double, independent of locale.
 std::string formatNumber(double value);
 

@@ -38,6 +38,7 @@ Command addPreview(CLI::App& app) {
   sub->add_flag("--json", args->json, "print one JSON object");
   sub->add_option("--out", args->out, "write the preview rings as Wavefront OBJ polylines");
   return [args]() {
+    refuseObjInJson(args->out, args->json);
     const scene::Scene s = load(args->scene);
     const int level = chooseLevel(s, args->level);
     const geometry::Preview p = previewOf(args->scene, s, level);

@@ -19,6 +19,7 @@ Command addTriangulate(CLI::App& app) {
   sub->add_flag("--json", args->json, "print one JSON object");
   sub->add_option("--out", args->out, "write the triangles as Wavefront OBJ");
   return [args]() {
+    refuseObjInJson(args->out, args->json);
     const scene::Scene s = load(args->scene);
     requireValidRoad(args->scene, timed("validate", [&] { return geometry::validate(s.road); }));
     const geometry::Triangulation t =

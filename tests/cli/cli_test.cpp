@@ -230,6 +230,39 @@ TEST(CliLevel, EveryLevelFromZeroToSixIsTaken) {
   }
 }
 
+// `--out -` writes the OBJ to stdout; with --json that would put OBJ lines into the JSON.
+TEST(CliObjOnStdout, RefusedWithJson) {
+  for (const char* args :
+       {"triangulate scenes/oval.json --json --out -",
+        "triangulate scenes/oval.json --out - --json", "preview scenes/oval.json --json --out -",
+        "preview scenes/oval.json --level 2 --out - --json"}) {
+    const Outcome r = roadloop(args);
+    EXPECT_EQ(r.code, 2) << args;
+    EXPECT_TRUE(roadloop::test::oneErrorLine(r)) << args;
+    EXPECT_EQ(r.err,
+              "roadloop: --out - with --json would mix OBJ into the JSON on stdout; give a file "
+              "name\n")
+        << args;
+    EXPECT_TRUE(r.out.empty()) << args << ": " << r.out.substr(0, 200);
+  }
+}
+
+TEST(CliObjOnStdout, AloneOrBesideAFileItStillWorks) {
+  const Outcome t = roadloop("triangulate scenes/oval.json --out -");
+  ASSERT_EQ(t.code, 0) << t.err;
+  EXPECT_EQ(t.out.rfind("# roadloop triangulate scenes/oval.json\n", 0), 0u) << t.out;
+  EXPECT_EQ(std::count(t.out.begin(), t.out.end(), 'f'), 46);
+  const Outcome p = roadloop("preview scenes/oval.json --level 1 --out -");
+  ASSERT_EQ(p.code, 0) << p.err;
+  EXPECT_EQ(p.out.rfind("# roadloop preview scenes/oval.json level 1\n", 0), 0u) << p.out;
+  // --json with a file: the JSON alone on stdout, the OBJ in the file.
+  const std::string obj = tempDir() + "/preview.obj";
+  const Outcome j = roadloop("preview scenes/oval.json --level 1 --json --out " + obj);
+  ASSERT_EQ(j.code, 0) << j.err;
+  EXPECT_EQ(json(j)["level"], 1);
+  EXPECT_EQ(slurp(obj).rfind("# roadloop preview scenes/oval.json level 1\n", 0), 0u);
+}
+
 TEST(CliConvert, GeoJsonBecomesAScene) {
   const std::string out = tempDir() + "/plaza.json";
   const Outcome c = roadloop("convert scenes/plaza.geojson --out " + out);
