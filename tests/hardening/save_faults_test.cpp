@@ -67,7 +67,7 @@ std::string listDir(const std::string& dir) {
 /// Runs `script` with `sh -c` inside a new mount namespace, $1 = dir, $2 = roadloop; the
 /// script writes its findings into dir (outside any mount it makes) and touches dir/done at
 /// the end. Returns an empty string when it ran, else why not (the namespace or the mount is
-/// not permitted: the script exits 200 when its mount fails), for GTEST_SKIP.
+/// not permitted: the script exits 200 when its mount fails), for ROADLOOP_SKIP_OR_FAIL_IN_CI.
 std::string inMountNamespace(const std::string& dir, const std::string& script) {
   const Outcome r = run({"/usr/bin/unshare", "-m", "--propagation", "private", "/bin/sh", "-c",
                          script, "sh", dir, ROADLOOP_EXE},
@@ -102,7 +102,7 @@ TEST(SaveFaults, FullDiskExitsThreeAndKeepsTheOldFile) {
     cp "$1/mnt/scene.json" "$1/after.json"
     touch "$1/done"
   )");
-  if (!why.empty()) GTEST_SKIP() << why;
+  if (!why.empty()) ROADLOOP_SKIP_OR_FAIL_IN_CI(why);
   for (const char* stem : {"direct", "link", "new"}) {
     const Outcome r = recorded(dir, stem);
     EXPECT_EQ(r.code, 3) << stem << ": " << r.err;
@@ -132,7 +132,7 @@ TEST(SaveFaults, ReadOnlyFileSystemExitsThreeAndKeepsTheOldFile) {
     cp "$1/mnt/scene.json" "$1/after.json"
     touch "$1/done"
   )");
-  if (!why.empty()) GTEST_SKIP() << why;
+  if (!why.empty()) ROADLOOP_SKIP_OR_FAIL_IN_CI(why);
   for (const char* stem : {"direct", "new"}) {
     const Outcome r = recorded(dir, stem);
     EXPECT_EQ(r.code, 3) << stem << ": " << r.err;

@@ -2,6 +2,7 @@
 // reports (path and LINE:COL), including the hostile inputs (deep nesting, bad UTF-8).
 
 #include "roadloop/scene/io.hpp"
+#include "support/process.hpp"
 
 #include <gtest/gtest.h>
 
@@ -691,18 +692,33 @@ TEST(LoadFile, DirectoryIsAReadError) {
   }
 }
 
+// Root reads files without read permission, so as root the load runs in a child as nobody, who
+// owns the folder and the file as a user owns theirs (CI runs as root).
 TEST(LoadFile, UnreadableFileIsAReadError) {
-  if (::geteuid() == 0) GTEST_SKIP() << "root reads files without read permission";
   TempDir tmp;
   const std::string path = tmp.path("secret.json");
   writeFile(path, readFile(dataPath("minimal.json")));
   std::filesystem::permissions(path, std::filesystem::perms::none);
-  try {
-    loadScene(path);
-    FAIL() << "no error";
-  } catch (const FileError& e) {
-    EXPECT_EQ(std::string(e.what()), path + ": cannot read: Permission denied");
-  }
+  const test::Unprivileged r = test::runUnprivileged({tmp.dir(), path}, [&]() -> std::string {
+    std::string outcome;
+    try {
+      loadScene(path);
+      outcome = "no error";
+    } catch (const FileError& e) {
+      outcome =
+          std::string(e.kind() == FileError::Kind::Read ? "" : "(not a read error) ") + e.what();
+    }
+    // The same file loads once its owner may read it: the permission was the cause.
+    std::filesystem::permissions(path, std::filesystem::perms::owner_read);
+    try {
+      loadScene(path);
+      return outcome + "; loads when readable";
+    } catch (const FileError& e) {
+      return outcome + "; still fails when readable: " + e.what();
+    }
+  });
+  if (!r.ran) ROADLOOP_SKIP_OR_FAIL_IN_CI("cannot drop root's privileges: " + r.why);
+  EXPECT_EQ(r.result, path + ": cannot read: Permission denied; loads when readable");
 }
 
 /// Runs loadScene("-") with standard input reading `text`.

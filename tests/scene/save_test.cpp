@@ -2,6 +2,7 @@
 // every failure leaving the old file intact with no temporary file behind.
 
 #include "roadloop/scene/io.hpp"
+#include "support/process.hpp"
 
 #include <gtest/gtest.h>
 
@@ -218,14 +219,26 @@ TEST_F(SaveTest, OverADeviceIsRefused) {
   EXPECT_NE(e.message().find("not a regular file"), std::string::npos) << e.what();
 }
 
+// Root writes into read-only folders, so as root the save runs in a child as nobody, who owns
+// the folder and the file as a user owns theirs (CI runs as root).
 TEST_F(SaveTest, ReadOnlyFolderFailsAndKeepsTheOldFile) {
-  if (::geteuid() == 0) GTEST_SKIP() << "root writes into read-only folders";
   const std::string file = path("scene.json");
   writeFile(file, "old");
   ASSERT_EQ(::chmod(dir_.c_str(), 0555), 0);
-  const FileError e = saveError(file);
-  EXPECT_EQ(std::string(e.what()), file + ": cannot write: Permission denied");
+  const test::Unprivileged r = test::runUnprivileged({dir_, file}, [&]() -> std::string {
+    // The file must be reachable: the save has to fail at writing, not at finding it.
+    if (readFile(file) != "old") return "cannot read " + file + " before saving";
+    try {
+      saveFileAtomically(file, "new");
+    } catch (const FileError& e) {
+      return std::string(e.kind() == FileError::Kind::Write ? "" : "(not a write error) ") +
+             e.what();
+    }
+    return "no FileError";
+  });
   ASSERT_EQ(::chmod(dir_.c_str(), 0755), 0);
+  if (!r.ran) ROADLOOP_SKIP_OR_FAIL_IN_CI("cannot drop root's privileges: " + r.why);
+  EXPECT_EQ(r.result, file + ": cannot write: Permission denied");
   EXPECT_EQ(readFile(file), "old");
   EXPECT_EQ(entries(), Names{"scene.json"});
 }

@@ -2,12 +2,14 @@
 // Runs roadloop (or a shell script) as a child process, for every test that runs the command:
 // arguments without a shell (or shell text through /bin/sh for the simple cases), stdout and
 // stderr to files, a wall-clock limit (the child is SIGKILLed when it runs over), and the
-// child's own resource usage (peak RSS) from wait4. Needs ROADLOOP_EXE (and ROADLOOP_SOURCE_DIR
-// for roadloopShell).
+// child's own resource usage (peak RSS) from wait4; and a function run in a forked child without
+// root's privileges, for the tests of permission errors. The roadloop runners need ROADLOOP_EXE
+// (and ROADLOOP_SOURCE_DIR for roadloopShell).
 
 #include <gtest/gtest.h>
 
 #include <fcntl.h>
+#include <grp.h>
 #include <signal.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
@@ -15,8 +17,10 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -98,6 +102,7 @@ inline Outcome run(const std::vector<std::string>& argv, const std::string& dir,
   return r;
 }
 
+#ifdef ROADLOOP_EXE
 /// Runs the roadloop executable under test.
 inline Outcome roadloop(const std::vector<std::string>& args, const std::string& dir,
                         const std::string& input = "",
@@ -116,6 +121,8 @@ inline Outcome roadloopShell(const std::string& args, const std::string& input =
              ROADLOOP_SOURCE_DIR, input, limit, capture);
 }
 
+#endif  // ROADLOOP_EXE
+
 /// stderr is exactly one line starting "roadloop: ".
 inline ::testing::AssertionResult oneErrorLine(const Outcome& r) {
   if (r.err.rfind("roadloop: ", 0) != 0)
@@ -129,4 +136,115 @@ inline void expectOneErrorLine(const Outcome& r) {
   EXPECT_TRUE(oneErrorLine(r));
 }
 
+/// The user and group an unprivileged child runs as when this process is root (nobody, nogroup).
+constexpr uid_t kNobody = 65534;
+constexpr gid_t kNogroup = 65534;
+
+/// What a function run by runUnprivileged returned.
+struct Unprivileged {
+  bool ran = false;    ///< the function ran (without root's privileges)
+  std::string why;     ///< when it did not: why (fork, or dropping privileges, failed)
+  std::string result;  ///< what it returned, or "exception: WHAT", or how the child died
+};
+
+/// Runs f() (returning std::string) in a forked child and hands back its result through a pipe.
+/// When this process is root, the child first gives the paths in `own` to kNobody and kNogroup
+/// (chown), so that they are nobody's own as a user's files are theirs, then drops to them with
+/// no supplementary groups and checks that root cannot be regained: file permissions apply to
+/// it as to any user. The child never returns into the test: it ends with _exit.
+template <class F>
+Unprivileged runUnprivileged(const std::vector<std::string>& own, F&& f) {
+  Unprivileged r;
+  int fds[2];
+  if (::pipe(fds) != 0) {
+    r.why = std::string("pipe: ") + std::strerror(errno);
+    return r;
+  }
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    r.why = std::string("fork: ") + std::strerror(errno);
+    ::close(fds[0]);
+    ::close(fds[1]);
+    return r;
+  }
+  if (pid == 0) {
+    ::close(fds[0]);
+    // '!' and why: privileges could not be dropped; '=' and the result: f ran.
+    const auto send = [&](char tag, const std::string& text) {
+      const std::string message = tag + text;
+      std::size_t done = 0;
+      while (done < message.size()) {
+        const ssize_t n = ::write(fds[1], message.data() + done, message.size() - done);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) ::_exit(2);
+        done += static_cast<std::size_t>(n);
+      }
+      ::_exit(0);
+    };
+    const auto failed = [&](const char* what) {
+      send('!', what + (": " + std::string(std::strerror(errno))));
+    };
+    if (::geteuid() == 0) {
+      for (const std::string& path : own)
+        if (::chown(path.c_str(), kNobody, kNogroup) != 0) failed(("chown " + path).c_str());
+      if (::setgroups(0, nullptr) != 0) failed("setgroups(0)");
+      if (::setgid(kNogroup) != 0) failed("setgid(65534)");
+      if (::setuid(kNobody) != 0) failed("setuid(65534)");
+      if (::setuid(0) == 0 || ::geteuid() == 0 || ::getegid() == 0)
+        send('!', "still root after setuid(65534)");
+    }
+    try {
+      send('=', f());
+    } catch (const std::exception& e) {
+      send('=', std::string("exception: ") + e.what());
+    } catch (...) {
+      send('=', "exception of an unknown type");
+    }
+    ::_exit(3);
+  }
+  ::close(fds[1]);
+  std::string message;
+  char buffer[4096];
+  for (;;) {
+    const ssize_t n = ::read(fds[0], buffer, sizeof buffer);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;
+    message.append(buffer, static_cast<std::size_t>(n));
+  }
+  ::close(fds[0]);
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (!message.empty() && message[0] == '!') {
+    r.why = message.substr(1);
+    return r;
+  }
+  r.ran = true;
+  if (!message.empty() && WIFEXITED(status) && WEXITSTATUS(status) == 0) {
+    r.result = message.substr(1);
+  } else {
+    r.result = "the child ended without a result (" +
+               (WIFSIGNALED(status) ? "signal " + std::to_string(WTERMSIG(status))
+                                    : "exit " + std::to_string(WEXITSTATUS(status))) +
+               ")";
+  }
+  return r;
+}
+
+/// Whether this is a CI run (CI set, and not to "", "0" or "false"): there a test that cannot
+/// run must fail, so that no skip hides a failure.
+inline bool inCi() {
+  const char* ci = std::getenv("CI");
+  return ci && *ci && std::strcmp(ci, "0") != 0 && std::strcmp(ci, "false") != 0;
+}
+
 }  // namespace roadloop::test
+
+/// In a test body: skips with `why`, or fails in CI (roadloop::test::inCi()).
+#define ROADLOOP_SKIP_OR_FAIL_IN_CI(why)                    \
+  do {                                                      \
+    if (::roadloop::test::inCi())                           \
+      FAIL() << (why) << " (a failure, not a skip, in CI)"; \
+    else                                                    \
+      GTEST_SKIP() << (why);                                \
+  } while (false)
