@@ -186,7 +186,7 @@ TEST(Compare, RejectsMismatchedRings) {
 // loop smooths far inwards (corners to 2/3) while the dense hole barely moves: they cross.
 TEST(Compare, PreviewSimpleIsFalseWhenSmoothedRingsCross) {
   const Road bowTie{{Ring{{0.0, 0.0}, {2.0, 2.0}, {2.0, 0.0}, {0.0, 2.0}}}};
-  if (validate(bowTie).valid) GTEST_SKIP() << "validate() does not detect a bow-tie yet";
+  EXPECT_FALSE(validate(bowTie).valid) << "validate() must reject a bow-tie";
 
   Ring hole;
   const double h = 9.0;
