@@ -16,7 +16,7 @@ run_preset() {
   ctest --preset "$preset" -j "$jobs"
 }
 
-run_preset dev
+ROADLOOP_HEAVY_TESTS=1 run_preset dev  # the 10^7-vertex memory test; not under ASan
 if [ "${1:-}" != "--quick" ]; then
   export ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:strict_string_checks=1
   export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
