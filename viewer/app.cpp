@@ -51,6 +51,8 @@ void App::open(const std::string& path) {
   } else {
     doc = scene::Document();
   }
+  autosaver = {};
+  autosaveOffer = scene::autosaveToOffer(doc.path());
   selectedCar = -1;
   selectedKeyframe = -1;
   time = 0.0;
@@ -328,10 +330,43 @@ void App::clampSelection() {
   if (!valid(hoverEdge)) hoverEdge.reset();
 }
 
+void App::tickAutosave(double now) {
+  if (autosaveOffer) return;
+  const std::string before = autosaver.lastError();
+  autosaver.tick(doc, now);
+  const std::string& error = autosaver.lastError();
+  if (!error.empty() && error != before) {
+    say("cannot autosave: " + error);
+    std::fprintf(stderr, "roadloop-view: autosave: %s\n", error.c_str());
+  }
+}
+
+void App::answerAutosave(AutosaveAnswer answer) {
+  if (!autosaveOffer) return;
+  const std::string file = *autosaveOffer;
+  autosaveOffer.reset();
+  if (answer == AutosaveAnswer::Restore) {
+    try {
+      doc.replaceScene(scene::loadAutosave(file));
+      say("restored the unsaved changes (s saves them, Ctrl+Z undoes)");
+    } catch (const std::exception& e) {
+      // Kept: it is offered again next time.
+      say(std::string("cannot restore: ") + e.what());
+      std::fprintf(stderr, "roadloop-view: %s\n", e.what());
+    }
+    clampSelection();
+    return;
+  }
+  std::error_code error;
+  std::filesystem::remove(file, error);
+  say(error ? "cannot remove " + file + ": " + error.message() : "autosave discarded");
+}
+
 void App::save() {
   try {
-    if (doc.path().empty()) doc.setPath("roadloop-untitled.json");
+    if (doc.path().empty()) doc.setPath(scene::kUntitledScene);
     doc.save();
+    autosaver.remove(doc);
     say("saved " + doc.path());
   } catch (const std::exception& e) {
     say(std::string("cannot save: ") + e.what());
@@ -352,6 +387,18 @@ void App::say(std::string text) {
 }
 
 void App::onKey(int key, int mods, bool repeat, bool uiWantsKeyboard) {
+  if (autosaveOffer) {
+    if (repeat) return;
+    if (key == GLFW_KEY_F12) screenshotRequested = true;
+    if (key == GLFW_KEY_R || key == GLFW_KEY_ENTER || key == GLFW_KEY_KP_ENTER) {
+      answerAutosave(AutosaveAnswer::Restore);
+    } else if (key == GLFW_KEY_D) {
+      answerAutosave(AutosaveAnswer::Discard);
+    } else if (key == GLFW_KEY_Q && (mods & (GLFW_MOD_CONTROL | GLFW_MOD_SUPER)) != 0) {
+      requestQuit();  // the autosave stays, to be offered next time
+    }
+    return;
+  }
   if (askingToQuit) {
     if (repeat) return;
     if (key == GLFW_KEY_S || key == GLFW_KEY_ENTER || key == GLFW_KEY_KP_ENTER) {
@@ -530,7 +577,7 @@ void App::onMouseButton(int button, bool pressed, int /*mods*/, bool uiWantsMous
     clampSelection();
     return;
   }
-  if (askingToQuit || uiWantsMouse || drag.kind != Drag::Kind::None) return;
+  if (askingToQuit || autosaveOffer || uiWantsMouse || drag.kind != Drag::Kind::None) return;
   const glm::dvec2 world = view.toWorld(cursor);
   if (button == GLFW_MOUSE_BUTTON_RIGHT || button == GLFW_MOUSE_BUTTON_MIDDLE) {
     drag.kind = Drag::Kind::Pan;
@@ -659,6 +706,8 @@ void App::requestQuit() {
   if (doc.dirty()) {
     askingToQuit = true;
   } else {
+    // Nothing unsaved: no autosave is needed (but an unanswered offer stays for next time).
+    if (!autosaveOffer) autosaver.remove(doc);
     quit = true;
   }
 }
@@ -671,6 +720,7 @@ void App::answerQuit(QuitAnswer answer) {
       quit = !doc.dirty();
       break;
     case QuitAnswer::Discard:
+      autosaver.remove(doc);  // the user let the changes go: nothing to offer next time
       quit = true;
       break;
     case QuitAnswer::Cancel:

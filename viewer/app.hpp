@@ -9,6 +9,7 @@
 #include "roadloop/geometry/live.hpp"
 #include "roadloop/geometry/locate.hpp"
 #include "roadloop/render/draw_list.hpp"
+#include "roadloop/scene/autosave.hpp"
 #include "roadloop/scene/checks.hpp"
 #include "roadloop/scene/document.hpp"
 
@@ -85,7 +86,8 @@ struct App {
   std::string status;      ///< one line for the status bar (last action or error)
   double statusUntil = 0.0;
 
-  /// Loads `path` (empty: the built-in default scene, unsaved). Throws scene::FileError.
+  /// Loads `path` (empty: the built-in default scene, unsaved) and looks for an autosave to
+  /// offer. Throws scene::FileError.
   void open(const std::string& path);
   /// Frames the road and the keyframes of every car in the current viewport.
   void fitView();
@@ -107,7 +109,8 @@ struct App {
   glm::dvec2 cursorWorldOn(glm::dvec2 a, glm::dvec2 b) const;
   /// Selection kept within the document after undo, reload, fewer cars…
   void clampSelection();
-  /// Writes the document to its file; the result goes to the status line (and stderr).
+  /// Writes the document to its file and removes the autosave; the result goes to the status
+  /// line (and stderr).
   void save();
   /// The window title: "roadloop — FILE" and " *" when unsaved.
   std::string title() const;
@@ -130,6 +133,19 @@ struct App {
   /// The answer of the "Save changes?" question: save (then quit if it worked), discard, cancel.
   enum class QuitAnswer { Save, Discard, Cancel };
   void answerQuit(QuitAnswer answer);
+
+  // Autosave (SPEC section 10): `.NAME.autosave` beside the scene, kept current by
+  // tickAutosave; an autosave newer than the file found on opening is offered, never applied
+  // or deleted without an answer (the "Restore unsaved changes?" modal; edits wait for it).
+  scene::Autosaver autosaver;
+  std::optional<std::string> autosaveOffer;  ///< the autosave to offer, until answered
+  /// Writes or removes the autosave as the document needs; `now` in seconds (the frame
+  /// loop's clock). Does nothing while an offer is open. A failure goes to the status line.
+  void tickAutosave(double now);
+  /// The answer to the offer: restore it (one undo step; the document is then unsaved) or
+  /// discard it (the autosave file is removed).
+  enum class AutosaveAnswer { Restore, Discard };
+  void answerAutosave(AutosaveAnswer answer);
 
   int framesToDraw = 0;
 

@@ -26,7 +26,7 @@
 
 namespace {
 
-// SIGTERM / SIGINT / SIGHUP: leave the loop, keeping unsaved changes in a recovery copy.
+// SIGTERM / SIGINT / SIGHUP: leave the loop, keeping unsaved changes in the autosave.
 volatile std::sig_atomic_t gStopSignal = 0;
 extern "C" void onStopSignal(int signal) {
   gStopSignal = signal;
@@ -135,19 +135,17 @@ void writeScreenshot(App& app, int width, int height) {
   }
 }
 
-// Stopped by a signal with unsaved changes: FILE.recovery.json beside the file (or in the
-// current folder), never the file itself.
-void writeRecoveryCopy(const App& app) {
+// Stopped by a signal with unsaved changes: they go to the autosave now (SPEC section 10), to
+// be offered on the next open, never to the scene file itself.
+void keepUnsavedWork(App& app) {
   if (!app.doc.dirty()) return;
-  const std::string base = app.doc.path().empty() ? "roadloop-untitled.json" : app.doc.path();
-  const std::string recovery = base + ".recovery.json";
-  try {
-    roadloop::scene::saveScene(app.doc.scene(), recovery);
-    std::fprintf(stderr, "roadloop-view: stopped with unsaved changes; they are in %s\n",
-                 recovery.c_str());
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "roadloop-view: %s\n", e.what());
+  app.autosaver.writeNow(app.doc);
+  if (!app.autosaver.lastError().empty()) {
+    std::fprintf(stderr, "roadloop-view: %s\n", app.autosaver.lastError().c_str());
+    return;
   }
+  std::fprintf(stderr, "roadloop-view: stopped with unsaved changes; they are in %s\n",
+               roadloop::scene::autosavePath(app.doc.path()).c_str());
 }
 
 int run(const std::string& path) {
@@ -227,9 +225,10 @@ int run(const std::string& path) {
         glfwPollEvents();
       }
       if (gStopSignal != 0) {
-        writeRecoveryCopy(app);
+        keepUnsavedWork(app);
         break;
       }
+      app.tickAutosave(glfwGetTime());
       const bool statusShown = glfwGetTime() < app.statusUntil;
       if (!moving && app.framesToDraw == 0 && statusShown == statusWasShown && !app.quit) {
         last = glfwGetTime();

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdio>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,7 @@ namespace roadloop::viewer {
 namespace {
 
 constexpr const char* kQuitPopup = "Save changes?";
+constexpr const char* kAutosavePopup = "Restore unsaved changes?";
 
 // Begin/end the document gesture around the last ImGui item, so dragging a field is one undo.
 void beginIfActivated(App& app) {
@@ -310,6 +312,27 @@ void statusBar(App& app) {
   ImGui::End();
 }
 
+void autosaveModal(App& app) {
+  if (app.autosaveOffer && !ImGui::IsPopupOpen(kAutosavePopup)) ImGui::OpenPopup(kAutosavePopup);
+  if (!ImGui::BeginPopupModal(kAutosavePopup, nullptr, ImGuiWindowFlags_AlwaysAutoResize)) return;
+  if (!app.autosaveOffer) {
+    ImGui::CloseCurrentPopup();
+    ImGui::EndPopup();
+    return;
+  }
+  const std::string scene = app.doc.path().empty()
+                                ? std::string("The untitled scene")
+                                : std::filesystem::path(app.doc.path()).filename().string();
+  ImGui::Text("%s has unsaved changes from an earlier session", scene.c_str());
+  ImGui::Text("(in %s, newer than the file).", app.autosaveOffer->c_str());
+  ImGui::Text("Restore them, or discard the autosave?");
+  if (ImGui::Button("Restore (R)")) app.answerAutosave(App::AutosaveAnswer::Restore);
+  ImGui::SameLine();
+  if (ImGui::Button("Discard (D)")) app.answerAutosave(App::AutosaveAnswer::Discard);
+  if (!app.autosaveOffer) ImGui::CloseCurrentPopup();
+  ImGui::EndPopup();
+}
+
 void quitModal(App& app) {
   if (app.askingToQuit && !ImGui::IsPopupOpen(kQuitPopup)) ImGui::OpenPopup(kQuitPopup);
   if (!ImGui::BeginPopupModal(kQuitPopup, nullptr, ImGuiWindowFlags_AlwaysAutoResize)) return;
@@ -338,7 +361,7 @@ const char* helpText() {
          "Shift+1 .. Shift+6\tshow 1 .. 6 cars (adds cars when there are fewer)\n"
          "3 4 5 6\tuse 3 .. 6 keyframes per car\n"
          "space\tstart / stop the animation\n"
-         "s\tsave to the scene file (atomic)\n"
+         "s, Ctrl+S\tsave to the scene file (atomic, in its own format: GeoJSON stays GeoJSON)\n"
          "l\tload the scene file again\n"
          "h\treset to the scene as loaded\n"
          "Ctrl+Z\tundo\n"
@@ -351,10 +374,12 @@ const char* helpText() {
          "Esc\tdeselect (or close this help)\n"
          "F12\tscreenshot (PNG in $ROADLOOP_VIEW_SCREENSHOT_DIR or here)\n"
          "Ctrl+Q, close\tquit (asks to save unsaved changes: S save, D discard, Esc cancel)\n"
+         "autosave\t.NAME.autosave beside the scene within 10 s of a change; on opening, a newer "
+         "one is offered: R restore, D discard\n"
          "road editor on: drag a vertex\tmove it (the filled road follows)\n"
          "road editor on: drag off the window\tdelete the vertex\n"
          "road editor on: click an edge's middle\tinsert a vertex there (and drag it)\n"
-         "road editor on: Delete\tdelete the vertex under the cursor\n"
+         "road editor on: Delete, Backspace\tdelete the vertex under the cursor\n"
          "road editor off: click a car\tedit it (its current pose or keyframe 0)\n"
          "road editor off: drag a keyframe\tmove it (stacked ones: 0 first)\n"
          "road editor off: drag the heading dot\tturn the selected keyframe\n"
@@ -368,6 +393,7 @@ void drawPanels(App& app) {
   comparisonOverlay(app);
   helpOverlay(app);
   statusBar(app);
+  autosaveModal(app);
   quitModal(app);
 }
 

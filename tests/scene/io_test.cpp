@@ -16,6 +16,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <numbers>
 #include <sstream>
 #include <string>
@@ -168,6 +169,21 @@ TEST(LoadScene, AcceptsEdgeNumbersAndABom) {
   EXPECT_EQ(r[1], glm::dvec2(0.0, 1e15));
   EXPECT_EQ(r[2], glm::dvec2(-1e15, 0.000001));
   EXPECT_EQ(r[3], glm::dvec2(123456789012345.0, -2.5e-3));
+}
+
+TEST(LoadScene, HeadingsTakeAnyFiniteDouble) {
+  // SPEC section 2: the 1e15 limit does not apply to heading_deg; they round-trip exactly.
+  const Scene s = parseScene(
+      R"({"format": "roadloop-scene", "version": 1, "road": {"loop": [[0, 0], [1, 0], [1, 1]]},
+          "cars": [{"keyframes": [{"position": [0, 0], "heading_deg": 1.7e308},
+                                  {"position": [1, 1], "heading_deg": -1.7976931348623157e308},
+                                  {"position": [1, 0], "heading_deg": -1e16}]}]})",
+      "t.json", false);
+  const auto& k = s.cars.at(0).track.keyframes;
+  EXPECT_EQ(k[0].headingDeg, 1.7e308);
+  EXPECT_EQ(k[1].headingDeg, -std::numeric_limits<double>::max());
+  EXPECT_EQ(k[2].headingDeg, -1e16);
+  EXPECT_EQ(parseScene(serializeScene(s), "back.json", false), s);
 }
 
 TEST(LoadScene, ColumnsCountCodePointsAndSkipTheBom) {
@@ -523,8 +539,8 @@ const std::vector<BadCase> kBadCases = {
      "cars[0].keyframes[0].mode", "unknown mode"},
     {"ModeNumber", withKeyframe(R"({"position": [0, 0], "mode": 1})"), "1}", 0,
      "cars[0].keyframes[0].mode", "expected \"linear\", \"bezier\" or \"circular\", got a number"},
-    {"HeadingTooLarge", withKeyframe(R"({"position": [0, 0], "heading_deg": -1e16})"), "-1e16", 0,
-     "cars[0].keyframes[0].heading_deg", "magnitude above 1e15"},
+    {"HeadingOverflows", withKeyframe(R"({"position": [0, 0], "heading_deg": -1e309})"), "-1e309",
+     0, "cars[0].keyframes[0].heading_deg", "number out of range"},
     {"ColorName", withCar(R"(, "color": "red")"), "\"red\"", 0, "cars[0].color",
      "expected a color \"#rrggbb\", got \"red\""},
     {"ColorBadHex", withCar(R"(, "color": "#12345g")"), "\"#1", 0, "cars[0].color",

@@ -174,6 +174,91 @@ TEST_F(AppTest, QuittingWithUnsavedChangesAsks) {
   EXPECT_EQ(scene::loadScene(path_), scene());  // saved
 }
 
+TEST_F(AppTest, AutosaveFollowsUnsavedChangesAndGoesOnSave) {
+  const std::string autosave = (dir_ / ".oval.json.autosave").string();
+  EXPECT_FALSE(app_.autosaveOffer);
+  key(GLFW_KEY_5);
+  app_.tickAutosave(10.0);
+  EXPECT_FALSE(std::filesystem::exists(autosave));  // a change settles first
+  app_.tickAutosave(12.0);
+  ASSERT_TRUE(std::filesystem::exists(autosave));
+  EXPECT_EQ(scene::loadAutosave(autosave), scene());
+  key(GLFW_KEY_S);
+  EXPECT_FALSE(std::filesystem::exists(autosave));
+  // Ctrl+S saves too, and quitting with nothing unsaved leaves no autosave.
+  key(GLFW_KEY_4);
+  app_.tickAutosave(30.0);
+  app_.tickAutosave(33.0);
+  ASSERT_TRUE(std::filesystem::exists(autosave));
+  key(GLFW_KEY_S, GLFW_MOD_CONTROL);
+  EXPECT_FALSE(std::filesystem::exists(autosave));
+  EXPECT_FALSE(app_.doc.dirty());
+  key(GLFW_KEY_3);
+  app_.tickAutosave(50.0);
+  app_.tickAutosave(53.0);
+  ASSERT_TRUE(std::filesystem::exists(autosave));
+  app_.requestQuit();
+  ASSERT_TRUE(app_.askingToQuit);
+  key(GLFW_KEY_D);  // discard: the changes go, and so does their autosave
+  EXPECT_TRUE(app_.quit);
+  EXPECT_FALSE(std::filesystem::exists(autosave));
+}
+
+TEST_F(AppTest, ANewerAutosaveIsOfferedAndRestoredOrDiscarded) {
+  const std::string autosave = (dir_ / ".oval.json.autosave").string();
+  key(GLFW_KEY_6);
+  const scene::Scene edited = scene();
+  ASSERT_TRUE(app_.autosaver.writeNow(app_.doc));
+  const scene::Scene original = scene::loadScene(path_);
+  // The file's clock ticks coarsely: make the scene file clearly older than its autosave.
+  const auto setSceneAge = [&](int seconds) {
+    std::filesystem::last_write_time(
+        path_, std::filesystem::file_time_type::clock::now() - std::chrono::seconds(seconds));
+  };
+  setSceneAge(30);
+
+  // Reopened: the offer is open and every other key or click waits for it.
+  App again;
+  again.open(path_);
+  ASSERT_EQ(again.autosaveOffer, autosave);
+  EXPECT_EQ(again.doc.scene(), original);
+  again.onKey(GLFW_KEY_4, 0, false, false);
+  EXPECT_EQ(again.doc.scene(), original);
+  again.tickAutosave(100.0);
+  again.tickAutosave(200.0);
+  EXPECT_EQ(scene::loadAutosave(autosave), edited);  // untouched while offered
+  again.onKey(GLFW_KEY_R, 0, false, false);
+  EXPECT_FALSE(again.autosaveOffer);
+  EXPECT_EQ(again.doc.scene(), edited);
+  EXPECT_TRUE(again.doc.dirty());
+  EXPECT_FALSE(again.roadEditor);  // R answered the question; it did not toggle the editor
+  ASSERT_TRUE(again.doc.undo());   // restoring is one undo step
+  EXPECT_EQ(again.doc.scene(), original);
+
+  // Discard removes the file; an autosave older than the scene file is not offered.
+  App third;
+  third.open(path_);
+  ASSERT_TRUE(third.autosaveOffer);
+  third.onKey(GLFW_KEY_D, 0, false, false);
+  EXPECT_FALSE(third.autosaveOffer);
+  EXPECT_FALSE(std::filesystem::exists(autosave));
+  ASSERT_TRUE(app_.doc.moveKeyframe(0, 0, {1.0, 2.0}));
+  ASSERT_TRUE(app_.autosaver.writeNow(app_.doc));
+  setSceneAge(-30);  // saved by another program after the autosave
+  App fourth;
+  fourth.open(path_);
+  EXPECT_FALSE(fourth.autosaveOffer);
+  EXPECT_TRUE(std::filesystem::exists(autosave));  // not offered, not deleted either
+  // Quitting with the offer unanswered keeps the autosave.
+  setSceneAge(30);
+  App fifth;
+  fifth.open(path_);
+  ASSERT_TRUE(fifth.autosaveOffer);
+  fifth.requestQuit();
+  EXPECT_TRUE(fifth.quit);
+  EXPECT_TRUE(std::filesystem::exists(autosave));
+}
+
 TEST_F(AppTest, RoadEditorDragsInsertsAndDeletes) {
   const geometry::Ring loop = scene().road.rings[0];
   // Locked: dragging a vertex pans instead.

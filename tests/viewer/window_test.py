@@ -115,7 +115,8 @@ class Viewer:
         # Keyboard focus: XTEST keys go to the focused window; put the pointer over it too.
         self.move(self.width // 2, self.height - 40)
         self.xdo("windowfocus", "--sync", self.window)
-        self.shots = 0
+        # The viewer writes the first free screenshot number: count those of earlier viewers.
+        self.shots = sum(1 for f in os.listdir(workdir) if f.startswith("roadloop-view-screenshot-"))
         self.camera = None
 
     def xdo(self, *args, timeout=10):
@@ -378,6 +379,57 @@ def main():
         check(code == 0, f"roadloop-view exited {code}: {viewer.output()}")
         s = json.load(open(scene_path))
         check(keyframe_counts(s) == [5] * len(s["cars"]), f"quit-save: {keyframe_counts(s)}")
+        viewer.log.close()
+
+        # Autosave (SPEC section 10): an edit reaches .oval.json.autosave within 10 s; a kill
+        # loses nothing; the next open offers it (keys wait for the answer); R restores it.
+        autosave = os.path.join(workdir, ".oval.json.autosave")
+        check(not os.path.exists(autosave), "an autosave was left after saving and quitting")
+        viewer = Viewer(exe, scene_path, workdir)
+        viewer.key("6")
+        deadline = time.time() + 10.5
+        while time.time() < deadline and not os.path.exists(autosave):
+            time.sleep(0.2)
+        check(os.path.exists(autosave), "no autosave within 10 s of an edit")
+        auto = json.load(open(autosave))
+        check(keyframe_counts(auto) == [6] * len(auto["cars"]), f"autosave: {keyframe_counts(auto)}")
+        viewer.proc.kill()  # SIGKILL: no chance to clean up
+        viewer.proc.wait()
+        check(keyframe_counts(json.load(open(scene_path))) == [5] * len(s["cars"]), "file changed")
+        viewer.log.close()
+        viewer = Viewer(exe, scene_path, workdir)
+        png, path = viewer.screenshot()
+        print(f"screenshot {path} (autosave offered)")
+        viewer.key("3")  # ignored while the question is open
+        viewer.key("r")
+        s = viewer.saved()
+        check(keyframe_counts(s) == [6] * len(s["cars"]), f"restored: {keyframe_counts(s)}")
+        check(not os.path.exists(autosave), "the autosave is still there after saving")
+        viewer.key("ctrl+q", pause=0.5)
+        code = viewer.proc.wait(timeout=10)
+        check(code == 0, f"roadloop-view exited {code}")
+        viewer.log.close()
+
+        # GeoJSON stays GeoJSON: Shift+2 adds a car to the plaza; s writes the same Feature with
+        # the cars in its roadloop member; l reads it back.
+        plaza = os.path.join(workdir, "plaza.geojson")
+        shutil.copyfile(os.path.join(source, "scenes", "plaza.geojson"), plaza)
+        before = json.load(open(plaza))
+        viewer = Viewer(exe, plaza, workdir)
+        viewer.scene_path = plaza
+        viewer.key("shift+2")
+        g = viewer.saved()
+        check(g.get("type") == "Feature", f"plaza saved as {g.get('type', g.get('format'))}")
+        check(g["properties"] == before["properties"], "properties changed")
+        check(g["geometry"]["coordinates"] == before["geometry"]["coordinates"], "road changed")
+        check(len(g["roadloop"]["cars"]) == 2, f"cars: {len(g['roadloop']['cars'])}")
+        viewer.key("l")
+        png, path = viewer.screenshot()
+        check("cannot load" not in viewer.output(), f"l failed: {viewer.output()}")
+        check(count_near(png, (0x9A, 0x9A, 0x9A), 4) > 5000, "no road grey after l on GeoJSON")
+        viewer.key("ctrl+q", pause=0.5)
+        code = viewer.proc.wait(timeout=10)
+        check(code == 0, f"roadloop-view exited {code}")
         print("roadloop-view window test: all checks passed")
         return 0
     except Failure as e:
