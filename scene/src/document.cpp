@@ -195,10 +195,11 @@ Document Document::load(const std::string& path) {
 bool Document::undo() {
   if (inGesture_) endGesture();
   if (undo_.empty()) return false;
-  redo_.push_back({std::move(scene_), stateId_});
-  scene_ = std::move(undo_.back().scene);
-  stateId_ = undo_.back().stateId;
+  Step step = std::move(undo_.back());
   undo_.pop_back();
+  for (auto it = step.exchanges.rbegin(); it != step.exchanges.rend(); ++it) apply(*it);
+  std::swap(stateId_, step.stateId);
+  redo_.push_back(std::move(step));
   ++revision_;
   return true;
 }
@@ -206,45 +207,194 @@ bool Document::undo() {
 bool Document::redo() {
   if (inGesture_) endGesture();
   if (redo_.empty()) return false;
-  undo_.push_back({std::move(scene_), stateId_});
-  scene_ = std::move(redo_.back().scene);
-  stateId_ = redo_.back().stateId;
+  Step step = std::move(redo_.back());
   redo_.pop_back();
+  for (Exchange& exchange : step.exchanges) apply(exchange);
+  std::swap(stateId_, step.stateId);
+  undo_.push_back(std::move(step));
   ++revision_;
   return true;
+}
+
+void Document::apply(Exchange& e) {
+  using Kind = Exchange::Kind;
+  switch (e.kind) {
+    case Kind::Vertex:
+      std::swap(
+          scene_.road.rings[static_cast<std::size_t>(e.ring)][static_cast<std::size_t>(e.index)],
+          e.point);
+      return;
+    case Kind::VertexPresence: {
+      geometry::Ring& r = scene_.road.rings[static_cast<std::size_t>(e.ring)];
+      if (e.present) {
+        e.point = r[static_cast<std::size_t>(e.index)];
+        r.erase(r.begin() + e.index);
+      } else {
+        r.insert(r.begin() + e.index, e.point);
+      }
+      e.present = !e.present;
+      return;
+    }
+    case Kind::Cars:
+      std::swap(scene_.cars, e.cars);
+      return;
+    case Kind::Settings:
+      std::swap(scene_.settings, e.settings);
+      return;
+    case Kind::Scene:
+      std::swap(scene_, *e.scene);
+      return;
+  }
+}
+
+bool Document::isNoChange(const Exchange& e) const {
+  using Kind = Exchange::Kind;
+  switch (e.kind) {
+    case Kind::Vertex:
+      return scene_.road
+                 .rings[static_cast<std::size_t>(e.ring)][static_cast<std::size_t>(e.index)] ==
+             e.point;
+    case Kind::VertexPresence:
+      return false;
+    case Kind::Cars:
+      return scene_.cars == e.cars;
+    case Kind::Settings:
+      return scene_.settings == e.settings;
+    case Kind::Scene:
+      return scene_ == *e.scene;
+  }
+  return false;
+}
+
+std::size_t Document::historyBytes() const {
+  std::size_t bytes = 0;
+  const auto carBytes = [](const std::vector<Car>& cars) {
+    std::size_t n = cars.size() * sizeof(Car);
+    for (const Car& car : cars) n += car.track.keyframes.size() * sizeof(anim::Keyframe);
+    return n;
+  };
+  for (const std::vector<Step>* steps : {&undo_, &redo_}) {
+    for (const Step& step : *steps) {
+      bytes += sizeof(Step) + step.exchanges.size() * sizeof(Exchange);
+      for (const Exchange& e : step.exchanges) {
+        bytes += carBytes(e.cars);
+        if (e.scene) {
+          bytes += sizeof(Scene) + carBytes(e.scene->cars) +
+                   e.scene->road.vertexCount() * sizeof(glm::dvec2);
+        }
+      }
+    }
+  }
+  return bytes;
 }
 
 void Document::beginGesture() {
   if (inGesture_) return;
   inGesture_ = true;
   gestureChanged_ = false;
-  gestureStart_ = {scene_, stateId_};
+  gesture_ = Step{{}, stateId_};
 }
 
 void Document::endGesture() {
   if (!inGesture_) return;
   inGesture_ = false;
   if (!gestureChanged_) return;
-  if (scene_ == gestureStart_.scene) {
+  // Did the gesture end where it started? Moves, cars and settings compare in place; with an
+  // inserted or deleted vertex (indices shift) or a whole scene, the start is rebuilt by
+  // undoing the exchanges on the scene and compared with a copy of the end.
+  const bool simple =
+      std::none_of(gesture_.exchanges.begin(), gesture_.exchanges.end(), [](const Exchange& e) {
+        return e.kind == Exchange::Kind::VertexPresence || e.kind == Exchange::Kind::Scene;
+      });
+  bool back = false;
+  if (simple) {
+    back = std::all_of(gesture_.exchanges.begin(), gesture_.exchanges.end(),
+                       [&](const Exchange& e) { return isNoChange(e); });
+  } else {
+    const Scene end = scene_;
+    for (auto it = gesture_.exchanges.rbegin(); it != gesture_.exchanges.rend(); ++it) apply(*it);
+    back = scene_ == end;
+    for (Exchange& e : gesture_.exchanges) apply(e);
+  }
+  if (back) {
     // Dragged back to where it started: no step, and the state is the old one again.
-    stateId_ = gestureStart_.stateId;
+    stateId_ = gesture_.stateId;
     ++revision_;
   } else {
-    undo_.push_back(std::move(gestureStart_));
+    undo_.push_back(std::move(gesture_));
     if (undo_.size() > kMaxUndoSteps) undo_.erase(undo_.begin());
     redo_.clear();
   }
-  gestureStart_ = {};
+  gesture_ = {};
 }
 
-void Document::willChange() {
+Document::Step& Document::willChange() {
   if (inGesture_) {
     gestureChanged_ = true;
-    return;
+    return gesture_;
   }
-  undo_.push_back({scene_, stateId_});
+  undo_.push_back(Step{{}, stateId_});
   if (undo_.size() > kMaxUndoSteps) undo_.erase(undo_.begin());
   redo_.clear();
+  return undo_.back();
+}
+
+void Document::recordVertex(Step& step, int ring, int i) {
+  // A drag moves the same vertex again and again: the first exchange already holds where it
+  // started, which is all undo needs.
+  if (!step.exchanges.empty()) {
+    const Exchange& last = step.exchanges.back();
+    if (last.kind == Exchange::Kind::Vertex && last.ring == ring && last.index == i) return;
+  }
+  Exchange e;
+  e.kind = Exchange::Kind::Vertex;
+  e.ring = ring;
+  e.index = i;
+  e.point = scene_.road.rings[static_cast<std::size_t>(ring)][static_cast<std::size_t>(i)];
+  step.exchanges.push_back(std::move(e));
+}
+
+void Document::recordPresence(Step& step, int ring, int i, bool presentAfter) {
+  Exchange e;
+  e.kind = Exchange::Kind::VertexPresence;
+  e.ring = ring;
+  e.index = i;
+  e.present = presentAfter;
+  if (!presentAfter) {
+    e.point = scene_.road.rings[static_cast<std::size_t>(ring)][static_cast<std::size_t>(i)];
+  }
+  step.exchanges.push_back(std::move(e));
+}
+
+// The cars (settings) as they were before the step: once per step, unless a whole-scene
+// exchange came after the one recorded.
+void Document::recordCars(Step& step) {
+  for (auto it = step.exchanges.rbegin(); it != step.exchanges.rend(); ++it) {
+    if (it->kind == Exchange::Kind::Scene) break;
+    if (it->kind == Exchange::Kind::Cars) return;
+  }
+  Exchange e;
+  e.kind = Exchange::Kind::Cars;
+  e.cars = scene_.cars;
+  step.exchanges.push_back(std::move(e));
+}
+
+void Document::recordSettings(Step& step) {
+  for (auto it = step.exchanges.rbegin(); it != step.exchanges.rend(); ++it) {
+    if (it->kind == Exchange::Kind::Scene) break;
+    if (it->kind == Exchange::Kind::Settings) return;
+  }
+  Exchange e;
+  e.kind = Exchange::Kind::Settings;
+  e.settings = scene_.settings;
+  step.exchanges.push_back(std::move(e));
+}
+
+void Document::recordScene(Step& step) {
+  Exchange e;
+  e.kind = Exchange::Kind::Scene;
+  e.scene = scene_;
+  step.exchanges.push_back(std::move(e));
 }
 
 void Document::changed() {
@@ -273,7 +423,7 @@ bool Document::moveVertex(int ring, int i, glm::dvec2 p) {
   if (i < 0 || static_cast<std::size_t>(i) >= r.size() || r[static_cast<std::size_t>(i)] == p) {
     return false;
   }
-  willChange();
+  recordVertex(willChange(), ring, i);
   r[static_cast<std::size_t>(i)] = p;
   changed();
   return true;
@@ -285,7 +435,7 @@ bool Document::insertVertex(int ring, int edge, glm::dvec2 p) {
   }
   geometry::Ring& r = scene_.road.rings[static_cast<std::size_t>(ring)];
   if (edge < 0 || static_cast<std::size_t>(edge) >= r.size()) return false;
-  willChange();
+  recordPresence(willChange(), ring, edge + 1, /*presentAfter=*/true);
   r.insert(r.begin() + edge + 1, p);
   changed();
   return true;
@@ -295,7 +445,7 @@ bool Document::deleteVertex(int ring, int i) {
   if (ring < 0 || static_cast<std::size_t>(ring) >= scene_.road.rings.size()) return false;
   geometry::Ring& r = scene_.road.rings[static_cast<std::size_t>(ring)];
   if (i < 0 || static_cast<std::size_t>(i) >= r.size() || r.size() <= 3) return false;
-  willChange();
+  recordPresence(willChange(), ring, i, /*presentAfter=*/false);
   r.erase(r.begin() + i);
   changed();
   return true;
@@ -304,7 +454,7 @@ bool Document::deleteVertex(int ring, int i) {
 bool Document::moveKeyframe(int car, int k, glm::dvec2 p) {
   anim::Keyframe* key = keyframeAt(car, k);
   if (key == nullptr || !finite(p) || key->position == p) return false;
-  willChange();
+  recordCars(willChange());
   keyframeAt(car, k)->position = p;
   changed();
   return true;
@@ -313,7 +463,7 @@ bool Document::moveKeyframe(int car, int k, glm::dvec2 p) {
 bool Document::setHeading(int car, int k, double headingDeg) {
   anim::Keyframe* key = keyframeAt(car, k);
   if (key == nullptr || !std::isfinite(headingDeg) || key->headingDeg == headingDeg) return false;
-  willChange();
+  recordCars(willChange());
   keyframeAt(car, k)->headingDeg = headingDeg;
   changed();
   return true;
@@ -322,7 +472,7 @@ bool Document::setHeading(int car, int k, double headingDeg) {
 bool Document::setSpeed(int car, int k, double speed) {
   anim::Keyframe* key = keyframeAt(car, k);
   if (key == nullptr || !std::isfinite(speed) || speed < 0.0 || key->speed == speed) return false;
-  willChange();
+  recordCars(willChange());
   keyframeAt(car, k)->speed = speed;
   changed();
   return true;
@@ -333,7 +483,7 @@ bool Document::setDuration(int car, int k, double seconds) {
   if (key == nullptr || !std::isfinite(seconds) || !(seconds > 0.0) || key->duration == seconds) {
     return false;
   }
-  willChange();
+  recordCars(willChange());
   keyframeAt(car, k)->duration = seconds;
   changed();
   return true;
@@ -351,7 +501,7 @@ bool Document::setMode(int car, int k, anim::Mode mode) {
     }
   }
   if (targets.empty()) return false;
-  willChange();
+  recordCars(willChange());
   for (const auto& [c, i] : targets) scene_.cars[c].track.keyframes[i].mode = mode;
   changed();
   return true;
@@ -362,7 +512,9 @@ bool Document::setCarsShown(int n) {
   const auto want = static_cast<std::size_t>(n);
   const bool same = scene_.settings && scene_.settings->carsShown == n;
   if (same && scene_.cars.size() >= want) return false;
-  willChange();
+  Step& step = willChange();
+  recordSettings(step);
+  recordCars(step);
   if (!scene_.settings) scene_.settings = Settings{};
   scene_.settings->carsShown = n;
   if (scene_.cars.empty()) scene_.cars.push_back(carAroundLoop(scene_));
@@ -381,7 +533,7 @@ bool Document::setKeyframeCount(int n) {
   cars.reserve(scene_.cars.size());
   for (const Car& car : scene_.cars) cars.push_back(withKeyframeCount(car, n));
   if (cars == scene_.cars) return false;
-  willChange();
+  recordCars(willChange());
   scene_.cars = std::move(cars);
   changed();
   return true;
@@ -390,7 +542,7 @@ bool Document::setKeyframeCount(int n) {
 bool Document::setPreviewLevel(int level) {
   if (level < 0 || level > geometry::kMaxPreviewLevel) return false;
   if (scene_.settings && scene_.settings->previewLevel == level) return false;
-  willChange();
+  recordSettings(willChange());
   if (!scene_.settings) scene_.settings = Settings{};
   scene_.settings->previewLevel = level;
   changed();
@@ -412,7 +564,7 @@ void Document::reload() {
   if (path_.empty()) throw std::logic_error("the document has no file to load");
   Scene loaded = loadScene(path_);
   if (inGesture_) endGesture();
-  willChange();
+  recordScene(willChange());
   scene_ = loaded;
   asLoaded_ = std::move(loaded);
   changed();
@@ -423,7 +575,7 @@ void Document::reload() {
 bool Document::resetToLoaded() {
   if (inGesture_) endGesture();
   if (scene_ == asLoaded_) return false;
-  willChange();
+  recordScene(willChange());
   scene_ = asLoaded_;
   ++revision_;
   stateId_ = loadedStateId_;
@@ -432,7 +584,7 @@ bool Document::resetToLoaded() {
 
 bool Document::replaceScene(Scene scene) {
   if (scene == scene_) return false;
-  willChange();
+  recordScene(willChange());
   scene_ = std::move(scene);
   changed();
   return true;

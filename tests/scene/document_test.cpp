@@ -10,6 +10,8 @@
 
 #include <cmath>
 #include <filesystem>
+#include <numbers>
+#include <random>
 #include <string>
 
 namespace roadloop::scene {
@@ -343,6 +345,133 @@ TEST(Document, UndoHistoryIsBounded) {
   std::size_t steps = 0;
   while (doc.undo()) ++steps;
   EXPECT_EQ(steps, Document::kMaxUndoSteps);
+}
+
+TEST(Document, UndoHistoryHoldsWhatEachStepChanged) {
+  // SPEC section 10: 200 vertex moves on a 10^5-vertex road keep 200 vertices, not 200 roads.
+  Scene big;
+  geometry::Ring ring;
+  for (int i = 0; i < 100000; ++i) {
+    const double a = 2.0 * std::numbers::pi * i / 100000.0;
+    ring.push_back({1000.0 * std::cos(a), 1000.0 * std::sin(a)});
+  }
+  big.road.rings.push_back(ring);
+  Document doc(big);
+  for (int i = 0; i < 199; ++i) ASSERT_TRUE(doc.moveVertex(0, i * 37, {0.5 * i, 0.25 * i}));
+  const std::size_t roadBytes = 100000 * sizeof(glm::dvec2);
+  EXPECT_LT(doc.historyBytes(), 199u * 512u) << "a step per move, a few hundred bytes each";
+  EXPECT_LT(doc.historyBytes() * 20, roadBytes);
+  // A drag is one step of one vertex however many moves it makes.
+  const std::size_t before = doc.historyBytes();
+  doc.beginGesture();
+  for (int k = 0; k < 1000; ++k) doc.moveVertex(0, 5, {1.0 + k, 2.0});
+  doc.endGesture();
+  EXPECT_LT(doc.historyBytes() - before, 512u);
+  // Undoing everything (200 steps, all kept) gives the road back exactly.
+  while (doc.undo()) {
+  }
+  EXPECT_EQ(doc.scene(), big);
+}
+
+TEST(Document, RandomEditsUndoAndRedoLikeWholeSnapshots) {
+  // The reference keeps a whole scene per step; the document keeps exchanges. Both must agree
+  // after every command, undo and redo, gestures included.
+  std::mt19937 rng(7);
+  Document doc(square());
+  std::vector<Scene> undo, redo;  // reference history
+  Scene gestureStart;
+  bool inGesture = false;
+  const auto pick = [&](int n) { return std::uniform_int_distribution<int>(0, n - 1)(rng); };
+  // Reset, undo and redo end an open gesture first (one step when it changed the scene).
+  const auto endGesture = [&]() {
+    if (!inGesture) return;
+    doc.endGesture();
+    inGesture = false;
+    if (!(doc.scene() == gestureStart)) {
+      undo.push_back(gestureStart);
+      redo.clear();
+      if (undo.size() > Document::kMaxUndoSteps) undo.erase(undo.begin());
+    }
+  };
+  for (int step = 0; step < 3000; ++step) {
+    const Scene before = doc.scene();
+    const int what = pick(14);
+    bool changed = false;
+    const int nv = static_cast<int>(doc.scene().road.rings[0].size());
+    const glm::dvec2 p{pick(21) - 10.0, pick(21) - 10.0};
+    switch (what) {
+      case 0:
+      case 1:
+        changed = doc.moveVertex(0, pick(nv), p);
+        break;
+      case 2:
+        changed = doc.insertVertex(0, pick(nv), p);
+        break;
+      case 3:
+        changed = doc.deleteVertex(0, pick(nv));
+        break;
+      case 4:
+        changed = doc.moveKeyframe(0, pick(3), p);
+        break;
+      case 5:
+        changed = doc.setSpeed(0, pick(3), pick(4));
+        break;
+      case 6:
+        changed = doc.setCarsShown(1 + pick(3));
+        break;
+      case 7:
+        changed = doc.setKeyframeCount(3 + pick(3));
+        break;
+      case 8:
+        changed = doc.setPreviewLevel(pick(7));
+        break;
+      case 9:
+        changed = doc.replaceScene(pick(2) ? square() : before);
+        break;
+      case 10:
+        endGesture();
+        changed = doc.resetToLoaded();
+        break;
+      case 11:
+        if (!inGesture) {
+          doc.beginGesture();
+          gestureStart = doc.scene();
+          inGesture = true;
+        } else {
+          endGesture();
+        }
+        break;
+      case 12: {
+        endGesture();
+        const Scene now = doc.scene();
+        const bool did = doc.undo();
+        ASSERT_EQ(did, !undo.empty()) << step;
+        if (did) {
+          redo.push_back(now);
+          ASSERT_EQ(doc.scene(), undo.back()) << step;
+          undo.pop_back();
+        }
+        break;
+      }
+      case 13: {
+        endGesture();
+        const Scene now = doc.scene();
+        const bool did = doc.redo();
+        ASSERT_EQ(did, !redo.empty()) << step;
+        if (did) {
+          undo.push_back(now);
+          ASSERT_EQ(doc.scene(), redo.back()) << step;
+          redo.pop_back();
+        }
+        break;
+      }
+    }
+    if (changed && !inGesture) {
+      undo.push_back(before);
+      redo.clear();
+      if (undo.size() > Document::kMaxUndoSteps) undo.erase(undo.begin());
+    }
+  }
 }
 
 TEST_F(DocumentFile, SaveReloadAndReset) {

@@ -1,5 +1,5 @@
 #pragma once
-// The viewer's document: a scene plus its edit commands, undo/redo of whole scene values, the
+// The viewer's document: a scene plus its edit commands, undo/redo of what each one changed, the
 // file it came from, and the "as loaded" copy that `h` returns to. Pure: no GL, no window;
 // the viewer turns input into these commands and redraws when revision() changes.
 
@@ -8,6 +8,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -57,6 +58,10 @@ class Document {
   bool inGesture() const { return inGesture_; }  ///< between beginGesture and endGesture
   /// Most undo steps kept (default 200); older ones are dropped.
   static constexpr std::size_t kMaxUndoSteps = 200;
+  /// About how many bytes the undo and redo history hold. Each step keeps only what it changed
+  /// (SPEC section 10): a moved, inserted or deleted vertex, the cars or the settings it
+  /// edited; the whole scene only for reload, reset and replaceScene.
+  std::size_t historyBytes() const;
 
   // --- road edits (ring 0 is the loop, ring k hole k-1) ----------------------------------
   /// Moves vertex i of ring to p. False for an index out of range or a non-finite p.
@@ -108,14 +113,36 @@ class Document {
   bool replaceScene(Scene scene);
 
  private:
-  struct Snapshot {
-    Scene scene;
-    std::uint64_t stateId = 0;
+  // One part of the scene that a step changed, holding the value it has on the other side of
+  // the step: applying it swaps the two, so a step's exchanges applied backwards undo it and
+  // applied forwards redo it.
+  struct Exchange {
+    enum class Kind { Vertex, VertexPresence, Cars, Settings, Scene };
+    Kind kind = Kind::Vertex;
+    int ring = 0;
+    int index = 0;
+    glm::dvec2 point{0.0};  // Vertex: the other position; VertexPresence: the vertex
+    bool present = false;   // VertexPresence: the vertex is in the ring now
+    std::vector<Car> cars;
+    std::optional<Settings> settings;
+    std::optional<Scene> scene;
   };
+  struct Step {
+    std::vector<Exchange> exchanges;
+    std::uint64_t stateId = 0;  // the state on the other side of the step
+  };
+  void apply(Exchange& exchange);
+  bool isNoChange(const Exchange& exchange) const;
   Car* carAt(int car);
   anim::Keyframe* keyframeAt(int car, int k);
-  // Call before mutating scene_: records the undo step (outside a gesture).
-  void willChange();
+  // Call before mutating scene_: the step the change belongs to (a new undo step outside a
+  // gesture, the gesture's inside one); then record what will change in it.
+  Step& willChange();
+  void recordVertex(Step& step, int ring, int i);
+  void recordPresence(Step& step, int ring, int i, bool presentAfter);
+  void recordCars(Step& step);
+  void recordSettings(Step& step);
+  void recordScene(Step& step);
   // Call after mutating scene_: a new revision and a new state.
   void changed();
 
@@ -127,11 +154,11 @@ class Document {
   std::uint64_t savedStateId_ = 0;
   std::uint64_t loadedStateId_ = 0;
   std::uint64_t nextStateId_ = 1;
-  std::vector<Snapshot> undo_;
-  std::vector<Snapshot> redo_;
+  std::vector<Step> undo_;
+  std::vector<Step> redo_;
   bool inGesture_ = false;
   bool gestureChanged_ = false;
-  Snapshot gestureStart_;
+  Step gesture_;
 };
 
 /// The car's keyframes grown or shrunk to n (n >= 2) as Document::setKeyframeCount describes;
