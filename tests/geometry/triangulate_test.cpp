@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <random>
+#include <vector>
 
 namespace roadloop::geometry {
 namespace {
@@ -99,6 +100,79 @@ TEST(Areas, ASliverNearTheCoordinateLimitIsExact) {
   const roadloop::geometry::Road road{{ccw}};
   EXPECT_EQ(roadloop::geometry::validate(road).area, (1e15 + 2) / 2);
   EXPECT_EQ(roadloop::geometry::triangulate(road).area, (1e15 + 2) / 2);
+}
+
+// Exact sums of quad numbers (Shewchuk's grow-expansion): a product of two doubles is exact in
+// quad, and two-sum keeps every rounding error as a further component.
+__extension__ typedef __float128 Quad;
+
+class ExactSum {
+ public:
+  void add(Quad q) {
+    std::size_t k = 0;
+    for (const Quad e : parts_) {
+      const Quad s = q + e, bb = s - q, err = (q - (s - bb)) + (e - bb);
+      if (err != 0) parts_[k++] = err;
+      q = s;
+    }
+    parts_.resize(k);
+    if (q != 0) parts_.push_back(q);
+  }
+  /// Adds cross(p, q) = p.x q.y - q.x p.y exactly.
+  void addCross(const glm::dvec2& p, const glm::dvec2& q) {
+    add(Quad(p.x) * Quad(q.y));
+    add(-(Quad(q.x) * Quad(p.y)));
+  }
+  /// The sum rounded, its sign exact: the components are non-overlapping, smallest first.
+  Quad value() const {
+    Quad v = 0;
+    for (const Quad e : parts_) v += e;
+    return v;
+  }
+
+ private:
+  std::vector<Quad> parts_;
+};
+
+// FUZZING.md, finding 9: three spikes from the origin, to (-7.5e14, -1e15), (-3, -3) and
+// (-3.75e14, -3.75e14), each closed by points within 1e-299 of the origin; area 1.8125e-285.
+// Two of the four triangles pair a far corner with (-3, -3): among their six products a x b +
+// b x c + c x a are +-1.125e15, whose quad rounding (about 1e-19) swallows areas of 1e-285 and
+// 1e-309. Only an exact sum tells a right tiling from a wrong one.
+TEST(Areas, SpikesFromTheOriginAreTiledExactly) {
+  using roadloop::geometry::Road;
+  const Road road{{{{-0x0.0000000000001p-1022, -0x0.0000000000002p-1022},
+                    {-0x1.550f7dca7p+49, -0x1.c6bf52634p+49},
+                    {0x1.2c05bca99d4eep-994, 0x1.2c05bca99d4eep-994},
+                    {-3.0, -3.0},
+                    {-0x1.56e1fc2f8f359p-994, -0x1.01297d23ab683p-995},
+                    {-0x1.550f7dca7p+48, -0x1.550f7dca7p+48}}}};
+  const auto v = roadloop::geometry::validate(road);
+  ASSERT_TRUE(v.valid);
+  const auto& loop = road.rings[0];
+  ExactSum twiceRoad;
+  for (std::size_t i = 0; i < loop.size(); ++i) twiceRoad.addCross(loop[i], loop[(i + 1) % 6]);
+  const double exact = static_cast<double>(twiceRoad.value() / 2);
+  ASSERT_GT(exact, 1.8e-285);
+  ASSERT_LT(exact, 1.82e-285);
+
+  const auto t = roadloop::geometry::triangulate(road);
+  ASSERT_EQ(t.triangles.size(), 4u);
+  ExactSum difference = twiceRoad;
+  for (const auto& f : t.triangles) {
+    const glm::dvec2 a = t.vertices[f[0]], b = t.vertices[f[1]], c = t.vertices[f[2]];
+    ExactSum twice;
+    twice.addCross(a, b);
+    twice.addCross(b, c);
+    twice.addCross(c, a);
+    EXPECT_GT(twice.value(), 0) << "each triangle is counter-clockwise, exactly";
+    difference.addCross(b, a);
+    difference.addCross(c, b);
+    difference.addCross(a, c);
+  }
+  EXPECT_TRUE(difference.value() == 0) << "the triangles tile the road exactly";
+  EXPECT_NEAR(t.area, exact, 1e-12 * exact);
+  EXPECT_NEAR(v.area, exact, 1e-12 * exact);
 }
 
 // Far from the origin and tiny: the differences are exact and so is the area.
