@@ -1,5 +1,7 @@
 #include "app.hpp"
 
+#include "keys.hpp"
+
 #include "roadloop/anim/interpolate.hpp"
 #include "roadloop/anim/timeline.hpp"
 #include "roadloop/scene/io.hpp"
@@ -387,108 +389,62 @@ void App::say(std::string text) {
 }
 
 void App::onKey(int key, int mods, bool repeat, bool uiWantsKeyboard) {
-  if (autosaveOffer) {
-    if (repeat) return;
-    if (key == GLFW_KEY_F12) screenshotRequested = true;
-    if (key == GLFW_KEY_R || key == GLFW_KEY_ENTER || key == GLFW_KEY_KP_ENTER) {
-      answerAutosave(AutosaveAnswer::Restore);
-    } else if (key == GLFW_KEY_D) {
-      answerAutosave(AutosaveAnswer::Discard);
-    } else if (key == GLFW_KEY_Q && (mods & (GLFW_MOD_CONTROL | GLFW_MOD_SUPER)) != 0) {
-      requestQuit();  // the autosave stays, to be offered next time
+  const KeyMode mode = autosaveOffer  ? KeyMode::AutosaveDialog
+                       : askingToQuit ? KeyMode::QuitDialog
+                                      : KeyMode::Normal;
+  const KeyBinding* binding = findBinding(key, mods, mode);
+  if (binding == nullptr || (repeat && !binding->repeats)) return;
+  if (mode == KeyMode::Normal && !binding->always) {
+    if (uiWantsKeyboard) return;  // typing in a field
+    // A key ends a drag of the document first, so undo, reset or load never race with it.
+    if (drag.kind != Drag::Kind::None && drag.kind != Drag::Kind::Pan) {
+      doc.endGesture();
+      drag = {};
     }
-    return;
   }
-  if (askingToQuit) {
-    if (repeat) return;
-    if (key == GLFW_KEY_S || key == GLFW_KEY_ENTER || key == GLFW_KEY_KP_ENTER) {
-      answerQuit(QuitAnswer::Save);
-    } else if (key == GLFW_KEY_D || key == GLFW_KEY_N) {
-      answerQuit(QuitAnswer::Discard);
-    } else if (key == GLFW_KEY_ESCAPE || key == GLFW_KEY_C) {
-      answerQuit(QuitAnswer::Cancel);
-    }
-    return;
-  }
-  const bool shift = (mods & GLFW_MOD_SHIFT) != 0;
-  const bool ctrl = (mods & (GLFW_MOD_CONTROL | GLFW_MOD_SUPER)) != 0;
-  // F12 and Ctrl+Q work even while a field has the keyboard.
-  if (key == GLFW_KEY_F12 && !repeat) {
-    screenshotRequested = true;
-    return;
-  }
-  if (ctrl && key == GLFW_KEY_Q && !repeat) {
-    requestQuit();
-    return;
-  }
-  if (uiWantsKeyboard) return;
-  if (key >= GLFW_KEY_LEFT_SHIFT && key <= GLFW_KEY_RIGHT_SUPER) return;  // modifiers alone
-  // A key ends a drag of the document first, so undo, reset or load never race with it.
-  if (drag.kind != Drag::Kind::None && drag.kind != Drag::Kind::Pan) {
-    doc.endGesture();
-    drag = {};
-  }
-  if (ctrl) {
-    if ((key == GLFW_KEY_Z && shift) || key == GLFW_KEY_Y) {
-      say(doc.redo() ? "redo" : "nothing to redo");
-    } else if (key == GLFW_KEY_Z) {
-      say(doc.undo() ? "undo" : "nothing to undo");
-    } else if (key == GLFW_KEY_S && !repeat) {
-      save();
-    }
-    clampSelection();
-    return;
-  }
-  // Digits by their key position (GLFW key codes), main row or keypad.
-  int digit = -1;
-  if (key >= GLFW_KEY_0 && key <= GLFW_KEY_9) digit = key - GLFW_KEY_0;
-  if (key >= GLFW_KEY_KP_0 && key <= GLFW_KEY_KP_9) digit = key - GLFW_KEY_KP_0;
-  if (digit >= 0) {
-    if (repeat) return;
-    if (shift) {
-      if (digit >= 1 && digit <= scene::kMaxCarsShown) {
-        doc.setCarsShown(digit);
-        say("showing " + std::to_string(digit) + (digit == 1 ? " car" : " cars"));
-        clampSelection();
-      }
-    } else if (digit <= 2) {
-      const anim::Mode mode = digit == 0   ? anim::Mode::Linear
-                              : digit == 1 ? anim::Mode::Bezier
-                                           : anim::Mode::Circular;
-      const std::string name(anim::modeName(mode));
+  run(binding->command, binding->arg);
+}
+
+void App::run(Command command, int arg) {
+  switch (command) {
+    case Command::SetMode: {
+      const anim::Mode m = arg == 0   ? anim::Mode::Linear
+                           : arg == 1 ? anim::Mode::Bezier
+                                      : anim::Mode::Circular;
+      const std::string name(anim::modeName(m));
       if (selectedCar >= 0 && selectedKeyframe >= 0) {
-        doc.setMode(selectedCar, selectedKeyframe, mode);
+        doc.setMode(selectedCar, selectedKeyframe, m);
         say("keyframe " + std::to_string(selectedKeyframe) + ": " + name);
       } else {
-        doc.setMode(-1, -1, mode);
+        doc.setMode(-1, -1, m);
         say("every keyframe: " + name);
       }
-    } else if (digit <= scene::kMaxKeyframesPerCar) {
-      doc.setKeyframeCount(digit);
-      say(std::to_string(digit) + " keyframes per car");
-      clampSelection();
+      break;
     }
-    return;
-  }
-  const bool press = !repeat;
-  switch (key) {
-    case GLFW_KEY_R:
-      if (!press) break;
+    case Command::ToggleRoadEditor:
       roadEditor = !roadEditor;
       hoverVertex.reset();
       hoverEdge.reset();
       say(roadEditor ? "road editor on" : "road editor off (road locked)");
       break;
-    case GLFW_KEY_SPACE:
-      if (!press) break;
+    case Command::ShowCars:
+      doc.setCarsShown(arg);
+      say("showing " + std::to_string(arg) + (arg == 1 ? " car" : " cars"));
+      clampSelection();
+      break;
+    case Command::SetKeyframes:
+      doc.setKeyframeCount(arg);
+      say(std::to_string(arg) + " keyframes per car");
+      clampSelection();
+      break;
+    case Command::TogglePlay:
       playing = !playing;
       say(playing ? "playing" : "paused");
       break;
-    case GLFW_KEY_S:
-      if (press) save();
+    case Command::Save:
+      save();
       break;
-    case GLFW_KEY_L:
-      if (!press) break;
+    case Command::Load:
       if (doc.path().empty()) {
         say("no file to load: the scene was never saved");
         break;
@@ -502,50 +458,40 @@ void App::onKey(int key, int mods, bool repeat, bool uiWantsKeyboard) {
       }
       clampSelection();
       break;
-    case GLFW_KEY_H:
-      if (!press) break;
+    case Command::Reset:
       doc.resetToLoaded();
       time = 0.0;
       say("reset to the scene as loaded");
       clampSelection();
       break;
-    case GLFW_KEY_P:
-      if (!press) break;
+    case Command::Undo:
+      say(doc.undo() ? "undo" : "nothing to undo");
+      clampSelection();
+      break;
+    case Command::Redo:
+      say(doc.redo() ? "redo" : "nothing to redo");
+      clampSelection();
+      break;
+    case Command::TogglePreview:
       showPreview = !showPreview;
       say(showPreview ? "preview on" : "preview off");
       break;
-    case GLFW_KEY_LEFT_BRACKET:
-    case GLFW_KEY_RIGHT_BRACKET: {
-      const int level = scene::previewLevel(doc.scene()) + (key == GLFW_KEY_LEFT_BRACKET ? -1 : 1);
+    case Command::PreviewLevel: {
+      const int level = scene::previewLevel(doc.scene()) + arg;
       if (doc.setPreviewLevel(level)) say("preview level " + std::to_string(level));
       break;
     }
-    case GLFW_KEY_C:
-      if (!press) break;
+    case Command::ToggleComparison:
       showComparison = !showComparison;
       if (showComparison && !showPreview) showPreview = true;
       break;
-    case GLFW_KEY_F1:
-      if (press) showHelp = !showHelp;
+    case Command::Fit:
+      fitView();
       break;
-    case GLFW_KEY_SLASH:
-      if (press && shift) showHelp = !showHelp;
+    case Command::ToggleHelp:
+      showHelp = !showHelp;
       break;
-    case GLFW_KEY_F:
-      if (press) fitView();
-      break;
-    case GLFW_KEY_DELETE:
-    case GLFW_KEY_BACKSPACE:
-      if (press && roadEditor && hoverVertex && drag.kind == Drag::Kind::None) {
-        if (!doc.deleteVertex(hoverVertex->ring, hoverVertex->index)) {
-          say("a ring keeps at least 3 vertices");
-        }
-        hoverVertex.reset();
-        clampSelection();
-      }
-      break;
-    case GLFW_KEY_ESCAPE:
-      if (!press) break;
+    case Command::Escape:
       if (showHelp) {
         showHelp = false;
       } else {
@@ -553,7 +499,35 @@ void App::onKey(int key, int mods, bool repeat, bool uiWantsKeyboard) {
         selectedKeyframe = -1;
       }
       break;
-    default:
+    case Command::Screenshot:
+      screenshotRequested = true;
+      break;
+    case Command::Quit:
+      requestQuit();  // with an autosave on offer, it stays to be offered next time
+      break;
+    case Command::DeleteVertex:
+      if (roadEditor && hoverVertex && drag.kind == Drag::Kind::None) {
+        if (!doc.deleteVertex(hoverVertex->ring, hoverVertex->index)) {
+          say("a ring keeps at least 3 vertices");
+        }
+        hoverVertex.reset();
+        clampSelection();
+      }
+      break;
+    case Command::QuitSave:
+      answerQuit(QuitAnswer::Save);
+      break;
+    case Command::QuitDiscard:
+      answerQuit(QuitAnswer::Discard);
+      break;
+    case Command::QuitCancel:
+      answerQuit(QuitAnswer::Cancel);
+      break;
+    case Command::AutosaveRestore:
+      answerAutosave(AutosaveAnswer::Restore);
+      break;
+    case Command::AutosaveDiscard:
+      answerAutosave(AutosaveAnswer::Discard);
       break;
   }
 }

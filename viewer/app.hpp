@@ -3,6 +3,7 @@
 // camera moves and selection changes. No GL and no ImGui here (panels.hpp draws the panels);
 // key codes and modifier bits are GLFW's, passed as plain ints.
 
+#include "keys.hpp"
 #include "picking.hpp"
 
 #include "roadloop/geometry/compare.hpp"
@@ -118,8 +119,11 @@ struct App {
   void say(std::string text);
 
   // Input. key/mods are GLFW's; pixel positions are framebuffer pixels, origin top-left.
-  /// A key press (or repeat). uiWantsKeyboard: ImGui has the keyboard (typing in a field).
+  /// A key press (or repeat), looked up in the key table (keys.hpp) for the open question or
+  /// the editor. uiWantsKeyboard: ImGui has the keyboard (typing in a field).
   void onKey(int key, int mods, bool repeat, bool uiWantsKeyboard);
+  /// Carries out a command of the key table with its argument (panels call it too).
+  void run(Command command, int arg = 0);
   /// A mouse button press (action 1) or release (0) at the cursor; uiWantsMouse: over a panel.
   void onMouseButton(int button, bool pressed, int mods, bool uiWantsMouse);
   /// The cursor moved; inside: within the window.

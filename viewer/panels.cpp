@@ -355,39 +355,6 @@ void quitModal(App& app) {
 
 }  // namespace
 
-const char* helpText() {
-  return "0 / 1 / 2\tmode linear / bezier / circular: the selected keyframe, else all keyframes\n"
-         "r\troad editor on / off (off: the road is locked)\n"
-         "Shift+1 .. Shift+6\tshow 1 .. 6 cars (adds cars when there are fewer)\n"
-         "3 4 5 6\tuse 3 .. 6 keyframes per car\n"
-         "space\tstart / stop the animation\n"
-         "s, Ctrl+S\tsave to the scene file (atomic, in its own format: GeoJSON stays GeoJSON)\n"
-         "l\tload the scene file again\n"
-         "h\treset to the scene as loaded\n"
-         "Ctrl+Z\tundo\n"
-         "Ctrl+Shift+Z, Ctrl+Y\tredo\n"
-         "p\tsmooth preview on / off\n"
-         "[ ]\tpreview level down / up (0..6)\n"
-         "c\tcomparison of control loop and preview\n"
-         "f\tfit the view to the scene\n"
-         "F1, ?\tthis help\n"
-         "Esc\tdeselect (or close this help)\n"
-         "F12\tscreenshot (PNG in $ROADLOOP_VIEW_SCREENSHOT_DIR or here)\n"
-         "Ctrl+Q, close\tquit (asks to save unsaved changes: S save, D discard, Esc cancel)\n"
-         "autosave\t.NAME.autosave beside the scene within 10 s of a change; on opening, a newer "
-         "one is offered: R restore, D discard\n"
-         "road editor on: drag a vertex\tmove it (the filled road follows)\n"
-         "road editor on: drag off the window\tdelete the vertex\n"
-         "road editor on: click an edge's middle\tinsert a vertex there (and drag it)\n"
-         "road editor on: Delete, Backspace\tdelete the vertex under the cursor\n"
-         "road editor off: click a car\tedit it (its current pose or keyframe 0)\n"
-         "road editor off: drag a keyframe\tmove it (stacked ones: 0 first)\n"
-         "road editor off: drag the heading dot\tturn the selected keyframe\n"
-         "panel\tspeed, duration, mode of the selected keyframe; speed graph\n"
-         "right or middle drag, left drag on empty space\tpan\n"
-         "wheel\tzoom around the cursor";
-}
-
 void drawPanels(App& app) {
   mainPanel(app);
   comparisonOverlay(app);
