@@ -100,5 +100,6 @@ Command addConvert(CLI::App& app);
 Command addExport(CLI::App& app);
 Command addSample(CLI::App& app);
 Command addRender(CLI::App& app);
+Command addCheck(CLI::App& app);
 
 }  // namespace roadloop::cli

@@ -274,6 +274,157 @@ bool RoadLocator::onRoad(glm::dvec2 p) const {
   return inside;
 }
 
+namespace {
+
+// Whether the closed segment ab meets the interior of the counter-clockwise quad q: no line
+// through an edge of q or through ab weakly separates them (separating axes, exact).
+bool meetsInterior(const glm::dvec2& a, const glm::dvec2& b, const Quad& q) {
+  for (std::size_t i = 0; i < 4; ++i) {
+    const glm::dvec2& u = q[i];
+    const glm::dvec2& v = q[(i + 1) % 4];
+    if (orient(u, v, a) <= 0 && orient(u, v, b) <= 0) return false;
+  }
+  if (a != b) {
+    int left = 0, right = 0;
+    for (const glm::dvec2& c : q) {
+      const int o = orient(a, b, c);
+      left += o > 0;
+      right += o < 0;
+    }
+    if (left == 0 || right == 0) return false;
+  }
+  return true;
+}
+
+double dot(glm::dvec2 a, glm::dvec2 b) {
+  return a.x * b.x + a.y * b.y;
+}
+
+// The point of segment ab nearest to p.
+glm::dvec2 nearestOnSegment(glm::dvec2 a, glm::dvec2 b, glm::dvec2 p) {
+  const glm::dvec2 d = b - a;
+  const double len2 = dot(d, d);
+  if (!(len2 > 0.0)) return a;
+  const double t = std::clamp(dot(p - a, d) / len2, 0.0, 1.0);
+  return a + t * d;
+}
+
+// Whether closed segments ab and cd meet (exact).
+bool segmentsMeet(glm::dvec2 a, glm::dvec2 b, glm::dvec2 c, glm::dvec2 d) {
+  const int o1 = orient(a, b, c), o2 = orient(a, b, d), o3 = orient(c, d, a), o4 = orient(c, d, b);
+  if (o1 * o2 < 0 && o3 * o4 < 0) return true;
+  const auto within = [](glm::dvec2 p, glm::dvec2 q, glm::dvec2 r) {  // r on line pq: in the box
+    return std::min(p.x, q.x) <= r.x && r.x <= std::max(p.x, q.x) && std::min(p.y, q.y) <= r.y &&
+           r.y <= std::max(p.y, q.y);
+  };
+  return (o1 == 0 && within(a, b, c)) || (o2 == 0 && within(a, b, d)) ||
+         (o3 == 0 && within(c, d, a)) || (o4 == 0 && within(c, d, b));
+}
+
+}  // namespace
+
+bool RoadLocator::containsQuad(const Quad& q) const {
+  for (const glm::dvec2& c : q) {
+    if (!onRoad(c)) return false;
+  }
+  const auto [lo, hi] = quadBounds(q);
+  const double m = margin_;
+  const std::size_t i0 = row(lo.y - m), i1 = row(hi.y + m);
+  const std::size_t j0 = column(lo.x - m), j1 = column(hi.x + m);
+  for (std::size_t i = i0; i <= i1; ++i) {
+    for (std::size_t j = j0; j <= j1; ++j) {
+      const std::size_t c = i * nx_ + j;
+      for (std::uint32_t k = cells_[c].first; k < cells_[c + 1].first; ++k) {
+        const Edge& e = edges_[ids_[k]];
+        if (meetsInterior(e.a, e.b, q)) return false;
+      }
+    }
+  }
+  return true;
+}
+
+RoadLocator::Nearest RoadLocator::nearestBoundary(const Quad& q) const {
+  Nearest best{std::numeric_limits<double>::infinity(), {0.0, 0.0}};
+  if (cells_.empty()) return best;
+  const auto inQuad = [&](glm::dvec2 p) {
+    for (std::size_t s = 0; s < 4; ++s)
+      if (orient(q[s], q[(s + 1) % 4], p) < 0) return false;
+    return true;
+  };
+  const auto consider = [&](const Edge& e) {
+    if (best.distance == 0.0) return;
+    // The boundary meets q: distance 0, at an end of the edge inside q or where it crosses.
+    if (inQuad(e.a) || inQuad(e.b)) {
+      best = {0.0, inQuad(e.a) ? e.a : e.b};
+      return;
+    }
+    for (std::size_t s = 0; s < 4; ++s) {
+      const glm::dvec2 u = q[s], v = q[(s + 1) % 4];
+      if (segmentsMeet(u, v, e.a, e.b)) {
+        const glm::dvec2 d = e.b - e.a, w = v - u;
+        const double den = d.x * w.y - d.y * w.x;
+        glm::dvec2 at = e.a;
+        if (orient(u, v, e.a) != 0 || orient(u, v, e.b) != 0) {  // a crossing: where
+          const double t = ((u - e.a).x * w.y - (u - e.a).y * w.x) / den;
+          at = e.a + std::clamp(t, 0.0, 1.0) * d;
+        } else {  // collinear, overlapping: an end of one lying on the other
+          const auto on = [](glm::dvec2 a, glm::dvec2 b, glm::dvec2 p) {
+            return std::min(a.x, b.x) <= p.x && p.x <= std::max(a.x, b.x) &&
+                   std::min(a.y, b.y) <= p.y && p.y <= std::max(a.y, b.y);
+          };
+          at = on(u, v, e.a) ? e.a : on(u, v, e.b) ? e.b : on(e.a, e.b, u) ? u : v;
+        }
+        best = {0.0, at};
+        return;
+      }
+    }
+    for (std::size_t s = 0; s < 4; ++s) {
+      const glm::dvec2 u = q[s], v = q[(s + 1) % 4];
+      const glm::dvec2 n = nearestOnSegment(e.a, e.b, u);
+      const double du = std::hypot(n.x - u.x, n.y - u.y);
+      if (du < best.distance) best = {du, n};
+      for (const glm::dvec2& p : {e.a, e.b}) {
+        const glm::dvec2 m = nearestOnSegment(u, v, p);
+        const double dp = std::hypot(m.x - p.x, m.y - p.y);
+        if (dp < best.distance) best = {dp, p};
+      }
+    }
+  };
+  const auto [lo, hi] = quadBounds(q);
+  // The cells under q, clamped to the grid, then rings of cells around them: after ring k every
+  // edge not yet seen is more than k cells (k * cell_) away from q's bounds.
+  const auto clampRow = [&](double y) { return row(std::clamp(y, lo_.y, hi_.y)); };
+  const auto clampColumn = [&](double x) { return column(std::clamp(x, lo_.x, hi_.x)); };
+  const std::ptrdiff_t i0 = static_cast<std::ptrdiff_t>(clampRow(lo.y));
+  const std::ptrdiff_t i1 = static_cast<std::ptrdiff_t>(clampRow(hi.y));
+  const std::ptrdiff_t j0 = static_cast<std::ptrdiff_t>(clampColumn(lo.x));
+  const std::ptrdiff_t j1 = static_cast<std::ptrdiff_t>(clampColumn(hi.x));
+  const auto ny = static_cast<std::ptrdiff_t>(ny_), nx = static_cast<std::ptrdiff_t>(nx_);
+  const auto visitCell = [&](std::ptrdiff_t i, std::ptrdiff_t j) {
+    if (i < 0 || j < 0 || i >= ny || j >= nx) return;
+    const auto c = static_cast<std::size_t>(i * nx + j);
+    for (std::uint32_t k = cells_[c].first; k < cells_[c + 1].first; ++k) consider(edges_[ids_[k]]);
+  };
+  for (std::ptrdiff_t k = 0;; ++k) {
+    if (k == 0) {
+      for (std::ptrdiff_t i = i0; i <= i1; ++i)
+        for (std::ptrdiff_t j = j0; j <= j1; ++j) visitCell(i, j);
+    } else {
+      for (std::ptrdiff_t j = j0 - k; j <= j1 + k; ++j) {
+        visitCell(i0 - k, j);
+        visitCell(i1 + k, j);
+      }
+      for (std::ptrdiff_t i = i0 - k + 1; i <= i1 + k - 1; ++i) {
+        visitCell(i, j0 - k);
+        visitCell(i, j1 + k);
+      }
+    }
+    const bool whole = i0 - k <= 0 && j0 - k <= 0 && i1 + k >= ny - 1 && j1 + k >= nx - 1;
+    if (whole || best.distance <= static_cast<double>(k) * cell_ - margin_) break;
+  }
+  return best;
+}
+
 bool onRoad(const Road& road, glm::dvec2 p) {
   if (!finiteRoad(road) || !std::isfinite(p.x) || !std::isfinite(p.y)) return false;
   bool inside = false, boundary = false;

@@ -3,6 +3,7 @@
 // A locator built once answers many queries exactly from the few edges of one grid cell.
 // It does not check the road: validity is validate.hpp's job.
 
+#include "roadloop/geometry/bodies.hpp"
 #include "roadloop/geometry/road.hpp"
 
 #include <glm/vec2.hpp>
@@ -34,6 +35,22 @@ class RoadLocator {
   /// ring's boundary counting as road. Exact; points outside the road's bounds, and NaN, are off
   /// road. Never fails.
   bool onRoad(glm::dvec2 p) const;
+
+  /// Whether the closed convex quad q (counter-clockwise) lies on the road: its four corners on
+  /// road and no point of the road's boundary inside it (SPEC section 7's body test; touching
+  /// the boundary counts as road). Exact on the corners as given; visits the grid cells under
+  /// q's bounds. Never fails.
+  bool containsQuad(const Quad& q) const;
+
+  /// The least distance from q to the road's boundary, with the boundary point reaching it.
+  struct Nearest {
+    double distance = 0.0;       ///< road units, in doubles (a measurement, not a verdict)
+    glm::dvec2 point{0.0, 0.0};  ///< on the boundary
+  };
+  /// Nearest boundary point to the quad (0 when the boundary meets it): searches the cells in
+  /// growing rings around q until no unvisited edge can be nearer. The empty locator gives
+  /// distance +inf. Never fails.
+  Nearest nearestBoundary(const Quad& q) const;
 
   /// Number of grid cells (0 when empty); for tests and benchmarks.
   std::size_t cellCount() const { return cells_.empty() ? 0 : cells_.size() - 1; }

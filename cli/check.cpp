@@ -1,0 +1,133 @@
+// roadloop check SCENE [--json] [--rate HZ] [--until T] [--level K]: SPEC section 7's road
+// checks: bodies off the road, collisions, clearance per car, least radius per preview ring.
+#include "common.hpp"
+
+#include "roadloop/scene/road_check.hpp"
+
+#include <cerrno>
+#include <cstdlib>
+#include <iostream>
+
+namespace roadloop::cli {
+namespace {
+
+// A number option given as text: the whole text must be a number (strtod), else exit 2.
+double parseNumber(const std::string& option, const std::string& text) {
+  errno = 0;
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || end != text.c_str() + text.size()) {
+    throw Failure(kBadInput, option + " " + text + ": not a number");
+  }
+  return v;
+}
+
+nlohmann::ordered_json pointJson(glm::dvec2 p) {
+  return nlohmann::ordered_json::array({p.x, p.y});
+}
+
+}  // namespace
+
+Command addCheck(CLI::App& app) {
+  struct Args {
+    std::string scene, rate, until;
+    bool json = false;
+    std::optional<int> level;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* sub = app.add_subcommand(
+      "check", "Check car bodies against the road and each other, clearance and curvature");
+  sub->add_option("SCENE", args->scene, "scene file (.json, .geojson, or - for stdin)")->required();
+  sub->add_flag("--json", args->json, "print one JSON object");
+  sub->add_option("--rate", args->rate, "samples per second (default 60, at most 10000)");
+  sub->add_option("--until", args->until, "horizon in seconds (default: the longest car run)");
+  addLevelOption(*sub, args->level);
+  return [args]() {
+    scene::CheckOptions options;
+    if (!args->rate.empty()) options.rateHz = parseNumber("--rate", args->rate);
+    if (!args->until.empty()) options.until = parseNumber("--until", args->until);
+    const scene::Scene s = load(args->scene);
+    chooseLevel(s, args->level);  // the limit curve is the same at every level; K is checked
+    try {
+      scene::checkSamples(s, options, nullptr);
+    } catch (const scene::CheckError& e) {
+      throw Failure(kBadInput, e.what());
+    }
+    options.progress = [](std::uint64_t done, std::uint64_t total) {
+      printProgress("check: " + std::to_string(done) + " of " + std::to_string(total) +
+                    " body samples");
+    };
+    const scene::CheckResult r = timed("check", [&] { return scene::checkRoad(s, options); });
+    const auto carName = [&](std::size_t c) {
+      return s.cars[c].name.value_or("car " + std::to_string(c));
+    };
+    if (args->json) {
+      nlohmann::ordered_json j;
+      j["valid"] = r.validation.valid;
+      j["findings"] = nlohmann::ordered_json::array();
+      for (const scene::Finding& f : r.findings) {
+        nlohmann::ordered_json fj;
+        fj["kind"] = std::string(scene::kindName(f.kind));
+        if (f.kind == scene::Finding::Kind::BodyOffRoad) {
+          fj["car"] = f.car;
+        } else {
+          fj["cars"] = nlohmann::ordered_json::array({f.car, f.other});
+        }
+        fj["intervals"] = nlohmann::ordered_json::array();
+        for (const auto& [t0, t1] : f.intervals) fj["intervals"].push_back({t0, t1});
+        j["findings"].push_back(fj);
+      }
+      j["cars"] = nlohmann::ordered_json::array();
+      for (const scene::Clearance& c : r.cars) {
+        nlohmann::ordered_json cj;
+        cj["car"] = c.car;
+        cj["min_clearance"] = c.distance ? nlohmann::ordered_json(*c.distance) : nullptr;
+        cj["time"] = c.distance ? nlohmann::ordered_json(c.time) : nullptr;
+        cj["point"] = c.distance ? pointJson(c.point) : nullptr;
+        j["cars"].push_back(cj);
+      }
+      j["rings"] = nlohmann::ordered_json::array();
+      for (const scene::RingRadius& ring : r.rings) {
+        j["rings"].push_back(
+            {{"ring", ring.ring}, {"min_radius", ring.radius}, {"point", pointJson(ring.point)}});
+      }
+      j["horizon"] = r.horizon;
+      j["samples_per_car"] = r.samplesPerCar;
+      std::cout << j.dump(2) << '\n';
+    } else {
+      std::cout << args->scene << ": " << (r.validation.valid ? "valid" : "INVALID") << " road, "
+                << s.cars.size() << (s.cars.size() == 1 ? " car, " : " cars, ") << r.samplesPerCar
+                << " samples each over " << formatNumber(r.horizon) << " s, " << r.findings.size()
+                << (r.findings.size() == 1 ? " finding" : " findings") << '\n';
+      for (const geometry::Problem& p : r.validation.problems)
+        std::cout << "  " << geometry::kindName(p.kind) << ": " << p.message << '\n';
+      for (const scene::Finding& f : r.findings) {
+        std::cout << "  " << scene::kindName(f.kind) << ": " << carName(f.car);
+        if (f.kind == scene::Finding::Kind::Collision) std::cout << " and " << carName(f.other);
+        for (const auto& [t0, t1] : f.intervals)
+          std::cout << " [" << formatNumber(t0) << " s, " << formatNumber(t1) << " s]";
+        std::cout << '\n';
+      }
+      for (const scene::Clearance& c : r.cars) {
+        std::cout << "  " << carName(c.car) << ": ";
+        if (c.distance) {
+          std::cout << "least clearance " << formatNumber(*c.distance) << " at "
+                    << formatNumber(c.time) << " s, to (" << formatNumber(c.point.x) << ", "
+                    << formatNumber(c.point.y) << ")\n";
+        } else {
+          std::cout << "never wholly on the road\n";
+        }
+      }
+      for (const scene::RingRadius& ring : r.rings) {
+        std::cout << "  "
+                  << (ring.ring == 0 ? std::string("loop")
+                                     : "hole " + std::to_string(ring.ring - 1))
+                  << ": least radius of curvature " << formatNumber(ring.radius) << " at ("
+                  << formatNumber(ring.point.x) << ", " << formatNumber(ring.point.y) << ")\n";
+      }
+    }
+    return r.validation.valid && r.findings.empty() ? kDone : kInvalidRoad;
+  };
+}
+
+}  // namespace roadloop::cli

@@ -1,0 +1,246 @@
+// Car bodies (SPEC section 7): the rectangle of a pose, interiors meeting (touching is not a
+// collision), a body on the road, and its distance to the boundary; GEOS (shapely) is the
+// independent oracle, with a closed form for the B-spline's least radius of curvature.
+#include "roadloop/geometry/bodies.hpp"
+#include "roadloop/geometry/curvature.hpp"
+#include "roadloop/geometry/locate.hpp"
+#include "roadloop/geometry/validate.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <limits>
+#include <numbers>
+#include <random>
+#include <sstream>
+#include <string>
+
+namespace roadloop::geometry {
+namespace {
+
+std::string wkt(const Quad& q) {
+  std::ostringstream s;
+  s.precision(17);
+  s << "POLYGON ((";
+  for (int i = 0; i <= 4; ++i) s << (i ? ", " : "") << q[i % 4].x << " " << q[i % 4].y;
+  s << "))";
+  return s.str();
+}
+
+std::string wkt(const Road& road) {
+  std::ostringstream s;
+  s.precision(17);
+  s << "POLYGON (";
+  for (std::size_t k = 0; k < road.rings.size(); ++k) {
+    s << (k ? ", " : "") << "(";
+    const Ring& r = road.rings[k];
+    for (std::size_t i = 0; i <= r.size(); ++i)
+      s << (i ? ", " : "") << r[i % r.size()].x << " " << r[i % r.size()].y;
+    s << ")";
+  }
+  s << ")";
+  return s.str();
+}
+
+/// Runs `script` (python, reading argv[1], printing one line per input line) over `lines`.
+std::vector<std::string> shapely(const std::string& script, const std::vector<std::string>& lines) {
+  // Named after the test: ctest runs the tests of this file in parallel processes.
+  const std::string stem = ::testing::TempDir() + "roadloop_" +
+                           ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  const std::string in = stem + "_in.txt";
+  const std::string out = stem + "_out.txt";
+  {
+    std::ofstream f(in);
+    for (const std::string& l : lines) f << l << "\n";
+  }
+  const std::string py = stem + ".py";
+  {
+    std::ofstream f(py);
+    f << "import sys\nfrom shapely import wkt\n" << script;
+  }
+  const std::string cmd = "/usr/bin/python3 " + py + " " + in + " > " + out;
+  EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  std::vector<std::string> result;
+  std::ifstream f(out);
+  for (std::string l; std::getline(f, l);) result.push_back(l);
+  return result;
+}
+
+bool haveShapely() {
+  return std::system("/usr/bin/python3 -c 'import shapely' 2>/dev/null") == 0;
+}
+
+TEST(Bodies, RectangleCornersAreCounterClockwiseAroundThePose) {
+  const Quad q = bodyRectangle({10.0, 5.0}, 90.0, {4.0, 2.0});
+  // Facing +y: front at y = 7, width along x.
+  EXPECT_NEAR(q[0].x, 11.0, 1e-12);
+  EXPECT_NEAR(q[0].y, 7.0, 1e-12);
+  EXPECT_NEAR(q[1].x, 9.0, 1e-12);
+  EXPECT_NEAR(q[2].y, 3.0, 1e-12);
+  double area = 0.0;
+  for (int i = 0; i < 4; ++i) area += q[i].x * q[(i + 1) % 4].y - q[(i + 1) % 4].x * q[i].y;
+  EXPECT_NEAR(0.5 * area, 8.0, 1e-12);
+  // A heading of 1e300 degrees is a direction like any other.
+  const Quad huge = bodyRectangle({0.0, 0.0}, 1e300, {4.0, 2.0});
+  for (const glm::dvec2& c : huge) EXPECT_TRUE(std::isfinite(c.x) && std::isfinite(c.y));
+}
+
+TEST(Bodies, TouchingIsNotACollision) {
+  const Quad a = bodyRectangle({0, 0}, 0, {4, 2});
+  EXPECT_FALSE(interiorsIntersect(a, bodyRectangle({4, 0}, 0, {4, 2})));  // side by side
+  EXPECT_FALSE(interiorsIntersect(a, bodyRectangle({4, 2}, 0, {4, 2})));  // corner to corner
+  EXPECT_TRUE(interiorsIntersect(a, bodyRectangle({3.999, 0}, 0, {4, 2})));
+  EXPECT_TRUE(interiorsIntersect(a, a));
+  EXPECT_TRUE(interiorsIntersect(a, bodyRectangle({0, 0}, 90, {4, 2})));  // a cross
+  EXPECT_FALSE(interiorsIntersect(a, bodyRectangle({10, 10}, 33, {4, 2})));
+}
+
+TEST(Bodies, CollisionsAgreeWithGeos) {
+  if (!haveShapely()) FAIL() << "python3-shapely is needed (scripts/install-deps.sh)";
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<int> c(-6, 6), h(0, 7), s(1, 6);
+  std::uniform_real_distribution<double> any(0.0, 360.0);
+  std::vector<std::pair<Quad, Quad>> cases;
+  std::vector<std::string> lines;
+  for (int i = 0; i < 3000; ++i) {
+    // Half on exact touching positions (integer centres, quarter turns), half rotated freely.
+    const bool exact = i % 2 == 0;
+    const auto heading = [&] { return exact ? 90.0 * h(rng) : any(rng); };
+    const Quad a = bodyRectangle({c(rng), c(rng)}, heading(), {2.0 * s(rng), 2.0 * s(rng)});
+    const Quad b = bodyRectangle({c(rng), c(rng)}, heading(), {2.0 * s(rng), 2.0 * s(rng)});
+    cases.push_back({a, b});
+    lines.push_back(wkt(a) + ";" + wkt(b));
+  }
+  const auto out = shapely(
+      "for line in open(sys.argv[1]):\n"
+      "    a, b = (wkt.loads(p) for p in line.strip().split(';'))\n"
+      "    print(int(a.relate_pattern(b, 'T********')))\n",
+      lines);
+  ASSERT_EQ(out.size(), cases.size());
+  int hits = 0;
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const bool geos = out[i] == "1";
+    hits += geos;
+    EXPECT_EQ(interiorsIntersect(cases[i].first, cases[i].second), geos) << lines[i];
+  }
+  EXPECT_GT(hits, 300);
+  EXPECT_LT(hits, 2700);
+}
+
+TEST(Bodies, BodiesOnARingRoadAndTheirClearanceAgreeWithGeos) {
+  if (!haveShapely()) FAIL() << "python3-shapely is needed (scripts/install-deps.sh)";
+  // A ring road with a notch in the loop and a square hole.
+  Ring loop, hole;
+  for (int i = 0; i < 64; ++i) {
+    const double a = 2.0 * std::numbers::pi * i / 64.0;
+    const double r = (i % 16 == 3) ? 30.0 : 40.0;
+    loop.push_back({r * std::cos(a), r * std::sin(a)});
+  }
+  hole = {{-10, -10}, {-10, 10}, {10, 10}, {10, -10}};
+  const Road road{{loop, hole}};
+  ASSERT_TRUE(validate(road).valid);
+  const RoadLocator locator(road);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> pos(-45.0, 45.0), heading(0.0, 360.0);
+  std::uniform_int_distribution<int> grid(-40, 40), quarter(0, 3);
+  std::vector<Quad> quads;
+  std::vector<std::string> lines;
+  for (int i = 0; i < 2000; ++i) {
+    // Some exactly on the hole's edges (integer positions, quarter turns).
+    const bool exact = i % 3 == 0;
+    const Quad q =
+        exact ? bodyRectangle({grid(rng) * 0.5, grid(rng) * 0.5}, 90.0 * quarter(rng), {4.0, 2.0})
+              : bodyRectangle({pos(rng), pos(rng)}, heading(rng), {6.0, 2.5});
+    quads.push_back(q);
+    lines.push_back(wkt(q));
+  }
+  const std::string script = "road = wkt.loads('" + wkt(road) +
+                             "')\n"
+                             "for line in open(sys.argv[1]):\n"
+                             "    q = wkt.loads(line)\n"
+                             "    print(int(road.covers(q)), repr(q.distance(road.boundary)))\n";
+  const auto out = shapely(script, lines);
+  ASSERT_EQ(out.size(), quads.size());
+  int inside = 0;
+  for (std::size_t i = 0; i < quads.size(); ++i) {
+    std::istringstream s(out[i]);
+    int covers = 0;
+    double distance = 0.0;
+    s >> covers >> distance;
+    inside += covers;
+    EXPECT_EQ(locator.containsQuad(quads[i]), covers == 1) << lines[i];
+    const RoadLocator::Nearest n = locator.nearestBoundary(quads[i]);
+    EXPECT_NEAR(n.distance, distance, 1e-9 * std::max(1.0, distance)) << lines[i];
+    // The point is where the distance is reached: its distance to q's outline is the distance
+    // (for a body crossing the boundary both are 0 up to rounding).
+    double toQuad = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < 4; ++k) {
+      const glm::dvec2 a = quads[i][k], b = quads[i][(k + 1) % 4], d = b - a;
+      const double t = std::clamp(
+          ((n.point - a).x * d.x + (n.point - a).y * d.y) / (d.x * d.x + d.y * d.y), 0.0, 1.0);
+      toQuad = std::min(toQuad, std::hypot(a.x + t * d.x - n.point.x, a.y + t * d.y - n.point.y));
+    }
+    bool within = true;
+    for (int k = 0; k < 4; ++k) {
+      const glm::dvec2 a = quads[i][k], b = quads[i][(k + 1) % 4];
+      within = within && (b - a).x * (n.point - a).y - (b - a).y * (n.point - a).x >= 0.0;
+    }
+    if (within) toQuad = 0.0;
+    if (covers == 1) EXPECT_NEAR(toQuad, n.distance, 1e-9 * std::max(1.0, distance)) << lines[i];
+    if (distance == 0.0) EXPECT_LT(toQuad, 1e-9) << lines[i];
+  }
+  EXPECT_GT(inside, 200);
+  EXPECT_LT(inside, 1800);
+}
+
+// The curvature of a closed uniform cubic B-spline, by a brute force of 10^5 samples per span
+// on small rings (within 1e-6 relative: the samples bracket the minimum finely enough).
+TEST(Curvature, LeastRadiusMatchesADenseSearch) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> coord(-10.0, 10.0);
+  for (int trial = 0; trial < 20; ++trial) {
+    Ring ring;
+    const int n = 4 + trial % 5;
+    for (int i = 0; i < n; ++i) {
+      const double a = 2.0 * std::numbers::pi * i / n;
+      ring.push_back(
+          {10.0 * std::cos(a) + 0.3 * coord(rng), 10.0 * std::sin(a) + 0.3 * coord(rng)});
+    }
+    const MinRadius got = minRadiusOfCurvature(ring);
+    double dense = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < n; ++i) {
+      const glm::dvec2 p0 = ring[(i + n - 1) % n], p1 = ring[i], p2 = ring[(i + 1) % n],
+                       p3 = ring[(i + 2) % n];
+      for (int k = 0; k <= 100000; ++k) {
+        const double t = k / 100000.0, s = 1 - t;
+        const glm::dvec2 d1 = 0.5 * (-s * s * p0 + (3 * t * t - 4 * t) * p1 +
+                                     (-3 * t * t + 2 * t + 1) * p2 + t * t * p3);
+        const glm::dvec2 d2 = s * p0 + (3 * t - 2) * p1 + (1 - 3 * t) * p2 + t * p3;
+        const double r = std::pow(std::hypot(d1.x, d1.y), 3) / std::abs(d1.x * d2.y - d1.y * d2.x);
+        dense = std::min(dense, r);
+      }
+    }
+    EXPECT_LE(got.radius, dense * (1 + 1e-12)) << trial;
+    EXPECT_NEAR(got.radius, dense, 1e-6 * dense) << trial;
+  }
+}
+
+TEST(Curvature, CircleLikeRingsAndClosedForms) {
+  // A square's B-spline: by symmetry its least radius is at a corner's parameter (t = 0 of a
+  // span), where B' = (p2 - p0) / 2 and B'' = p0 - 2 p1 + p2: for the unit square's corner
+  // (0,0) between (1,0) and (0,1): |B'| = sqrt(2)/2, |B' x B''| = 1, radius = (sqrt 2 / 2)^3.
+  const Ring square{{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  const MinRadius r = minRadiusOfCurvature(square);
+  EXPECT_NEAR(r.radius, std::pow(std::sqrt(2.0) / 2.0, 3), 1e-9);
+  EXPECT_NEAR(r.parameter - std::round(r.parameter), 0.0, 1e-6);
+  // The point is the curve's: at a vertex parameter, (p0 + 4 p1 + p2) / 6.
+  EXPECT_NEAR(std::abs(r.point.x - 0.5), 1.0 / 3.0, 1e-6);  // (p0 + 4 p1 + p2) / 6 of a corner
+  EXPECT_NEAR(std::abs(r.point.y - 0.5), 1.0 / 3.0, 1e-6);
+  EXPECT_THROW(minRadiusOfCurvature(Ring{{0, 0}, {1, 1}}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace roadloop::geometry
