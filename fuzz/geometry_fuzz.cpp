@@ -89,6 +89,36 @@ Road makeRoad(Bytes& in, bool nonFinite) {
 // library's own areas are doubles: they may differ by the rounding of their products.
 __extension__ typedef __float128 Quad;
 
+/// An exact sum of quad numbers (Shewchuk's grow-expansion: two-sum is exact in quad for these
+/// magnitudes). A triangle's six products a x b + b x c + c x a are each exact in quad, but their
+/// plain quad sum is not: a triangle of area 1e-285 with products of 1e15 loses its whole area
+/// to their rounding (FUZZING.md, finding 9).
+class ExactSum {
+ public:
+  void add(Quad q) {
+    std::size_t k = 0;
+    for (const Quad e : parts_) {
+      const Quad s = q + e, bb = s - q, err = (q - (s - bb)) + (e - bb);
+      if (err != 0) parts_[k++] = err;
+      q = s;
+    }
+    parts_.resize(k);
+    if (q != 0) parts_.push_back(q);
+  }
+  void add(const ExactSum& other) {
+    for (const Quad e : other.parts_) add(e);
+  }
+  /// The sum, rounded: components in increasing magnitude, so the sign is exact.
+  Quad value() const {
+    Quad v = 0;
+    for (const Quad e : parts_) v += e;
+    return v;
+  }
+
+ private:
+  std::vector<Quad> parts_;  // non-overlapping, increasing magnitude, no zeros
+};
+
 struct QuadArea {
   Quad area = 0;           ///< |loop| - sum |holes|
   double magnitude = 0.0;  ///< sum of |products|: what a double area's rounding scales with
@@ -122,14 +152,20 @@ bool close(Quad a, Quad b, double relative, double absolute) {
 void checkTriangulation(const Road& road, const roadloop::geometry::Validation& v) {
   const auto t = roadloop::geometry::triangulate(road);
   const QuadArea exact = quadArea(road);
-  Quad sum = 0;
+  ExactSum total;
   double magnitude = 0.0;
   for (const auto& tri : t.triangles) {
     for (const auto i : tri) ROADLOOP_FUZZ_CHECK(i < t.vertices.size());
     const glm::dvec2 a = t.vertices[tri[0]], b = t.vertices[tri[1]], c = t.vertices[tri[2]];
-    // Twice the area as a x b + b x c + c x a: exact products, no differences.
-    const Quad cross = Quad(a.x) * Quad(b.y) - Quad(b.x) * Quad(a.y) + Quad(b.x) * Quad(c.y) -
-                       Quad(c.x) * Quad(b.y) + Quad(c.x) * Quad(a.y) - Quad(a.x) * Quad(c.y);
+    // Twice the area as a x b + b x c + c x a: exact products, summed exactly.
+    ExactSum twice;
+    twice.add(Quad(a.x) * Quad(b.y));
+    twice.add(-(Quad(b.x) * Quad(a.y)));
+    twice.add(Quad(b.x) * Quad(c.y));
+    twice.add(-(Quad(c.x) * Quad(b.y)));
+    twice.add(Quad(c.x) * Quad(a.y));
+    twice.add(-(Quad(a.x) * Quad(c.y)));
+    const Quad cross = twice.value();
     const double products =
         std::fabs((b.x - a.x) * (c.y - a.y)) + std::fabs((b.y - a.y) * (c.x - a.x));
     // Counter-clockwise, up to the quad rounding of the six products' sum (a sliver near a
@@ -139,9 +175,10 @@ void checkTriangulation(const Road& road, const roadloop::geometry::Validation& 
                       absq(Quad(b.x) * Quad(c.y)) + absq(Quad(c.x) * Quad(b.y)) +
                       absq(Quad(c.x) * Quad(a.y)) + absq(Quad(a.x) * Quad(c.y));
     ROADLOOP_FUZZ_CHECK(cross >= -1e-25 * Quad(products) - Quad(1e-30) * form);
-    sum += cross / 2;
+    total.add(twice);
     magnitude += products;
   }
+  const Quad sum = total.value() / 2;
   // Below ~1e-290 the products are subnormal or zero and carry no relative precision; above
   // ~1e150 (coordinates only the API allows: files stop at 1e15) double products overflow.
   const auto box = roadloop::geometry::bounds(road);
