@@ -163,7 +163,7 @@ CheckResult checkRoad(const Scene& scene, const CheckOptions& options) {
       }
     }
     done += active.size();
-    if (options.progress && done - reported >= (std::uint64_t{1} << 22)) {
+    if (options.progress && done - reported >= (std::uint64_t{1} << 20)) {
       options.progress(done, total);
       reported = done;
     }
