@@ -16,11 +16,6 @@ namespace roadloop::render {
 
 namespace {
 
-// The SVG export's colours, so a PNG and an SVG of one scene look alike.
-constexpr Color kRoadFill{0.604f, 0.604f, 0.604f, 1.0f};  // #9a9a9a
-constexpr Color kControl{0.169f, 0.169f, 0.169f, 1.0f};   // #2b2b2b
-constexpr Color kPreview{0.122f, 0.435f, 0.816f, 1.0f};   // #1f6fd0
-constexpr Color kProblem{0.878f, 0.125f, 0.102f, 1.0f};   // #e0201a
 constexpr Color kSelection{0.05f, 0.05f, 0.05f, 1.0f};
 
 constexpr std::size_t kMaxVertexMarkers = 20000;
@@ -62,7 +57,7 @@ std::optional<anim::Timeline> timelineOf(const scene::Car& car) {
   return anim::Timeline(car.track);
 }
 
-void ringPolyline(const geometry::Ring& ring, float widthPx, Color color, bool dashed,
+void ringPolyline(const geometry::Ring& ring, float widthPx, Color color, bool dashed, Part part,
                   Polyline& line) {
   line.points.clear();
   line.points.reserve(ring.size());
@@ -72,6 +67,7 @@ void ringPolyline(const geometry::Ring& ring, float widthPx, Color color, bool d
   line.widthPx = widthPx;
   line.color = color;
   line.dashed = dashed;
+  line.part = part;
 }
 
 /// Writes primitives into a DrawList whose vectors are reused: elements beyond those written
@@ -93,6 +89,7 @@ class Writer {
     if (batches_ == out_.triangles.size()) out_.triangles.emplace_back();
     TriangleBatch& b = out_.triangles[batches_++];
     b.vertices.clear();
+    b.part = Part::Other;
     return b;
   }
   /// A polyline reset to the defaults, its points' storage kept.
@@ -104,6 +101,7 @@ class Writer {
     l.widthPx = 1.0f;
     l.color = Color{1.0f};
     l.dashed = false;
+    l.part = Part::Other;
     return l;
   }
   DrawList& list() { return out_; }
@@ -136,21 +134,23 @@ void addProblem(const geometry::Road& road, const geometry::Problem& p, Writer& 
       edge.points.push_back(toFloat(a));
       edge.points.push_back(toFloat(b));
       edge.widthPx = 4.0f;
-      edge.color = kProblem;
+      edge.color = kProblemColor;
+      edge.part = Part::Problem;
     }
   }
   if (p.kind == ProblemKind::HoleOutside && !p.rings.empty())
     if (const geometry::Ring* ring = ringAt(p.rings[0]))
-      ringPolyline(*ring, 3.0f, kProblem, false, w.line());
+      ringPolyline(*ring, 3.0f, kProblemColor, false, Part::Problem, w.line());
   if (p.kind != ProblemKind::NonFinite && finite(p.point)) {
     Marker m;
     m.position = toFloat(p.point);
     m.sizePx = 18.0f;
     m.shape = Marker::Shape::Ring;
-    m.color = kProblem;
+    m.color = kProblemColor;
+    m.part = Part::Problem;
     list.markers.push_back(m);
     // A dot on the point itself, over any vertex marker there.
-    list.markers.push_back({m.position, 5.0f, Marker::Shape::Disc, kProblem});
+    list.markers.push_back({m.position, 5.0f, Marker::Shape::Disc, kProblemColor, Part::Problem});
   }
 }
 
@@ -181,6 +181,15 @@ Color paletteColor(std::size_t i) {
       {0.102f, 0.639f, 0.639f, 1.0f},  // #1aa3a3
   }};
   return kPalette[i % kPalette.size()];
+}
+
+std::array<std::uint8_t, 4> toRgba8(const Color& color) {
+  std::array<std::uint8_t, 4> out{};
+  for (int i = 0; i < 4; ++i) {
+    const float v = std::isfinite(color[i]) ? std::clamp(color[i], 0.0f, 1.0f) : 0.0f;
+    out[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(std::lround(v * 255.0f));
+  }
+  return out;
 }
 
 std::size_t DrawList::primitiveCount() const {
@@ -298,7 +307,8 @@ void buildDrawList(const scene::Scene& scene, const Derived& derived, const Draw
     const geometry::Triangulation& tri = derived.triangulation;
     if (!tri.triangles.empty()) {
       TriangleBatch& fill = w.batch();
-      fill.color = kRoadFill;
+      fill.color = kRoadColor;
+      fill.part = Part::Road;
       fill.vertices.reserve(3 * tri.triangles.size());
       for (const auto& t : tri.triangles) {
         if (t[0] >= tri.vertices.size() || t[1] >= tri.vertices.size() ||
@@ -316,6 +326,7 @@ void buildDrawList(const scene::Scene& scene, const Derived& derived, const Draw
         Polyline& line = w.line();
         line.widthPx = 1.5f;
         line.color = withAlpha(carColor(scene.cars[i], i), kTrajectoryAlpha);
+        line.part = Part::Trajectory;
         line.points.reserve(path.size());
         for (const glm::dvec2& p : path)
           if (finite(p)) line.points.push_back(toFloat(p));
@@ -324,16 +335,19 @@ void buildDrawList(const scene::Scene& scene, const Derived& derived, const Draw
 
     // Control rings, then the smooth preview over them.
     for (const geometry::Ring& ring : road.rings)
-      ringPolyline(ring, 1.5f, kControl, false, w.line());
+      ringPolyline(ring, 1.5f, kControlColor, false, Part::Control, w.line());
     if (options.showPreview)
       for (const geometry::Ring& ring : derived.preview.rings)
-        if (ring.size() >= 2) ringPolyline(ring, 2.0f, kPreview, true, w.line());
+        if (ring.size() >= 2)
+          ringPolyline(ring, 2.0f, kPreviewColor, true, Part::Preview, w.line());
 
     if (options.showVertices && road.vertexCount() <= kMaxVertexMarkers) {
       list.markers.reserve(road.vertexCount());
       for (const geometry::Ring& ring : road.rings)
         for (const glm::dvec2& p : ring)
-          if (finite(p)) list.markers.push_back({toFloat(p), 5.0f, Marker::Shape::Disc, kControl});
+          if (finite(p))
+            list.markers.push_back(
+                {toFloat(p), 5.0f, Marker::Shape::Disc, kControlColor, Part::Vertex});
     }
 
     // Keyframes as pale copies of their car; the selected car's keyframes marked.
@@ -348,15 +362,17 @@ void buildDrawList(const scene::Scene& scene, const Derived& derived, const Draw
         if (!finite(kf.position) || !std::isfinite(kf.headingDeg)) continue;
         if (options.showKeyframes || selected) {
           list.cars.push_back({toFloat(kf.position), headingRadians(kf.headingDeg), toFloat(size),
-                               withAlpha(color, kKeyframeAlpha), false});
+                               withAlpha(color, kKeyframeAlpha), false, Part::Keyframe});
         }
         if (!selected) continue;
         // Keyframe 0 is a square, the others rings: with the trajectory this reads as an order.
         list.markers.push_back({toFloat(kf.position), 12.0f,
-                                k == 0 ? Marker::Shape::Square : Marker::Shape::Ring, color});
+                                k == 0 ? Marker::Shape::Square : Marker::Shape::Ring, color,
+                                Part::Selection});
         if (options.selectedKeyframe >= 0 &&
             static_cast<std::size_t>(options.selectedKeyframe) == k) {
-          list.markers.push_back({toFloat(kf.position), 22.0f, Marker::Shape::Ring, kSelection});
+          list.markers.push_back(
+              {toFloat(kf.position), 22.0f, Marker::Shape::Ring, kSelection, Part::Selection});
           const double a = kf.headingDeg * std::numbers::pi / 180.0;
           const glm::dvec2 tip = kf.position + 1.2 * size.x * glm::dvec2(std::cos(a), std::sin(a));
           if (finite(tip)) {
@@ -365,7 +381,9 @@ void buildDrawList(const scene::Scene& scene, const Derived& derived, const Draw
             handle.points.push_back(toFloat(tip));
             handle.widthPx = 2.0f;
             handle.color = kSelection;
-            list.markers.push_back({toFloat(tip), 8.0f, Marker::Shape::Disc, kSelection});
+            handle.part = Part::Selection;
+            list.markers.push_back(
+                {toFloat(tip), 8.0f, Marker::Shape::Disc, kSelection, Part::Selection});
           }
         }
       }
@@ -390,7 +408,8 @@ void buildDrawList(const scene::Scene& scene, const Derived& derived, const Draw
     if (!finite(pose.position) || !std::isfinite(pose.headingDeg)) continue;
     const bool offRoad = i < options.offRoad.size() && options.offRoad[i];
     list.cars.push_back({toFloat(pose.position), headingRadians(pose.headingDeg),
-                         toFloat(scene::carSize(car, defaultSize)), carColor(car, i), offRoad});
+                         toFloat(scene::carSize(car, defaultSize)), carColor(car, i), offRoad,
+                         Part::Car});
   }
 }
 

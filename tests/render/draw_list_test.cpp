@@ -332,4 +332,60 @@ TEST(SceneBounds, HoldsRoadAndKeyframes) {
   EXPECT_TRUE(render::sceneBounds(scene::Scene{}).empty());
 }
 
+// Each primitive says what it shows (the SVG's groups are named after it), and the colours
+// are the ones draw_list.hpp names.
+TEST(DrawList, PrimitivesSayWhatTheyShow) {
+  using render::Part;
+  scene::Scene s = squareScene(2);
+  s.road.rings[0] = {{0, 0}, {100, 100}, {100, 0}, {0, 100}};  // a bow tie: edges cross
+  const render::Derived d = render::derive(s, 2);
+  ASSERT_FALSE(d.validation.valid);
+  render::DrawOptions options;
+  options.selectedCar = 0;
+  options.selectedKeyframe = 1;
+  const DrawList list = render::buildDrawList(s, d, options);
+  const auto count = [](const auto& items, Part part) {
+    return std::count_if(items.begin(), items.end(),
+                         [part](const auto& item) { return item.part == part; });
+  };
+  for (const render::TriangleBatch& b : list.triangles) {
+    EXPECT_EQ(b.part, Part::Road);
+    EXPECT_EQ(b.color, render::kRoadColor);
+  }
+  EXPECT_EQ(count(list.polylines, Part::Control), 1);
+  EXPECT_EQ(count(list.polylines, Part::Trajectory), 2);
+  EXPECT_GE(count(list.polylines, Part::Problem), 2);
+  EXPECT_EQ(count(list.polylines, Part::Selection), 1) << "the selected keyframe's handle";
+  EXPECT_EQ(count(list.polylines, Part::Other), 0);
+  for (const Polyline& p : list.polylines) {
+    if (p.part == Part::Control) {
+      EXPECT_EQ(p.color, render::kControlColor);
+    }
+    if (p.part == Part::Problem) {
+      EXPECT_EQ(p.color, render::kProblemColor);
+    }
+  }
+  EXPECT_EQ(count(list.markers, Part::Vertex), 4);
+  EXPECT_GE(count(list.markers, Part::Problem), 2);
+  EXPECT_EQ(count(list.markers, Part::Selection), 3 + 2) << "3 keyframes, ring and handle tip";
+  EXPECT_EQ(count(list.markers, Part::Other), 0);
+  EXPECT_EQ(count(list.cars, Part::Keyframe), 6);
+  EXPECT_EQ(count(list.cars, Part::Car), 2);
+
+  // A valid road's preview.
+  const scene::Scene square = squareScene(0);
+  const DrawList valid = render::buildDrawList(square, render::derive(square, 2));
+  ASSERT_EQ(count(valid.polylines, Part::Preview), 1);
+  for (const Polyline& p : valid.polylines)
+    if (p.part == Part::Preview) {
+      EXPECT_EQ(p.color, render::kPreviewColor);
+      EXPECT_TRUE(p.dashed);
+    }
+  // Reused storage starts each primitive afresh.
+  DrawList reused = list;
+  render::buildDrawList(square, render::derive(square, 2), {}, reused);
+  EXPECT_EQ(count(reused.polylines, Part::Selection), 0);
+  EXPECT_EQ(count(reused.polylines, Part::Preview), 1);
+}
+
 }  // namespace

@@ -1,7 +1,8 @@
 #pragma once
 // The pure half of rendering: a document plus its derived data becomes a list of plain
 // primitives in world coordinates (y up). No GL here: tests check draw lists without a window,
-// and both the window (roadloop-view) and the headless renderer (roadloop render) draw them.
+// and the window (roadloop-view), the headless renderer (roadloop render) and the SVG backend
+// (svg.hpp, roadloop export) draw them.
 
 #include "roadloop/anim/timeline.hpp"
 #include "roadloop/geometry/live.hpp"
@@ -13,6 +14,7 @@
 #include <glm/vec2.hpp>
 #include <glm/vec4.hpp>
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -30,10 +32,40 @@ Color parseColor(const std::string& text, Color fallback);
 /// Car i's colour when the scene gives none: a fixed palette, repeating.
 Color paletteColor(std::size_t i);
 
+/// The colour as straight 8-bit RGBA, each channel clamped to 0..1 and rounded (a non-finite
+/// channel is 0): what both backends draw.
+std::array<std::uint8_t, 4> toRgba8(const Color& color);
+
+/// The colours buildDrawList gives the road, its control rings, its preview and its problems.
+inline constexpr Color kRoadColor{0.604f, 0.604f, 0.604f, 1.0f};     // #9a9a9a
+inline constexpr Color kControlColor{0.169f, 0.169f, 0.169f, 1.0f};  // #2b2b2b
+inline constexpr Color kPreviewColor{0.122f, 0.435f, 0.816f, 1.0f};  // #1f6fd0
+inline constexpr Color kProblemColor{0.878f, 0.125f, 0.102f, 1.0f};  // #e0201a
+
+/// A dashed polyline's pattern along its length, in pixels: a dash, then a gap.
+inline constexpr float kDashPx = 8.0f;
+inline constexpr float kDashGapPx = 5.0f;
+
+/// What a primitive shows, so a backend can name what it draws (the SVG's groups) and tests
+/// can find it; drawing ignores it.
+enum class Part : std::uint8_t {
+  Other,       ///< anything else (the viewer's own overlays)
+  Road,        ///< the filled road
+  Trajectory,  ///< a car's path
+  Control,     ///< a control ring
+  Vertex,      ///< a control vertex
+  Preview,     ///< a ring of the smooth preview
+  Keyframe,    ///< a keyframe's pale copy of its car
+  Selection,   ///< the selected car's keyframes, the selected keyframe and its handle
+  Problem,     ///< a validation problem: edges, rings, points
+  Car,         ///< a car posed at the frame's time
+};
+
 /// Filled triangles, one color per batch (the road's fill, problem highlights).
 struct TriangleBatch {
   std::vector<glm::vec2> vertices;  ///< 3 per triangle, world coordinates
   Color color{1.0f};
+  Part part = Part::Other;  ///< default Other
 };
 
 /// A polyline of constant width in pixels (the control loop, the preview, trajectories).
@@ -42,7 +74,8 @@ struct Polyline {
   bool closed = false;            ///< the last point joins the first (default false)
   float widthPx = 1.0f;           ///< width in pixels (default 1)
   Color color{1.0f};              ///< default white
-  bool dashed = false;            ///< dashes of 8 px with gaps of 5 px (default solid)
+  bool dashed = false;            ///< kDashPx dashes, kDashGapPx gaps (default solid)
+  Part part = Part::Other;        ///< default Other
 };
 
 /// A screen-sized marker at a world point (vertices, problem points, handles).
@@ -53,6 +86,7 @@ struct Marker {
   float sizePx = 6.0f;        ///< outer diameter (side, for a square) in pixels (default 6)
   Shape shape = Shape::Disc;  ///< default disc
   Color color{1.0f};          ///< default white
+  Part part = Part::Other;    ///< default Other
 };
 
 /// One car body: a rectangle of `size` (length along the heading, width across) at `position`.
@@ -63,11 +97,12 @@ struct CarInstance {
   glm::vec2 size{1.0f, 0.5f};  ///< length, width in world units
   Color color{1.0f};           ///< body colour; its alpha fades the whole car
   bool offRoad = false;        ///< drawn with a warning outline (default false)
+  Part part = Part::Other;     ///< default Other
 };
 
 /// Everything one frame draws, back to front: triangles, polylines, cars, markers.
 struct DrawList {
-  Color background{0.933f, 0.953f, 0.902f, 1.0f};  ///< default #eef3e6, as the SVG export
+  Color background{0.933f, 0.953f, 0.902f, 1.0f};  ///< default #eef3e6
   std::vector<TriangleBatch> triangles;
   std::vector<Polyline> polylines;
   std::vector<CarInstance> cars;
@@ -126,8 +161,9 @@ struct DrawOptions {
 /// Builds the draw list of a scene: filled road (from derived.triangulation), control rings,
 /// preview, problems (crossing edges in red, points ringed), trajectories, keyframes and the
 /// first carsShown(scene) cars posed at options.time. Only those cars' trajectories and
-/// keyframes are drawn; a car whose track cannot be driven shows its keyframes only. Pure;
-/// never throws on any scene (except std::bad_alloc).
+/// keyframes are drawn; a car whose track cannot be driven shows its keyframes only. Every
+/// primitive's `part` says which of these it is. Pure; never throws on any scene (except
+/// std::bad_alloc).
 DrawList buildDrawList(const scene::Scene& scene, const Derived& derived,
                        const DrawOptions& options = {});
 
