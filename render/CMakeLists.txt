@@ -1,25 +1,37 @@
-# roadloop::render: pure draw lists (document + derived data -> primitives) and the OpenGL 3.3
-# core backend that draws them, into a window's context or a headless EGL surfaceless one.
-# GL and EGL are PRIVATE: no GL type appears in a public header.
+# roadloop::render_core: pure draw lists (document + derived data -> primitives) and the GL
+# backend's CPU-side tessellation: no GL, no EGL.
+# roadloop::render: that plus the OpenGL 3.3 core backend that draws draw lists, into a
+# window's context or a headless EGL surfaceless one. GL and EGL are PRIVATE: no GL type
+# appears in a public header.
 
-# 1. target
+# 1. targets
+add_library(roadloop_render_core STATIC)
+add_library(roadloop::render_core ALIAS roadloop_render_core)
 add_library(roadloop_render STATIC)
 add_library(roadloop::render ALIAS roadloop_render)
 
 # 2. headers
-target_include_directories(roadloop_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(roadloop_render_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 
 # 3. sources
-file(GLOB _render_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-target_sources(roadloop_render PRIVATE ${_render_sources})
+target_sources(roadloop_render_core PRIVATE
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/draw_list.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/tessellate.cpp)
+target_sources(roadloop_render PRIVATE
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/offscreen.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/png.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/renderer.cpp)
 
 # 4. dependencies
+target_link_libraries(roadloop_render_core PUBLIC roadloop::scene)
+roadloop_target_defaults(roadloop_render_core)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
 pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
 find_path(ROADLOOP_STB_INCLUDE_DIR stb_image_write.h PATH_SUFFIXES stb REQUIRED)
 target_include_directories(roadloop_render SYSTEM PRIVATE ${ROADLOOP_STB_INCLUDE_DIR})
-target_link_libraries(roadloop_render PUBLIC roadloop::scene PRIVATE PkgConfig::EPOXY PkgConfig::EGL)
+target_link_libraries(roadloop_render PUBLIC roadloop::render_core
+                      PRIVATE PkgConfig::EPOXY PkgConfig::EGL)
 roadloop_target_defaults(roadloop_render)
 
-# 5. tests: tests/render
+# 5. tests: tests/render (draw lists and tessellation need no GL context)

@@ -1,10 +1,12 @@
 #include "roadloop/render/renderer.hpp"
 
+#include "roadloop/render/shapes.hpp"
+#include "roadloop/render/tessellate.hpp"
+
 #include <epoxy/gl.h>
 
-#include <glm/geometric.hpp>
-
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -28,8 +30,7 @@ vec4 place(vec2 world, vec2 offsetPx) {
 }
 )";
 
-// Filled triangles and polylines expanded to quads. aLine = (signed distance from the centre
-// line in px, half width in px, arc length in world units or -1 when solid).
+// Filled triangles and polylines expanded to quads (detail::ShapeVertex, tessellate.hpp).
 constexpr const char* kShapeVertex = R"(
 layout(location = 0) in vec2 aWorld;
 layout(location = 1) in vec2 aOffset;
@@ -44,14 +45,14 @@ void main() {
 }
 )";
 
-constexpr const char* kShapeFragment = R"(#version 330 core
+constexpr const char* kShapeFragment = R"(
 uniform float uUnitsPerPixel;
 in vec4 vColor;
 in vec3 vLine;
 out vec4 fragColor;
 void main() {
   float cover = clamp(vLine.y + 0.5 - abs(vLine.x), 0.0, 1.0);
-  if (vLine.z >= 0.0 && mod(vLine.z / uUnitsPerPixel, 13.0) > 8.0) discard;
+  if (vLine.z >= 0.0 && mod(vLine.z / uUnitsPerPixel, kDashPx + kDashGapPx) > kDashPx) discard;
   fragColor = vec4(vColor.rgb, vColor.a * cover);
 }
 )";
@@ -69,8 +70,8 @@ out vec2 vHalf;
 out vec4 vColor;
 out float vOffRoad;
 void main() {
-  vec2 halfPx = max(0.5 * iSize / uUnitsPerPixel, vec2(3.0, 1.5));
-  float margin = iOffRoad > 0.5 ? 6.0 : 1.5;
+  vec2 halfPx = max(0.5 * iSize / uUnitsPerPixel, vec2(kCarMinHalfLengthPx, kCarMinHalfWidthPx));
+  float margin = iOffRoad > 0.5 ? kHaloPx + 1.0 : 1.5;
   vec2 local = aCorner * (halfPx + margin);
   vec2 dir = vec2(cos(iHeading), sin(iHeading));
   vec2 turned = vec2(local.x * dir.x - local.y * dir.y, local.x * dir.y + local.y * dir.x);
@@ -82,7 +83,7 @@ void main() {
 }
 )";
 
-constexpr const char* kCarFragment = R"(#version 330 core
+constexpr const char* kCarFragment = R"(
 in vec2 vLocal;
 in vec2 vHalf;
 in vec4 vColor;
@@ -93,21 +94,22 @@ float box(vec2 p, vec2 halfSize, float radius) {
   return length(max(q, 0.0)) + min(max(q.x, q.y), 0.0) - radius;
 }
 void main() {
-  float radius = 0.3 * min(vHalf.x, vHalf.y);
+  float radius = kCarCornerRadius * min(vHalf.x, vHalf.y);
   float d = box(vLocal, vHalf, radius);
   vec3 body = vColor.rgb;
   // A darker windscreen in the front third shows where the car is heading.
   vec2 u = vLocal / vHalf;
-  if (u.x > 0.2 && u.x < 0.6 && abs(u.y) < 0.7) body *= 0.45;
+  if (u.x > kWindscreenFrom && u.x < kWindscreenTo && abs(u.y) < kWindscreenHalfWidth)
+    body *= kWindscreenShade;
   // A dark rim, thinner on cars only a few pixels across so their colour still shows.
-  float rim = clamp(0.25 * min(vHalf.x, vHalf.y), 0.4, 1.2);
-  body = mix(body, body * 0.35, clamp(d + rim + 0.5, 0.0, 1.0));
+  float rim = clamp(kCarRimFraction * min(vHalf.x, vHalf.y), kCarRimMinPx, kCarRimMaxPx);
+  body = mix(body, body * kCarRimShade, clamp(d + rim + 0.5, 0.0, 1.0));
   float a = clamp(0.5 - d, 0.0, 1.0);
   vec3 rgb = body;
   if (vOffRoad > 0.5) {
     // Warning halo: orange, with a dark rim so it reads on grey road and pale grass alike.
-    float h = clamp(5.5 - d, 0.0, 1.0);
-    vec3 halo = mix(vec3(1.0, 0.6, 0.0), vec3(0.15, 0.05, 0.0), clamp(d - 3.5, 0.0, 1.0));
+    float h = clamp(kHaloPx + 0.5 - d, 0.0, 1.0);
+    vec3 halo = mix(kHaloColor, kHaloEdgeColor, clamp(d - (kHaloEdgePx - 0.5), 0.0, 1.0));
     float outA = a + h * (1.0 - a);
     rgb = outA > 0.0 ? (body * a + halo * h * (1.0 - a)) / outA : body;
     a = outA;
@@ -137,7 +139,7 @@ void main() {
 }
 )";
 
-constexpr const char* kMarkerFragment = R"(#version 330 core
+constexpr const char* kMarkerFragment = R"(
 in vec2 vLocal;
 flat in float vRadius;
 flat in int vShape;
@@ -145,7 +147,7 @@ in vec4 vColor;
 out vec4 fragColor;
 void main() {
   float r = vRadius;
-  float t = max(2.0, 0.18 * r);
+  float t = max(kMarkerStrokeMinPx, kMarkerStrokeFraction * r);
   float d;
   if (vShape == 0) {
     d = length(vLocal) - r;
@@ -163,12 +165,40 @@ void main() {
 }
 )";
 
-struct ShapeVertex {
-  float world[2];
-  float offset[2];
-  float line[3];
-  std::uint8_t color[4];
-};
+// The numbers the shaders share with the SVG backend (draw_list.hpp, shapes.hpp), as GLSL
+// constants ahead of each shader's body.
+std::string glslConstants() {
+  std::string out;
+  const auto number = [&](const char* name, float v) {
+    out += std::string("const float ") + name + " = " + std::to_string(v) + ";\n";
+  };
+  const auto colour = [&](const char* name, const Color& c) {
+    out += std::string("const vec3 ") + name + " = vec3(" + std::to_string(c.r) + ", " +
+           std::to_string(c.g) + ", " + std::to_string(c.b) + ");\n";
+  };
+  number("kDashPx", kDashPx);
+  number("kDashGapPx", kDashGapPx);
+  number("kCarMinHalfLengthPx", detail::kCarMinHalfLengthPx);
+  number("kCarMinHalfWidthPx", detail::kCarMinHalfWidthPx);
+  number("kCarCornerRadius", detail::kCarCornerRadius);
+  number("kCarRimFraction", detail::kCarRimFraction);
+  number("kCarRimMinPx", detail::kCarRimMinPx);
+  number("kCarRimMaxPx", detail::kCarRimMaxPx);
+  number("kCarRimShade", detail::kCarRimShade);
+  number("kWindscreenFrom", detail::kWindscreenFrom);
+  number("kWindscreenTo", detail::kWindscreenTo);
+  number("kWindscreenHalfWidth", detail::kWindscreenHalfWidth);
+  number("kWindscreenShade", detail::kWindscreenShade);
+  colour("kHaloColor", detail::kHaloColor);
+  colour("kHaloEdgeColor", detail::kHaloEdgeColor);
+  number("kHaloEdgePx", detail::kHaloEdgePx);
+  number("kHaloPx", detail::kHaloPx);
+  number("kMarkerStrokeFraction", detail::kMarkerStrokeFraction);
+  number("kMarkerStrokeMinPx", detail::kMarkerStrokeMinPx);
+  return out;
+}
+
+using detail::ShapeVertex;
 
 struct CarVertex {
   float position[2];
@@ -186,10 +216,8 @@ struct MarkerVertex {
 };
 
 void packColor(const Color& c, std::uint8_t out[4]) {
-  for (int i = 0; i < 4; ++i) {
-    const float v = std::isfinite(c[i]) ? std::clamp(c[i], 0.0f, 1.0f) : 0.0f;
-    out[i] = static_cast<std::uint8_t>(std::lround(v * 255.0f));
-  }
+  const std::array<std::uint8_t, 4> rgba = toRgba8(c);
+  std::copy(rgba.begin(), rgba.end(), out);
 }
 
 bool finite(glm::vec2 p) {
@@ -214,11 +242,12 @@ GLuint compile(GLenum type, const std::string& source, const char* name) {
   return shader;
 }
 
-GLuint link(const char* vertexBody, const char* fragment, const char* name) {
-  const GLuint vs = compile(GL_VERTEX_SHADER, std::string(kCommonVertex) + vertexBody, name);
+GLuint link(const char* vertexBody, const char* fragmentBody, const char* name) {
+  const std::string constants = glslConstants();
+  const GLuint vs = compile(GL_VERTEX_SHADER, kCommonVertex + constants + vertexBody, name);
   GLuint fs = 0;
   try {
-    fs = compile(GL_FRAGMENT_SHADER, fragment, name);
+    fs = compile(GL_FRAGMENT_SHADER, "#version 330 core\n" + constants + fragmentBody, name);
   } catch (...) {
     glDeleteShader(vs);
     throw;
@@ -290,8 +319,7 @@ struct Renderer::Impl {
   std::vector<std::uint32_t> indices;
   std::vector<CarVertex> cars;
   std::vector<MarkerVertex> markers;
-  std::vector<glm::vec2> points;
-  std::vector<float> arcs;
+  detail::PolylineScratch scratch;
 
   Impl() {
     if (!epoxy_is_desktop_gl() || epoxy_gl_version() < 33)
@@ -373,96 +401,6 @@ struct Renderer::Impl {
     shapeProgram = carProgram = markerProgram = 0;
   }
 
-  void addTriangles(const TriangleBatch& batch) {
-    ShapeVertex v{};
-    packColor(batch.color, v.color);
-    v.line[1] = 1e9f;  // no edge: fully covered everywhere
-    v.line[2] = -1.0f;
-    const std::size_t n = batch.vertices.size() / 3 * 3;
-    for (std::size_t i = 0; i < n; i += 3) {
-      if (!finite(batch.vertices[i]) || !finite(batch.vertices[i + 1]) ||
-          !finite(batch.vertices[i + 2]))
-        continue;
-      for (std::size_t k = 0; k < 3; ++k) {
-        v.world[0] = batch.vertices[i + k].x;
-        v.world[1] = batch.vertices[i + k].y;
-        shapes.push_back(v);
-      }
-    }
-  }
-
-  // Expands a polyline to quads with mitred joins. Points closer than half a pixel to the last
-  // kept one are dropped first: a ring of 10^6 vertices becomes what the screen can show.
-  void addPolyline(const Polyline& line, double unitsPerPixel) {
-    points.clear();
-    const double minStep = 0.5 * unitsPerPixel;
-    for (const glm::vec2& p : line.points) {
-      if (!finite(p)) continue;
-      if (!points.empty() && glm::distance(glm::dvec2(points.back()), glm::dvec2(p)) < minStep)
-        continue;
-      points.push_back(p);
-    }
-    if (!line.points.empty() && finite(line.points.back()) && !points.empty() &&
-        points.back() != line.points.back() && points.size() >= 2)
-      points.back() = line.points.back();
-    const bool closed = line.closed && points.size() >= 3;
-    if (closed && points.front() == points.back()) points.pop_back();
-    if (points.size() < 2) return;
-    const std::size_t n = points.size();
-    const float half = std::max(0.5f * line.widthPx, 0.25f);
-    const float reach = half + 1.0f;  // one pixel of feathering beyond the edge
-
-    ShapeVertex v{};
-    packColor(line.color, v.color);
-    v.line[1] = half;
-    const auto direction = [&](std::size_t from, std::size_t to) {
-      const glm::vec2 d = points[to % n] - points[from % n];
-      const float length = glm::length(d);
-      return length > 0.0f ? d / length : glm::vec2(1.0f, 0.0f);
-    };
-    // Arc length along the line, in world units, for the dash pattern.
-    arcs.assign(n + 1, 0.0f);
-    for (std::size_t i = 1; i <= n; ++i)
-      arcs[i] = arcs[i - 1] + glm::length(points[i % n] - points[i - 1]);
-
-    const std::size_t count = closed ? n + 1 : n;  // a closed line repeats point 0 at its end
-    const std::uint32_t base = static_cast<std::uint32_t>(shapes.size());
-    for (std::size_t i = 0; i < count; ++i) {
-      const std::size_t at = i % n;
-      glm::vec2 in, out;
-      if (closed) {
-        in = direction(at + n - 1, at);
-        out = direction(at, at + 1);
-      } else {
-        in = i == 0 ? direction(0, 1) : direction(i - 1, i);
-        out = i + 1 == n ? in : direction(i, i + 1);
-      }
-      const glm::vec2 nIn{-in.y, in.x}, nOut{-out.y, out.x};
-      glm::vec2 miter = nIn + nOut;
-      const float m = glm::length(miter);
-      float scale = 1.0f;
-      if (m > 1e-3f) {
-        miter /= m;
-        scale = std::min(1.0f / std::max(glm::dot(miter, nIn), 1e-3f), 3.0f);
-      } else {
-        miter = nIn;
-      }
-      v.world[0] = points[at].x;
-      v.world[1] = points[at].y;
-      v.line[2] = line.dashed ? arcs[i] : -1.0f;
-      for (const float side : {1.0f, -1.0f}) {
-        v.offset[0] = side * miter.x * scale * reach;
-        v.offset[1] = side * miter.y * scale * reach;
-        v.line[0] = side * reach;
-        shapes.push_back(v);
-      }
-    }
-    for (std::uint32_t s = 0; s + 1 < count; ++s) {
-      const std::uint32_t a = base + 2 * s;
-      for (std::uint32_t k : {a, a + 1, a + 2, a + 1, a + 3, a + 2}) indices.push_back(k);
-    }
-  }
-
   void setUniforms(const Uniforms& u, const Camera& camera, int width, int height, float scale) {
     const double logicalW = width / static_cast<double>(scale);
     const double logicalH = height / static_cast<double>(scale);
@@ -491,9 +429,10 @@ struct Renderer::Impl {
 
     shapes.clear();
     indices.clear();
-    for (const TriangleBatch& batch : list.triangles) addTriangles(batch);
+    for (const TriangleBatch& batch : list.triangles) detail::tessellateTriangles(batch, shapes);
     const GLsizei fillCount = static_cast<GLsizei>(shapes.size());
-    for (const Polyline& line : list.polylines) addPolyline(line, camera.unitsPerPixel);
+    for (const Polyline& line : list.polylines)
+      detail::tessellatePolyline(line, camera.unitsPerPixel, shapes, indices, scratch);
     if (!shapes.empty()) {
       glUseProgram(shapeProgram);
       setUniforms(shapeUniforms, camera, width, height, scale);

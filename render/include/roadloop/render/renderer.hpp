@@ -2,8 +2,9 @@
 // The OpenGL 3.3 core backend: draws a DrawList with a Camera into the current GL context
 // (a GLFW window's, or the headless EGL one of offscreen.hpp). GL is loaded by libepoxy.
 // Keeps its buffers between frames; uploading reuses them (no allocation per frame at steady
-// state). Polylines become mitred quads on the CPU (points under half a pixel apart merged
-// first); cars and markers are instanced quads shaped in the fragment shader.
+// state). Polylines become mitred quads on the CPU (tessellate.hpp: points under half a pixel
+// apart merged first); cars and markers are instanced quads shaped in the fragment shader
+// (shapes.hpp has the numbers, which the SVG backend shares).
 
 #include "roadloop/render/draw_list.hpp"
 

@@ -1,0 +1,62 @@
+#pragma once
+// The CPU half of the GL backend: polylines become quads with mitred joins and triangle
+// batches become vertices, in the layout the shape shader reads. Pure and GL-free, so it is
+// tested without a context; the shader's half (edge coverage, dashes) is stated here too.
+
+#include "roadloop/render/draw_list.hpp"
+
+#include <glm/vec2.hpp>
+
+#include <cstdint>
+#include <vector>
+
+namespace roadloop::render::detail {
+
+/// The narrowest line drawn, in pixels: thinner lines are drawn this wide.
+inline constexpr float kMinLineWidthPx = 0.5f;
+/// Pixels of feathering beyond a line's edge: the quads reach half the width plus this.
+inline constexpr float kFeatherPx = 1.0f;
+/// The longest mitre, in half widths: sharper joins are cut to it.
+inline constexpr float kMaxMiter = 3.0f;
+
+/// One vertex of the shape program: a world point pushed out by an offset in logical pixels.
+/// `line` is (signed distance from the centre line in px, half width in px, arc length from
+/// the line's start in world units or -1 when solid); the shader covers a fragment fully
+/// up to half - 0.5 px from the centre line, half at `half`, none beyond half + 0.5, and drops
+/// it where (arc / unitsPerPixel) mod (kDashPx + kDashGapPx) > kDashPx. Triangles carry
+/// half = 1e9 (no edge) and arc -1. Colour: straight RGBA8.
+struct ShapeVertex {
+  float world[2];
+  float offset[2];
+  float line[3];
+  std::uint8_t color[4];
+};
+
+/// The points a polyline is drawn through at `unitsPerPixel`: its finite points, less those
+/// closer than half a pixel to the last one kept (its own last point is kept, replacing the
+/// last one kept); a closed line of 3 or more points loses a last point equal to its first.
+/// Returns whether it is drawn closed; `out` holds fewer than 2 points when nothing is drawn.
+bool simplifyPolyline(const Polyline& line, double unitsPerPixel, std::vector<glm::vec2>& out);
+
+/// Scratch storage of tessellatePolyline: a caller that keeps it allocates nothing at steady
+/// state.
+struct PolylineScratch {
+  std::vector<glm::vec2> points;
+  std::vector<float> arcs;
+};
+
+/// Appends `line` as a strip of quads: two vertices per point (a closed line repeats its first
+/// point at the end), on the mitre through the point at half the width plus kFeatherPx on each
+/// side (the mitre at most kMaxMiter times that; a hairpin or a zero-length segment gets the
+/// incoming normal), and two triangles per segment into `indices`, which count from the start
+/// of `vertices`. Appends nothing when fewer than 2 points remain (simplifyPolyline) or the
+/// width is not finite.
+void tessellatePolyline(const Polyline& line, double unitsPerPixel,
+                        std::vector<ShapeVertex>& vertices, std::vector<std::uint32_t>& indices,
+                        PolylineScratch& scratch);
+
+/// Appends the triangles of `batch` with all three vertices finite (3 vertices each, in
+/// order); a trailing incomplete triangle is ignored.
+void tessellateTriangles(const TriangleBatch& batch, std::vector<ShapeVertex>& vertices);
+
+}  // namespace roadloop::render::detail

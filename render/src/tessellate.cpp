@@ -1,0 +1,123 @@
+#include "roadloop/render/tessellate.hpp"
+
+#include <glm/geometric.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+
+namespace roadloop::render::detail {
+
+namespace {
+
+bool finite(glm::vec2 p) {
+  return std::isfinite(p.x) && std::isfinite(p.y);
+}
+
+void packColor(const Color& c, std::uint8_t out[4]) {
+  const std::array<std::uint8_t, 4> rgba = toRgba8(c);
+  std::copy(rgba.begin(), rgba.end(), out);
+}
+
+}  // namespace
+
+bool simplifyPolyline(const Polyline& line, double unitsPerPixel, std::vector<glm::vec2>& out) {
+  // A ring of 10^6 vertices becomes what the screen can show.
+  out.clear();
+  const double minStep = 0.5 * unitsPerPixel;
+  for (const glm::vec2& p : line.points) {
+    if (!finite(p)) continue;
+    if (!out.empty() && glm::distance(glm::dvec2(out.back()), glm::dvec2(p)) < minStep) continue;
+    out.push_back(p);
+  }
+  if (!line.points.empty() && finite(line.points.back()) && !out.empty() &&
+      out.back() != line.points.back() && out.size() >= 2)
+    out.back() = line.points.back();
+  const bool closed = line.closed && out.size() >= 3;
+  if (closed && out.front() == out.back()) out.pop_back();
+  return closed;
+}
+
+void tessellatePolyline(const Polyline& line, double unitsPerPixel,
+                        std::vector<ShapeVertex>& vertices, std::vector<std::uint32_t>& indices,
+                        PolylineScratch& scratch) {
+  if (!std::isfinite(line.widthPx)) return;
+  std::vector<glm::vec2>& points = scratch.points;
+  const bool closed = simplifyPolyline(line, unitsPerPixel, points);
+  if (points.size() < 2) return;
+  const std::size_t n = points.size();
+  const float half = std::max(0.5f * line.widthPx, 0.5f * kMinLineWidthPx);
+  const float reach = half + kFeatherPx;
+
+  ShapeVertex v{};
+  packColor(line.color, v.color);
+  v.line[1] = half;
+  const auto direction = [&](std::size_t from, std::size_t to) {
+    const glm::vec2 d = points[to % n] - points[from % n];
+    const float length = glm::length(d);
+    return length > 0.0f ? d / length : glm::vec2(1.0f, 0.0f);
+  };
+  // Arc length along the line, in world units, for the dash pattern.
+  std::vector<float>& arcs = scratch.arcs;
+  arcs.assign(n + 1, 0.0f);
+  for (std::size_t i = 1; i <= n; ++i)
+    arcs[i] = arcs[i - 1] + glm::length(points[i % n] - points[i - 1]);
+
+  const std::size_t count = closed ? n + 1 : n;  // a closed line repeats point 0 at its end
+  const std::uint32_t base = static_cast<std::uint32_t>(vertices.size());
+  for (std::size_t i = 0; i < count; ++i) {
+    const std::size_t at = i % n;
+    glm::vec2 in, out;
+    if (closed) {
+      in = direction(at + n - 1, at);
+      out = direction(at, at + 1);
+    } else {
+      in = i == 0 ? direction(0, 1) : direction(i - 1, i);
+      out = i + 1 == n ? in : direction(i, i + 1);
+    }
+    const glm::vec2 nIn{-in.y, in.x}, nOut{-out.y, out.x};
+    glm::vec2 miter = nIn + nOut;
+    const float m = glm::length(miter);
+    float scale = 1.0f;
+    if (m > 1e-3f) {
+      miter /= m;
+      scale = std::min(1.0f / std::max(glm::dot(miter, nIn), 1e-3f), kMaxMiter);
+    } else {
+      miter = nIn;
+    }
+    v.world[0] = points[at].x;
+    v.world[1] = points[at].y;
+    v.line[2] = line.dashed ? arcs[i] : -1.0f;
+    for (const float side : {1.0f, -1.0f}) {
+      v.offset[0] = side * miter.x * scale * reach;
+      v.offset[1] = side * miter.y * scale * reach;
+      v.line[0] = side * reach;
+      vertices.push_back(v);
+    }
+  }
+  for (std::uint32_t s = 0; s + 1 < count; ++s) {
+    const std::uint32_t a = base + 2 * s;
+    for (std::uint32_t k : {a, a + 1, a + 2, a + 1, a + 3, a + 2}) indices.push_back(k);
+  }
+}
+
+void tessellateTriangles(const TriangleBatch& batch, std::vector<ShapeVertex>& vertices) {
+  ShapeVertex v{};
+  packColor(batch.color, v.color);
+  v.line[1] = 1e9f;  // no edge: fully covered everywhere
+  v.line[2] = -1.0f;
+  const std::size_t n = batch.vertices.size() / 3 * 3;
+  for (std::size_t i = 0; i < n; i += 3) {
+    if (!finite(batch.vertices[i]) || !finite(batch.vertices[i + 1]) ||
+        !finite(batch.vertices[i + 2]))
+      continue;
+    for (std::size_t k = 0; k < 3; ++k) {
+      v.world[0] = batch.vertices[i + k].x;
+      v.world[1] = batch.vertices[i + k].y;
+      vertices.push_back(v);
+    }
+  }
+}
+
+}  // namespace roadloop::render::detail

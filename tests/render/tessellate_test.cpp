@@ -1,0 +1,304 @@
+// The GL backend's CPU half without a GL context: polylines as quads, triangles as vertices.
+#include "roadloop/render/tessellate.hpp"
+
+#include <gtest/gtest.h>
+
+#include <glm/geometric.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <numbers>
+#include <random>
+#include <vector>
+
+namespace {
+
+namespace render = roadloop::render;
+namespace detail = roadloop::render::detail;
+using detail::ShapeVertex;
+using render::Polyline;
+
+struct Mesh {
+  std::vector<ShapeVertex> vertices;
+  std::vector<std::uint32_t> indices;
+};
+
+Mesh tessellate(const Polyline& line, double unitsPerPixel) {
+  Mesh mesh;
+  detail::PolylineScratch scratch;
+  detail::tessellatePolyline(line, unitsPerPixel, mesh.vertices, mesh.indices, scratch);
+  return mesh;
+}
+
+Polyline polyline(std::vector<glm::vec2> points, float widthPx, bool closed = false,
+                  bool dashed = false) {
+  Polyline line;
+  line.points = std::move(points);
+  line.widthPx = widthPx;
+  line.closed = closed;
+  line.dashed = dashed;
+  return line;
+}
+
+glm::vec2 offset(const ShapeVertex& v) {
+  return {v.offset[0], v.offset[1]};
+}
+glm::vec2 world(const ShapeVertex& v) {
+  return {v.world[0], v.world[1]};
+}
+
+/// The shape shader's coverage of a fragment at signed distance d px from the centre line
+/// (tessellate.hpp states the rule; the GLSL is in renderer.cpp).
+float coverage(float d, float half) {
+  return std::clamp(half + 0.5f - std::abs(d), 0.0f, 1.0f);
+}
+
+/// Whether the shader draws the dashed fragment at `arc` world units along the line.
+bool dashOn(float arc, double unitsPerPixel) {
+  return std::fmod(arc / unitsPerPixel, double{render::kDashPx + render::kDashGapPx}) <=
+         render::kDashPx;
+}
+
+bool allFinite(const Mesh& mesh) {
+  for (const ShapeVertex& v : mesh.vertices)
+    for (float f :
+         {v.world[0], v.world[1], v.offset[0], v.offset[1], v.line[0], v.line[1], v.line[2]})
+      if (!std::isfinite(f)) return false;
+  for (std::uint32_t i : mesh.indices)
+    if (i >= mesh.vertices.size()) return false;
+  return true;
+}
+
+TEST(Tessellate, AStraightLineIsAQuadWhoseEdgesLieHalfTheWidthAway) {
+  for (const float w : {1.0f, 2.0f, 4.0f, 7.5f}) {
+    const Mesh mesh = tessellate(polyline({{0, 0}, {10, 0}}, w), 0.1);
+    ASSERT_EQ(mesh.vertices.size(), 4u);
+    ASSERT_EQ(mesh.indices.size(), 6u);
+    for (const ShapeVertex& v : mesh.vertices) {
+      // Across the line only, out to w/2 plus the feathering, the distance in line.x.
+      EXPECT_FLOAT_EQ(v.offset[0], 0.0f);
+      EXPECT_FLOAT_EQ(std::abs(v.offset[1]), 0.5f * w + detail::kFeatherPx);
+      EXPECT_FLOAT_EQ(v.line[0], v.offset[1]);
+      EXPECT_FLOAT_EQ(v.line[1], 0.5f * w);
+      EXPECT_FLOAT_EQ(v.line[2], -1.0f) << "solid";
+    }
+    // line.x grows linearly across the quad, so the drawn edge (half coverage) is at w/2.
+    const float half = mesh.vertices[0].line[1];
+    EXPECT_FLOAT_EQ(coverage(0.5f * w, half), 0.5f);
+    EXPECT_FLOAT_EQ(coverage(0.0f, half), std::min(1.0f, 0.5f * w + 0.5f));
+    EXPECT_FLOAT_EQ(coverage(0.5f * w + detail::kFeatherPx, half), 0.0f);
+    // The two triangles use all four corners and span the whole quad.
+    float area = 0.0f;
+    for (std::size_t t = 0; t < 6; t += 3) {
+      const auto corner = [&](std::size_t k) {
+        const ShapeVertex& v = mesh.vertices[mesh.indices[t + k]];
+        return world(v) / 0.1f + offset(v);  // pixels, y up
+      };
+      const glm::vec2 a = corner(0), b = corner(1), c = corner(2);
+      area += 0.5f * std::abs((b.x - a.x) * (c.y - a.y) - (c.x - a.x) * (b.y - a.y));
+    }
+    EXPECT_NEAR(area, 100.0f * (w + 2.0f * detail::kFeatherPx), 1e-2f);
+  }
+}
+
+TEST(Tessellate, ThinLinesAreDrawnHalfAPixelWide) {
+  const Mesh mesh = tessellate(polyline({{0, 0}, {10, 0}}, 0.1f), 0.1);
+  ASSERT_EQ(mesh.vertices.size(), 4u);
+  EXPECT_FLOAT_EQ(mesh.vertices[0].line[1], 0.5f * detail::kMinLineWidthPx);
+}
+
+// At a join both quads' long sides stay parallel to their segments at the same distance: the
+// shared vertex lies on the mitre, at reach from both segments, while the mitre is short.
+TEST(Tessellate, MitredJoinsKeepBothSidesAtTheSameDistance) {
+  std::mt19937 random(13);
+  std::uniform_real_distribution<float> turn(-2.4f, 2.4f);  // under the 3x mitre limit
+  for (int trial = 0; trial < 200; ++trial) {
+    std::vector<glm::vec2> points{{0, 0}};
+    float heading = 0.0f;
+    for (int i = 0; i < 6; ++i) {
+      heading += turn(random);
+      points.push_back(points.back() + 5.0f * glm::vec2(std::cos(heading), std::sin(heading)));
+    }
+    const float w = 3.0f;
+    const Mesh mesh = tessellate(polyline(points, w), 0.05);
+    ASSERT_EQ(mesh.vertices.size(), 2 * points.size());
+    ASSERT_TRUE(allFinite(mesh));
+    const float reach = 0.5f * w + detail::kFeatherPx;
+    for (std::size_t i = 1; i + 1 < points.size(); ++i) {
+      const glm::vec2 in = glm::normalize(points[i] - points[i - 1]);
+      const glm::vec2 out = glm::normalize(points[i + 1] - points[i]);
+      const glm::vec2 nIn{-in.y, in.x}, nOut{-out.y, out.x};
+      for (std::size_t side = 0; side < 2; ++side) {
+        const ShapeVertex& v = mesh.vertices[2 * i + side];
+        const float sign = side == 0 ? 1.0f : -1.0f;
+        EXPECT_NEAR(glm::dot(offset(v), nIn), sign * reach, 1e-3f) << trial << " " << i;
+        EXPECT_NEAR(glm::dot(offset(v), nOut), sign * reach, 1e-3f) << trial << " " << i;
+      }
+    }
+  }
+}
+
+TEST(Tessellate, ARightAngleMitresByTheSquareRootOfTwo) {
+  const Mesh mesh = tessellate(polyline({{0, 0}, {10, 0}, {10, 10}}, 2.0f), 0.1);
+  ASSERT_EQ(mesh.vertices.size(), 6u);
+  const float reach = 1.0f + detail::kFeatherPx;
+  EXPECT_NEAR(mesh.vertices[2].offset[0], -reach, 1e-5f);  // left of a left turn: inside
+  EXPECT_NEAR(mesh.vertices[2].offset[1], reach, 1e-5f);
+  EXPECT_NEAR(glm::length(offset(mesh.vertices[3])), reach * std::numbers::sqrt2_v<float>, 1e-5f);
+}
+
+TEST(Tessellate, SharpJoinsAreCutAtTheMitreLimitAndHairpinsGetNone) {
+  // A turn of 170 degrees would mitre 11x: cut to kMaxMiter.
+  const float a = 170.0f * std::numbers::pi_v<float> / 180.0f;
+  const Mesh sharp =
+      tessellate(polyline({{0, 0}, {10, 0}, {10 + 10 * std::cos(a), 10 * std::sin(a)}}, 2.0f), 0.1);
+  ASSERT_EQ(sharp.vertices.size(), 6u);
+  const float reach = 1.0f + detail::kFeatherPx;
+  EXPECT_NEAR(glm::length(offset(sharp.vertices[2])), detail::kMaxMiter * reach, 1e-4f);
+  // Straight back: the incoming normal, no NaN.
+  const Mesh hairpin = tessellate(polyline({{0, 0}, {10, 0}, {0, 0}}, 2.0f), 0.1);
+  ASSERT_EQ(hairpin.vertices.size(), 6u);
+  ASSERT_TRUE(allFinite(hairpin));
+  EXPECT_NEAR(hairpin.vertices[2].offset[0], 0.0f, 1e-6f);
+  EXPECT_NEAR(hairpin.vertices[2].offset[1], reach, 1e-6f);
+}
+
+TEST(Tessellate, AClosedLineRepeatsItsFirstPointAndMitresIt) {
+  const Mesh mesh = tessellate(polyline({{0, 0}, {10, 0}, {10, 10}, {0, 10}}, 2.0f, true), 0.1);
+  ASSERT_EQ(mesh.vertices.size(), 10u);  // 4 points + the first again, two vertices each
+  EXPECT_EQ(mesh.indices.size(), 4u * 6u);
+  for (std::size_t k = 0; k < 2; ++k) {
+    EXPECT_EQ(world(mesh.vertices[k]), world(mesh.vertices[8 + k]));
+    EXPECT_EQ(offset(mesh.vertices[k]), offset(mesh.vertices[8 + k]));
+  }
+  // The corner at point 0 is mitred like the others: left of a ccw ring is inside.
+  const float reach = 1.0f + detail::kFeatherPx;
+  EXPECT_NEAR(mesh.vertices[0].offset[0], reach, 1e-5f);
+  EXPECT_NEAR(mesh.vertices[0].offset[1], reach, 1e-5f);
+  // A closing point equal to the first is dropped: the same mesh.
+  const Mesh repeated =
+      tessellate(polyline({{0, 0}, {10, 0}, {10, 10}, {0, 10}, {0, 0}}, 2.0f, true), 0.1);
+  ASSERT_EQ(repeated.vertices.size(), mesh.vertices.size());
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i)
+    EXPECT_EQ(offset(repeated.vertices[i]), offset(mesh.vertices[i])) << i;
+}
+
+TEST(Tessellate, DashesCover8Of13PixelsAlongTheWholeLine) {
+  // 260 px in three segments of unequal length with two corners; 0.2 world units per pixel.
+  const double upp = 0.2;
+  const std::vector<glm::vec2> points{{0, 0}, {20, 0}, {20, 17}, {5, 17}};  // 52 units
+  const Mesh mesh = tessellate(polyline(points, 2.0f, false, true), upp);
+  ASSERT_EQ(mesh.vertices.size(), 8u);
+  // Arc length runs on across the corners: the pattern does not restart at each segment.
+  const std::vector<float> arcs{0.0f, 20.0f, 37.0f, 52.0f};
+  for (std::size_t i = 0; i < arcs.size(); ++i) {
+    EXPECT_FLOAT_EQ(mesh.vertices[2 * i].line[2], arcs[i]);
+    EXPECT_FLOAT_EQ(mesh.vertices[2 * i + 1].line[2], arcs[i]);
+  }
+  // Sampled evenly along the centre line, arc interpolated between the vertices as the
+  // shader's inputs are.
+  int on = 0;
+  const int samples = 100000;
+  for (int k = 0; k < samples; ++k) {
+    const float at = arcs.back() * (static_cast<float>(k) + 0.5f) / samples;
+    std::size_t s = 0;
+    while (at > arcs[s + 1]) ++s;
+    const float u = (at - arcs[s]) / (arcs[s + 1] - arcs[s]);
+    const float arc =
+        mesh.vertices[2 * s].line[2] * (1.0f - u) + mesh.vertices[2 * s + 2].line[2] * u;
+    if (dashOn(arc, upp)) ++on;
+  }
+  EXPECT_NEAR(static_cast<double>(on) / samples, 8.0 / 13.0, 2e-3);
+}
+
+TEST(Tessellate, DegenerateInputDrawsNothingOrStaysFinite) {
+  const double upp = 0.1;
+  EXPECT_TRUE(tessellate(polyline({}, 2.0f), upp).vertices.empty());
+  EXPECT_TRUE(tessellate(polyline({{1, 1}}, 2.0f), upp).vertices.empty()) << "one point";
+  EXPECT_TRUE(tessellate(polyline({{1, 1}, {1, 1}, {1, 1}}, 2.0f, true), upp).vertices.empty())
+      << "one point repeated";
+  EXPECT_TRUE(tessellate(polyline({{1, 1}, {1.01f, 1}}, 2.0f), upp).vertices.empty())
+      << "under half a pixel long";
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const float inf = std::numeric_limits<float>::infinity();
+  EXPECT_TRUE(tessellate(polyline({{0, 0}, {10, 0}}, nan), upp).vertices.empty());
+  EXPECT_TRUE(tessellate(polyline({{0, 0}, {10, 0}}, inf), upp).vertices.empty());
+
+  // Repeated points and zero-length segments are merged away.
+  const Mesh repeated =
+      tessellate(polyline({{0, 0}, {0, 0}, {5, 0}, {5, 0}, {5, 0}, {10, 0}, {10, 0}}, 2.0f), upp);
+  EXPECT_EQ(repeated.vertices.size(), 6u);
+  EXPECT_TRUE(allFinite(repeated));
+  // Non-finite points are skipped.
+  const Mesh holes = tessellate(polyline({{0, 0}, {nan, 0}, {5, inf}, {10, 0}}, 2.0f), upp);
+  EXPECT_EQ(holes.vertices.size(), 4u);
+  EXPECT_TRUE(allFinite(holes));
+  // With no merging at all (a zero or NaN scale) zero-length segments stay, still finite.
+  for (const double scale : {0.0, std::numeric_limits<double>::quiet_NaN()}) {
+    const Mesh kept =
+        tessellate(polyline({{0, 0}, {0, 0}, {5, 0}, {5, 0}, {5, 5}}, 2.0f, true, true), scale);
+    EXPECT_EQ(kept.vertices.size(), 2u * 6u) << scale;
+    EXPECT_TRUE(allFinite(kept)) << scale;
+  }
+  // Negative widths draw the thinnest line.
+  const Mesh negative = tessellate(polyline({{0, 0}, {10, 0}}, -3.0f), upp);
+  ASSERT_EQ(negative.vertices.size(), 4u);
+  EXPECT_FLOAT_EQ(negative.vertices[0].line[1], 0.5f * detail::kMinLineWidthPx);
+}
+
+TEST(Tessellate, IndicesCountFromTheStartOfTheVertices) {
+  std::vector<ShapeVertex> vertices(7);
+  std::vector<std::uint32_t> indices;
+  detail::PolylineScratch scratch;
+  detail::tessellatePolyline(polyline({{0, 0}, {10, 0}}, 2.0f), 0.1, vertices, indices, scratch);
+  ASSERT_EQ(vertices.size(), 11u);
+  EXPECT_EQ(*std::min_element(indices.begin(), indices.end()), 7u);
+  EXPECT_EQ(*std::max_element(indices.begin(), indices.end()), 10u);
+}
+
+TEST(Simplify, MergesPointsUnderHalfAPixelAndKeepsTheLastOne) {
+  Polyline line;
+  for (int i = 0; i <= 1000; ++i) line.points.push_back({0.001f * static_cast<float>(i), 0.0f});
+  std::vector<glm::vec2> out;
+  EXPECT_FALSE(detail::simplifyPolyline(line, 0.1, out));
+  // 1 unit at 0.1 units per pixel is 10 px: a point at least every half pixel, about 20.
+  EXPECT_GE(out.size(), 19u);
+  EXPECT_LE(out.size(), 21u);
+  EXPECT_EQ(out.front(), line.points.front());
+  EXPECT_EQ(out.back(), line.points.back());
+  for (std::size_t i = 1; i + 1 < out.size(); ++i)
+    EXPECT_GE(glm::distance(out[i - 1], out[i]), 0.05f - 1e-6f);
+  // Closed needs three points left.
+  line.points = {{0, 0}, {1, 0}};
+  line.closed = true;
+  EXPECT_FALSE(detail::simplifyPolyline(line, 0.1, out));
+  line.points = {{0, 0}, {1, 0}, {1, 1}};
+  EXPECT_TRUE(detail::simplifyPolyline(line, 0.1, out));
+}
+
+TEST(Tessellate, TrianglesKeepFiniteOnesInOrderWithNoEdge) {
+  render::TriangleBatch batch;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  batch.vertices = {
+      {0, 0}, {1, 0}, {0, 1}, {nan, 0}, {1, 1},
+      {2, 2}, {3, 3}, {4, 3}, {3, 4},   {9, 9}};  // a NaN triangle and a stray vertex at the end
+  batch.color = {1.0f, 0.5f, 0.0f, 0.25f};
+  std::vector<ShapeVertex> vertices;
+  detail::tessellateTriangles(batch, vertices);
+  ASSERT_EQ(vertices.size(), 6u);
+  EXPECT_EQ(world(vertices[0]), glm::vec2(0, 0));
+  EXPECT_EQ(world(vertices[3]), glm::vec2(3, 3));
+  for (const ShapeVertex& v : vertices) {
+    EXPECT_EQ(offset(v), glm::vec2(0.0f));
+    EXPECT_GE(v.line[1], 1e8f);
+    EXPECT_EQ(v.line[2], -1.0f);
+    EXPECT_EQ(v.color[0], 255);
+    EXPECT_EQ(v.color[1], 128);
+    EXPECT_EQ(v.color[2], 0);
+    EXPECT_EQ(v.color[3], 64);
+  }
+}
+
+}  // namespace
