@@ -1,5 +1,5 @@
-# roadloop::render_core: pure draw lists (document + derived data -> primitives) and the GL
-# backend's CPU-side tessellation: no GL, no EGL.
+# roadloop::render_core: pure draw lists (document + derived data -> primitives), the GL
+# backend's CPU-side tessellation and the SVG backend: no GL, no EGL.
 # roadloop::render: that plus the OpenGL 3.3 core backend that draws draw lists, into a
 # window's context or a headless EGL surfaceless one. GL and EGL are PRIVATE: no GL type
 # appears in a public header.
@@ -16,6 +16,7 @@ target_include_directories(roadloop_render_core PUBLIC ${CMAKE_CURRENT_SOURCE_DI
 # 3. sources
 target_sources(roadloop_render_core PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/src/draw_list.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/svg.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/tessellate.cpp)
 target_sources(roadloop_render PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/src/offscreen.cpp
@@ -34,4 +35,4 @@ target_link_libraries(roadloop_render PUBLIC roadloop::render_core
                       PRIVATE PkgConfig::EPOXY PkgConfig::EGL)
 roadloop_target_defaults(roadloop_render)
 
-# 5. tests: tests/render (draw lists and tessellation need no GL context)
+# 5. tests: tests/render (draw lists, tessellation and SVG need no GL context)
