@@ -156,7 +156,9 @@ class SegmentGrid {
   void cellsOf(const GridSegment& s, std::vector<std::uint32_t>& out, double cell) const {
     const glm::dvec2 d = s.b - s.a;
     const double steps = std::ceil(std::max(std::abs(d.x), std::abs(d.y)) / cell);
-    if (steps <= 1.0) {
+    // NaN (an edge whose length overflows, in a grid of one infinite cell: inf / inf) takes the
+    // whole box like a short edge; casting it to a count would be undefined (finding 12).
+    if (!(steps > 1.0)) {
       addBox(s.a, s.b, out);
     } else {
       // More steps than the grid has cells across buy nothing (the boxes are clamped to the
