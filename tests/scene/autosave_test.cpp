@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 namespace roadloop::scene {
 namespace {
@@ -74,10 +75,9 @@ TEST_F(AutosaveTest, WritesWithinTenSecondsAndNotMoreOftenThanEveryTen) {
   doc.save();
   EXPECT_FALSE(saver.tick(doc, 112.5));
   EXPECT_FALSE(fs::exists(autosave));
-  EXPECT_EQ(fs::directory_iterator(dir_) == fs::directory_iterator(), false);
-  for (const auto& entry : fs::directory_iterator(dir_)) {
-    EXPECT_EQ(entry.path().filename(), "oval.json") << "left behind";
-  }
+  std::vector<std::string> left;
+  for (const auto& entry : fs::directory_iterator(dir_)) left.push_back(entry.path().filename());
+  EXPECT_EQ(left, std::vector<std::string>{"oval.json"}) << "only the scene is left";
 }
 
 TEST_F(AutosaveTest, UndoBackToTheSavedSceneRemovesIt) {
