@@ -2,7 +2,7 @@
 // checks: bodies off the road, collisions, clearance per car, least radius per preview ring.
 #include "common.hpp"
 
-#include "roadloop/scene/road_check.hpp"
+#include "roadloop/scene/report.hpp"
 
 #include <cerrno>
 #include <cstdlib>
@@ -20,10 +20,6 @@ double parseNumber(const std::string& option, const std::string& text) {
     throw Failure(kBadInput, option + " " + text + ": not a number");
   }
   return v;
-}
-
-nlohmann::ordered_json pointJson(glm::dvec2 p) {
-  return nlohmann::ordered_json::array({p.x, p.y});
 }
 
 }  // namespace
@@ -62,38 +58,7 @@ Command addCheck(CLI::App& app) {
       return s.cars[c].name.value_or("car " + std::to_string(c));
     };
     if (args->json) {
-      nlohmann::ordered_json j;
-      j["valid"] = r.validation.valid;
-      j["findings"] = nlohmann::ordered_json::array();
-      for (const scene::Finding& f : r.findings) {
-        nlohmann::ordered_json fj;
-        fj["kind"] = std::string(scene::kindName(f.kind));
-        if (f.kind == scene::Finding::Kind::BodyOffRoad) {
-          fj["car"] = f.car;
-        } else {
-          fj["cars"] = nlohmann::ordered_json::array({f.car, f.other});
-        }
-        fj["intervals"] = nlohmann::ordered_json::array();
-        for (const auto& [t0, t1] : f.intervals) fj["intervals"].push_back({t0, t1});
-        j["findings"].push_back(fj);
-      }
-      j["cars"] = nlohmann::ordered_json::array();
-      for (const scene::Clearance& c : r.cars) {
-        nlohmann::ordered_json cj;
-        cj["car"] = c.car;
-        cj["min_clearance"] = c.distance ? nlohmann::ordered_json(*c.distance) : nullptr;
-        cj["time"] = c.distance ? nlohmann::ordered_json(c.time) : nullptr;
-        cj["point"] = c.distance ? pointJson(c.point) : nullptr;
-        j["cars"].push_back(cj);
-      }
-      j["rings"] = nlohmann::ordered_json::array();
-      for (const scene::RingRadius& ring : r.rings) {
-        j["rings"].push_back(
-            {{"ring", ring.ring}, {"min_radius", ring.radius}, {"point", pointJson(ring.point)}});
-      }
-      j["horizon"] = r.horizon;
-      j["samples_per_car"] = r.samplesPerCar;
-      std::cout << j.dump(2) << '\n';
+      std::cout << scene::checkJson(r).dump(2) << '\n';
     } else {
       std::cout << args->scene << ": " << (r.validation.valid ? "valid" : "INVALID") << " road, "
                 << s.cars.size() << (s.cars.size() == 1 ? " car, " : " cars, ") << r.samplesPerCar

@@ -87,49 +87,6 @@ std::string formatNumber(double value) {
   return std::string(buffer, result.ptr);
 }
 
-nlohmann::ordered_json orientationJson(geometry::Orientation orientation) {
-  switch (orientation) {
-    case geometry::Orientation::CounterClockwise:
-      return "ccw";
-    case geometry::Orientation::Clockwise:
-      return "cw";
-    case geometry::Orientation::Degenerate:
-      break;
-  }
-  return nullptr;
-}
-
-nlohmann::ordered_json problemJson(const geometry::Problem& p) {
-  using geometry::ProblemKind;
-  nlohmann::ordered_json j;
-  j["kind"] = std::string(geometry::kindName(p.kind));
-  switch (p.kind) {
-    case ProblemKind::NonFinite:
-    case ProblemKind::DuplicateVertex:
-      j["ring"] = p.rings.at(0);
-      j["vertices"] = p.indices;
-      break;
-    case ProblemKind::TooFewVertices:
-    case ProblemKind::HoleOutside:
-      j["ring"] = p.rings.at(0);
-      break;
-    case ProblemKind::SelfIntersection:
-      j["ring"] = p.rings.at(0);
-      j["edges"] = p.indices;
-      break;
-    case ProblemKind::HoleCrossesLoop:
-    case ProblemKind::HolesIntersect:
-      j["rings"] = p.rings;
-      j["edges"] = p.indices;
-      break;
-    case ProblemKind::DisconnectedInterior:
-      break;
-  }
-  if (p.kind != ProblemKind::NonFinite) j["point"] = {p.point.x, p.point.y};
-  j["message"] = p.message;
-  return j;
-}
-
 void requireValidRoad(const std::string& file, const geometry::Validation& validation) {
   if (validation.valid) return;
   for (const geometry::Problem& p : validation.problems)

@@ -72,12 +72,6 @@ void refuseObjInJson(const std::string& out, bool json);
 /// Shortest decimal form that reads back to the same double, independent of locale.
 std::string formatNumber(double value);
 
-/// The JSON object of one problem (SPEC section 4 keys).
-nlohmann::ordered_json problemJson(const geometry::Problem& problem);
-
-/// "ccw", "cw" or null.
-nlohmann::ordered_json orientationJson(geometry::Orientation orientation);
-
 /// Throws Failure(kInvalidRoad) after printing every problem of an invalid road, one line each.
 void requireValidRoad(const std::string& file, const geometry::Validation& validation);
 

@@ -1,10 +1,9 @@
 // roadloop validate SCENE [--json]: the verdict, every problem, and the summary figures.
 #include "common.hpp"
 
-#include "roadloop/scene/checks.hpp"
+#include "roadloop/scene/report.hpp"
 
 #include <iostream>
-#include <optional>
 
 namespace roadloop::cli {
 
@@ -19,38 +18,12 @@ Command addValidate(CLI::App& app) {
   sub->add_flag("--json", args->json, "print one JSON object");
   return [args]() {
     const scene::Scene s = load(args->scene);
-    const geometry::Validation v = timed("validate", [&] { return geometry::validate(s.road); });
-    // The road was just validated: build the locator only for a valid one, as checkScene asks.
-    std::optional<geometry::RoadLocator> locator;
-    if (v.valid) locator.emplace(s.road);
-    const std::vector<scene::Warning> warnings =
-        scene::checkScene(s, locator ? &*locator : nullptr);
-    auto warningJson = [](const scene::Warning& w) {
-      nlohmann::ordered_json j;
-      j["kind"] = std::string(scene::kindName(w.kind));
-      j["car"] = w.car;
-      if (w.kind == scene::WarningKind::OffRoad) {
-        j["intervals"] = nlohmann::ordered_json::array();
-        for (const auto& [t0, t1] : w.intervals) j["intervals"].push_back({t0, t1});
-      } else {
-        j["segment"] = w.segment;
-        j["factor"] = w.factor;
-      }
-      return j;
-    };
+    const scene::ValidateResult result =
+        timed("validate", [&] { return scene::validateScene(s); });
+    const geometry::Validation& v = result.validation;
+    const std::vector<scene::Warning>& warnings = result.warnings;
     if (args->json) {
-      nlohmann::ordered_json j;
-      j["valid"] = v.valid;
-      j["orientation"] = orientationJson(v.orientation);
-      j["vertices"] = v.vertices;
-      j["area"] = v.area;
-      j["perimeter"] = v.perimeter;
-      j["problems"] = nlohmann::ordered_json::array();
-      for (const geometry::Problem& p : v.problems) j["problems"].push_back(problemJson(p));
-      j["warnings"] = nlohmann::ordered_json::array();
-      for (const scene::Warning& w : warnings) j["warnings"].push_back(warningJson(w));
-      j["rings"] = s.road.rings.size();
-      std::cout << j.dump(2) << '\n';
+      std::cout << scene::validateJson(s, result).dump(2) << '\n';
     } else {
       const char* orient = v.orientation == geometry::Orientation::CounterClockwise ? "ccw"
                            : v.orientation == geometry::Orientation::Clockwise      ? "cw"
