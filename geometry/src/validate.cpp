@@ -5,6 +5,7 @@
 
 #include "predicates.hpp"
 #include "segment_grid.hpp"
+#include "validate_paths.hpp"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
@@ -45,10 +46,17 @@ namespace detail {
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 using P2 = K::Point_2;
 
-/// Exact orientation of (a, b, c): +1 counter-clockwise, -1 clockwise, 0 collinear.
-/// Shewchuk's static filter decides almost every call in double arithmetic; the rest (near
-/// collinear, or products near overflow or underflow) go to CGAL's exact filtered predicate.
-int orient(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& c) {
+namespace {
+
+/// The cases the static filter cannot certify, decided by CGAL's exact filtered predicate.
+[[gnu::noinline]] int orientExact(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& c) {
+  return static_cast<int>(CGAL::orientation(P2(a.x, a.y), P2(b.x, b.y), P2(c.x, c.y)));
+}
+
+/// orient() with its filter inlined into the callers in this file (the sweep's comparisons
+/// and meet() spend most of their time here).
+[[gnu::always_inline]] inline int orientFast(const glm::dvec2& a, const glm::dvec2& b,
+                                             const glm::dvec2& c) {
   // A point equal to another is collinear, and no filter can certify an exact zero.
   if (a == b || a == c || b == c) return 0;
   constexpr double kEps = 1.1102230246251565e-16;  // 2^-53
@@ -58,12 +66,21 @@ int orient(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& c) {
   const double det = left - right;
   const double sum = std::abs(left) + std::abs(right);
   if (sum > 1e-280 && sum < 1e300 && std::abs(det) > kBound * sum) return det > 0 ? 1 : -1;
-  return static_cast<int>(CGAL::orientation(P2(a.x, a.y), P2(b.x, b.y), P2(c.x, c.y)));
+  return orientExact(a, b, c);
+}
+
+}  // namespace
+
+/// Exact orientation of (a, b, c): +1 counter-clockwise, -1 clockwise, 0 collinear.
+/// Shewchuk's static filter decides almost every call in double arithmetic; the rest (near
+/// collinear, or products near overflow or underflow) go to CGAL's exact filtered predicate.
+int orient(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& c) {
+  return orientFast(a, b, c);
 }
 
 /// Exact classification of segments ab and cd (both non-degenerate).
 Meeting meet(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& c, const glm::dvec2& d) {
-  const int o1 = orient(a, b, c), o2 = orient(a, b, d);
+  const int o1 = orientFast(a, b, c), o2 = orientFast(a, b, d);
   if (o1 == 0 && o2 == 0) {
     // Collinear: compare the lexicographic intervals along the common line.
     glm::dvec2 lo1 = a, hi1 = b, lo2 = c, hi2 = d;
@@ -75,7 +92,7 @@ Meeting meet(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& c, cons
     if (lo == hi) return {Contact::Touch, lo};
     return {};
   }
-  const int o3 = orient(c, d, a), o4 = orient(c, d, b);
+  const int o3 = orientFast(c, d, a), o4 = orientFast(c, d, b);
   if (o1 * o2 > 0 || o3 * o4 > 0) return {};
   if (o1 != 0 && o2 != 0 && o3 != 0 && o4 != 0) {
     // Proper crossing; the reported point is a rounded construction.
@@ -120,7 +137,11 @@ using detail::Contact;
 using detail::lexLess;
 using detail::meet;
 using detail::Meeting;
-using detail::orient;
+
+[[gnu::always_inline]] inline int orient(const glm::dvec2& a, const glm::dvec2& b,
+                                         const glm::dvec2& c) {
+  return detail::orientFast(a, b, c);
+}
 
 std::string pointText(const glm::dvec2& p) {
   return "(" + std::to_string(p.x) + ", " + std::to_string(p.y) + ")";
@@ -315,9 +336,46 @@ class SweepOrder {
   std::vector<std::vector<SweepKey>> blocks_;
 };
 
+struct Hit {
+  ProblemKind kind;
+  Edge e, f;
+  glm::dvec2 point;
+};
+
+/// An edge in the sweep-and-prune pass: its x extent's end and its y extent.
+struct PruneEdge {
+  double xmax, ymin, ymax;
+  Edge e;
+};
+
+/// Buffers reused by every validate() on this thread, so a call on a small road allocates
+/// nothing beyond its result (validate runs on several threads at once in a batch).
+struct Scratch {
+  std::vector<VertexRef> sorted;
+  std::vector<int> ringBase;
+  std::vector<char> usable, outside, crossing;
+  std::vector<int> distinct;
+  std::vector<Hit> hits;
+  std::vector<Touch> touches;
+  std::vector<PruneEdge> active;
+  std::vector<std::pair<int, int>> seenAtPoint;
+  std::vector<int> parent, ringsHere;
+};
+
+Scratch& scratch() {
+  thread_local Scratch s;
+  return s;
+}
+
 class Checker {
  public:
-  Checker(const Road& road, Validation& out) : road_(road), out_(out) {}
+  Checker(const Road& road, Validation& out, detail::PairSearch search)
+      : road_(road), out_(out), search_(search) {
+    sorted_.clear();
+    ringBase_.clear();
+    hits_.clear();
+    touches_.clear();
+  }
 
   void run() {
     const int ringCount = static_cast<int>(road_.rings.size());
@@ -367,7 +425,8 @@ class Checker {
       return lexLess(x.p, y.p) ||
              (x.p == y.p && (x.ring < y.ring || (x.ring == y.ring && x.index < y.index)));
     });
-    std::vector<int> distinct(road_.rings.size(), 0);
+    std::vector<int>& distinct = scratch_.distinct;
+    distinct.assign(road_.rings.size(), 0);
     for (std::size_t k = 0; k < sorted_.size();) {
       std::size_t end = k + 1;
       while (end < sorted_.size() && sorted_[end].p == sorted_[k].p) ++end;
@@ -436,6 +495,9 @@ class Checker {
   /// Decides one candidate pair exactly and records what it finds.
   void decide(const Edge& e, const Edge& f) {
     const glm::dvec2 &a = edgeStart(e), &b = edgeEnd(e), &c = edgeStart(f), &d = edgeEnd(f);
+    // Neighbours share a vertex, which is not a problem; they can only overlap, all four
+    // points collinear (one orientation settles the common case, a turn).
+    if (consecutive(e, f) && (orient(a, b, c) != 0 || orient(a, b, d) != 0)) return;
     const Meeting m = meet(a, b, c, d);
     if (m.contact == Contact::None) return;
     if (e.ring == f.ring) {
@@ -541,12 +603,93 @@ class Checker {
     }
   }
 
+  /// Decides in place every pair of edges whose bounding boxes meet, found by a sweep over
+  /// the edges' x extents in the order of sorted_ (sweep and prune): no spatial structure, no
+  /// allocation, about linear when few edges overlap any vertical line. Gives up, returning
+  /// false, after `budget` box comparisons (many long edges side by side).
+  bool pruneAndDecide(std::size_t budget) {
+    std::vector<PruneEdge>& active = scratch_.active;
+    active.clear();
+    std::size_t work = 0;
+    for (const VertexRef& vr : sorted_) {
+      const glm::dvec2& v = vr.p;
+      const int n = size(vr.ring);
+      const int prevIndex = vr.index == 0 ? n - 1 : vr.index - 1;
+      const int nextIndex = vr.index + 1 == n ? 0 : vr.index + 1;
+      // The edges whose lexicographically smaller end is v (zero-length ones take no part).
+      for (const auto& [edgeIndex, other] : {std::pair{prevIndex, vertex(vr.ring, prevIndex)},
+                                             std::pair{vr.index, vertex(vr.ring, nextIndex)}}) {
+        if (!lexLess(v, other)) continue;
+        const Edge f{vr.ring, edgeIndex};
+        const double ymin = std::min(v.y, other.y), ymax = std::max(v.y, other.y);
+        for (std::size_t k = 0; k < active.size();) {
+          const PruneEdge& a = active[k];
+          if (a.xmax < v.x) {  // left behind for good: every later edge starts at x >= v.x
+            active[k] = active.back();
+            active.pop_back();
+            continue;
+          }
+          ++k;
+          if (a.ymax < ymin || ymax < a.ymin) continue;
+          if (a.e.ring < f.ring || (a.e.ring == f.ring && a.e.index < f.index))
+            decide(a.e, f);
+          else
+            decide(f, a.e);
+        }
+        work += active.size() + 1;
+        if (work > budget) return false;
+        active.push_back({other.x, ymin, ymax, f});
+      }
+    }
+    return true;
+  }
+
   void checkEdges() {
     const int ringCount = static_cast<int>(road_.rings.size());
     for (int r = 0; r < ringCount; ++r) {
       ringBase_.push_back(total_);
       total_ += size(r);
     }
+    // Sweep and prune first; where it would take too long, the Shamos-Hoey sweep and the
+    // exact pass over the edges it flags. Both decide every pair that can meet.
+    const auto edges = static_cast<std::size_t>(total_);
+    using detail::PairSearch;
+    if (search_ == PairSearch::AllPairs) {
+      allPairs();
+    } else if (search_ == PairSearch::Sweep ||
+               !pruneAndDecide(search_ == PairSearch::Prune ? ~std::size_t{0}
+                                                            : kPruneWorkPerEdge * edges + 4096)) {
+      hits_.clear();
+      touches_.clear();
+      sweepAndDecide();
+    }
+    report();
+  }
+
+  /// Box comparisons per edge the sweep and prune may spend before giving up.
+  static constexpr std::size_t kPruneWorkPerEdge = 64;
+
+  /// Every pair of usable edges with meeting boxes, decided: the reference for the others.
+  void allPairs() {
+    for (int r = 0; r < static_cast<int>(road_.rings.size()); ++r)
+      for (int i = 0; i < size(r); ++i)
+        for (int s = r; s < static_cast<int>(road_.rings.size()); ++s)
+          for (int j = s == r ? i + 1 : 0; j < size(s); ++j) {
+            const Edge e{r, i}, f{s, j};
+            if (!usable_[r] || !usable_[s] || edgeStart(e) == edgeEnd(e) ||
+                edgeStart(f) == edgeEnd(f))
+              continue;
+            const glm::dvec2 &a = edgeStart(e), &b = edgeEnd(e), &c = edgeStart(f), &d = edgeEnd(f);
+            if (std::max(a.x, b.x) < std::min(c.x, d.x) ||
+                std::max(c.x, d.x) < std::min(a.x, b.x) ||
+                std::max(a.y, b.y) < std::min(c.y, d.y) || std::max(c.y, d.y) < std::min(a.y, b.y))
+              continue;
+            decide(e, f);
+          }
+  }
+
+  void sweepAndDecide() {
+    const int ringCount = static_cast<int>(road_.rings.size());
     // Zero-length edges (repeated vertices, already reported) and unusable rings take no part.
     std::vector<char> bad(static_cast<std::size_t>(total_), 0);
     sweep(bad);
@@ -595,7 +738,9 @@ class Checker {
         }
       }
     }
+  }
 
+  void report() {
     // One report per defect: the same kind, rings and point are one defect.
     std::sort(hits_.begin(), hits_.end(), [](const Hit& x, const Hit& y) {
       return std::tie(x.kind, x.e.ring, x.f.ring, x.point.x, x.point.y, x.e.index, x.f.index) <
@@ -672,13 +817,14 @@ class Checker {
       return std::tie(x.point.x, x.point.y, x.ringA, x.ringB) <
              std::tie(y.point.x, y.point.y, y.ringA, y.ringB);
     });
-    std::vector<int> parent(road_.rings.size());
+    std::vector<int>& parent = scratch_.parent;
+    parent.resize(road_.rings.size());
     std::iota(parent.begin(), parent.end(), 0);
     auto find = [&](int x) {
       while (parent[x] != x) x = parent[x] = parent[parent[x]];
       return x;
     };
-    std::vector<std::pair<int, int>> seenAtPoint;
+    std::vector<std::pair<int, int>>& seenAtPoint = scratch_.seenAtPoint;
     for (std::size_t k = 0; k < touches_.size();) {
       std::size_t end = k;
       seenAtPoint.clear();
@@ -690,7 +836,8 @@ class Checker {
       seenAtPoint.erase(std::unique(seenAtPoint.begin(), seenAtPoint.end()), seenAtPoint.end());
       // At one point, rings meeting there form one junction: join them to the first ring.
       bool cycle = false;
-      std::vector<int> ringsHere;
+      std::vector<int>& ringsHere = scratch_.ringsHere;
+      ringsHere.clear();
       for (auto [a, b] : seenAtPoint) {
         if (outside_[a] || outside_[b] || crossing_[a] || crossing_[b]) continue;
         ringsHere.push_back(a);
@@ -713,27 +860,31 @@ class Checker {
     }
   }
 
-  struct Hit {
-    ProblemKind kind;
-    Edge e, f;
-    glm::dvec2 point;
-  };
-
   const Road& road_;
   Validation& out_;
-  std::vector<VertexRef> sorted_;
-  std::vector<int> ringBase_;  // global edge id of each ring's edge 0
+  detail::PairSearch search_;
+  Scratch& scratch_ = scratch();
+  std::vector<VertexRef>& sorted_ = scratch_.sorted;
+  std::vector<int>& ringBase_ = scratch_.ringBase;  // global edge id of each ring's edge 0
   int total_ = 0;
-  std::vector<bool> usable_;  // finite and with 3 distinct vertices: its edges are checked
-  std::vector<bool> outside_;
-  std::vector<Hit> hits_;
-  std::vector<Touch> touches_;
-  std::vector<bool> crossing_;  // rings in a self-intersection or a crossing
+  // By ring: finite and with 3 distinct vertices (its edges are checked); a hole found
+  // outside; in a self-intersection or a crossing.
+  std::vector<char>& usable_ = scratch_.usable;
+  std::vector<char>& outside_ = scratch_.outside;
+  std::vector<char>& crossing_ = scratch_.crossing;
+  std::vector<Hit>& hits_ = scratch_.hits;
+  std::vector<Touch>& touches_ = scratch_.touches;
 };
 
 }  // namespace
 
 Validation validate(const Road& road, const ValidateOptions& options) {
+  return detail::validateWith(road, options, detail::PairSearch::Auto);
+}
+
+namespace detail {
+
+Validation validateWith(const Road& road, const ValidateOptions& options, PairSearch search) {
   Validation v;
   v.vertices = road.vertexCount();
   v.area = area(road);
@@ -743,7 +894,7 @@ Validation validate(const Road& road, const ValidateOptions& options) {
         {ProblemKind::TooFewVertices, {0}, {}, {0.0, 0.0}, "the road has no loop"});
     return v;
   }
-  Checker(road, v).run();
+  Checker(road, v, search).run();
   std::stable_sort(v.problems.begin(), v.problems.end(), [](const Problem& a, const Problem& b) {
     return std::tie(a.kind, a.rings, a.indices) < std::tie(b.kind, b.rings, b.indices);
   });
@@ -766,5 +917,7 @@ Validation validate(const Road& road, const ValidateOptions& options) {
     v.problems.resize(options.maxProblems);
   return v;
 }
+
+}  // namespace detail
 
 }  // namespace roadloop::geometry

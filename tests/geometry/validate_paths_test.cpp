@@ -1,0 +1,172 @@
+// validate()'s pair searches (sweep and prune, the Shamos-Hoey sweep with its exact pass, and
+// what validate() picks) against the all-pairs reference: the same problems, in the same order,
+// with the same points and messages, on random roads small and large and near-degenerate ones
+// (collinear overlaps, vertices on edges, repeated points, holes touching the loop and each
+// other, coordinates far from the origin).
+#include "../../geometry/src/validate_paths.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <set>
+#include <string>
+
+namespace roadloop::geometry {
+namespace {
+
+using detail::PairSearch;
+using detail::validateWith;
+
+/// Checks every search against the reference; returns the reference's problem kinds.
+std::set<ProblemKind> expectSameAsReference(const Road& road, const std::string& what) {
+  const Validation ref = validateWith(road, {}, PairSearch::AllPairs);
+  for (PairSearch search : {PairSearch::Auto, PairSearch::Prune, PairSearch::Sweep}) {
+    const Validation v = validateWith(road, {}, search);
+    EXPECT_EQ(v.valid, ref.valid) << what << " search " << static_cast<int>(search);
+    EXPECT_EQ(v.orientation, ref.orientation) << what;
+    EXPECT_EQ(v.problems.size(), ref.problems.size())
+        << what << " search " << static_cast<int>(search);
+    for (std::size_t k = 0; k < std::min(v.problems.size(), ref.problems.size()); ++k)
+      EXPECT_EQ(v.problems[k], ref.problems[k])
+          << what << " search " << static_cast<int>(search) << " problem " << k << ": "
+          << v.problems[k].message << " vs " << ref.problems[k].message;
+    if (::testing::Test::HasFailure()) break;
+  }
+  // validate() itself is the Auto search.
+  EXPECT_EQ(validate(road).problems, ref.problems) << what;
+  std::set<ProblemKind> kinds;
+  for (const Problem& p : ref.problems) kinds.insert(p.kind);
+  return kinds;
+}
+
+Ring randomRing(std::mt19937& rng, int grid, int size, glm::dvec2 offset) {
+  std::uniform_int_distribution<int> coord(0, grid - 1);
+  Ring r(static_cast<std::size_t>(size));
+  for (auto& p : r) p = offset + glm::dvec2(coord(rng), coord(rng));
+  return r;
+}
+
+TEST(ValidatePaths, RandomRoadsOnSmallGridsMatchAllPairs) {
+  // Small integer grids make every degeneracy common: collinear overlaps, vertices on edges,
+  // repeated vertices, rings touching at points and sharing edges.
+  std::mt19937 rng(2026);
+  std::set<ProblemKind> seen;
+  int valid = 0, total = 0;
+  for (int grid : {3, 5, 8, 16}) {
+    for (int trial = 0; trial < 600; ++trial) {
+      std::uniform_int_distribution<int> size(3, 12), holes(0, 3);
+      const glm::dvec2 offset = trial % 3 == 0 ? glm::dvec2(1e15, -1e15) : glm::dvec2(0.0);
+      Road road;
+      road.rings.push_back(randomRing(rng, grid, size(rng), offset));
+      for (int h = holes(rng); h > 0; --h)
+        road.rings.push_back(randomRing(rng, grid, size(rng), offset));
+      const auto kinds = expectSameAsReference(
+          road, "grid " + std::to_string(grid) + " trial " + std::to_string(trial));
+      seen.insert(kinds.begin(), kinds.end());
+      valid += kinds.empty();
+      ++total;
+      if (::testing::Test::HasFailure()) return;
+    }
+  }
+  // Holes that are random triangles on the lattice of a square loop: they touch the loop and
+  // each other at points (vertices on edges), share edges, and close cycles of touches.
+  for (int trial = 0; trial < 1500; ++trial) {
+    std::uniform_int_distribution<int> holes(1, 4);
+    Road road{{{{0, 0}, {6, 0}, {6, 6}, {0, 6}}}};
+    for (int h = holes(rng); h > 0; --h) road.rings.push_back(randomRing(rng, 7, 3, {0.0, 0.0}));
+    road.rings.push_back({{0, 3}, {3, 2}, {3, 4}});  // touches the loop's edge at a point
+    const auto kinds = expectSameAsReference(road, "lattice holes trial " + std::to_string(trial));
+    seen.insert(kinds.begin(), kinds.end());
+    valid += kinds.empty();
+    ++total;
+    if (::testing::Test::HasFailure()) return;
+  }
+  // The generator must reach both verdicts and every kind the edge searches decide.
+  EXPECT_GT(valid, 0);
+  EXPECT_LT(valid, total);
+  for (ProblemKind k :
+       {ProblemKind::DuplicateVertex, ProblemKind::SelfIntersection, ProblemKind::HoleOutside,
+        ProblemKind::HoleCrossesLoop, ProblemKind::HolesIntersect,
+        ProblemKind::DisconnectedInterior, ProblemKind::TooFewVertices})
+    EXPECT_TRUE(seen.count(k)) << kindName(k);
+}
+
+/// A star of n vertices about the origin, radii jittered by up to `jitter` (relative).
+Ring star(std::mt19937& rng, int n, double jitter, double radius = 1000.0) {
+  std::uniform_real_distribution<double> f(1.0 - jitter, 1.0 + jitter);
+  Ring r;
+  for (int i = 0; i < n; ++i) {
+    const double t = 2.0 * M_PI * i / n;
+    const double rad = radius * (1.0 + 0.4 * std::cos(5.0 * t)) * f(rng);
+    r.push_back({rad * std::cos(t), rad * std::sin(t)});
+  }
+  return r;
+}
+
+TEST(ValidatePaths, LargeRoadsWithDefectsMatchAllPairs) {
+  std::mt19937 rng(99);
+  int invalid = 0;
+  for (int trial = 0; trial < 24; ++trial) {
+    const int n = trial % 2 ? 3000 : 700;
+    Road road{{star(rng, n, trial % 3 == 0 ? 0.0 : 0.1)}};
+    // Holes: small squares near the centre, one on a lattice so some touch or overlap.
+    for (int h = 0; h < trial % 4; ++h) {
+      const double x = 40.0 * (h % 2), y = 40.0 * (h / 2);
+      road.rings.push_back({{x, y}, {x, y + 40}, {x + 40, y + 40}, {x + 40, y}});
+    }
+    std::uniform_int_distribution<int> pick(0, n - 1);
+    Ring& loop = road.rings[0];
+    switch (trial % 6) {
+      case 0:
+        break;  // valid (unless the holes meet)
+      case 1:   // a vertex pushed across the road: crossings with far edges
+        loop[static_cast<std::size_t>(pick(rng))] *= -0.5;
+        break;
+      case 2:  // a repeated vertex, not consecutive
+        loop[static_cast<std::size_t>(pick(rng))] = loop[static_cast<std::size_t>(pick(rng))];
+        break;
+      case 3: {  // a vertex placed exactly on another edge's midpoint (exact: a power of two)
+        const auto i = static_cast<std::size_t>(pick(rng));
+        loop[i] = 0.5 * (loop[(i + n / 2) % n] + loop[(i + n / 2 + 1) % n]);
+        break;
+      }
+      case 4: {  // a collinear fold back: a vertex on the line of its neighbour, beyond it
+        const auto i = static_cast<std::size_t>(pick(rng)) % (n - 2) + 1;
+        loop[i + 1] = loop[i - 1] + 0.5 * (loop[i] - loop[i - 1]);
+        break;
+      }
+      case 5:  // a hole touching the loop at the loop's vertex
+        road.rings.push_back({loop[0], loop[0] * 0.8 + glm::dvec2(0, 30), loop[0] * 0.8});
+        break;
+    }
+    const auto kinds = expectSameAsReference(road, "trial " + std::to_string(trial));
+    invalid += !kinds.empty();
+    if (::testing::Test::HasFailure()) return;
+  }
+  EXPECT_GE(invalid, 12);
+}
+
+TEST(ValidatePaths, ManyLongEdgesSideBySideMatchAllPairs) {
+  // A comb of long slanted teeth: each tooth's edges overlap some 150 others' in x, the case
+  // where the sweep and prune gives up and the sweep takes over; one tooth leans into the next.
+  for (bool lean : {false, true}) {
+    Ring comb;
+    const int teeth = 400;
+    for (int t = 0; t < teeth; ++t) {
+      comb.push_back({4.0 * t, 0.0});
+      comb.push_back({4.0 * t + 600.0, 1000.0});
+      comb.push_back({4.0 * t + 601.0, 1000.0});
+      comb.push_back({4.0 * t + 3.0, 0.0});
+    }
+    comb.push_back({4.0 * teeth, -10.0});
+    comb.push_back({0.0, -10.0});
+    if (lean) comb[4 * 200 + 1].x += 8.0;
+    Road road{{comb}};
+    const auto kinds = expectSameAsReference(road, lean ? "leaning comb" : "comb");
+    EXPECT_EQ(kinds.empty(), !lean);
+  }
+}
+
+}  // namespace
+}  // namespace roadloop::geometry
