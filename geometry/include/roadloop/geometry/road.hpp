@@ -5,6 +5,8 @@
 #include <glm/vec2.hpp>
 
 #include <cstddef>
+#include <string>
+#include <utility>
 #include <vector>
 
 namespace roadloop::geometry {
@@ -12,9 +14,30 @@ namespace roadloop::geometry {
 /// A closed ring of points; the first point is not repeated at the end.
 using Ring = std::vector<glm::dvec2>;
 
+/// An OpenSubdiv vertex sharpness on one vertex of the road (SPEC section 7's corners):
+/// 0 is the smooth B-spline, 10 or more interpolates the vertex with a corner.
+struct Corner {
+  std::size_t ring = 0;    ///< 0 the loop, k hole k-1
+  std::size_t vertex = 0;  ///< index into that ring
+  double sharpness = 0.0;  ///< finite, 0..10 (readers refuse anything else)
+
+  bool operator==(const Corner&) const = default;
+};
+
 /// The road: ring 0 is the outer loop, ring k >= 1 is hole k-1.
 struct Road {
+  /// No rings and no corners (an empty, invalid road).
+  Road() = default;
+  /// The rings given and their corners (a constructor rather than an aggregate, so that
+  /// Road{{loop, hole}} needs no corners spelled out).
+  Road(std::vector<Ring> loopAndHoles, std::vector<Corner> sharpVertices = {})
+      : rings(std::move(loopAndHoles)), corners(std::move(sharpVertices)) {}
+
   std::vector<Ring> rings;  ///< Default: no rings (an empty, invalid road).
+  /// Sharp vertices, sorted by (ring, vertex), at most one per vertex, each naming an
+  /// existing vertex; a vertex not listed has sharpness 0. Default: none. Functions that
+  /// take a Road check this where they use it (preview() throws std::invalid_argument).
+  std::vector<Corner> corners;
 
   /// The outer loop; precondition: at least one ring.
   const Ring& loop() const { return rings.front(); }
@@ -25,6 +48,10 @@ struct Road {
 
   bool operator==(const Road&) const = default;
 };
+
+/// Empty when road.corners keeps the invariant above (sorted, unique, existing vertices,
+/// finite sharpness in 0..10), else a sentence naming the first entry that breaks it.
+std::string cornersProblem(const Road& road);
 
 /// Orientation of a ring by its signed area.
 enum class Orientation { CounterClockwise, Clockwise, Degenerate };
