@@ -1,8 +1,10 @@
 #pragma once
 // The smooth preview: OpenSubdiv's limit of each ring, the closed uniform cubic B-spline of
-// its vertices, sampled n * 2^level times. OpenSubdiv computes the limit stencils once per
-// level; moving vertices then costs one stencil application (PreviewEvaluator). Comparing the
-// preview with the control rings is compare.hpp's job, not this file's.
+// its vertices, sampled n * 2^level times; the road's corners (vertex sharpness, SPEC section 7)
+// shape it with OpenSubdiv's semi-sharp rules. OpenSubdiv computes the limit stencils once per
+// level (and per sharpness pattern of a span near a corner); moving vertices then costs one
+// stencil application (PreviewEvaluator). Comparing the preview with the control rings is
+// compare.hpp's job, not this file's.
 
 #include "roadloop/geometry/road.hpp"
 
@@ -27,10 +29,15 @@ struct Preview {
   bool operator==(const Preview&) const = default;
 };
 
-/// Computes the preview: point m of ring k is the B-spline at parameter m / 2^level counted
+/// Computes the preview: point m of ring k is the limit curve at parameter m / 2^level counted
 /// from vertex 0 in the ring's own order (so point m * 2^level is the limit position of vertex
-/// m). Throws std::invalid_argument for a level outside 0..6 or a ring with fewer than 3
-/// vertices, std::runtime_error if OpenSubdiv reports an error.
+/// m). Without corners the curve is the closed uniform cubic B-spline of the ring; a corner of
+/// sharpness s at vertex v is OpenSubdiv's vertex sharpness s there (Catmark's semi-sharp rules,
+/// s as a float, 10 and above infinite: the limit position of v is v itself and the curve turns
+/// a corner there), and changes only the points of parameter within 1 of v (spans v-1 and v).
+/// Throws std::invalid_argument for a level outside 0..6, a ring with fewer than 3 vertices or
+/// corners that break Road's invariant (cornersProblem), std::runtime_error if OpenSubdiv reports
+/// an error.
 Preview preview(const Road& road, const PreviewOptions& options = {});
 
 /// Reusable preview state: holds OpenSubdiv's limit stencils for the level, so re-evaluating
@@ -47,15 +54,18 @@ class PreviewEvaluator {
   /// The level this evaluator evaluates at.
   int level() const;
 
-  /// Evaluates the preview of the road into `out`, reusing its storage (no allocation when the
-  /// ring sizes are unchanged). Throws std::invalid_argument for a ring with fewer than 3
-  /// vertices, leaving `out` unchanged.
+  /// Evaluates the preview of the road (with its corners) into `out`, reusing its storage (no
+  /// allocation when the ring sizes are unchanged). Stencils of a new sharpness pattern are built
+  /// by OpenSubdiv on first use (process-wide cache). Throws std::invalid_argument for a ring with
+  /// fewer than 3 vertices or bad corners, leaving `out` unchanged.
   void evaluate(const Road& road, Preview& out) const;
 
   /// Re-evaluates only the 4 * 2^level preview points of ring `ring` whose parameter is within
-  /// 2 of vertex `vertex`, after that vertex moved; `out` must hold the last evaluate() of a road
-  /// with the same ring sizes at this level. Throws std::invalid_argument (leaving `out`
-  /// unchanged) for an index out of range or an `out` of the wrong shape.
+  /// 2 of vertex `vertex`, after that vertex moved or its sharpness changed (the road's corners
+  /// as they are now, near the vertex included); `out` must hold the last evaluate() of a road
+  /// with the same ring sizes at this level, and the road's other corners must be unchanged
+  /// since. Throws std::invalid_argument (leaving `out` unchanged) for an index out of range, an
+  /// `out` of the wrong shape or a corner of that ring outside it or 0..10.
   void updateVertex(const Road& road, int ring, int vertex, Preview& out) const;
 
  private:
@@ -69,6 +79,9 @@ namespace detail {
 /// quads built along the whole ring (no per-span reuse). Slow and memory-hungry (a dense stencil
 /// per point); same failures as preview().
 Ring previewRingOnFullRibbon(const Ring& ring, int level);
+/// Same, with vertex v of the ring of sharpness sharpness[v] (one per vertex, 0..10; empty: all
+/// 0) on the whole ribbon; throws std::invalid_argument for a wrong count or value.
+Ring previewRingOnFullRibbon(const Ring& ring, int level, const std::vector<double>& sharpness);
 
 }  // namespace detail
 
