@@ -95,43 +95,66 @@ void markNesting(Cdt& cdt) {
   }
 }
 
+/// Buffers reused by every triangulate() on this thread.
+struct Scratch {
+  std::vector<std::pair<glm::dvec2, std::uint32_t>> keyed;  // (point, flat index)
+  std::vector<std::uint32_t> rankOf;                        // flat index -> distinct point
+  std::vector<Cdt::Vertex_handle> handles, byRank;
+  std::vector<std::pair<K::Point_2, std::uint32_t>> batch;
+};
+
+Scratch& scratch() {
+  thread_local Scratch s;
+  return s;
+}
+
 }  // namespace
 
 Triangulation triangulate(const Road& road) {
   Triangulation out;
-  // Distinct finite points, each ring vertex mapped to its point.
-  std::vector<glm::dvec2> points;
+  Scratch& m = scratch();
+  const std::size_t total = road.vertexCount();
+  auto finite = [](const glm::dvec2& p) { return std::isfinite(p.x) && std::isfinite(p.y); };
+  // Distinct finite points in lexicographic order (the output's vertices), and each ring
+  // vertex's rank among them.
+  m.keyed.clear();
+  std::uint32_t flat = 0;
   for (const Ring& ring : road.rings)
-    for (const glm::dvec2& p : ring)
-      if (std::isfinite(p.x) && std::isfinite(p.y)) points.push_back(p);
-  std::sort(points.begin(), points.end(), lexLess);
-  points.erase(std::unique(points.begin(), points.end()), points.end());
+    for (const glm::dvec2& p : ring) {
+      if (finite(p)) m.keyed.emplace_back(p, flat);
+      ++flat;
+    }
+  std::sort(m.keyed.begin(), m.keyed.end(),
+            [](const auto& x, const auto& y) { return lexLess(x.first, y.first); });
+  m.rankOf.assign(total, ~0u);
+  std::vector<glm::dvec2> points;
+  points.reserve(m.keyed.size());
+  for (const auto& [p, f] : m.keyed) {
+    if (points.empty() || points.back() != p) points.push_back(p);
+    m.rankOf[f] = static_cast<std::uint32_t>(points.size() - 1);
+  }
   if (points.size() < 3) return out;
-  auto idOf = [&](const glm::dvec2& p) {
-    return static_cast<std::uint32_t>(std::lower_bound(points.begin(), points.end(), p, lexLess) -
-                                      points.begin());
-  };
 
-  std::vector<std::pair<K::Point_2, std::uint32_t>> batch;
-  batch.reserve(points.size());
-  for (std::uint32_t i = 0; i < points.size(); ++i)
-    batch.emplace_back(K::Point_2(points[i].x, points[i].y), i);
   Cdt cdt;
-  cdt.insert(batch.begin(), batch.end());
+  m.byRank.assign(points.size(), Cdt::Vertex_handle());
+  m.batch.clear();
+  m.batch.reserve(points.size());
+  for (std::uint32_t i = 0; i < points.size(); ++i)
+    m.batch.emplace_back(K::Point_2(points[i].x, points[i].y), i);
+  cdt.insert(m.batch.begin(), m.batch.end());
+  for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v)
+    m.byRank[v->info()] = v;
   if (cdt.dimension() < 2) return out;  // all points collinear: nothing to fill
 
-  std::vector<Cdt::Vertex_handle> handles(points.size());
-  for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v)
-    handles[v->info()] = v;
+  flat = 0;
   for (const Ring& ring : road.rings) {
     const std::size_t n = ring.size();
     for (std::size_t i = 0; i < n; ++i) {
-      const glm::dvec2 &a = ring[i], &b = ring[(i + 1) % n];
-      if (!std::isfinite(a.x) || !std::isfinite(a.y) || !std::isfinite(b.x) ||
-          !std::isfinite(b.y) || a == b)
-        continue;
-      cdt.insert_constraint(handles[idOf(a)], handles[idOf(b)]);
+      const std::uint32_t a = m.rankOf[flat + i], b = m.rankOf[flat + (i + 1) % n];
+      if (a == ~0u || b == ~0u || a == b) continue;
+      cdt.insert_constraint(m.byRank[a], m.byRank[b]);
     }
+    flat += static_cast<std::uint32_t>(n);
   }
   markNesting(cdt);
 
@@ -140,10 +163,11 @@ Triangulation triangulate(const Road& road) {
   std::uint32_t next = static_cast<std::uint32_t>(out.vertices.size());
   for (auto it = cdt.finite_vertices_begin(); it != cdt.finite_vertices_end(); ++it) {
     const Cdt::Vertex_handle v = it;
-    if (v->info() < handles.size() && handles[v->info()] == v) continue;
+    if (v->info() < m.byRank.size() && m.byRank[v->info()] == v) continue;
     v->info() = next++;
     out.vertices.emplace_back(v->point().x(), v->point().y());
   }
+  out.triangles.reserve(total);
   for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
     if (f->info().nesting % 2 != 1) continue;
     out.triangles.push_back({f->vertex(0)->info(), f->vertex(1)->info(), f->vertex(2)->info()});

@@ -351,7 +351,8 @@ struct PruneEdge {
 /// Buffers reused by every validate() on this thread, so a call on a small road allocates
 /// nothing beyond its result (validate runs on several threads at once in a batch).
 struct Scratch {
-  std::vector<VertexRef> sorted;
+  std::vector<VertexRef> sorted, merged;
+  std::vector<std::size_t> runs, nextRuns;
   std::vector<int> ringBase;
   std::vector<char> usable, outside, crossing;
   std::vector<int> distinct;
@@ -369,8 +370,8 @@ Scratch& scratch() {
 
 class Checker {
  public:
-  Checker(const Road& road, Validation& out, detail::PairSearch search)
-      : road_(road), out_(out), search_(search) {
+  Checker(const Road& road, Validation& out, detail::PairSearch search, std::size_t maxProblems)
+      : road_(road), out_(out), search_(search), maxProblems_(maxProblems) {
     sorted_.clear();
     ringBase_.clear();
     hits_.clear();
@@ -384,6 +385,7 @@ class Checker {
     for (int r = 0; r < ringCount; ++r) checkFinite(r);
     sortVertices();
     checkEdges();
+    if (enough_) return;  // maxProblems reached: the verdict is known, the rest is not needed
     checkContainment();
     checkConnectivity();
   }
@@ -418,13 +420,66 @@ class Checker {
   /// All vertices of usable rings in lexicographic order (ties by ring, then index): it finds
   /// repeated vertices and counts distinct ones, and is the sweep's event queue.
   void sortVertices() {
-    for (int r = 0; r < static_cast<int>(road_.rings.size()); ++r)
-      if (usable_[r])
-        for (int i = 0; i < size(r); ++i) sorted_.push_back({vertex(r, i), r, i});
-    std::sort(sorted_.begin(), sorted_.end(), [](const VertexRef& x, const VertexRef& y) {
+    // Each ring, read from its smallest vertex on, is a few monotone runs when it is smooth
+    // (a star of 10^6 vertices: some twenty): they are reversed where descending and merged,
+    // about linear. Many short runs (a jagged ring) go to std::sort instead.
+    auto less = [](const VertexRef& x, const VertexRef& y) {
       return lexLess(x.p, y.p) ||
              (x.p == y.p && (x.ring < y.ring || (x.ring == y.ring && x.index < y.index)));
-    });
+    };
+    std::vector<std::size_t>& runs = scratch_.runs;  // run k is [runs[k], runs[k + 1])
+    runs.clear();
+    for (int r = 0; r < static_cast<int>(road_.rings.size()); ++r) {
+      if (!usable_[r]) continue;
+      const int n = size(r);
+      const Ring& pts = ring(r);
+      const int m =
+          static_cast<int>(std::min_element(pts.begin(), pts.end(), lexLess) - pts.begin());
+      const std::size_t begin = sorted_.size();
+      for (int k = 0; k < n; ++k) {
+        const int i = m + k < n ? m + k : m + k - n;
+        sorted_.push_back({pts[i], r, i});
+      }
+      // Split [begin, end) into maximal runs, each ascending once reversed where needed.
+      const std::size_t end = sorted_.size();
+      for (std::size_t a = begin; a < end;) {
+        std::size_t b = a + 1;
+        if (b < end && less(sorted_[b], sorted_[a])) {
+          while (b + 1 < end && less(sorted_[b + 1], sorted_[b])) ++b;
+          std::reverse(sorted_.begin() + static_cast<std::ptrdiff_t>(a),
+                       sorted_.begin() + static_cast<std::ptrdiff_t>(b + 1));
+        } else {
+          while (b < end && less(sorted_[b - 1], sorted_[b])) ++b;
+          --b;
+        }
+        runs.push_back(a);
+        a = b + 1;
+      }
+    }
+    runs.push_back(sorted_.size());
+    const std::size_t runCount = runs.size() - 1;
+    if (runCount > 1 && runCount * kRunsPerSortedVertex > sorted_.size()) {
+      std::sort(sorted_.begin(), sorted_.end(), less);
+    } else if (runCount > 1) {
+      // Bottom-up pairwise merges, ping-ponging between sorted_ and a second buffer.
+      std::vector<VertexRef>& other = scratch_.merged;
+      other.resize(sorted_.size());
+      std::vector<std::size_t>& next = scratch_.nextRuns;
+      while (runs.size() > 2) {
+        next.clear();
+        for (std::size_t k = 0; k + 1 < runs.size(); k += 2) {
+          const auto a = sorted_.begin() + static_cast<std::ptrdiff_t>(runs[k]);
+          const auto b = sorted_.begin() + static_cast<std::ptrdiff_t>(runs[k + 1]);
+          const auto e =
+              k + 2 < runs.size() ? sorted_.begin() + static_cast<std::ptrdiff_t>(runs[k + 2]) : b;
+          std::merge(a, b, b, e, other.begin() + static_cast<std::ptrdiff_t>(runs[k]), less);
+          next.push_back(runs[k]);
+        }
+        next.push_back(sorted_.size());
+        std::swap(sorted_, other);
+        std::swap(runs, next);
+      }
+    }
     std::vector<int>& distinct = scratch_.distinct;
     distinct.assign(road_.rings.size(), 0);
     for (std::size_t k = 0; k < sorted_.size();) {
@@ -507,6 +562,7 @@ class Checker {
           (m.point == c || m.point == d))
         return;
       hits_.push_back({ProblemKind::SelfIntersection, e, f, m.point});
+      noteHit();
       return;
     }
     if (m.contact == Contact::Touch && !crossesAtTouch(e, f, m.point)) {
@@ -515,6 +571,31 @@ class Checker {
     }
     hits_.push_back(
         {e.ring == 0 ? ProblemKind::HoleCrossesLoop : ProblemKind::HolesIntersect, e, f, m.point});
+    noteHit();
+  }
+
+  /// With maxProblems set, whether the distinct hits and the problems so far reach it (checked
+  /// when the hits double, so it costs O(h log h) in all).
+  void noteHit() {
+    if (maxProblems_ == 0 || hits_.size() < nextCheck_) return;
+    dedupeHits();
+    if (out_.problems.size() + hits_.size() >= maxProblems_) enough_ = true;
+    nextCheck_ = 2 * hits_.size();
+  }
+
+  /// Sorts the hits and keeps one per defect: the same kind, rings and point are one defect
+  /// (the one with the smallest edge indices).
+  void dedupeHits() {
+    std::sort(hits_.begin(), hits_.end(), [](const Hit& x, const Hit& y) {
+      return std::tie(x.kind, x.e.ring, x.f.ring, x.point.x, x.point.y, x.e.index, x.f.index) <
+             std::tie(y.kind, y.e.ring, y.f.ring, y.point.x, y.point.y, y.e.index, y.f.index);
+    });
+    hits_.erase(std::unique(hits_.begin(), hits_.end(),
+                            [](const Hit& x, const Hit& y) {
+                              return x.kind == y.kind && x.e.ring == y.e.ring &&
+                                     x.f.ring == y.f.ring && x.point == y.point;
+                            }),
+                hits_.end());
   }
 
   /// Shamos-Hoey sweep over all edges that marks `bad` every edge meeting another edge in a
@@ -635,6 +716,7 @@ class Checker {
             decide(a.e, f);
           else
             decide(f, a.e);
+          if (enough_) return true;
         }
         work += active.size() + 1;
         if (work > budget) return false;
@@ -654,6 +736,11 @@ class Checker {
     // exact pass over the edges it flags. Both decide every pair that can meet.
     const auto edges = static_cast<std::size_t>(total_);
     using detail::PairSearch;
+    if (maxProblems_ > 0) {
+      nextCheck_ = 1;
+      enough_ = out_.problems.size() >= maxProblems_;
+      if (enough_) return;
+    }
     if (search_ == PairSearch::AllPairs) {
       allPairs();
     } else if (search_ == PairSearch::Sweep ||
@@ -661,10 +748,14 @@ class Checker {
                                                             : kPruneWorkPerEdge * edges + 4096)) {
       hits_.clear();
       touches_.clear();
+      nextCheck_ = 1;
       sweepAndDecide();
     }
     report();
   }
+
+  /// Above one monotone run per this many vertices, sorting beats merging the runs.
+  static constexpr std::size_t kRunsPerSortedVertex = 8;
 
   /// Box comparisons per edge the sweep and prune may spend before giving up.
   static constexpr std::size_t kPruneWorkPerEdge = 64;
@@ -685,6 +776,7 @@ class Checker {
                 std::max(a.y, b.y) < std::min(c.y, d.y) || std::max(c.y, d.y) < std::min(a.y, b.y))
               continue;
             decide(e, f);
+            if (enough_) return;
           }
   }
 
@@ -720,8 +812,10 @@ class Checker {
           const Edge f{r, i};
           if (edgeStart(f) == edgeEnd(f)) continue;
           const auto j = static_cast<std::uint32_t>(ringBase_[r] + i);
+          if (enough_) return;
           grid.forEachNear({edgeStart(f), edgeEnd(f)}, [&](std::uint32_t k) {
             const std::uint32_t g = badIds[k];
+            if (enough_) return;
             if (g == j || (bad[j] && j > g)) return;
             const Edge e = edgeAt(g);
             // Bounding boxes first: exact double comparisons, cheaper than orientations.
@@ -741,19 +835,8 @@ class Checker {
   }
 
   void report() {
-    // One report per defect: the same kind, rings and point are one defect.
-    std::sort(hits_.begin(), hits_.end(), [](const Hit& x, const Hit& y) {
-      return std::tie(x.kind, x.e.ring, x.f.ring, x.point.x, x.point.y, x.e.index, x.f.index) <
-             std::tie(y.kind, y.e.ring, y.f.ring, y.point.x, y.point.y, y.e.index, y.f.index);
-    });
-    for (std::size_t k = 0; k < hits_.size(); ++k) {
-      const Hit& h = hits_[k];
-      if (k > 0) {
-        const Hit& prev = hits_[k - 1];
-        if (prev.kind == h.kind && prev.e.ring == h.e.ring && prev.f.ring == h.f.ring &&
-            prev.point == h.point)
-          continue;
-      }
+    dedupeHits();
+    for (const Hit& h : hits_) {
       crossing_[h.e.ring] = crossing_[h.f.ring] = true;
       if (h.kind == ProblemKind::SelfIntersection) {
         add(h.kind, {h.e.ring}, {h.e.index, h.f.index}, h.point,
@@ -863,6 +946,9 @@ class Checker {
   const Road& road_;
   Validation& out_;
   detail::PairSearch search_;
+  std::size_t maxProblems_ = 0;  // 0: every problem
+  std::size_t nextCheck_ = 0;    // hits_.size() at which noteHit() counts again
+  bool enough_ = false;          // maxProblems reached: stop looking
   Scratch& scratch_ = scratch();
   std::vector<VertexRef>& sorted_ = scratch_.sorted;
   std::vector<int>& ringBase_ = scratch_.ringBase;  // global edge id of each ring's edge 0
@@ -894,7 +980,7 @@ Validation validateWith(const Road& road, const ValidateOptions& options, PairSe
         {ProblemKind::TooFewVertices, {0}, {}, {0.0, 0.0}, "the road has no loop"});
     return v;
   }
-  Checker(road, v, search).run();
+  Checker(road, v, search, options.maxProblems).run();
   std::stable_sort(v.problems.begin(), v.problems.end(), [](const Problem& a, const Problem& b) {
     return std::tie(a.kind, a.rings, a.indices) < std::tie(b.kind, b.rings, b.indices);
   });

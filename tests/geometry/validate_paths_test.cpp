@@ -168,5 +168,73 @@ TEST(ValidatePaths, ManyLongEdgesSideBySideMatchAllPairs) {
   }
 }
 
+/// 2m points on a circle visited in swapped pairs (p1, p0, p3, p2, ...): edge 2i+1 runs from
+/// p(2i) to p(2i+3) and crosses edge 2i+3 (p(2i+2) to p(2i+5)), and nothing else meets: m
+/// crossings, between edges (2i+1, 2i+3) and, around the end, (1, 2m-1).
+Ring swappedPairs(int m) {
+  Ring r;
+  const int n = 2 * m;
+  auto p = [&](int k) {
+    const double t = 2.0 * M_PI * k / n;
+    return glm::dvec2(1e6 * std::cos(t), 1e6 * std::sin(t));
+  };
+  for (int i = 0; i < m; ++i) {
+    r.push_back(p(2 * i + 1));
+    r.push_back(p(2 * i));
+  }
+  return r;
+}
+
+std::set<std::pair<int, int>> expectedSwappedPairCrossings(int m) {
+  std::set<std::pair<int, int>> out;
+  for (int i = 0; i + 1 < m; ++i) out.insert({2 * i + 1, 2 * i + 3});
+  out.insert({1, 2 * m - 1});
+  return out;
+}
+
+TEST(ValidatePaths, HundredThousandCrossingsAreAllReported) {
+  const int m = 100000;
+  const Road road{{swappedPairs(m)}};
+  const Validation v = validate(road);
+  EXPECT_FALSE(v.valid);
+  ASSERT_EQ(v.problems.size(), static_cast<std::size_t>(m));
+  std::set<std::pair<int, int>> found;
+  for (const Problem& p : v.problems) {
+    ASSERT_EQ(p.kind, ProblemKind::SelfIntersection) << p.message;
+    found.insert({p.indices[0], p.indices[1]});
+  }
+  EXPECT_EQ(found, expectedSwappedPairCrossings(m));
+  // The small version agrees with the reference, problem for problem.
+  expectSameAsReference(Road{{swappedPairs(300)}}, "swapped pairs");
+}
+
+TEST(ValidatePaths, MaxProblemsStopsWithThatManyRealProblems) {
+  const int m = 100000;
+  const Road road{{swappedPairs(m)}};
+  const auto expected = expectedSwappedPairCrossings(m);
+  for (PairSearch search : {PairSearch::Auto, PairSearch::Sweep}) {
+    for (std::size_t cap : {1u, 10u, 1000u}) {
+      const Validation v = validateWith(road, {cap}, search);
+      EXPECT_FALSE(v.valid);
+      ASSERT_EQ(v.problems.size(), cap);
+      for (const Problem& p : v.problems) {
+        ASSERT_EQ(p.kind, ProblemKind::SelfIntersection);
+        EXPECT_TRUE(expected.count({p.indices[0], p.indices[1]})) << p.message;
+      }
+    }
+  }
+  // Problems found before the edges (repeated vertices) count toward the cap.
+  Ring r = swappedPairs(1000);
+  r[10] = r[500];
+  r[20] = r[600];
+  const Validation v = validate(Road{{r}}, {2});
+  ASSERT_EQ(v.problems.size(), 2u);
+  EXPECT_EQ(v.problems[0].kind, ProblemKind::DuplicateVertex);
+  EXPECT_EQ(v.problems[1].kind, ProblemKind::DuplicateVertex);
+  // A cap above the count changes nothing.
+  const Road small{{swappedPairs(50)}};
+  EXPECT_EQ(validate(small, {1000}).problems, validate(small).problems);
+}
+
 }  // namespace
 }  // namespace roadloop::geometry
