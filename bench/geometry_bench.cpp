@@ -29,6 +29,48 @@ void BM_Validate(benchmark::State& state) {
 }
 BENCHMARK(BM_Validate)->Apply(sizes);
 
+/// An invalid road with 10^5 crossings, every one reported (range(1) = 0), or validate stopped
+/// at 10 problems (range(1) = 10). range(0): 0 = 2*10^5 points on a circle visited in swapped
+/// pairs (short edges, each crossing its next), 1 = the star polygon {10007/11} (long chords,
+/// each crossing 20 others: 100 070 crossings).
+void BM_ValidateManyCrossings(benchmark::State& state) {
+  geometry::Ring ring;
+  if (state.range(0) == 0) {
+    const int m = 100000;
+    auto p = [&](int k) {
+      const double t = 2.0 * M_PI * k / (2 * m);
+      return glm::dvec2(1e6 * std::cos(t), 1e6 * std::sin(t));
+    };
+    for (int i = 0; i < m; ++i) {
+      ring.push_back(p(2 * i + 1));
+      ring.push_back(p(2 * i));
+    }
+  } else {
+    const int p = 10007, q = 11;
+    for (int i = 0; i < p; ++i) {
+      const double t = 2.0 * M_PI * static_cast<double>((static_cast<long>(i) * q) % p) / p;
+      ring.push_back({1e6 * std::cos(t), 1e6 * std::sin(t)});
+    }
+  }
+  const geometry::Road road{{ring}};
+  geometry::ValidateOptions options;
+  options.maxProblems = static_cast<std::size_t>(state.range(1));
+  std::size_t problems = 0;
+  for (auto _ : state) {
+    const geometry::Validation v = geometry::validate(road, options);
+    problems = v.problems.size();
+    benchmark::DoNotOptimize(v);
+  }
+  state.counters["problems"] = static_cast<double>(problems);
+  state.SetLabel(state.range(0) == 0 ? "swapped pairs" : "star {10007/11}");
+}
+BENCHMARK(BM_ValidateManyCrossings)
+    ->Args({0, 0})
+    ->Args({1, 0})
+    ->Args({0, 10})
+    ->Args({1, 10})
+    ->Unit(benchmark::kMillisecond);
+
 void BM_Triangulate(benchmark::State& state) {
   const geometry::Road road{
       {starPolygon(static_cast<std::size_t>(state.range(0)), state.range(1))}};
