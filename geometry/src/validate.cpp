@@ -712,6 +712,7 @@ class Checker {
           }
           ++k;
           if (a.ymax < ymin || ymax < a.ymin) continue;
+          work += kDecideWork;
           if (a.e.ring < f.ring || (a.e.ring == f.ring && a.e.index < f.index))
             decide(a.e, f);
           else
@@ -756,6 +757,9 @@ class Checker {
 
   /// Above one monotone run per this many vertices, sorting beats merging the runs.
   static constexpr std::size_t kRunsPerSortedVertex = 8;
+
+  /// An exact decision costs about this many box comparisons in the sweep and prune's budget.
+  static constexpr std::size_t kDecideWork = 8;
 
   /// Box comparisons per edge the sweep and prune may spend before giving up.
   static constexpr std::size_t kPruneWorkPerEdge = 64;
