@@ -14,6 +14,7 @@
 #include <numbers>
 #include <stdexcept>
 #include <string_view>
+#include <tuple>
 #include <utility>
 
 namespace roadloop::scene {
@@ -225,14 +226,19 @@ void Document::apply(Exchange& e) {
           e.point);
       return;
     case Kind::VertexPresence: {
-      geometry::Ring& r = scene_.road.rings[static_cast<std::size_t>(e.ring)];
       if (e.present) {
-        e.point = r[static_cast<std::size_t>(e.index)];
-        r.erase(r.begin() + e.index);
+        std::tie(e.point, e.sharpness) = eraseVertexAt(e.ring, e.index);
       } else {
-        r.insert(r.begin() + e.index, e.point);
+        insertVertexAt(e.ring, e.index, e.point, e.sharpness);
+        e.sharpness.reset();
       }
       e.present = !e.present;
+      return;
+    }
+    case Kind::Sharpness: {
+      const std::optional<double> now = cornerAt(e.ring, e.index);
+      setCornerAt(e.ring, e.index, e.sharpness);
+      e.sharpness = now;
       return;
     }
     case Kind::Cars:
@@ -256,6 +262,8 @@ bool Document::isNoChange(const Exchange& e) const {
              e.point;
     case Kind::VertexPresence:
       return false;
+    case Kind::Sharpness:
+      return cornerAt(e.ring, e.index) == e.sharpness;
     case Kind::Cars:
       return scene_.cars == e.cars;
     case Kind::Settings:
@@ -362,8 +370,86 @@ void Document::recordPresence(Step& step, int ring, int i, bool presentAfter) {
   e.present = presentAfter;
   if (!presentAfter) {
     e.point = scene_.road.rings[static_cast<std::size_t>(ring)][static_cast<std::size_t>(i)];
+    e.sharpness = cornerAt(ring, i);
   }
   step.exchanges.push_back(std::move(e));
+}
+
+void Document::recordSharpness(Step& step, int ring, int i) {
+  // A slider drag sets the same vertex again and again: the first exchange holds the start.
+  if (!step.exchanges.empty()) {
+    const Exchange& last = step.exchanges.back();
+    if (last.kind == Exchange::Kind::Sharpness && last.ring == ring && last.index == i) return;
+  }
+  Exchange e;
+  e.kind = Exchange::Kind::Sharpness;
+  e.ring = ring;
+  e.index = i;
+  e.sharpness = cornerAt(ring, i);
+  step.exchanges.push_back(std::move(e));
+}
+
+namespace {
+
+// road.corners is sorted by (ring, vertex): the first entry at or after (ring, i).
+template <typename Corners>
+auto cornerFrom(Corners& corners, std::size_t ring, std::size_t i) {
+  return std::lower_bound(
+      corners.begin(), corners.end(), std::make_pair(ring, i),
+      [](const geometry::Corner& c, const std::pair<std::size_t, std::size_t>& k) {
+        return std::make_pair(c.ring, c.vertex) < k;
+      });
+}
+
+}  // namespace
+
+std::optional<double> Document::cornerAt(int ring, int i) const {
+  const std::vector<geometry::Corner>& corners = scene_.road.corners;
+  const auto it = cornerFrom(corners, static_cast<std::size_t>(ring), static_cast<std::size_t>(i));
+  if (it == corners.end() || it->ring != static_cast<std::size_t>(ring) ||
+      it->vertex != static_cast<std::size_t>(i)) {
+    return std::nullopt;
+  }
+  return it->sharpness;
+}
+
+void Document::setCornerAt(int ring, int i, std::optional<double> sharpness) {
+  std::vector<geometry::Corner>& corners = scene_.road.corners;
+  const auto r = static_cast<std::size_t>(ring), v = static_cast<std::size_t>(i);
+  const auto it = cornerFrom(corners, r, v);
+  const bool has = it != corners.end() && it->ring == r && it->vertex == v;
+  if (!sharpness) {
+    if (has) corners.erase(it);
+  } else if (has) {
+    it->sharpness = *sharpness;
+  } else {
+    corners.insert(it, geometry::Corner{r, v, *sharpness});
+  }
+}
+
+void Document::insertVertexAt(int ring, int i, glm::dvec2 p, std::optional<double> sharpness) {
+  geometry::Ring& r = scene_.road.rings[static_cast<std::size_t>(ring)];
+  r.insert(r.begin() + i, p);
+  std::vector<geometry::Corner>& corners = scene_.road.corners;
+  for (auto it = cornerFrom(corners, static_cast<std::size_t>(ring), static_cast<std::size_t>(i));
+       it != corners.end() && it->ring == static_cast<std::size_t>(ring); ++it) {
+    ++it->vertex;
+  }
+  if (sharpness) setCornerAt(ring, i, sharpness);
+}
+
+std::pair<glm::dvec2, std::optional<double>> Document::eraseVertexAt(int ring, int i) {
+  geometry::Ring& r = scene_.road.rings[static_cast<std::size_t>(ring)];
+  const glm::dvec2 p = r[static_cast<std::size_t>(i)];
+  r.erase(r.begin() + i);
+  const std::optional<double> sharpness = cornerAt(ring, i);
+  setCornerAt(ring, i, std::nullopt);
+  std::vector<geometry::Corner>& corners = scene_.road.corners;
+  for (auto it = cornerFrom(corners, static_cast<std::size_t>(ring), static_cast<std::size_t>(i));
+       it != corners.end() && it->ring == static_cast<std::size_t>(ring); ++it) {
+    --it->vertex;
+  }
+  return {p, sharpness};
 }
 
 // The cars (settings) as they were before the step: once per step, unless a whole-scene
@@ -436,7 +522,7 @@ bool Document::insertVertex(int ring, int edge, glm::dvec2 p) {
   geometry::Ring& r = scene_.road.rings[static_cast<std::size_t>(ring)];
   if (edge < 0 || static_cast<std::size_t>(edge) >= r.size()) return false;
   recordPresence(willChange(), ring, edge + 1, /*presentAfter=*/true);
-  r.insert(r.begin() + edge + 1, p);
+  insertVertexAt(ring, edge + 1, p, std::nullopt);
   changed();
   return true;
 }
@@ -446,9 +532,28 @@ bool Document::deleteVertex(int ring, int i) {
   geometry::Ring& r = scene_.road.rings[static_cast<std::size_t>(ring)];
   if (i < 0 || static_cast<std::size_t>(i) >= r.size() || r.size() <= 3) return false;
   recordPresence(willChange(), ring, i, /*presentAfter=*/false);
-  r.erase(r.begin() + i);
+  eraseVertexAt(ring, i);
   changed();
   return true;
+}
+
+bool Document::setSharpness(int ring, int i, double sharpness) {
+  if (ring < 0 || static_cast<std::size_t>(ring) >= scene_.road.rings.size()) return false;
+  const geometry::Ring& r = scene_.road.rings[static_cast<std::size_t>(ring)];
+  if (i < 0 || static_cast<std::size_t>(i) >= r.size()) return false;
+  if (!(sharpness >= 0.0 && sharpness <= 10.0)) return false;
+  const std::optional<double> want =
+      sharpness == 0.0 ? std::nullopt : std::optional<double>(sharpness);
+  if (cornerAt(ring, i) == want) return false;
+  recordSharpness(willChange(), ring, i);
+  setCornerAt(ring, i, want);
+  changed();
+  return true;
+}
+
+double Document::sharpness(int ring, int i) const {
+  if (ring < 0 || static_cast<std::size_t>(ring) >= scene_.road.rings.size() || i < 0) return 0.0;
+  return cornerAt(ring, i).value_or(0.0);
 }
 
 bool Document::moveKeyframe(int car, int k, glm::dvec2 p) {

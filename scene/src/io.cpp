@@ -23,6 +23,8 @@
 #include <cstring>
 #include <memory>
 #include <optional>
+#include <utility>
+#include <vector>
 
 namespace roadloop::scene {
 namespace {
@@ -301,6 +303,108 @@ class ValueReader {
     return settings;
   }
 
+  // Corners: scene v1's road.corners, and GeoJSON's roadloop.corners.
+
+  /// One corner entry as read, with where its values are for errors found once the road is known.
+  struct CornerEntry {
+    geometry::Corner corner;
+    std::size_t entryOffset = 0, ringOffset = 0, vertexOffset = 0;
+  };
+
+  /// The array of corner entries at `path` (each {"ring", "vertex", "sharpness"}, all three
+  /// required, no other keys); checked against the road by checkCorners() once it is read.
+  std::vector<CornerEntry> readCorners(const JsonPath& path) {
+    JsonContainer array = json_.beginArray(path, "an array of corners");
+    std::vector<CornerEntry> entries;
+    while (json_.nextElement(array, path)) {
+      const JsonPath entryPath = path.index(array.index);
+      JsonContainer object =
+          json_.beginObject(entryPath, "a corner {\"ring\": r, \"vertex\": i, \"sharpness\": s}");
+      CornerEntry entry;
+      entry.entryOffset = object.offset;
+      bool sawRing = false, sawVertex = false, sawSharpness = false;
+      std::string key;
+      while (json_.nextMember(object, key, entryPath)) {
+        const JsonPath child = entryPath.key(key);
+        if (key == "ring" || key == "vertex") {
+          const Integer n = integer(child, "an integer >= 0");
+          if (n.value < 0) {
+            json_.fail(n.offset, child, key + " must be an integer >= 0, got " + std::string(n.text));
+          }
+          const auto value = static_cast<std::size_t>(n.value);
+          if (key == "ring") {
+            entry.corner.ring = value;
+            entry.ringOffset = n.offset;
+            sawRing = true;
+          } else {
+            entry.corner.vertex = value;
+            entry.vertexOffset = n.offset;
+            sawVertex = true;
+          }
+        } else if (key == "sharpness") {
+          if (json_.peek(child) != JsonKind::Number) json_.failKind(child, "a number from 0 to 10");
+          const JsonNumber v = json_.number(child);
+          if (!(v.value >= 0.0 && v.value <= 10.0)) {
+            json_.fail(v.offset, child,
+                       "sharpness must be a number from 0 to 10, got " + std::string(v.text));
+          }
+          entry.corner.sharpness = v.value;
+          sawSharpness = true;
+        } else {
+          // A corner is a typed record of the road that follows its vertex through edits; an
+          // unknown key inside one could not follow it, so it is refused rather than lost.
+          json_.fail(object.keyOffset, child,
+                     "unknown key " + jsonQuote(key) +
+                         " in a corner (a corner has \"ring\", \"vertex\" and \"sharpness\")");
+        }
+      }
+      if (!sawRing) missing(object.offset, entryPath.key("ring"));
+      if (!sawVertex) missing(object.offset, entryPath.key("vertex"));
+      if (!sawSharpness) missing(object.offset, entryPath.key("sharpness"), "0 to 10");
+      entries.push_back(entry);
+    }
+    return entries;
+  }
+
+  /// Checks the entries read at `path` against the road (ring and vertex exist, one entry per
+  /// vertex) and stores them in road.corners sorted by (ring, vertex).
+  void checkCorners(const JsonPath& path, std::vector<CornerEntry> entries, geometry::Road& road) {
+    for (std::size_t e = 0; e < entries.size(); ++e) {
+      const geometry::Corner& c = entries[e].corner;
+      const JsonPath entryPath = path.index(e);
+      if (c.ring >= road.rings.size()) {
+        const std::size_t holes = road.rings.empty() ? 0 : road.rings.size() - 1;
+        json_.fail(entries[e].ringOffset, entryPath.key("ring"),
+                   "no ring " + std::to_string(c.ring) + " (the road has the loop, ring 0, and " +
+                       std::to_string(holes) + (holes == 1 ? " hole)" : " holes)"));
+      }
+      const std::size_t n = road.rings[c.ring].size();
+      if (c.vertex >= n) {
+        json_.fail(entries[e].vertexOffset, entryPath.key("vertex"),
+                   "no vertex " + std::to_string(c.vertex) + " in ring " + std::to_string(c.ring) +
+                       " (it has " + std::to_string(n) + ")");
+      }
+    }
+    std::vector<std::size_t> order(entries.size());
+    for (std::size_t e = 0; e < order.size(); ++e) order[e] = e;
+    auto place = [&](std::size_t e) {
+      return std::make_pair(entries[e].corner.ring, entries[e].corner.vertex);
+    };
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return place(a) < place(b); });
+    for (std::size_t k = 1; k < order.size(); ++k) {
+      if (place(order[k]) != place(order[k - 1])) continue;
+      const std::size_t first = order[k - 1], second = order[k];
+      json_.fail(entries[second].entryOffset, path.index(second),
+                 "a second corner for vertex " + std::to_string(entries[second].corner.vertex) +
+                     " of ring " + std::to_string(entries[second].corner.ring) + " (the first is " +
+                     path.index(first).str() + ")");
+    }
+    road.corners.clear();
+    road.corners.reserve(order.size());
+    for (std::size_t e : order) road.corners.push_back(entries[e].corner);
+  }
+
   JsonReader& json_;
 };
 
@@ -385,6 +489,7 @@ class SceneReader : public ValueReader {
     JsonContainer object = json_.beginObject(path, "a road object");
     std::optional<geometry::Ring> loop;
     std::vector<geometry::Ring> holes;
+    std::vector<CornerEntry> corners;
     std::string key;
     while (json_.nextMember(object, key, path)) {
       const JsonPath child = path.key(key);
@@ -393,6 +498,8 @@ class SceneReader : public ValueReader {
       } else if (key == "holes") {
         JsonContainer array = json_.beginArray(child, "an array of rings");
         while (json_.nextElement(array, child)) holes.push_back(ring(child.index(array.index)));
+      } else if (key == "corners") {
+        corners = readCorners(child);
       } else {
         addExtra(scene.roadExtra, key, json_.value(child));
       }
@@ -402,6 +509,7 @@ class SceneReader : public ValueReader {
     scene.road.rings.reserve(1 + holes.size());
     scene.road.rings.push_back(std::move(*loop));
     for (geometry::Ring& hole : holes) scene.road.rings.push_back(std::move(hole));
+    checkCorners(path.key("corners"), std::move(corners), scene.road);
   }
 };
 
@@ -503,7 +611,8 @@ class GeoJsonReader : public ValueReader {
     return kept;
   }
 
-  /// The `roadloop` member: cars and settings as in scene v1, corners kept as the road's.
+  /// The `roadloop` member: cars, settings and the road's corners as in scene v1 (the Polygon
+  /// is read by then).
   void readRoadloop(const std::vector<JsonMember>& members, const JsonPath& path, Scene& scene,
                     GeoJsonSource& source) {
     const JsonMember* member = findMember(members, "roadloop");
@@ -512,6 +621,7 @@ class GeoJsonReader : public ValueReader {
     seek(*member);
     JsonContainer object =
         json_.beginObject(roadloop, "the roadloop member, an object with cars and settings");
+    std::vector<CornerEntry> corners;
     std::string key;
     while (json_.nextMember(object, key, roadloop)) {
       const JsonPath child = roadloop.key(key);
@@ -520,11 +630,12 @@ class GeoJsonReader : public ValueReader {
       } else if (key == "settings") {
         scene.settings = readSettings(child);
       } else if (key == "corners") {
-        addExtra(scene.roadExtra, key, json_.value(child));
+        corners = readCorners(child);
       } else {
         addExtra(source.roadloop, key, json_.value(child));
       }
     }
+    checkCorners(roadloop.key("corners"), std::move(corners), scene.road);
   }
 
   void readCollection(const std::vector<JsonMember>& members, std::size_t offset,

@@ -92,7 +92,7 @@ CheckResult checkRoad(const Scene& scene, const CheckOptions& options) {
   for (std::size_t r = 0; r < scene.road.rings.size(); ++r) {
     const geometry::Ring& ring = scene.road.rings[r];
     if (ring.size() < 3) continue;
-    const geometry::MinRadius m = geometry::minRadiusOfCurvature(ring);
+    const geometry::MinRadius m = geometry::minRadiusOfCurvature(scene.road, r);
     result.rings.push_back({r, m.radius, m.point});
   }
   const std::size_t n = scene.cars.size();

@@ -114,7 +114,7 @@ class Writer {
                                                                    : "coordinates";
     const bool carrier = kind == Kind::Feature || source.kind == Kind::Polygon;
     const bool wantsRoadloop = !scene.cars.empty() || scene.settings.has_value() ||
-                               scene.roadExtra.contains("corners") || !source.roadloop.empty();
+                               !scene.road.corners.empty() || !source.roadloop.empty();
     std::vector<std::string_view> keys;
     if (kept.is_object()) {
       for (const auto& item : kept.items()) keys.push_back(item.key());
@@ -204,9 +204,9 @@ class Writer {
       m.key("settings");
       settings(*scene.settings, level + 1, path.key("settings"));
     }
-    if (scene.roadExtra.contains("corners")) {
+    if (!scene.road.corners.empty()) {
       m.key("corners");
-      value(scene.roadExtra.at("corners"), level + 1, false, path.key("corners"));
+      corners(scene.road.corners, level + 1, path.key("corners"));
     }
     extras(source.roadloop, {"cars", "settings", "corners"}, m, level, path);
     m.close();
@@ -271,8 +271,28 @@ class Writer {
       newline(level + 1);
       out_ += ']';
     }
-    extras(scene.roadExtra, {"loop", "holes"}, m, level, path);
+    if (!scene.road.corners.empty()) {
+      m.key("corners");
+      corners(scene.road.corners, level + 1, path.key("corners"));
+    }
+    extras(scene.roadExtra, {"loop", "holes", "corners"}, m, level, path);
     m.close();
+  }
+
+  /// The road's corners, one {"ring", "vertex", "sharpness"} per line, in the road's order.
+  void corners(const std::vector<geometry::Corner>& corners, int level, const JsonPath& path) {
+    out_ += '[';
+    for (std::size_t i = 0; i < corners.size(); ++i) {
+      const geometry::Corner& c = corners[i];
+      if (i > 0) out_ += ',';
+      newline(level + 1);
+      out_ += "{\"ring\": " + std::to_string(c.ring) + ", \"vertex\": " + std::to_string(c.vertex) +
+              ", \"sharpness\": ";
+      number(c.sharpness, path.index(i).key("sharpness"));
+      out_ += '}';
+    }
+    if (!corners.empty()) newline(level);
+    out_ += ']';
   }
 
   void cars(const std::vector<Car>& cars, int level, const JsonPath& path) {

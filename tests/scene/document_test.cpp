@@ -474,6 +474,198 @@ TEST(Document, RandomEditsUndoAndRedoLikeWholeSnapshots) {
   }
 }
 
+// --- corners -----------------------------------------------------------------------------
+
+// The brute-force reference for corners: each ring as a list of (point, sharpness) that edits
+// insert into and erase from, the road's corners rebuilt from it by a scan.
+struct CornerModel {
+  std::vector<std::vector<std::pair<glm::dvec2, double>>> rings;
+
+  explicit CornerModel(const geometry::Road& road) {
+    for (const geometry::Ring& r : road.rings) {
+      rings.emplace_back();
+      for (const glm::dvec2& p : r) rings.back().emplace_back(p, 0.0);
+    }
+    for (const geometry::Corner& c : road.corners) rings[c.ring][c.vertex].second = c.sharpness;
+  }
+  geometry::Road road() const {
+    geometry::Road out;
+    for (std::size_t k = 0; k < rings.size(); ++k) {
+      out.rings.emplace_back();
+      for (std::size_t i = 0; i < rings[k].size(); ++i) {
+        out.rings.back().push_back(rings[k][i].first);
+        if (rings[k][i].second != 0.0) out.corners.push_back({k, i, rings[k][i].second});
+      }
+    }
+    return out;
+  }
+};
+
+Scene squareWithHoleAndCorners() {
+  Scene s = square();
+  s.road.rings[0] = {{0, 0}, {10, 0}, {10, 10}, {0, 10}, {-5, 5}};
+  s.road.rings.push_back({{3, 3}, {4, 3}, {4, 4}, {3, 4}});
+  s.road.corners = {{0, 1, 10.0}, {0, 3, 2.5}, {1, 0, 0.5}, {1, 3, 10.0}};
+  return s;
+}
+
+TEST(Document, CornersFollowTheirVertices) {
+  Document doc(squareWithHoleAndCorners());
+  ASSERT_TRUE(doc.insertVertex(0, 0, {5, -1}));  // new vertex 1: the corners after it move on
+  EXPECT_EQ(doc.scene().road.corners, (std::vector<geometry::Corner>{
+                                          {0, 2, 10.0}, {0, 4, 2.5}, {1, 0, 0.5}, {1, 3, 10.0}}));
+  ASSERT_TRUE(doc.deleteVertex(0, 2));  // a cornered vertex: its entry goes
+  EXPECT_EQ(doc.scene().road.corners,
+            (std::vector<geometry::Corner>{{0, 3, 2.5}, {1, 0, 0.5}, {1, 3, 10.0}}));
+  ASSERT_TRUE(doc.deleteVertex(1, 1));  // a hole's vertex before a corner
+  EXPECT_EQ(doc.scene().road.corners,
+            (std::vector<geometry::Corner>{{0, 3, 2.5}, {1, 0, 0.5}, {1, 2, 10.0}}));
+  ASSERT_TRUE(doc.undo());
+  ASSERT_TRUE(doc.undo());  // the deleted corner is back, with its sharpness
+  EXPECT_EQ(doc.scene().road.corners, (std::vector<geometry::Corner>{
+                                          {0, 2, 10.0}, {0, 4, 2.5}, {1, 0, 0.5}, {1, 3, 10.0}}));
+  ASSERT_TRUE(doc.undo());
+  EXPECT_EQ(doc.scene(), squareWithHoleAndCorners());
+  ASSERT_TRUE(doc.redo());
+  ASSERT_TRUE(doc.redo());
+  EXPECT_EQ(doc.scene().road.corners,
+            (std::vector<geometry::Corner>{{0, 3, 2.5}, {1, 0, 0.5}, {1, 3, 10.0}}));
+}
+
+TEST(Document, SetSharpnessIsOneStepAndASliderDragToo) {
+  Document doc(squareWithHoleAndCorners());
+  EXPECT_EQ(doc.sharpness(0, 1), 10.0);
+  EXPECT_EQ(doc.sharpness(0, 0), 0.0);
+  EXPECT_EQ(doc.sharpness(7, 0), 0.0);
+  EXPECT_FALSE(doc.setSharpness(0, 1, 10.0));  // no change
+  EXPECT_FALSE(doc.setSharpness(0, 9, 1.0));   // no vertex 9
+  EXPECT_FALSE(doc.setSharpness(2, 0, 1.0));   // no ring 2
+  EXPECT_FALSE(doc.setSharpness(0, 0, 10.5));
+  EXPECT_FALSE(doc.setSharpness(0, 0, -1.0));
+  EXPECT_FALSE(doc.setSharpness(0, 0, std::nan("")));
+  EXPECT_FALSE(doc.setSharpness(0, 0, 0.0));  // already none
+  EXPECT_FALSE(doc.canUndo());
+
+  ASSERT_TRUE(doc.setSharpness(0, 0, 4.0));
+  EXPECT_EQ(doc.scene().road.corners.front(), (geometry::Corner{0, 0, 4.0}));
+  ASSERT_TRUE(doc.setSharpness(0, 1, 0.0));  // 0 clears the entry
+  EXPECT_EQ(doc.sharpness(0, 1), 0.0);
+  EXPECT_EQ(doc.scene().road.corners.size(), 4u);
+  ASSERT_TRUE(doc.undo());
+  EXPECT_EQ(doc.sharpness(0, 1), 10.0);
+  ASSERT_TRUE(doc.undo());
+  EXPECT_EQ(doc.scene(), squareWithHoleAndCorners());
+  EXPECT_FALSE(doc.canUndo());
+
+  // A slider drag: one step, holding one exchange however many values it went through.
+  const std::size_t bytes = doc.historyBytes();
+  doc.beginGesture();
+  for (int k = 1; k <= 100; ++k) ASSERT_TRUE(doc.setSharpness(1, 2, k * 0.1));
+  doc.endGesture();
+  EXPECT_EQ(doc.sharpness(1, 2), 100 * 0.1);
+  const std::size_t oneStep = doc.historyBytes() - bytes;
+  ASSERT_TRUE(doc.undo());
+  EXPECT_EQ(doc.scene(), squareWithHoleAndCorners());
+  EXPECT_FALSE(doc.canUndo());
+  ASSERT_TRUE(doc.redo());
+  EXPECT_EQ(doc.sharpness(1, 2), 100 * 0.1);
+  doc.beginGesture();
+  ASSERT_TRUE(doc.setSharpness(1, 2, 3.0));
+  EXPECT_EQ(doc.historyBytes() - bytes, oneStep);
+  doc.setSharpness(1, 2, 5.0);
+  ASSERT_TRUE(doc.setSharpness(1, 2, 100 * 0.1));  // back to the start: no step
+  doc.endGesture();
+  ASSERT_TRUE(doc.undo());
+  EXPECT_EQ(doc.scene(), squareWithHoleAndCorners());
+}
+
+TEST(Document, RandomEditsKeepCornersLikeABruteForceRenumbering) {
+  std::mt19937 rng(11);
+  const auto pick = [&](int n) { return std::uniform_int_distribution<int>(0, n - 1)(rng); };
+  Document doc(squareWithHoleAndCorners());
+  CornerModel model(doc.scene().road);
+  std::vector<CornerModel> undo, redo;
+  CornerModel gestureStart = model;
+  bool inGesture = false;
+  const auto same = [](const CornerModel& a, const CornerModel& b) {
+    return a.road() == b.road();
+  };
+  const auto endGesture = [&]() {
+    if (!inGesture) return;
+    doc.endGesture();
+    inGesture = false;
+    if (!same(model, gestureStart)) {
+      undo.push_back(gestureStart);
+      redo.clear();
+    }
+  };
+  for (int step = 0; step < 4000; ++step) {
+    const CornerModel before = model;
+    const int ring = pick(2);
+    auto& r = model.rings[static_cast<std::size_t>(ring)];
+    const int n = static_cast<int>(r.size());
+    const int i = pick(n);
+    const glm::dvec2 p{pick(21) - 10.0, pick(21) - 10.0};
+    bool changed = false;
+    switch (pick(8)) {
+      case 0:
+        changed = doc.moveVertex(ring, i, p);
+        if (changed) r[static_cast<std::size_t>(i)].first = p;
+        break;
+      case 1:
+        changed = doc.insertVertex(ring, i, p);
+        if (changed) r.insert(r.begin() + i + 1, {p, 0.0});
+        break;
+      case 2:
+        changed = doc.deleteVertex(ring, i);
+        if (changed) r.erase(r.begin() + i);
+        break;
+      case 3:
+      case 4: {
+        const double s = pick(3) == 0 ? 0.0 : pick(3) == 0 ? 10.0 : pick(40) * 0.25;
+        changed = doc.setSharpness(ring, i, s);
+        EXPECT_EQ(changed, r[static_cast<std::size_t>(i)].second != s) << step;
+        r[static_cast<std::size_t>(i)].second = s;
+        break;
+      }
+      case 5:
+        if (!inGesture) {
+          doc.beginGesture();
+          gestureStart = model;
+          inGesture = true;
+        } else {
+          endGesture();
+        }
+        break;
+      case 6:
+        endGesture();
+        ASSERT_EQ(doc.undo(), !undo.empty()) << step;
+        if (!undo.empty()) {
+          redo.push_back(model);
+          model = undo.back();
+          undo.pop_back();
+        }
+        break;
+      case 7:
+        endGesture();
+        ASSERT_EQ(doc.redo(), !redo.empty()) << step;
+        if (!redo.empty()) {
+          undo.push_back(model);
+          model = redo.back();
+          redo.pop_back();
+        }
+        break;
+    }
+    if (changed && !inGesture) {
+      undo.push_back(before);
+      redo.clear();
+    }
+    while (undo.size() > Document::kMaxUndoSteps) undo.erase(undo.begin());
+    ASSERT_EQ(doc.scene().road, model.road()) << step;
+    ASSERT_EQ(geometry::cornersProblem(doc.scene().road), "") << step;
+  }
+}
+
 TEST_F(DocumentFile, SaveReloadAndReset) {
   const std::string path = (dir_ / "oval.json").string();
   std::filesystem::copy_file(ovalPath(), path);

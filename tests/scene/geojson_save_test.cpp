@@ -94,7 +94,8 @@ TEST(GeoJsonSave, FeatureReadsItsRoadloopMember) {
   ASSERT_TRUE(s.settings);
   EXPECT_EQ(s.settings->carsShown, 1);
   EXPECT_EQ(s.settings->previewLevel, 2);
-  EXPECT_EQ(s.roadExtra.at("corners").size(), 1u);
+  EXPECT_EQ(s.road.corners, (std::vector<geometry::Corner>{{0, 2, 10.0}}));
+  EXPECT_TRUE(s.roadExtra.empty());
   ASSERT_TRUE(s.geojson);
   EXPECT_EQ(s.geojson->kind, GeoJsonSource::Kind::Feature);
   EXPECT_EQ(s.geojson->roadloop.at("note"), "kept");
@@ -251,7 +252,7 @@ TEST(GeoJsonSave, SavingKeepsEachFilesFormat) {
   EXPECT_EQ(converted.road, fromGeo.road);
   EXPECT_EQ(converted.cars, fromGeo.cars);
   EXPECT_EQ(converted.settings, fromGeo.settings);
-  EXPECT_EQ(converted.roadExtra.at("corners"), fromGeo.roadExtra.at("corners"));  // road.corners
+  EXPECT_FALSE(fromGeo.road.corners.empty());  // road.corners, compared with the road above
   EXPECT_EQ(formatFor("-", fromGeo), SaveFormat::GeoJson);
   EXPECT_EQ(formatFor("-", v1), SaveFormat::SceneV1);
   EXPECT_EQ(formatFor("x.GEOJSON", v1), SaveFormat::GeoJson);

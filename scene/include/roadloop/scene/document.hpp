@@ -70,7 +70,17 @@ class Document {
   /// to edge+1 mod n); it becomes vertex edge+1. False for an index out of range.
   bool insertVertex(int ring, int edge, glm::dvec2 p);
   /// Deletes vertex i of ring. Refused (false) when the ring would keep fewer than 3 vertices.
+  /// Corners follow their vertices (SPEC section 2): inserting or deleting renumbers the entries
+  /// after the vertex, deleting a cornered vertex drops its entry, undo brings it back.
   bool deleteVertex(int ring, int i);
+  /// Sets the corner sharpness of vertex i of ring (SPEC section 7: finite, 0..10; 0 removes its
+  /// entry from road.corners). False for an index out of range, a value outside 0..10 or no
+  /// change. One undo step; inside beginGesture()/endGesture() (a slider drag) every change to
+  /// the same vertex is one step, and dragging back to the start makes none.
+  bool setSharpness(int ring, int i, double sharpness);
+  /// The corner sharpness of vertex i of ring: its entry's, 0 when it has none or the index is
+  /// out of range.
+  double sharpness(int ring, int i) const;
 
   // --- car edits (car index in file order, k keyframe index) -----------------------------
   /// Moves keyframe k of car to p. False for indices out of range or a non-finite p.
@@ -117,12 +127,15 @@ class Document {
   // the step: applying it swaps the two, so a step's exchanges applied backwards undo it and
   // applied forwards redo it.
   struct Exchange {
-    enum class Kind { Vertex, VertexPresence, Cars, Settings, Scene };
+    enum class Kind { Vertex, VertexPresence, Sharpness, Cars, Settings, Scene };
     Kind kind = Kind::Vertex;
     int ring = 0;
     int index = 0;
     glm::dvec2 point{0.0};  // Vertex: the other position; VertexPresence: the vertex
     bool present = false;   // VertexPresence: the vertex is in the ring now
+    // VertexPresence: the vertex's corner sharpness while it is out of the ring (none: no
+    // entry); Sharpness: the entry on the other side of the step (none: no entry).
+    std::optional<double> sharpness;
     std::vector<Car> cars;
     std::optional<Settings> settings;
     std::optional<Scene> scene;
@@ -140,6 +153,13 @@ class Document {
   Step& willChange();
   void recordVertex(Step& step, int ring, int i);
   void recordPresence(Step& step, int ring, int i, bool presentAfter);
+  void recordSharpness(Step& step, int ring, int i);
+  // The road's corner entry of vertex i of ring, and the edits that keep road.corners sorted
+  // and on their vertices: a vertex in or out of a ring renumbers the entries after it.
+  std::optional<double> cornerAt(int ring, int i) const;
+  void setCornerAt(int ring, int i, std::optional<double> sharpness);
+  void insertVertexAt(int ring, int i, glm::dvec2 p, std::optional<double> sharpness);
+  std::pair<glm::dvec2, std::optional<double>> eraseVertexAt(int ring, int i);
   void recordCars(Step& step);
   void recordSettings(Step& step);
   void recordScene(Step& step);

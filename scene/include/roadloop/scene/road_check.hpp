@@ -56,7 +56,7 @@ struct Clearance {
   bool operator==(const Clearance&) const = default;
 };
 
-/// A preview ring's least radius of curvature (section 7; every vertex of sharpness 0).
+/// A preview ring's least radius of curvature (section 7, with the road's corners).
 struct RingRadius {
   std::size_t ring = 0;
   double radius = 0.0;

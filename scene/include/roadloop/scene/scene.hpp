@@ -65,7 +65,7 @@ struct Scene {
   std::vector<Car> cars;
   std::optional<Settings> settings;   ///< absent when the file has no "settings"
   Extra extra = Extra::object();      ///< unknown top-level keys
-  Extra roadExtra = Extra::object();  ///< unknown keys of "road" (GeoJSON: `corners`)
+  Extra roadExtra = Extra::object();  ///< unknown keys of "road" (its corners are road.corners)
   /// Set when the scene was read from GeoJSON: it is saved as GeoJSON again, in this shape.
   std::optional<GeoJsonSource> geojson;
 
