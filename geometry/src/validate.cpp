@@ -402,7 +402,7 @@ class Checker {
   const glm::dvec2& vertex(int r, int i) const { return road_.rings[r][i]; }
   const glm::dvec2& edgeStart(const Edge& e) const { return vertex(e.ring, e.index); }
   const glm::dvec2& edgeEnd(const Edge& e) const {
-    return vertex(e.ring, (e.index + 1) % size(e.ring));
+    return vertex(e.ring, e.index + 1 == size(e.ring) ? 0 : e.index + 1);
   }
 
   /// Non-finite coordinates of ring r make it unusable for every later check.
@@ -513,7 +513,8 @@ class Checker {
   bool consecutive(const Edge& e, const Edge& f) const {
     if (e.ring != f.ring) return false;
     const int n = size(e.ring);
-    return (e.index + 1) % n == f.index || (f.index + 1) % n == e.index;
+    const int d = e.index - f.index;
+    return d == 1 || d == -1 || d == n - 1 || d == 1 - n;
   }
 
   /// Rings cross or share an edge there, unless the touch is a real touch (checked locally).
@@ -653,9 +654,10 @@ class Checker {
     for (const VertexRef& vr : sorted_) {
       const glm::dvec2& v = vr.p;
       const int n = size(vr.ring);
-      const glm::dvec2& prev = vertex(vr.ring, (vr.index + n - 1) % n);
-      const glm::dvec2& next = vertex(vr.ring, (vr.index + 1) % n);
-      const auto ein = static_cast<std::uint32_t>(ringBase_[vr.ring] + (vr.index + n - 1) % n);
+      const int prevIndex = vr.index == 0 ? n - 1 : vr.index - 1;
+      const glm::dvec2& prev = vertex(vr.ring, prevIndex);
+      const glm::dvec2& next = vertex(vr.ring, vr.index + 1 == n ? 0 : vr.index + 1);
+      const auto ein = static_cast<std::uint32_t>(ringBase_[vr.ring] + prevIndex);
       const auto eout = static_cast<std::uint32_t>(ringBase_[vr.ring] + vr.index);
       const auto r = static_cast<std::uint32_t>(vr.ring);
       // Removals first (edges ending here), then insertions (edges starting here).
