@@ -99,8 +99,17 @@ void markNesting(Cdt& cdt) {
 struct Scratch {
   std::vector<std::pair<glm::dvec2, std::uint32_t>> keyed;  // (point, flat index)
   std::vector<std::uint32_t> rankOf;                        // flat index -> distinct point
-  std::vector<Cdt::Vertex_handle> handles, byRank;
+  std::vector<Cdt::Vertex_handle> byRank;
   std::vector<std::pair<K::Point_2, std::uint32_t>> batch;
+
+  /// Frees the buffers a large road grew, so a thread keeps only what small roads need.
+  void trim() {
+    auto one = [](auto& v) {
+      if (v.capacity() > kKeep) std::remove_reference_t<decltype(v)>().swap(v);
+    };
+    one(keyed), one(rankOf), one(byRank), one(batch);
+  }
+  static constexpr std::size_t kKeep = std::size_t{1} << 14;  // elements
 };
 
 Scratch& scratch() {
@@ -113,6 +122,10 @@ Scratch& scratch() {
 Triangulation triangulate(const Road& road) {
   Triangulation out;
   Scratch& m = scratch();
+  struct TrimAtExit {
+    Scratch& m;
+    ~TrimAtExit() { m.trim(); }
+  } trimAtExit{m};
   const std::size_t total = road.vertexCount();
   auto finite = [](const glm::dvec2& p) { return std::isfinite(p.x) && std::isfinite(p.y); };
   // Distinct finite points in lexicographic order (the output's vertices), and each ring

@@ -361,6 +361,18 @@ struct Scratch {
   std::vector<PruneEdge> active;
   std::vector<std::pair<int, int>> seenAtPoint;
   std::vector<int> parent, ringsHere;
+
+  /// Frees the buffers a large road grew (a 10^6-vertex road leaves ~50 MB), so a thread
+  /// keeps only what small roads need.
+  void trim() {
+    auto one = [](auto& v) {
+      if (v.capacity() > kKeep) std::remove_reference_t<decltype(v)>().swap(v);
+    };
+    one(sorted), one(merged), one(runs), one(nextRuns), one(ringBase), one(usable);
+    one(outside), one(crossing), one(distinct), one(hits), one(touches), one(active);
+    one(seenAtPoint), one(parent), one(ringsHere);
+  }
+  static constexpr std::size_t kKeep = std::size_t{1} << 14;  // elements
 };
 
 Scratch& scratch() {
@@ -987,6 +999,7 @@ Validation validateWith(const Road& road, const ValidateOptions& options, PairSe
     return v;
   }
   Checker(road, v, search, options.maxProblems).run();
+  scratch().trim();
   std::stable_sort(v.problems.begin(), v.problems.end(), [](const Problem& a, const Problem& b) {
     return std::tie(a.kind, a.rings, a.indices) < std::tie(b.kind, b.rings, b.indices);
   });

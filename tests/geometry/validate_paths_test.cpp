@@ -11,6 +11,8 @@
 #include <random>
 #include <set>
 #include <string>
+#include <thread>
+#include <vector>
 
 namespace roadloop::geometry {
 namespace {
@@ -234,6 +236,39 @@ TEST(ValidatePaths, MaxProblemsStopsWithThatManyRealProblems) {
   // A cap above the count changes nothing.
   const Road small{{swappedPairs(50)}};
   EXPECT_EQ(validate(small, {1000}).problems, validate(small).problems);
+}
+
+TEST(ValidatePaths, ThreadsValidatingAtOnceGetTheirOwnResults) {
+  // validate() keeps its buffers per thread: four threads on different roads (small ones
+  // reusing the buffers, a large one freeing them) must each get the single-threaded answer.
+  std::mt19937 rng(5);
+  std::vector<Road> roads;
+  for (int k = 0; k < 12; ++k) {
+    Road road{{star(rng, k == 5 ? 20000 : 20 + 15 * k, k % 2 ? 0.1 : 0.0)}};
+    if (k % 3 == 0) road.rings[0][3] = road.rings[0][k + 7];  // invalid: a repeated vertex
+    if (k % 4 == 1) road.rings[0][2] *= -1.0;                 // invalid: crossings
+    roads.push_back(road);
+  }
+  std::vector<Validation> expected;
+  for (const Road& r : roads) expected.push_back(validate(r));
+  std::vector<int> mismatches(4, 0);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 4; ++t)
+    threads.emplace_back([&, t] {
+      for (int round = 0; round < 10; ++round)
+        for (std::size_t k = 0; k < roads.size(); ++k) {
+          const std::size_t i = (k + static_cast<std::size_t>(t * 5 + round)) % roads.size();
+          const Validation v = validate(roads[i]);
+          mismatches[static_cast<std::size_t>(t)] +=
+              v.problems != expected[i].problems || v.valid != expected[i].valid;
+        }
+    });
+  for (std::thread& th : threads) th.join();
+  for (int m : mismatches) EXPECT_EQ(m, 0);
+  int invalid = 0;
+  for (const Validation& v : expected) invalid += !v.valid;
+  EXPECT_GE(invalid, 4);
+  EXPECT_LE(invalid, 10);
 }
 
 }  // namespace
