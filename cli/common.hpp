@@ -95,5 +95,6 @@ Command addExport(CLI::App& app);
 Command addSample(CLI::App& app);
 Command addRender(CLI::App& app);
 Command addCheck(CLI::App& app);
+Command addBatch(CLI::App& app);
 
 }  // namespace roadloop::cli

@@ -16,7 +16,7 @@ int main(int argc, char** argv) {
   const std::vector<std::pair<CLI::App*, Command>> commands = [&] {
     std::vector<std::pair<CLI::App*, Command>> list;
     for (auto add : {addValidate, addTriangulate, addPreview, addCompare, addExport, addConvert,
-                     addSample, addRender, addCheck}) {
+                     addSample, addRender, addCheck, addBatch}) {
       Command run = add(app);
       list.emplace_back(app.get_subcommands({}).back(), std::move(run));
     }

@@ -1,0 +1,342 @@
+// roadloop batch validate INPUT [--jobs N] (SPEC section 9): one JSON line per feature, in
+// input order, from a FeatureCollection or NDJSON / GeoJSONSeq, streaming.
+//
+// One reader thread cuts the input into items, N workers read and validate them, and this
+// thread writes the lines in input order. They share a ring of slots, one per item in
+// flight: item i lives in slot i mod K, so at most K items are read but not yet written (that
+// bounds both the queue and the reorder window, hence memory), and each slot's buffers are
+// reused by every K-th item.
+
+#include "common.hpp"
+
+#include "roadloop/scene/feature_stream.hpp"
+#include "roadloop/scene/io.hpp"
+#include "roadloop/scene/report.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cerrno>
+#include <condition_variable>
+#include <cstring>
+#include <deque>
+#include <exception>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+namespace roadloop::cli {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+/// Seconds between progress lines, and before the first.
+constexpr double kProgressSeconds = 2.0;
+/// The output is written when this much is waiting (and whenever the writer has to wait).
+constexpr std::size_t kOutputBytes = std::size_t{1} << 16;
+/// A slot's input buffer grown past this is given back after use (a rare huge feature).
+constexpr std::size_t kKeepBytes = std::size_t{8} << 20;
+
+/// What became of one item.
+enum class Verdict { Valid, Invalid, Error };
+
+struct Slot {
+  enum class State { Free, Queued, Done };
+  State state = State::Free;
+  scene::FeatureItem item;
+  std::string line;  // the output line, with its '\n'
+  Verdict verdict = Verdict::Valid;
+};
+
+/// Reads and validates one item into its output line.
+void process(Slot& slot, scene::StreamLayout layout, const std::string& name) {
+  Json line = Json::object();
+  auto& members = line.get_ref<Json::object_t&>();
+  members.emplace_back("index", slot.item.index);
+  try {
+    scene::FeatureRead read = scene::readFeature(slot.item, layout, name);
+    if (read.id) members.emplace_back("id", std::move(*read.id));
+    if (read.scene) {
+      const scene::ValidateResult result = scene::validateScene(*read.scene);
+      Json report = scene::validateJson(*read.scene, result);
+      for (auto& [key, value] : report.get_ref<Json::object_t&>())
+        members.emplace_back(key, std::move(value));
+      slot.verdict = result.validation.valid ? Verdict::Valid : Verdict::Invalid;
+    } else {
+      members.emplace_back("error", std::move(read.error));
+      slot.verdict = Verdict::Error;
+    }
+  } catch (const std::bad_alloc&) {
+    members.emplace_back("error", "out of memory");
+    slot.verdict = Verdict::Error;
+  } catch (const std::exception& e) {
+    members.emplace_back("error", e.what());
+    slot.verdict = Verdict::Error;
+  }
+  slot.line = line.dump(-1, ' ', false, Json::error_handler_t::replace);
+  slot.line += '\n';
+}
+
+/// The reader, the workers and the writer, and what they share.
+class Batch {
+ public:
+  Batch(scene::FeatureStream& stream, unsigned jobs)
+      : stream_(stream), slots_(4 * static_cast<std::size_t>(jobs) + 8), jobs_(jobs) {}
+
+  /// Runs the batch to its end; the exit code.
+  int run() {
+    std::thread reader([this] { read(); });
+    std::vector<std::thread> workers;
+    for (unsigned j = 0; j < jobs_; ++j) workers.emplace_back([this] { work(); });
+    int code = kDone;
+    std::exception_ptr failure;
+    try {
+      code = write();
+    } catch (...) {
+      failure = std::current_exception();
+      stop();
+    }
+    reader.join();
+    {
+      std::lock_guard lock(mutex_);
+      stopping_ = true;
+    }
+    workAvailable_.notify_all();
+    for (std::thread& w : workers) w.join();
+    if (failure) std::rethrow_exception(failure);
+    return code;
+  }
+
+ private:
+  void stop() {
+    {
+      std::lock_guard lock(mutex_);
+      stopping_ = true;
+    }
+    slotFree_.notify_all();
+    workAvailable_.notify_all();
+    slotDone_.notify_all();
+  }
+
+  void read() {
+    std::size_t index = 0;
+    try {
+      for (;; ++index) {
+        Slot& slot = slots_[index % slots_.size()];
+        {
+          std::unique_lock lock(mutex_);
+          readerWaiting_ = true;
+          slotFree_.wait(lock, [&] { return stopping_ || slot.state == Slot::State::Free; });
+          readerWaiting_ = false;
+          if (stopping_) return;
+        }
+        if (!stream_.next(slot.item)) break;
+        bool wake = false;
+        {
+          std::lock_guard lock(mutex_);
+          if (index == 0) layout_ = stream_.layout();
+          slot.state = Slot::State::Queued;
+          queue_.push_back(index);
+          wake = workersWaiting_ > 0;
+        }
+        if (wake) workAvailable_.notify_one();
+      }
+    } catch (const scene::FileError& e) {
+      std::lock_guard lock(mutex_);
+      inputError_ = e.what();
+    } catch (const std::bad_alloc&) {
+      std::lock_guard lock(mutex_);
+      inputError_ = stream_.name() + ": out of memory";
+    }
+    {
+      std::lock_guard lock(mutex_);
+      total_ = index;
+      readerDone_ = true;
+    }
+    slotDone_.notify_all();
+  }
+
+  void work() {
+    for (;;) {
+      std::size_t index = 0;
+      scene::StreamLayout layout{};
+      {
+        std::unique_lock lock(mutex_);
+        ++workersWaiting_;
+        workAvailable_.wait(lock, [&] { return stopping_ || !queue_.empty(); });
+        --workersWaiting_;
+        if (queue_.empty()) return;  // stopping
+        index = queue_.front();
+        queue_.pop_front();
+        layout = layout_;
+      }
+      Slot& slot = slots_[index % slots_.size()];
+      process(slot, layout, stream_.name());
+      bool wake = false;
+      {
+        std::lock_guard lock(mutex_);
+        slot.state = Slot::State::Done;
+        wake = writerWaitsFor_ == index;
+      }
+      if (wake) slotDone_.notify_one();
+    }
+  }
+
+  /// Writes the lines in order; the exit code.
+  int write() {
+    const auto start = std::chrono::steady_clock::now();
+    auto lastProgress = start;
+    bool progressShown = false;
+    std::string out;
+    out.reserve(2 * kOutputBytes);
+    std::size_t next = 0, valid = 0, invalid = 0, errors = 0;
+    const auto showProgress = [&](const char* when) {
+      const double s =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      char text[200];
+      std::snprintf(text, sizeof text,
+                    "batch: %zu features%s (%zu valid, %zu invalid, %zu errors), %.1f MiB read, "
+                    "%.1f s",
+                    next, when, valid, invalid, errors,
+                    static_cast<double>(stream_.bytesRead()) / (1 << 20), s);
+      printProgress(text);
+      progressShown = true;
+    };
+    for (;;) {
+      Slot& slot = slots_[next % slots_.size()];
+      {
+        std::unique_lock lock(mutex_);
+        const auto ready = [&] {
+          return slot.state == Slot::State::Done || (readerDone_ && next >= total_);
+        };
+        if (!ready()) {
+          lock.unlock();
+          flush(out);  // caught up: what is written shows before the input ends
+          lock.lock();
+          writerWaitsFor_ = next;
+          while (!ready()) {
+            slotDone_.wait_for(lock, std::chrono::milliseconds(500));
+            if (!ready() && std::chrono::steady_clock::now() - lastProgress >
+                                std::chrono::duration<double>(kProgressSeconds)) {
+              lock.unlock();
+              showProgress("");
+              lastProgress = std::chrono::steady_clock::now();
+              lock.lock();
+            }
+          }
+          writerWaitsFor_ = kNobody;
+        }
+        if (slot.state != Slot::State::Done) break;  // the end
+      }
+      out += slot.line;
+      switch (slot.verdict) {
+        case Verdict::Valid:
+          ++valid;
+          break;
+        case Verdict::Invalid:
+          ++invalid;
+          break;
+        case Verdict::Error:
+          ++errors;
+          break;
+      }
+      if (slot.item.text.capacity() > kKeepBytes) std::string().swap(slot.item.text);
+      bool wake = false;
+      {
+        std::lock_guard lock(mutex_);
+        slot.state = Slot::State::Free;
+        wake = readerWaiting_;
+      }
+      if (wake) slotFree_.notify_one();
+      ++next;
+      if (out.size() >= kOutputBytes) flush(out);
+      if (std::chrono::steady_clock::now() - lastProgress >
+          std::chrono::duration<double>(kProgressSeconds)) {
+        showProgress("");
+        lastProgress = std::chrono::steady_clock::now();
+      }
+    }
+    flush(out);
+    if (progressShown) showProgress(" done");
+    std::string inputError;
+    {
+      std::lock_guard lock(mutex_);
+      inputError = inputError_;
+    }
+    if (!inputError.empty()) throw Failure(kBadInput, inputError);
+    return invalid + errors > 0 ? kInvalidRoad : kDone;
+  }
+
+  static void flush(std::string& out) {
+    std::size_t done = 0;
+    while (done < out.size()) {
+      const ssize_t n = ::write(STDOUT_FILENO, out.data() + done, out.size() - done);
+      if (n < 0 && errno == EINTR) continue;
+      if (n < 0) throw Failure(kCannotWrite, std::string("<stdout>: cannot write: ") +
+                                                 std::strerror(errno));
+      done += static_cast<std::size_t>(n);
+    }
+    out.clear();
+  }
+
+  scene::FeatureStream& stream_;
+  std::vector<Slot> slots_;
+  unsigned jobs_;
+
+  std::mutex mutex_;
+  std::condition_variable slotFree_, workAvailable_, slotDone_;
+  std::deque<std::size_t> queue_;  // indices of queued items
+  scene::StreamLayout layout_ = scene::StreamLayout::Lines;
+  // Who waits, so that nobody is woken for nothing (a wake-up costs more than a small road).
+  static constexpr std::size_t kNobody = static_cast<std::size_t>(-1);
+  std::size_t writerWaitsFor_ = kNobody;
+  bool readerWaiting_ = false;
+  int workersWaiting_ = 0;
+  bool stopping_ = false;
+  bool readerDone_ = false;
+  std::size_t total_ = 0;
+  std::string inputError_;
+};
+
+}  // namespace
+
+Command addBatch(CLI::App& app) {
+  struct Args {
+    std::string input;
+    unsigned jobs = 0;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* sub = app.add_subcommand("batch", "Validate many roads in one run (JSON Lines out)");
+  sub->require_subcommand(1);
+  CLI::App* validate = sub->add_subcommand(
+      "validate", "Validate every road of a FeatureCollection or an NDJSON / GeoJSONSeq file");
+  validate->footer(
+      "Output: one JSON line per feature on stdout, in input order, as soon as it is known:\n"
+      "  {\"index\": i, \"id\": (when the feature has one), ...the keys of validate --json}\n"
+      "  {\"index\": i, \"error\": \"FILE:LINE:COL: PATH: what\"} for a feature that is not a\n"
+      "  Polygon or cannot be read; the batch goes on.\n"
+      "Exit: 0 all valid, 1 any invalid or error, 2 the input as a whole is unreadable.\n"
+      "Memory grows with --jobs and the largest feature, not with the number of features.");
+  validate
+      ->add_option("INPUT", args->input,
+                   "a FeatureCollection, or one GeoJSON Feature or geometry per line (RFC 8142 "
+                   "record separators accepted); - for stdin")
+      ->required();
+  validate
+      ->add_option("--jobs", args->jobs, "worker threads, >= 1 (default: all cores)")
+      ->check(CLI::Range(1u, 4096u));
+  return [args]() {
+    const unsigned jobs =
+        args->jobs > 0 ? args->jobs : std::max(1u, std::thread::hardware_concurrency());
+    std::optional<scene::FeatureStream> stream;
+    try {
+      stream.emplace(args->input);
+    } catch (const scene::FileError& e) {
+      throw Failure(kBadInput, e.what());
+    }
+    return Batch(*stream, jobs).run();
+  };
+}
+
+}  // namespace roadloop::cli
