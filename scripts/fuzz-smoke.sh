@@ -4,12 +4,12 @@
 # committed corpus in build/fuzz/smoke/NAME/, so fuzz/corpus/ never changes. Prints one line
 # per harness (executions, time, result); fails when any harness found a crash, timeout, leak
 # or out-of-memory, printing the input's path and the end of the log.
-# Usage: scripts/fuzz-smoke.sh [HARNESS...]   (default: scene_reader anim geometry)
+# Usage: scripts/fuzz-smoke.sh [HARNESS...]   (default: scene_reader anim geometry batch_reader)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 harnesses=("$@")
-[ ${#harnesses[@]} -gt 0 ] || harnesses=(scene_reader anim geometry)
+[ ${#harnesses[@]} -gt 0 ] || harnesses=(scene_reader anim geometry batch_reader)
 seconds=${FUZZ_SMOKE_SECONDS:-60}
 build=build/fuzz
 
