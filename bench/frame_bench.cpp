@@ -89,9 +89,9 @@ void dragLoop(benchmark::State& state, bool jittered) {
     app.onCursor(start + reach * out);
     frame(app);
     ++frames;
-    if (app.lastUpdate == geometry::LiveUpdate::Incremental) ++incremental;
+    if (app.pipeline.lastUpdate() == geometry::LiveUpdate::Incremental) ++incremental;
   }
-  if (!app.derived.validation.valid) state.SkipWithError("the drag made the road invalid");
+  if (!app.pipeline.derived().validation.valid) state.SkipWithError("the drag made the road invalid");
   state.counters["incremental"] =
       benchmark::Counter(frames > 0 ? static_cast<double>(incremental) / frames : 0.0);
   state.SetLabel(std::string(jittered ? "jittered" : "smooth") +
@@ -118,7 +118,7 @@ void BM_DragStepFromScratch(benchmark::State& state) {
   for (auto _ : state) {
     step = (step + 1) % 40;
     s.road.rings[0][index] = v * (1.0 + 1e-5 * (step < 20 ? step : 40 - step));
-    render::Derived d = render::derive(s, 3);
+    scene::Derived d = scene::derive(s, 3);
     benchmark::DoNotOptimize(render::buildDrawList(s, d));
   }
   state.SetLabel("validate + triangulate + preview + draw list, every step");

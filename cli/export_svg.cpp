@@ -39,26 +39,6 @@ Size pictureSize(const geometry::Bounds& b) {
   return {across(extent.x / extent.y), kLongSide};
 }
 
-/// An invalid road has no preview in derive(): this puts in the preview of each ring that can
-/// be smoothed on its own (one that OpenSubdiv refuses stays empty).
-void previewRings(const scene::Scene& s, int level, render::Derived& derived) {
-  const double points = static_cast<double>(s.road.vertexCount()) * (1 << level);
-  if (points > 1e7) return;
-  derived.preview.level = level;
-  derived.preview.rings.assign(s.road.rings.size(), {});
-  for (std::size_t r = 0; r < s.road.rings.size(); ++r) {
-    const geometry::Ring& ring = s.road.rings[r];
-    if (ring.size() < 3) continue;
-    try {
-      geometry::PreviewOptions options;
-      options.level = level;
-      derived.preview.rings[r] = geometry::preview(geometry::Road{{ring}}, options).rings.at(0);
-    } catch (const std::exception&) {
-      // Drawn without its preview.
-    }
-  }
-}
-
 }  // namespace
 
 Command addExport(CLI::App& app) {
@@ -75,9 +55,9 @@ Command addExport(CLI::App& app) {
   return [args]() {
     const scene::Scene s = load(args->scene);
     const int level = chooseLevel(s, args->level);
-    render::Derived derived = timed("derive", [&] { return render::derive(s, level); });
+    scene::Derived derived = timed("derive", [&] { return scene::derive(s, level); });
     const geometry::Validation& v = derived.validation;
-    if (!v.valid) previewRings(s, level, derived);
+    if (!v.valid) scene::previewEachRing(s, level, derived);
 
     // What `roadloop render` draws at time 0: the shown cars posed, off road as it says.
     render::DrawOptions options;

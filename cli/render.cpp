@@ -99,7 +99,7 @@ Command addRender(CLI::App& app) {
       if (!std::filesystem::is_directory(args->outDir, error))
         throw Failure(kCannotWrite, args->outDir + ": cannot write: no such directory");
     }
-    const render::Derived derived = render::derive(s, level);
+    const scene::Derived derived = scene::derive(s, level);
     const render::Camera camera =
         render::Camera::fit(render::sceneBounds(s), size.width, size.height);
     // Off road at the frame's time, as the viewer shows it; like the off_road warning, only

@@ -9,7 +9,7 @@ add_executable(roadloop-view)
 target_include_directories(roadloop_viewer_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
 # 3. sources
-target_sources(roadloop_viewer_core PRIVATE app.cpp keys.cpp picking.cpp)
+target_sources(roadloop_viewer_core PRIVATE app.cpp keys.cpp picking.cpp pipeline.cpp)
 target_compile_definitions(roadloop_viewer_core PRIVATE
   ROADLOOP_DEFAULT_SCENE="${PROJECT_SOURCE_DIR}/scenes/oval.json")
 target_sources(roadloop-view PRIVATE main.cpp panels.cpp)

@@ -26,7 +26,6 @@ constexpr double kPickRadiusPx = 8.0;     // vertices, edge middles (window pixe
 constexpr double kHandleRadiusPx = 10.0;  // heading handle, keyframes
 constexpr double kZoomPerNotch = 1.2;
 constexpr double kStatusSeconds = 4.0;
-constexpr std::size_t kLargeRoadVertices = 20000;
 constexpr render::Color kHover{1.0f, 0.55f, 0.0f, 1.0f};
 
 #ifdef ROADLOOP_DEFAULT_SCENE
@@ -58,9 +57,7 @@ void App::open(const std::string& path) {
   selectedCar = -1;
   selectedKeyframe = -1;
   time = 0.0;
-  derivedRevision = ~std::uint64_t{0};
-  liveReady = false;
-  derivedCarsValid = false;
+  pipeline.reset();
   sceneLayerKey_.reset();
 }
 
@@ -78,130 +75,45 @@ void App::fitView() {
   }
 }
 
-namespace {
-
-/// How road b differs from road a: not at all, in one vertex (ring, index), or otherwise.
-struct RoadChange {
-  enum class Kind { None, OneVertex, Other } kind = Kind::Other;
-  int ring = -1, index = -1;
-};
-
-RoadChange roadChange(const geometry::Road& a, const geometry::Road& b) {
-  RoadChange c;
-  if (a.rings.size() != b.rings.size()) return c;
-  int found = 0;
-  for (std::size_t k = 0; k < a.rings.size(); ++k) {
-    const geometry::Ring &ra = a.rings[k], &rb = b.rings[k];
-    if (ra.size() != rb.size()) return c;
-    // Compare in blocks: a drag changes one vertex, so almost every block is equal.
-    constexpr std::size_t kBlock = 256;
-    for (std::size_t i = 0; i < ra.size(); i += kBlock) {
-      const std::size_t n = std::min(kBlock, ra.size() - i);
-      if (std::equal(ra.begin() + static_cast<std::ptrdiff_t>(i),
-                     ra.begin() + static_cast<std::ptrdiff_t>(i + n),
-                     rb.begin() + static_cast<std::ptrdiff_t>(i)))
-        continue;
-      for (std::size_t j = i; j < i + n; ++j) {
-        if (ra[j] == rb[j]) continue;
-        if (++found > 1) return c;
-        c.ring = static_cast<int>(k);
-        c.index = static_cast<int>(j);
-      }
-    }
-  }
-  c.kind = found == 0 ? RoadChange::Kind::None : RoadChange::Kind::OneVertex;
-  return c;
+void App::updateDerived() {
+  PipelineInputs inputs;
+  inputs.showPreview = showPreview;
+  inputs.showComparison = showComparison;
+  inputs.draggingVertex = drag.kind == Drag::Kind::Vertex;
+  pipeline.update(doc.scene(), doc.revision(), inputs);
 }
 
-}  // namespace
+void App::setTime(double seconds) {
+  if (!std::isfinite(seconds)) return;
+  const double p = period();
+  time = p > 0.0 && seconds >= p ? std::fmod(seconds, p) : std::max(seconds, 0.0);
+}
 
-void App::updateDerived() {
-  const scene::Scene& s = doc.scene();
-  // While a vertex of a large road is dragged, the off-road warnings and the comparison wait for
-  // the release; validity, fill and preview follow every step.
-  const bool big = s.road.vertexCount() > kLargeRoadVertices;
-  const bool dragging = drag.kind == Drag::Kind::Vertex;
-  const geometry::LiveOptions options = render::liveOptions(scene::previewLevel(s), showPreview);
-  const bool stale = doc.revision() != derivedRevision || showPreview != derivedWithPreview ||
-                     options.previewLevel != live.options().previewLevel;
-  if (stale) {
-    const auto start = std::chrono::steady_clock::now();
-    bool roadChanged = true;
-    const bool sameOptions = liveReady && live.options().preview == options.preview &&
-                             live.options().previewLevel == options.previewLevel;
-    const RoadChange change = liveReady ? roadChange(live.road(), s.road) : RoadChange{};
-    if (!sameOptions && change.kind == RoadChange::Kind::None) {
-      // The preview switched or changed level on the same road: re-evaluate it alone (the
-      // comparison, made from the preview, goes too).
-      live.setOptions(options, derived);
-      lastUpdate = geometry::LiveUpdate::Full;
-      comparison.reset();
-      comparisonError.clear();
-      roadChanged = false;
-    } else if (!sameOptions) {
-      live.reset(s.road, options, derived);
-      liveReady = true;
-      lastUpdate = geometry::LiveUpdate::Full;
-    } else if (change.kind == RoadChange::Kind::None) {
-      roadChanged = false;
-    } else if (change.kind == RoadChange::Kind::OneVertex) {
-      const glm::dvec2 p =
-          s.road
-              .rings[static_cast<std::size_t>(change.ring)][static_cast<std::size_t>(change.index)];
-      lastUpdate = live.moveVertex(change.ring, change.index, p, derived);
-    } else {
-      live.reset(s.road, options, derived);
-      liveReady = true;
-      lastUpdate = geometry::LiveUpdate::Full;
-    }
-    const std::size_t shown = scene::carsShown(s);
-    const bool carsChanged =
-        !derivedCarsValid || s.cars != derivedCars || shown != derivedCarsShown;
-    if (carsChanged) {
-      render::deriveCars(s, derived);
-      derivedCars = s.cars;
-      derivedCarsShown = shown;
-      derivedCarsValid = true;
-    }
-    if (roadChanged) {
-      defaultCarSize_ = scene::defaultCarSize(s);
-      locatorStale = true;
-      comparison.reset();
-      comparisonError.clear();
-    }
-    if (roadChanged || carsChanged) warningsStale = true;
-    derivedRevision = doc.revision();
-    derivedWithPreview = showPreview;
-    ++derivedVersion;
-    deriveMs =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  }
-  if (warningsStale && !(big && dragging)) {
-    if (locatorStale) {
-      locator.reset();
-      if (derived.validation.valid) locator.emplace(s.road);
-      locatorStale = false;
-    }
-    warnings = scene::checkScene(s, locator ? &*locator : nullptr);
-    warningsStale = false;
-    ++derivedVersion;
-  }
-  if (showComparison && !comparison && comparisonError.empty() && !(big && dragging)) {
-    const geometry::Preview& preview = derived.preview;
-    const bool ready = !preview.rings.empty() && preview.rings.size() == s.road.rings.size() &&
-                       std::all_of(preview.rings.begin(), preview.rings.end(),
-                                   [](const geometry::Ring& r) { return !r.empty(); });
-    if (!ready) {
-      comparisonError = derived.validation.valid ? "no preview (press p to show it)"
-                                                 : "the road is invalid: no preview to compare";
-    } else {
-      try {
-        comparison = geometry::compare(s.road, preview);
-      } catch (const std::exception& e) {
-        comparisonError = e.what();
-      }
-    }
-  }
+void App::setPlaybackSpeed(double speed) {
+  if (std::isfinite(speed)) playbackSpeed = std::clamp(speed, 0.0, 4.0);
+}
+
+void App::selectCar(int car) {
+  const int cars = static_cast<int>(scene::carsShown(doc.scene()));
+  if (car < -1 || car >= cars) return;
+  if (car != selectedCar) selectedKeyframe = -1;
+  selectedCar = car;
+}
+
+void App::selectKeyframe(int keyframe) {
+  if (selectedCar < 0) return;
+  const auto& car = doc.scene().cars[static_cast<std::size_t>(selectedCar)];
+  if (keyframe < -1 || keyframe >= static_cast<int>(car.track.keyframes.size())) return;
+  selectedKeyframe = keyframe;
+}
+
+void App::showFinding(std::size_t car, double seconds) {
+  playing = false;
+  if (car < scene::carsShown(doc.scene())) selectCar(static_cast<int>(car));
+  setTime(seconds);
+  char text[64];
+  std::snprintf(text, sizeof text, " at %.3f s", time);
+  say("car " + std::to_string(car) + text);
 }
 
 void App::advance(double dt) {
@@ -215,6 +127,7 @@ void App::advance(double dt) {
 double App::period() const {
   double longest = 0.0;
   const std::size_t shown = scene::carsShown(doc.scene());
+  const scene::Derived& derived = pipeline.derived();
   for (std::size_t i = 0; i < shown && i < derived.timelines.size(); ++i) {
     if (derived.timelines[i]) longest = std::max(longest, derived.timelines[i]->period());
   }
@@ -222,36 +135,46 @@ double App::period() const {
 }
 
 const render::DrawList& App::sceneLayer() {
-  const SceneLayerKey key{derivedVersion, showPreview, roadEditor, selectedCar, selectedKeyframe};
+  const SceneLayerKey key{pipeline.version(), showPreview, roadEditor, showComb, selectedCar,
+                          selectedKeyframe};
   if (!sceneLayerKey_ || !(*sceneLayerKey_ == key)) {
     render::DrawOptions options;
-    options.defaultCarSize = defaultCarSize_;
+    options.defaultCarSize = pipeline.defaultCarSize();
     options.showPreview = showPreview;
     options.showVertices = roadEditor;
     options.selectedCar = selectedCar;
     options.selectedKeyframe = selectedKeyframe;
-    render::buildDrawList(doc.scene(), derived, options, sceneLayer_, render::Layers::Scene);
+    options.showCurvatureComb = showComb;
+    if (pipeline.checks()) options.checks = &*pipeline.checks();
+    render::buildDrawList(doc.scene(), pipeline.derived(), options, sceneLayer_,
+                          render::Layers::Scene);
     sceneLayerKey_ = key;
   }
   return sceneLayer_;
 }
 
 const render::DrawList& App::carLayer() {
+  const scene::Derived& derived = pipeline.derived();
   render::DrawOptions options;
   options.time = time;
   options.selectedCar = selectedCar;
   options.selectedKeyframe = selectedKeyframe;
-  if (locator) {
-    poses_.clear();
-    for (std::size_t i = 0; i < scene::carsShown(doc.scene()); ++i) {
-      const bool drivable = i < derived.timelines.size() && derived.timelines[i];
-      // A car that cannot be driven is not drawn posed; its dummy pose is never looked at.
-      poses_.push_back(drivable ? derived.timelines[i]->at(time).pose : anim::Pose{});
-    }
-    options.offRoad = scene::offRoadNow(*locator, poses_);
-    options.poses.swap(poses_);  // evaluated once per frame; swapped back below
+  options.defaultCarSize = pipeline.defaultCarSize();
+  poses_.clear();
+  for (std::size_t i = 0; i < scene::carsShown(doc.scene()); ++i) {
+    const bool drivable = i < derived.timelines.size() && derived.timelines[i];
+    // A car that cannot be driven is not drawn posed; its dummy pose is never looked at.
+    poses_.push_back(drivable ? derived.timelines[i]->at(time).pose : anim::Pose{});
   }
-  options.defaultCarSize = defaultCarSize_;
+  // The warning outline: the car's point off the road (off_road), its body leaving the road
+  // or meeting another body (SPEC section 7), decided at this frame's time.
+  bodyFlags_ = bodyFlags(doc.scene(), derived, pipeline.locator(), poses_, *options.defaultCarSize);
+  options.offRoad.assign(poses_.size(), false);
+  if (const geometry::RoadLocator* locator = pipeline.locator())
+    options.offRoad = scene::offRoadNow(*locator, poses_);
+  for (std::size_t i = 0; i < poses_.size(); ++i)
+    options.offRoad[i] = options.offRoad[i] || bodyFlags_.offRoad[i] || bodyFlags_.colliding[i];
+  options.poses.swap(poses_);  // evaluated once per frame; swapped back below
   render::DrawList& list = carLayer_;
   render::buildDrawList(doc.scene(), derived, options, list, render::Layers::Cars);
   poses_.swap(options.poses);
@@ -484,6 +407,18 @@ void App::run(Command command, int arg) {
     case Command::ToggleComparison:
       showComparison = !showComparison;
       if (showComparison && !showPreview) showPreview = true;
+      break;
+    case Command::ToggleComb:
+      showComb = !showComb;
+      if (showComb && !showPreview) showPreview = true;
+      say(showComb ? "curvature comb on" : "curvature comb off");
+      break;
+    case Command::Rewind:
+      time = 0.0;
+      break;
+    case Command::RunChecks:
+      pipeline.requestChecks();
+      say("running the road checks");
       break;
     case Command::Fit:
       fitView();

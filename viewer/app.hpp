@@ -5,10 +5,8 @@
 
 #include "keys.hpp"
 #include "picking.hpp"
+#include "pipeline.hpp"
 
-#include "roadloop/geometry/compare.hpp"
-#include "roadloop/geometry/live.hpp"
-#include "roadloop/geometry/locate.hpp"
 #include "roadloop/render/draw_list.hpp"
 #include "roadloop/scene/autosave.hpp"
 #include "roadloop/scene/checks.hpp"
@@ -38,25 +36,9 @@ struct App {
   View view;
   double pixelScale = 1.0;  ///< framebuffer pixels per window coordinate (HiDPI)
 
-  // Derived data, recomputed when the document's revision (or what is derived) changes. The
-  // road's part is kept current by `live`: a drag moving one vertex updates it incrementally.
-  render::Derived derived;
-  geometry::LiveRoad live;
-  bool liveReady = false;
-  geometry::LiveUpdate lastUpdate = geometry::LiveUpdate::Full;  ///< how the road last updated
-  std::vector<scene::Car> derivedCars;  ///< the cars `derived` was computed for
-  std::size_t derivedCarsShown = 0;
-  bool derivedCarsValid = false;
-  std::uint64_t derivedRevision = ~std::uint64_t{0};
-  std::uint64_t derivedVersion = 0;  ///< increases whenever derived data or warnings change
-  bool derivedWithPreview = true;
-  std::optional<geometry::RoadLocator> locator;  ///< when the road is valid (off-road tests)
-  bool locatorStale = true;
-  std::vector<scene::Warning> warnings;  ///< off_road, speed_clamped
-  bool warningsStale = true;             ///< large roads: recomputed when a vertex drag ends
-  std::optional<geometry::Comparison> comparison;  ///< when the preview exists and is shown
-  std::string comparisonError;
-  double deriveMs = 0.0;  ///< the last update of derived data, milliseconds
+  /// Derived data (validation, fill, preview, timelines, warnings, comparison, road
+  /// checks), kept current by updateDerived(); read-only outside it.
+  Pipeline pipeline;
 
   // Selection: a car of the scene and one of its keyframes, -1 for none.
   int selectedCar = -1;
@@ -69,6 +51,7 @@ struct App {
   bool playing = false;         ///< space
   bool showPreview = true;      ///< `p`
   bool showComparison = false;  ///< `c`
+  bool showComb = false;        ///< `k`: the curvature comb along the preview
   bool showHelp = false;        ///< F1 or `?`
   double time = 0.0;            ///< animation time, seconds
   double playbackSpeed = 1.0;
@@ -110,6 +93,18 @@ struct App {
   glm::dvec2 cursorWorldOn(glm::dvec2 a, glm::dvec2 b) const;
   /// Selection kept within the document after undo, reload, fewer cars…
   void clampSelection();
+  /// Sets the animation time (seconds; wrapped into the period like playing does).
+  void setTime(double seconds);
+  /// Sets the playback speed (0..4, times real time).
+  void setPlaybackSpeed(double speed);
+  /// Selects car `car` (-1: none) and, when it changes, no keyframe.
+  void selectCar(int car);
+  /// Selects keyframe `keyframe` of the selected car (-1: none).
+  void selectKeyframe(int keyframe);
+  /// Centres the view on a world point (a problem, a check's mark).
+  void centreOn(glm::dvec2 world) { view.camera.centre = world; }
+  /// Jumps to a road check's finding: selects `car` (when shown), pauses, time `seconds`.
+  void showFinding(std::size_t car, double seconds);
   /// Writes the document to its file and removes the autosave; the result goes to the status
   /// line (and stderr).
   void save();
@@ -156,14 +151,20 @@ struct App {
  private:
   struct SceneLayerKey {
     std::uint64_t version;
-    bool preview, vertices;
+    bool preview, vertices, comb;
     int car, keyframe;
     bool operator==(const SceneLayerKey&) const = default;
   };
   std::optional<SceneLayerKey> sceneLayerKey_;
   render::DrawList sceneLayer_, carLayer_;
   std::vector<anim::Pose> poses_;
-  glm::dvec2 defaultCarSize_{1.0, 0.5};
+
+ public:
+  /// The shown cars' body flags at the last carLayer() (the frame's time).
+  const BodyFlags& bodyFlagsNow() const { return bodyFlags_; }
+
+ private:
+  BodyFlags bodyFlags_;
 
  public:               ///< frames still to draw after the last event (0: wait for one)
   double clock = 0.0;  ///< seconds since start (glfwGetTime), for status timeouts

@@ -27,6 +27,7 @@ enum Row : int {
   kRowPreview,
   kRowLevel,
   kRowComparison,
+  kRowComb,
   kRowFit,
   kRowHelp,
   kRowEscape,
@@ -56,6 +57,7 @@ constexpr std::array<KeyRow, kRowCount> kRows{{
     {"`p`", "smooth preview on/off", N},
     {"`[` `]`", "preview level down / up (0…6)", N},
     {"`c`", "comparison of control loop and preview", N},
+    {"`k`", "curvature comb along the preview on/off (least radius marked with a cross)", N},
     {"`f`", "fit the view to the scene", N},
     {"F1, `?`", "help: every key and mouse action", N},
     {"Esc", "deselect (or close the help)", N},
@@ -112,6 +114,7 @@ constexpr KeyBinding kBindingList[] = {
     {GLFW_KEY_LEFT_BRACKET, 0, kShift, N, Command::PreviewLevel, -1, true, false, kRowLevel},
     {GLFW_KEY_RIGHT_BRACKET, 0, kShift, N, Command::PreviewLevel, +1, true, false, kRowLevel},
     {GLFW_KEY_C, 0, kShift, N, Command::ToggleComparison, 0, false, false, kRowComparison},
+    {GLFW_KEY_K, 0, kShift, N, Command::ToggleComb, 0, false, false, kRowComb},
     {GLFW_KEY_F, 0, kShift, N, Command::Fit, 0, false, false, kRowFit},
     {GLFW_KEY_F1, 0, kShift, N, Command::ToggleHelp, 0, false, false, kRowHelp},
     {GLFW_KEY_SLASH, kShift, 0, N, Command::ToggleHelp, 0, false, false, kRowHelp},
@@ -146,6 +149,7 @@ constexpr const char* kMouseHelp =
     "road editor off: drag a keyframe\tmove it (stacked ones: 0 first)\n"
     "road editor off: drag the heading dot\tturn the selected keyframe\n"
     "panel\tspeed, duration, mode of the selected keyframe; speed graph\n"
+    "panel, road checks\tclick a finding to jump to its car and time\n"
     "right or middle drag, left drag on empty space\tpan\n"
     "wheel\tzoom around the cursor\n"
     "autosave\t.NAME.autosave beside the scene within 10 s of a change; a newer one is offered "

@@ -24,6 +24,7 @@ enum class Command {
   TogglePreview,
   PreviewLevel,  ///< arg: -1 or +1
   ToggleComparison,
+  ToggleComb,  ///< `k`: the curvature comb
   Fit,
   ToggleHelp,
   Escape,  ///< close the help, else deselect
@@ -35,6 +36,8 @@ enum class Command {
   QuitCancel,
   AutosaveRestore,  ///< in "Restore unsaved changes?"
   AutosaveDiscard,
+  Rewind,     ///< panel: time 0
+  RunChecks,  ///< panel: the road checks now, however big
 };
 
 /// Where a binding applies: the editor, or one of the two questions (which take every key).

@@ -2,6 +2,7 @@
 
 #include "roadloop/anim/retiming.hpp"
 #include "roadloop/geometry/preview.hpp"
+#include "roadloop/scene/road_check.hpp"
 
 #include <imgui.h>
 
@@ -35,7 +36,7 @@ bool dragDouble(App& app, const char* label, double* value, float speed, double 
 }
 
 void problemsSection(App& app) {
-  const geometry::Validation& v = app.derived.validation;
+  const geometry::Validation& v = app.pipeline.derived().validation;
   if (v.valid) {
     ImGui::TextColored(ImVec4(0.2f, 0.6f, 0.2f, 1.0f), "valid road");
   } else {
@@ -43,7 +44,7 @@ void problemsSection(App& app) {
                        v.problems.size(), v.problems.size() == 1 ? "" : "s");
   }
   ImGui::Text("%zu vertices, area %.6g, perimeter %.6g", v.vertices, v.area, v.perimeter);
-  for (const scene::Warning& w : app.warnings) {
+  for (const scene::Warning& w : app.pipeline.warnings()) {
     const std::string name = std::string(scene::kindName(w.kind));
     if (w.kind == scene::WarningKind::SpeedClamped) {
       ImGui::TextColored(ImVec4(0.8f, 0.45f, 0.05f, 1.0f), "%s: car %zu segment %zu, factor %.3g",
@@ -65,15 +66,44 @@ void problemsSection(App& app) {
     const geometry::Problem& p = v.problems[i];
     const std::string label =
         std::string(geometry::kindName(p.kind)) + ": " + p.message + "##" + std::to_string(i);
-    if (ImGui::Selectable(label.c_str())) app.view.camera.centre = p.point;
+    if (ImGui::Selectable(label.c_str())) app.centreOn(p.point);
   }
   ImGui::EndChild();
 }
 
+// Finding intervals as bars under the time slider: red for the selected car's (or, with none
+// selected, every car's) body off the road or colliding.
+void timelineMarks(const App& app, double period) {
+  const auto& checks = app.pipeline.checks();
+  if (!checks || checks->findings.empty() || !(period > 0.0)) return;
+  const ImVec2 origin = ImGui::GetCursorScreenPos();
+  const float width = ImGui::CalcItemWidth();
+  constexpr float kHeight = 5.0f;
+  ImDrawList* draw = ImGui::GetWindowDrawList();
+  draw->AddRectFilled(origin, ImVec2(origin.x + width, origin.y + kHeight),
+                      IM_COL32(200, 200, 200, 255));
+  const int selected = app.selectedCar;
+  for (const scene::Finding& f : checks->findings) {
+    const bool mine = selected < 0 || f.car == static_cast<std::size_t>(selected) ||
+                      (f.kind == scene::Finding::Kind::Collision &&
+                       f.other == static_cast<std::size_t>(selected));
+    if (!mine) continue;
+    const ImU32 color = f.kind == scene::Finding::Kind::Collision ? IM_COL32(224, 32, 26, 255)
+                                                                 : IM_COL32(217, 111, 9, 255);
+    for (const auto& [t0, t1] : f.intervals) {
+      const float x0 = origin.x + width * static_cast<float>(std::clamp(t0 / period, 0.0, 1.0));
+      const float x1 = origin.x + width * static_cast<float>(std::clamp(t1 / period, 0.0, 1.0));
+      draw->AddRectFilled(ImVec2(x0, origin.y), ImVec2(std::max(x1, x0 + 2.0f), origin.y + kHeight),
+                          color);
+    }
+  }
+  ImGui::Dummy(ImVec2(width, kHeight));
+}
+
 void timelineSection(App& app) {
-  if (ImGui::Button(app.playing ? "Pause" : "Play")) app.playing = !app.playing;
+  if (ImGui::Button(app.playing ? "Pause" : "Play")) app.run(Command::TogglePlay);
   ImGui::SameLine();
-  if (ImGui::Button("Rewind")) app.time = 0.0;
+  if (ImGui::Button("Rewind")) app.run(Command::Rewind);
   ImGui::SameLine();
   ImGui::TextDisabled("(space)");
   const double period = app.period();
@@ -81,10 +111,73 @@ void timelineSection(App& app) {
   const double zero = 0.0;
   const double end = std::max(period, 1e-9);
   if (ImGui::SliderScalar("time (s)", ImGuiDataType_Double, &t, &zero, &end, "%.3f")) {
-    app.time = t;
+    app.setTime(t);
   }
+  timelineMarks(app, period);
   float speed = static_cast<float>(app.playbackSpeed);
-  if (ImGui::SliderFloat("playback", &speed, 0.0f, 4.0f, "%.2fx")) app.playbackSpeed = speed;
+  if (ImGui::SliderFloat("playback", &speed, 0.0f, 4.0f, "%.2fx")) app.setPlaybackSpeed(speed);
+}
+
+// SPEC section 7 in the panel: the findings (click one to jump to its car and first time), the
+// bodies flagged now, each car's least clearance and each ring's least radius of curvature.
+void checksSection(App& app) {
+  const auto& checks = app.pipeline.checks();
+  const scene::Scene& s = app.doc.scene();
+  const auto carName = [&](std::size_t c) {
+    return c < s.cars.size() ? s.cars[c].name.value_or("car " + std::to_string(c))
+                             : "car " + std::to_string(c);
+  };
+  if (!checks) {
+    const std::string& note = app.pipeline.checksNote();
+    ImGui::TextDisabled("%s", note.empty() ? "no road checks yet" : note.c_str());
+    if (ImGui::Button("Run checks")) app.run(Command::RunChecks);
+    return;
+  }
+  const BodyFlags& now = app.bodyFlagsNow();
+  for (std::size_t i = 0; i < now.offRoad.size(); ++i) {
+    if (now.offRoad[i] || now.colliding[i])
+      ImGui::TextColored(ImVec4(0.85f, 0.15f, 0.1f, 1.0f), "now: %s %s", carName(i).c_str(),
+                         now.colliding[i] ? "collides" : "leaves the road");
+  }
+  if (checks->findings.empty()) {
+    ImGui::TextColored(ImVec4(0.2f, 0.6f, 0.2f, 1.0f), "no findings over %.3g s (%llu samples)",
+                       checks->horizon, static_cast<unsigned long long>(checks->samplesPerCar));
+  } else {
+    ImGui::TextColored(ImVec4(0.85f, 0.15f, 0.1f, 1.0f), "%zu finding%s (click to jump)",
+                       checks->findings.size(), checks->findings.size() == 1 ? "" : "s");
+    ImGui::BeginChild("findings",
+                      ImVec2(0, std::min(160.0f, 22.0f * static_cast<float>(checks->findings.size()) + 8.0f)),
+                      true);
+    for (std::size_t i = 0; i < checks->findings.size(); ++i) {
+      const scene::Finding& f = checks->findings[i];
+      std::string label = std::string(scene::kindName(f.kind)) + ": " + carName(f.car);
+      if (f.kind == scene::Finding::Kind::Collision) label += " and " + carName(f.other);
+      char times[64];
+      std::snprintf(times, sizeof times, ", %zu time%s from %.3f s", f.intervals.size(),
+                    f.intervals.size() == 1 ? "" : "s", f.intervals.front().first);
+      label += times;
+      label += "##finding" + std::to_string(i);
+      if (ImGui::Selectable(label.c_str())) app.showFinding(f.car, f.intervals.front().first);
+    }
+    ImGui::EndChild();
+  }
+  for (const scene::Clearance& c : checks->cars) {
+    if (c.car >= scene::carsShown(s)) continue;
+    if (c.distance) {
+      char figure[48];
+      std::snprintf(figure, sizeof figure, ": least clearance %.4g at %.3f s", *c.distance, c.time);
+      const std::string label = carName(c.car) + figure + "##clear" + std::to_string(c.car);
+      if (ImGui::Selectable(label.c_str())) app.showFinding(c.car, c.time);
+    } else {
+      ImGui::TextDisabled("%s: never wholly on the road", carName(c.car).c_str());
+    }
+  }
+  for (const scene::RingRadius& r : checks->rings) {
+    const std::string ring = r.ring == 0 ? std::string("loop") : "hole " + std::to_string(r.ring - 1);
+    char figure[64];
+    std::snprintf(figure, sizeof figure, ": least radius of curvature %.4g##radius", r.radius);
+    if (ImGui::Selectable((ring + figure + std::to_string(r.ring)).c_str())) app.centreOn(r.point);
+  }
 }
 
 void carSection(App& app) {
@@ -96,10 +189,8 @@ void carSection(App& app) {
     const std::string label = car.name.value_or("car " + std::to_string(i)) + " (" +
                               std::to_string(car.track.keyframes.size()) + " keyframes)##car" +
                               std::to_string(i);
-    if (ImGui::Selectable(label.c_str(), app.selectedCar == static_cast<int>(i))) {
-      if (app.selectedCar != static_cast<int>(i)) app.selectedKeyframe = -1;
-      app.selectedCar = static_cast<int>(i);
-    }
+    if (ImGui::Selectable(label.c_str(), app.selectedCar == static_cast<int>(i)))
+      app.selectCar(static_cast<int>(i));
   }
   if (app.selectedCar < 0) {
     ImGui::TextDisabled("road editor off: click a car to edit it");
@@ -115,7 +206,7 @@ void carSection(App& app) {
     const bool selected = app.selectedKeyframe == static_cast<int>(k);
     if (selected)
       ImGui::PushStyleColor(ImGuiCol_Button, ImGui::GetStyleColorVec4(ImGuiCol_ButtonActive));
-    if (ImGui::SmallButton(label.c_str())) app.selectedKeyframe = static_cast<int>(k);
+    if (ImGui::SmallButton(label.c_str())) app.selectKeyframe(static_cast<int>(k));
     if (selected) ImGui::PopStyleColor();
   }
   const int k = app.selectedKeyframe;
@@ -196,17 +287,22 @@ void comparisonFigures(const geometry::Comparison& c) {
 }
 
 void previewSection(App& app) {
-  ImGui::Checkbox("smooth preview (p)", &app.showPreview);
+  bool preview = app.showPreview;
+  if (ImGui::Checkbox("smooth preview (p)", &preview)) app.run(Command::TogglePreview);
   int level = scene::previewLevel(app.doc.scene());
   if (ImGui::SliderInt("level ([ ])", &level, 0, geometry::kMaxPreviewLevel)) {
     app.doc.setPreviewLevel(level);
   }
-  ImGui::Checkbox("compare with the control loop (c)", &app.showComparison);
+  bool comparison = app.showComparison;
+  if (ImGui::Checkbox("compare with the control loop (c)", &comparison))
+    app.run(Command::ToggleComparison);
+  bool comb = app.showComb;
+  if (ImGui::Checkbox("curvature comb (k)", &comb)) app.run(Command::ToggleComb);
   if (!app.showComparison) return;
-  if (app.comparison) {
-    comparisonFigures(*app.comparison);
-  } else if (!app.comparisonError.empty()) {
-    ImGui::TextDisabled("%s", app.comparisonError.c_str());
+  if (app.pipeline.comparison()) {
+    comparisonFigures(*app.pipeline.comparison());
+  } else if (!app.pipeline.comparisonError().empty()) {
+    ImGui::TextDisabled("%s", app.pipeline.comparisonError().c_str());
   }
 }
 
@@ -236,6 +332,7 @@ void mainPanel(App& app) {
   ImGui::SameLine();
   if (ImGui::Button("Fit")) app.fitView();
   if (ImGui::CollapsingHeader("Road", ImGuiTreeNodeFlags_DefaultOpen)) problemsSection(app);
+  if (ImGui::CollapsingHeader("Road checks", ImGuiTreeNodeFlags_DefaultOpen)) checksSection(app);
   if (ImGui::CollapsingHeader("Timeline", ImGuiTreeNodeFlags_DefaultOpen)) timelineSection(app);
   if (ImGui::CollapsingHeader("Cars", ImGuiTreeNodeFlags_DefaultOpen)) carSection(app);
   if (ImGui::CollapsingHeader("Speed graph")) speedGraphSection(app);
@@ -256,10 +353,10 @@ void comparisonOverlay(App& app) {
   if (ImGui::Begin("comparison", nullptr, flags)) {
     ImGui::Text("control vs preview, level %d (c)", scene::previewLevel(app.doc.scene()));
     ImGui::Separator();
-    if (app.comparison) {
-      comparisonFigures(*app.comparison);
+    if (app.pipeline.comparison()) {
+      comparisonFigures(*app.pipeline.comparison());
     } else {
-      ImGui::TextDisabled("%s", app.comparisonError.c_str());
+      ImGui::TextDisabled("%s", app.pipeline.comparisonError().c_str());
     }
   }
   ImGui::End();
@@ -271,7 +368,8 @@ void helpOverlay(App& app) {
   ImGui::SetNextWindowPos(
       ImVec2(vp->WorkPos.x + vp->WorkSize.x * 0.5f, vp->WorkPos.y + vp->WorkSize.y * 0.5f),
       ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
-  if (ImGui::Begin("Help (F1 or ? to close)", &app.showHelp,
+  bool open = true;
+  if (ImGui::Begin("Help (F1 or ? to close)", &open,
                    ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoSavedSettings)) {
     if (ImGui::BeginTable("keys", 2, ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerV)) {
       const std::string text = helpText();
@@ -292,6 +390,7 @@ void helpOverlay(App& app) {
     }
   }
   ImGui::End();
+  if (!open) app.run(Command::ToggleHelp);  // its close button
 }
 
 void statusBar(App& app) {

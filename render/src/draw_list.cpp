@@ -1,10 +1,9 @@
 #include "roadloop/render/draw_list.hpp"
 
-#include "roadloop/anim/trajectory.hpp"
-#include "roadloop/anim/validation.hpp"
 #include "roadloop/geometry/live.hpp"
 
 #include <glm/common.hpp>
+#include <glm/geometric.hpp>
 
 #include <algorithm>
 #include <array>
@@ -21,7 +20,6 @@ constexpr Color kSelection{0.05f, 0.05f, 0.05f, 1.0f};
 constexpr std::size_t kMaxVertexMarkers = 20000;
 constexpr float kKeyframeAlpha = 0.35f;
 constexpr float kTrajectoryAlpha = 0.45f;
-constexpr double kMaxPreviewPoints = 1e7;
 
 glm::vec2 toFloat(glm::dvec2 p) {
   return {static_cast<float>(p.x), static_cast<float>(p.y)};
@@ -50,11 +48,6 @@ float headingRadians(double degrees) {
 Color carColor(const scene::Car& car, std::size_t index) {
   const Color fallback = paletteColor(index);
   return car.color ? parseColor(*car.color, fallback) : fallback;
-}
-
-std::optional<anim::Timeline> timelineOf(const scene::Car& car) {
-  if (!anim::validateTrack(car.track).empty()) return std::nullopt;
-  return anim::Timeline(car.track);
 }
 
 void ringPolyline(const geometry::Ring& ring, float widthPx, Color color, bool dashed, Part part,
@@ -151,6 +144,71 @@ void addProblem(const geometry::Road& road, const geometry::Problem& p, Writer& 
     list.markers.push_back(m);
     // A dot on the point itself, over any vertex marker there.
     list.markers.push_back({m.position, 5.0f, Marker::Shape::Disc, kProblemColor, Part::Problem});
+  }
+}
+
+// Signed curvature of the circle through a, b, c (positive turning left); 0 when degenerate.
+double curvatureThrough(glm::dvec2 a, glm::dvec2 b, glm::dvec2 c) {
+  const glm::dvec2 u = b - a, v = c - b, w = c - a;
+  const double denominator = glm::length(u) * glm::length(v) * glm::length(w);
+  if (!(denominator > 0.0) || !std::isfinite(denominator)) return 0.0;
+  return 2.0 * (u.x * v.y - u.y * v.x) / denominator;
+}
+
+// The curvature comb: at every preview point (at most kMaxCombTeeth of them per ring, evenly
+// picked) a tooth pointing away from the centre of curvature, its length the curvature times
+// one scale for the whole road (the 95th percentile of |curvature| reaches 6 % of the road's
+// diagonal), and the line through the teeth's tips.
+void addCurvatureComb(const geometry::Preview& preview, const geometry::Bounds& bounds,
+                      Writer& w) {
+  constexpr std::size_t kMaxCombTeeth = 4000;
+  const double diagonal = bounds.empty() ? 0.0 : glm::length(bounds.max - bounds.min);
+  if (!(diagonal > 0.0) || !std::isfinite(diagonal)) return;
+  std::vector<double> magnitudes;
+  for (const geometry::Ring& ring : preview.rings) {
+    const std::size_t n = ring.size();
+    if (n < 3) continue;
+    const std::size_t step = (n + kMaxCombTeeth - 1) / kMaxCombTeeth;
+    for (std::size_t i = 0; i < n; i += step)
+      magnitudes.push_back(
+          std::abs(curvatureThrough(ring[(i + n - 1) % n], ring[i], ring[(i + 1) % n])));
+  }
+  if (magnitudes.empty()) return;
+  const auto p95 = magnitudes.begin() + static_cast<std::ptrdiff_t>(magnitudes.size() * 95 / 100);
+  std::nth_element(magnitudes.begin(), p95, magnitudes.end());
+  if (!(*p95 > 0.0)) return;
+  const double scale = 0.06 * diagonal / *p95;
+  for (const geometry::Ring& ring : preview.rings) {
+    const std::size_t n = ring.size();
+    if (n < 3) continue;
+    const std::size_t step = (n + kMaxCombTeeth - 1) / kMaxCombTeeth;
+    // The tips' line is written after the teeth: line() may move the polylines it handed out.
+    std::vector<glm::vec2> tips;
+    tips.reserve(n / step + 1);
+    for (std::size_t i = 0; i < n; i += step) {
+      const glm::dvec2 a = ring[(i + n - 1) % n], b = ring[i], c = ring[(i + 1) % n];
+      const glm::dvec2 chord = c - a;
+      const double length = glm::length(chord);
+      if (!(length > 0.0) || !finite(b)) continue;
+      const glm::dvec2 left{-chord.y / length, chord.x / length};
+      // Clamp: a corner's tooth would otherwise run off the picture.
+      const double k = std::clamp(curvatureThrough(a, b, c) * scale, -0.25 * diagonal,
+                                  0.25 * diagonal);
+      const glm::dvec2 tip = b - k * left;
+      if (!finite(tip)) continue;
+      Polyline& tooth = w.line();
+      tooth.points = {toFloat(b), toFloat(tip)};
+      tooth.widthPx = 1.0f;
+      tooth.color = kCombColor;
+      tooth.part = Part::Comb;
+      tips.push_back(toFloat(tip));
+    }
+    Polyline& line = w.line();
+    line.points.assign(tips.begin(), tips.end());
+    line.closed = true;
+    line.widthPx = 1.0f;
+    line.color = kCombColor;
+    line.part = Part::Comb;
   }
 }
 
@@ -256,37 +314,6 @@ geometry::Bounds sceneBounds(const scene::Scene& scene) {
   return b;
 }
 
-void deriveCars(const scene::Scene& scene, Derived& d) {
-  const std::size_t shown = scene::carsShown(scene);
-  d.timelines.clear();
-  d.timelines.reserve(scene.cars.size());
-  d.trajectories.resize(scene.cars.size());
-  for (std::size_t i = 0; i < scene.cars.size(); ++i) {
-    d.timelines.push_back(timelineOf(scene.cars[i]));
-    if (i < shown && d.timelines.back())
-      d.trajectories[i] = anim::trajectory(*d.timelines.back()).points;
-    else
-      d.trajectories[i].clear();
-  }
-}
-
-geometry::LiveOptions liveOptions(int previewLevel, bool withPreview) {
-  geometry::LiveOptions o;
-  o.fill = true;
-  o.preview = withPreview;
-  o.previewLevel = previewLevel;
-  o.maxPreviewPoints = static_cast<std::size_t>(kMaxPreviewPoints);
-  return o;
-}
-
-Derived derive(const scene::Scene& scene, int previewLevel, bool withPreview) {
-  Derived d;
-  geometry::LiveRoad live;
-  live.reset(scene.road, liveOptions(previewLevel, withPreview), d);
-  deriveCars(scene, d);
-  return d;
-}
-
 DrawList buildDrawList(const scene::Scene& scene, const Derived& derived,
                        const DrawOptions& options) {
   DrawList list;
@@ -340,6 +367,8 @@ void buildDrawList(const scene::Scene& scene, const Derived& derived, const Draw
       for (const geometry::Ring& ring : derived.preview.rings)
         if (ring.size() >= 2)
           ringPolyline(ring, 2.0f, kPreviewColor, true, Part::Preview, w.line());
+    if (options.showPreview && options.showCurvatureComb)
+      addCurvatureComb(derived.preview, geometry::bounds(road), w);
 
     if (options.showVertices && road.vertexCount() <= kMaxVertexMarkers) {
       list.markers.reserve(road.vertexCount());
@@ -389,6 +418,21 @@ void buildDrawList(const scene::Scene& scene, const Derived& derived, const Draw
       }
     }
 
+    // The road checks' marks: each ring's least radius of curvature, the shown cars' least
+    // clearance (its boundary point).
+    if (options.checks) {
+      for (const scene::RingRadius& r : options.checks->rings)
+        if (finite(r.point))
+          list.markers.push_back(
+              {toFloat(r.point), 14.0f, Marker::Shape::Cross, kCheckColor, Part::Check});
+      const scene::Clearance* least = nullptr;
+      for (const scene::Clearance& c : options.checks->cars)
+        if (c.car < shown && c.distance && (!least || *c.distance < *least->distance)) least = &c;
+      if (least && finite(least->point))
+        list.markers.push_back(
+            {toFloat(least->point), 14.0f, Marker::Shape::Ring, kCheckColor, Part::Check});
+    }
+
     // Problems last among lines and markers, so nothing hides them.
     for (const geometry::Problem& p : derived.validation.problems) addProblem(road, p, w);
   }
@@ -400,7 +444,7 @@ void buildDrawList(const scene::Scene& scene, const Derived& derived, const Draw
   for (std::size_t i = 0; i < shown; ++i) {
     const scene::Car& car = scene.cars[i];
     std::optional<anim::Timeline> local;
-    if (!precomputed) local = timelineOf(car);
+    if (!precomputed) local = scene::timelineOf(car);
     const std::optional<anim::Timeline>& timeline = precomputed ? derived.timelines[i] : local;
     if (!timeline) continue;
     const anim::Pose pose =

@@ -130,6 +130,10 @@ std::string_view partName(Part part) {
       return "problems";
     case Part::Car:
       return "cars";
+    case Part::Comb:
+      return "curvature-comb";
+    case Part::Check:
+      return "checks";
     case Part::Other:
       break;
   }

@@ -72,7 +72,7 @@ scene::Scene squareScene(int cars) {
 
 TEST(DrawList, FillHasTheTriangulationsTriangles) {
   const scene::Scene s = loadExample("oval.json");
-  const render::Derived d = render::derive(s, 3);
+  const scene::Derived d = scene::derive(s, 3);
   ASSERT_TRUE(d.validation.valid);
   ASSERT_FALSE(d.triangulation.triangles.empty());
   const DrawList list = render::buildDrawList(s, d);
@@ -89,7 +89,7 @@ TEST(DrawList, FillHasTheTriangulationsTriangles) {
 
 TEST(DrawList, FigureEightShowsCrossingEdgesAndPoint) {
   const scene::Scene s = loadExample("figure_eight.json");
-  const render::Derived d = render::derive(s, 3);
+  const scene::Derived d = scene::derive(s, 3);
   ASSERT_FALSE(d.validation.valid);
   ASSERT_EQ(d.validation.problems.size(), 1u);
   const geometry::Problem& p = d.validation.problems[0];
@@ -121,7 +121,7 @@ TEST(DrawList, FigureEightShowsCrossingEdgesAndPoint) {
 TEST(DrawList, HoleOutsideIsDrawnRed) {
   scene::Scene s;
   s.road.rings = {{{0, 0}, {10, 0}, {10, 10}, {0, 10}}, {{20, 20}, {24, 20}, {24, 24}, {20, 24}}};
-  const render::Derived d = render::derive(s, 3);
+  const scene::Derived d = scene::derive(s, 3);
   ASSERT_FALSE(d.validation.valid);
   const DrawList list = render::buildDrawList(s, d);
   const std::vector<Polyline> red = redPolylines(list);
@@ -135,7 +135,7 @@ TEST(DrawList, CarsShownLimitsTheCars) {
   scene::Scene s = squareScene(3);
   s.settings = scene::Settings{};
   s.settings->carsShown = 2;
-  const DrawList list = render::buildDrawList(s, render::derive(s, 3));
+  const DrawList list = render::buildDrawList(s, scene::derive(s, 3));
   EXPECT_EQ(solidCars(list).size(), 2u);
   EXPECT_EQ(paleCars(list).size(), 6u);  // three keyframes each of the two cars shown
   std::size_t trajectories = 0;
@@ -143,16 +143,16 @@ TEST(DrawList, CarsShownLimitsTheCars) {
   EXPECT_EQ(trajectories, 2u);
 
   s.settings->carsShown = 0;
-  EXPECT_TRUE(render::buildDrawList(s, render::derive(s, 3)).cars.empty());
+  EXPECT_TRUE(render::buildDrawList(s, scene::derive(s, 3)).cars.empty());
   s.settings.reset();  // absent: all cars
-  EXPECT_EQ(solidCars(render::buildDrawList(s, render::derive(s, 3))).size(), 3u);
+  EXPECT_EQ(solidCars(render::buildDrawList(s, scene::derive(s, 3))).size(), 3u);
 }
 
 TEST(DrawList, KeyframesArePaleCopiesOfTheirCar) {
   scene::Scene s = squareScene(1);
   s.cars[0].color = "#2f6fd8";
   s.cars[0].size = glm::dvec2(6.0, 3.0);
-  const DrawList list = render::buildDrawList(s, render::derive(s, 3));
+  const DrawList list = render::buildDrawList(s, scene::derive(s, 3));
   const std::vector<CarInstance> pale = paleCars(list);
   ASSERT_EQ(pale.size(), 3u);
   const std::vector<CarInstance> solid = solidCars(list);
@@ -171,12 +171,12 @@ TEST(DrawList, KeyframesArePaleCopiesOfTheirCar) {
 
   render::DrawOptions hidden;
   hidden.showKeyframes = false;
-  EXPECT_TRUE(paleCars(render::buildDrawList(s, render::derive(s, 3), hidden)).empty());
+  EXPECT_TRUE(paleCars(render::buildDrawList(s, scene::derive(s, 3), hidden)).empty());
 }
 
 TEST(DrawList, CarsArePosedAtTheTime) {
   const scene::Scene s = squareScene(1);
-  const render::Derived d = render::derive(s, 3);
+  const scene::Derived d = scene::derive(s, 3);
   render::DrawOptions options;
   for (std::size_t k = 0; k < 3; ++k) {
     options.time = static_cast<double>(k);  // every segment lasts one second
@@ -189,7 +189,7 @@ TEST(DrawList, CarsArePosedAtTheTime) {
                 0.0, 1e-6);
   }
   // Without precomputed timelines the same poses come out.
-  render::Derived bare = d;
+  scene::Derived bare = d;
   bare.timelines.clear();
   options.time = 0.4;
   EXPECT_EQ(solidCars(render::buildDrawList(s, bare, options))[0].position,
@@ -205,21 +205,21 @@ TEST(DrawList, OffRoadFlagReachesTheCar) {
   render::DrawOptions options;
   options.offRoad = {false, true};
   const std::vector<CarInstance> solid =
-      solidCars(render::buildDrawList(s, render::derive(s, 3), options));
+      solidCars(render::buildDrawList(s, scene::derive(s, 3), options));
   ASSERT_EQ(solid.size(), 2u);
   EXPECT_FALSE(solid[0].offRoad);
   EXPECT_TRUE(solid[1].offRoad);
-  for (const CarInstance& c : paleCars(render::buildDrawList(s, render::derive(s, 3), options)))
+  for (const CarInstance& c : paleCars(render::buildDrawList(s, scene::derive(s, 3), options)))
     EXPECT_FALSE(c.offRoad);
 }
 
 TEST(DrawList, SelectedCarAndKeyframeAreMarked) {
   const scene::Scene s = squareScene(2);
   render::DrawOptions options;
-  const std::size_t plain = render::buildDrawList(s, render::derive(s, 3), options).markers.size();
+  const std::size_t plain = render::buildDrawList(s, scene::derive(s, 3), options).markers.size();
   options.selectedCar = 1;
   options.selectedKeyframe = 2;
-  const DrawList list = render::buildDrawList(s, render::derive(s, 3), options);
+  const DrawList list = render::buildDrawList(s, scene::derive(s, 3), options);
   // One marker per keyframe, plus the selected keyframe's ring and heading handle tip.
   EXPECT_EQ(list.markers.size(), plain + 3 + 2);
   const glm::vec2 selected(s.cars[1].track.keyframes[2].position);
@@ -230,8 +230,8 @@ TEST(DrawList, SelectedCarAndKeyframeAreMarked) {
 
 TEST(DrawList, NeverThrows) {
   const scene::Scene empty;
-  render::Derived d;
-  ASSERT_NO_THROW(d = render::derive(empty, 3));
+  scene::Derived d;
+  ASSERT_NO_THROW(d = scene::derive(empty, 3));
   DrawList list;
   ASSERT_NO_THROW(list = render::buildDrawList(empty, d));
   EXPECT_TRUE(list.triangles.empty());
@@ -240,7 +240,7 @@ TEST(DrawList, NeverThrows) {
   // One keyframe: no track to drive, so no posed car; the keyframe itself is still shown.
   scene::Scene one = squareScene(1);
   one.cars[0].track.keyframes.resize(1);
-  ASSERT_NO_THROW(d = render::derive(one, 3));
+  ASSERT_NO_THROW(d = scene::derive(one, 3));
   ASSERT_NO_THROW(list = render::buildDrawList(one, d));
   EXPECT_TRUE(solidCars(list).empty());
   EXPECT_EQ(paleCars(list).size(), 1u);
@@ -251,10 +251,10 @@ TEST(DrawList, NeverThrows) {
   bad.cars[1].track.keyframes[1].position.x = std::nan("");
   bad.road.rings[0][2].y = std::numeric_limits<double>::infinity();
   bad.road.rings.push_back({{1, 1}, {1, 1}});
-  ASSERT_NO_THROW(d = render::derive(bad, 9));
+  ASSERT_NO_THROW(d = scene::derive(bad, 9));
   EXPECT_TRUE(d.triangulation.triangles.empty());
   ASSERT_NO_THROW(list = render::buildDrawList(bad, d));
-  ASSERT_NO_THROW(list = render::buildDrawList(bad, render::Derived{}));
+  ASSERT_NO_THROW(list = render::buildDrawList(bad, scene::Derived{}));
   for (const Polyline& p : list.polylines)
     for (const glm::vec2& q : p.points) EXPECT_TRUE(std::isfinite(q.x) && std::isfinite(q.y));
 }
@@ -267,9 +267,9 @@ TEST(DrawList, VertexMarkersSkippedForHugeRoads) {
     ring.push_back({std::cos(a), std::sin(a)});
   }
   s.road.rings = {ring};
-  EXPECT_TRUE(render::buildDrawList(s, render::Derived{}).markers.empty());
+  EXPECT_TRUE(render::buildDrawList(s, scene::Derived{}).markers.empty());
   s.road.rings[0].resize(20000);
-  EXPECT_EQ(render::buildDrawList(s, render::Derived{}).markers.size(), 20000u);
+  EXPECT_EQ(render::buildDrawList(s, scene::Derived{}).markers.size(), 20000u);
 }
 
 TEST(Color, ParsesHexAndFallsBack) {
@@ -338,7 +338,7 @@ TEST(DrawList, PrimitivesSayWhatTheyShow) {
   using render::Part;
   scene::Scene s = squareScene(2);
   s.road.rings[0] = {{0, 0}, {100, 100}, {100, 0}, {0, 100}};  // a bow tie: edges cross
-  const render::Derived d = render::derive(s, 2);
+  const scene::Derived d = scene::derive(s, 2);
   ASSERT_FALSE(d.validation.valid);
   render::DrawOptions options;
   options.selectedCar = 0;
@@ -374,7 +374,7 @@ TEST(DrawList, PrimitivesSayWhatTheyShow) {
 
   // A valid road's preview.
   const scene::Scene square = squareScene(0);
-  const DrawList valid = render::buildDrawList(square, render::derive(square, 2));
+  const DrawList valid = render::buildDrawList(square, scene::derive(square, 2));
   ASSERT_EQ(count(valid.polylines, Part::Preview), 1);
   for (const Polyline& p : valid.polylines)
     if (p.part == Part::Preview) {
@@ -383,7 +383,7 @@ TEST(DrawList, PrimitivesSayWhatTheyShow) {
     }
   // Reused storage starts each primitive afresh.
   DrawList reused = list;
-  render::buildDrawList(square, render::derive(square, 2), {}, reused);
+  render::buildDrawList(square, scene::derive(square, 2), {}, reused);
   EXPECT_EQ(count(reused.polylines, Part::Selection), 0);
   EXPECT_EQ(count(reused.polylines, Part::Preview), 1);
 }

@@ -87,7 +87,7 @@ TEST(Offscreen, OvalShowsRoadBackgroundAndCar) {
   constexpr int kW = 400, kH = 300;
   ROADLOOP_CONTEXT(context, kW, kH);
   const scene::Scene s = loadExample("oval.json");
-  const render::Derived d = render::derive(s, scene::previewLevel(s));
+  const scene::Derived d = scene::derive(s, scene::previewLevel(s));
   const render::Camera camera = render::Camera::fit(render::sceneBounds(s), kW, kH);
   const render::Image image = context->render(render::buildDrawList(s, d), camera);
   keep(image, "offscreen_oval.png");
@@ -110,7 +110,7 @@ TEST(Offscreen, CarsMoveWithTime) {
   constexpr int kW = 400, kH = 300;
   ROADLOOP_CONTEXT(context, kW, kH);
   const scene::Scene s = loadExample("oval.json");
-  const render::Derived d = render::derive(s, 3);
+  const scene::Derived d = scene::derive(s, 3);
   const render::Camera camera = render::Camera::fit(render::sceneBounds(s), kW, kH);
   render::DrawOptions options;
   options.time = 0.5;  // car 0 drives 100 units in 2 s: at (-25, -30)
@@ -129,7 +129,7 @@ TEST(Offscreen, FigureEightIsRedAtTheCrossing) {
   constexpr int kW = 500, kH = 320;
   ROADLOOP_CONTEXT(context, kW, kH);
   const scene::Scene s = loadExample("figure_eight.json");
-  const render::Derived d = render::derive(s, 3);
+  const scene::Derived d = scene::derive(s, 3);
   ASSERT_EQ(d.validation.problems.size(), 1u);
   const render::Camera camera = render::Camera::fit(render::sceneBounds(s), kW, kH);
   const render::Image image = context->render(render::buildDrawList(s, d), camera);
@@ -152,7 +152,7 @@ TEST(Offscreen, RingRoadHoleShowsBackground) {
   const scene::Scene s = loadExample("ring_road.json");
   const render::Camera camera = render::Camera::fit(render::sceneBounds(s), kW, kH);
   const render::Image image =
-      context->render(render::buildDrawList(s, render::derive(s, 3)), camera);
+      context->render(render::buildDrawList(s, scene::derive(s, 3)), camera);
   EXPECT_TRUE(near(pixel(image, {kW / 2 + 0.5, kH / 2 + 0.5}), kBackground, 2));
 }
 

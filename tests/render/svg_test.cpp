@@ -358,7 +358,7 @@ TEST(Svg, AnInvalidSceneShowsItsCrossingEdgesAtTheirPixels) {
   ROADLOOP_NEED_PYTHON();
   const scene::Scene s =
       scene::loadScene(std::string(ROADLOOP_SOURCE_DIR) + "/scenes/figure_eight.json");
-  const render::Derived derived = render::derive(s, 3);
+  const scene::Derived derived = scene::derive(s, 3);
   ASSERT_FALSE(derived.validation.valid);
   const DrawList list = render::buildDrawList(s, derived);
   const render::Camera cam = render::Camera::fit(render::sceneBounds(s), 640, 480);
@@ -425,7 +425,7 @@ TEST(Svg, TheFillsOutlineCoversExactlyItsTriangles) {
   constexpr int kW = 400, kH = 300;
   for (const char* name : {"oval.json", "ring_road.json", "figure_eight.json", "plaza.geojson"}) {
     const scene::Scene s = scene::loadScene(std::string(ROADLOOP_SOURCE_DIR) + "/scenes/" + name);
-    const DrawList list = render::buildDrawList(s, render::derive(s, 2));
+    const DrawList list = render::buildDrawList(s, scene::derive(s, 2));
     if (list.triangles.empty()) continue;
     const render::Camera cam = render::Camera::fit(render::sceneBounds(s), kW, kH);
     const std::string svg = render::drawListToSvg(list, cam, kW, kH);

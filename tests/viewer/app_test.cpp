@@ -113,8 +113,8 @@ TEST_F(AppTest, ToggleKeys) {
   EXPECT_TRUE(app_.showComparison);
   EXPECT_TRUE(app_.showPreview);
   app_.updateDerived();
-  ASSERT_TRUE(app_.comparison.has_value());
-  EXPECT_GT(app_.comparison->hausdorff, 0.0);
+  ASSERT_TRUE(app_.pipeline.comparison().has_value());
+  EXPECT_GT(app_.pipeline.comparison()->hausdorff, 0.0);
   key(GLFW_KEY_F1);
   EXPECT_TRUE(app_.showHelp);
   key(GLFW_KEY_SLASH, GLFW_MOD_SHIFT);
@@ -346,46 +346,46 @@ TEST_F(AppTest, SelectionSurvivesFewerCarsAndKeyframes) {
   EXPECT_FALSE(list.cars.empty());
 }
 
-/// The derived data the app holds equals what render::derive() computes from scratch.
+/// The derived data the app holds equals what scene::derive() computes from scratch.
 void expectDerivedFresh(App& app) {
   app.updateDerived();
-  const render::Derived fresh =
-      render::derive(app.doc.scene(), scene::previewLevel(app.doc.scene()), app.showPreview);
-  EXPECT_EQ(app.derived.validation.valid, fresh.validation.valid);
-  EXPECT_EQ(app.derived.validation.problems, fresh.validation.problems);
-  EXPECT_EQ(app.derived.validation.area, fresh.validation.area);
-  EXPECT_EQ(app.derived.validation.perimeter, fresh.validation.perimeter);
-  EXPECT_EQ(app.derived.validation.orientation, fresh.validation.orientation);
-  EXPECT_EQ(app.derived.triangulation.triangles.size(), fresh.triangulation.triangles.size());
-  EXPECT_NEAR(app.derived.triangulation.area, fresh.triangulation.area,
+  const scene::Derived fresh =
+      scene::derive(app.doc.scene(), scene::previewLevel(app.doc.scene()), app.showPreview);
+  EXPECT_EQ(app.pipeline.derived().validation.valid, fresh.validation.valid);
+  EXPECT_EQ(app.pipeline.derived().validation.problems, fresh.validation.problems);
+  EXPECT_EQ(app.pipeline.derived().validation.area, fresh.validation.area);
+  EXPECT_EQ(app.pipeline.derived().validation.perimeter, fresh.validation.perimeter);
+  EXPECT_EQ(app.pipeline.derived().validation.orientation, fresh.validation.orientation);
+  EXPECT_EQ(app.pipeline.derived().triangulation.triangles.size(), fresh.triangulation.triangles.size());
+  EXPECT_NEAR(app.pipeline.derived().triangulation.area, fresh.triangulation.area,
               1e-9 * std::abs(fresh.triangulation.area) + 1e-12);
-  ASSERT_EQ(app.derived.preview.rings.size(), fresh.preview.rings.size());
+  ASSERT_EQ(app.pipeline.derived().preview.rings.size(), fresh.preview.rings.size());
   for (std::size_t k = 0; k < fresh.preview.rings.size(); ++k) {
-    ASSERT_EQ(app.derived.preview.rings[k].size(), fresh.preview.rings[k].size());
+    ASSERT_EQ(app.pipeline.derived().preview.rings[k].size(), fresh.preview.rings[k].size());
     for (std::size_t j = 0; j < fresh.preview.rings[k].size(); ++j)
-      EXPECT_NEAR(glm::distance(app.derived.preview.rings[k][j], fresh.preview.rings[k][j]), 0.0,
+      EXPECT_NEAR(glm::distance(app.pipeline.derived().preview.rings[k][j], fresh.preview.rings[k][j]), 0.0,
                   1e-9);
   }
-  EXPECT_EQ(app.derived.trajectories, fresh.trajectories);
+  EXPECT_EQ(app.pipeline.derived().trajectories, fresh.trajectories);
 }
 
 TEST_F(AppTest, AVertexDragUpdatesDerivedDataIncrementally) {
   key(GLFW_KEY_R);
   const geometry::Ring loop = scene().road.rings[0];
-  const std::uint64_t before = app_.derivedVersion;
+  const std::uint64_t before = app_.pipeline.version();
   press(pixel(loop[3]));
   ASSERT_EQ(app_.drag.kind, Drag::Kind::Vertex);
   for (int i = 1; i <= 6; ++i) {
     app_.onCursor(pixel(loop[3]) + glm::dvec2(3.0 * i, -2.0 * i));
     app_.updateDerived();
-    EXPECT_EQ(app_.lastUpdate, geometry::LiveUpdate::Incremental);
+    EXPECT_EQ(app_.pipeline.lastUpdate(), geometry::LiveUpdate::Incremental);
     expectDerivedFresh(app_);
   }
-  EXPECT_GT(app_.derivedVersion, before);
+  EXPECT_GT(app_.pipeline.version(), before);
   // Across the road: invalid (a full update), the crossing listed and drawn.
   app_.onCursor(pixel(loop[30]) + glm::dvec2(0, 40));
   app_.updateDerived();
-  EXPECT_FALSE(app_.derived.validation.valid);
+  EXPECT_FALSE(app_.pipeline.derived().validation.valid);
   expectDerivedFresh(app_);
   const render::DrawList& layer = app_.sceneLayer();
   EXPECT_FALSE(layer.markers.empty());  // the problem points
@@ -394,7 +394,7 @@ TEST_F(AppTest, AVertexDragUpdatesDerivedDataIncrementally) {
   key(GLFW_KEY_Z, GLFW_MOD_CONTROL);
   EXPECT_EQ(scene().road.rings[0], loop);
   expectDerivedFresh(app_);
-  EXPECT_TRUE(app_.derived.validation.valid);
+  EXPECT_TRUE(app_.pipeline.derived().validation.valid);
   // Cars edited, road alone: the road's part stays, the cars' part follows.
   app_.selectedCar = 0;
   key(GLFW_KEY_2);
@@ -404,13 +404,13 @@ TEST_F(AppTest, AVertexDragUpdatesDerivedDataIncrementally) {
   key(GLFW_KEY_RIGHT_BRACKET);
   EXPECT_EQ(scene::previewLevel(scene()), level + 1);
   expectDerivedFresh(app_);
-  EXPECT_EQ(app_.derived.preview.level, level + 1);
+  EXPECT_EQ(app_.pipeline.derived().preview.level, level + 1);
   key(GLFW_KEY_P);
   expectDerivedFresh(app_);
-  EXPECT_TRUE(app_.derived.preview.rings.empty());
+  EXPECT_TRUE(app_.pipeline.derived().preview.rings.empty());
   key(GLFW_KEY_P);
   expectDerivedFresh(app_);
-  EXPECT_FALSE(app_.derived.preview.rings.empty());
+  EXPECT_FALSE(app_.pipeline.derived().preview.rings.empty());
 }
 
 TEST_F(AppTest, LayersAreKeptUntilSomethingChanges) {

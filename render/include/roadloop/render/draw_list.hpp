@@ -9,6 +9,8 @@
 #include "roadloop/geometry/preview.hpp"
 #include "roadloop/geometry/triangulate.hpp"
 #include "roadloop/geometry/validate.hpp"
+#include "roadloop/scene/derived.hpp"
+#include "roadloop/scene/road_check.hpp"
 #include "roadloop/scene/scene.hpp"
 
 #include <glm/vec2.hpp>
@@ -36,11 +38,14 @@ Color paletteColor(std::size_t i);
 /// channel is 0): what both backends draw.
 std::array<std::uint8_t, 4> toRgba8(const Color& color);
 
-/// The colours buildDrawList gives the road, its control rings, its preview and its problems.
+/// The colours buildDrawList gives the road, its control rings, its preview, its problems and
+/// the road checks' marks.
 inline constexpr Color kRoadColor{0.604f, 0.604f, 0.604f, 1.0f};     // #9a9a9a
 inline constexpr Color kControlColor{0.169f, 0.169f, 0.169f, 1.0f};  // #2b2b2b
 inline constexpr Color kPreviewColor{0.122f, 0.435f, 0.816f, 1.0f};  // #1f6fd0
 inline constexpr Color kProblemColor{0.878f, 0.125f, 0.102f, 1.0f};  // #e0201a
+inline constexpr Color kCheckColor{0.851f, 0.435f, 0.035f, 1.0f};    // #d96f09
+inline constexpr Color kCombColor{0.478f, 0.271f, 0.729f, 0.8f};     // #7a45ba, 80 %
 
 /// A dashed polyline's pattern along its length, in pixels: a dash, then a gap.
 inline constexpr float kDashPx = 8.0f;
@@ -59,6 +64,8 @@ enum class Part : std::uint8_t {
   Selection,   ///< the selected car's keyframes, the selected keyframe and its handle
   Problem,     ///< a validation problem: edges, rings, points
   Car,         ///< a car posed at the frame's time
+  Comb,        ///< the curvature comb along the preview
+  Check,       ///< a road check's mark: least radius of curvature, least clearance
 };
 
 /// Filled triangles, one color per batch (the road's fill, problem highlights).
@@ -130,15 +137,8 @@ struct Camera {
 /// the first carsShown(scene) cars and half a car length round them. Empty for an empty scene.
 geometry::Bounds sceneBounds(const scene::Scene& scene);
 
-/// What a frame derives from the document (recomputed when the document changes): the road's
-/// validation, fill and preview (a geometry::LiveRoad keeps them current in the viewer), and
-/// the cars' timelines and trajectories.
-struct Derived : geometry::LiveResults {
-  std::vector<std::vector<glm::dvec2>> trajectories;  ///< per car, may be empty
-  /// Per car: its precomputed timeline, or nullopt when the track cannot be driven (it is then
-  /// not drawn posed). When the size differs from the scene's cars, buildDrawList builds them.
-  std::vector<std::optional<anim::Timeline>> timelines;
-};
+/// The derived data a draw list is built from (scene/derived.hpp).
+using Derived = scene::Derived;
 
 /// What to draw beyond the document itself.
 struct DrawOptions {
@@ -149,7 +149,12 @@ struct DrawOptions {
   bool showVertices = true;      ///< control vertices as markers (default on; skipped above 20 000)
   int selectedCar = -1;          ///< highlighted car, -1 for none
   int selectedKeyframe = -1;     ///< highlighted keyframe of the selected car, -1 for none
-  std::vector<bool> offRoad;     ///< per car, from scene checks (empty: none off road)
+  std::vector<bool> offRoad;     ///< per car, drawn with a warning outline (empty: none)
+  bool showCurvatureComb = false;  ///< teeth along the preview, curvature times a scale
+  /// The road checks (SPEC section 7) whose marks to draw: each ring's least radius of
+  /// curvature (a cross) and the least clearance of the shown cars (a ring on the boundary
+  /// point); null: none.
+  const scene::CheckResult* checks = nullptr;
   /// Per shown car, its pose at `time` when the caller has it already (the viewer computes
   /// them for the off-road test); empty: buildDrawList evaluates the timelines.
   std::vector<anim::Pose> poses;
@@ -177,18 +182,5 @@ enum class Layers { All, Scene, Cars };
 /// under the posed cars.
 void buildDrawList(const scene::Scene& scene, const Derived& derived, const DrawOptions& options,
                    DrawList& out, Layers layers = Layers::All);
-
-/// Computes the derived data of a scene for drawing (validate, triangulate when valid or
-/// when the loop can still be filled, preview at `previewLevel` when valid and `withPreview`,
-/// timelines of all cars, trajectories of the first carsShown(scene) cars). A preview that fails or
-/// would exceed 10^7 points is left empty. Never throws (except std::bad_alloc).
-Derived derive(const scene::Scene& scene, int previewLevel, bool withPreview = true);
-
-/// The LiveRoad options derive() uses (fill on, preview as asked, at most 10^7 preview points).
-geometry::LiveOptions liveOptions(int previewLevel, bool withPreview);
-
-/// Recomputes the cars' part of `d` (timelines of all cars, trajectories of the first
-/// carsShown(scene)), leaving the road's part alone.
-void deriveCars(const scene::Scene& scene, Derived& d);
 
 }  // namespace roadloop::render

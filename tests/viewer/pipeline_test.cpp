@@ -1,0 +1,231 @@
+// The viewer's derived-data pipeline and SPEC section 7 in the viewer: the road checks it runs
+// after an edit agree with the per-frame body flags at every sample time; a finding jumps to
+// its car and time; the curvature comb and the checks' marks in the draw list; big checks wait
+// to be asked for.
+
+#include "app.hpp"
+#include "pipeline.hpp"
+
+#include "roadloop/render/draw_list.hpp"
+
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+#include <gtest/gtest.h>
+#include <glm/geometric.hpp>
+
+#include <cmath>
+#include <numbers>
+
+namespace roadloop::viewer {
+namespace {
+
+using anim::Keyframe;
+
+Keyframe key(glm::dvec2 p, double heading, double duration) {
+  Keyframe k;
+  k.position = p;
+  k.headingDeg = heading;
+  k.mode = anim::Mode::Linear;
+  k.duration = duration;
+  return k;
+}
+
+scene::Car car(std::vector<Keyframe> keys, glm::dvec2 size = {4.0, 2.0}) {
+  scene::Car c;
+  c.track.keyframes = std::move(keys);
+  c.track.closed = true;
+  c.size = size;
+  return c;
+}
+
+// A 100 x 100 square road; car 0 and car 1 drive head on along y = 0 and pass through each
+// other; car 2 drives along y = 48, its body (width 6) half over the edge y = 50 from the
+// start; car 3 stays alone in a corner.
+scene::Scene crowdedScene() {
+  scene::Scene s;
+  s.road.rings = {{{-50, -50}, {50, -50}, {50, 50}, {-50, 50}}};
+  s.cars = {car({key({-40, 0}, 0, 2), key({40, 0}, 180, 2)}),
+            car({key({40, 0}, 180, 2), key({-40, 0}, 0, 2)}),
+            car({key({-40, 48}, 0, 1.5), key({40, 48}, 180, 1.5)}, {4.0, 6.0}),
+            car({key({-45, -45}, 0, 1), key({-44, -45}, 0, 1)}, {2.0, 1.0})};
+  s.settings.emplace();
+  s.settings->carsShown = 4;
+  return s;
+}
+
+bool within(const std::vector<std::pair<double, double>>& intervals, double t) {
+  for (const auto& [t0, t1] : intervals)
+    if (t >= t0 && t <= t1) return true;
+  return false;
+}
+
+TEST(Pipeline, ChecksAgreeWithTheFrameFlagsAtEverySample) {
+  const scene::Scene s = crowdedScene();
+  Pipeline pipeline;
+  pipeline.update(s, 1, {});
+  ASSERT_TRUE(pipeline.checks().has_value()) << pipeline.checksNote();
+  const scene::CheckResult& r = *pipeline.checks();
+  ASSERT_TRUE(r.validation.valid);
+  std::vector<std::vector<std::pair<double, double>>> off(4), hits(4);
+  for (const scene::Finding& f : r.findings) {
+    if (f.kind == scene::Finding::Kind::BodyOffRoad) {
+      off[f.car] = f.intervals;
+    } else {
+      hits[f.car].insert(hits[f.car].end(), f.intervals.begin(), f.intervals.end());
+      hits[f.other].insert(hits[f.other].end(), f.intervals.begin(), f.intervals.end());
+    }
+  }
+  // The scene was built for these: 0 and 1 collide, 2 leaves the road, 3 does neither.
+  EXPECT_FALSE(hits[0].empty());
+  EXPECT_FALSE(hits[1].empty());
+  EXPECT_FALSE(off[2].empty());
+  EXPECT_TRUE(off[3].empty() && hits[3].empty());
+  int collidingSamples = 0;
+  for (std::uint64_t k = 0; k < r.samplesPerCar; ++k) {
+    const double t = static_cast<double>(k) / 60.0;
+    std::vector<anim::Pose> poses;
+    for (const auto& timeline : pipeline.derived().timelines) poses.push_back(timeline->at(t).pose);
+    const BodyFlags flags =
+        bodyFlags(s, pipeline.derived(), pipeline.locator(), poses, pipeline.defaultCarSize());
+    for (std::size_t c = 0; c < 4; ++c) {
+      EXPECT_EQ(flags.offRoad[c], within(off[c], t)) << "car " << c << " at sample " << k;
+      EXPECT_EQ(flags.colliding[c], within(hits[c], t)) << "car " << c << " at sample " << k;
+    }
+    collidingSamples += flags.colliding[0] ? 1 : 0;
+  }
+  EXPECT_GT(collidingSamples, 0);
+}
+
+TEST(Pipeline, OnlyWhatTheChangeTouchesIsRecomputed) {
+  scene::Scene s = crowdedScene();
+  Pipeline pipeline;
+  pipeline.update(s, 1, {});
+  const std::uint64_t v = pipeline.version();
+  pipeline.update(s, 1, {});  // same revision, same inputs: nothing to do
+  EXPECT_EQ(pipeline.version(), v);
+  // A car moved away: the collision goes, the road's part is not rebuilt.
+  s.cars[1].track.keyframes[0].position = {40, -20};
+  s.cars[1].track.keyframes[1].position = {-40, -20};
+  pipeline.update(s, 2, {});
+  EXPECT_GT(pipeline.version(), v);
+  ASSERT_TRUE(pipeline.checks());
+  for (const scene::Finding& f : pipeline.checks()->findings)
+    EXPECT_NE(f.kind, scene::Finding::Kind::Collision);
+}
+
+TEST(Pipeline, BigChecksWaitUntilAsked) {
+  scene::Scene s = crowdedScene();
+  // 4 cars x 4 s: 960 samples; a car of 3000 s makes it 4 x 180 000 body samples.
+  s.cars[3].track.keyframes[0].duration = 1500;
+  s.cars[3].track.keyframes[1].duration = 1500;
+  Pipeline pipeline;
+  pipeline.update(s, 1, {});
+  EXPECT_FALSE(pipeline.checks().has_value());
+  EXPECT_NE(pipeline.checksNote().find("Run checks"), std::string::npos) << pipeline.checksNote();
+  pipeline.requestChecks();
+  pipeline.update(s, 1, {});
+  ASSERT_TRUE(pipeline.checks().has_value()) << pipeline.checksNote();
+  EXPECT_EQ(pipeline.checks()->samplesPerCar, 180000u);
+  // The next edit does not run them again by itself.
+  s.cars[0].track.keyframes[0].position.y = 1;
+  pipeline.update(s, 2, {});
+  EXPECT_FALSE(pipeline.checks().has_value());
+}
+
+TEST(Pipeline, AFindingJumpsToItsCarAndTimeAndTheCarIsDrawnInWarning) {
+  App app;
+  app.doc = scene::Document(crowdedScene());
+  app.pipeline.reset();
+  app.updateDerived();
+  ASSERT_TRUE(app.pipeline.checks());
+  const scene::Finding* collision = nullptr;
+  for (const scene::Finding& f : app.pipeline.checks()->findings)
+    if (f.kind == scene::Finding::Kind::Collision) collision = &f;
+  ASSERT_NE(collision, nullptr);
+  app.playing = true;
+  app.showFinding(collision->car, collision->intervals.front().first);
+  EXPECT_FALSE(app.playing);
+  EXPECT_EQ(app.selectedCar, static_cast<int>(collision->car));
+  EXPECT_DOUBLE_EQ(app.time, collision->intervals.front().first);
+  const render::DrawList& cars = app.carLayer();
+  EXPECT_TRUE(app.bodyFlagsNow().colliding.at(collision->car));
+  EXPECT_TRUE(app.bodyFlagsNow().colliding.at(collision->other));
+  int warned = 0;
+  for (const render::CarInstance& c : cars.cars)
+    if (c.part == render::Part::Car && c.offRoad) ++warned;
+  EXPECT_GE(warned, 2);
+  // Car 3 alone in its corner is not flagged.
+  EXPECT_FALSE(app.bodyFlagsNow().colliding.at(3));
+  EXPECT_FALSE(app.bodyFlagsNow().offRoad.at(3));
+}
+
+TEST(Pipeline, TheKeyKTogglesTheCombAndTheChecksMarkTheirPoints) {
+  App app;
+  app.doc = scene::Document(crowdedScene());
+  app.pipeline.reset();
+  app.updateDerived();
+  const auto count = [](const render::DrawList& list, render::Part part) {
+    std::size_t n = 0;
+    for (const auto& l : list.polylines) n += l.part == part ? 1 : 0;
+    for (const auto& m : list.markers) n += m.part == part ? 1 : 0;
+    return n;
+  };
+  EXPECT_EQ(count(app.sceneLayer(), render::Part::Comb), 0u);
+  app.onKey(GLFW_KEY_K, 0, false, false);
+  EXPECT_TRUE(app.showComb);
+  EXPECT_GT(count(app.sceneLayer(), render::Part::Comb), 0u);
+  app.onKey(GLFW_KEY_K, 0, false, false);
+  EXPECT_EQ(count(app.sceneLayer(), render::Part::Comb), 0u);
+  // One cross per ring at its least radius, one ring at the least clearance.
+  const render::DrawList& layer = app.sceneLayer();
+  const scene::CheckResult& r = *app.pipeline.checks();
+  std::size_t crosses = 0, rings = 0;
+  for (const render::Marker& m : layer.markers) {
+    if (m.part != render::Part::Check) continue;
+    if (m.shape == render::Marker::Shape::Cross) {
+      ++crosses;
+      EXPECT_NEAR(m.position.x, r.rings.at(0).point.x, 1e-4);
+      EXPECT_NEAR(m.position.y, r.rings.at(0).point.y, 1e-4);
+    } else {
+      ++rings;
+    }
+  }
+  EXPECT_EQ(crosses, r.rings.size());
+  EXPECT_EQ(rings, 1u);
+}
+
+// On a regular 64-gon every preview point has the same curvature: each tooth is 6 % of the
+// road's diagonal long (the 95th percentile is every value) and points away from the centre.
+TEST(CurvatureComb, TeethOfACircleAreEqualAndPointOutwards) {
+  scene::Scene s;
+  geometry::Ring ring;
+  for (int i = 0; i < 64; ++i) {
+    const double a = 2.0 * std::numbers::pi * i / 64.0;
+    ring.push_back({10.0 * std::cos(a), 10.0 * std::sin(a)});
+  }
+  s.road.rings = {ring};
+  const scene::Derived d = scene::derive(s, 3);
+  render::DrawOptions options;
+  options.showCurvatureComb = true;
+  const render::DrawList list = render::buildDrawList(s, d, options);
+  const geometry::Bounds b = geometry::bounds(s.road);
+  const double expected = 0.06 * glm::length(b.max - b.min);
+  std::size_t teeth = 0, tips = 0;
+  for (const render::Polyline& l : list.polylines) {
+    if (l.part != render::Part::Comb) continue;
+    if (l.closed) {
+      ++tips;
+      continue;
+    }
+    ++teeth;
+    ASSERT_EQ(l.points.size(), 2u);
+    const glm::dvec2 base(l.points[0]), tip(l.points[1]);
+    EXPECT_NEAR(glm::distance(base, tip), expected, 0.01 * expected);
+    EXPECT_GT(glm::length(tip), glm::length(base));
+  }
+  EXPECT_EQ(teeth, 64u * 8u);
+  EXPECT_EQ(tips, 1u);
+}
+
+}  // namespace
+}  // namespace roadloop::viewer

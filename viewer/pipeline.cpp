@@ -1,0 +1,222 @@
+#include "pipeline.hpp"
+
+#include "roadloop/geometry/bodies.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <exception>
+#include <numeric>
+
+namespace roadloop::viewer {
+namespace {
+
+/// How road b differs from road a: not at all, in one vertex (ring, index), or otherwise.
+struct RoadChange {
+  enum class Kind { None, OneVertex, Other } kind = Kind::Other;
+  int ring = -1, index = -1;
+};
+
+RoadChange roadChange(const geometry::Road& a, const geometry::Road& b) {
+  RoadChange c;
+  if (a.rings.size() != b.rings.size()) return c;
+  int found = 0;
+  for (std::size_t k = 0; k < a.rings.size(); ++k) {
+    const geometry::Ring &ra = a.rings[k], &rb = b.rings[k];
+    if (ra.size() != rb.size()) return c;
+    // Compare in blocks: a drag changes one vertex, so almost every block is equal.
+    constexpr std::size_t kBlock = 256;
+    for (std::size_t i = 0; i < ra.size(); i += kBlock) {
+      const std::size_t n = std::min(kBlock, ra.size() - i);
+      if (std::equal(ra.begin() + static_cast<std::ptrdiff_t>(i),
+                     ra.begin() + static_cast<std::ptrdiff_t>(i + n),
+                     rb.begin() + static_cast<std::ptrdiff_t>(i)))
+        continue;
+      for (std::size_t j = i; j < i + n; ++j) {
+        if (ra[j] == rb[j]) continue;
+        if (++found > 1) return c;
+        c.ring = static_cast<int>(k);
+        c.index = static_cast<int>(j);
+      }
+    }
+  }
+  c.kind = found == 0 ? RoadChange::Kind::None : RoadChange::Kind::OneVertex;
+  return c;
+}
+
+}  // namespace
+
+void Pipeline::reset() {
+  revision_ = ~std::uint64_t{0};
+  liveReady_ = false;
+  carsValid_ = false;
+  checks_.reset();
+  checksNote_.clear();
+  checksStale_ = true;
+  checksRequested_ = false;
+  ++version_;
+}
+
+void Pipeline::requestChecks() {
+  checksRequested_ = true;
+  checksStale_ = true;
+}
+
+void Pipeline::updateRoadAndCars(const scene::Scene& s, const PipelineInputs& inputs) {
+  const auto start = std::chrono::steady_clock::now();
+  const geometry::LiveOptions options =
+      scene::liveOptions(scene::previewLevel(s), inputs.showPreview);
+  bool roadChanged = true;
+  const bool sameOptions = liveReady_ && live_.options().preview == options.preview &&
+                           live_.options().previewLevel == options.previewLevel;
+  const RoadChange change = liveReady_ ? roadChange(live_.road(), s.road) : RoadChange{};
+  if (!sameOptions && change.kind == RoadChange::Kind::None) {
+    // The preview switched or changed level on the same road: re-evaluate it alone (the
+    // comparison, made from the preview, goes too).
+    live_.setOptions(options, derived_);
+    lastUpdate_ = geometry::LiveUpdate::Full;
+    comparison_.reset();
+    comparisonError_.clear();
+    roadChanged = false;
+  } else if (!sameOptions) {
+    live_.reset(s.road, options, derived_);
+    liveReady_ = true;
+    lastUpdate_ = geometry::LiveUpdate::Full;
+  } else if (change.kind == RoadChange::Kind::None) {
+    roadChanged = false;
+  } else if (change.kind == RoadChange::Kind::OneVertex) {
+    const glm::dvec2 p =
+        s.road.rings[static_cast<std::size_t>(change.ring)][static_cast<std::size_t>(change.index)];
+    lastUpdate_ = live_.moveVertex(change.ring, change.index, p, derived_);
+  } else {
+    live_.reset(s.road, options, derived_);
+    liveReady_ = true;
+    lastUpdate_ = geometry::LiveUpdate::Full;
+  }
+  const std::size_t shown = scene::carsShown(s);
+  const bool carsChanged = !carsValid_ || s.cars != cars_ || shown != carsShown_;
+  if (carsChanged) {
+    scene::deriveCars(s, derived_);
+    cars_ = s.cars;
+    carsShown_ = shown;
+    carsValid_ = true;
+  }
+  if (roadChanged) {
+    defaultCarSize_ = scene::defaultCarSize(s);
+    locatorStale_ = true;
+    comparison_.reset();
+    comparisonError_.clear();
+  }
+  if (roadChanged || carsChanged) {
+    warningsStale_ = true;
+    checksStale_ = true;
+  }
+  updateMs_ =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+void Pipeline::updateChecks(const scene::Scene& s) {
+  checksStale_ = false;
+  checks_.reset();
+  checksNote_.clear();
+  if (s.cars.empty() && s.road.rings.empty()) return;
+  scene::CheckOptions options;
+  std::uint64_t samples = 0;
+  try {
+    samples = scene::checkSamples(s, options, nullptr);
+  } catch (const scene::CheckError& e) {
+    checksNote_ = e.what();
+    return;
+  }
+  const std::uint64_t bodySamples = samples * s.cars.size();
+  if (!checksRequested_ &&
+      (bodySamples > kAutoCheckBodySamples || s.road.vertexCount() > kLargeRoadVertices)) {
+    checksNote_ = std::to_string(bodySamples) +
+                  " body samples: too many to check after every edit (press Run checks)";
+    return;
+  }
+  checksRequested_ = false;
+  try {
+    checks_ = scene::checkRoad(s, options);
+  } catch (const scene::CheckError& e) {
+    checksNote_ = e.what();
+  }
+}
+
+void Pipeline::update(const scene::Scene& s, std::uint64_t revision, const PipelineInputs& inputs) {
+  const bool big = s.road.vertexCount() > kLargeRoadVertices;
+  const bool waiting = big && inputs.draggingVertex;
+  const bool stale = revision != revision_ || inputs.showPreview != withPreview_ ||
+                     scene::previewLevel(s) != live_.options().previewLevel;
+  if (stale) {
+    updateRoadAndCars(s, inputs);
+    revision_ = revision;
+    withPreview_ = inputs.showPreview;
+    ++version_;
+  }
+  if (warningsStale_ && !waiting) {
+    if (locatorStale_) {
+      locator_.reset();
+      if (derived_.validation.valid) locator_.emplace(s.road);
+      locatorStale_ = false;
+    }
+    warnings_ = scene::checkScene(s, locator());
+    warningsStale_ = false;
+    ++version_;
+  }
+  if (checksStale_ && !waiting) {
+    updateChecks(s);
+    ++version_;
+  }
+  if (inputs.showComparison && !comparison_ && comparisonError_.empty() && !waiting) {
+    const geometry::Preview& preview = derived_.preview;
+    const bool ready = !preview.rings.empty() && preview.rings.size() == s.road.rings.size() &&
+                       std::all_of(preview.rings.begin(), preview.rings.end(),
+                                   [](const geometry::Ring& r) { return !r.empty(); });
+    if (!ready) {
+      comparisonError_ = derived_.validation.valid ? "no preview (press p to show it)"
+                                                   : "the road is invalid: no preview to compare";
+    } else {
+      try {
+        comparison_ = geometry::compare(s.road, preview);
+      } catch (const std::exception& e) {
+        comparisonError_ = e.what();
+      }
+    }
+  }
+}
+
+BodyFlags bodyFlags(const scene::Scene& scene, const scene::Derived& derived,
+                    const geometry::RoadLocator* locator, const std::vector<anim::Pose>& poses,
+                    glm::dvec2 defaultCarSize) {
+  const std::size_t n = std::min(poses.size(), scene.cars.size());
+  BodyFlags flags;
+  flags.offRoad.assign(n, false);
+  flags.colliding.assign(n, false);
+  std::vector<geometry::Quad> bodies(n);
+  std::vector<std::array<glm::dvec2, 2>> boxes(n);
+  std::vector<std::size_t> order;
+  order.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i >= derived.timelines.size() || !derived.timelines[i]) continue;
+    bodies[i] = geometry::bodyRectangle(poses[i].position, poses[i].headingDeg,
+                                        scene::carSize(scene.cars[i], defaultCarSize));
+    boxes[i] = geometry::quadBounds(bodies[i]);
+    if (locator) flags.offRoad[i] = !locator->containsQuad(bodies[i]);
+    order.push_back(i);
+  }
+  // Sweep over x: only bodies whose x ranges overlap are tested exactly.
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return boxes[a][0].x < boxes[b][0].x; });
+  for (std::size_t a = 0; a < order.size(); ++a) {
+    const std::size_t i = order[a];
+    for (std::size_t b = a + 1; b < order.size() && boxes[order[b]][0].x <= boxes[i][1].x; ++b) {
+      const std::size_t j = order[b];
+      if (boxes[j][0].y > boxes[i][1].y || boxes[i][0].y > boxes[j][1].y) continue;
+      if (geometry::interiorsIntersect(bodies[i], bodies[j]))
+        flags.colliding[i] = flags.colliding[j] = true;
+    }
+  }
+  return flags;
+}
+
+}  // namespace roadloop::viewer

@@ -1,0 +1,120 @@
+#pragma once
+// The viewer's derived data, in one place that knows what depends on what:
+//   road  -> validation, fill, preview (geometry::LiveRoad, incremental for a moved vertex)
+//         -> locator -> warnings, road checks;  preview -> comparison
+//   cars  -> timelines, trajectories -> warnings, road checks
+// update() recomputes only what the document's change makes stale. No GL, no ImGui: the
+// panels and the draw lists read it; nothing outside writes it.
+
+#include "roadloop/geometry/compare.hpp"
+#include "roadloop/geometry/live.hpp"
+#include "roadloop/geometry/locate.hpp"
+#include "roadloop/scene/checks.hpp"
+#include "roadloop/scene/derived.hpp"
+#include "roadloop/scene/road_check.hpp"
+#include "roadloop/scene/scene.hpp"
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace roadloop::viewer {
+
+/// Roads above this many vertices keep their warnings, comparison and road checks for the
+/// release of a vertex drag (validity, fill and preview follow every step).
+inline constexpr std::size_t kLargeRoadVertices = 20000;
+
+/// The most body samples (cars x samples) the viewer checks by itself after each change;
+/// beyond it (or above kLargeRoadVertices) the checks run when asked (Pipeline::requestChecks).
+inline constexpr std::uint64_t kAutoCheckBodySamples = 200000;
+
+/// What the pipeline derives besides the document.
+struct PipelineInputs {
+  bool showPreview = true;      ///< evaluate the preview (default on)
+  bool showComparison = false;  ///< compare the preview with the control rings (default off)
+  bool draggingVertex = false;  ///< a vertex drag is under way (large roads wait for its end)
+};
+
+/// Derived data of the viewer's document, kept current by update().
+class Pipeline {
+ public:
+  /// Forgets everything (a new document): the next update() recomputes all of it.
+  void reset();
+
+  /// Brings everything up to date with `scene` at document revision `revision`; does nothing
+  /// when neither the revision nor the inputs changed. Never throws (except std::bad_alloc).
+  void update(const scene::Scene& scene, std::uint64_t revision, const PipelineInputs& inputs);
+
+  /// Runs the road checks at the next update() even when they are too big to run by themselves.
+  void requestChecks();
+
+  /// Validation, fill, preview, timelines and trajectories.
+  const scene::Derived& derived() const { return derived_; }
+  /// The point locator of a valid road, else null.
+  const geometry::RoadLocator* locator() const { return locator_ ? &*locator_ : nullptr; }
+  /// off_road and speed_clamped warnings of the cars (SPEC section 4).
+  const std::vector<scene::Warning>& warnings() const { return warnings_; }
+  /// The comparison of preview and control rings, when shown and a preview exists.
+  const std::optional<geometry::Comparison>& comparison() const { return comparison_; }
+  /// Why there is no comparison while one is shown (empty otherwise).
+  const std::string& comparisonError() const { return comparisonError_; }
+  /// The road checks of SPEC section 7 for the current document, when they have run.
+  const std::optional<scene::CheckResult>& checks() const { return checks_; }
+  /// Why there are no checks (too big to run by themselves, or what checkRoad refused).
+  const std::string& checksNote() const { return checksNote_; }
+  /// The size of cars without their own (scene::defaultCarSize of the current road).
+  glm::dvec2 defaultCarSize() const { return defaultCarSize_; }
+  /// How the road's part last updated (Full, or incrementally for one moved vertex).
+  geometry::LiveUpdate lastUpdate() const { return lastUpdate_; }
+  /// Milliseconds the last recomputation of the road and cars took.
+  double lastUpdateMs() const { return updateMs_; }
+  /// Increases whenever anything derived changes (the scene layer's cache key).
+  std::uint64_t version() const { return version_; }
+  /// The options the road's part was derived with.
+  const geometry::LiveOptions& liveOptions() const { return live_.options(); }
+
+ private:
+  void updateRoadAndCars(const scene::Scene& scene, const PipelineInputs& inputs);
+  void updateChecks(const scene::Scene& scene);
+
+  scene::Derived derived_;
+  geometry::LiveRoad live_;
+  bool liveReady_ = false;
+  geometry::LiveUpdate lastUpdate_ = geometry::LiveUpdate::Full;
+  std::vector<scene::Car> cars_;  ///< the cars derived_ was computed for
+  std::size_t carsShown_ = 0;
+  bool carsValid_ = false;
+  std::uint64_t revision_ = ~std::uint64_t{0};
+  bool withPreview_ = true;
+  std::uint64_t version_ = 0;
+  double updateMs_ = 0.0;
+  glm::dvec2 defaultCarSize_{1.0, 0.5};
+
+  std::optional<geometry::RoadLocator> locator_;
+  bool locatorStale_ = true;
+  std::vector<scene::Warning> warnings_;
+  bool warningsStale_ = true;
+  std::optional<geometry::Comparison> comparison_;
+  std::string comparisonError_;
+  std::optional<scene::CheckResult> checks_;
+  std::string checksNote_;
+  bool checksStale_ = true;
+  bool checksRequested_ = false;
+};
+
+/// What the frame at one time shows about the shown cars' bodies (SPEC section 7, decided
+/// exactly at that time): whose body is not inside the road, and whose overlaps another's.
+struct BodyFlags {
+  std::vector<bool> offRoad;    ///< per shown car: the body leaves the filled road
+  std::vector<bool> colliding;  ///< per shown car: its body's interior meets another's
+};
+
+/// The body flags of the shown cars at their `poses` (one per shown car; a car whose timeline
+/// is absent is skipped). Without a locator (an invalid road) no body is off the road. The
+/// collision test is exact over all pairs of shown cars.
+BodyFlags bodyFlags(const scene::Scene& scene, const scene::Derived& derived,
+                    const geometry::RoadLocator* locator, const std::vector<anim::Pose>& poses,
+                    glm::dvec2 defaultCarSize);
+
+}  // namespace roadloop::viewer
