@@ -45,8 +45,9 @@ def preview(
     level: int = 3,
     corners: Optional[Sequence[Mapping[str, Any]]] = None,
 ) -> list[npt.NDArray[np.float64]]:
-    """One (n * 2**level, 2) float64 array per ring, the loop first. level 0..6. Raises
-    InvalidRoad for an invalid road, NotImplementedError for corners in this build."""
+    """One (n * 2**level, 2) float64 array per ring, the loop first. level 0..6; corners a
+    list of {"ring", "vertex", "sharpness"} dicts (None: the road's own). Raises InvalidRoad
+    for an invalid road."""
 
 def load(path: Union[str, os.PathLike[str]]) -> dict[str, Any]:
     """The scene file as read and checked, as a scene v1 dict. Raises ValueError with the

@@ -5,8 +5,12 @@
 #include <pybind11/eval.h>
 #include <pybind11/numpy.h>
 
+#include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
+#include <optional>
 #include <string_view>
 #include <utility>
 
@@ -21,6 +25,15 @@ PyObject* gDictJson = nullptr;
 std::string at(const std::string& path, std::size_t i) {
   return path + "[" + std::to_string(i) + "]";
 }
+
+/// A coordinate's JSON path, `RING[i][j]`, built only when an error needs it: most calls
+/// succeed, and building it for every coordinate costs more than reading them.
+struct Where {
+  const std::string& ring;
+  std::size_t i = 0;
+  std::size_t j = 0;
+  std::string str() const { return at(at(ring, i), j); }
+};
 
 [[noreturn]] void typeError(const std::string& path, const std::string& message) {
   throw py::type_error(path + ": " + message);
@@ -64,57 +77,57 @@ std::string numberText(py::handle original, double value) {
 }
 
 /// Refuses what the reader refuses in a coordinate: NaN, infinities, magnitudes above 1e15.
-void checkNumber(double value, const std::string& path, py::handle original) {
+void checkNumber(double value, const Where& where, py::handle original) {
   if (std::isnan(value))
-    valueError(path, "invalid literal \"NaN\" (NaN and Infinity are not JSON numbers)");
+    valueError(where.str(), "invalid literal \"NaN\" (NaN and Infinity are not JSON numbers)");
   if (std::isinf(value)) {
-    valueError(path, std::string("invalid literal \"") + (value < 0 ? "-Infinity" : "Infinity") +
+    valueError(where.str(), std::string("invalid literal \"") + (value < 0 ? "-Infinity" : "Infinity") +
                          "\" (NaN and Infinity are not JSON numbers)");
   }
   if (std::abs(value) > kMaxMagnitude) {
-    valueError(path, "number out of range: magnitude above 1e15 (got " +
+    valueError(where.str(), "number out of range: magnitude above 1e15 (got " +
                          numberText(original, value) + ")");
   }
 }
 
 /// One coordinate: a Python float or int, a numpy scalar of a real dtype, or anything with
 /// __float__ except text and booleans (which JSON would not take as a number).
-double number(py::handle v, const std::string& path) {
+double number(py::handle v, const Where& where) {
   PyObject* p = v.ptr();
   double value = 0.0;
   if (PyFloat_Check(p)) {
     value = PyFloat_AS_DOUBLE(p);
   } else if (PyBool_Check(p)) {
-    typeError(path, "expected a number, got a boolean");
+    typeError(where.str(), "expected a number, got a boolean");
   } else if (PyLong_Check(p)) {
     value = PyLong_AsDouble(p);
     if (value == -1.0 && PyErr_Occurred()) {
       PyErr_Clear();
-      valueError(path, "number out of range (too large for a double)");
+      valueError(where.str(), "number out of range (too large for a double)");
     }
   } else {
     if (isArray(v) && py::reinterpret_borrow<py::array>(v).ndim() > 0)
-      typeError(path, "expected a number, got an array");
+      typeError(where.str(), "expected a number, got an array");
     if (isArray(v) || PyObject_HasAttrString(p, "dtype") == 1) {  // numpy scalars
       const char kind = py::dtype::from_args(v.attr("dtype")).kind();
-      if (kind == 'b') typeError(path, "expected a number, got a boolean");
+      if (kind == 'b') typeError(where.str(), "expected a number, got a boolean");
       if (kind != 'f' && kind != 'i' && kind != 'u') {
-        typeError(path, "expected a number, got " + kindOf(v) + " of dtype " +
+        typeError(where.str(), "expected a number, got " + kindOf(v) + " of dtype " +
                             py::str(v.attr("dtype")).cast<std::string>());
       }
     }
     const bool hasFloat = Py_TYPE(p)->tp_as_number && Py_TYPE(p)->tp_as_number->nb_float;
     if (isText(v) || PyComplex_Check(p) || !hasFloat)
-      typeError(path, "expected a number, got " + kindOf(v));
+      typeError(where.str(), "expected a number, got " + kindOf(v));
     PyObject* f = PyNumber_Float(p);
     if (!f) {
       PyErr_Clear();
-      typeError(path, "expected a number, got " + kindOf(v));
+      typeError(where.str(), "expected a number, got " + kindOf(v));
     }
     value = PyFloat_AS_DOUBLE(f);
     Py_DECREF(f);
   }
-  checkNumber(value, path, v);
+  checkNumber(value, where, v);
   return value;
 }
 
@@ -143,20 +156,19 @@ py::object fastSequence(py::handle v, const std::string& path, const std::string
 }
 
 /// [x, y]: exactly two numbers (the reader's messages for other counts).
-glm::dvec2 point(py::handle v, const std::string& path) {
-  const std::string expected = "a point [x, y]";
-  if (isScalar(v)) typeError(path, "expected " + expected + ", got " + kindOf(v));
-  const py::object seq = fastSequence(v, path, expected);
+glm::dvec2 point(py::handle v, const std::string& ringPath, std::size_t index) {
+  if (isScalar(v)) typeError(at(ringPath, index), "expected a point [x, y], got " + kindOf(v));
+  const py::object seq = fastSequence(v, at(ringPath, index), "a point [x, y]");
   const Py_ssize_t n = PySequence_Fast_GET_SIZE(seq.ptr());
   PyObject** items = PySequence_Fast_ITEMS(seq.ptr());
   glm::dvec2 result{0.0, 0.0};
   for (Py_ssize_t i = 0; i < n; ++i) {
-    if (i == 2) valueError(path, "a point must be [x, y]: got more than 2 numbers");
-    const double c = number(items[i], at(path, static_cast<std::size_t>(i)));
+    if (i == 2) valueError(at(ringPath, index), "a point must be [x, y]: got more than 2 numbers");
+    const double c = number(items[i], Where{ringPath, index, static_cast<std::size_t>(i)});
     (i == 0 ? result.x : result.y) = c;
   }
   if (n != 2) {
-    valueError(path, "a point must be [x, y]: got " + std::to_string(n) +
+    valueError(at(ringPath, index), "a point must be [x, y]: got " + std::to_string(n) +
                          (n == 1 ? " number" : " numbers"));
   }
   return result;
@@ -177,9 +189,8 @@ geometry::Ring ringFromFloat64(const py::array& a, const std::string& path) {
   for (std::size_t i = 0; i < n; ++i) {
     if (!std::isfinite(ring[i].x) || !std::isfinite(ring[i].y) ||
         std::abs(ring[i].x) > kMaxMagnitude || std::abs(ring[i].y) > kMaxMagnitude) {
-      const std::string row = at(path, i);
-      checkNumber(ring[i].x, at(row, 0), py::none());
-      checkNumber(ring[i].y, at(row, 1), py::none());
+      checkNumber(ring[i].x, Where{path, i, 0}, py::none());
+      checkNumber(ring[i].y, Where{path, i, 1}, py::none());
     }
   }
   return ring;
@@ -223,7 +234,7 @@ geometry::Ring ring(py::handle v, const std::string& path, VertexBudget& budget)
   PyObject** items = PySequence_Fast_ITEMS(seq.ptr());
   budget.take(n, path);
   result.reserve(n);
-  for (std::size_t i = 0; i < n; ++i) result.push_back(point(items[i], at(path, i)));
+  for (std::size_t i = 0; i < n; ++i) result.push_back(point(items[i], path, i));
   return result;
 }
 
@@ -232,7 +243,72 @@ std::string dictJson(py::handle dict) {
   return py::reinterpret_borrow<py::object>(gDictJson)(dict).cast<std::string>();
 }
 
+/// A bare GeoJSON Polygon, {"type": "Polygon", "coordinates": [...]} and nothing else (what
+/// __geo_interface__ gives), read directly as the reader reads it: a closing point equal to
+/// the first dropped, numbers beyond x and y ignored but still numbers. Nullopt for anything
+/// else and for any defect: the reader then reads the dict, and its message is the error.
+std::optional<scene::Scene> polygonDict(py::handle dict) {
+  PyObject* d = dict.ptr();
+  if (PyDict_Size(d) != 2) return std::nullopt;
+  PyObject* type = PyDict_GetItemString(d, "type");  // borrowed
+  PyObject* coordinates = PyDict_GetItemString(d, "coordinates");
+  if (!type || !coordinates || !PyUnicode_Check(type) ||
+      PyUnicode_CompareWithASCIIString(type, "Polygon") != 0) {
+    return std::nullopt;
+  }
+  const auto isList = [](PyObject* v) { return PyList_Check(v) || PyTuple_Check(v); };
+  try {
+    if (!isList(coordinates)) return std::nullopt;
+    const py::object rings = fastSequence(coordinates, "coordinates", "rings");
+    scene::Scene s;
+    VertexBudget budget;
+    const std::string unused;
+    for (Py_ssize_t r = 0; r < PySequence_Fast_GET_SIZE(rings.ptr()); ++r) {
+      PyObject* ringObject = PySequence_Fast_GET_ITEM(rings.ptr(), r);
+      if (!isList(ringObject)) return std::nullopt;
+      const py::object positions = fastSequence(ringObject, unused, "positions");
+      const auto n = static_cast<std::size_t>(PySequence_Fast_GET_SIZE(positions.ptr()));
+      budget.take(n, unused);
+      geometry::Ring ring;
+      ring.reserve(n);
+      for (std::size_t i = 0; i < n; ++i) {
+        PyObject* position = PySequence_Fast_GET_ITEM(positions.ptr(), static_cast<Py_ssize_t>(i));
+        if (!isList(position)) return std::nullopt;
+        const py::object values = fastSequence(position, unused, "numbers");
+        const Py_ssize_t count = PySequence_Fast_GET_SIZE(values.ptr());
+        if (count < 2) return std::nullopt;
+        PyObject** items = PySequence_Fast_ITEMS(values.ptr());
+        ring.push_back({number(items[0], Where{unused}), number(items[1], Where{unused})});
+        for (Py_ssize_t k = 2; k < count; ++k) {  // an altitude: any number JSON can hold
+          if (!PyFloat_Check(items[k]) && !(PyLong_Check(items[k]) && !PyBool_Check(items[k])))
+            return std::nullopt;
+          const double v = PyFloat_Check(items[k]) ? PyFloat_AS_DOUBLE(items[k]) : PyLong_AsDouble(items[k]);
+          if (v == -1.0 && PyErr_Occurred()) {  // an int too large for a double
+            PyErr_Clear();
+            return std::nullopt;
+          }
+          if (!std::isfinite(v)) return std::nullopt;
+        }
+      }
+      if (ring.size() >= 2 && ring.front() == ring.back()) ring.pop_back();
+      s.road.rings.push_back(std::move(ring));
+    }
+    if (s.road.rings.empty()) s.road.rings.emplace_back();  // as the reader reads "coordinates": []
+    s.geojson = scene::GeoJsonSource{};
+    s.geojson->kind = scene::GeoJsonSource::Kind::Polygon;
+    s.geojson->polygon = scene::Extra::object({{"type", nullptr}, {"coordinates", nullptr}});
+    return s;
+  } catch (const py::builtin_exception&) {
+    return std::nullopt;
+  } catch (const py::error_already_set&) {
+    return std::nullopt;
+  }
+}
+
 scene::Scene parseDict(py::handle dict, bool sceneDict) {
+  if (!sceneDict) {
+    if (std::optional<scene::Scene> s = polygonDict(dict)) return std::move(*s);
+  }
   const std::string text = dictJson(dict);
   try {
     py::gil_scoped_release release;
@@ -243,30 +319,115 @@ scene::Scene parseDict(py::handle dict, bool sceneDict) {
   }
 }
 
-/// A shapely Polygon's rings as arrays (numpy over each ring's coords, x and y only), each read
-/// like a GeoJSON ring: the closing point dropped, paths `coordinates[r][i][j]`.
+/// Reads little- or big-endian WKB (ISO or EWKB flags) of one Polygon; false for anything else.
+class WkbPolygon {
+ public:
+  explicit WkbPolygon(std::string_view bytes) : bytes_(bytes) {}
+
+  /// The rings, x and y of each point (z and m skipped), nothing dropped yet.
+  bool read(std::vector<geometry::Ring>& rings, VertexBudget& budget) {
+    std::uint8_t order = 0;
+    if (!byte(order) || order > 1) return false;
+    swap_ = order != kHostLittle;
+    std::uint32_t type = 0;
+    if (!u32(type)) return false;
+    const std::uint32_t base = type & 0x0FFFFFFFu;  // EWKB flags above, ISO thousands below
+    const std::uint32_t iso = base / 1000;
+    if (base % 1000 != 3 || iso > 3) return false;
+    const bool z = (type & 0x80000000u) != 0 || iso == 1 || iso == 3;
+    const bool m = (type & 0x40000000u) != 0 || iso == 2 || iso == 3;
+    if ((type & 0x20000000u) != 0) {
+      std::uint32_t srid = 0;
+      if (!u32(srid)) return false;
+    }
+    const std::size_t dims = 2 + (z ? 1 : 0) + (m ? 1 : 0);
+    std::uint32_t count = 0;
+    if (!u32(count)) return false;
+    for (std::uint32_t r = 0; r < count; ++r) {
+      std::uint32_t n = 0;
+      if (!u32(n) || n > (bytes_.size() - pos_) / (8 * dims)) return false;
+      budget.take(n, at("coordinates", r));
+      geometry::Ring ring(n);
+      for (std::uint32_t i = 0; i < n; ++i) {
+        ring[i] = {f64(), f64()};
+        pos_ += 8 * (dims - 2);
+      }
+      rings.push_back(std::move(ring));
+    }
+    return pos_ == bytes_.size();
+  }
+
+ private:
+  static constexpr std::uint8_t kHostLittle = std::endian::native == std::endian::little ? 1 : 0;
+
+  bool byte(std::uint8_t& out) {
+    if (pos_ + 1 > bytes_.size()) return false;
+    out = static_cast<std::uint8_t>(bytes_[pos_++]);
+    return true;
+  }
+  template <class T>
+  T raw() {
+    T v;
+    std::memcpy(&v, bytes_.data() + pos_, sizeof v);
+    pos_ += sizeof v;
+    if (swap_) {
+      auto* p = reinterpret_cast<unsigned char*>(&v);
+      std::reverse(p, p + sizeof v);
+    }
+    return v;
+  }
+  bool u32(std::uint32_t& out) {
+    if (pos_ + 4 > bytes_.size()) return false;
+    out = raw<std::uint32_t>();
+    return true;
+  }
+  double f64() { return raw<double>(); }  // bounds checked per ring
+
+  std::string_view bytes_;
+  std::size_t pos_ = 0;
+  bool swap_ = false;
+};
+
+/// A shapely Polygon's rings, each read like a GeoJSON ring (the closing point dropped, z
+/// ignored, paths `coordinates[r][i][j]`): from its WKB, one GEOS call; through numpy over
+/// each ring's coords if the WKB is not a plain Polygon.
 scene::Scene sceneFromShapely(py::handle polygon) {
-  const py::object asarray = py::module_::import("numpy").attr("asarray");
   scene::Scene s;
   VertexBudget budget;
-  const auto addRing = [&](py::handle linearRing) {
-    const std::string path = at("coordinates", s.road.rings.size());
-    py::array coords = asarray(linearRing.attr("coords"), py::arg("dtype") = "float64");
-    if (coords.ndim() == 2 && coords.shape(1) > 2) {
-      coords = coords[py::make_tuple(py::slice(py::none(), py::none(), py::none()),
-                                     py::slice(0, 2, 1))];  // a z is ignored, as GeoJSON's
+  const py::bytes wkb = polygon.attr("wkb");
+  if (!WkbPolygon(std::string_view(wkb)).read(s.road.rings, budget)) {
+    s.road.rings.clear();
+    budget = VertexBudget{};
+    const py::object asarray = py::module_::import("numpy").attr("asarray");
+    const auto addRing = [&](py::handle linearRing) {
+      const std::string path = at("coordinates", s.road.rings.size());
+      py::array coords = asarray(linearRing.attr("coords"), py::arg("dtype") = "float64");
+      if (coords.ndim() == 2 && coords.shape(1) > 2) {
+        coords = coords[py::make_tuple(py::slice(py::none(), py::none(), py::none()),
+                                       py::slice(0, 2, 1))];  // a z is ignored, as GeoJSON's
+      }
+      geometry::Ring r;
+      if (!ringFromArray(coords, path, budget, r)) typeError(path, "unexpected coordinates array");
+      s.road.rings.push_back(std::move(r));
+    };
+    if (!polygon.attr("is_empty").cast<bool>()) {
+      addRing(polygon.attr("exterior"));
+      for (py::handle interior : polygon.attr("interiors")) addRing(interior);
     }
-    geometry::Ring r;
-    if (!ringFromArray(coords, path, budget, r)) typeError(path, "unexpected coordinates array");
-    if (r.size() >= 2 && r.front() == r.back()) r.pop_back();
-    s.road.rings.push_back(std::move(r));
-  };
-  if (polygon.attr("is_empty").cast<bool>()) {
-    s.road.rings.emplace_back();  // as the reader takes "coordinates": []
-    return s;
   }
-  addRing(polygon.attr("exterior"));
-  for (py::handle interior : polygon.attr("interiors")) addRing(interior);
+  for (std::size_t r = 0; r < s.road.rings.size(); ++r) {
+    geometry::Ring& ring = s.road.rings[r];
+    const std::string path = at("coordinates", r);
+    for (std::size_t i = 0; i < ring.size(); ++i) {
+      if (!std::isfinite(ring[i].x) || !std::isfinite(ring[i].y) ||
+          std::abs(ring[i].x) > kMaxMagnitude || std::abs(ring[i].y) > kMaxMagnitude) {
+        checkNumber(ring[i].x, Where{path, i, 0}, py::none());
+        checkNumber(ring[i].y, Where{path, i, 1}, py::none());
+      }
+    }
+    if (ring.size() >= 2 && ring.front() == ring.back()) ring.pop_back();
+  }
+  if (s.road.rings.empty()) s.road.rings.emplace_back();  // as the reader takes "coordinates": []
   return s;
 }
 
@@ -291,15 +452,25 @@ scene::Scene sceneFromDict(py::handle dict) {
 }
 
 scene::Scene sceneFromPython(py::handle road, py::handle holes) {
-  const bool geo = PyDict_Check(road.ptr()) || py::hasattr(road, "__geo_interface__");
-  if (geo) {
+  const auto refuseHoles = [&] {
     if (!holes.is_none()) {
       typeError("holes", "only an array road takes holes; a Polygon or a GeoJSON dict carries "
                          "its own");
     }
-    if (PyDict_Check(road.ptr())) return sceneFromDict(road);
-    if (isShapelyPolygon(road)) return sceneFromShapely(road);
-    const py::object geometry = road.attr("__geo_interface__");
+  };
+  if (PyDict_Check(road.ptr())) {
+    refuseHoles();
+    return sceneFromDict(road);
+  }
+  if (isShapelyPolygon(road)) {  // before __geo_interface__, which shapely builds on each call
+    refuseHoles();
+    return sceneFromShapely(road);
+  }
+  const bool plain = isArray(road) || PyList_Check(road.ptr()) || PyTuple_Check(road.ptr());
+  const py::object geometry =
+      plain ? py::object(py::none()) : py::getattr(road, "__geo_interface__", py::none());
+  if (!geometry.is_none()) {
+    refuseHoles();
     if (!PyDict_Check(geometry.ptr())) {
       typeError("__geo_interface__", "expected a GeoJSON dict, got " + kindOf(geometry));
     }
@@ -321,6 +492,34 @@ scene::Scene sceneFromPython(py::handle road, py::handle holes) {
     for (std::size_t k = 0; k < n; ++k) s.road.rings.push_back(ring(items[k], at(path, k), budget));
   }
   return s;
+}
+
+std::vector<geometry::Corner> cornersFromPython(py::handle corners, const geometry::Road& road) {
+  // The reader checks corners against ring sizes only: a scene of that many placeholder points
+  // per ring gets its exact checks and messages, with no second copy of its rules here.
+  const auto placeholder = [](std::string& text, std::size_t n) {
+    text += '[';
+    for (std::size_t i = 0; i < n; ++i) text += i ? ",[0,0]" : "[0,0]";
+    text += ']';
+  };
+  std::string text = R"({"format":"roadloop-scene","version":1,"road":{"loop":)";
+  placeholder(text, road.rings.empty() ? 0 : road.rings[0].size());
+  text += R"(,"holes":[)";
+  for (std::size_t r = 1; r < road.rings.size(); ++r) {
+    if (r > 1) text += ',';
+    placeholder(text, road.rings[r].size());
+  }
+  text += R"(],"corners":)" + dictJson(corners) + "}}";
+  try {
+    py::gil_scoped_release release;
+    return scene::parseScene(text, "", scene::InputFormat::Scene).road.corners;
+  } catch (const scene::FileError& e) {
+    std::string message = placelessMessage(e);
+    constexpr std::string_view kPrefix = "road.corners";  // the argument is called corners
+    if (std::string_view(message).substr(0, kPrefix.size()) == kPrefix)
+      message.erase(0, std::string_view("road.").size());
+    throw py::value_error(message);
+  }
 }
 
 void defineInputHelpers(py::module_& m) {

@@ -11,6 +11,7 @@
 
 #include <cstddef>
 #include <string>
+#include <vector>
 
 namespace roadloop::python {
 
@@ -36,6 +37,13 @@ scene::Scene sceneFromPython(py::handle road, py::handle holes);
 /// NaN and Infinity are refused by the reader as in a file. Throws py::value_error with the
 /// reader's `PATH: what`, py::type_error when the dict holds something JSON cannot.
 scene::Scene sceneFromDict(py::handle dict);
+
+/// The `corners` argument of preview(): a list of {"ring", "vertex", "sharpness"} dicts,
+/// checked by the scene reader against the road's ring sizes, sorted by (ring, vertex).
+/// Throws py::value_error with the reader's message, its path starting `corners`
+/// (`corners[1].sharpness: sharpness must be a number from 0 to 10, got 11`), py::type_error
+/// when the list holds something JSON cannot.
+std::vector<geometry::Corner> cornersFromPython(py::handle corners, const geometry::Road& road);
 
 /// Defines the module's private `_dict_json` (json.dumps converting numpy values and objects
 /// with a __geo_interface__) that sceneFromDict uses; called once when the module loads.

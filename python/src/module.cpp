@@ -103,12 +103,8 @@ py::list preview(py::handle road, py::handle holes, py::handle level, py::handle
     throw py::value_error("level " + py::str(level).cast<std::string>() +
                           " is not a level: must be an integer 0..6");
   }
-  if (!corners.is_none() && py::len(corners) != 0) {
-    PyErr_SetString(PyExc_NotImplementedError,
-                    "corners: vertex sharpness is not in this build of roadloop yet");
-    throw py::error_already_set();
-  }
-  const scene::Scene s = sceneFromPython(road, holes);
+  scene::Scene s = sceneFromPython(road, holes);
+  if (!corners.is_none()) s.road.corners = cornersFromPython(corners, s.road);
   requireValid(validateRoad(s.road));
   const double points =
       static_cast<double>(s.road.vertexCount()) * static_cast<double>(1L << k);
@@ -250,8 +246,11 @@ Returns a list with one float64 (n * 2**level, 2) array per ring (the loop
 first): point m is the closed uniform cubic B-spline of the ring's vertices at
 parameter m / 2**level counted from vertex 0. level: an integer 0..6 (else
 ValueError; TypeError for a non-integer); more than 10^7 points is refused with
-a ValueError. corners (vertex sharpness): only None or empty in this build, else
-NotImplementedError. Raises InvalidRoad for an invalid road.)");
+a ValueError. corners: None (the road's own, from a scene or GeoJSON dict; else
+none) or a list of {"ring": r, "vertex": i, "sharpness": s} dicts that replaces
+them (SPEC section 7: s from 0, the B-spline, to 10, the vertex interpolated with
+a corner); bad entries raise ValueError with the reader's message, the path
+starting `corners`. Raises InvalidRoad for an invalid road.)");
 
   m.def("load", &load, py::arg("path"),
         R"(Read a scene file (scene v1 JSON, or GeoJSON for a name ending in .geojson).

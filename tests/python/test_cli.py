@@ -35,6 +35,27 @@ def test_geojson_file_and_dict_validate_alike(cli):
     assert roadloop.validate(feature) == cli.json("validate", path, "--json")
 
 
+@pytest.mark.parametrize("coordinates", [
+    [[[0, 0], [6, 0], [6, 6], [0, 6], [0, 0]]],
+    [[[0, 0, 1], [6, 0, 2.5], [6, 6, -3, 4], [0, 6, 0], [0, 0, 1]]],  # altitudes and beyond
+    [[[0, 0], [6, 0], [6, 6], [0, 6]]],  # not closed
+    [[[0, 0], [6, 0], [6, 6], [0, 6], [0, 0]], [[2, 2], [2, 4], [4, 4], [2, 2]]],
+    [[[0, 0], [6, 0], [0, 0]]],
+    [[[0.5, 1e15], [-1e15, 0], [0, 0]]],
+    [],
+    [[]],
+])
+def test_polygon_dicts_read_as_the_reader_reads_files(cli, coordinates):
+    polygon = {"type": "Polygon", "coordinates": coordinates}
+    path = cli.write(polygon, suffix=".geojson")
+    expected = cli.json("validate", path, "--json")
+    assert roadloop.validate(polygon) == expected
+    as_tuples = {"type": "Polygon", "coordinates": tuple(tuple(tuple(p) for p in r) for r in coordinates)}
+    assert roadloop.validate(as_tuples) == expected
+    with_bbox = dict(polygon, bbox=[0, 0, 6, 6])  # not the bare form: through the reader
+    assert roadloop.validate(with_bbox) == expected
+
+
 @pytest.mark.parametrize("scene", SCENES, ids=[p.name for p in SCENES])
 def test_scenes_validate_and_check_as_the_cli(cli, scene):
     expected = cli.json("validate", scene, "--json")

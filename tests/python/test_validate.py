@@ -149,6 +149,7 @@ def test_verdicts_and_areas_match_shapely(make):
             assert "duplicate_vertex" in [p["kind"] for p in r["problems"]]
             continue
         assert r["valid"] == shape.is_valid, (loop, holes, r["problems"])
+        assert roadloop.validate(shape) == r  # read from its WKB
         assert r["valid"] == (r["problems"] == [])
         verdicts[r["valid"]] += 1
         if r["valid"]:
