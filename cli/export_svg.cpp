@@ -59,19 +59,14 @@ Command addExport(CLI::App& app) {
     const geometry::Validation& v = derived.validation;
     if (!v.valid) scene::previewEachRing(s, level, derived);
 
-    // What `roadloop render` draws at time 0: the shown cars posed, off road as it says.
+    // What `roadloop render` draws at time 0: the shown cars posed, in warning where they are
+    // off the road or collide (a locator only when some car is there to test).
     render::DrawOptions options;
-    const std::size_t shown = scene::carsShown(s);
-    options.offRoad.assign(shown, false);
-    const bool anyPosed = std::any_of(
-        derived.timelines.begin(), derived.timelines.begin() + static_cast<std::ptrdiff_t>(shown),
-        [](const auto& t) { return t.has_value(); });
-    if (v.valid && anyPosed) {
-      const geometry::RoadLocator locator(s.road);
-      for (std::size_t c = 0; c < shown; ++c)
-        if (derived.timelines[c])
-          options.offRoad[c] = !locator.onRoad(derived.timelines[c]->at(0.0).pose.position);
-    }
+    std::optional<geometry::RoadLocator> locator;
+    if (v.valid && !s.cars.empty()) locator.emplace(s.road);
+    options.defaultCarSize = scene::defaultCarSize(s);
+    options.offRoad = scene::warningFlagsAt(s, derived, locator ? &*locator : nullptr, 0.0,
+                                            *options.defaultCarSize);
     const render::DrawList list = render::buildDrawList(s, derived, options);
 
     // The camera `render --size WxH` would use, over a band for the title.

@@ -102,8 +102,8 @@ Command addRender(CLI::App& app) {
     const scene::Derived derived = scene::derive(s, level);
     const render::Camera camera =
         render::Camera::fit(render::sceneBounds(s), size.width, size.height);
-    // Off road at the frame's time, as the viewer shows it; like the off_road warning, only
-    // for a valid road.
+    // Warnings at the frame's time, as the viewer shows them: off road (only for a valid road,
+    // like the off_road warning), a body leaving the road or meeting another.
     std::optional<geometry::RoadLocator> locator;
     if (derived.validation.valid) locator.emplace(s.road);
     std::unique_ptr<render::OffscreenContext> context;
@@ -114,16 +114,12 @@ Command addRender(CLI::App& app) {
     }
 
     render::DrawOptions options;
-    const std::size_t shown = scene::carsShown(s);
+    const glm::dvec2 defaultSize = scene::defaultCarSize(s);
+    options.defaultCarSize = defaultSize;
     for (long i = 0; i < count; ++i) {
       options.time = args->time + static_cast<double>(i) / args->fps;
-      options.offRoad.assign(shown, false);
-      if (locator) {
-        for (std::size_t c = 0; c < shown; ++c)
-          if (derived.timelines[c])
-            options.offRoad[c] =
-                !locator->onRoad(derived.timelines[c]->at(options.time).pose.position);
-      }
+      options.offRoad = scene::warningFlagsAt(s, derived, locator ? &*locator : nullptr,
+                                              options.time, defaultSize);
       std::string png;
       try {
         png =

@@ -1,6 +1,5 @@
 #include "pipeline.hpp"
 
-#include "roadloop/geometry/bodies.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -183,40 +182,6 @@ void Pipeline::update(const scene::Scene& s, std::uint64_t revision, const Pipel
       }
     }
   }
-}
-
-BodyFlags bodyFlags(const scene::Scene& scene, const scene::Derived& derived,
-                    const geometry::RoadLocator* locator, const std::vector<anim::Pose>& poses,
-                    glm::dvec2 defaultCarSize) {
-  const std::size_t n = std::min(poses.size(), scene.cars.size());
-  BodyFlags flags;
-  flags.offRoad.assign(n, false);
-  flags.colliding.assign(n, false);
-  std::vector<geometry::Quad> bodies(n);
-  std::vector<std::array<glm::dvec2, 2>> boxes(n);
-  std::vector<std::size_t> order;
-  order.reserve(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    if (i >= derived.timelines.size() || !derived.timelines[i]) continue;
-    bodies[i] = geometry::bodyRectangle(poses[i].position, poses[i].headingDeg,
-                                        scene::carSize(scene.cars[i], defaultCarSize));
-    boxes[i] = geometry::quadBounds(bodies[i]);
-    if (locator) flags.offRoad[i] = !locator->containsQuad(bodies[i]);
-    order.push_back(i);
-  }
-  // Sweep over x: only bodies whose x ranges overlap are tested exactly.
-  std::sort(order.begin(), order.end(),
-            [&](std::size_t a, std::size_t b) { return boxes[a][0].x < boxes[b][0].x; });
-  for (std::size_t a = 0; a < order.size(); ++a) {
-    const std::size_t i = order[a];
-    for (std::size_t b = a + 1; b < order.size() && boxes[order[b]][0].x <= boxes[i][1].x; ++b) {
-      const std::size_t j = order[b];
-      if (boxes[j][0].y > boxes[i][1].y || boxes[i][0].y > boxes[j][1].y) continue;
-      if (geometry::interiorsIntersect(bodies[i], bodies[j]))
-        flags.colliding[i] = flags.colliding[j] = true;
-    }
-  }
-  return flags;
 }
 
 }  // namespace roadloop::viewer

@@ -103,18 +103,7 @@ class Pipeline {
   bool checksRequested_ = false;
 };
 
-/// What the frame at one time shows about the shown cars' bodies (SPEC section 7, decided
-/// exactly at that time): whose body is not inside the road, and whose overlaps another's.
-struct BodyFlags {
-  std::vector<bool> offRoad;    ///< per shown car: the body leaves the filled road
-  std::vector<bool> colliding;  ///< per shown car: its body's interior meets another's
-};
-
-/// The body flags of the shown cars at their `poses` (one per shown car; a car whose timeline
-/// is absent is skipped). Without a locator (an invalid road) no body is off the road. The
-/// collision test is exact over all pairs of shown cars.
-BodyFlags bodyFlags(const scene::Scene& scene, const scene::Derived& derived,
-                    const geometry::RoadLocator* locator, const std::vector<anim::Pose>& poses,
-                    glm::dvec2 defaultCarSize);
+using scene::BodyFlags;
+using scene::bodyFlags;
 
 }  // namespace roadloop::viewer

@@ -36,6 +36,34 @@ TEST(CheckCli, JsonHasTheSpecKeys) {
   EXPECT_GT(j["rings"][0]["min_radius"].get<double>(), 0.0);
 }
 
+// scenes/crossing.json: red and blue drive the same square in opposite directions, so they
+// meet twice a 12 s lap (every 6 s, the first time near 1.5 s where their paths cross at
+// x = 0); green's keyframe 1 at t = 4 s puts its body (width 3) at y = 49 facing +x, its side
+// at y = 50.5 past the road's edge y = 50.
+TEST(CheckCli, TheCrossingSceneHasACollisionEverySixSecondsAndABodyOffTheRoad) {
+  const Outcome r = roadloop("check scenes/crossing.json --json");
+  ASSERT_EQ(r.code, 1) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["findings"].size(), 2u) << r.out;
+  const auto& off = j["findings"][0];
+  EXPECT_EQ(off["kind"], "body_off_road");
+  EXPECT_EQ(off["car"], 2);
+  bool atFour = false;
+  for (const auto& interval : off["intervals"])
+    atFour = atFour || (interval[0].get<double>() <= 4.0 && interval[1].get<double>() >= 4.0);
+  EXPECT_TRUE(atFour) << off.dump();
+  const auto& hit = j["findings"][1];
+  EXPECT_EQ(hit["kind"], "collision");
+  EXPECT_EQ(hit["cars"], nlohmann::json::array({0, 1}));
+  ASSERT_EQ(hit["intervals"].size(), 3u);  // within the 16 s horizon: near 1.5, 7.5, 13.5 s
+  for (std::size_t i = 0; i < 3; ++i) {
+    const double t0 = hit["intervals"][i][0], t1 = hit["intervals"][i][1];
+    EXPECT_LT(t0, 1.5 + 6.0 * static_cast<double>(i));
+    EXPECT_GT(t1, 1.5 + 6.0 * static_cast<double>(i));
+    if (i > 0) EXPECT_NEAR(t0 - hit["intervals"][i - 1][0].get<double>(), 6.0, 1.0 / 60.0);
+  }
+}
+
 TEST(CheckCli, AFindingExitsOne) {
   // The ring road's two cars meet twice a lap.
   const Outcome r = roadloop("check scenes/ring_road.json --json");

@@ -6,6 +6,7 @@
 
 #include "roadloop/anim/timeline.hpp"
 #include "roadloop/geometry/live.hpp"
+#include "roadloop/geometry/locate.hpp"
 #include "roadloop/scene/scene.hpp"
 
 #include <optional>
@@ -47,5 +48,26 @@ void deriveCars(const Scene& scene, Derived& d);
 /// would exceed kMaxDerivedPreviewPoints, stays empty), so a picture of a broken road still
 /// shows what each ring would smooth to.
 void previewEachRing(const Scene& scene, int previewLevel, Derived& d);
+
+/// What a frame at one time shows about the shown cars' bodies (SPEC section 7, decided
+/// exactly at that time): whose body is not inside the road, and whose overlaps another's.
+struct BodyFlags {
+  std::vector<bool> offRoad;    ///< per shown car: the body leaves the filled road
+  std::vector<bool> colliding;  ///< per shown car: its body's interior meets another's
+};
+
+/// The body flags of the shown cars at their `poses` (one per shown car; a car whose timeline
+/// is absent is skipped). Without a locator (an invalid road) no body is off the road. The
+/// collision test is exact, after a sweep over the bodies' x extents.
+BodyFlags bodyFlags(const Scene& scene, const Derived& derived,
+                    const geometry::RoadLocator* locator, const std::vector<anim::Pose>& poses,
+                    glm::dvec2 defaultCarSize);
+
+/// Per shown car at `time`: whether it is drawn with the warning outline, its position off
+/// the road (off_road), its body leaving the road or meeting another body. `locator` as for
+/// checkScene (null for an invalid road). What render, export and the viewer show.
+std::vector<bool> warningFlagsAt(const Scene& scene, const Derived& derived,
+                                 const geometry::RoadLocator* locator, double time,
+                                 glm::dvec2 defaultCarSize);
 
 }  // namespace roadloop::scene
