@@ -276,6 +276,17 @@ struct FeatureStream::Impl {
     }
   }
 
+  /// The path of a root member as JsonPath writes it: `name`, or `["a key"]` (escaped, so a
+  /// message stays one line whatever the key holds).
+  static std::string keyPath(const std::string& name) {
+    const bool identifier =
+        !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
+          return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                 c == '_';
+        });
+    return identifier ? name : "[" + detail::jsonQuote(name) + "]";
+  }
+
   /// A framing defect of the root object: while sniffing it only means "no collection".
   Members framing(const std::string& path, const std::string& message) {
     if (sniffing) return Members::NotCollection;
@@ -315,7 +326,7 @@ struct FeatureStream::Impl {
       const int colon = get();
       if (colon != ':') {
         if (colon >= 0) --pos;
-        return framing(key, "expected ':' after the member name");
+        return framing(keyPath(key), "expected ':' after the member name");
       }
       skipSpace();
       if (key == "features") {
@@ -341,7 +352,7 @@ struct FeatureStream::Impl {
       }
       const Scan s = scanValue(nullptr, sniffing);
       if (s != Scan::Ok) {
-        return framing(key, s == Scan::Eof || s == Scan::Empty
+        return framing(keyPath(key), s == Scan::Eof || s == Scan::Empty
                                 ? "the input ends inside this member of the root object"
                                 : "a '}' or ']' closes the wrong bracket in this member");
       }
@@ -590,7 +601,9 @@ FeatureRead readFeature(const FeatureItem& item, StreamLayout layout, std::strin
   FeatureRead read;
   const std::string prefix =
       layout == StreamLayout::Collection ? "features[" + std::to_string(item.index) + "]" : "";
-  const auto error = [&](int line, int column, const std::string& path, const std::string& what) {
+  const auto error = [&](int line, int column, const std::string& path,
+                         const std::string& what) -> std::string {
+    // A copy: what() points into the temporary FileError.
     return FileError(FileError::Kind::Parse, std::string(name), line, column, joinPath(prefix, path),
                      what)
         .what();
