@@ -75,7 +75,8 @@ void minimizeSpan(const Span& span, double t0, double dt, MinRadius& best) {
 }
 
 void checkRing(const Ring& ring) {
-  if (ring.size() < 3) throw std::invalid_argument("a ring needs at least 3 vertices for its curvature");
+  if (ring.size() < 3)
+    throw std::invalid_argument("a ring needs at least 3 vertices for its curvature");
   for (const glm::dvec2& p : ring) {
     if (!std::isfinite(p.x) || !std::isfinite(p.y)) {
       throw std::invalid_argument("the ring has a non-finite vertex");
@@ -138,8 +139,8 @@ MinRadius minRadiusOfCurvature(const Road& road, std::size_t ringIndex) {
       std::array<glm::dvec2, 4> q{};
       for (std::size_t j = 0; j < 4; ++j)
         for (std::size_t c = 0; c < 4; ++c) q[j] += piece.control[j][c] * p[c];
-      minimizeSpan({q[0], q[1], q[2], q[3]}, static_cast<double>(i) + piece.u0,
-                   piece.u1 - piece.u0, best);
+      minimizeSpan({q[0], q[1], q[2], q[3]}, static_cast<double>(i) + piece.u0, piece.u1 - piece.u0,
+                   best);
     }
   }
   return best;

@@ -18,10 +18,10 @@
 #include <limits>
 #include <map>
 #include <mutex>
-#include <tuple>
-#include <utility>
 #include <stdexcept>
 #include <string>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 namespace roadloop::geometry {
@@ -148,7 +148,7 @@ using LimitStencils = Far::LimitStencilTableReal<double>;
 /// The Sdc sharpness of a vertex as OpenSubdiv holds it: a float, 10 and above infinite.
 float sdcSharpness(double s) {
   return s >= double(Sdc::Crease::SHARPNESS_INFINITE) ? Sdc::Crease::SHARPNESS_INFINITE
-                                                       : static_cast<float>(s);
+                                                      : static_cast<float>(s);
 }
 
 /// The levels Sdc applies a semi-sharp vertex's rule at: ceil of its sharpness (0 when smooth,
@@ -352,8 +352,7 @@ std::uint32_t floatBits(float f) {
 
 std::shared_ptr<const SpanStencil> sharpSpanStencil(int level, float a, float b) {
   static std::mutex mutex;
-  static std::map<std::tuple<int, std::uint32_t, std::uint32_t>,
-                  std::shared_ptr<const SpanStencil>>
+  static std::map<std::tuple<int, std::uint32_t, std::uint32_t>, std::shared_ptr<const SpanStencil>>
       cache;
   const auto key = std::make_tuple(level, floatBits(a), floatBits(b));
   {

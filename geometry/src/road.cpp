@@ -25,15 +25,15 @@ std::string cornersProblem(const Road& road) {
              std::to_string(road.rings.size()) + " rings";
     if (k.vertex >= road.rings[k.ring].size())
       return entry + "names vertex " + std::to_string(k.vertex) + " of ring " +
-             std::to_string(k.ring) + " (it has " + std::to_string(road.rings[k.ring].size()) +
-             ")";
+             std::to_string(k.ring) + " (it has " + std::to_string(road.rings[k.ring].size()) + ")";
     if (!(k.sharpness >= 0.0 && k.sharpness <= 10.0))
       return entry + "has sharpness " + std::to_string(k.sharpness) + ", not in 0..10";
     if (c > 0) {
       const Corner& p = road.corners[c - 1];
       if (p.ring > k.ring || (p.ring == k.ring && p.vertex >= k.vertex))
-        return entry + "is out of order or repeats a vertex (corners are sorted by ring, "
-                       "then vertex, one per vertex)";
+        return entry +
+               "is out of order or repeats a vertex (corners are sorted by ring, "
+               "then vertex, one per vertex)";
     }
   }
   return {};

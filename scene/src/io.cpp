@@ -329,7 +329,8 @@ class ValueReader {
         if (key == "ring" || key == "vertex") {
           const Integer n = integer(child, "an integer >= 0");
           if (n.value < 0) {
-            json_.fail(n.offset, child, key + " must be an integer >= 0, got " + std::string(n.text));
+            json_.fail(n.offset, child,
+                       key + " must be an integer >= 0, got " + std::string(n.text));
           }
           const auto value = static_cast<std::size_t>(n.value);
           if (key == "ring") {

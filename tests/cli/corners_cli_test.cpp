@@ -42,9 +42,8 @@ TEST(CornersCli, PreviewOfASquareWithFourSharpCornersHasTheCorners) {
     }
   }
   // The same square without its corners is the smooth B-spline, inside the square's corners.
-  const Outcome smooth = roadloop(
-      "preview - --json --level 0",
-      R"({"format": "roadloop-scene", "version": 1,
+  const Outcome smooth = roadloop("preview - --json --level 0",
+                                  R"({"format": "roadloop-scene", "version": 1,
           "road": {"loop": [[0, 0], [10, 0], [10, 10], [0, 10]]}, "cars": []})");
   ASSERT_EQ(smooth.code, 0) << smooth.err;
   EXPECT_NEAR(nlohmann::json::parse(smooth.out)["boundaries"][0][0][0].get<double>(), 10.0 / 6,

@@ -81,7 +81,10 @@ double referenceMinRadius(const Ring& ring, std::vector<double> sharpness) {
     double a = std::max(0.0, (at - 1.0) / kDense), b = std::min(1.0, (at + 1.0) / kDense);
     for (int it = 0; it < 200; ++it) {
       const double c = a + (b - a) / 3, d = b - (b - a) / 3;
-      if (radiusAt(p, c) < radiusAt(p, d)) b = d; else a = c;
+      if (radiusAt(p, c) < radiusAt(p, d))
+        b = d;
+      else
+        a = c;
     }
     best = std::min({best, low, radiusAt(p, 0.5 * (a + b))});
   }

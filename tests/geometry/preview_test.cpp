@@ -371,9 +371,9 @@ TEST(PreviewCorners, InfinitelySharpCornerInterpolatesTheVertex) {
       const std::size_t perSpan = std::size_t{1} << level;
       EXPECT_EQ(p.rings[0][v * perSpan], ring[v]) << n << " " << level;
       for (std::size_t m = 0; m < p.rings[0].size(); ++m) {
-        const glm::dvec2 d = p.rings[0][m] - phantomSpan(ring, m / perSpan,
-                                                         double(m % perSpan) / double(perSpan),
-                                                         corner);
+        const glm::dvec2 d =
+            p.rings[0][m] -
+            phantomSpan(ring, m / perSpan, double(m % perSpan) / double(perSpan), corner);
         ASSERT_LT(std::max(std::abs(d.x), std::abs(d.y)), 1e-12) << n << " " << level << " " << m;
       }
     }
@@ -395,8 +395,8 @@ TEST(PreviewCorners, SquareWithFourSharpCornersIsTheSquare) {
     const std::size_t perSpan = std::size_t{1} << level;
     for (std::size_t v = 0; v < 4; ++v) EXPECT_EQ(p.rings[0][v * perSpan], road.rings[0][v]);
     for (const glm::dvec2& q : p.rings[0]) {
-      const double toEdge = std::min({std::abs(q.x), std::abs(q.y), std::abs(q.x - 10.0),
-                                      std::abs(q.y - 10.0)});
+      const double toEdge =
+          std::min({std::abs(q.x), std::abs(q.y), std::abs(q.x - 10.0), std::abs(q.y - 10.0)});
       EXPECT_LT(toEdge, 1e-12) << q.x << " " << q.y;
     }
   }
@@ -519,14 +519,14 @@ TEST(PreviewCorners, RejectsBadCorners) {
   std::mt19937 rng(27);
   const Road good{{randomRing(5, rng), randomRing(4, rng, {0, 0}, 2.0)}};
   const std::vector<std::vector<Corner>> bad = {
-      {{0, 5, 1.0}},                  // no vertex 5
-      {{2, 0, 1.0}},                  // no ring 2
-      {{0, 1, -0.5}},                 // negative
-      {{0, 1, 10.5}},                 // above 10
-      {{0, 1, std::nan("")}},         // not a number
-      {{0, 2, 1.0}, {0, 1, 1.0}},     // out of order
-      {{0, 1, 1.0}, {0, 1, 2.0}},     // twice
-      {{1, 0, 1.0}, {0, 3, 1.0}},     // rings out of order
+      {{0, 5, 1.0}},               // no vertex 5
+      {{2, 0, 1.0}},               // no ring 2
+      {{0, 1, -0.5}},              // negative
+      {{0, 1, 10.5}},              // above 10
+      {{0, 1, std::nan("")}},      // not a number
+      {{0, 2, 1.0}, {0, 1, 1.0}},  // out of order
+      {{0, 1, 1.0}, {0, 1, 2.0}},  // twice
+      {{1, 0, 1.0}, {0, 3, 1.0}},  // rings out of order
   };
   for (const std::vector<Corner>& corners : bad) {
     Road road = good;

@@ -32,9 +32,10 @@ std::string errorOf(const std::string& text, InputFormat format = InputFormat::S
 
 TEST(CornersIo, ReadsTypedSortedCorners) {
   const Scene s = parseScene(
-      sceneWith(R"([{"sharpness": 2.5, "vertex": 3, "ring": 0}, {"ring": 1, "vertex": 0, "sharpness": 10},
+      sceneWith(
+          R"([{"sharpness": 2.5, "vertex": 3, "ring": 0}, {"ring": 1, "vertex": 0, "sharpness": 10},
   {"ring": 0, "vertex": 1, "sharpness": 0}])",
-                R"([[[4, 4], [6, 4], [5, 6]]])"),
+          R"([[[4, 4], [6, 4], [5, 6]]])"),
       "t.json", InputFormat::Scene);
   EXPECT_EQ(s.road.corners, (std::vector<Corner>{{0, 1, 0.0}, {0, 3, 2.5}, {1, 0, 10.0}}));
   EXPECT_TRUE(s.roadExtra.empty());
@@ -73,15 +74,20 @@ TEST(CornersIo, EveryDefectIsOneLineWithItsPlace) {
        "t.json:3:53: road.corners[0].sharpness: sharpness must be a number from 0 to 10, got 10.5"},
       {R"([{"ring": 0, "vertex": 1, "sharpness": -0.1}])", "",
        "t.json:3:53: road.corners[0].sharpness: sharpness must be a number from 0 to 10, got -0.1"},
-      {R"([{"ring": 0, "vertex": 1, "sharpness": "10"}])", "", "road.corners[0].sharpness: expected a number from 0 to 10"},
-      {R"([{"ring": 0, "vertex": 1.5, "sharpness": 1}])", "", "road.corners[0].vertex: expected an integer >= 0, got 1.5 (not an integer)"},
-      {R"([{"ring": -1, "vertex": 1, "sharpness": 1}])", "", "road.corners[0].ring: ring must be an integer >= 0, got -1"},
+      {R"([{"ring": 0, "vertex": 1, "sharpness": "10"}])", "",
+       "road.corners[0].sharpness: expected a number from 0 to 10"},
+      {R"([{"ring": 0, "vertex": 1.5, "sharpness": 1}])", "",
+       "road.corners[0].vertex: expected an integer >= 0, got 1.5 (not an integer)"},
+      {R"([{"ring": -1, "vertex": 1, "sharpness": 1}])", "",
+       "road.corners[0].ring: ring must be an integer >= 0, got -1"},
       {R"([{"ring": 0, "sharpness": 1}])", "", "road.corners[0].vertex: required key is missing"},
-      {R"([{"ring": 0, "vertex": 1}])", "", "road.corners[0].sharpness: required key is missing (0 to 10)"},
+      {R"([{"ring": 0, "vertex": 1}])", "",
+       "road.corners[0].sharpness: required key is missing (0 to 10)"},
       {R"([{"ring": 0, "vertex": 1, "sharpness": 1, "note": "x"}])", "",
        "road.corners[0].note: unknown key \"note\" in a corner"},
       {R"([{"ring": 0, "vertex": 2, "sharpness": 1}, {"ring": 0, "vertex": 1, "sharpness": 1}, {"ring": 0, "vertex": 2, "sharpness": 3}])",
-       "", "road.corners[2]: a second corner for vertex 2 of ring 0 (the first is road.corners[0])"},
+       "",
+       "road.corners[2]: a second corner for vertex 2 of ring 0 (the first is road.corners[0])"},
       {R"({"ring": 0})", "", "road.corners: expected an array of corners"},
       {R"([7])", "", "road.corners[0]: expected a corner"},
       {R"([{"ring": 0, "vertex": 99999999999999999999999, "sharpness": 1}])", "",

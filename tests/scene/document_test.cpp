@@ -512,8 +512,8 @@ Scene squareWithHoleAndCorners() {
 TEST(Document, CornersFollowTheirVertices) {
   Document doc(squareWithHoleAndCorners());
   ASSERT_TRUE(doc.insertVertex(0, 0, {5, -1}));  // new vertex 1: the corners after it move on
-  EXPECT_EQ(doc.scene().road.corners, (std::vector<geometry::Corner>{
-                                          {0, 2, 10.0}, {0, 4, 2.5}, {1, 0, 0.5}, {1, 3, 10.0}}));
+  EXPECT_EQ(doc.scene().road.corners,
+            (std::vector<geometry::Corner>{{0, 2, 10.0}, {0, 4, 2.5}, {1, 0, 0.5}, {1, 3, 10.0}}));
   ASSERT_TRUE(doc.deleteVertex(0, 2));  // a cornered vertex: its entry goes
   EXPECT_EQ(doc.scene().road.corners,
             (std::vector<geometry::Corner>{{0, 3, 2.5}, {1, 0, 0.5}, {1, 3, 10.0}}));
@@ -522,8 +522,8 @@ TEST(Document, CornersFollowTheirVertices) {
             (std::vector<geometry::Corner>{{0, 3, 2.5}, {1, 0, 0.5}, {1, 2, 10.0}}));
   ASSERT_TRUE(doc.undo());
   ASSERT_TRUE(doc.undo());  // the deleted corner is back, with its sharpness
-  EXPECT_EQ(doc.scene().road.corners, (std::vector<geometry::Corner>{
-                                          {0, 2, 10.0}, {0, 4, 2.5}, {1, 0, 0.5}, {1, 3, 10.0}}));
+  EXPECT_EQ(doc.scene().road.corners,
+            (std::vector<geometry::Corner>{{0, 2, 10.0}, {0, 4, 2.5}, {1, 0, 0.5}, {1, 3, 10.0}}));
   ASSERT_TRUE(doc.undo());
   EXPECT_EQ(doc.scene(), squareWithHoleAndCorners());
   ASSERT_TRUE(doc.redo());
@@ -587,9 +587,7 @@ TEST(Document, RandomEditsKeepCornersLikeABruteForceRenumbering) {
   std::vector<CornerModel> undo, redo;
   CornerModel gestureStart = model;
   bool inGesture = false;
-  const auto same = [](const CornerModel& a, const CornerModel& b) {
-    return a.road() == b.road();
-  };
+  const auto same = [](const CornerModel& a, const CornerModel& b) { return a.road() == b.road(); };
   const auto endGesture = [&]() {
     if (!inGesture) return;
     doc.endGesture();
