@@ -93,7 +93,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   bool spansLines = false;
   for (const FeatureItem& item : whole.items) {
     read(item, whole.layout);
-    if (!nlohmann::json::accept(item.text)) continue;
+    // nlohmann's lexer takes a NUL byte for the end of the input ("4\0x" is accepted as 4).
+    if (item.text.find('\0') != std::string::npos || !nlohmann::json::accept(item.text)) continue;
     texts.push_back(item.text);
     spansLines = spansLines || item.text.find('\n') != std::string::npos;
   }
@@ -106,6 +107,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   collection += "]}\n";
   const Cut c = cut(collection, chunk);
   const Cut s = cut(sequence, chunk);
+  if (!c.failure.empty() || !s.failure.empty())
+    std::fprintf(stderr, "rebuilt inputs failed: %s | %s\n", c.failure.c_str(), s.failure.c_str());
   ROADLOOP_FUZZ_CHECK(c.failure.empty());
   ROADLOOP_FUZZ_CHECK(s.failure.empty());
   ROADLOOP_FUZZ_CHECK(c.layout == StreamLayout::Collection);
