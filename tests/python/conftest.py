@@ -78,3 +78,8 @@ def cli(tmp_path):
         pytest.fail("ROADLOOP_EXE is not set: run these tests through ctest (python_module)")
     assert os.access(exe, os.X_OK), exe
     return Cli(exe, tmp_path)
+
+
+def pytest_configure(config):
+    # test_dask_example.py starts a Dask LocalCluster (seconds): `-m "not slow"` leaves it out
+    config.addinivalue_line("markers", "slow: starts processes or a cluster (seconds)")
