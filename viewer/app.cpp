@@ -107,6 +107,19 @@ void App::selectKeyframe(int keyframe) {
   selectedKeyframe = keyframe;
 }
 
+void App::forgetDeletedVertex(int ring, int index) {
+  if (!selectedVertex || selectedVertex->ring != ring) return;
+  if (selectedVertex->index == index)
+    selectedVertex.reset();
+  else if (selectedVertex->index > index)
+    --selectedVertex->index;
+}
+
+void App::setSelectedSharpness(double sharpness) {
+  if (!selectedVertex || !std::isfinite(sharpness)) return;
+  doc.setSharpness(selectedVertex->ring, selectedVertex->index, std::clamp(sharpness, 0.0, 10.0));
+}
+
 void App::showFinding(std::size_t car, double seconds) {
   playing = false;
   if (car < scene::carsShown(doc.scene())) selectCar(static_cast<int>(car));
@@ -253,6 +266,7 @@ void App::clampSelection() {
   };
   if (!valid(hoverVertex)) hoverVertex.reset();
   if (!valid(hoverEdge)) hoverEdge.reset();
+  if (!valid(selectedVertex)) selectedVertex.reset();
 }
 
 void App::tickAutosave(double now) {
@@ -408,6 +422,19 @@ void App::run(Command command, int arg) {
       showComparison = !showComparison;
       if (showComparison && !showPreview) showPreview = true;
       break;
+    case Command::ToggleCorner: {
+      std::optional<VertexHit> v = roadEditor && hoverVertex ? hoverVertex : selectedVertex;
+      if (!roadEditor || !v) {
+        say("road editor on (r), then point at a vertex to make it a corner");
+        break;
+      }
+      selectedVertex = v;
+      const bool sharp = doc.sharpness(v->ring, v->index) > 0.0;
+      doc.setSharpness(v->ring, v->index, sharp ? 0.0 : 10.0);
+      say("vertex " + std::to_string(v->index) + (v->ring == 0 ? "" : " of hole " + std::to_string(v->ring - 1)) +
+          (sharp ? ": smooth" : ": corner (sharpness 10)"));
+      break;
+    }
     case Command::ToggleComb:
       showComb = !showComb;
       if (showComb && !showPreview) showPreview = true;
@@ -444,6 +471,8 @@ void App::run(Command command, int arg) {
       if (roadEditor && hoverVertex && drag.kind == Drag::Kind::None) {
         if (!doc.deleteVertex(hoverVertex->ring, hoverVertex->index)) {
           say("a ring keeps at least 3 vertices");
+        } else {
+          forgetDeletedVertex(hoverVertex->ring, hoverVertex->index);
         }
         hoverVertex.reset();
         clampSelection();
@@ -474,6 +503,7 @@ void App::onMouseButton(int button, bool pressed, int /*mods*/, bool uiWantsMous
           cursor.x < 0 || cursor.y < 0 || cursor.x >= view.width || cursor.y >= view.height;
       if (off) {
         if (doc.deleteVertex(drag.ring, drag.index)) {
+          forgetDeletedVertex(drag.ring, drag.index);
           say("vertex deleted");
         } else {
           doc.moveVertex(drag.ring, drag.index, drag.grabOffset);  // back where it was
@@ -499,6 +529,7 @@ void App::onMouseButton(int button, bool pressed, int /*mods*/, bool uiWantsMous
   if (roadEditor) {
     if (auto v = pickVertex(s, view, cursor, pick)) {
       doc.beginGesture();
+      selectedVertex = *v;
       drag.kind = Drag::Kind::Vertex;
       drag.ring = v->ring;
       drag.index = v->index;
@@ -514,6 +545,7 @@ void App::onMouseButton(int button, bool pressed, int /*mods*/, bool uiWantsMous
       const glm::dvec2 p = cursorWorldOn(a, b);
       doc.beginGesture();
       if (doc.insertVertex(e->ring, e->index, p)) {
+        selectedVertex = VertexHit{e->ring, e->index + 1, 0.0};
         drag.kind = Drag::Kind::Vertex;
         drag.ring = e->ring;
         drag.index = e->index + 1;

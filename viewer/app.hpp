@@ -44,6 +44,8 @@ struct App {
   int selectedCar = -1;
   int selectedKeyframe = -1;
   std::optional<VertexHit> hoverVertex;
+  /// Road editor: the vertex last pressed or inserted (its sharpness is in the panel).
+  std::optional<VertexHit> selectedVertex;
   std::optional<VertexHit> hoverEdge;
 
   // Toggles.
@@ -103,6 +105,11 @@ struct App {
   void selectKeyframe(int keyframe);
   /// Centres the view on a world point (a problem, a check's mark).
   void centreOn(glm::dvec2 world) { view.camera.centre = world; }
+  /// Keeps selectedVertex on its vertex after vertex `index` of `ring` was deleted.
+  void forgetDeletedVertex(int ring, int index);
+  /// Sets the corner sharpness (0..10) of the selected vertex; inside a gesture (a slider drag)
+  /// the changes are one undo step.
+  void setSelectedSharpness(double sharpness);
   /// Jumps to a road check's finding: selects `car` (when shown), pauses, time `seconds`.
   void showFinding(std::size_t car, double seconds);
   /// Writes the document to its file and removes the autosave; the result goes to the status

@@ -34,6 +34,7 @@ enum Row : int {
   kRowScreenshot,
   kRowQuit,
   kRowDelete,
+  kRowCorner,
   kRowQuitSave,
   kRowQuitDiscard,
   kRowQuitCancel,
@@ -64,6 +65,10 @@ constexpr std::array<KeyRow, kRowCount> kRows{{
     {"F12", "screenshot (PNG in $ROADLOOP_VIEW_SCREENSHOT_DIR, else the current folder)", N},
     {"Ctrl+Q", "quit (asks first when there are unsaved changes)", N},
     {"Delete, Backspace", "road editor on: delete the vertex under the cursor", N},
+    {"`x`",
+     "road editor on: make the vertex under the cursor (else the selected one) a corner "
+     "(sharpness 10), or smooth again; the panel's slider sets 0…10",
+     N},
     {"`s`, Enter", "in \"Save changes?\": save, then quit", Q},
     {"`d`, `n`", "in \"Save changes?\": discard the changes and quit", Q},
     {"Esc, `c`", "in \"Save changes?\": go back to editing", Q},
@@ -123,6 +128,7 @@ constexpr KeyBinding kBindingList[] = {
     {GLFW_KEY_Q, kCtrl, kShift, N, Command::Quit, 0, false, true, kRowQuit},
     {GLFW_KEY_DELETE, 0, kShift, N, Command::DeleteVertex, 0, false, false, kRowDelete},
     {GLFW_KEY_BACKSPACE, 0, kShift, N, Command::DeleteVertex, 0, false, false, kRowDelete},
+    {GLFW_KEY_X, 0, kShift, N, Command::ToggleCorner, 0, false, false, kRowCorner},
     // "Save changes?": every key goes to the question.
     {GLFW_KEY_S, 0, kAnyMods, Q, Command::QuitSave, 0, false, false, kRowQuitSave},
     {GLFW_KEY_ENTER, 0, kAnyMods, Q, Command::QuitSave, 0, false, false, kRowQuitSave},

@@ -31,6 +31,7 @@ enum class Command {
   Screenshot,
   Quit,
   DeleteVertex,  ///< road editor on: the vertex under the cursor
+  ToggleCorner,  ///< `x`: the vertex under the cursor (else the selected one) sharp 10 / smooth
   QuitSave,      ///< in "Save changes?"
   QuitDiscard,
   QuitCancel,

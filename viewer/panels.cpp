@@ -298,6 +298,19 @@ void previewSection(App& app) {
     app.run(Command::ToggleComparison);
   bool comb = app.showComb;
   if (ImGui::Checkbox("curvature comb (k)", &comb)) app.run(Command::ToggleComb);
+  if (app.roadEditor && app.selectedVertex) {
+    const VertexHit& v = *app.selectedVertex;
+    float sharpness = static_cast<float>(app.doc.sharpness(v.ring, v.index));
+    const std::string label = "sharpness of vertex " + std::to_string(v.index) +
+                              (v.ring == 0 ? "" : " (hole " + std::to_string(v.ring - 1) + ")") +
+                              " (x)";
+    const bool changed = ImGui::SliderFloat(label.c_str(), &sharpness, 0.0f, 10.0f, "%.2f");
+    beginIfActivated(app);  // one undo step for the whole slider drag
+    if (changed) app.setSelectedSharpness(sharpness);
+    endIfDeactivated(app);
+  } else {
+    ImGui::TextDisabled("road editor on: press a vertex to set its sharpness");
+  }
   if (!app.showComparison) return;
   if (app.pipeline.comparison()) {
     comparisonFigures(*app.pipeline.comparison());
@@ -336,7 +349,8 @@ void mainPanel(App& app) {
   if (ImGui::CollapsingHeader("Timeline", ImGuiTreeNodeFlags_DefaultOpen)) timelineSection(app);
   if (ImGui::CollapsingHeader("Cars", ImGuiTreeNodeFlags_DefaultOpen)) carSection(app);
   if (ImGui::CollapsingHeader("Speed graph")) speedGraphSection(app);
-  if (ImGui::CollapsingHeader("Preview")) previewSection(app);
+  if (ImGui::CollapsingHeader("Preview", app.roadEditor ? ImGuiTreeNodeFlags_DefaultOpen : 0))
+    previewSection(app);
   ImGui::End();
   app.clampSelection();
 }

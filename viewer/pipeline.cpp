@@ -67,7 +67,11 @@ void Pipeline::updateRoadAndCars(const scene::Scene& s, const PipelineInputs& in
   bool roadChanged = true;
   const bool sameOptions = liveReady_ && live_.options().preview == options.preview &&
                            live_.options().previewLevel == options.previewLevel;
-  const RoadChange change = liveReady_ ? roadChange(live_.road(), s.road) : RoadChange{};
+  // A sharpness change moves no vertex but changes the preview: the road is redone whole
+  // (a corner's stencils differ; O(n), rare next to drags).
+  const RoadChange change = liveReady_ && live_.road().corners == s.road.corners
+                                ? roadChange(live_.road(), s.road)
+                                : RoadChange{};
   if (!sameOptions && change.kind == RoadChange::Kind::None) {
     // The preview switched or changed level on the same road: re-evaluate it alone (the
     // comparison, made from the preview, goes too).

@@ -372,11 +372,28 @@ void buildDrawList(const scene::Scene& scene, const Derived& derived, const Draw
 
     if (options.showVertices && road.vertexCount() <= kMaxVertexMarkers) {
       list.markers.reserve(road.vertexCount());
-      for (const geometry::Ring& ring : road.rings)
-        for (const glm::dvec2& p : ring)
-          if (finite(p))
+      // A corner (sharpness > 0) is a square, larger as it gets sharper; road.corners is
+      // sorted by ring and vertex, so one pass walks it beside the rings.
+      auto corner = road.corners.begin();
+      for (std::size_t r = 0; r < road.rings.size(); ++r) {
+        const geometry::Ring& ring = road.rings[r];
+        for (std::size_t i = 0; i < ring.size(); ++i) {
+          while (corner != road.corners.end() &&
+                 (corner->ring < r || (corner->ring == r && corner->vertex < i)))
+            ++corner;
+          if (!finite(ring[i])) continue;
+          const bool sharp = corner != road.corners.end() && corner->ring == r &&
+                             corner->vertex == i && corner->sharpness > 0.0;
+          if (sharp) {
+            const float size = 6.0f + 0.4f * static_cast<float>(std::min(corner->sharpness, 10.0));
             list.markers.push_back(
-                {toFloat(p), 5.0f, Marker::Shape::Disc, kControlColor, Part::Vertex});
+                {toFloat(ring[i]), size, Marker::Shape::Square, kControlColor, Part::Vertex});
+          } else {
+            list.markers.push_back(
+                {toFloat(ring[i]), 5.0f, Marker::Shape::Disc, kControlColor, Part::Vertex});
+          }
+        }
+      }
     }
 
     // Keyframes as pale copies of their car; the selected car's keyframes marked.

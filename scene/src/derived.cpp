@@ -59,9 +59,12 @@ void previewEachRing(const Scene& scene, int previewLevel, Derived& d) {
     try {
       geometry::PreviewOptions options;
       options.level = previewLevel;
-      d.preview.rings[r] = geometry::preview(geometry::Road{{ring}}, options).rings.at(0);
+      geometry::Road alone{{ring}};
+      for (const geometry::Corner& c : scene.road.corners)
+        if (c.ring == r) alone.corners.push_back({0, c.vertex, c.sharpness});
+      d.preview.rings[r] = geometry::preview(alone, options).rings.at(0);
     } catch (const std::exception&) {
-      // Drawn without its preview.
+      // Drawn without its preview (its corners kept, it is the same curve as the valid road's).
     }
   }
 }

@@ -194,6 +194,57 @@ TEST(Pipeline, TheKeyKTogglesTheCombAndTheChecksMarkTheirPoints) {
   EXPECT_EQ(rings, 1u);
 }
 
+// The key x on the vertex under the cursor makes it a corner: the preview then passes through
+// it exactly (SPEC section 7, sharpness >= 10), undo makes it smooth again, and deleting a
+// vertex before the selected one keeps the selection on its vertex.
+TEST(Pipeline, TheKeyXMakesTheVertexUnderTheCursorACorner) {
+  App app;
+  scene::Scene s;
+  s.road.rings = {{{0, 0}, {40, 0}, {40, 30}, {20, 45}, {0, 30}}};
+  app.doc = scene::Document(s);
+  app.view.width = 800;
+  app.view.height = 600;
+  app.windowWidthPx = 800;
+  app.windowHeightPx = 600;
+  app.fitView();
+  app.pipeline.reset();
+  app.updateDerived();
+  const int level = app.pipeline.derived().preview.level;
+  const std::size_t at = 2u << level;  // the preview point at vertex 2's parameter
+  EXPECT_GT(glm::distance(app.pipeline.derived().preview.rings[0][at], glm::dvec2(40, 30)), 1.0);
+  app.onKey(GLFW_KEY_X, 0, false, false);  // road editor off: nothing but a hint
+  EXPECT_EQ(app.doc.sharpness(0, 2), 0.0);
+  app.onKey(GLFW_KEY_R, 0, false, false);
+  app.onCursor(app.view.toPixel({40, 30}));
+  app.onKey(GLFW_KEY_X, 0, false, false);
+  EXPECT_EQ(app.doc.sharpness(0, 2), 10.0);
+  app.updateDerived();
+  EXPECT_EQ(app.pipeline.derived().preview.rings[0][at], glm::dvec2(40, 30));
+  // Drawn as a square among the vertex discs.
+  std::size_t squares = 0;
+  for (const render::Marker& m : app.sceneLayer().markers)
+    squares += m.part == render::Part::Vertex && m.shape == render::Marker::Shape::Square;
+  EXPECT_EQ(squares, 1u);
+  app.run(Command::Undo);
+  EXPECT_EQ(app.doc.sharpness(0, 2), 0.0);
+  app.run(Command::Redo);
+  EXPECT_EQ(app.doc.sharpness(0, 2), 10.0);
+  // The slider: a gesture of several values is one undo step.
+  ASSERT_TRUE(app.selectedVertex.has_value());
+  app.doc.beginGesture();
+  for (double v : {8.0, 5.0, 2.5}) app.setSelectedSharpness(v);
+  app.doc.endGesture();
+  EXPECT_EQ(app.doc.sharpness(0, 2), 2.5);
+  app.run(Command::Undo);
+  EXPECT_EQ(app.doc.sharpness(0, 2), 10.0);
+  // Deleting vertex 0 moves the corner and the selection to index 1.
+  app.onCursor(app.view.toPixel({0, 0}));
+  app.run(Command::DeleteVertex);
+  ASSERT_TRUE(app.selectedVertex.has_value());
+  EXPECT_EQ(app.selectedVertex->index, 1);
+  EXPECT_EQ(app.doc.sharpness(0, 1), 10.0);
+}
+
 // On a regular 64-gon every preview point has the same curvature: each tooth is 6 % of the
 // road's diagonal long (the 95th percentile is every value) and points away from the centre.
 TEST(CurvatureComb, TeethOfACircleAreEqualAndPointOutwards) {
