@@ -93,8 +93,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   bool spansLines = false;
   for (const FeatureItem& item : whole.items) {
     read(item, whole.layout);
-    // nlohmann's lexer takes a NUL byte for the end of the input ("4\0x" is accepted as 4).
-    if (item.text.find('\0') != std::string::npos || !nlohmann::json::accept(item.text)) continue;
+    // nlohmann's lexer takes a NUL byte for the end of the input ("4\0x" is accepted as 4),
+    // and skips a UTF-8 BOM at its start, which inside the rebuilt collection is no JSON.
+    const std::size_t first = item.text.find_first_not_of(" \t\r\n");
+    const bool bom = first != std::string::npos && item.text.compare(first, 3, "\xEF\xBB\xBF") == 0;
+    if (bom || item.text.find('\0') != std::string::npos || !nlohmann::json::accept(item.text))
+      continue;
     texts.push_back(item.text);
     spansLines = spansLines || item.text.find('\n') != std::string::npos;
   }
