@@ -91,7 +91,8 @@ void dragLoop(benchmark::State& state, bool jittered) {
     ++frames;
     if (app.pipeline.lastUpdate() == geometry::LiveUpdate::Incremental) ++incremental;
   }
-  if (!app.pipeline.derived().validation.valid) state.SkipWithError("the drag made the road invalid");
+  if (!app.pipeline.derived().validation.valid)
+    state.SkipWithError("the drag made the road invalid");
   state.counters["incremental"] =
       benchmark::Counter(frames > 0 ? static_cast<double>(incremental) / frames : 0.0);
   state.SetLabel(std::string(jittered ? "jittered" : "smooth") +

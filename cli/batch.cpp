@@ -273,8 +273,8 @@ class Batch {
     while (done < out.size()) {
       const ssize_t n = ::write(STDOUT_FILENO, out.data() + done, out.size() - done);
       if (n < 0 && errno == EINTR) continue;
-      if (n < 0) throw Failure(kCannotWrite, std::string("<stdout>: cannot write: ") +
-                                                 std::strerror(errno));
+      if (n < 0)
+        throw Failure(kCannotWrite, std::string("<stdout>: cannot write: ") + std::strerror(errno));
       done += static_cast<std::size_t>(n);
     }
     out.clear();
@@ -323,8 +323,7 @@ Command addBatch(CLI::App& app) {
                    "a FeatureCollection, or one GeoJSON Feature or geometry per line (RFC 8142 "
                    "record separators accepted); - for stdin")
       ->required();
-  validate
-      ->add_option("--jobs", args->jobs, "worker threads, >= 1 (default: all cores)")
+  validate->add_option("--jobs", args->jobs, "worker threads, >= 1 (default: all cores)")
       ->check(CLI::Range(1u, 4096u));
   return [args]() {
     const unsigned jobs =

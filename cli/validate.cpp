@@ -18,8 +18,7 @@ Command addValidate(CLI::App& app) {
   sub->add_flag("--json", args->json, "print one JSON object");
   return [args]() {
     const scene::Scene s = load(args->scene);
-    const scene::ValidateResult result =
-        timed("validate", [&] { return scene::validateScene(s); });
+    const scene::ValidateResult result = timed("validate", [&] { return scene::validateScene(s); });
     const geometry::Validation& v = result.validation;
     const std::vector<scene::Warning>& warnings = result.warnings;
     if (args->json) {

@@ -148,8 +148,8 @@ double App::period() const {
 }
 
 const render::DrawList& App::sceneLayer() {
-  const SceneLayerKey key{pipeline.version(), showPreview, roadEditor, showComb, selectedCar,
-                          selectedKeyframe};
+  const SceneLayerKey key{pipeline.version(), showPreview, roadEditor,
+                          showComb,           selectedCar, selectedKeyframe};
   if (!sceneLayerKey_ || !(*sceneLayerKey_ == key)) {
     render::DrawOptions options;
     options.defaultCarSize = pipeline.defaultCarSize();
@@ -431,7 +431,8 @@ void App::run(Command command, int arg) {
       selectedVertex = v;
       const bool sharp = doc.sharpness(v->ring, v->index) > 0.0;
       doc.setSharpness(v->ring, v->index, sharp ? 0.0 : 10.0);
-      say("vertex " + std::to_string(v->index) + (v->ring == 0 ? "" : " of hole " + std::to_string(v->ring - 1)) +
+      say("vertex " + std::to_string(v->index) +
+          (v->ring == 0 ? "" : " of hole " + std::to_string(v->ring - 1)) +
           (sharp ? ": smooth" : ": corner (sharpness 10)"));
       break;
     }

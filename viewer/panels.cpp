@@ -89,7 +89,7 @@ void timelineMarks(const App& app, double period) {
                        f.other == static_cast<std::size_t>(selected));
     if (!mine) continue;
     const ImU32 color = f.kind == scene::Finding::Kind::Collision ? IM_COL32(224, 32, 26, 255)
-                                                                 : IM_COL32(217, 111, 9, 255);
+                                                                  : IM_COL32(217, 111, 9, 255);
     for (const auto& [t0, t1] : f.intervals) {
       const float x0 = origin.x + width * static_cast<float>(std::clamp(t0 / period, 0.0, 1.0));
       const float x1 = origin.x + width * static_cast<float>(std::clamp(t1 / period, 0.0, 1.0));
@@ -145,9 +145,10 @@ void checksSection(App& app) {
   } else {
     ImGui::TextColored(ImVec4(0.85f, 0.15f, 0.1f, 1.0f), "%zu finding%s (click to jump)",
                        checks->findings.size(), checks->findings.size() == 1 ? "" : "s");
-    ImGui::BeginChild("findings",
-                      ImVec2(0, std::min(160.0f, 22.0f * static_cast<float>(checks->findings.size()) + 8.0f)),
-                      true);
+    ImGui::BeginChild(
+        "findings",
+        ImVec2(0, std::min(160.0f, 22.0f * static_cast<float>(checks->findings.size()) + 8.0f)),
+        true);
     for (std::size_t i = 0; i < checks->findings.size(); ++i) {
       const scene::Finding& f = checks->findings[i];
       std::string label = std::string(scene::kindName(f.kind)) + ": " + carName(f.car);
@@ -173,7 +174,8 @@ void checksSection(App& app) {
     }
   }
   for (const scene::RingRadius& r : checks->rings) {
-    const std::string ring = r.ring == 0 ? std::string("loop") : "hole " + std::to_string(r.ring - 1);
+    const std::string ring =
+        r.ring == 0 ? std::string("loop") : "hole " + std::to_string(r.ring - 1);
     char figure[64];
     std::snprintf(figure, sizeof figure, ": least radius of curvature %.4g##radius", r.radius);
     if (ImGui::Selectable((ring + figure + std::to_string(r.ring)).c_str())) app.centreOn(r.point);

@@ -1,6 +1,5 @@
 #include "pipeline.hpp"
 
-
 #include <algorithm>
 #include <chrono>
 #include <exception>

@@ -43,9 +43,13 @@ struct Where {
   throw py::value_error(path + ": " + message);
 }
 
-bool isText(py::handle v) { return PyUnicode_Check(v.ptr()) || PyBytes_Check(v.ptr()); }
+bool isText(py::handle v) {
+  return PyUnicode_Check(v.ptr()) || PyBytes_Check(v.ptr());
+}
 
-bool isArray(py::handle v) { return py::isinstance<py::array>(v); }
+bool isArray(py::handle v) {
+  return py::isinstance<py::array>(v);
+}
 
 /// Values that are no sequence of points or numbers, though some are iterable (text, dicts).
 bool isScalar(py::handle v) {
@@ -81,12 +85,13 @@ void checkNumber(double value, const Where& where, py::handle original) {
   if (std::isnan(value))
     valueError(where.str(), "invalid literal \"NaN\" (NaN and Infinity are not JSON numbers)");
   if (std::isinf(value)) {
-    valueError(where.str(), std::string("invalid literal \"") + (value < 0 ? "-Infinity" : "Infinity") +
-                         "\" (NaN and Infinity are not JSON numbers)");
+    valueError(where.str(), std::string("invalid literal \"") +
+                                (value < 0 ? "-Infinity" : "Infinity") +
+                                "\" (NaN and Infinity are not JSON numbers)");
   }
   if (std::abs(value) > kMaxMagnitude) {
     valueError(where.str(), "number out of range: magnitude above 1e15 (got " +
-                         numberText(original, value) + ")");
+                                numberText(original, value) + ")");
   }
 }
 
@@ -113,7 +118,7 @@ double number(py::handle v, const Where& where) {
       if (kind == 'b') typeError(where.str(), "expected a number, got a boolean");
       if (kind != 'f' && kind != 'i' && kind != 'u') {
         typeError(where.str(), "expected a number, got " + kindOf(v) + " of dtype " +
-                            py::str(v.attr("dtype")).cast<std::string>());
+                                   py::str(v.attr("dtype")).cast<std::string>());
       }
     }
     const bool hasFloat = Py_TYPE(p)->tp_as_number && Py_TYPE(p)->tp_as_number->nb_float;
@@ -169,7 +174,7 @@ glm::dvec2 point(py::handle v, const std::string& ringPath, std::size_t index) {
   }
   if (n != 2) {
     valueError(at(ringPath, index), "a point must be [x, y]: got " + std::to_string(n) +
-                         (n == 1 ? " number" : " numbers"));
+                                        (n == 1 ? " number" : " numbers"));
   }
   return result;
 }
@@ -224,8 +229,7 @@ bool ringFromArray(const py::array& a, const std::string& path, VertexBudget& bu
 geometry::Ring ring(py::handle v, const std::string& path, VertexBudget& budget) {
   const std::string expected = "an array of [x, y] points";
   geometry::Ring result;
-  if (isArray(v) &&
-      ringFromArray(py::reinterpret_borrow<py::array>(v), path, budget, result)) {
+  if (isArray(v) && ringFromArray(py::reinterpret_borrow<py::array>(v), path, budget, result)) {
     return result;
   }
   if (isScalar(v)) typeError(path, "expected " + expected + ", got " + kindOf(v));
@@ -282,7 +286,8 @@ std::optional<scene::Scene> polygonDict(py::handle dict) {
         for (Py_ssize_t k = 2; k < count; ++k) {  // an altitude: any number JSON can hold
           if (!PyFloat_Check(items[k]) && !(PyLong_Check(items[k]) && !PyBool_Check(items[k])))
             return std::nullopt;
-          const double v = PyFloat_Check(items[k]) ? PyFloat_AS_DOUBLE(items[k]) : PyLong_AsDouble(items[k]);
+          const double v =
+              PyFloat_Check(items[k]) ? PyFloat_AS_DOUBLE(items[k]) : PyLong_AsDouble(items[k]);
           if (v == -1.0 && PyErr_Occurred()) {  // an int too large for a double
             PyErr_Clear();
             return std::nullopt;
@@ -454,8 +459,9 @@ scene::Scene sceneFromDict(py::handle dict) {
 scene::Scene sceneFromPython(py::handle road, py::handle holes) {
   const auto refuseHoles = [&] {
     if (!holes.is_none()) {
-      typeError("holes", "only an array road takes holes; a Polygon or a GeoJSON dict carries "
-                         "its own");
+      typeError("holes",
+                "only an array road takes holes; a Polygon or a GeoJSON dict carries "
+                "its own");
     }
   };
   if (PyDict_Check(road.ptr())) {
@@ -484,8 +490,7 @@ scene::Scene sceneFromPython(py::handle road, py::handle holes) {
   s.road.rings.push_back(ring(road, "road.loop", budget));
   if (!holes.is_none()) {
     const std::string path = "road.holes";
-    if (isScalar(holes))
-      typeError(path, "expected an array of rings, got " + kindOf(holes));
+    if (isScalar(holes)) typeError(path, "expected an array of rings, got " + kindOf(holes));
     const py::object seq = fastSequence(holes, path, "an array of rings");
     const auto n = static_cast<std::size_t>(PySequence_Fast_GET_SIZE(seq.ptr()));
     PyObject** items = PySequence_Fast_ITEMS(seq.ptr());

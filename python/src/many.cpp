@@ -69,8 +69,10 @@ scene::Scene convert(py::handle road, std::size_t index) {
   } catch (const py::value_error& e) {
     throw py::value_error(prefix + e.what());
   } catch (py::error_already_set& e) {
-    if (e.matches(PyExc_TypeError)) throw py::type_error(prefix + py::str(e.value()).cast<std::string>());
-    if (e.matches(PyExc_ValueError)) throw py::value_error(prefix + py::str(e.value()).cast<std::string>());
+    if (e.matches(PyExc_TypeError))
+      throw py::type_error(prefix + py::str(e.value()).cast<std::string>());
+    if (e.matches(PyExc_ValueError))
+      throw py::value_error(prefix + py::str(e.value()).cast<std::string>());
     throw;
   }
 }
@@ -86,9 +88,11 @@ py::list validateMany(py::handle roads, py::handle jobsArg) {
     PyErr_Clear();
     throw py::value_error("jobs: " + py::str(jobsArg).cast<std::string>() + " is too large");
   }
-  if (jobs < 0) throw py::value_error("jobs must be >= 0 (0: all cores), got " + std::to_string(jobs));
+  if (jobs < 0)
+    throw py::value_error("jobs must be >= 0 (0: all cores), got " + std::to_string(jobs));
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-  const unsigned threads = jobs == 0 ? cores : static_cast<unsigned>(std::min<long long>(jobs, 1024));
+  const unsigned threads =
+      jobs == 0 ? cores : static_cast<unsigned>(std::min<long long>(jobs, 1024));
 
   py::list out;
   std::vector<scene::Scene> batch;

@@ -106,8 +106,7 @@ py::list preview(py::handle road, py::handle holes, py::handle level, py::handle
   scene::Scene s = sceneFromPython(road, holes);
   if (!corners.is_none()) s.road.corners = cornersFromPython(corners, s.road);
   requireValid(validateRoad(s.road));
-  const double points =
-      static_cast<double>(s.road.vertexCount()) * static_cast<double>(1L << k);
+  const double points = static_cast<double>(s.road.vertexCount()) * static_cast<double>(1L << k);
   if (points > kMaxPreviewPoints) {
     throw py::value_error("level " + std::to_string(k) + " gives " +
                           py::repr(py::float_(points)).cast<std::string>() +
@@ -171,7 +170,8 @@ py::object check(py::handle sceneArg, py::handle rate, py::handle until) {
   return toPython(scene::checkJson(result));
 }
 
-constexpr const char* kModuleDoc = R"(roadloop: road polygons checked, filled and smoothed (SPEC section 8).
+constexpr const char* kModuleDoc =
+    R"(roadloop: road polygons checked, filled and smoothed (SPEC section 8).
 
 The same numbers as the `roadloop` command: validate() gives the keys of
 `roadloop validate --json`, check() those of `roadloop check --json`.
@@ -238,8 +238,8 @@ inside the road only; their areas sum to the road's area. Both arrays own their
 memory (no copy was made). Raises InvalidRoad (a ValueError; .problems lists
 the problems) for an invalid road, TypeError or ValueError for bad input.)");
 
-  m.def("preview", &preview, py::arg("road"), py::arg("holes") = py::none(),
-        py::arg("level") = 3, py::arg("corners") = py::none(),
+  m.def("preview", &preview, py::arg("road"), py::arg("holes") = py::none(), py::arg("level") = 3,
+        py::arg("corners") = py::none(),
         R"(The smooth preview: OpenSubdiv's limit of each ring of a valid road.
 
 Returns a list with one float64 (n * 2**level, 2) array per ring (the loop

@@ -11,17 +11,16 @@ namespace {
 /// owns the vector is the array's base, so the vector lives as long as the array.
 template <class Scalar, std::size_t Columns, class Element>
 py::array owningArray(std::vector<Element>&& elements) {
-  static_assert(sizeof(Element) == Columns * sizeof(Scalar) &&
-                std::is_standard_layout_v<Element>);
+  static_assert(sizeof(Element) == Columns * sizeof(Scalar) && std::is_standard_layout_v<Element>);
   auto owned = std::make_unique<std::vector<Element>>(std::move(elements));
   const auto rows = static_cast<py::ssize_t>(owned->size());
   const void* data = owned->data();
   py::capsule base(owned.get(), [](void* p) { delete static_cast<std::vector<Element>*>(p); });
   owned.release();
-  return py::array(py::dtype::of<Scalar>(), {rows, static_cast<py::ssize_t>(Columns)},
-                   {static_cast<py::ssize_t>(sizeof(Element)),
-                    static_cast<py::ssize_t>(sizeof(Scalar))},
-                   data, base);
+  return py::array(
+      py::dtype::of<Scalar>(), {rows, static_cast<py::ssize_t>(Columns)},
+      {static_cast<py::ssize_t>(sizeof(Element)), static_cast<py::ssize_t>(sizeof(Scalar))}, data,
+      base);
 }
 
 }  // namespace

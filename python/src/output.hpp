@@ -5,9 +5,9 @@
 
 #include "roadloop/geometry/road.hpp"
 
-#include <nlohmann/json.hpp>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
+#include <nlohmann/json.hpp>
 
 #include <array>
 #include <cstdint>

@@ -159,8 +159,7 @@ double curvatureThrough(glm::dvec2 a, glm::dvec2 b, glm::dvec2 c) {
 // picked) a tooth pointing away from the centre of curvature, its length the curvature times
 // one scale for the whole road (the 95th percentile of |curvature| reaches 6 % of the road's
 // diagonal), and the line through the teeth's tips.
-void addCurvatureComb(const geometry::Preview& preview, const geometry::Bounds& bounds,
-                      Writer& w) {
+void addCurvatureComb(const geometry::Preview& preview, const geometry::Bounds& bounds, Writer& w) {
   constexpr std::size_t kMaxCombTeeth = 4000;
   const double diagonal = bounds.empty() ? 0.0 : glm::length(bounds.max - bounds.min);
   if (!(diagonal > 0.0) || !std::isfinite(diagonal)) return;
@@ -192,8 +191,8 @@ void addCurvatureComb(const geometry::Preview& preview, const geometry::Bounds& 
       if (!(length > 0.0) || !finite(b)) continue;
       const glm::dvec2 left{-chord.y / length, chord.x / length};
       // Clamp: a corner's tooth would otherwise run off the picture.
-      const double k = std::clamp(curvatureThrough(a, b, c) * scale, -0.25 * diagonal,
-                                  0.25 * diagonal);
+      const double k =
+          std::clamp(curvatureThrough(a, b, c) * scale, -0.25 * diagonal, 0.25 * diagonal);
       const glm::dvec2 tip = b - k * left;
       if (!finite(tip)) continue;
       Polyline& tooth = w.line();

@@ -438,22 +438,18 @@ void writeMarker(const Marker& m, Writer& w) {
       break;
     case Marker::Shape::Cross: {
       const double a = r * std::numbers::sqrt2 / 2.0;
-      out += "<path d=\"M";
-      appendNumber(out, c.x - a);
-      out += ' ';
-      appendNumber(out, c.y - a);
-      out += 'L';
-      appendNumber(out, c.x + a);
-      out += ' ';
-      appendNumber(out, c.y + a);
-      out += 'M';
-      appendNumber(out, c.x - a);
-      out += ' ';
-      appendNumber(out, c.y + a);
-      out += 'L';
-      appendNumber(out, c.x + a);
-      out += ' ';
-      appendNumber(out, c.y - a);
+      // Two strokes, "Mx yLx y" each: the diagonals of the marker's square.
+      const auto to = [&](char command, double x, double y) {
+        out += command;
+        appendNumber(out, x);
+        out += ' ';
+        appendNumber(out, y);
+      };
+      out += "<path d=\"";
+      to('M', c.x - a, c.y - a);
+      to('L', c.x + a, c.y + a);
+      to('M', c.x - a, c.y + a);
+      to('L', c.x + a, c.y - a);
       out += "\" fill=\"none\"";
       appendColor(out, "stroke", m.color);
       out += " stroke-width=\"";

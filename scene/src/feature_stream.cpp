@@ -279,11 +279,9 @@ struct FeatureStream::Impl {
   /// The path of a root member as JsonPath writes it: `name`, or `["a key"]` (escaped, so a
   /// message stays one line whatever the key holds).
   static std::string keyPath(const std::string& name) {
-    const bool identifier =
-        !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
-          return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
-                 c == '_';
-        });
+    const bool identifier = !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
+      return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_';
+    });
     return identifier ? name : "[" + detail::jsonQuote(name) + "]";
   }
 
@@ -353,8 +351,8 @@ struct FeatureStream::Impl {
       const Scan s = scanValue(nullptr, sniffing);
       if (s != Scan::Ok) {
         return framing(keyPath(key), s == Scan::Eof || s == Scan::Empty
-                                ? "the input ends inside this member of the root object"
-                                : "a '}' or ']' closes the wrong bracket in this member");
+                                         ? "the input ends inside this member of the root object"
+                                         : "a '}' or ']' closes the wrong bracket in this member");
       }
       if (key == "type" && sniffing) return Members::NotCollection;  // not a string
     }
@@ -444,8 +442,7 @@ struct FeatureStream::Impl {
           continue;
         }
         if (c != ']') {
-          fail("features",
-               "expected ',' or ']' after features[" + std::to_string(count - 1) + "]");
+          fail("features", "expected ',' or ']' after features[" + std::to_string(count - 1) + "]");
         }
       }
       if (c == ']') {
@@ -488,7 +485,8 @@ struct FeatureStream::Impl {
       item.column = clampInt(column);
       item.text.clear();
       for (;;) {
-        const char* at = static_cast<const char*>(std::memchr(buf.data() + pos, terminator, end - pos));
+        const char* at =
+            static_cast<const char*>(std::memchr(buf.data() + pos, terminator, end - pos));
         const std::size_t stop = at ? static_cast<std::size_t>(at - buf.data()) : end;
         item.text.append(buf.data() + pos, stop - pos);
         pos = stop;
@@ -604,8 +602,8 @@ FeatureRead readFeature(const FeatureItem& item, StreamLayout layout, std::strin
   const auto error = [&](int line, int column, const std::string& path,
                          const std::string& what) -> std::string {
     // A copy: what() points into the temporary FileError.
-    return FileError(FileError::Kind::Parse, std::string(name), line, column, joinPath(prefix, path),
-                     what)
+    return FileError(FileError::Kind::Parse, std::string(name), line, column,
+                     joinPath(prefix, path), what)
         .what();
   };
   try {

@@ -96,8 +96,9 @@ std::vector<std::string> mixedFeatures(int count, unsigned seed) {
   std::uniform_int_distribution<int> kind(0, 5), size(3, 300);
   std::vector<std::string> out;
   for (int i = 0; i < count; ++i) {
-    const std::string id = i % 3 == 0 ? "" : i % 3 == 1 ? std::to_string(1000 + i)
-                                                        : "\"road-" + std::to_string(i) + "\"";
+    const std::string id = i % 3 == 0   ? ""
+                           : i % 3 == 1 ? std::to_string(1000 + i)
+                                        : "\"road-" + std::to_string(i) + "\"";
     switch (kind(rng)) {
       case 0:  // a bow tie
         out.push_back(featureJson(id, {{{0, 0}, {10, 10}, {10, 0}, {0, 10}}}));
@@ -237,9 +238,9 @@ TEST(Batch, FeaturesThatAreNoPolygonGiveErrorLinesAndTheBatchGoesOn) {
             std::string::npos);
   EXPECT_NE(lines[4]["error"].get<std::string>().find("no geometry"), std::string::npos);
   // In a collection the error names features[i].
-  const Outcome c = batch({"-"}, asCollection(input.size() > 5
-                                                  ? std::vector<std::string>{good, input[1], good}
-                                                  : input));
+  const Outcome c = batch(
+      {"-"},
+      asCollection(input.size() > 5 ? std::vector<std::string>{good, input[1], good} : input));
   EXPECT_EQ(c.code, 1);
   const std::vector<json> cl = parseLines(c.out);
   ASSERT_EQ(cl.size(), 3u);
@@ -267,9 +268,10 @@ TEST(Batch, AnInputThatIsUnreadableAsAWholeExitsTwo) {
   EXPECT_EQ(splitLines(r.out).size(), 2u) << r.out;
   EXPECT_NE(r.err.find("unterminated"), std::string::npos) << r.err;
   // Bad usage.
-  for (const std::vector<std::string>& args :
-       {std::vector<std::string>{"x.ndjson", "--jobs", "0"}, {"x.ndjson", "--jobs", "-3"},
-        {"x.ndjson", "--jobs", "many"}, {}}) {
+  for (const std::vector<std::string>& args : {std::vector<std::string>{"x.ndjson", "--jobs", "0"},
+                                               {"x.ndjson", "--jobs", "-3"},
+                                               {"x.ndjson", "--jobs", "many"},
+                                               {}}) {
     const Outcome u = batch(args);
     EXPECT_EQ(u.code, 2);
     EXPECT_TRUE(roadloop::test::oneErrorLine(u)) << u.err;
@@ -364,8 +366,7 @@ TEST(Batch, OutputStartsBeforeTheInputEnds) {
     // The input is still open: a line can only come from streaming (the limit is for a
     // broken build, which would otherwise hang here; it is no timing).
     const bool got = readLine(child.out, out, 120);
-    EXPECT_TRUE(got) << "no output line while the input was open (collection " << collection
-                     << ")";
+    EXPECT_TRUE(got) << "no output line while the input was open (collection " << collection << ")";
     EXPECT_EQ(json::parse(out.substr(0, out.find('\n')))["index"], 0);
     ASSERT_TRUE(writeAll(child.in, tail));
     close(child.in);
@@ -397,9 +398,10 @@ TEST(Batch, ManyFeaturesOnStdinRunInBoundedMemory) {
     std::ofstream f(path, std::ios::binary);
     std::size_t bytes = 0;
     for (int i = 0; i < count; ++i) {
-      std::string s = R"({"type":"Feature","id":)" + std::to_string(i) +
-                      R"(,"properties":{"name":"a road with a name long enough to take some room"},)"
-                      R"("geometry":{"type":"Polygon","coordinates":[[)";
+      std::string s =
+          R"({"type":"Feature","id":)" + std::to_string(i) +
+          R"(,"properties":{"name":"a road with a name long enough to take some room"},)"
+          R"("geometry":{"type":"Polygon","coordinates":[[)";
       for (int k = 0; k < 12; ++k)
         s += "[" + std::to_string(i + k * 1.25) + "," + std::to_string(k * k * 0.5) + "],";
       s += "[" + std::to_string(i + 0.0) + ",0.0]]]}}\n";

@@ -61,11 +61,14 @@ std::string feature(int id, double x) {
 }
 
 const std::vector<std::string> kFeatures = {
-    feature(1, 0), feature(2, 1),
+    feature(1, 0),
+    feature(2, 1),
     R"({"type":"Feature","id":"m","properties":null,"geometry":{"type":"MultiPolygon","coordinates":[]}})",
     polygon(2),
     R"({"type":"Feature","id":4,"geometry":{"type":"Polygon","coordinates":[[[0,0],[1,1],[0,1],[1,0],[0,0]]]}})",
-    R"({"type":"Feature","geometry":null,"properties":{}})", "17", feature(7, 3)};
+    R"({"type":"Feature","geometry":null,"properties":{}})",
+    "17",
+    feature(7, 3)};
 
 std::string collection(const std::vector<std::string>& features, const std::string& sep = ",") {
   std::string s = R"({"type":"FeatureCollection","features":[)";
@@ -130,8 +133,7 @@ TEST(FeatureStream, ItemsDoNotDependOnTheReadSize) {
   std::mt19937 rng(5);
   for (const std::string& input :
        {collection(kFeatures, " ,\n  "), lines(kFeatures, " \x1E", " \r\n\n"),
-        lines(kFeatures, "\x1E\n", "\n\n"),
-        "\xEF\xBB\xBF" + collection(kFeatures),
+        lines(kFeatures, "\x1E\n", "\n\n"), "\xEF\xBB\xBF" + collection(kFeatures),
         std::string(R"({"bbox":[0,0,1,1],"features":[)") + kFeatures[0] + "," + kFeatures[1] +
             R"(],"type":"FeatureCollection","x":{"features":[1]}})"}) {
     const Outcome whole = cut(input, 1 << 20);
@@ -151,8 +153,7 @@ TEST(FeatureStream, ItemsDoNotDependOnTheReadSize) {
 }
 
 TEST(FeatureStream, ErrorsNameTheInputsLineColumnAndPath) {
-  const std::string bad =
-      R"({"type":"Feature","geometry":{"type":"LineString","coordinates":[]}})";
+  const std::string bad = R"({"type":"Feature","geometry":{"type":"LineString","coordinates":[]}})";
   // Collection, pretty: the second feature starts on line 4, column 3.
   const std::string text = "{\n \"type\": \"FeatureCollection\",\n \"features\": [\n  " +
                            kFeatures[0] + ",\n  " + bad + "\n ]\n}\n";
@@ -171,9 +172,8 @@ TEST(FeatureStream, ErrorsNameTheInputsLineColumnAndPath) {
   const Outcome l = cut(kFeatures[0] + "\n\n  " + bad + "\n");
   ASSERT_EQ(l.items.size(), 2u);
   const FeatureRead rl = readItem(l, 1);
-  EXPECT_EQ(rl.error.rfind("in:3:" + std::to_string(3 + bad.find("\"LineString\"")) +
-                               ": geometry.type: ",
-                           0),
+  EXPECT_EQ(rl.error.rfind(
+                "in:3:" + std::to_string(3 + bad.find("\"LineString\"")) + ": geometry.type: ", 0),
             0u)
       << rl.error;
   // A broken line: its own error, the next line reads.
@@ -212,9 +212,10 @@ TEST(FeatureStream, AFeatureCollectionItemIsRefused) {
 }
 
 TEST(FeatureStream, EmptyInputsHaveNoItems) {
-  for (const char* text : {"", "  \n\n", "\xEF\xBB\xBF\n", "\x1E\x1E\n", "{\"type\":"
-                                                                         "\"FeatureCollection\","
-                                                                         "\"features\":[]}"}) {
+  for (const char* text : {"", "  \n\n", "\xEF\xBB\xBF\n", "\x1E\x1E\n",
+                           "{\"type\":"
+                           "\"FeatureCollection\","
+                           "\"features\":[]}"}) {
     const Outcome o = cut(text);
     EXPECT_TRUE(o.failure.empty()) << o.failure;
     EXPECT_TRUE(o.items.empty());
@@ -225,8 +226,9 @@ TEST(FeatureStream, WholeInputFailures) {
   const std::string f = kFeatures[0];
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"hello\n", "in:1:1: (root): expected a GeoJSON FeatureCollection"},
-      {"[" + f + "]", "in:1:1: (root): expected a GeoJSON FeatureCollection, or one GeoJSON "
-                      "object per line; got an array"},
+      {"[" + f + "]",
+       "in:1:1: (root): expected a GeoJSON FeatureCollection, or one GeoJSON "
+       "object per line; got an array"},
       {"\x89PNG\r\n", "in:1:1: (root): expected a GeoJSON"},
       {R"({"type":"FeatureCollection","features":[)" + f + ",",
        "features: the input ends inside the features array"},
@@ -234,8 +236,7 @@ TEST(FeatureStream, WholeInputFailures) {
        "features[0]: the input ends inside this feature"},
       {R"({"type":"FeatureCollection","features":[)" + f + " " + f + "]}",
        "features: expected ',' or ']' after features[0]"},
-      {R"({"type":"FeatureCollection","features":[)" + f + ",]}",
-       "features: a ',' before ']'"},
+      {R"({"type":"FeatureCollection","features":[)" + f + ",]}", "features: a ',' before ']'"},
       {R"({"type":"FeatureCollection","features":[)" + f + ",,]}",
        "features[1]: expected a feature"},
       {R"({"type":"FeatureCollection","features":[{"a":[}]})", "features[0]: a '}' or ']' closes"},

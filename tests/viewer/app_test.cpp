@@ -356,15 +356,17 @@ void expectDerivedFresh(App& app) {
   EXPECT_EQ(app.pipeline.derived().validation.area, fresh.validation.area);
   EXPECT_EQ(app.pipeline.derived().validation.perimeter, fresh.validation.perimeter);
   EXPECT_EQ(app.pipeline.derived().validation.orientation, fresh.validation.orientation);
-  EXPECT_EQ(app.pipeline.derived().triangulation.triangles.size(), fresh.triangulation.triangles.size());
+  EXPECT_EQ(app.pipeline.derived().triangulation.triangles.size(),
+            fresh.triangulation.triangles.size());
   EXPECT_NEAR(app.pipeline.derived().triangulation.area, fresh.triangulation.area,
               1e-9 * std::abs(fresh.triangulation.area) + 1e-12);
   ASSERT_EQ(app.pipeline.derived().preview.rings.size(), fresh.preview.rings.size());
   for (std::size_t k = 0; k < fresh.preview.rings.size(); ++k) {
     ASSERT_EQ(app.pipeline.derived().preview.rings[k].size(), fresh.preview.rings[k].size());
     for (std::size_t j = 0; j < fresh.preview.rings[k].size(); ++j)
-      EXPECT_NEAR(glm::distance(app.pipeline.derived().preview.rings[k][j], fresh.preview.rings[k][j]), 0.0,
-                  1e-9);
+      EXPECT_NEAR(
+          glm::distance(app.pipeline.derived().preview.rings[k][j], fresh.preview.rings[k][j]), 0.0,
+          1e-9);
   }
   EXPECT_EQ(app.pipeline.derived().trajectories, fresh.trajectories);
 }

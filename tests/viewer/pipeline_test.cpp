@@ -3,8 +3,8 @@
 // its car and time; the curvature comb and the checks' marks in the draw list; big checks wait
 // to be asked for.
 
-#include "app.hpp"
 #include "pipeline.hpp"
+#include "app.hpp"
 
 #include "roadloop/render/draw_list.hpp"
 
@@ -96,14 +96,14 @@ TEST(Pipeline, ChecksAgreeWithTheFrameFlagsAtEverySample) {
   EXPECT_GT(collidingSamples, 0);
 }
 
-TEST(Pipeline, OnlyWhatTheChangeTouchesIsRecomputed) {
+TEST(Pipeline, NothingIsRedoneWithoutAChangeAndACarChangeRedoesTheChecks) {
   scene::Scene s = crowdedScene();
   Pipeline pipeline;
   pipeline.update(s, 1, {});
   const std::uint64_t v = pipeline.version();
   pipeline.update(s, 1, {});  // same revision, same inputs: nothing to do
   EXPECT_EQ(pipeline.version(), v);
-  // A car moved away: the collision goes, the road's part is not rebuilt.
+  // A car moved away: the checks are redone and the collision is gone.
   s.cars[1].track.keyframes[0].position = {40, -20};
   s.cars[1].track.keyframes[1].position = {-40, -20};
   pipeline.update(s, 2, {});
