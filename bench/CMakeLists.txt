@@ -16,3 +16,7 @@ if(TARGET roadloop_viewer_core)
   add_executable(frame_bench frame_bench.cpp)
   target_link_libraries(frame_bench PRIVATE roadloop_viewer_core benchmark::benchmark)
 endif()
+
+# Issue 9's checks (SPEC section 7): roadloop check, the viewer's live body tests, corners.
+add_executable(check_bench check_bench.cpp)
+target_link_libraries(check_bench PRIVATE roadloop::scene benchmark::benchmark)

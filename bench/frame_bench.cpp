@@ -46,6 +46,7 @@ scene::Scene roadScene(std::size_t n, bool jittered) {
 
 /// An app on `scene` in a 1280 x 800 window, road editor on, derived data and layers built.
 void openApp(viewer::App& app, scene::Scene scene) {
+  app.pipeline.setBackgroundChecks(true);  // as viewer/main.cpp: checks off the frame path
   app.doc = scene::Document(std::move(scene));
   app.view.width = app.windowWidthPx = 1280;
   app.view.height = app.windowHeightPx = 800;

@@ -150,6 +150,7 @@ void keepUnsavedWork(App& app) {
 
 int run(const std::string& path) {
   App app;
+  app.pipeline.setBackgroundChecks(true);  // the road checks never hold up a frame
   try {
     app.open(path);
   } catch (const std::exception& e) {
@@ -215,10 +216,12 @@ int run(const std::string& path) {
       // About 60 frames a second while something moves; otherwise frames are drawn only after
       // events (no busy loop where swapping does not wait for the display, as under Xvfb, and
       // no redrawing a large scene for nothing).
+      // Checks running on the worker keep the frames coming until their results are shown.
       const bool moving = app.playing || app.drag.kind != roadloop::viewer::Drag::Kind::None;
-      const double budget = moving                 ? 1.0 / 60.0 - (glfwGetTime() - last)
-                            : app.framesToDraw > 0 ? 1.0 / 60.0
-                                                   : 0.5;
+      const bool checking = app.pipeline.checksRunning();
+      const double budget = moving                             ? 1.0 / 60.0 - (glfwGetTime() - last)
+                            : app.framesToDraw > 0 || checking ? 1.0 / 60.0
+                                                               : 0.5;
       if (budget > 0.0) {
         glfwWaitEventsTimeout(budget);
       } else {
@@ -230,7 +233,8 @@ int run(const std::string& path) {
       }
       app.tickAutosave(glfwGetTime());
       const bool statusShown = glfwGetTime() < app.statusUntil;
-      if (!moving && app.framesToDraw == 0 && statusShown == statusWasShown && !app.quit) {
+      if (!moving && !checking && app.framesToDraw == 0 && statusShown == statusWasShown &&
+          !app.quit) {
         last = glfwGetTime();
         continue;
       }

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <exception>
+#include <memory>
+#include <new>
 #include <numeric>
 
 namespace roadloop::viewer {
@@ -44,6 +46,8 @@ RoadChange roadChange(const geometry::Road& a, const geometry::Road& b) {
 }  // namespace
 
 void Pipeline::reset() {
+  if (job_.valid()) job_.wait();  // its result is of the old document
+  job_ = {};
   revision_ = ~std::uint64_t{0};
   liveReady_ = false;
   carsValid_ = false;
@@ -118,29 +122,69 @@ void Pipeline::updateRoadAndCars(const scene::Scene& s, const PipelineInputs& in
 
 void Pipeline::updateChecks(const scene::Scene& s) {
   checksStale_ = false;
-  checks_.reset();
-  checksNote_.clear();
-  if (s.cars.empty() && s.road.rings.empty()) return;
+  if (s.cars.empty() && s.road.rings.empty()) {
+    checks_.reset();
+    checksNote_.clear();
+    return;
+  }
   scene::CheckOptions options;
   std::uint64_t samples = 0;
   try {
     samples = scene::checkSamples(s, options, nullptr);
   } catch (const scene::CheckError& e) {
+    checks_.reset();
     checksNote_ = e.what();
     return;
   }
   const std::uint64_t bodySamples = samples * s.cars.size();
   if (!checksRequested_ &&
       (bodySamples > kAutoCheckBodySamples || s.road.vertexCount() > kLargeRoadVertices)) {
+    checks_.reset();
     checksNote_ = std::to_string(bodySamples) +
                   " body samples: too many to check after every edit (press Run checks)";
     return;
   }
   checksRequested_ = false;
-  try {
-    checks_ = scene::checkRoad(s, options);
-  } catch (const scene::CheckError& e) {
-    checksNote_ = e.what();
+  const auto run = [options](const scene::Scene& scene) {
+    ChecksOutcome out;
+    try {
+      out.result = scene::checkRoad(scene, options);
+    } catch (const scene::CheckError& e) {
+      out.note = e.what();
+    } catch (const std::bad_alloc&) {
+      out.note = "out of memory while checking";
+    }
+    return out;
+  };
+  if (!background_) {
+    ChecksOutcome out = run(s);
+    checks_ = std::move(out.result);
+    checksNote_ = std::move(out.note);
+    return;
+  }
+  // The worker gets its own copy of the document: the user may edit on meanwhile.
+  checksNote_ = "checking...";
+  job_ = std::async(std::launch::async, [run, snapshot = std::make_shared<const scene::Scene>(s)] {
+    return run(*snapshot);
+  });
+}
+
+void Pipeline::collectChecks(bool wait) {
+  if (!job_.valid()) return;
+  if (!wait && job_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return;
+  ChecksOutcome out = job_.get();
+  if (checksStale_) return;  // the document changed meanwhile: these are of an older one
+  checks_ = std::move(out.result);
+  checksNote_ = std::move(out.note);
+  ++version_;
+}
+
+void Pipeline::finishChecks(const scene::Scene& s, std::uint64_t revision,
+                            const PipelineInputs& inputs) {
+  update(s, revision, inputs);
+  while (job_.valid()) {
+    collectChecks(true);
+    update(s, revision, inputs);
   }
 }
 
@@ -165,7 +209,8 @@ void Pipeline::update(const scene::Scene& s, std::uint64_t revision, const Pipel
     warningsStale_ = false;
     ++version_;
   }
-  if (checksStale_ && !waiting) {
+  collectChecks(false);
+  if (checksStale_ && !waiting && !job_.valid()) {
     updateChecks(s);
     ++version_;
   }

@@ -15,6 +15,7 @@
 #include "roadloop/scene/scene.hpp"
 
 #include <cstdint>
+#include <future>
 #include <optional>
 #include <string>
 #include <vector>
@@ -49,6 +50,16 @@ class Pipeline {
   /// Runs the road checks at the next update() even when they are too big to run by themselves.
   void requestChecks();
 
+  /// Whether update() runs the road checks on a worker thread (the viewer: checks never hold
+  /// up a frame; the last results stay shown until the new ones arrive) or in the call itself
+  /// (the default: tests and headless renders see them at once).
+  void setBackgroundChecks(bool on) { background_ = on; }
+  /// Whether checks are running on the worker: keep calling update() to collect them.
+  bool checksRunning() const { return job_.valid(); }
+  /// Waits for running checks and collects them; then update() until nothing is stale.
+  void finishChecks(const scene::Scene& scene, std::uint64_t revision,
+                    const PipelineInputs& inputs);
+
   /// Validation, fill, preview, timelines and trajectories.
   const scene::Derived& derived() const { return derived_; }
   /// The point locator of a valid road, else null.
@@ -77,6 +88,13 @@ class Pipeline {
  private:
   void updateRoadAndCars(const scene::Scene& scene, const PipelineInputs& inputs);
   void updateChecks(const scene::Scene& scene);
+  void collectChecks(bool wait);
+
+  /// What one run of the checks gives: the result, or why there is none.
+  struct ChecksOutcome {
+    std::optional<scene::CheckResult> result;
+    std::string note;
+  };
 
   scene::Derived derived_;
   geometry::LiveRoad live_;
@@ -101,6 +119,8 @@ class Pipeline {
   std::string checksNote_;
   bool checksStale_ = true;
   bool checksRequested_ = false;
+  bool background_ = false;
+  std::future<ChecksOutcome> job_;  ///< checks running on the worker, if any
 };
 
 using scene::BodyFlags;

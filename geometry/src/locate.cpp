@@ -52,6 +52,23 @@ bool visit(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& p, bool& 
   return p.x == b.x;  // the upper end itself
 }
 
+/// Edges per leaf of nearestBoundary's tree.
+constexpr std::uint32_t kLeafEdges = 8;
+
+/// |(dx, dy)|: a square root of the sum of squares, hypot only where that would overflow or
+/// lose the low bits (a few ulps from hypot; these are measurements, not verdicts).
+double length(double dx, double dy) {
+  const double s = dx * dx + dy * dy;
+  return s < 1e300 && s > 1e-290 ? std::sqrt(s) : std::hypot(dx, dy);
+}
+
+/// The distance between the boxes [alo, ahi] and [blo, bhi] (0 when they meet).
+double boxDistance(glm::dvec2 alo, glm::dvec2 ahi, glm::dvec2 blo, glm::dvec2 bhi) {
+  const double dx = std::max({0.0, blo.x - ahi.x, alo.x - bhi.x});
+  const double dy = std::max({0.0, blo.y - ahi.y, alo.y - bhi.y});
+  return length(dx, dy);
+}
+
 bool finiteRoad(const Road& road) {
   for (const Ring& ring : road.rings)
     for (const glm::dvec2& v : ring)
@@ -91,6 +108,33 @@ RoadLocator::RoadLocator(const Road& road) {
   // Entries are counted in 32 bits: coarsen in the (pathological) case that they would overflow.
   while (countEntries() > std::numeric_limits<std::uint32_t>::max()) setGrid(cell *= 2.0);
   build();
+  const double extent = std::max(hi_.x - lo_.x, hi_.y - lo_.y);
+  const double far = std::max({std::abs(lo_.x), std::abs(lo_.y), std::abs(hi_.x), std::abs(hi_.y)});
+  squares_ = extent > 1e-100 && far < 1e100;
+  far_ = far;
+  tree_.reserve(2 * (edges_.size() / kLeafEdges + 1));
+  buildTree(0, static_cast<std::uint32_t>(edges_.size()));
+}
+
+std::uint32_t RoadLocator::buildTree(std::uint32_t begin, std::uint32_t end) {
+  const auto k = static_cast<std::uint32_t>(tree_.size());
+  tree_.push_back({edges_[begin].a, edges_[begin].a, begin, end, 0});
+  if (end - begin <= kLeafEdges) {
+    Node& leaf = tree_[k];
+    for (std::uint32_t e = begin; e < end; ++e) {
+      leaf.lo = glm::min(leaf.lo, glm::min(edges_[e].a, edges_[e].b));
+      leaf.hi = glm::max(leaf.hi, glm::max(edges_[e].a, edges_[e].b));
+    }
+    return k;
+  }
+  const std::uint32_t mid = begin + (end - begin) / 2;
+  buildTree(begin, mid);
+  const std::uint32_t right = buildTree(mid, end);
+  Node& node = tree_[k];
+  node.right = right;
+  node.lo = glm::min(tree_[k + 1].lo, tree_[right].lo);
+  node.hi = glm::max(tree_[k + 1].hi, tree_[right].hi);
+  return k;
 }
 
 std::size_t RoadLocator::column(double x) const {
@@ -343,22 +387,78 @@ bool RoadLocator::containsQuad(const Quad& q) const {
   return true;
 }
 
-RoadLocator::Nearest RoadLocator::nearestBoundary(const Quad& q) const {
-  Nearest best{std::numeric_limits<double>::infinity(), {0.0, 0.0}};
-  if (cells_.empty()) return best;
+RoadLocator::Nearest RoadLocator::nearestBoundary(const Quad& q, double cutoff) const {
+  const double inf = std::numeric_limits<double>::infinity();
+  if (tree_.empty() || !(cutoff > 0.0)) return {inf, {0.0, 0.0}};
+  Nearest best{cutoff, {0.0, 0.0}};
+  bool found = false;
+  const auto [lo, hi] = quadBounds(q);
   const auto inQuad = [&](glm::dvec2 p) {
     for (std::size_t s = 0; s < 4; ++s)
       if (orient(q[s], q[(s + 1) % 4], p) < 0) return false;
     return true;
   };
+  // Lower bounds of the distance from q: from q's bounds (x and y), and from q's bounds in its
+  // own frame (u along its first side, v across), which for a car's rectangle is the body
+  // itself. A box or edge whose bound exceeds the best so far is skipped; the slack covers the
+  // rounding of the projections (relative to the coordinates' size) and of the distances.
+  glm::dvec2 ax = q[1] - q[0];
+  const double side = length(ax.x, ax.y);
+  ax = side > 0.0 && std::isfinite(side) ? ax / side : glm::dvec2(1.0, 0.0);
+  const glm::dvec2 ay(-ax.y, ax.x);
+  double umin = dot(q[0], ax), umax = umin, vmin = dot(q[0], ay), vmax = vmin, scale = 0.0;
+  for (const glm::dvec2& c : q) {
+    umin = std::min(umin, dot(c, ax));
+    umax = std::max(umax, dot(c, ax));
+    vmin = std::min(vmin, dot(c, ay));
+    vmax = std::max(vmax, dot(c, ay));
+    scale = std::max({scale, std::abs(c.x), std::abs(c.y)});
+  }
+  const double tolerance = 1e-13 * std::max(scale, far_);
+  const bool frame = std::max(scale, far_) < 1e150;  // projections cannot overflow
+  const auto gap = [](double lo1, double hi1, double lo2, double hi2) {
+    return std::max({0.0, lo2 - hi1, lo1 - hi2});
+  };
+  const auto skip = [&](double bound) { return bound > best.distance * (1.0 + 1e-12) + tolerance; };
+  const auto farther = [&](glm::dvec2 blo, glm::dvec2 bhi) {
+    if (skip(boxDistance(lo, hi, blo, bhi))) return true;
+    if (!frame) return false;
+    const glm::dvec2 c = 0.5 * (blo + bhi), h = 0.5 * (bhi - blo);
+    const double cu = dot(c, ax), ru = std::abs(ax.x) * h.x + std::abs(ax.y) * h.y;
+    const double cv = dot(c, ay), rv = std::abs(ay.x) * h.x + std::abs(ay.y) * h.y;
+    return skip(length(gap(umin, umax, cu - ru, cu + ru), gap(vmin, vmax, cv - rv, cv + rv)));
+  };
+  const auto edgeFarther = [&](const glm::dvec2& a, const glm::dvec2& b) {
+    if (!frame) return false;
+    const double au = dot(a, ax), bu = dot(b, ax), av = dot(a, ay), bv = dot(b, ay);
+    return skip(length(gap(umin, umax, std::min(au, bu), std::max(au, bu)),
+                       gap(vmin, vmax, std::min(av, bv), std::max(av, bv))));
+  };
+  // Candidates compare by squared distance where squares neither overflow nor underflow.
+  const auto measure = [&](glm::dvec2 a, glm::dvec2 b) {
+    const double dx = a.x - b.x, dy = a.y - b.y;
+    return squares_ ? dx * dx + dy * dy : std::hypot(dx, dy);
+  };
+  double bestMeasure = squares_ ? cutoff * cutoff : cutoff;
+  const auto take = [&](glm::dvec2 from, glm::dvec2 to) {
+    const double m = measure(from, to);
+    if (!(m < bestMeasure)) return;
+    bestMeasure = m;
+    best = {length(to.x - from.x, to.y - from.y), to};
+    found = true;
+  };
   const auto consider = [&](const Edge& e) {
-    if (best.distance == 0.0) return;
+    const glm::dvec2 elo = glm::min(e.a, e.b), ehi = glm::max(e.a, e.b);
+    if (skip(boxDistance(lo, hi, elo, ehi)) || edgeFarther(e.a, e.b)) return;
     // The boundary meets q: distance 0, at an end of the edge inside q or where it crosses.
-    if (inQuad(e.a) || inQuad(e.b)) {
+    // Only an edge whose box meets q's can.
+    const bool boxesMeet = elo.x <= hi.x && lo.x <= ehi.x && elo.y <= hi.y && lo.y <= ehi.y;
+    if (boxesMeet && (inQuad(e.a) || inQuad(e.b))) {
       best = {0.0, inQuad(e.a) ? e.a : e.b};
+      found = true;
       return;
     }
-    for (std::size_t s = 0; s < 4; ++s) {
+    for (std::size_t s = 0; boxesMeet && s < 4; ++s) {
       const glm::dvec2 u = q[s], v = q[(s + 1) % 4];
       if (segmentsMeet(u, v, e.a, e.b)) {
         const glm::dvec2 d = e.b - e.a, w = v - u;
@@ -375,53 +475,36 @@ RoadLocator::Nearest RoadLocator::nearestBoundary(const Quad& q) const {
           at = on(u, v, e.a) ? e.a : on(u, v, e.b) ? e.b : on(e.a, e.b, u) ? u : v;
         }
         best = {0.0, at};
+        found = true;
         return;
       }
     }
     for (std::size_t s = 0; s < 4; ++s) {
       const glm::dvec2 u = q[s], v = q[(s + 1) % 4];
-      const glm::dvec2 n = nearestOnSegment(e.a, e.b, u);
-      const double du = std::hypot(n.x - u.x, n.y - u.y);
-      if (du < best.distance) best = {du, n};
-      for (const glm::dvec2& p : {e.a, e.b}) {
-        const glm::dvec2 m = nearestOnSegment(u, v, p);
-        const double dp = std::hypot(m.x - p.x, m.y - p.y);
-        if (dp < best.distance) best = {dp, p};
-      }
+      take(u, nearestOnSegment(e.a, e.b, u));
+      take(nearestOnSegment(u, v, e.a), e.a);
+      take(nearestOnSegment(u, v, e.b), e.b);
     }
   };
-  const auto [lo, hi] = quadBounds(q);
-  // The cells under q, clamped to the grid, then rings of cells around them: after ring k every
-  // edge not yet seen is more than k cells (k * cell_) away from q's bounds.
-  const auto clampRow = [&](double y) { return row(std::clamp(y, lo_.y, hi_.y)); };
-  const auto clampColumn = [&](double x) { return column(std::clamp(x, lo_.x, hi_.x)); };
-  const std::ptrdiff_t i0 = static_cast<std::ptrdiff_t>(clampRow(lo.y));
-  const std::ptrdiff_t i1 = static_cast<std::ptrdiff_t>(clampRow(hi.y));
-  const std::ptrdiff_t j0 = static_cast<std::ptrdiff_t>(clampColumn(lo.x));
-  const std::ptrdiff_t j1 = static_cast<std::ptrdiff_t>(clampColumn(hi.x));
-  const auto ny = static_cast<std::ptrdiff_t>(ny_), nx = static_cast<std::ptrdiff_t>(nx_);
-  const auto visitCell = [&](std::ptrdiff_t i, std::ptrdiff_t j) {
-    if (i < 0 || j < 0 || i >= ny || j >= nx) return;
-    const auto c = static_cast<std::size_t>(i * nx + j);
-    for (std::uint32_t k = cells_[c].first; k < cells_[c + 1].first; ++k) consider(edges_[ids_[k]]);
-  };
-  for (std::ptrdiff_t k = 0;; ++k) {
-    if (k == 0) {
-      for (std::ptrdiff_t i = i0; i <= i1; ++i)
-        for (std::ptrdiff_t j = j0; j <= j1; ++j) visitCell(i, j);
-    } else {
-      for (std::ptrdiff_t j = j0 - k; j <= j1 + k; ++j) {
-        visitCell(i0 - k, j);
-        visitCell(i1 + k, j);
-      }
-      for (std::ptrdiff_t i = i0 - k + 1; i <= i1 + k - 1; ++i) {
-        visitCell(i, j0 - k);
-        visitCell(i, j1 + k);
-      }
+  // Depth-first, the nearer child first; a balanced tree of < 2^32 edges is < 64 deep.
+  std::uint32_t stack[64];
+  std::size_t top = 0;
+  stack[top++] = 0;
+  while (top > 0 && best.distance > 0.0) {
+    const Node& node = tree_[stack[--top]];
+    if (farther(node.lo, node.hi)) continue;
+    if (node.right == 0) {
+      for (std::uint32_t e = node.begin; e < node.end && best.distance > 0.0; ++e)
+        consider(edges_[e]);
+      continue;
     }
-    const bool whole = i0 - k <= 0 && j0 - k <= 0 && i1 + k >= ny - 1 && j1 + k >= nx - 1;
-    if (whole || best.distance <= static_cast<double>(k) * cell_ - margin_) break;
+    const std::uint32_t left = static_cast<std::uint32_t>(&node - tree_.data()) + 1;
+    const Node &a = tree_[left], &b = tree_[node.right];
+    const bool leftFirst = boxDistance(lo, hi, a.lo, a.hi) <= boxDistance(lo, hi, b.lo, b.hi);
+    stack[top++] = leftFirst ? node.right : left;
+    stack[top++] = leftFirst ? left : node.right;
   }
+  if (!found) return {inf, {0.0, 0.0}};
   return best;
 }
 

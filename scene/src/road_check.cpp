@@ -7,12 +7,17 @@
 #include "roadloop/geometry/locate.hpp"
 
 #include <glm/common.hpp>
+#include <glm/geometric.hpp>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <exception>
+#include <limits>
+#include <mutex>
 #include <numeric>
 #include <string>
-#include <unordered_map>
+#include <thread>
 
 namespace roadloop::scene {
 namespace {
@@ -111,61 +116,154 @@ CheckResult checkRoad(const Scene& scene, const CheckOptions& options) {
     active.push_back(c);
   }
   std::vector<Runs> offRoad(n);
-  std::unordered_map<std::uint64_t, Runs> collisions;
-  std::vector<geometry::Quad> bodies(n);
-  std::vector<std::array<glm::dvec2, 2>> bounds(n);
-  std::vector<std::size_t> order;
-  order.reserve(active.size());
-  const std::uint64_t total = result.samplesPerCar * active.size();
-  std::uint64_t done = 0, reported = 0;
-  for (std::uint64_t k = 0; k < result.samplesPerCar; ++k) {
-    const double t = static_cast<double>(k) / options.rateHz;
-    glm::dvec2 lo{0.0}, hi{0.0};
-    for (std::size_t idx = 0; idx < active.size(); ++idx) {
-      const std::size_t c = active[idx];
-      const anim::Pose pose = timelines[c].at(t).pose;
-      bodies[c] = geometry::bodyRectangle(pose.position, pose.headingDeg, sizes[c]);
-      bounds[c] = geometry::quadBounds(bodies[c]);
-      lo = idx == 0 ? pose.position : glm::min(lo, pose.position);
-      hi = idx == 0 ? pose.position : glm::max(hi, pose.position);
-      if (!locator.containsQuad(bodies[c])) {
-        offRoad[c].add(k, t);
-        continue;
-      }
-      const geometry::RoadLocator::Nearest near = locator.nearestBoundary(bodies[c]);
-      Clearance& clearance = result.cars[c];
-      if (!clearance.distance || near.distance < *clearance.distance) {
-        clearance.distance = near.distance;
-        clearance.time = t;
-        clearance.point = near.point;
-      }
+  const std::uint64_t samples = result.samplesPerCar;
+  const std::uint64_t total = samples * active.size();
+  const auto at = [&](std::size_t c, std::uint64_t k) {
+    const anim::Pose pose = timelines[c].at(static_cast<double>(k) / options.rateHz).pose;
+    return geometry::bodyRectangle(pose.position, pose.headingDeg, sizes[c]);
+  };
+  // Work is split over threads in two passes, each thread writing only its own share, so the
+  // result does not depend on the thread count. The calling thread is worker 0 and the only
+  // one that reports progress.
+  const std::size_t threads = std::max<std::size_t>(
+      1, std::min<std::size_t>(
+             options.threads ? options.threads : std::max(1u, std::thread::hardware_concurrency()),
+             (active.size() + 63) / 64));
+  std::atomic<std::uint64_t> done{0};
+  std::uint64_t reported = 0;
+  const auto report = [&](std::size_t worker) {
+    if (worker != 0 || !options.progress) return;
+    const std::uint64_t now = done.load(std::memory_order_relaxed);
+    if (now - reported >= (std::uint64_t{1} << 20)) {
+      options.progress(now / 2, total);  // two passes over the samples
+      reported = now;
     }
-    // Broad phase: sweep along the axis the cars spread most along; exact test on the pairs
-    // whose boxes overlap.
-    const int axis = hi.x - lo.x >= hi.y - lo.y ? 0 : 1;
-    order.assign(active.begin(), active.end());
-    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-      return bounds[a][0][axis] < bounds[b][0][axis];
-    });
-    for (std::size_t x = 0; x < order.size(); ++x) {
-      const std::size_t a = order[x];
-      for (std::size_t y = x + 1; y < order.size(); ++y) {
-        const std::size_t b = order[y];
-        if (bounds[b][0][axis] > bounds[a][1][axis]) break;
-        const int other = 1 - axis;
-        if (bounds[b][0][other] > bounds[a][1][other] ||
-            bounds[a][0][other] > bounds[b][1][other]) {
+  };
+  const auto parallel = [&](auto&& work) {
+    std::vector<std::thread> pool;
+    std::exception_ptr failure;
+    std::mutex failureLock;
+    const auto guarded = [&](std::size_t worker) {
+      try {
+        work(worker);
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(failureLock);
+        if (!failure) failure = std::current_exception();
+      }
+    };
+    for (std::size_t w = 1; w < threads; ++w) pool.emplace_back(guarded, w);
+    guarded(0);
+    for (std::thread& t : pool) t.join();
+    if (failure) std::rethrow_exception(failure);
+  };
+
+  // Pass 1, per car (cars split in contiguous shares): body on the road, clearance.
+  parallel([&](std::size_t worker) {
+    const std::size_t begin = active.size() * worker / threads;
+    const std::size_t end = active.size() * (worker + 1) / threads;
+    for (std::size_t idx = begin; idx < end; ++idx) {
+      const std::size_t c = active[idx];
+      Clearance& clearance = result.cars[c];
+      // The distance from a body to the boundary moves by at most the most any corner moved
+      // (a body is the convex hull of its corners). The car keeps an anchor: the body of its
+      // last search and a lower bound of that body's distance. A sample whose distance cannot
+      // fall below the car's least so far skips the search (the slack absorbs rounding).
+      geometry::Quad anchor{};
+      double anchorBound = 0.0;
+      for (std::uint64_t k = 0; k < samples; ++k) {
+        const geometry::Quad body = at(c, k);
+        const double t = static_cast<double>(k) / options.rateHz;
+        if (!locator.containsQuad(body)) {
+          offRoad[c].add(k, t);
           continue;
         }
-        if (!geometry::interiorsIntersect(bodies[a], bodies[b])) continue;
-        const std::uint64_t key = static_cast<std::uint64_t>(std::min(a, b)) * n + std::max(a, b);
-        collisions[key].add(k, t);
+        if (clearance.distance) {
+          double moved = 0.0;
+          for (std::size_t i = 0; i < 4; ++i)
+            moved = std::max(moved, glm::length(body[i] - anchor[i]));
+          const double least = *clearance.distance;
+          if (anchorBound - moved > least + 1e-9 * std::max(1.0, least)) continue;
+        }
+        // Only a point nearer than the least so far matters, but a search a little beyond it
+        // gives an anchor that lets the next samples skip: cut off at least + slack, the slack
+        // the car's length plus width or 5 % of the distance. Finding nothing there proves the
+        // cutoff a lower bound.
+        const double cutoff = clearance.distance
+                                  ? *clearance.distance + std::max(sizes[c].x + sizes[c].y,
+                                                                   0.05 * *clearance.distance)
+                                  : std::numeric_limits<double>::infinity();
+        const geometry::RoadLocator::Nearest near = locator.nearestBoundary(body, cutoff);
+        anchor = body;
+        anchorBound = std::isinf(near.distance) ? cutoff : near.distance;
+        if (std::isinf(near.distance)) continue;
+        if (!clearance.distance || near.distance < *clearance.distance) {
+          clearance.distance = near.distance;
+          clearance.time = t;
+          clearance.point = near.point;
+        }
       }
+      done.fetch_add(samples, std::memory_order_relaxed);
+      report(worker);
     }
-    done += active.size();
-    if (options.progress && done - reported >= (std::uint64_t{1} << 20)) {
-      options.progress(done, total);
-      reported = done;
+  });
+
+  // Pass 2, per sample (samples split in contiguous shares): collisions. Broad phase: a sweep
+  // along the axis the cars spread most along; exact test on the pairs whose boxes overlap.
+  // Each worker lists (pair, sample) events; sorted, they give the runs.
+  std::vector<std::vector<std::pair<std::uint64_t, std::uint64_t>>> events(threads);
+  parallel([&](std::size_t worker) {
+    const std::uint64_t begin = samples * worker / threads;
+    const std::uint64_t end = samples * (worker + 1) / threads;
+    std::vector<geometry::Quad> bodies(n);
+    std::vector<std::array<glm::dvec2, 2>> bounds(n);
+    std::vector<std::size_t> order;
+    order.reserve(active.size());
+    for (std::uint64_t k = begin; k < end; ++k) {
+      glm::dvec2 lo{0.0}, hi{0.0};
+      for (std::size_t idx = 0; idx < active.size(); ++idx) {
+        const std::size_t c = active[idx];
+        bodies[c] = at(c, k);
+        bounds[c] = geometry::quadBounds(bodies[c]);
+        const glm::dvec2 centre = 0.5 * (bounds[c][0] + bounds[c][1]);
+        lo = idx == 0 ? centre : glm::min(lo, centre);
+        hi = idx == 0 ? centre : glm::max(hi, centre);
+      }
+      const int axis = hi.x - lo.x >= hi.y - lo.y ? 0 : 1;
+      const int other = 1 - axis;
+      order.assign(active.begin(), active.end());
+      std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+        return bounds[a][0][axis] < bounds[b][0][axis];
+      });
+      for (std::size_t x = 0; x < order.size(); ++x) {
+        const std::size_t a = order[x];
+        for (std::size_t y = x + 1; y < order.size(); ++y) {
+          const std::size_t b = order[y];
+          if (bounds[b][0][axis] > bounds[a][1][axis]) break;
+          if (bounds[b][0][other] > bounds[a][1][other] ||
+              bounds[a][0][other] > bounds[b][1][other]) {
+            continue;
+          }
+          if (!geometry::interiorsIntersect(bodies[a], bodies[b])) continue;
+          events[worker].push_back(
+              {static_cast<std::uint64_t>(std::min(a, b)) * n + std::max(a, b), k});
+        }
+      }
+      done.fetch_add(active.size(), std::memory_order_relaxed);
+      report(worker);
+    }
+  });
+  std::vector<std::pair<std::uint64_t, std::uint64_t>> all;
+  for (auto& e : events) all.insert(all.end(), e.begin(), e.end());
+  events.clear();
+  std::sort(all.begin(), all.end());
+  std::vector<Finding> pairs;
+  Runs runs;
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    runs.add(all[i].second, static_cast<double>(all[i].second) / options.rateHz);
+    if (i + 1 == all.size() || all[i + 1].first != all[i].first) {
+      pairs.push_back({Finding::Kind::Collision, static_cast<std::size_t>(all[i].first / n),
+                       static_cast<std::size_t>(all[i].first % n), std::move(runs.intervals)});
+      runs = Runs{};
     }
   }
   for (std::size_t c = 0; c < n; ++c) {
@@ -174,14 +272,6 @@ CheckResult checkRoad(const Scene& scene, const CheckOptions& options) {
           {Finding::Kind::BodyOffRoad, c, 0, std::move(offRoad[c].intervals)});
     }
   }
-  std::vector<Finding> pairs;
-  for (auto& [key, runs] : collisions) {
-    pairs.push_back({Finding::Kind::Collision, static_cast<std::size_t>(key / n),
-                     static_cast<std::size_t>(key % n), std::move(runs.intervals)});
-  }
-  std::sort(pairs.begin(), pairs.end(), [](const Finding& a, const Finding& b) {
-    return std::pair(a.car, a.other) < std::pair(b.car, b.other);
-  });
   result.findings.insert(result.findings.end(), std::make_move_iterator(pairs.begin()),
                          std::make_move_iterator(pairs.end()));
   return result;

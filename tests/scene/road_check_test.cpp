@@ -5,9 +5,11 @@
 
 #include "roadloop/anim/timeline.hpp"
 #include "roadloop/geometry/bodies.hpp"
+#include "roadloop/geometry/locate.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -177,6 +179,90 @@ TEST(RoadCheck, BroadPhaseFindsWhatAllPairsFind) {
   }
   EXPECT_GT(want.size(), 20u);
   EXPECT_EQ(got, want);
+}
+
+/// The distance between segments ab and cd that do not meet, from the four end-to-segment
+/// distances in long double (the oracle of the clearance test below).
+long double segmentDistance(glm::dvec2 a, glm::dvec2 b, glm::dvec2 c, glm::dvec2 d) {
+  const auto toSegment = [](glm::dvec2 p, glm::dvec2 u, glm::dvec2 v) {
+    const long double dx = static_cast<long double>(v.x) - u.x,
+                      dy = static_cast<long double>(v.y) - u.y;
+    const long double px = static_cast<long double>(p.x) - u.x,
+                      py = static_cast<long double>(p.y) - u.y;
+    const long double len2 = dx * dx + dy * dy;
+    const long double t = len2 > 0 ? std::clamp((px * dx + py * dy) / len2, 0.0L, 1.0L) : 0.0L;
+    return std::hypot(px - t * dx, py - t * dy);
+  };
+  return std::min({toSegment(a, c, d), toSegment(b, c, d), toSegment(c, a, b), toSegment(d, a, b)});
+}
+
+TEST(RoadCheck, ClearanceEqualsAllEdgesAndDoesNotDependOnThreads) {
+  // 120 cars wandering on a 3000-vertex ring road (a circle of radius 100 less a circle of
+  // radius 40): every car's least clearance equals the least over all its on-road samples of
+  // the distance from its body to every edge (the search's cutoffs and skipped samples lose
+  // nothing), and one, two or three threads give the same result.
+  Ring outer, inner;
+  for (int i = 0; i < 2000; ++i) {
+    const double a = 2.0 * M_PI * i / 2000.0;
+    outer.push_back({100.0 * std::cos(a), 100.0 * std::sin(a)});
+  }
+  for (int i = 0; i < 1000; ++i) {
+    const double a = -2.0 * M_PI * i / 1000.0;
+    inner.push_back({40.0 * std::cos(a), 40.0 * std::sin(a)});
+  }
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> radius(35.0, 105.0), angle(0.0, 2.0 * M_PI),
+      heading(0.0, 360.0), jitter(-8.0, 8.0);
+  std::vector<Car> cars;
+  for (int i = 0; i < 120; ++i) {
+    const double r = radius(rng), a = angle(rng);
+    const glm::dvec2 home(r * std::cos(a), r * std::sin(a));
+    std::vector<Keyframe> keys;
+    for (int k = 0; k < 4; ++k)
+      keys.push_back(key(home + glm::dvec2(jitter(rng), jitter(rng)), heading(rng), 0.5));
+    keys[static_cast<std::size_t>(i % 4)].mode = static_cast<Mode>(i % 3);
+    cars.push_back(car(keys, true, {4.0, 1.8}));
+  }
+  const Scene s = scene(Road{{outer, inner}}, cars);
+  CheckOptions options;
+  options.rateHz = 20.0;
+  options.threads = 1;
+  const CheckResult one = checkRoad(s, options);
+  ASSERT_TRUE(one.validation.valid);
+  for (const unsigned threads : {2u, 3u}) {
+    options.threads = threads;
+    const CheckResult r = checkRoad(s, options);
+    EXPECT_EQ(r.findings, one.findings) << threads << " threads";
+    EXPECT_EQ(r.cars, one.cars) << threads << " threads";
+    EXPECT_EQ(r.rings, one.rings) << threads << " threads";
+  }
+  EXPECT_FALSE(one.findings.empty());  // some bodies leave the road, some meet
+
+  const geometry::RoadLocator locator(s.road);
+  std::size_t measured = 0;
+  for (std::size_t c = 0; c < cars.size(); ++c) {
+    const anim::Timeline timeline(cars[c].track);
+    long double least = std::numeric_limits<long double>::infinity();
+    for (std::uint64_t k = 0; k < one.samplesPerCar; ++k) {
+      const anim::Pose p = timeline.at(sampleTime(k, 20.0)).pose;
+      const geometry::Quad q = geometry::bodyRectangle(p.position, p.headingDeg, *cars[c].size);
+      if (!locator.containsQuad(q)) continue;
+      for (const Ring& ring : s.road.rings)
+        for (std::size_t i = 0, j = ring.size() - 1; i < ring.size(); j = i++)
+          for (std::size_t e = 0; e < 4; ++e)
+            least = std::min(least, segmentDistance(ring[j], ring[i], q[e], q[(e + 1) % 4]));
+    }
+    if (std::isinf(least)) {
+      EXPECT_FALSE(one.cars[c].distance) << "car " << c;
+      continue;
+    }
+    ASSERT_TRUE(one.cars[c].distance) << "car " << c;
+    EXPECT_NEAR(*one.cars[c].distance, static_cast<double>(least),
+                1e-9 * (1.0 + static_cast<double>(least)))
+        << "car " << c;
+    ++measured;
+  }
+  EXPECT_GT(measured, 80u);
 }
 
 TEST(RoadCheck, OptionsAndTheSampleLimit) {

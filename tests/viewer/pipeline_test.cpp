@@ -59,6 +59,33 @@ bool within(const std::vector<std::pair<double, double>>& intervals, double t) {
   return false;
 }
 
+TEST(Pipeline, BackgroundChecksGiveWhatTheFrameWouldAndDropStaleResults) {
+  // The viewer runs the checks on a worker: update() returns at once; the results, once
+  // collected, equal the synchronous ones; a result of a document edited meanwhile is dropped
+  // and the checks run again for the new one.
+  scene::Scene s = crowdedScene();
+  Pipeline sync;
+  sync.update(s, 1, {});
+  ASSERT_TRUE(sync.checks());
+
+  Pipeline pipeline;
+  pipeline.setBackgroundChecks(true);
+  pipeline.update(s, 1, {});
+  EXPECT_TRUE(pipeline.checksRunning() || pipeline.checks());
+  s.cars[3].track.keyframes[0].position = {-30, -30};  // edited while the worker runs
+  s.cars[3].track.keyframes[1].position = {-29, -30};
+  pipeline.update(s, 2, {});
+  pipeline.finishChecks(s, 2, {});
+  EXPECT_FALSE(pipeline.checksRunning());
+  ASSERT_TRUE(pipeline.checks()) << pipeline.checksNote();
+  Pipeline expected;
+  expected.update(s, 1, {});
+  ASSERT_TRUE(expected.checks());
+  EXPECT_EQ(pipeline.checks()->findings, expected.checks()->findings);
+  EXPECT_EQ(pipeline.checks()->cars, expected.checks()->cars);
+  EXPECT_NE(pipeline.checks()->cars, sync.checks()->cars);  // car 3 moved: not the old result
+}
+
 TEST(Pipeline, ChecksAgreeWithTheFrameFlagsAtEverySample) {
   const scene::Scene s = crowdedScene();
   Pipeline pipeline;

@@ -10,6 +10,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 namespace roadloop::geometry {
@@ -47,10 +48,13 @@ class RoadLocator {
     double distance = 0.0;       ///< road units, in doubles (a measurement, not a verdict)
     glm::dvec2 point{0.0, 0.0};  ///< on the boundary
   };
-  /// Nearest boundary point to the quad (0 when the boundary meets it): searches the cells in
-  /// growing rings around q until no unvisited edge can be nearer. The empty locator gives
-  /// distance +inf. Never fails.
-  Nearest nearestBoundary(const Quad& q) const;
+  /// Nearest boundary point to the quad (0 when the boundary meets it), looking only for
+  /// points nearer than `cutoff`: when none is, the distance is +inf (as for the empty
+  /// locator). A branch-and-bound descent of a bounding-box tree over the edges in ring order,
+  /// nearer child first, skipping every box farther from q's bounds than the best so far (or
+  /// the cutoff), so a small cutoff makes the search cheap. Allocation-free; never fails.
+  Nearest nearestBoundary(const Quad& q,
+                          double cutoff = std::numeric_limits<double>::infinity()) const;
 
   /// Number of grid cells (0 when empty); for tests and benchmarks.
   std::size_t cellCount() const { return cells_.empty() ? 0 : cells_.size() - 1; }
@@ -83,11 +87,25 @@ class RoadLocator {
   void finishCell(std::size_t i, std::size_t j, std::vector<std::uint32_t>& ids,
                   std::vector<double>& right);
 
+  // The bounding-box tree of nearestBoundary: node k's children are k + 1 and `right` (0 for
+  // a leaf, which holds edges_[begin, end)); nodes in depth-first order, the root first.
+  struct Node {
+    glm::dvec2 lo{0.0, 0.0};
+    glm::dvec2 hi{0.0, 0.0};
+    std::uint32_t begin = 0;
+    std::uint32_t end = 0;
+    std::uint32_t right = 0;
+  };
+  std::uint32_t buildTree(std::uint32_t begin, std::uint32_t end);
+
   std::vector<Edge> edges_;
+  std::vector<Node> tree_;
   glm::dvec2 lo_{1.0, 1.0};  // bounds of all vertices; empty when lo_ > hi_
   glm::dvec2 hi_{-1.0, -1.0};
   double cell_ = 1.0;         // cell size
   double inv_ = 1.0;          // 1 / cell size
+  double far_ = 0.0;          // the largest |coordinate| of the road
+  bool squares_ = true;       // nearestBoundary may compare squared distances (no over/underflow)
   double margin_ = 0.0;       // absolute slack covering rounding when assigning edges to cells
   std::size_t nx_ = 0;        // columns
   std::size_t ny_ = 0;        // rows

@@ -23,8 +23,12 @@ namespace roadloop::scene {
 struct CheckOptions {
   double rateHz = 60.0;         ///< samples per second: finite, > 0, <= 10^4 (default 60)
   std::optional<double> until;  ///< horizon, seconds: finite, > 0 (default: the longest car run)
-  /// Called now and then with the samples done and the total (a long check's progress).
+  /// Called now and then, from the calling thread, with the body samples done and the total
+  /// (a long check's progress).
   std::function<void(std::uint64_t done, std::uint64_t total)> progress;
+  /// Worker threads (the calling one included); 0: one per core. The result does not depend
+  /// on it.
+  unsigned threads = 0;
 };
 
 /// Most body samples (cars x samples) a check takes; more is refused.
