@@ -15,7 +15,7 @@ if(ROADLOOP_SANITIZE)
   target_link_options(roadloop_sanitizers INTERFACE -fsanitize=address,undefined)
 endif()
 
-# roadloop_module(NAME) links the interface targets every roadloop target uses.
+# roadloop_target_defaults(NAME) links the interface targets every roadloop target uses.
 function(roadloop_target_defaults target)
   target_link_libraries(${target} PRIVATE roadloop::warnings)
   target_link_libraries(${target} PUBLIC roadloop::sanitizers)

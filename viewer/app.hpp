@@ -126,7 +126,7 @@ struct App {
   void onKey(int key, int mods, bool repeat, bool uiWantsKeyboard);
   /// Carries out a command of the key table with its argument (panels call it too).
   void run(Command command, int arg = 0);
-  /// A mouse button press (action 1) or release (0) at the cursor; uiWantsMouse: over a panel.
+  /// A mouse button press (pressed) or release at the cursor; uiWantsMouse: over a panel.
   void onMouseButton(int button, bool pressed, int mods, bool uiWantsMouse);
   /// The cursor moved; inside: within the window.
   void onCursor(glm::dvec2 pixel);
@@ -153,7 +153,7 @@ struct App {
   enum class AutosaveAnswer { Restore, Discard };
   void answerAutosave(AutosaveAnswer answer);
 
-  int framesToDraw = 0;
+  int framesToDraw = 0;  ///< frames still to draw after the last event (0: wait for one)
 
  private:
   struct SceneLayerKey {
@@ -173,7 +173,7 @@ struct App {
  private:
   BodyFlags bodyFlags_;
 
- public:               ///< frames still to draw after the last event (0: wait for one)
+ public:
   double clock = 0.0;  ///< seconds since start (glfwGetTime), for status timeouts
 };
 

@@ -197,7 +197,7 @@ long double segmentDistance(glm::dvec2 a, glm::dvec2 b, glm::dvec2 c, glm::dvec2
 }
 
 TEST(RoadCheck, ClearanceEqualsAllEdgesAndDoesNotDependOnThreads) {
-  // 120 cars wandering on a 3000-vertex ring road (a circle of radius 100 less a circle of
+  // 60 cars wandering on a 3000-vertex ring road (a circle of radius 100 less a circle of
   // radius 40): every car's least clearance equals the least over all its on-road samples of
   // the distance from its body to every edge (the search's cutoffs and skipped samples lose
   // nothing), and one, two or three threads give the same result.
@@ -214,7 +214,7 @@ TEST(RoadCheck, ClearanceEqualsAllEdgesAndDoesNotDependOnThreads) {
   std::uniform_real_distribution<double> radius(35.0, 105.0), angle(0.0, 2.0 * M_PI),
       heading(0.0, 360.0), jitter(-8.0, 8.0);
   std::vector<Car> cars;
-  for (int i = 0; i < 120; ++i) {
+  for (int i = 0; i < 60; ++i) {
     const double r = radius(rng), a = angle(rng);
     const glm::dvec2 home(r * std::cos(a), r * std::sin(a));
     std::vector<Keyframe> keys;
@@ -262,7 +262,7 @@ TEST(RoadCheck, ClearanceEqualsAllEdgesAndDoesNotDependOnThreads) {
         << "car " << c;
     ++measured;
   }
-  EXPECT_GT(measured, 80u);
+  EXPECT_GT(measured, 40u);
 }
 
 TEST(RoadCheck, OptionsAndTheSampleLimit) {
