@@ -8,18 +8,19 @@
 # hash: seeds, regression inputs of past findings) are always kept. Crashes land in
 # build/fuzz/artifacts/.
 # Usage: fuzz/run.sh [RUNS [HARNESS...]]   RUNS default 1000000; HARNESS: scene_reader,
-#        geometry, anim, batch_reader (default all). Exit 1 when any harness found a crash.
+#        geometry, anim, batch_reader, check (default all). Exit 1 when any harness found a crash.
 # Environment: MAX_TIME=S also stops each harness after S seconds; KEEP_GOING=1 fuzzes on
 # past crashes (libFuzzer -fork=1 -ignore_crashes=1; every crash is kept in artifacts/);
-# BUILD_ONLY=1 builds the harnesses and stops (scripts/fuzz-smoke.sh builds this way).
+# BUILD_ONLY=1 builds the harnesses and stops (scripts/fuzz-smoke.sh builds this way);
+# FUZZ_BUILD=DIR builds and works in DIR instead of build/fuzz (a session's own build).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 runs=${1:-1000000}
 shift || true
 harnesses=("$@")
-[ ${#harnesses[@]} -gt 0 ] || harnesses=(scene_reader geometry anim batch_reader)
-build=build/fuzz
+[ ${#harnesses[@]} -gt 0 ] || harnesses=(scene_reader geometry anim batch_reader check)
+build=${FUZZ_BUILD:-build/fuzz}
 
 cmake -S fuzz -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DROADLOOP_FUZZ=ON \
   -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 >/dev/null

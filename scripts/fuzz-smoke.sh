@@ -1,17 +1,20 @@
 #!/usr/bin/env bash
 # CI's bounded fuzz run: builds the libFuzzer harnesses as fuzz/run.sh does (clang++-14, build
-# dir build/fuzz) and fuzzes each for FUZZ_SMOKE_SECONDS (default 60) from a copy of its
-# committed corpus in build/fuzz/smoke/NAME/, so fuzz/corpus/ never changes. Prints one line
+# dir build/fuzz, or FUZZ_BUILD) and fuzzes each for FUZZ_SMOKE_SECONDS (default 45: five
+# harnesses in about the 4 min four took at 60) from a copy of its committed corpus in
+# build/fuzz/smoke/NAME/, so fuzz/corpus/ never changes. Prints one line
 # per harness (executions, time, result); fails when any harness found a crash, timeout, leak
 # or out-of-memory, printing the input's path and the end of the log.
-# Usage: scripts/fuzz-smoke.sh [HARNESS...]   (default: scene_reader anim geometry batch_reader)
+# Usage: scripts/fuzz-smoke.sh [HARNESS...]   (default: scene_reader anim geometry batch_reader
+#        check)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 harnesses=("$@")
-[ ${#harnesses[@]} -gt 0 ] || harnesses=(scene_reader anim geometry batch_reader)
-seconds=${FUZZ_SMOKE_SECONDS:-60}
-build=build/fuzz
+[ ${#harnesses[@]} -gt 0 ] || harnesses=(scene_reader anim geometry batch_reader check)
+seconds=${FUZZ_SMOKE_SECONDS:-45}
+build=${FUZZ_BUILD:-build/fuzz}
+export FUZZ_BUILD=$build
 
 echo "== roadloop: fuzz smoke build =="
 BUILD_ONLY=1 fuzz/run.sh 0 "${harnesses[@]}"
