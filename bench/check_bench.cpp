@@ -53,6 +53,7 @@ void BM_CheckRoad(benchmark::State& state) {
   const scene::Scene s = busyScene(static_cast<std::size_t>(state.range(0)));
   scene::CheckOptions options;
   options.until = 10.0;
+  options.threads = static_cast<unsigned>(state.range(1));  // 0: every core
   std::size_t findings = 0;
   for (auto _ : state) {
     const scene::CheckResult r = scene::checkRoad(s, options);
@@ -60,10 +61,17 @@ void BM_CheckRoad(benchmark::State& state) {
     benchmark::DoNotOptimize(r);
   }
   state.counters["findings"] = static_cast<double>(findings);
-  state.SetLabel("10^4 cars x 6 keyframes, 10^5-vertex road, 10 s at 60 Hz");
+  state.SetLabel(state.range(1) == 1
+                     ? "10^4 cars x 6 keyframes, 10^5-vertex road, 10 s at 60 Hz, 1 thread"
+                     : "10^4 cars x 6 keyframes, 10^5-vertex road, 10 s at 60 Hz, all cores");
   state.counters["samples"] = 10000.0 * 600.0;
 }
-BENCHMARK(BM_CheckRoad)->Arg(10000)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_CheckRoad)
+    ->Args({10000, 1})
+    ->Args({10000, 0})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3)
+    ->UseRealTime();
 
 /// One frame of the viewer with every car shown: poses at the frame's time, then bodyFlags
 /// (the exact body-in-road test and the broad phase plus exact collision test).

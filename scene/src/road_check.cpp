@@ -1,5 +1,7 @@
 #include "roadloop/scene/road_check.hpp"
 
+#include "broad_phase.hpp"
+
 #include "roadloop/anim/timeline.hpp"
 #include "roadloop/anim/validation.hpp"
 #include "roadloop/geometry/bodies.hpp"
@@ -158,96 +160,117 @@ CheckResult checkRoad(const Scene& scene, const CheckOptions& options) {
   };
 
   // Pass 1, per car (cars split in contiguous shares): body on the road, clearance.
+  //
+  // The distance from a body to the boundary moves by at most the most any corner moved (a
+  // body is the convex hull of its corners), so a body searched once bounds the distance of
+  // every other body of the car from below. The search runs coarse to fine: first every
+  // kStride-th sample (so the least is near its final value early), then the others, each
+  // skipped when its bound from the probes on both sides and from the last search cannot beat
+  // the least so far (the slack absorbs rounding). A search only looks a little beyond the
+  // least (the car's length plus width, or 5 % of the distance): finding nothing there proves
+  // that cutoff a lower bound. Ties go to the earliest sample, as in sample order.
+  constexpr std::uint64_t kStride = 16;
   parallel([&](std::size_t worker) {
     const std::size_t begin = active.size() * worker / threads;
     const std::size_t end = active.size() * (worker + 1) / threads;
+    struct Probe {
+      geometry::Quad body{};
+      bool onRoad = false;
+      double bound = -std::numeric_limits<double>::infinity();  // of the distance
+    };
+    std::vector<Probe> probes;
     for (std::size_t idx = begin; idx < end; ++idx) {
       const std::size_t c = active[idx];
       Clearance& clearance = result.cars[c];
-      // The distance from a body to the boundary moves by at most the most any corner moved
-      // (a body is the convex hull of its corners). The car keeps an anchor: the body of its
-      // last search and a lower bound of that body's distance. A sample whose distance cannot
-      // fall below the car's least so far skips the search (the slack absorbs rounding).
-      geometry::Quad anchor{};
-      double anchorBound = 0.0;
-      for (std::uint64_t k = 0; k < samples; ++k) {
-        const geometry::Quad body = at(c, k);
-        const double t = static_cast<double>(k) / options.rateHz;
-        if (!locator.containsQuad(body)) {
-          offRoad[c].add(k, t);
-          continue;
-        }
-        if (clearance.distance) {
-          double moved = 0.0;
-          for (std::size_t i = 0; i < 4; ++i)
-            moved = std::max(moved, glm::length(body[i] - anchor[i]));
-          const double least = *clearance.distance;
-          if (anchorBound - moved > least + 1e-9 * std::max(1.0, least)) continue;
-        }
-        // Only a point nearer than the least so far matters, but a search a little beyond it
-        // gives an anchor that lets the next samples skip: cut off at least + slack, the slack
-        // the car's length plus width or 5 % of the distance. Finding nothing there proves the
-        // cutoff a lower bound.
+      std::uint64_t leastK = 0;
+      const auto search = [&](const geometry::Quad& body, std::uint64_t k) {
         const double cutoff = clearance.distance
                                   ? *clearance.distance + std::max(sizes[c].x + sizes[c].y,
                                                                    0.05 * *clearance.distance)
                                   : std::numeric_limits<double>::infinity();
         const geometry::RoadLocator::Nearest near = locator.nearestBoundary(body, cutoff);
-        anchor = body;
-        anchorBound = std::isinf(near.distance) ? cutoff : near.distance;
-        if (std::isinf(near.distance)) continue;
-        if (!clearance.distance || near.distance < *clearance.distance) {
+        if (std::isinf(near.distance)) return cutoff;
+        if (!clearance.distance || near.distance < *clearance.distance ||
+            (near.distance == *clearance.distance && k < leastK)) {
           clearance.distance = near.distance;
-          clearance.time = t;
+          clearance.time = static_cast<double>(k) / options.rateHz;
           clearance.point = near.point;
+          leastK = k;
         }
+        return near.distance;
+      };
+      const auto bound = [](const geometry::Quad& from, double distance,
+                            const geometry::Quad& body) {
+        double moved = 0.0;
+        for (std::size_t i = 0; i < 4; ++i) moved = std::max(moved, glm::length(body[i] - from[i]));
+        return distance - moved;
+      };
+      probes.assign((samples + kStride - 1) / kStride, Probe{});
+      for (std::size_t j = 0; j < probes.size(); ++j) {
+        Probe& p = probes[j];
+        p.body = at(c, j * kStride);
+        p.onRoad = locator.containsQuad(p.body);
+        if (p.onRoad) p.bound = search(p.body, j * kStride);
+      }
+      geometry::Quad anchor{};
+      double anchorBound = -std::numeric_limits<double>::infinity();
+      for (std::uint64_t k = 0; k < samples; ++k) {
+        const double t = static_cast<double>(k) / options.rateHz;
+        const std::size_t j = static_cast<std::size_t>(k / kStride);
+        if (k % kStride == 0) {
+          if (!probes[j].onRoad) offRoad[c].add(k, t);
+          continue;
+        }
+        const geometry::Quad body = at(c, k);
+        if (!locator.containsQuad(body)) {
+          offRoad[c].add(k, t);
+          continue;
+        }
+        if (clearance.distance) {
+          double lower = bound(anchor, anchorBound, body);
+          lower = std::max(lower, bound(probes[j].body, probes[j].bound, body));
+          if (j + 1 < probes.size())
+            lower = std::max(lower, bound(probes[j + 1].body, probes[j + 1].bound, body));
+          const double least = *clearance.distance;
+          if (lower > least + 1e-9 * std::max(1.0, least)) continue;
+        }
+        anchorBound = search(body, k);
+        anchor = body;
       }
       done.fetch_add(samples, std::memory_order_relaxed);
       report(worker);
     }
   });
 
-  // Pass 2, per sample (samples split in contiguous shares): collisions. Broad phase: a sweep
-  // along the axis the cars spread most along; exact test on the pairs whose boxes overlap.
-  // Each worker lists (pair, sample) events; sorted, they give the runs.
+  // Pass 2, per sample (samples split in contiguous shares): collisions, the exact test on
+  // the pairs whose boxes overlap (broad_phase.hpp). Each worker lists (pair, sample) events;
+  // sorted, they give the runs.
   std::vector<std::vector<std::pair<std::uint64_t, std::uint64_t>>> events(threads);
   parallel([&](std::size_t worker) {
     const std::uint64_t begin = samples * worker / threads;
     const std::uint64_t end = samples * (worker + 1) / threads;
     std::vector<geometry::Quad> bodies(n);
     std::vector<std::array<glm::dvec2, 2>> bounds(n);
-    std::vector<std::size_t> order;
-    order.reserve(active.size());
+    std::vector<std::uint32_t> ids;
+    ids.reserve(active.size());
+    detail::BroadPhaseScratch scratch;
     for (std::uint64_t k = begin; k < end; ++k) {
-      glm::dvec2 lo{0.0}, hi{0.0};
-      for (std::size_t idx = 0; idx < active.size(); ++idx) {
-        const std::size_t c = active[idx];
+      ids.clear();
+      for (const std::size_t c : active) {
         bodies[c] = at(c, k);
         bounds[c] = geometry::quadBounds(bodies[c]);
-        const glm::dvec2 centre = 0.5 * (bounds[c][0] + bounds[c][1]);
-        lo = idx == 0 ? centre : glm::min(lo, centre);
-        hi = idx == 0 ? centre : glm::max(hi, centre);
+        const auto& b = bounds[c];
+        if (std::isfinite(b[0].x) && std::isfinite(b[0].y) && std::isfinite(b[1].x) &&
+            std::isfinite(b[1].y))
+          ids.push_back(static_cast<std::uint32_t>(c));  // else no interior: meets nothing
       }
-      const int axis = hi.x - lo.x >= hi.y - lo.y ? 0 : 1;
-      const int other = 1 - axis;
-      order.assign(active.begin(), active.end());
-      std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-        return bounds[a][0][axis] < bounds[b][0][axis];
-      });
-      for (std::size_t x = 0; x < order.size(); ++x) {
-        const std::size_t a = order[x];
-        for (std::size_t y = x + 1; y < order.size(); ++y) {
-          const std::size_t b = order[y];
-          if (bounds[b][0][axis] > bounds[a][1][axis]) break;
-          if (bounds[b][0][other] > bounds[a][1][other] ||
-              bounds[a][0][other] > bounds[b][1][other]) {
-            continue;
-          }
-          if (!geometry::interiorsIntersect(bodies[a], bodies[b])) continue;
-          events[worker].push_back(
-              {static_cast<std::uint64_t>(std::min(a, b)) * n + std::max(a, b), k});
-        }
-      }
+      detail::overlappingPairs(
+          bounds, ids, scratch, [](std::uint32_t, std::uint32_t) { return false; },
+          [&](std::uint32_t a, std::uint32_t b) {
+            if (!geometry::interiorsIntersect(bodies[a], bodies[b])) return;
+            events[worker].push_back(
+                {static_cast<std::uint64_t>(std::min(a, b)) * n + std::max(a, b), k});
+          });
       done.fetch_add(active.size(), std::memory_order_relaxed);
       report(worker);
     }
