@@ -59,7 +59,9 @@ bool interiorsIntersect(const Quad& a, const Quad& b) {
   // Convex sets with disjoint interiors are weakly separated by a line through an edge of one.
   for (int i = 0; i < 4; ++i) {
     const auto j = static_cast<std::size_t>(i), k = static_cast<std::size_t>((i + 1) % 4);
-    if (separates(a[j], a[k], b) || separates(b[j], b[k], a)) return false;
+    // An edge that rounding shrank to a point lies on no line: it separates nothing.
+    if ((a[j] != a[k] && separates(a[j], a[k], b)) || (b[j] != b[k] && separates(b[j], b[k], a)))
+      return false;
   }
   return true;
 }
