@@ -2,10 +2,14 @@
 
 #include "roadloop/scene/io.hpp"
 
+#include <sys/mman.h>
+
 #include <algorithm>
 #include <cerrno>
+#include <cfloat>
 #include <charconv>
 #include <climits>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <limits>
@@ -79,27 +83,114 @@ bool isIdentifier(std::string_view s) {
   return std::all_of(s.begin(), s.end(), isWordChar);
 }
 
-/// The keys seen in one object: a short list while small, a hash set when large.
-class KeySet {
- public:
-  /// False when `key` was already there.
-  bool insert(const std::string& key) {
-    if (!large_.empty()) return large_.insert(key).second;
-    if (std::find(small_.begin(), small_.end(), key) != small_.end()) return false;
-    small_.push_back(key);
-    if (small_.size() > 16) {
-      large_.insert(small_.begin(), small_.end());
-      small_.clear();
-    }
-    return true;
-  }
+bool isSpace(char c) {
+  return c == ' ' || c == '\n' || c == '\r' || c == '\t';
+}
 
- private:
-  std::vector<std::string> small_;
-  std::unordered_set<std::string> large_;
-};
+const char* skipSpaces(const char* p, const char* end) {
+  while (p != end && isSpace(*p)) ++p;
+  return p;
+}
+
+/// 10^0 .. 10^22: every one exact in a double.
+constexpr double kPowersOf10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
+                                  1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
+                                  1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+
+#if LDBL_MANT_DIG == 64
+/// 10^0 .. 10^22 in x87 extended precision (exact: 5^22 < 2^64).
+constexpr long double kPowersOf10Extended[] = {
+    1e0L,  1e1L,  1e2L,  1e3L,  1e4L,  1e5L,  1e6L,  1e7L,  1e8L,  1e9L,  1e10L, 1e11L,
+    1e12L, 1e13L, 1e14L, 1e15L, 1e16L, 1e17L, 1e18L, 1e19L, 1e20L, 1e21L, 1e22L};
+#endif
+
+/// The JSON number at p (RFC 8259 grammar exactly), its value in `out` as std::from_chars reads
+/// its text (so as JsonReader::number() does); the end of its text, or nullptr when p holds no
+/// JSON number or one a double cannot hold (out of range). A decimal of at most 19 significant
+/// digits whose power of ten is within 10^±22 is one multiplication or division: exact
+/// operands, so correctly rounded like from_chars, in doubles when the mantissa is below 2^53
+/// (Clinger's fast path); else in x87 extended precision (a 64-bit mantissa holds any 19
+/// digits), rounded to double unless the 11 bits below a double's lie within one unit of a
+/// halfway point, where rounding twice could differ from rounding once. Anything else goes to
+/// from_chars.
+const char* scanJsonNumber(const char* p, const char* end, double& out) {
+  const char* const first = p;
+  const bool negative = p != end && *p == '-';
+  if (negative) ++p;
+  if (p == end) return nullptr;
+  std::uint64_t mantissa = 0;
+  int significant = 0;  // digits from the first non-zero one on
+  auto take = [&](char c) {
+    mantissa = mantissa * 10 + static_cast<unsigned>(c - '0');  // wraps past 19 digits: unused
+    if (significant > 0 || c != '0') ++significant;
+  };
+  if (*p == '0') {
+    ++p;
+  } else if (isDigit(*p)) {
+    do take(*p++);
+    while (p != end && isDigit(*p));
+  } else {
+    return nullptr;
+  }
+  long long exponent = 0;
+  if (p != end && *p == '.') {
+    ++p;
+    if (p == end || !isDigit(*p)) return nullptr;
+    do {
+      take(*p++);
+      --exponent;
+    } while (p != end && isDigit(*p));
+  }
+  if (p != end && (*p == 'e' || *p == 'E')) {
+    ++p;
+    bool negativeExponent = false;
+    if (p != end && (*p == '+' || *p == '-')) negativeExponent = *p++ == '-';
+    if (p == end || !isDigit(*p)) return nullptr;
+    long long e = 0;
+    do e = std::min(e * 10 + (*p++ - '0'), 1000000000LL);
+    while (p != end && isDigit(*p));
+    exponent += negativeExponent ? -e : e;
+  }
+  if (significant <= 19 && exponent >= -22 && exponent <= 22) {
+    if (mantissa <= (std::uint64_t{1} << 53)) {
+      double v = static_cast<double>(mantissa);
+      v = exponent < 0 ? v / kPowersOf10[-exponent] : v * kPowersOf10[exponent];
+      out = negative ? -v : v;
+      return p;
+    }
+#if LDBL_MANT_DIG == 64
+    long double v = static_cast<long double>(mantissa);
+    v = exponent < 0 ? v / kPowersOf10Extended[-exponent] : v * kPowersOf10Extended[exponent];
+    std::uint64_t bits = 0;
+    std::memcpy(&bits, &v, sizeof bits);  // the 64-bit mantissa, leading bit included
+    const std::uint64_t below = bits & 0x7FF;
+    if (below < 0x3FF || below > 0x401) {
+      const double d = static_cast<double>(v);
+      out = negative ? -d : d;
+      return p;
+    }
+#endif
+  }
+  const auto [ptr, ec] = std::from_chars(first, p, out);
+  return ec == std::errc() && ptr == p ? p : nullptr;
+}
 
 }  // namespace
+
+bool KeySet::insert(const std::string& key) {
+  if (count_ <= kInline) {
+    for (std::size_t i = 0; i < count_; ++i) {
+      if (small_[i] == key) return false;
+    }
+    if (count_ < kInline) {
+      small_[count_++] = key;
+      return true;
+    }
+    for (std::string& k : small_) large_.insert(std::move(k));
+    ++count_;  // past kInline: the hash set holds them all from now on
+  }
+  return large_.insert(key).second;
+}
 
 std::string JsonPath::str() const {
   std::vector<const JsonPath*> steps;
@@ -536,28 +627,36 @@ JsonContainer JsonReader::beginArray(const JsonPath& path, std::string_view what
   return array;
 }
 
-bool JsonReader::nextMember(JsonContainer& object, std::string& key, const JsonPath& path) {
+bool JsonReader::advance(JsonContainer& container, char close, const JsonPath& path) {
   skipWhitespace();
   const std::size_t n = text_.size();
-  if (object.first) {
-    object.first = false;
-    if (pos_ < n && text_[pos_] == '}') {
-      ++pos_;
-      --depth_;
-      return false;
-    }
-  } else {
-    if (pos_ >= n) fail(pos_, path, "unexpected end of input; expected ',' or '}'");
-    if (text_[pos_] == '}') {
-      ++pos_;
-      --depth_;
-      return false;
-    }
-    if (text_[pos_] != ',') fail(pos_, path, "expected ',' or '}' after an object member");
+  const auto closes = [&] {
+    if (pos_ >= n || text_[pos_] != close) return false;
     ++pos_;
-    skipWhitespace();
-    if (pos_ < n && text_[pos_] == '}') fail(pos_, path, "trailing comma before '}'");
+    --depth_;
+    return true;
+  };
+  if (container.first) {
+    container.first = false;
+    return !closes();
   }
+  const auto closing = [close] { return std::string("'") + close + "'"; };
+  if (pos_ >= n) fail(pos_, path, "unexpected end of input; expected ',' or " + closing());
+  if (closes()) return false;
+  if (text_[pos_] != ',') {
+    fail(pos_, path,
+         "expected ',' or " + closing() + " after " +
+             (close == '}' ? "an object member" : "an array element"));
+  }
+  ++pos_;
+  skipWhitespace();
+  if (pos_ < n && text_[pos_] == close) fail(pos_, path, "trailing comma before " + closing());
+  return true;
+}
+
+bool JsonReader::nextMember(JsonContainer& object, std::string& key, const JsonPath& path) {
+  if (!advance(object, '}', path)) return false;
+  const std::size_t n = text_.size();
   if (pos_ >= n) fail(pos_, path, "unexpected end of input; expected a key");
   if (text_[pos_] != '"') {
     if (text_[pos_] == '/') fail(pos_, path, "comments are not allowed in JSON");
@@ -572,31 +671,104 @@ bool JsonReader::nextMember(JsonContainer& object, std::string& key, const JsonP
   return true;
 }
 
-bool JsonReader::nextElement(JsonContainer& array, const JsonPath& path) {
-  skipWhitespace();
-  const std::size_t n = text_.size();
-  if (array.first) {
-    array.first = false;
-    if (pos_ < n && text_[pos_] == ']') {
-      ++pos_;
-      --depth_;
-      return false;
-    }
-    array.index = 0;
-    return true;
-  }
-  if (pos_ >= n) fail(pos_, path, "unexpected end of input; expected ',' or ']'");
-  if (text_[pos_] == ']') {
-    ++pos_;
-    --depth_;
-    return false;
-  }
-  if (text_[pos_] != ',') fail(pos_, path, "expected ',' or ']' after an array element");
-  ++pos_;
-  skipWhitespace();
-  if (pos_ < n && text_[pos_] == ']') fail(pos_, path, "trailing comma before ']'");
-  ++array.index;
+bool JsonReader::nextMember(JsonContainer& object, std::string& key, const JsonPath& path,
+                            KeySet& keys) {
+  if (!nextMember(object, key, path)) return false;
+  if (!keys.insert(key)) fail(object.keyOffset, path.key(key), "duplicate key " + jsonQuote(key));
   return true;
+}
+
+bool JsonReader::nextElement(JsonContainer& array, const JsonPath& path) {
+  const bool first = array.first;
+  if (!advance(array, ']', path)) return false;
+  array.index = first ? 0 : array.index + 1;
+  return true;
+}
+
+namespace {
+
+/// Asks for transparent huge pages on the whole 2 MiB pages inside [p, p + bytes) when that is
+/// at least 4 MiB: the array is then faulted in 2 MiB at a time. A 4 KiB page fault costs about
+/// 12 µs on the benchmark VM (48 MB: 145 ms in 4 KiB faults, 4 ms in huge pages), more than
+/// reading the numbers that fill the page. Only advice: nothing changes where it is refused.
+void adviseHugePages(void* p, std::size_t bytes) {
+  constexpr std::uintptr_t kHuge = std::uintptr_t{1} << 21;
+  if (bytes < 2 * kHuge) return;
+  const auto first = (reinterpret_cast<std::uintptr_t>(p) + kHuge - 1) & ~(kHuge - 1);
+  const auto last = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~(kHuge - 1);
+  if (last > first) ::madvise(reinterpret_cast<void*>(first), last - first, MADV_HUGEPAGE);
+}
+
+/// Room for more points in `out` (full): doubling while small; from 4096 points on, as many
+/// as the rest of the text holds at the bytes per point seen so far, plus 3 % (a 10^6-point
+/// ring is then copied once instead of eight times, and its pages faulted in once), at least
+/// an eighth more. Beyond what the array holds the capacity stays untouched address space;
+/// the caller trims a large excess.
+void growPoints(std::vector<glm::dvec2>& out, std::size_t bytesSoFar, std::size_t bytesLeft) {
+  const std::size_t n = out.size();
+  std::size_t capacity = std::max<std::size_t>(2 * n, 16);
+  if (n >= 4096) {
+    const double perPoint = std::max(1.0, static_cast<double>(bytesSoFar) / static_cast<double>(n));
+    const auto more = static_cast<std::size_t>(static_cast<double>(bytesLeft) / perPoint * 1.03);
+    capacity = n + std::max(n / 8, more);
+  }
+  out.reserve(capacity);
+  adviseHugePages(out.data(), out.capacity() * sizeof(glm::dvec2));
+}
+
+}  // namespace
+
+void JsonReader::appendPoints(JsonContainer& array, std::vector<glm::dvec2>& out,
+                              double maxMagnitude, bool extraNumbers) {
+  if (depth_ >= kMaxDepth) return;  // a point would nest too deep: the general path says so
+  const char* const begin = text_.data();
+  const char* const end = begin + text_.size();
+  const char* p = begin + pos_;
+  bool first = array.first;
+  std::size_t index = array.index;
+  const auto coordinate = [&](const char* q, double& x) -> const char* {
+    q = scanJsonNumber(q, end, x);
+    return q && std::abs(x) <= maxMagnitude ? q : nullptr;
+  };
+  for (;;) {
+    const char* q = skipSpaces(p, end);
+    if (!first) {
+      if (q == end || *q != ',') break;
+      q = skipSpaces(q + 1, end);
+    }
+    if (q == end || *q != '[') break;
+    glm::dvec2 v;
+    q = coordinate(skipSpaces(q + 1, end), v.x);
+    if (!q) break;
+    q = skipSpaces(q, end);
+    if (q == end || *q != ',') break;
+    q = coordinate(skipSpaces(q + 1, end), v.y);
+    if (!q) break;
+    q = skipSpaces(q, end);
+    while (extraNumbers && q != end && *q == ',') {
+      double ignored = 0.0;  // an altitude and beyond: any number a double holds
+      q = scanJsonNumber(skipSpaces(q + 1, end), end, ignored);
+      if (!q) break;
+      q = skipSpaces(q, end);
+    }
+    if (!q || q == end || *q != ']') break;
+    if (out.size() == out.capacity()) {
+      growPoints(out, static_cast<std::size_t>(p - (begin + array.offset)),
+                 static_cast<std::size_t>(end - q));
+    }
+    out.push_back(v);
+    index = first ? 0 : index + 1;
+    first = false;
+    p = q + 1;
+  }
+  pos_ = static_cast<std::size_t>(p - begin);
+  array.first = first;
+  array.index = index;
+}
+
+void JsonReader::expectEnd() {
+  skipWhitespace();
+  if (pos_ < text_.size()) fail(pos_, JsonPath(), "unexpected text after the JSON document");
 }
 
 void JsonReader::skipValue(const JsonPath& path, std::vector<JsonMember>* members) {
@@ -605,9 +777,8 @@ void JsonReader::skipValue(const JsonPath& path, std::vector<JsonMember>* member
       JsonContainer object = beginObject(path);
       KeySet keys;
       std::string key;
-      while (nextMember(object, key, path)) {
+      while (nextMember(object, key, path, keys)) {
         const JsonPath child = path.key(key);
-        if (!keys.insert(key)) fail(object.keyOffset, child, "duplicate key " + jsonQuote(key));
         if (members) {
           skipWhitespace();
           members->push_back({key, object.keyOffset, pos_, depth_});
@@ -658,8 +829,7 @@ JsonDocument JsonReader::validate() {
   doc.kind = peek(root);
   doc.offset = pos_;
   skipValue(root, doc.kind == JsonKind::Object ? &doc.members : nullptr);
-  skipWhitespace();
-  if (pos_ < text_.size()) fail(pos_, root, "unexpected text after the JSON document");
+  expectEnd();
   validated_ = true;
   return doc;
 }
@@ -670,12 +840,10 @@ std::vector<JsonMember> JsonReader::members(const JsonPath& path, std::size_t* o
   std::vector<JsonMember> result;
   KeySet keys;
   std::string key;
-  while (nextMember(object, key, path)) {
-    const JsonPath child = path.key(key);
-    if (!keys.insert(key)) fail(object.keyOffset, child, "duplicate key " + jsonQuote(key));
+  while (nextMember(object, key, path, keys)) {
     skipWhitespace();
     result.push_back({key, object.keyOffset, pos_, depth_});
-    skipValue(child, nullptr);
+    skipValue(path.key(key), nullptr);
   }
   return result;
 }
@@ -689,10 +857,8 @@ nlohmann::ordered_json JsonReader::value(const JsonPath& path) {
       JsonContainer object = beginObject(path);
       KeySet keys;
       std::string key;
-      while (nextMember(object, key, path)) {
-        const JsonPath child = path.key(key);
-        if (!keys.insert(key)) fail(object.keyOffset, child, "duplicate key " + jsonQuote(key));
-        Json member = value(child);
+      while (nextMember(object, key, path, keys)) {
+        Json member = value(path.key(key));
         // Appended directly: ordered_map's own insertion searches linearly for the key.
         members.emplace_back(key, std::move(member));
       }

@@ -2,8 +2,10 @@
 // Private JSON text tools of the scene reader and writer: a strict RFC 8259 pull reader that
 // keeps the byte offset of every value and turns it into LINE:COL only to report an error,
 // JSON paths for error messages, and the string/number formatting the writer shares.
-// It builds no document tree and knows nothing of scenes.
+// It builds no document tree and knows nothing of scenes (arrays of [x, y] pairs aside: they
+// have a fast path of their own, as they are nearly all of a large file).
 
+#include <glm/vec2.hpp>
 #include <nlohmann/json.hpp>
 
 #include <cstddef>
@@ -11,6 +13,7 @@
 #include <string>
 #include <string_view>
 #include <unordered_map>
+#include <unordered_set>
 #include <vector>
 
 namespace roadloop::scene::detail {
@@ -74,6 +77,20 @@ struct JsonDocument {
   std::vector<JsonMember> members;  ///< the root object's members in file order (if an object)
 };
 
+/// The keys seen in one object, to refuse a duplicate: kept inline while few (no allocation
+/// for short keys), in a hash set when many.
+class KeySet {
+ public:
+  /// False when `key` was already there.
+  bool insert(const std::string& key);
+
+ private:
+  static constexpr std::size_t kInline = 16;
+  std::string small_[kInline];
+  std::size_t count_ = 0;
+  std::unordered_set<std::string> large_;
+};
+
 /// An open object or array being read with JsonReader::nextMember / nextElement.
 struct JsonContainer {
   std::size_t offset = 0;     ///< where its '{' or '[' is
@@ -82,7 +99,10 @@ struct JsonContainer {
   bool first = true;
 };
 
-/// Strict pull reader over JSON text held in memory. Every failure throws FileError(Parse)
+/// Strict pull reader over JSON text held in memory. It reads either in two passes (validate()
+/// first, then seek() to the values wanted: a syntax error anywhere is found before any value
+/// error) or in one (the values read in order from the start, each checked as it is read, then
+/// expectEnd()). Every failure throws FileError(Parse)
 /// with the file name, LINE:COL of the offending byte or value, the JSON path and a message.
 /// Lines count '\n'; columns are 1-based and count Unicode code points (not bytes), so they
 /// match what an editor shows. A leading UTF-8 byte order mark is accepted and skipped (it
@@ -131,11 +151,24 @@ class JsonReader {
   /// Reads the next member's key into `key` and leaves the reader at its value; false (and
   /// the object closed) at its '}'. `path` is the object's path.
   bool nextMember(JsonContainer& object, std::string& key, const JsonPath& path);
+  /// Same, failing with "duplicate key" at a key already in `keys` (which it adds to).
+  bool nextMember(JsonContainer& object, std::string& key, const JsonPath& path, KeySet& keys);
   /// Enters the array here.
   JsonContainer beginArray(const JsonPath& path, std::string_view what = "an array");
   /// Moves to the next element (its index in `array.index`); false (and the array closed) at
   /// its ']'. `path` is the array's path.
   bool nextElement(JsonContainer& array, const JsonPath& path);
+  /// The fast path of an array of points: from the reader's place in `array` (entered, any
+  /// number of elements read), appends the elements that are plainly `[x, y]` — two numbers,
+  /// |x|, |y| <= maxMagnitude, or more numbers when `extraNumbers` (ignored beyond y) — and
+  /// stops before the first element that is anything else or at the array's end, leaving
+  /// `array` as nextElement() would after the last one it took. The caller reads on with
+  /// nextElement() and its own checks, which give any error its message. The values are those
+  /// number() gives.
+  void appendPoints(JsonContainer& array, std::vector<glm::dvec2>& out, double maxMagnitude,
+                    bool extraNumbers);
+  /// One pass: fails unless only whitespace follows the document read.
+  void expectEnd();
   /// Reads the object here whole, skipping its values: its members in file order.
   std::vector<JsonMember> members(const JsonPath& path, std::size_t* objectOffset = nullptr);
 
@@ -152,6 +185,7 @@ class JsonReader {
     }
   }
   void enter(const JsonPath& path);
+  bool advance(JsonContainer& container, char close, const JsonPath& path);
   void skipValue(const JsonPath& path, std::vector<JsonMember>* members);
   JsonNumber scanNumber(const JsonPath& path);
   double toDouble(const JsonNumber& number, const JsonPath& path) const;
