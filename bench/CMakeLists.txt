@@ -20,3 +20,8 @@ endif()
 # Issue 9's checks (SPEC section 7): roadloop check, the viewer's live body tests, corners.
 add_executable(check_bench check_bench.cpp)
 target_link_libraries(check_bench PRIVATE roadloop::scene benchmark::benchmark)
+
+# Issue 10 item 1: reading scene files, our reader against simdjson On-Demand and nlohmann.
+find_package(simdjson REQUIRED)
+add_executable(read_bench read_bench.cpp)
+target_link_libraries(read_bench PRIVATE roadloop::scene simdjson::simdjson benchmark::benchmark)
