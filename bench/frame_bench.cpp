@@ -48,8 +48,7 @@ scene::Scene roadScene(std::size_t n, bool jittered) {
 void openApp(viewer::App& app, scene::Scene scene) {
   app.pipeline.setBackgroundChecks(true);  // as viewer/main.cpp: checks off the frame path
   app.doc = scene::Document(std::move(scene));
-  app.view.width = app.windowWidthPx = 1280;
-  app.view.height = app.windowHeightPx = 800;
+  app.setWindowSize(1280, 800, 1280);
   app.roadEditor = true;
   app.fitView();
   app.updateDerived();

@@ -65,7 +65,7 @@ void App::fitView() {
   geometry::Bounds b = render::sceneBounds(doc.scene());
   if (b.empty()) b = {{-10.0, -10.0}, {10.0, 10.0}};
   // Frame the part of the window the panel leaves free, when enough of it is left.
-  const int panel = static_cast<int>(panelWidthPx);
+  const int panel = static_cast<int>(panelWidthPx_);
   const int free = view.width - panel;
   if (panel > 0 && free >= view.width / 2) {
     view.camera = render::Camera::fit(b, free, view.height);
@@ -322,7 +322,7 @@ std::string App::title() const {
 
 void App::say(std::string text) {
   status = std::move(text);
-  statusUntil = clock + kStatusSeconds;
+  statusUntil = clock_ + kStatusSeconds;
 }
 
 void App::onKey(int key, int mods, bool repeat, bool uiWantsKeyboard) {
@@ -463,7 +463,7 @@ void App::run(Command command, int arg) {
       }
       break;
     case Command::Screenshot:
-      screenshotRequested = true;
+      screenshotRequested_ = true;
       break;
     case Command::Quit:
       requestQuit();  // with an autosave on offer, it stays to be offered next time
@@ -525,7 +525,7 @@ void App::onMouseButton(int button, bool pressed, int /*mods*/, bool uiWantsMous
     return;
   }
   if (button != GLFW_MOUSE_BUTTON_LEFT) return;
-  const double pick = kPickRadiusPx * pixelScale;
+  const double pick = kPickRadiusPx * pixelScale_;
   const scene::Scene& s = doc.scene();
   if (roadEditor) {
     if (auto v = pickVertex(s, view, cursor, pick)) {
@@ -559,7 +559,7 @@ void App::onMouseButton(int button, bool pressed, int /*mods*/, bool uiWantsMous
       return;
     }
   } else {
-    const double handle = kHandleRadiusPx * pixelScale;
+    const double handle = kHandleRadiusPx * pixelScale_;
     if (selectedCar >= 0 && selectedKeyframe >= 0) {
       const glm::dvec2 tip = view.toPixel(headingHandle(s, selectedCar, selectedKeyframe));
       if (glm::distance(tip, cursor) <= handle) {
@@ -582,7 +582,7 @@ void App::onMouseButton(int button, bool pressed, int /*mods*/, bool uiWantsMous
         return;
       }
     }
-    const int car = pickCar(s, view, cursor, time, 3.0 * pixelScale);
+    const int car = pickCar(s, view, cursor, time, 3.0 * pixelScale_);
     if (car >= 0) {
       if (car != selectedCar) selectedKeyframe = -1;
       selectedCar = car;
@@ -626,7 +626,7 @@ void App::onCursor(glm::dvec2 pixel) {
       break;
   }
   if (roadEditor) {
-    const double pick = kPickRadiusPx * pixelScale;
+    const double pick = kPickRadiusPx * pixelScale_;
     hoverVertex = pickVertex(doc.scene(), view, pixel, pick);
     hoverEdge = hoverVertex ? std::nullopt : pickEdgeMiddle(doc.scene(), view, pixel, pick);
   }
@@ -668,6 +668,16 @@ void App::answerQuit(QuitAnswer answer) {
     case QuitAnswer::Cancel:
       break;
   }
+}
+
+}  // namespace roadloop::viewer
+
+namespace roadloop::viewer {
+
+void App::setWindowSize(int framebufferWidth, int framebufferHeight, int windowWidth) {
+  view.width = std::max(framebufferWidth, 1);
+  view.height = std::max(framebufferHeight, 1);
+  pixelScale_ = windowWidth > 0 ? static_cast<double>(framebufferWidth) / windowWidth : 1.0;
 }
 
 }  // namespace roadloop::viewer

@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace roadloop::viewer {
@@ -34,7 +35,6 @@ struct Drag {
 struct App {
   scene::Document doc;
   View view;
-  double pixelScale = 1.0;  ///< framebuffer pixels per window coordinate (HiDPI)
 
   /// Derived data (validation, fill, preview, timelines, warnings, comparison, road
   /// checks), kept current by updateDerived(); read-only outside it.
@@ -59,13 +59,9 @@ struct App {
   double playbackSpeed = 1.0;
 
   // Quitting with unsaved changes asks first.
-  bool quitRequested = false;        ///< the user wants to quit: ask when dirty
-  bool askingToQuit = false;         ///< the "Save changes?" modal is open
-  bool quit = false;                 ///< leave the frame loop now
-  bool screenshotRequested = false;  ///< F12: write the next frame as PNG
-
-  /// Width the main panel covers at the left, framebuffer pixels (fitView frames the rest).
-  double panelWidthPx = 0.0;
+  bool quitRequested = false;  ///< the user wants to quit: ask when dirty
+  bool askingToQuit = false;   ///< the "Save changes?" modal is open
+  bool quit = false;           ///< leave the frame loop now
 
   Drag drag;
   glm::dvec2 cursor{0.0};  ///< last cursor position, framebuffer pixels
@@ -132,8 +128,6 @@ struct App {
   void onCursor(glm::dvec2 pixel);
   /// The wheel turned by `steps` notches at the cursor (positive: zoom in).
   void onScroll(double steps, bool uiWantsMouse);
-  /// The window (not the framebuffer) size, for "dragged off the window".
-  int windowWidthPx = 1, windowHeightPx = 1;
   /// The user asked to close the window: quits, or asks first when there are unsaved changes.
   void requestQuit();
   /// The answer of the "Save changes?" question: save (then quit if it worked), discard, cancel.
@@ -152,8 +146,6 @@ struct App {
   /// discard it (the autosave file is removed).
   enum class AutosaveAnswer { Restore, Discard };
   void answerAutosave(AutosaveAnswer answer);
-
-  int framesToDraw = 0;  ///< frames still to draw after the last event (0: wait for one)
 
  private:
   struct SceneLayerKey {
@@ -174,7 +166,25 @@ struct App {
   BodyFlags bodyFlags_;
 
  public:
-  double clock = 0.0;  ///< seconds since start (glfwGetTime), for status timeouts
+  // The window the frame loop reports (sizes, clock); the rest of App reads them.
+  /// The framebuffer's size (the view's) and the window's width in window coordinates; their
+  /// ratio is the pixel scale (HiDPI, the same on both axes).
+  void setWindowSize(int framebufferWidth, int framebufferHeight, int windowWidth);
+  /// Framebuffer pixels per window coordinate (1 unless HiDPI).
+  double pixelScale() const { return pixelScale_; }
+  /// The width the main panel covers at the left, framebuffer pixels (fitView frames the rest).
+  void setPanelWidth(double px) { panelWidthPx_ = px; }
+  /// Seconds since start (glfwGetTime), for status timeouts; set once per frame.
+  void setClock(double seconds) { clock_ = seconds; }
+  double clock() const { return clock_; }
+  /// Whether F12 asked for a screenshot since the last call (the frame loop writes it).
+  bool takeScreenshotRequest() { return std::exchange(screenshotRequested_, false); }
+
+ private:
+  double pixelScale_ = 1.0;
+  double panelWidthPx_ = 0.0;
+  double clock_ = 0.0;
+  bool screenshotRequested_ = false;
 };
 
 }  // namespace roadloop::viewer

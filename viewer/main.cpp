@@ -38,10 +38,12 @@ using roadloop::viewer::App;
 constexpr int kFramesAfterEvent = 4;
 
 // The app of a window, noting that something happened (so the next frames are drawn).
+// Frames still to draw after the last event (0: wait for one). One window per process.
+int gFramesToDraw = 0;
+
 App& appOf(GLFWwindow* window) {
-  App& app = *static_cast<App*>(glfwGetWindowUserPointer(window));
-  app.framesToDraw = kFramesAfterEvent;
-  return app;
+  gFramesToDraw = kFramesAfterEvent;
+  return *static_cast<App*>(glfwGetWindowUserPointer(window));
 }
 
 void onChar(GLFWwindow* window, unsigned int /*codepoint*/) {
@@ -211,7 +213,7 @@ int run(const std::string& path) {
     std::string title = app.title();
     double last = glfwGetTime();
     bool statusWasShown = false;
-    app.framesToDraw = kFramesAfterEvent;
+    gFramesToDraw = kFramesAfterEvent;
     while (!app.quit) {
       // About 60 frames a second while something moves; otherwise frames are drawn only after
       // events (no busy loop where swapping does not wait for the display, as under Xvfb, and
@@ -219,9 +221,9 @@ int run(const std::string& path) {
       // Checks running on the worker keep the frames coming until their results are shown.
       const bool moving = app.playing || app.drag.kind != roadloop::viewer::Drag::Kind::None;
       const bool checking = app.pipeline.checksRunning();
-      const double budget = moving                             ? 1.0 / 60.0 - (glfwGetTime() - last)
-                            : app.framesToDraw > 0 || checking ? 1.0 / 60.0
-                                                               : 0.5;
+      const double budget = moving                          ? 1.0 / 60.0 - (glfwGetTime() - last)
+                            : gFramesToDraw > 0 || checking ? 1.0 / 60.0
+                                                            : 0.5;
       if (budget > 0.0) {
         glfwWaitEventsTimeout(budget);
       } else {
@@ -233,26 +235,22 @@ int run(const std::string& path) {
       }
       app.tickAutosave(glfwGetTime());
       const bool statusShown = glfwGetTime() < app.statusUntil;
-      if (!moving && !checking && app.framesToDraw == 0 && statusShown == statusWasShown &&
+      if (!moving && !checking && gFramesToDraw == 0 && statusShown == statusWasShown &&
           !app.quit) {
         last = glfwGetTime();
         continue;
       }
       statusWasShown = statusShown;
-      if (app.framesToDraw > 0) --app.framesToDraw;
+      if (gFramesToDraw > 0) --gFramesToDraw;
       const double now = glfwGetTime();
-      app.clock = now;
+      app.setClock(now);
       app.advance(now - last);
       last = now;
 
       int fw = 0, fh = 0, ww = 0, wh = 0;
       glfwGetFramebufferSize(window, &fw, &fh);
       glfwGetWindowSize(window, &ww, &wh);
-      app.view.width = std::max(fw, 1);
-      app.view.height = std::max(fh, 1);
-      app.windowWidthPx = std::max(ww, 1);
-      app.windowHeightPx = std::max(wh, 1);
-      app.pixelScale = ww > 0 ? static_cast<double>(fw) / ww : 1.0;
+      app.setWindowSize(fw, fh, ww);
 
       app.clampSelection();
       app.updateDerived();  // only does work when the document's revision changed
@@ -272,12 +270,11 @@ int run(const std::string& path) {
       }
 
       renderer.draw(app.sceneLayer(), app.view.camera, app.view.width, app.view.height,
-                    static_cast<float>(app.pixelScale));
+                    static_cast<float>(app.pixelScale()));
       renderer.draw(app.carLayer(), app.view.camera, app.view.width, app.view.height,
-                    static_cast<float>(app.pixelScale), /*clear=*/false);
+                    static_cast<float>(app.pixelScale()), /*clear=*/false);
       ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
-      if (app.screenshotRequested) {
-        app.screenshotRequested = false;
+      if (app.takeScreenshotRequest()) {
         writeScreenshot(app, app.view.width, app.view.height);
       }
       glfwSwapBuffers(window);

@@ -330,8 +330,8 @@ void mainPanel(App& app) {
   ImGui::SetNextWindowCollapsed(false, ImGuiCond_FirstUseEver);
   const bool open = ImGui::Begin("roadloop", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
   // What the panel covers, in framebuffer pixels (ImGui works in window coordinates).
-  app.panelWidthPx =
-      open ? (ImGui::GetWindowPos().x + ImGui::GetWindowWidth()) * app.pixelScale : 0.0;
+  app.setPanelWidth(open ? (ImGui::GetWindowPos().x + ImGui::GetWindowWidth()) * app.pixelScale()
+                         : 0.0);
   if (!open) {
     ImGui::End();
     return;
@@ -422,7 +422,7 @@ void statusBar(App& app) {
     ImGui::Text("%s | t = %.2f s %s | %s%s", app.roadEditor ? "road editor ON" : "road locked",
                 app.time, app.playing ? "playing" : "paused",
                 app.doc.dirty() ? "unsaved changes" : "saved",
-                app.clock < app.statusUntil ? (" | " + app.status).c_str() : "");
+                app.clock() < app.statusUntil ? (" | " + app.status).c_str() : "");
   }
   ImGui::End();
 }

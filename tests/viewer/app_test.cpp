@@ -31,10 +31,7 @@ class AppTest : public ::testing::Test {
     path_ = (dir_ / "oval.json").string();
     std::filesystem::copy_file(std::string(ROADLOOP_SOURCE_DIR) + "/scenes/oval.json", path_);
     app_.open(path_);
-    app_.view.width = 900;
-    app_.view.height = 680;
-    app_.windowWidthPx = 900;
-    app_.windowHeightPx = 680;
+    app_.setWindowSize(900, 680, 900);
     app_.fitView();
     app_.updateDerived();
   }

@@ -229,10 +229,7 @@ TEST(Pipeline, TheKeyXMakesTheVertexUnderTheCursorACorner) {
   scene::Scene s;
   s.road.rings = {{{0, 0}, {40, 0}, {40, 30}, {20, 45}, {0, 30}}};
   app.doc = scene::Document(s);
-  app.view.width = 800;
-  app.view.height = 600;
-  app.windowWidthPx = 800;
-  app.windowHeightPx = 600;
+  app.setWindowSize(800, 600, 800);
   app.fitView();
   app.pipeline.reset();
   app.updateDerived();
