@@ -224,21 +224,31 @@ bool finite(glm::vec2 p) {
   return std::isfinite(p.x) && std::isfinite(p.y);
 }
 
+/// Throws "cannot VERB the NAME shader: LOG" (after deleting the object) unless the shader
+/// or program `object` reports `status` true; `get`, `getLog`, `remove` are the GL functions
+/// of its kind (glGetShaderiv, glGetShaderInfoLog, glDeleteShader or the program ones).
+template <class Get, class GetLog, class Remove>
+void failUnless(GLuint object, GLenum status, Get get, GetLog getLog, Remove remove,
+                const char* verb, const char* name) {
+  GLint ok = GL_FALSE;
+  get(object, status, &ok);
+  if (ok == GL_TRUE) return;
+  GLint length = 0;
+  get(object, GL_INFO_LOG_LENGTH, &length);
+  std::string log(static_cast<std::size_t>(std::max(length, 1)), '\0');
+  getLog(object, length, nullptr, log.data());
+  remove(object);
+  throw std::runtime_error(std::string("cannot ") + verb + " the " + name +
+                           " shader: " + log.c_str());
+}
+
 GLuint compile(GLenum type, const std::string& source, const char* name) {
   const GLuint shader = glCreateShader(type);
   const char* text = source.c_str();
   glShaderSource(shader, 1, &text, nullptr);
   glCompileShader(shader);
-  GLint ok = GL_FALSE;
-  glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
-  if (ok != GL_TRUE) {
-    GLint length = 0;
-    glGetShaderiv(shader, GL_INFO_LOG_LENGTH, &length);
-    std::string log(static_cast<std::size_t>(std::max(length, 1)), '\0');
-    glGetShaderInfoLog(shader, length, nullptr, log.data());
-    glDeleteShader(shader);
-    throw std::runtime_error(std::string("cannot compile the ") + name + " shader: " + log.c_str());
-  }
+  failUnless(shader, GL_COMPILE_STATUS, glGetShaderiv, glGetShaderInfoLog, glDeleteShader,
+             "compile", name);
   return shader;
 }
 
@@ -258,16 +268,8 @@ GLuint link(const char* vertexBody, const char* fragmentBody, const char* name) 
   glLinkProgram(program);
   glDeleteShader(vs);
   glDeleteShader(fs);
-  GLint ok = GL_FALSE;
-  glGetProgramiv(program, GL_LINK_STATUS, &ok);
-  if (ok != GL_TRUE) {
-    GLint length = 0;
-    glGetProgramiv(program, GL_INFO_LOG_LENGTH, &length);
-    std::string log(static_cast<std::size_t>(std::max(length, 1)), '\0');
-    glGetProgramInfoLog(program, length, nullptr, log.data());
-    glDeleteProgram(program);
-    throw std::runtime_error(std::string("cannot link the ") + name + " shader: " + log.c_str());
-  }
+  failUnless(program, GL_LINK_STATUS, glGetProgramiv, glGetProgramInfoLog, glDeleteProgram, "link",
+             name);
   return program;
 }
 
