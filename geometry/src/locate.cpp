@@ -103,7 +103,9 @@ RoadLocator::RoadLocator(const Road& road) {
   const double n = static_cast<double>(edges_.size());
   const double w = hi_.x - lo_.x, h = hi_.y - lo_.y;
   double cell = std::max(std::sqrt(w * h / n), std::max(w, h) / n);
-  if (!(cell > 0.0) || !std::isfinite(cell)) cell = 1.0;
+  // A subnormal cell (a road of about 1e-308 and less) would have an infinite 1 / cell, and
+  // infinitely many rows: one cell of 1 then.
+  if (!(cell > 0.0) || !std::isfinite(cell) || !std::isfinite(1.0 / cell)) cell = 1.0;
   setGrid(cell);
   // Entries are counted in 32 bits: coarsen in the (pathological) case that they would overflow.
   while (countEntries() > std::numeric_limits<std::uint32_t>::max()) setGrid(cell *= 2.0);
@@ -326,7 +328,8 @@ bool meetsInterior(const glm::dvec2& a, const glm::dvec2& b, const Quad& q) {
   for (std::size_t i = 0; i < 4; ++i) {
     const glm::dvec2& u = q[i];
     const glm::dvec2& v = q[(i + 1) % 4];
-    if (orient(u, v, a) <= 0 && orient(u, v, b) <= 0) return false;
+    // A corner repeated by rounding makes an edge of no length, which lies on no line.
+    if (u != v && orient(u, v, a) <= 0 && orient(u, v, b) <= 0) return false;
   }
   if (a != b) {
     int left = 0, right = 0;
@@ -338,6 +341,19 @@ bool meetsInterior(const glm::dvec2& a, const glm::dvec2& b, const Quad& q) {
     if (left == 0 || right == 0) return false;
   }
   return true;
+}
+
+// Whether p lies strictly inside the counter-clockwise quad q (left of every edge of length).
+bool strictlyInside(const Quad& q, const glm::dvec2& p) {
+  bool any = false;
+  for (std::size_t i = 0; i < 4; ++i) {
+    const glm::dvec2& u = q[i];
+    const glm::dvec2& v = q[(i + 1) % 4];
+    if (u == v) continue;
+    if (orient(u, v, p) <= 0) return false;
+    any = true;
+  }
+  return any;
 }
 
 double dot(glm::dvec2 a, glm::dvec2 b) {
@@ -384,6 +400,13 @@ bool RoadLocator::containsQuad(const Quad& q) const {
       }
     }
   }
+  // The interior meets no boundary, so it is all on or all off the road: with every corner on
+  // the boundary (a body covering a hole exactly, or inscribed in one) only a point inside
+  // tells which. A quad too thin to hold a double point inside is taken as its corners say.
+  for (const glm::dvec2& p :
+       {0.5 * (q[0] + q[2]), 0.5 * (q[1] + q[3]), 0.25 * (q[0] + q[1] + q[2] + q[3])}) {
+    if (strictlyInside(q, p)) return onRoad(p);
+  }
   return true;
 }
 
@@ -392,8 +415,13 @@ RoadLocator::Nearest RoadLocator::nearestBoundary(const Quad& q, double cutoff) 
   if (tree_.empty() || !(cutoff > 0.0)) return {inf, {0.0, 0.0}};
   Nearest best{cutoff, {0.0, 0.0}};
   bool found = false;
-  const auto [lo, hi] = quadBounds(q);
+  // Copies, not a structured binding: clang 14 cannot capture bindings in the lambdas below.
+  const std::array<glm::dvec2, 2> bounds = quadBounds(q);
+  const glm::dvec2 lo = bounds[0], hi = bounds[1];
+  // Within q: left of or on every side, and within its bounds (which is what keeps a point
+  // out when q has no interior: on a flat body's line but beyond its ends).
   const auto inQuad = [&](glm::dvec2 p) {
+    if (!(p.x >= lo.x && p.x <= hi.x && p.y >= lo.y && p.y <= hi.y)) return false;
     for (std::size_t s = 0; s < 4; ++s)
       if (orient(q[s], q[(s + 1) % 4], p) < 0) return false;
     return true;
