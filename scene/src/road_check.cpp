@@ -184,10 +184,13 @@ CheckResult checkRoad(const Scene& scene, const CheckOptions& options) {
       Clearance& clearance = result.cars[c];
       std::uint64_t leastK = 0;
       const auto search = [&](const geometry::Quad& body, std::uint64_t k) {
-        const double cutoff = clearance.distance
-                                  ? *clearance.distance + std::max(sizes[c].x + sizes[c].y,
-                                                                   0.05 * *clearance.distance)
-                                  : std::numeric_limits<double>::infinity();
+        // The cutoff must exceed the least, or an earlier tie is never found (a car of size
+        // 0 at distance 0: the slack was 0).
+        const double cutoff =
+            clearance.distance ? *clearance.distance +
+                                     std::max({sizes[c].x + sizes[c].y, 0.05 * *clearance.distance,
+                                               std::numeric_limits<double>::min()})
+                               : std::numeric_limits<double>::infinity();
         const geometry::RoadLocator::Nearest near = locator.nearestBoundary(body, cutoff);
         if (std::isinf(near.distance)) return cutoff;
         if (!clearance.distance || near.distance < *clearance.distance ||
