@@ -299,7 +299,11 @@ void RoadLocator::finishCell(std::size_t i, std::size_t j, std::vector<std::uint
 }
 
 bool RoadLocator::onRoad(glm::dvec2 p) const {
-  if (!(p.x >= lo_.x && p.x <= hi_.x && p.y >= lo_.y && p.y <= hi_.y)) return false;
+  return where(p) != Where::Off;
+}
+
+RoadLocator::Where RoadLocator::where(glm::dvec2 p) const {
+  if (!(p.x >= lo_.x && p.x <= hi_.x && p.y >= lo_.y && p.y <= hi_.y)) return Where::Off;
   const std::size_t j = column(p.x), i = row(p.y);
   const Cell& cell = cells_[i * nx_ + j];
   const Cell& next = cells_[i * nx_ + j + 1];
@@ -308,16 +312,16 @@ bool RoadLocator::onRoad(glm::dvec2 p) const {
   for (std::uint32_t k = cell.oddFirst; k < next.oddFirst; ++k)
     inside ^= oddY_[k] > bandLo && oddY_[k] <= bandHi;
   for (std::uint32_t k = cell.first; k < cell.shortFirst; ++k)
-    if (visit(edges_[ids_[k]].a, edges_[ids_[k]].b, p, inside)) return true;
+    if (visit(edges_[ids_[k]].a, edges_[ids_[k]].b, p, inside)) return Where::Boundary;
   // Short edges with lower y <= p.y, down to those too low to reach p.y.
   const double* begin = lowY_.data() + cell.shortFirst;
   const double* it = std::upper_bound(begin, lowY_.data() + next.first, p.y);
   const double stop = p.y - cell.shortHeight;
   while (it != begin && *--it >= stop) {
     const Edge& e = edges_[ids_[static_cast<std::size_t>(it - lowY_.data())]];
-    if (visit(e.a, e.b, p, inside)) return true;
+    if (visit(e.a, e.b, p, inside)) return Where::Boundary;
   }
-  return inside;
+  return inside ? Where::Inside : Where::Off;
 }
 
 namespace {
@@ -384,8 +388,11 @@ bool segmentsMeet(glm::dvec2 a, glm::dvec2 b, glm::dvec2 c, glm::dvec2 d) {
 }  // namespace
 
 bool RoadLocator::containsQuad(const Quad& q) const {
+  bool cornerInside = false;  // a corner strictly inside the road
   for (const glm::dvec2& c : q) {
-    if (!onRoad(c)) return false;
+    const Where w = where(c);
+    if (w == Where::Off) return false;
+    cornerInside = cornerInside || w == Where::Inside;
   }
   const auto [lo, hi] = quadBounds(q);
   const double m = margin_;
@@ -400,9 +407,11 @@ bool RoadLocator::containsQuad(const Quad& q) const {
       }
     }
   }
-  // The interior meets no boundary, so it is all on or all off the road: with every corner on
-  // the boundary (a body covering a hole exactly, or inscribed in one) only a point inside
-  // tells which. A quad too thin to hold a double point inside is taken as its corners say.
+  // The interior meets no boundary, so it is all on or all off the road: a corner strictly
+  // inside says on; with every corner on the boundary (a body covering a hole exactly, or
+  // inscribed in one) only a point inside tells which. A quad too thin to hold a double point
+  // inside is taken as its corners say.
+  if (cornerInside) return true;
   for (const glm::dvec2& p :
        {0.5 * (q[0] + q[2]), 0.5 * (q[1] + q[3]), 0.25 * (q[0] + q[1] + q[2] + q[3])}) {
     if (strictlyInside(q, p)) return onRoad(p);
@@ -411,6 +420,17 @@ bool RoadLocator::containsQuad(const Quad& q) const {
 }
 
 RoadLocator::Nearest RoadLocator::nearestBoundary(const Quad& q, double cutoff) const {
+  // Squared distances compare faster, but below ~1e-145 they underflow (ties where there are
+  // none, a tiny cutoff squared to 0): such a search is made again with hypot.
+  constexpr double kTiny = 1e-140;
+  const Nearest fast = nearestBoundary(q, cutoff, squares_);
+  if (squares_ && (fast.distance < kTiny || cutoff < kTiny))
+    return nearestBoundary(q, cutoff, false);
+  return fast;
+}
+
+RoadLocator::Nearest RoadLocator::nearestBoundary(const Quad& q, double cutoff,
+                                                  bool squares) const {
   const double inf = std::numeric_limits<double>::infinity();
   if (tree_.empty() || !(cutoff > 0.0)) return {inf, {0.0, 0.0}};
   Nearest best{cutoff, {0.0, 0.0}};
@@ -465,9 +485,9 @@ RoadLocator::Nearest RoadLocator::nearestBoundary(const Quad& q, double cutoff) 
   // Candidates compare by squared distance where squares neither overflow nor underflow.
   const auto measure = [&](glm::dvec2 a, glm::dvec2 b) {
     const double dx = a.x - b.x, dy = a.y - b.y;
-    return squares_ ? dx * dx + dy * dy : std::hypot(dx, dy);
+    return squares ? dx * dx + dy * dy : std::hypot(dx, dy);
   };
-  double bestMeasure = squares_ ? cutoff * cutoff : cutoff;
+  double bestMeasure = squares ? cutoff * cutoff : cutoff;
   const auto take = [&](glm::dvec2 from, glm::dvec2 to) {
     const double m = measure(from, to);
     if (!(m < bestMeasure)) return;

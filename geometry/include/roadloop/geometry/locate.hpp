@@ -77,6 +77,9 @@ class RoadLocator {
     double shortHeight = 0.0;  // at least the height of every short edge
   };
 
+  enum class Where { Off, Boundary, Inside };
+  Where where(glm::dvec2 p) const;  // onRoad, telling the boundary from the inside
+  Nearest nearestBoundary(const Quad& q, double cutoff, bool squares) const;
   std::size_t column(double x) const;
   std::size_t row(double y) const;
   void setGrid(double cell);
