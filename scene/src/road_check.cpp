@@ -159,7 +159,8 @@ CheckResult checkRoad(const Scene& scene, const CheckOptions& options) {
     if (failure) std::rethrow_exception(failure);
   };
 
-  // Pass 1, per car (cars split in contiguous shares): body on the road, clearance.
+  // Pass 1, per car (the workers take cars in chunks as they finish, since cars cost very
+  // differently): body on the road, clearance.
   //
   // The distance from a body to the boundary moves by at most the most any corner moved (a
   // body is the convex hull of its corners), so a body searched once bounds the distance of
@@ -170,78 +171,84 @@ CheckResult checkRoad(const Scene& scene, const CheckOptions& options) {
   // least (the car's length plus width, or 5 % of the distance): finding nothing there proves
   // that cutoff a lower bound. Ties go to the earliest sample, as in sample order.
   constexpr std::uint64_t kStride = 16;
+  constexpr std::size_t kCarChunk = 16;
+  std::atomic<std::size_t> nextCar{0};
   parallel([&](std::size_t worker) {
-    const std::size_t begin = active.size() * worker / threads;
-    const std::size_t end = active.size() * (worker + 1) / threads;
     struct Probe {
       geometry::Quad body{};
       bool onRoad = false;
       double bound = -std::numeric_limits<double>::infinity();  // of the distance
     };
     std::vector<Probe> probes;
-    for (std::size_t idx = begin; idx < end; ++idx) {
-      const std::size_t c = active[idx];
-      Clearance& clearance = result.cars[c];
-      std::uint64_t leastK = 0;
-      const auto search = [&](const geometry::Quad& body, std::uint64_t k) {
-        // The cutoff must exceed the least, or an earlier tie is never found (a car of size
-        // 0 at distance 0: the slack was 0).
-        const double cutoff =
-            clearance.distance ? *clearance.distance +
-                                     std::max({sizes[c].x + sizes[c].y, 0.05 * *clearance.distance,
-                                               std::numeric_limits<double>::min()})
-                               : std::numeric_limits<double>::infinity();
-        const geometry::RoadLocator::Nearest near = locator.nearestBoundary(body, cutoff);
-        if (std::isinf(near.distance)) return cutoff;
-        if (!clearance.distance || near.distance < *clearance.distance ||
-            (near.distance == *clearance.distance && k < leastK)) {
-          clearance.distance = near.distance;
-          clearance.time = static_cast<double>(k) / options.rateHz;
-          clearance.point = near.point;
-          leastK = k;
+    for (;;) {
+      const std::size_t first = nextCar.fetch_add(kCarChunk, std::memory_order_relaxed);
+      if (first >= active.size()) break;
+      for (std::size_t idx = first; idx < std::min(first + kCarChunk, active.size()); ++idx) {
+        const std::size_t c = active[idx];
+        Clearance& clearance = result.cars[c];
+        std::uint64_t leastK = 0;
+        const auto search = [&](const geometry::Quad& body, std::uint64_t k) {
+          // The cutoff must exceed the least, or an earlier tie is never found (a car of size
+          // 0 at distance 0: the slack was 0).
+          const double cutoff =
+              clearance.distance
+                  ? *clearance.distance +
+                        std::max({sizes[c].x + sizes[c].y, 0.05 * *clearance.distance,
+                                  std::numeric_limits<double>::min()})
+                  : std::numeric_limits<double>::infinity();
+          const geometry::RoadLocator::Nearest near = locator.nearestBoundary(body, cutoff);
+          if (std::isinf(near.distance)) return cutoff;
+          if (!clearance.distance || near.distance < *clearance.distance ||
+              (near.distance == *clearance.distance && k < leastK)) {
+            clearance.distance = near.distance;
+            clearance.time = static_cast<double>(k) / options.rateHz;
+            clearance.point = near.point;
+            leastK = k;
+          }
+          return near.distance;
+        };
+        const auto bound = [](const geometry::Quad& from, double distance,
+                              const geometry::Quad& body) {
+          double moved = 0.0;
+          for (std::size_t i = 0; i < 4; ++i)
+            moved = std::max(moved, glm::length(body[i] - from[i]));
+          return distance - moved;
+        };
+        probes.assign((samples + kStride - 1) / kStride, Probe{});
+        for (std::size_t j = 0; j < probes.size(); ++j) {
+          Probe& p = probes[j];
+          p.body = at(c, j * kStride);
+          p.onRoad = locator.containsQuad(p.body);
+          if (p.onRoad) p.bound = search(p.body, j * kStride);
         }
-        return near.distance;
-      };
-      const auto bound = [](const geometry::Quad& from, double distance,
-                            const geometry::Quad& body) {
-        double moved = 0.0;
-        for (std::size_t i = 0; i < 4; ++i) moved = std::max(moved, glm::length(body[i] - from[i]));
-        return distance - moved;
-      };
-      probes.assign((samples + kStride - 1) / kStride, Probe{});
-      for (std::size_t j = 0; j < probes.size(); ++j) {
-        Probe& p = probes[j];
-        p.body = at(c, j * kStride);
-        p.onRoad = locator.containsQuad(p.body);
-        if (p.onRoad) p.bound = search(p.body, j * kStride);
+        geometry::Quad anchor{};
+        double anchorBound = -std::numeric_limits<double>::infinity();
+        for (std::uint64_t k = 0; k < samples; ++k) {
+          const double t = static_cast<double>(k) / options.rateHz;
+          const std::size_t j = static_cast<std::size_t>(k / kStride);
+          if (k % kStride == 0) {
+            if (!probes[j].onRoad) offRoad[c].add(k, t);
+            continue;
+          }
+          const geometry::Quad body = at(c, k);
+          if (!locator.containsQuad(body)) {
+            offRoad[c].add(k, t);
+            continue;
+          }
+          if (clearance.distance) {
+            double lower = bound(anchor, anchorBound, body);
+            lower = std::max(lower, bound(probes[j].body, probes[j].bound, body));
+            if (j + 1 < probes.size())
+              lower = std::max(lower, bound(probes[j + 1].body, probes[j + 1].bound, body));
+            const double least = *clearance.distance;
+            if (lower > least + 1e-9 * std::max(1.0, least)) continue;
+          }
+          anchorBound = search(body, k);
+          anchor = body;
+        }
+        done.fetch_add(samples, std::memory_order_relaxed);
+        report(worker);
       }
-      geometry::Quad anchor{};
-      double anchorBound = -std::numeric_limits<double>::infinity();
-      for (std::uint64_t k = 0; k < samples; ++k) {
-        const double t = static_cast<double>(k) / options.rateHz;
-        const std::size_t j = static_cast<std::size_t>(k / kStride);
-        if (k % kStride == 0) {
-          if (!probes[j].onRoad) offRoad[c].add(k, t);
-          continue;
-        }
-        const geometry::Quad body = at(c, k);
-        if (!locator.containsQuad(body)) {
-          offRoad[c].add(k, t);
-          continue;
-        }
-        if (clearance.distance) {
-          double lower = bound(anchor, anchorBound, body);
-          lower = std::max(lower, bound(probes[j].body, probes[j].bound, body));
-          if (j + 1 < probes.size())
-            lower = std::max(lower, bound(probes[j + 1].body, probes[j + 1].bound, body));
-          const double least = *clearance.distance;
-          if (lower > least + 1e-9 * std::max(1.0, least)) continue;
-        }
-        anchorBound = search(body, k);
-        anchor = body;
-      }
-      done.fetch_add(samples, std::memory_order_relaxed);
-      report(worker);
     }
   });
 
