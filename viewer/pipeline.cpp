@@ -169,23 +169,14 @@ void Pipeline::updateChecks(const scene::Scene& s) {
   });
 }
 
-void Pipeline::collectChecks(bool wait) {
+void Pipeline::collectChecks() {
   if (!job_.valid()) return;
-  if (!wait && job_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return;
+  if (job_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return;
   ChecksOutcome out = job_.get();
   if (checksStale_) return;  // the document changed meanwhile: these are of an older one
   checks_ = std::move(out.result);
   checksNote_ = std::move(out.note);
   ++version_;
-}
-
-void Pipeline::finishChecks(const scene::Scene& s, std::uint64_t revision,
-                            const PipelineInputs& inputs) {
-  update(s, revision, inputs);
-  while (job_.valid()) {
-    collectChecks(true);
-    update(s, revision, inputs);
-  }
 }
 
 void Pipeline::update(const scene::Scene& s, std::uint64_t revision, const PipelineInputs& inputs) {
@@ -209,7 +200,7 @@ void Pipeline::update(const scene::Scene& s, std::uint64_t revision, const Pipel
     warningsStale_ = false;
     ++version_;
   }
-  collectChecks(false);
+  collectChecks();
   if (checksStale_ && !waiting && !job_.valid()) {
     updateChecks(s);
     ++version_;

@@ -56,9 +56,6 @@ class Pipeline {
   void setBackgroundChecks(bool on) { background_ = on; }
   /// Whether checks are running on the worker: keep calling update() to collect them.
   bool checksRunning() const { return job_.valid(); }
-  /// Waits for running checks and collects them; then update() until nothing is stale.
-  void finishChecks(const scene::Scene& scene, std::uint64_t revision,
-                    const PipelineInputs& inputs);
 
   /// Validation, fill, preview, timelines and trajectories.
   const scene::Derived& derived() const { return derived_; }
@@ -88,7 +85,7 @@ class Pipeline {
  private:
   void updateRoadAndCars(const scene::Scene& scene, const PipelineInputs& inputs);
   void updateChecks(const scene::Scene& scene);
-  void collectChecks(bool wait);
+  void collectChecks();
 
   /// What one run of the checks gives: the result, or why there is none.
   struct ChecksOutcome {

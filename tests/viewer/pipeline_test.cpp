@@ -13,8 +13,10 @@
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
 
+#include <chrono>
 #include <cmath>
 #include <numbers>
+#include <thread>
 
 namespace roadloop::viewer {
 namespace {
@@ -60,30 +62,40 @@ bool within(const std::vector<std::pair<double, double>>& intervals, double t) {
 }
 
 TEST(Pipeline, BackgroundChecksGiveWhatTheFrameWouldAndDropStaleResults) {
-  // The viewer runs the checks on a worker: update() returns at once; the results, once
-  // collected, equal the synchronous ones; a result of a document edited meanwhile is dropped
-  // and the checks run again for the new one.
+  // The viewer runs the checks on a worker: update() returns at once. The document is edited
+  // before the first run's result is collected, so that result is of an older document: it
+  // must never be shown; the checks run again and give what synchronous checks of the edited
+  // document give.
   scene::Scene s = crowdedScene();
-  Pipeline sync;
-  sync.update(s, 1, {});
-  ASSERT_TRUE(sync.checks());
+  Pipeline old;
+  old.update(s, 1, {});
+  ASSERT_TRUE(old.checks());
 
   Pipeline pipeline;
   pipeline.setBackgroundChecks(true);
   pipeline.update(s, 1, {});
-  EXPECT_TRUE(pipeline.checksRunning() || pipeline.checks());
+  ASSERT_TRUE(pipeline.checksRunning());  // launched, not run in the call
+  EXPECT_FALSE(pipeline.checks());
   s.cars[3].track.keyframes[0].position = {-30, -30};  // edited while the worker runs
   s.cars[3].track.keyframes[1].position = {-29, -30};
-  pipeline.update(s, 2, {});
-  pipeline.finishChecks(s, 2, {});
-  EXPECT_FALSE(pipeline.checksRunning());
-  ASSERT_TRUE(pipeline.checks()) << pipeline.checksNote();
   Pipeline expected;
   expected.update(s, 1, {});
   ASSERT_TRUE(expected.checks());
+  ASSERT_NE(expected.checks()->cars, old.checks()->cars);  // car 3's clearance moved
+
+  const auto start = std::chrono::steady_clock::now();
+  do {
+    pipeline.update(s, 2, {});
+    if (pipeline.checks()) {
+      EXPECT_EQ(pipeline.checks()->cars, expected.checks()->cars);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  } while ((pipeline.checksRunning() || !pipeline.checks()) &&
+           std::chrono::steady_clock::now() - start < std::chrono::seconds(60));
+  ASSERT_TRUE(pipeline.checks()) << pipeline.checksNote();
+  EXPECT_FALSE(pipeline.checksRunning());
   EXPECT_EQ(pipeline.checks()->findings, expected.checks()->findings);
   EXPECT_EQ(pipeline.checks()->cars, expected.checks()->cars);
-  EXPECT_NE(pipeline.checks()->cars, sync.checks()->cars);  // car 3 moved: not the old result
 }
 
 TEST(Pipeline, ChecksAgreeWithTheFrameFlagsAtEverySample) {
