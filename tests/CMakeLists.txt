@@ -14,6 +14,7 @@ function(roadloop_test_suite name)
     ROADLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     ROADLOOP_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
   roadloop_target_defaults(${name}_tests)
+  set_target_properties(${name}_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 4)
   gtest_discover_tests(${name}_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 

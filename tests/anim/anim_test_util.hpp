@@ -1,5 +1,6 @@
 #pragma once
-// Shared helpers for the anim tests: seeded random keyframes and angle comparison.
+// Shared helpers for the anim tests (and the scene and viewer tests, through
+// support/scenes.hpp): a keyframe in one call, seeded random keyframes, angle comparison.
 
 #include "roadloop/anim/interpolate.hpp"
 #include "roadloop/anim/keyframe.hpp"
@@ -11,6 +12,13 @@
 #include <random>
 
 namespace roadloop::anim::testing {
+
+/// A keyframe, the arguments in the order of Keyframe's fields: position, heading (degrees),
+/// speed, mode, duration.
+inline Keyframe key(glm::dvec2 p, double heading = 0.0, double speed = 0.0,
+                    Mode mode = Mode::Linear, double duration = 1.0) {
+  return Keyframe{p, heading, speed, mode, duration};
+}
 
 /// |a - b| modulo 360, in [0, 180].
 inline double angleGap(double a, double b) {

@@ -15,19 +15,10 @@ namespace {
 
 using testing::angleGap;
 using testing::headingOf;
+using testing::key;
 using testing::KeyframeSource;
 
 constexpr double kPi = std::numbers::pi;
-
-Keyframe key(glm::dvec2 p, double h, double v = 0.0, Mode m = Mode::Linear, double T = 1.0) {
-  Keyframe k;
-  k.position = p;
-  k.headingDeg = h;
-  k.speed = v;
-  k.mode = m;
-  k.duration = T;
-  return k;
-}
 
 // The SPEC formula, evaluated as written.
 double specWrap(double d) {

@@ -12,17 +12,8 @@ namespace roadloop::anim {
 namespace {
 
 using testing::angleGap;
+using testing::key;
 using testing::KeyframeSource;
-
-Keyframe key(glm::dvec2 p, double h, double v, Mode m, double T) {
-  Keyframe k;
-  k.position = p;
-  k.headingDeg = h;
-  k.speed = v;
-  k.mode = m;
-  k.duration = T;
-  return k;
-}
 
 // Ends of the interval just before time t, as close as doubles allow and a little further.
 double justBefore(double t) {

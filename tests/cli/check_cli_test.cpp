@@ -11,13 +11,10 @@ namespace {
 
 using roadloop::test::expectOneErrorLine;
 using roadloop::test::Outcome;
-
-Outcome roadloop(const std::string& args, const std::string& input = "") {
-  return roadloop::test::roadloopShell(args, input);
-}
+using roadloop::test::roadloopShell;
 
 TEST(CheckCli, JsonHasTheSpecKeys) {
-  const Outcome r = roadloop("check scenes/oval.json --json");
+  const Outcome r = roadloopShell("check scenes/oval.json --json");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(r.err.empty()) << r.err;
   const auto j = nlohmann::json::parse(r.out);
@@ -41,7 +38,7 @@ TEST(CheckCli, JsonHasTheSpecKeys) {
 // x = 0); green's keyframe 1 at t = 4 s puts its body (width 3) at y = 49 facing +x, its side
 // at y = 50.5 past the road's edge y = 50.
 TEST(CheckCli, TheCrossingSceneHasACollisionEverySixSecondsAndABodyOffTheRoad) {
-  const Outcome r = roadloop("check scenes/crossing.json --json");
+  const Outcome r = roadloopShell("check scenes/crossing.json --json");
   ASSERT_EQ(r.code, 1) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   ASSERT_EQ(j["findings"].size(), 2u) << r.out;
@@ -66,7 +63,7 @@ TEST(CheckCli, TheCrossingSceneHasACollisionEverySixSecondsAndABodyOffTheRoad) {
 
 TEST(CheckCli, AFindingExitsOne) {
   // The ring road's two cars meet twice a lap.
-  const Outcome r = roadloop("check scenes/ring_road.json --json");
+  const Outcome r = roadloopShell("check scenes/ring_road.json --json");
   EXPECT_EQ(r.code, 1) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   ASSERT_FALSE(j["findings"].empty());
@@ -79,13 +76,13 @@ TEST(CheckCli, AFindingExitsOne) {
     EXPECT_LE(t0, t1);
   }
   // Human-readable: one line per finding.
-  const Outcome text = roadloop("check scenes/ring_road.json");
+  const Outcome text = roadloopShell("check scenes/ring_road.json");
   EXPECT_EQ(text.code, 1);
   EXPECT_NE(text.out.find("collision: "), std::string::npos) << text.out;
 }
 
 TEST(CheckCli, AnInvalidRoadExitsOneWithoutFindings) {
-  const Outcome r = roadloop("check scenes/figure_eight.json --json");
+  const Outcome r = roadloopShell("check scenes/figure_eight.json --json");
   EXPECT_EQ(r.code, 1);
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["valid"], false);
@@ -96,23 +93,23 @@ TEST(CheckCli, BadOptionsExitTwoWithOneLine) {
   for (const char* args : {"--rate 0", "--rate -5", "--rate 10001", "--rate nan", "--rate inf",
                            "--rate x", "--until 0", "--until -1", "--until inf", "--until 1e400",
                            "--level 7", "--level -1", "--until 1e12"}) {
-    const Outcome r = roadloop(std::string("check scenes/oval.json ") + args);
+    const Outcome r = roadloopShell(std::string("check scenes/oval.json ") + args);
     EXPECT_EQ(r.code, 2) << args << ": " << r.err;
     expectOneErrorLine(r);
     EXPECT_TRUE(r.out.empty()) << args;
   }
-  const Outcome huge = roadloop("check scenes/oval.json --rate 10000 --until 1e5");
+  const Outcome huge = roadloopShell("check scenes/oval.json --rate 10000 --until 1e5");
   EXPECT_EQ(huge.code, 2);
   EXPECT_NE(huge.err.find("lower --rate or --until"), std::string::npos) << huge.err;
-  const Outcome missing = roadloop("check no-such-file.json");
+  const Outcome missing = roadloopShell("check no-such-file.json");
   EXPECT_EQ(missing.code, 2);
   expectOneErrorLine(missing);
 }
 
 TEST(CheckCli, RateUntilAndStandardInput) {
   const Outcome r =
-      roadloop("check - --json --rate 10 --until 2",
-               roadloop::test::slurp(std::string(ROADLOOP_SOURCE_DIR) + "/scenes/oval.json"));
+      roadloopShell("check - --json --rate 10 --until 2",
+                    roadloop::test::slurp(std::string(ROADLOOP_SOURCE_DIR) + "/scenes/oval.json"));
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["samples_per_car"], 20);

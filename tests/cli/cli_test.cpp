@@ -19,6 +19,7 @@ namespace {
 
 using roadloop::test::expectOneErrorLine;
 using roadloop::test::Outcome;
+using roadloop::test::roadloopShell;
 using roadloop::test::slurp;
 
 std::string tempDir() {
@@ -27,11 +28,8 @@ std::string tempDir() {
 }
 
 /// Runs `roadloop ARGS` (shell text) from the source folder, optionally feeding stdin.
-Outcome roadloop(const std::string& args, const std::string& input = "") {
-  return roadloop::test::roadloopShell(args, input);
-}
 
-nlohmann::json json(const Outcome& r) {
+nlohmann::json stdoutJson(const Outcome& r) {
   return nlohmann::json::parse(r.out);
 }
 
@@ -42,10 +40,10 @@ std::string writeTemp(const std::string& name, const std::string& text) {
 }
 
 TEST(CliValidate, ValidSceneJson) {
-  const Outcome r = roadloop("validate scenes/oval.json --json");
+  const Outcome r = roadloopShell("validate scenes/oval.json --json");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(r.err.empty());
-  const auto j = json(r);
+  const auto j = stdoutJson(r);
   EXPECT_EQ(j["valid"], true);
   EXPECT_EQ(j["orientation"], "ccw");
   EXPECT_EQ(j["vertices"], 48);
@@ -56,9 +54,9 @@ TEST(CliValidate, ValidSceneJson) {
 }
 
 TEST(CliValidate, InvalidSceneExitsOneWithProblems) {
-  const Outcome r = roadloop("validate scenes/figure_eight.json --json");
+  const Outcome r = roadloopShell("validate scenes/figure_eight.json --json");
   ASSERT_EQ(r.code, 1) << r.err;
-  const auto j = json(r);
+  const auto j = stdoutJson(r);
   EXPECT_EQ(j["valid"], false);
   ASSERT_FALSE(j["problems"].empty());
   const auto& p = j["problems"][0];
@@ -70,23 +68,23 @@ TEST(CliValidate, InvalidSceneExitsOneWithProblems) {
 }
 
 TEST(CliValidate, HumanReportNamesTheScene) {
-  const Outcome r = roadloop("validate scenes/ring_road.json");
+  const Outcome r = roadloopShell("validate scenes/ring_road.json");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("scenes/ring_road.json: valid road"), std::string::npos) << r.out;
 }
 
 TEST(CliTriangulate, CountAndAreaMatchTheRoad) {
-  const Outcome v = roadloop("validate scenes/ring_road.json --json");
-  const Outcome t = roadloop("triangulate scenes/ring_road.json --json");
+  const Outcome v = roadloopShell("validate scenes/ring_road.json --json");
+  const Outcome t = roadloopShell("triangulate scenes/ring_road.json --json");
   ASSERT_EQ(t.code, 0) << t.err;
-  const auto jv = json(v), jt = json(t);
+  const auto jv = stdoutJson(v), jt = stdoutJson(t);
   EXPECT_EQ(jt["triangles"].get<int>(), jv["vertices"].get<int>() - 2 + 2 * 1);
   EXPECT_NEAR(jt["area"].get<double>(), jv["area"].get<double>(), 1e-9 * jv["area"].get<double>());
 }
 
 TEST(CliTriangulate, WritesObj) {
   const std::string obj = tempDir() + "/oval.obj";
-  const Outcome t = roadloop("triangulate scenes/oval.json --out " + obj);
+  const Outcome t = roadloopShell("triangulate scenes/oval.json --out " + obj);
   ASSERT_EQ(t.code, 0) << t.err;
   const std::string text = slurp(obj);
   EXPECT_EQ(std::count(text.begin(), text.end(), 'f'), 46);
@@ -94,7 +92,7 @@ TEST(CliTriangulate, WritesObj) {
 }
 
 TEST(CliTriangulate, RefusesInvalidRoad) {
-  const Outcome t = roadloop("triangulate scenes/figure_eight.json --json");
+  const Outcome t = roadloopShell("triangulate scenes/figure_eight.json --json");
   EXPECT_EQ(t.code, 1);
   EXPECT_TRUE(t.out.empty());
   EXPECT_EQ(t.err.rfind("roadloop: scenes/figure_eight.json: invalid road: self_intersection", 0),
@@ -103,15 +101,15 @@ TEST(CliTriangulate, RefusesInvalidRoad) {
 }
 
 TEST(CliTriangulate, UnwritableOutputExitsThree) {
-  const Outcome t = roadloop("triangulate scenes/oval.json --out /nonexistent-dir/x.obj");
+  const Outcome t = roadloopShell("triangulate scenes/oval.json --out /nonexistent-dir/x.obj");
   EXPECT_EQ(t.code, 3);
   expectOneErrorLine(t);
 }
 
 TEST(CliPreview, BoundariesHaveNTimesTwoToTheLevelPoints) {
-  const Outcome r = roadloop("preview scenes/ring_road.json --level 2 --json");
+  const Outcome r = roadloopShell("preview scenes/ring_road.json --level 2 --json");
   ASSERT_EQ(r.code, 0) << r.err;
-  const auto j = json(r);
+  const auto j = stdoutJson(r);
   EXPECT_EQ(j["level"], 2);
   ASSERT_EQ(j["boundaries"].size(), 2u);
   EXPECT_EQ(j["boundaries"][0].size(), 64u * 4);
@@ -119,13 +117,13 @@ TEST(CliPreview, BoundariesHaveNTimesTwoToTheLevelPoints) {
 }
 
 TEST(CliPreview, DefaultLevelComesFromTheScene) {
-  const Outcome r = roadloop("preview scenes/oval.json --json");
+  const Outcome r = roadloopShell("preview scenes/oval.json --json");
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_EQ(json(r)["level"], 3);
+  EXPECT_EQ(stdoutJson(r)["level"], 3);
 }
 
 TEST(CliPreview, BadLevelAndHugeOutputAreRefused) {
-  const Outcome r = roadloop("preview scenes/oval.json --level 7");
+  const Outcome r = roadloopShell("preview scenes/oval.json --level 7");
   EXPECT_EQ(r.code, 2);
   expectOneErrorLine(r);
   // 200 000 vertices at level 6 would be 12.8 million points.
@@ -137,7 +135,7 @@ TEST(CliPreview, BadLevelAndHugeOutputAreRefused) {
   }
   s << "]}}";
   const std::string big = writeTemp("big.json", s.str());
-  const Outcome h = roadloop("preview " + big + " --level 6 --json");
+  const Outcome h = roadloopShell("preview " + big + " --level 6 --json");
   EXPECT_EQ(h.code, 2);
   expectOneErrorLine(h);
   EXPECT_NE(h.err.find("lower the level"), std::string::npos);
@@ -147,9 +145,9 @@ TEST(CliProgress, LargeInputsReportProgressOnStderr) {
   // 17 MiB of blank padding after a small scene: large enough for progress, quick to read.
   const std::string scene = slurp(std::string(ROADLOOP_SOURCE_DIR) + "/scenes/ring_road.json");
   const std::string padded = writeTemp("padded.json", scene + std::string(17u << 20, ' '));
-  const Outcome r = roadloop("validate " + padded + " --json");
+  const Outcome r = roadloopShell("validate " + padded + " --json");
   EXPECT_EQ(r.code, 0) << r.err;
-  EXPECT_TRUE(json(r)["valid"].get<bool>());
+  EXPECT_TRUE(stdoutJson(r)["valid"].get<bool>());
   std::istringstream lines(r.err);
   std::string line;
   int count = 0;
@@ -165,7 +163,7 @@ TEST(CliProgress, LargeInputsReportProgressOnStderr) {
   // A large bad file: progress, then still exactly one error line naming the place.
   const std::string bad =
       writeTemp("bad_large.json", std::string(17u << 20, ' ') + "{\"format\": 1");
-  const Outcome b = roadloop("validate " + bad);
+  const Outcome b = roadloopShell("validate " + bad);
   EXPECT_EQ(b.code, 2);
   std::istringstream badLines(b.err);
   int errors = 0;
@@ -178,9 +176,9 @@ TEST(CliProgress, LargeInputsReportProgressOnStderr) {
 }
 
 TEST(CliCompare, JsonHasTheContractKeys) {
-  const Outcome r = roadloop("compare scenes/oval.json --json --level 3");
+  const Outcome r = roadloopShell("compare scenes/oval.json --json --level 3");
   ASSERT_EQ(r.code, 0) << r.err;
-  const auto j = json(r);
+  const auto j = stdoutJson(r);
   for (const char* key : {"level", "hausdorff", "mean_distance", "area_control", "area_preview",
                           "perimeter_control", "perimeter_preview", "preview_simple"})
     EXPECT_TRUE(j.contains(key)) << key;
@@ -199,7 +197,7 @@ TEST(CliLevel, OutOfRangeIsBadUsageForEveryCommand) {
       for (const std::string& option :
            {std::string("--level ") + level, std::string("--level=") + level}) {
         const std::string args = command + " " + option;
-        const Outcome r = roadloop(args);
+        const Outcome r = roadloopShell(args);
         EXPECT_EQ(r.code, 2) << args << "\n" << r.out << r.err;
         EXPECT_TRUE(roadloop::test::oneErrorLine(r)) << args;
         EXPECT_NE(r.err.find("--level"), std::string::npos) << args << ": " << r.err;
@@ -209,7 +207,7 @@ TEST(CliLevel, OutOfRangeIsBadUsageForEveryCommand) {
     }
   }
   // The option comes after the scene or before it, and -3 is a value, not an option.
-  const Outcome before = roadloop("preview --level -3 scenes/oval.json --json");
+  const Outcome before = roadloopShell("preview --level -3 scenes/oval.json --json");
   EXPECT_EQ(before.code, 2) << before.err;
   EXPECT_TRUE(roadloop::test::oneErrorLine(before));
   EXPECT_NE(before.err.find("-3"), std::string::npos) << before.err;
@@ -218,13 +216,13 @@ TEST(CliLevel, OutOfRangeIsBadUsageForEveryCommand) {
 TEST(CliLevel, EveryLevelFromZeroToSixIsTaken) {
   for (int level = 0; level <= 6; ++level) {
     const std::string k = std::to_string(level);
-    const Outcome p = roadloop("preview scenes/oval.json --json --level=" + k);
+    const Outcome p = roadloopShell("preview scenes/oval.json --json --level=" + k);
     ASSERT_EQ(p.code, 0) << k << ": " << p.err;
-    EXPECT_EQ(json(p)["level"], level);
-    const Outcome c = roadloop("compare scenes/oval.json --json --level " + k);
+    EXPECT_EQ(stdoutJson(p)["level"], level);
+    const Outcome c = roadloopShell("compare scenes/oval.json --json --level " + k);
     ASSERT_EQ(c.code, 0) << k << ": " << c.err;
-    EXPECT_EQ(json(c)["level"], level);
-    const Outcome e = roadloop("export scenes/oval.json --svg - --level " + k);
+    EXPECT_EQ(stdoutJson(c)["level"], level);
+    const Outcome e = roadloopShell("export scenes/oval.json --svg - --level " + k);
     ASSERT_EQ(e.code, 0) << k << ": " << e.err;
     EXPECT_NE(e.out.find("preview level " + k + "</text>"), std::string::npos) << k;
   }
@@ -236,7 +234,7 @@ TEST(CliObjOnStdout, RefusedWithJson) {
        {"triangulate scenes/oval.json --json --out -",
         "triangulate scenes/oval.json --out - --json", "preview scenes/oval.json --json --out -",
         "preview scenes/oval.json --level 2 --out - --json"}) {
-    const Outcome r = roadloop(args);
+    const Outcome r = roadloopShell(args);
     EXPECT_EQ(r.code, 2) << args;
     EXPECT_TRUE(roadloop::test::oneErrorLine(r)) << args;
     EXPECT_EQ(r.err,
@@ -248,50 +246,50 @@ TEST(CliObjOnStdout, RefusedWithJson) {
 }
 
 TEST(CliObjOnStdout, AloneOrBesideAFileItStillWorks) {
-  const Outcome t = roadloop("triangulate scenes/oval.json --out -");
+  const Outcome t = roadloopShell("triangulate scenes/oval.json --out -");
   ASSERT_EQ(t.code, 0) << t.err;
   EXPECT_EQ(t.out.rfind("# roadloop triangulate scenes/oval.json\n", 0), 0u) << t.out;
   EXPECT_EQ(std::count(t.out.begin(), t.out.end(), 'f'), 46);
-  const Outcome p = roadloop("preview scenes/oval.json --level 1 --out -");
+  const Outcome p = roadloopShell("preview scenes/oval.json --level 1 --out -");
   ASSERT_EQ(p.code, 0) << p.err;
   EXPECT_EQ(p.out.rfind("# roadloop preview scenes/oval.json level 1\n", 0), 0u) << p.out;
   // --json with a file: the JSON alone on stdout, the OBJ in the file.
   const std::string obj = tempDir() + "/preview.obj";
-  const Outcome j = roadloop("preview scenes/oval.json --level 1 --json --out " + obj);
+  const Outcome j = roadloopShell("preview scenes/oval.json --level 1 --json --out " + obj);
   ASSERT_EQ(j.code, 0) << j.err;
-  EXPECT_EQ(json(j)["level"], 1);
+  EXPECT_EQ(stdoutJson(j)["level"], 1);
   EXPECT_EQ(slurp(obj).rfind("# roadloop preview scenes/oval.json level 1\n", 0), 0u);
 }
 
 TEST(CliConvert, GeoJsonBecomesAScene) {
   const std::string out = tempDir() + "/plaza.json";
-  const Outcome c = roadloop("convert scenes/plaza.geojson --out " + out);
+  const Outcome c = roadloopShell("convert scenes/plaza.geojson --out " + out);
   ASSERT_EQ(c.code, 0) << c.err;
-  const Outcome a = roadloop("validate scenes/plaza.geojson --json");
-  const Outcome b = roadloop("validate " + out + " --json");
+  const Outcome a = roadloopShell("validate scenes/plaza.geojson --json");
+  const Outcome b = roadloopShell("validate " + out + " --json");
   ASSERT_EQ(b.code, 0) << b.err;
-  EXPECT_EQ(json(a)["area"], json(b)["area"]);
-  EXPECT_EQ(json(b)["vertices"], 12);
+  EXPECT_EQ(stdoutJson(a)["area"], stdoutJson(b)["area"]);
+  EXPECT_EQ(stdoutJson(b)["vertices"], 12);
   EXPECT_EQ(nlohmann::json::parse(slurp(out))["format"], "roadloop-scene");
 }
 
 TEST(CliExport, DrawsValidAndInvalidRoads) {
   const std::string svg = tempDir() + "/oval.svg";
-  ASSERT_EQ(roadloop("export scenes/oval.json --svg " + svg).code, 0);
+  ASSERT_EQ(roadloopShell("export scenes/oval.json --svg " + svg).code, 0);
   const std::string text = slurp(svg);
   EXPECT_NE(text.find("<svg"), std::string::npos);
   EXPECT_NE(text.find("id=\"preview\""), std::string::npos);
   const std::string bad = tempDir() + "/eight.svg";
-  EXPECT_EQ(roadloop("export scenes/figure_eight.json --svg " + bad).code, 1);
+  EXPECT_EQ(roadloopShell("export scenes/figure_eight.json --svg " + bad).code, 1);
   EXPECT_NE(slurp(bad).find("<line"), std::string::npos) << "crossing edges are highlighted";
 }
 
 TEST(CliInput, StdinAndErrors) {
   const std::string scene = slurp(std::string(ROADLOOP_SOURCE_DIR) + "/scenes/oval.json");
-  EXPECT_EQ(roadloop("validate -", scene).code, 0);
+  EXPECT_EQ(roadloopShell("validate -", scene).code, 0);
 
   const Outcome syntax =
-      roadloop("validate -", "{\"format\": \"roadloop-scene\",\n  \"version\": 1,,}");
+      roadloopShell("validate -", "{\"format\": \"roadloop-scene\",\n  \"version\": 1,,}");
   EXPECT_EQ(syntax.code, 2);
   expectOneErrorLine(syntax);
   EXPECT_EQ(syntax.err.rfind("roadloop: <stdin>:2:", 0), 0u) << syntax.err;
@@ -300,13 +298,13 @@ TEST(CliInput, StdinAndErrors) {
       "speed.json",
       "{\"format\":\"roadloop-scene\",\"version\":1,\"road\":{\"loop\":[[0,0],[1,0],[0,1]]},\n"
       "\"cars\":[{\"keyframes\":[{\"position\":[0,0],\"speed\":-1},{\"position\":[1,1]}]}]}");
-  const Outcome speed = roadloop("validate " + badSpeed);
+  const Outcome speed = roadloopShell("validate " + badSpeed);
   EXPECT_EQ(speed.code, 2);
   expectOneErrorLine(speed);
   EXPECT_NE(speed.err.find("cars[0].keyframes[0].speed"), std::string::npos) << speed.err;
   EXPECT_NE(speed.err.find(badSpeed + ":2:"), std::string::npos) << speed.err;
 
-  const Outcome missing = roadloop("validate /no/such/file.json");
+  const Outcome missing = roadloopShell("validate /no/such/file.json");
   EXPECT_EQ(missing.code, 2);
   expectOneErrorLine(missing);
 }
@@ -324,7 +322,7 @@ std::vector<std::vector<std::string>> csv(const std::string& text) {
 }
 
 TEST(CliSample, OnePeriodPerCarAtSixtyHertz) {
-  const Outcome r = roadloop("sample scenes/oval.json");
+  const Outcome r = roadloopShell("sample scenes/oval.json");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto rows = csv(r.out);
   ASSERT_FALSE(rows.empty());
@@ -352,7 +350,7 @@ TEST(CliSample, OnePeriodPerCarAtSixtyHertz) {
 }
 
 TEST(CliSample, OneCarForAFixedDuration) {
-  const Outcome r = roadloop("sample scenes/oval.json --car 2 --duration 10 --rate 30");
+  const Outcome r = roadloopShell("sample scenes/oval.json --car 2 --duration 10 --rate 30");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto rows = csv(r.out);
   EXPECT_EQ(rows.size(), 1u + 300u);
@@ -365,7 +363,7 @@ TEST(CliSample, OneCarForAFixedDuration) {
 TEST(CliSample, BadArgumentsExitTwo) {
   for (const char* args : {"--rate 0", "--rate -5", "--car 7", "--car -1", "--duration -1",
                            "--rate 1e9 --duration 1e9"}) {
-    const Outcome r = roadloop(std::string("sample scenes/oval.json ") + args);
+    const Outcome r = roadloopShell(std::string("sample scenes/oval.json ") + args);
     EXPECT_EQ(r.code, 2) << args;
     expectOneErrorLine(r);
     EXPECT_TRUE(r.out.empty()) << args;
@@ -373,22 +371,22 @@ TEST(CliSample, BadArgumentsExitTwo) {
 }
 
 TEST(CliUsage, VersionHelpAndBadUsage) {
-  const Outcome v = roadloop("--version");
+  const Outcome v = roadloopShell("--version");
   EXPECT_EQ(v.code, 0);
   EXPECT_EQ(v.out.rfind("roadloop ", 0), 0u);
   for (const char* sub :
        {"validate", "triangulate", "preview", "compare", "export", "convert", "sample"}) {
-    const Outcome h = roadloop(std::string(sub) + " --help");
+    const Outcome h = roadloopShell(std::string(sub) + " --help");
     EXPECT_EQ(h.code, 0) << sub;
     EXPECT_NE(h.out.find("SCENE"), std::string::npos) << sub;
   }
-  const Outcome none = roadloop("");
+  const Outcome none = roadloopShell("");
   EXPECT_EQ(none.code, 2);
   expectOneErrorLine(none);
-  const Outcome unknown = roadloop("frobnicate scenes/oval.json");
+  const Outcome unknown = roadloopShell("frobnicate scenes/oval.json");
   EXPECT_EQ(unknown.code, 2);
   expectOneErrorLine(unknown);
-  const Outcome noArg = roadloop("validate");
+  const Outcome noArg = roadloopShell("validate");
   EXPECT_EQ(noArg.code, 2);
   expectOneErrorLine(noArg);
 }

@@ -9,14 +9,13 @@
 #include <cmath>
 #include <cstddef>
 #include <limits>
+#include <numbers>
 #include <random>
 #include <stdexcept>
 #include <vector>
 
 namespace roadloop::geometry {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 double segmentDistance(glm::dvec2 p, glm::dvec2 a, glm::dvec2 b) {
   const glm::dvec2 ab = b - a;
@@ -58,7 +57,7 @@ Brute bruteForce(const Road& road, const Preview& p) {
 Ring regularPolygon(std::size_t n, double radius, glm::dvec2 centre = {0.0, 0.0}) {
   Ring r(n);
   for (std::size_t i = 0; i < n; ++i) {
-    const double a = 2 * kPi * static_cast<double>(i) / static_cast<double>(n);
+    const double a = 2 * std::numbers::pi * static_cast<double>(i) / static_cast<double>(n);
     r[i] = centre + radius * glm::dvec2(std::cos(a), std::sin(a));
   }
   return r;
@@ -95,7 +94,7 @@ TEST(Compare, RegularPolygonHausdorffIsVertexToItsLimit) {
       const Road road{{regularPolygon(n, r, {5.0, -2.0})}};
       const Preview p = preview(road, {level});
       const Comparison c = compare(road, p);
-      const double expected = r * (1 - std::cos(2 * kPi / static_cast<double>(n))) / 3;
+      const double expected = r * (1 - std::cos(2 * std::numbers::pi / static_cast<double>(n))) / 3;
       EXPECT_NEAR(c.hausdorff, expected, 1e-12) << n << " " << level;
       const Brute b = bruteForce(road, p);
       EXPECT_NEAR(c.hausdorff, b.hausdorff, 1e-12);

@@ -9,19 +9,18 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <random>
 #include <vector>
 
 namespace roadloop::geometry {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
 Ring randomRing(std::size_t n, std::mt19937& rng, double radius = 10.0) {
   std::uniform_real_distribution<double> jitter(0.6, 1.0);
   Ring r(n);
   for (std::size_t i = 0; i < n; ++i) {
-    const double a = 2 * kPi * static_cast<double>(i) / static_cast<double>(n);
+    const double a = 2 * std::numbers::pi * static_cast<double>(i) / static_cast<double>(n);
     r[i] = radius * jitter(rng) * glm::dvec2(std::cos(a), std::sin(a));
   }
   return r;

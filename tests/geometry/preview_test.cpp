@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstddef>
 #include <limits>
+#include <numbers>
 #include <random>
 #include <stdexcept>
 #include <tuple>
@@ -16,8 +17,6 @@
 
 namespace roadloop::geometry {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 /// The closed uniform cubic B-spline of `ring` at parameter t (0 <= t < n), from its basis.
 glm::dvec2 bspline(const Ring& ring, double t) {
@@ -39,7 +38,7 @@ Ring randomRing(std::size_t n, std::mt19937& rng, glm::dvec2 centre = {0.0, 0.0}
   std::uniform_real_distribution<double> jitter(0.6, 1.0);
   Ring r(n);
   for (std::size_t i = 0; i < n; ++i) {
-    const double a = 2 * kPi * static_cast<double>(i) / static_cast<double>(n);
+    const double a = 2 * std::numbers::pi * static_cast<double>(i) / static_cast<double>(n);
     r[i] = centre + radius * jitter(rng) * glm::dvec2(std::cos(a), std::sin(a));
   }
   return r;

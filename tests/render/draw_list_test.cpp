@@ -2,6 +2,7 @@
 #include "roadloop/render/draw_list.hpp"
 
 #include "roadloop/scene/io.hpp"
+#include "support/scenes.hpp"
 
 #include <gtest/gtest.h>
 
@@ -22,13 +23,10 @@ using roadloop::render::Color;
 using roadloop::render::DrawList;
 using roadloop::render::Marker;
 using roadloop::render::Polyline;
+using roadloop::test::loadExample;
 namespace render = roadloop::render;
 namespace scene = roadloop::scene;
 namespace geometry = roadloop::geometry;
-
-scene::Scene loadExample(const std::string& name) {
-  return scene::loadScene(std::string(ROADLOOP_SOURCE_DIR) + "/scenes/" + name);
-}
 
 bool isProblemRed(const Color& c) {
   return c.r > 0.85f && c.g < 0.2f && c.b < 0.2f && c.a > 0.99f;

@@ -3,6 +3,7 @@
 
 #include "roadloop/anim/timeline.hpp"
 #include "roadloop/scene/io.hpp"
+#include "support/scenes.hpp"
 
 #include <gtest/gtest.h>
 
@@ -27,6 +28,7 @@
 
 namespace {
 
+using roadloop::test::loadExample;
 namespace render = roadloop::render;
 namespace scene = roadloop::scene;
 
@@ -69,10 +71,6 @@ std::unique_ptr<render::OffscreenContext> makeContext(int width, int height, std
   std::string why_##name;                    \
   auto name = makeContext(w, h, why_##name); \
   if (!name) GTEST_SKIP() << "no offscreen GL: " << why_##name
-
-scene::Scene loadExample(const std::string& name) {
-  return scene::loadScene(std::string(ROADLOOP_SOURCE_DIR) + "/scenes/" + name);
-}
 
 /// Writes the picture next to the test binary for a person to look at.
 void keep(const render::Image& image, const std::string& name) {

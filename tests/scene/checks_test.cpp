@@ -7,6 +7,7 @@
 #include "roadloop/anim/validation.hpp"
 #include "roadloop/geometry/validate.hpp"
 #include "roadloop/scene/io.hpp"
+#include "support/scenes.hpp"
 
 #include <gtest/gtest.h>
 
@@ -26,26 +27,10 @@ using anim::Keyframe;
 using anim::Mode;
 using geometry::Ring;
 using geometry::Road;
+using roadloop::test::car;
+using roadloop::test::key;
+using roadloop::test::scene;
 using Intervals = std::vector<std::pair<double, double>>;
-
-Keyframe key(glm::dvec2 p, double duration = 1.0, Mode mode = Mode::Linear, double heading = 0.0,
-             double speed = 0.0) {
-  return Keyframe{p, heading, speed, mode, duration};
-}
-
-Car car(std::vector<Keyframe> keys, bool closed = true) {
-  Car c;
-  c.track.keyframes = std::move(keys);
-  c.track.closed = closed;
-  return c;
-}
-
-Scene scene(Road road, std::vector<Car> cars) {
-  Scene s;
-  s.road = std::move(road);
-  s.cars = std::move(cars);
-  return s;
-}
 
 const Ring kSquare{{0, 0}, {10, 0}, {10, 10}, {0, 10}};
 
@@ -85,7 +70,8 @@ TEST(Checks, CarAcrossANotchGetsTheSampleTimesAroundTheCrossings) {
   // x = 5.3 to 25.3 in 4 s, so it is off road exactly for 0.94 < t < 2.94; the interval's ends
   // are the first and last samples k / 60 inside that (SPEC section 4: no refinement).
   const Ring u{{0, 0}, {30, 0}, {30, 20}, {20, 20}, {20, 5}, {10, 5}, {10, 20}, {0, 20}};
-  const Scene s = scene(Road{{u}}, {car({key({5.3, 10}, 4.0), key({25.3, 10})}, false)});
+  const Scene s =
+      scene(Road{{u}}, {car({key({5.3, 10}, 0, 0, Mode::Linear, 4.0), key({25.3, 10})}, false)});
   const std::vector<Warning> warnings = checkScene(s);
   ASSERT_EQ(warnings.size(), 1u);
   EXPECT_EQ(warnings[0].kind, WarningKind::OffRoad);
@@ -104,7 +90,7 @@ TEST(Checks, RandomLinearExitsMatchTheAnalyticTime) {
   for (int trial = 0; trial < 200; ++trial) {
     const glm::dvec2 p0{in(rng), in(rng)}, p1{out(rng), in(rng)};
     const double T = dur(rng);
-    const Scene s = scene(Road{{kSquare}}, {car({key(p0, T), key(p1)}, false)});
+    const Scene s = scene(Road{{kSquare}}, {car({key(p0, 0, 0, Mode::Linear, T), key(p1)}, false)});
     const Intervals got = offRoad(checkScene(s), 0);
     ASSERT_EQ(got.size(), 1u) << trial;
     const double exit = T * (10.0 - p0.x) / (p1.x - p0.x);
@@ -119,7 +105,9 @@ TEST(Checks, RandomLinearExitsMatchTheAnalyticTime) {
 TEST(Checks, ClosedTrackOutsideTheLoopAndBack) {
   // Out to x = 15 in 2 s and back in 2 s: off road for 1 < t < 3 of the 4 s period; at t = 1
   // and t = 3 it is on the edge, which is road.
-  const Scene s = scene(Road{{kSquare}}, {car({key({5, 5}, 2.0), key({15, 5}, 2.0)})});
+  const Scene s =
+      scene(Road{{kSquare}},
+            {car({key({5, 5}, 0, 0, Mode::Linear, 2.0), key({15, 5}, 0, 0, Mode::Linear, 2.0)})});
   const Intervals got = offRoad(checkScene(s), 0);
   ASSERT_EQ(got.size(), 1u);
   EXPECT_EQ(got[0].first, sampleTime(61));
@@ -130,7 +118,9 @@ TEST(Checks, ClosedTrackOutsideTheLoopAndBack) {
 
 TEST(Checks, OffRoadAcrossTheWrapOfAClosedTrackIsTwoIntervals) {
   // Starts outside: off for t < 1 and for t > 3 of the period 4; the wrap is not merged.
-  const Scene s = scene(Road{{kSquare}}, {car({key({15, 5}, 2.0), key({5, 5}, 2.0)})});
+  const Scene s =
+      scene(Road{{kSquare}},
+            {car({key({15, 5}, 0, 0, Mode::Linear, 2.0), key({5, 5}, 0, 0, Mode::Linear, 2.0)})});
   const Intervals got = offRoad(checkScene(s), 0);
   ASSERT_EQ(got.size(), 2u);
   EXPECT_EQ(got[0].first, 0.0);
@@ -152,7 +142,7 @@ TEST(Checks, CarWhollyInsideGetsNoWarnings) {
     for (int i = 0; i < 5; ++i) {
       const double t = 2.0 * std::numbers::pi * i / 5;
       const double heading = t * 180.0 / std::numbers::pi + 90.0;
-      keys.push_back(key({50.0 * std::cos(t), 25.0 * std::sin(t)}, 1.5, mode, heading, 20.0));
+      keys.push_back(key({50.0 * std::cos(t), 25.0 * std::sin(t)}, heading, 20.0, mode, 1.5));
     }
     cars.push_back(car(keys));
   }
@@ -177,9 +167,12 @@ TEST(Checks, BoundaryCountsAsRoad) {
   const Ring hole{{3, 3}, {3, 7}, {7, 7}, {7, 3}};
   const Scene s =
       scene(Road{{kSquare, hole}},
-            {car({key({0, 0}, 1.3), key({10, 0}, 0.7), key({10, 10}, 2.0)}, false),
-             car({key({3, 3}, 0.9), key({3, 7}, 1.1), key({7, 7}), key({7, 3})}),
-             car({key({0, 0}, 1.0), key({10, 0}, 1.0)})});  // closed: back along the same edge
+            {car({key({0, 0}, 0, 0, Mode::Linear, 1.3), key({10, 0}, 0, 0, Mode::Linear, 0.7),
+                  key({10, 10}, 0, 0, Mode::Linear, 2.0)},
+                 false),
+             car({key({3, 3}, 0, 0, Mode::Linear, 0.9), key({3, 7}, 0, 0, Mode::Linear, 1.1),
+                  key({7, 7}), key({7, 3})}),
+             car({key({0, 0}), key({10, 0})})});  // closed: back along the same edge
   ASSERT_TRUE(geometry::validate(s.road).valid);
   EXPECT_TRUE(checkScene(s).empty());
 }
@@ -192,11 +185,11 @@ TEST(Checks, ClampedCircularSegmentGivesSpeedClampedWithTheFactor) {
   const double factor = 3.0 * L / (30.0 + 30.0);
   ASSERT_LT(factor, 1.0);
   const Ring big{{-100, -100}, {100, -100}, {100, 100}, {-100, 100}};
-  const std::vector<Keyframe> clamped{key({0, 0}, 1.0, Mode::Circular, 0.0, 30.0),
-                                      key({10, 10}, 1.0, Mode::Linear, 90.0, 30.0)};
+  const std::vector<Keyframe> clamped{key({0, 0}, 0.0, 30.0, Mode::Circular),
+                                      key({10, 10}, 90.0, 30.0)};
   // Car 0 is clamped and also leaves the road (x = 150 is outside); car 1 is clamped only.
   std::vector<Keyframe> leaving = clamped;
-  leaving.push_back(key({150, 10}, 1.0));
+  leaving.push_back(key({150, 10}));
   const Scene s = scene(Road{{big}}, {car(leaving), car(clamped)});
   const std::vector<Warning> warnings = checkScene(s);
   ASSERT_EQ(warnings.size(), 3u);
@@ -213,9 +206,9 @@ TEST(Checks, ClampedCircularSegmentGivesSpeedClampedWithTheFactor) {
 
 TEST(Checks, InvalidRoadSkipsOffRoadButNotSpeedClamped) {
   const Ring figureEight{{0, 0}, {10, 10}, {10, 0}, {0, 10}};
-  const Scene s = scene(Road{{figureEight}}, {car({key({50, 50}), key({60, 50})}),
-                                              car({key({0, 0}, 1.0, Mode::Circular, 0.0, 30.0),
-                                                   key({10, 10}, 1.0, Mode::Linear, 90.0, 30.0)})});
+  const Scene s = scene(Road{{figureEight}},
+                        {car({key({50, 50}), key({60, 50})}),
+                         car({key({0, 0}, 0.0, 30.0, Mode::Circular), key({10, 10}, 90.0, 30.0)})});
   ASSERT_FALSE(geometry::validate(s.road).valid);
   const std::vector<Warning> warnings = checkScene(s);
   ASSERT_EQ(warnings.size(), 1u);
@@ -238,7 +231,9 @@ TEST(Checks, InvalidTracksAreSkipped) {
 
 TEST(Checks, ReusableFormEqualsTheOneOff) {
   const Ring hole{{3, 3}, {3, 7}, {7, 7}, {7, 3}};
-  const Scene s = scene(Road{{kSquare, hole}}, {car({key({1, 5}, 2.0), key({9, 5}, 2.0)})});
+  const Scene s =
+      scene(Road{{kSquare, hole}},
+            {car({key({1, 5}, 0, 0, Mode::Linear, 2.0), key({9, 5}, 0, 0, Mode::Linear, 2.0)})});
   const geometry::RoadLocator locator(s.road);
   const std::vector<Warning> warnings = checkScene(s, &locator);
   EXPECT_EQ(warnings, checkScene(s));
@@ -298,7 +293,7 @@ TEST(Checks, RandomTracksOnARingRoadGiveWellFormedIntervals) {
   for (int trial = 0; trial < 60; ++trial) {
     std::vector<Keyframe> keys;
     for (int i = 0; i < 2 + trial % 5; ++i)
-      keys.push_back(key({x(rng), y(rng)}, T(rng), static_cast<Mode>(i % 3), h(rng), v(rng)));
+      keys.push_back(key({x(rng), y(rng)}, h(rng), v(rng), static_cast<Mode>(i % 3), T(rng)));
     const Scene s = scene(road, {car(keys, trial % 2 == 0)});
     const Intervals intervals = offRoad(checkScene(s, &locator), 0);
     withIntervals += intervals.empty() ? 0 : 1;

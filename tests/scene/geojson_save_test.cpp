@@ -7,6 +7,9 @@
 #include "roadloop/scene/document.hpp"
 #include "roadloop/scene/io.hpp"
 
+#include "support/files.hpp"
+#include "support/scenes.hpp"
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -19,42 +22,14 @@
 namespace roadloop::scene {
 namespace {
 
+using roadloop::test::dataPath;
+using roadloop::test::geo;
+using roadloop::test::readFile;
+using roadloop::test::TempDir;
+using roadloop::test::writeFile;
+
 namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
-
-std::string dataPath(std::string_view name) {
-  return std::string(ROADLOOP_TEST_DATA) + "/scene/" + std::string(name);
-}
-
-std::string readFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
-void writeFile(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-}
-
-class TempDir {
- public:
-  TempDir() {
-    char pattern[] = "/tmp/roadloop-geojson-save-XXXXXX";
-    if (::mkdtemp(pattern) != nullptr) dir_ = pattern;
-  }
-  ~TempDir() {
-    std::error_code ignored;
-    if (!dir_.empty()) fs::remove_all(dir_, ignored);
-  }
-  std::string path(const std::string& name) const { return dir_ + "/" + name; }
-
- private:
-  std::string dir_;
-};
-
-Scene geo(std::string_view text) {
-  return parseScene(text, "t.geojson", InputFormat::GeoJson);
-}
 
 // A Feature as a GIS tool writes it: id, properties, a bbox, a foreign member of its own, the
 // Polygon with a member of its own, and the roadloop member with a car, settings, corners and

@@ -3,6 +3,9 @@
 
 #include "roadloop/scene/io.hpp"
 
+#include "support/files.hpp"
+#include "support/scenes.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -13,14 +16,9 @@
 namespace roadloop::scene {
 namespace {
 
-std::string dataPath(std::string_view name) {
-  return std::string(ROADLOOP_TEST_DATA) + "/scene/" + std::string(name);
-}
-
-std::string readFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
+using roadloop::test::dataPath;
+using roadloop::test::geo;
+using roadloop::test::readFile;
 
 FileError geoError(std::string_view text) {
   try {
@@ -30,10 +28,6 @@ FileError geoError(std::string_view text) {
   }
   ADD_FAILURE() << "no FileError for: " << text;
   return FileError(FileError::Kind::Parse, "", 0, 0, "", "no error");
-}
-
-Scene geo(std::string_view text) {
-  return parseScene(text, "t.geojson", InputFormat::GeoJson);
 }
 
 const geometry::Ring kSquare = {{0, 0}, {10, 0}, {10, 10}, {0, 10}};

@@ -2,6 +2,8 @@
 // reports (path and LINE:COL), including the hostile inputs (deep nesting, bad UTF-8).
 
 #include "roadloop/scene/io.hpp"
+
+#include "support/files.hpp"
 #include "support/process.hpp"
 
 #include <gtest/gtest.h>
@@ -25,21 +27,10 @@
 namespace roadloop::scene {
 namespace {
 
-std::string dataPath(std::string_view name) {
-  return std::string(ROADLOOP_TEST_DATA) + "/scene/" + std::string(name);
-}
-
-std::string readFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-void writeFile(const std::string& path, std::string_view bytes) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-}
+using roadloop::test::dataPath;
+using roadloop::test::readFile;
+using roadloop::test::TempDir;
+using roadloop::test::writeFile;
 
 /// LINE:COL of byte `offset`, columns counting code points (what the reader promises).
 std::string lineColumn(std::string_view text, std::size_t offset) {
@@ -65,22 +56,6 @@ FileError parseError(std::string_view text) {
   ADD_FAILURE() << "no FileError for: " << text.substr(0, 300);
   return FileError(FileError::Kind::Parse, "", 0, 0, "", "no error");
 }
-
-/// A fresh folder under /tmp per test, removed afterwards.
-class TempDir {
- public:
-  TempDir() {
-    char pattern[] = "/tmp/roadloop-io-test-XXXXXX";
-    if (::mkdtemp(pattern) == nullptr) std::abort();
-    dir_ = pattern;
-  }
-  ~TempDir() { std::filesystem::remove_all(dir_); }
-  std::string path(std::string_view name) const { return dir_ + "/" + std::string(name); }
-  const std::string& dir() const { return dir_; }
-
- private:
-  std::string dir_;
-};
 
 // ---------------------------------------------------------------------------------------
 // Valid scenes

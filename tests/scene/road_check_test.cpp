@@ -6,6 +6,7 @@
 #include "roadloop/anim/timeline.hpp"
 #include "roadloop/geometry/bodies.hpp"
 #include "roadloop/geometry/locate.hpp"
+#include "support/scenes.hpp"
 
 #include <gtest/gtest.h>
 
@@ -22,30 +23,9 @@ using anim::Keyframe;
 using anim::Mode;
 using geometry::Ring;
 using geometry::Road;
-
-Car car(std::vector<Keyframe> keys, bool closed, glm::dvec2 size) {
-  Car c;
-  c.track.keyframes = std::move(keys);
-  c.track.closed = closed;
-  c.size = size;
-  return c;
-}
-
-Keyframe key(glm::dvec2 p, double heading, double duration = 1.0) {
-  Keyframe k;
-  k.position = p;
-  k.headingDeg = heading;
-  k.mode = Mode::Linear;
-  k.duration = duration;
-  return k;
-}
-
-Scene scene(Road road, std::vector<Car> cars) {
-  Scene s;
-  s.road = std::move(road);
-  s.cars = std::move(cars);
-  return s;
-}
+using roadloop::test::car;
+using roadloop::test::key;
+using roadloop::test::scene;
 
 const Ring kBig{{-100, -100}, {100, -100}, {100, 100}, {-100, 100}};
 
@@ -61,7 +41,8 @@ TEST(RoadCheck, ABodyLeavesWhenItsFrontCrossesTheEdge) {
   // from k = 9 to the last sample, 15.
   const Ring square{{-10, -10}, {10, -10}, {10, 10}, {-10, 10}};
   const Scene s =
-      scene(Road{{square}}, {car({key({0, 0}, 0, 2.0), key({16, 0}, 0)}, false, {4.0, 2.0})});
+      scene(Road{{square}},
+            {car({key({0, 0}, 0, 0, Mode::Linear, 2.0), key({16, 0}, 0)}, false, {4.0, 2.0})});
   CheckOptions options;
   options.rateHz = 8.0;
   const CheckResult r = checkRoad(s, options);
@@ -84,9 +65,10 @@ TEST(RoadCheck, HeadOnBodiesCollideFromTheSampleAfterTheyTouch) {
   // Two 4 x 2 cars on y = 0 from x = -16 and x = 16 towards each other at 8 units/s (sample k
   // at x = -16 + k and 16 - k): the gap between their fronts is 28 - 2k, so they touch at
   // k = 14, overlap from 15, and touch again, passed through, at k = 18 (gap -8).
-  const Scene s =
-      scene(Road{{kBig}}, {car({key({-16, 0}, 0, 4.0), key({16, 0}, 0)}, false, {4.0, 2.0}),
-                           car({key({16, 0}, 180, 4.0), key({-16, 0}, 180)}, false, {4.0, 2.0})});
+  const Scene s = scene(
+      Road{{kBig}},
+      {car({key({-16, 0}, 0, 0, Mode::Linear, 4.0), key({16, 0}, 0)}, false, {4.0, 2.0}),
+       car({key({16, 0}, 180, 0, Mode::Linear, 4.0), key({-16, 0}, 180)}, false, {4.0, 2.0})});
   CheckOptions options;
   options.rateHz = 8.0;
   const CheckResult r = checkRoad(s, options);
@@ -103,9 +85,10 @@ TEST(RoadCheck, HeadOnBodiesCollideFromTheSampleAfterTheyTouch) {
 TEST(RoadCheck, TouchingBodiesDoNotCollide) {
   // Side by side, exactly touching along their long sides, driving together.
   const Scene s =
-      scene(Road{{kBig}}, {car({key({0, 0}, 0, 1.0), key({10, 0}, 0)}, false, {4.0, 2.0}),
-                           car({key({0, 2}, 0, 1.0), key({10, 2}, 0)}, false, {4.0, 2.0}),
-                           car({key({4, 4}, 0, 1.0), key({14, 4}, 0)}, false, {4.0, 2.0})});
+      scene(Road{{kBig}},
+            {car({key({0, 0}, 0, 0, Mode::Linear, 1.0), key({10, 0}, 0)}, false, {4.0, 2.0}),
+             car({key({0, 2}, 0, 0, Mode::Linear, 1.0), key({10, 2}, 0)}, false, {4.0, 2.0}),
+             car({key({4, 4}, 0, 0, Mode::Linear, 1.0), key({14, 4}, 0)}, false, {4.0, 2.0})});
   const CheckResult r = checkRoad(s);
   EXPECT_TRUE(r.findings.empty());
 }
@@ -115,7 +98,8 @@ TEST(RoadCheck, ClearanceInARingRoad) {
   // a 100-square hole: 25 from each boundary on its sides, less half its width.
   const Ring hole{{-50, -50}, {-50, 50}, {50, 50}, {50, -50}};
   const Scene s =
-      scene(Road{{kBig, hole}}, {car({key({0, 75}, 0, 1.0), key({0, 75}, 0)}, true, {10.0, 4.0})});
+      scene(Road{{kBig, hole}},
+            {car({key({0, 75}, 0, 0, Mode::Linear, 1.0), key({0, 75}, 0)}, true, {10.0, 4.0})});
   const CheckResult r = checkRoad(s);
   ASSERT_TRUE(r.validation.valid);
   EXPECT_TRUE(r.findings.empty());
@@ -136,9 +120,9 @@ TEST(RoadCheck, BroadPhaseFindsWhatAllPairsFind) {
   std::uniform_real_distribution<double> pos(-90.0, 90.0), heading(0.0, 360.0);
   std::vector<Car> cars;
   for (int i = 0; i < 300; ++i) {
-    cars.push_back(
-        car({key({pos(rng), pos(rng)}, heading(rng), 2.0), key({pos(rng), pos(rng)}, heading(rng))},
-            false, {6.0, 3.0}));
+    cars.push_back(car({key({pos(rng), pos(rng)}, heading(rng), 0, Mode::Linear, 2.0),
+                        key({pos(rng), pos(rng)}, heading(rng))},
+                       false, {6.0, 3.0}));
   }
   const Scene s = scene(Road{{kBig}}, cars);
   CheckOptions options;
@@ -219,7 +203,8 @@ TEST(RoadCheck, ClearanceEqualsAllEdgesAndDoesNotDependOnThreads) {
     const glm::dvec2 home(r * std::cos(a), r * std::sin(a));
     std::vector<Keyframe> keys;
     for (int k = 0; k < 4; ++k)
-      keys.push_back(key(home + glm::dvec2(jitter(rng), jitter(rng)), heading(rng), 0.5));
+      keys.push_back(
+          key(home + glm::dvec2(jitter(rng), jitter(rng)), heading(rng), 0, Mode::Linear, 0.5));
     keys[static_cast<std::size_t>(i % 4)].mode = static_cast<Mode>(i % 3);
     cars.push_back(car(keys, true, {4.0, 1.8}));
   }
@@ -266,7 +251,8 @@ TEST(RoadCheck, ClearanceEqualsAllEdgesAndDoesNotDependOnThreads) {
 }
 
 TEST(RoadCheck, OptionsAndTheSampleLimit) {
-  const Scene s = scene(Road{{kBig}}, {car({key({0, 0}, 0, 1.5), key({10, 0}, 0)}, true, {4, 2})});
+  const Scene s = scene(
+      Road{{kBig}}, {car({key({0, 0}, 0, 0, Mode::Linear, 1.5), key({10, 0}, 0)}, true, {4, 2})});
   CheckOptions o;
   EXPECT_EQ(checkSamples(s, o, nullptr), 150u);  // closed: period 1.5 + 1 s at 60 Hz
   o.rateHz = 7.0;

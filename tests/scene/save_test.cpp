@@ -2,6 +2,8 @@
 // every failure leaving the old file intact with no temporary file behind.
 
 #include "roadloop/scene/io.hpp"
+
+#include "support/files.hpp"
 #include "support/process.hpp"
 
 #include <gtest/gtest.h>
@@ -23,21 +25,11 @@
 namespace roadloop::scene {
 namespace {
 
+using roadloop::test::dataPath;
+using roadloop::test::readFile;
+using roadloop::test::writeFile;
+
 namespace fs = std::filesystem;
-
-std::string dataPath(std::string_view name) {
-  return std::string(ROADLOOP_TEST_DATA) + "/scene/" + std::string(name);
-}
-
-std::string readFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
-void writeFile(const std::string& path, std::string_view bytes) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-}
 
 mode_t modeOf(const std::string& path) {
   struct stat st {};

@@ -7,6 +7,7 @@
 #include "app.hpp"
 
 #include "roadloop/render/draw_list.hpp"
+#include "support/scenes.hpp"
 
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
@@ -22,23 +23,8 @@ namespace roadloop::viewer {
 namespace {
 
 using anim::Keyframe;
-
-Keyframe key(glm::dvec2 p, double heading, double duration) {
-  Keyframe k;
-  k.position = p;
-  k.headingDeg = heading;
-  k.mode = anim::Mode::Linear;
-  k.duration = duration;
-  return k;
-}
-
-scene::Car car(std::vector<Keyframe> keys, glm::dvec2 size = {4.0, 2.0}) {
-  scene::Car c;
-  c.track.keyframes = std::move(keys);
-  c.track.closed = true;
-  c.size = size;
-  return c;
-}
+using roadloop::test::car;
+using roadloop::test::key;
 
 // A 100 x 100 square road; car 0 and car 1 drive head on along y = 0 and pass through each
 // other; car 2 drives along y = 48, its body (width 6) half over the edge y = 50 from the
@@ -46,10 +32,17 @@ scene::Car car(std::vector<Keyframe> keys, glm::dvec2 size = {4.0, 2.0}) {
 scene::Scene crowdedScene() {
   scene::Scene s;
   s.road.rings = {{{-50, -50}, {50, -50}, {50, 50}, {-50, 50}}};
-  s.cars = {car({key({-40, 0}, 0, 2), key({40, 0}, 180, 2)}),
-            car({key({40, 0}, 180, 2), key({-40, 0}, 0, 2)}),
-            car({key({-40, 48}, 0, 1.5), key({40, 48}, 180, 1.5)}, {4.0, 6.0}),
-            car({key({-45, -45}, 0, 1), key({-44, -45}, 0, 1)}, {2.0, 1.0})};
+  s.cars = {
+      car({key({-40, 0}, 0, 0, anim::Mode::Linear, 2), key({40, 0}, 180, 0, anim::Mode::Linear, 2)},
+          true, glm::dvec2{4.0, 2.0}),
+      car({key({40, 0}, 180, 0, anim::Mode::Linear, 2), key({-40, 0}, 0, 0, anim::Mode::Linear, 2)},
+          true, glm::dvec2{4.0, 2.0}),
+      car({key({-40, 48}, 0, 0, anim::Mode::Linear, 1.5),
+           key({40, 48}, 180, 0, anim::Mode::Linear, 1.5)},
+          true, glm::dvec2{4.0, 6.0}),
+      car({key({-45, -45}, 0, 0, anim::Mode::Linear, 1),
+           key({-44, -45}, 0, 0, anim::Mode::Linear, 1)},
+          true, glm::dvec2{2.0, 1.0})};
   s.settings.emplace();
   s.settings->carsShown = 4;
   return s;
