@@ -312,19 +312,6 @@ bool segmentOnRoad(const Road& road, const P& a, const P& b) {
   return true;
 }
 
-/// Whether q is flat (a segment or a point, its width zero or rounded away) with its ends on
-/// the road and no edge crossing it properly: what RoadLocator::containsQuad can see of it
-/// (FUZZING.md, finding 20, open).
-bool flatBodyGap(const Road& road, const Quad& q) {
-  const Shape s = shapeOf(q);
-  if (s.kind != Shape::Kind::Segment) return false;
-  if (!oracleOnRoad(road, s.v[0]) || !oracleOnRoad(road, s.v[1])) return false;
-  for (const Ring& ring : road.rings)
-    for (std::size_t i = 0, prev = ring.size() - 1; i < ring.size(); prev = i++)
-      if (properlyCross(s.v[0], s.v[1], ring[prev], ring[i])) return false;
-  return true;
-}
-
 /// The oracle's verdict on a body: on the road (closed body within the closed road), off, or
 /// undecided (corners non-finite or made non-convex by rounding).
 std::optional<bool> bodyOnRoad(const Road& road, const Quad& q) {
@@ -1052,11 +1039,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
                      : *on ? "on road"
                            : "off road",
                      holds(off[c], k) ? "off" : "on");
-      // Finding 20 (open): a flat body whose ends are on the road and which no edge crosses
-      // properly is taken as on the road even where it runs through a hole between two of
-      // the road's vertices. Only that case is let through.
-      const bool flatGap = on && !*on && !holds(off[c], k) && flatBodyGap(s.road, bodies[c]);
-      if (on && !flatGap) ROADLOOP_FUZZ_CHECK(*on != holds(off[c], k));
+      if (on) ROADLOOP_FUZZ_CHECK(*on != holds(off[c], k));
       const scene::Clearance& cl = result.cars[c];
       if (!on || !*on || !cl.distance) continue;
       double local = 1e-300;

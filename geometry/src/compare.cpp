@@ -220,6 +220,14 @@ std::vector<Ring> scaled(const std::vector<Ring>& rings, double s) {
 
 }  // namespace
 
+namespace detail {
+/// compare()'s distance step alone (Hausdorff, mean): the nearest-edge tree's workload, for
+/// bench/index_bench.cpp, which holds it to CGAL's AABB_tree and Boost.Geometry's rtree.
+std::pair<double, double> previewDistances(const Road& road, const Preview& preview) {
+  return distances(road, preview);
+}
+}  // namespace detail
+
 Comparison compare(const Road& road, const Preview& preview) {
   if (road.rings.size() != preview.rings.size())
     throw std::invalid_argument("compare: the road has " + std::to_string(road.rings.size()) +

@@ -20,6 +20,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
+#include <vector>
 
 namespace roadloop::geometry {
 
@@ -88,12 +90,45 @@ void forEachEdge(const Road& road, F&& f) {
   }
 }
 
+/// Whether the ring turns counter-clockwise: the exact turn at its lowest-leftmost vertex
+/// (between the nearest distinct neighbours), or the sign of its area where that turn is
+/// straight (a degenerate ring).
+bool counterClockwise(const Ring& ring) {
+  const std::size_t n = ring.size();
+  if (n < 3) return true;
+  const auto less = [](const glm::dvec2& a, const glm::dvec2& b) {
+    return a.x < b.x || (a.x == b.x && a.y < b.y);
+  };
+  std::size_t m = 0;
+  for (std::size_t i = 1; i < n; ++i)
+    if (less(ring[i], ring[m])) m = i;
+  std::size_t prev = (m + n - 1) % n, next = (m + 1) % n;
+  for (std::size_t k = 0; k < n && ring[prev] == ring[m]; ++k) prev = (prev + n - 1) % n;
+  for (std::size_t k = 0; k < n && ring[next] == ring[m]; ++k) next = (next + 1) % n;
+  const int turn = orient(ring[prev], ring[m], ring[next]);
+  if (turn != 0) return turn > 0;
+  long double area = 0.0L;
+  for (std::size_t i = 0, j = n - 1; i < n; j = i++)
+    area += static_cast<long double>(ring[j].x) * ring[i].y -
+            static_cast<long double>(ring[i].x) * ring[j].y;
+  return area >= 0.0L;
+}
+
 }  // namespace
 
 RoadLocator::RoadLocator(const Road& road) {
   if (!finiteRoad(road)) return;
   forEachEdge(road, [&](const glm::dvec2& a, const glm::dvec2& b) { edges_.push_back({a, b}); });
   if (edges_.empty()) return;
+  // The side the road lies on, per edge in forEachEdge's order: left of each ring's own
+  // direction when the loop turns counter-clockwise and the holes clockwise (a valid road).
+  leftIn_.reserve(edges_.size());
+  for (std::size_t r = 0; r < road.rings.size(); ++r) {
+    const Ring& ring = road.rings[r];
+    const bool left = counterClockwise(ring) == (r == 0);
+    for (std::size_t i = 0, prev = ring.size() - 1; i < ring.size(); prev = i++)
+      leftIn_.push_back(static_cast<std::uint8_t>((ring[prev].y <= ring[i].y) == left));
+  }
   lo_ = hi_ = edges_[0].a;
   for (const Edge& e : edges_) {
     lo_ = glm::min(lo_, glm::min(e.a, e.b));
@@ -394,6 +429,20 @@ bool RoadLocator::containsQuad(const Quad& q) const {
     if (w == Where::Off) return false;
     cornerInside = cornerInside || w == Where::Inside;
   }
+  // A flat body (width 0, or rounded to a segment) has no interior: the segment between its
+  // extreme corners is tested piece by piece.
+  const auto less = [](const glm::dvec2& a, const glm::dvec2& b) {
+    return a.x < b.x || (a.x == b.x && a.y < b.y);
+  };
+  glm::dvec2 first = q[0], last = q[0];
+  for (const glm::dvec2& c : q) {
+    if (less(c, first)) first = c;
+    if (less(last, c)) last = c;
+  }
+  if (first == last) return true;  // a point, on the road
+  if (std::all_of(q.begin(), q.end(),
+                  [&](const glm::dvec2& c) { return orient(first, last, c) == 0; }))
+    return segmentOnRoad(first, last);
   const auto [lo, hi] = quadBounds(q);
   const double m = margin_;
   const std::size_t i0 = row(lo.y - m), i1 = row(hi.y + m);
@@ -408,13 +457,104 @@ bool RoadLocator::containsQuad(const Quad& q) const {
     }
   }
   // The interior meets no boundary, so it is all on or all off the road: a corner strictly
-  // inside says on; with every corner on the boundary (a body covering a hole exactly, or
-  // inscribed in one) only a point inside tells which. A quad too thin to hold a double point
-  // inside is taken as its corners say.
+  // inside says on. With every corner on the boundary (a body covering a hole exactly, or
+  // inscribed in one) the side of the road a diagonal leaves its corner to tells: the open
+  // diagonal q[s] -> q[s + 2] lies in the interior when both triangles beside it turn left.
   if (cornerInside) return true;
+  for (std::size_t s = 0; s < 4; ++s) {
+    const glm::dvec2 &a = q[s], &b = q[(s + 1) % 4], &c = q[(s + 2) % 4], &d = q[(s + 3) % 4];
+    if (orient(a, b, c) > 0 && orient(c, d, a) > 0) {
+      if (const std::optional<bool> on = toward(a, c)) return *on;
+      break;
+    }
+  }
+  // An invalid road (even-odd rule): a point inside the quad, where a double one exists.
   for (const glm::dvec2& p :
        {0.5 * (q[0] + q[2]), 0.5 * (q[1] + q[3]), 0.25 * (q[0] + q[1] + q[2] + q[3])}) {
     if (strictlyInside(q, p)) return onRoad(p);
+  }
+  return true;
+}
+
+std::optional<bool> RoadLocator::toward(glm::dvec2 p, glm::dvec2 q) const {
+  // The edges holding p are in p's cell (the cells take every edge meeting them, with margin).
+  const std::size_t c = row(p.y) * nx_ + column(p.x);
+  int in = 0, out = 0;  // edges ending at p and starting at p, in the road's direction
+  glm::dvec2 from = p, to = p;
+  bool held = false, on = true;
+  for (std::uint32_t k = cells_[c].first; k < cells_[c + 1].first; ++k) {
+    const std::uint32_t id = ids_[k];
+    const Edge& e = edges_[id];
+    if (e.a == e.b || p.y < e.a.y || p.y > e.b.y || p.x < std::min(e.a.x, e.b.x) ||
+        p.x > std::max(e.a.x, e.b.x) || orient(e.a, e.b, p) != 0)
+      continue;
+    const glm::dvec2 s = leftIn_[id] ? e.a : e.b, t = leftIn_[id] ? e.b : e.a;  // road on the left
+    if (p == t) {
+      from = s;
+      ++in;
+    } else if (p == s) {
+      to = t;
+      ++out;
+    } else {  // p inside the edge: the road is its left side, the edge itself included
+      held = true;
+      on = on && orient(s, t, q) >= 0;
+    }
+  }
+  if (in != out || in > 1) return std::nullopt;  // rings meeting at p: not a valid road
+  if (in == 1) {
+    // The vertex from -> p -> to, the road on the left of both edges: within the wedge
+    // between them (convex) or not beyond both (reflex); the edges themselves are road.
+    // orient(from, p, q) is the side of p -> q against from -> p exactly (p is on that line).
+    held = true;
+    const int s1 = orient(from, p, q), s2 = orient(p, to, q);
+    on = on && (orient(from, p, to) < 0 ? s1 >= 0 || s2 >= 0 : s1 >= 0 && s2 >= 0);
+  }
+  if (!held) return std::nullopt;
+  return on;
+}
+
+bool RoadLocator::segmentOnRoad(glm::dvec2 a, glm::dvec2 b) const {
+  // Where no edge crosses ab properly, the boundary meets ab only at its ends and at the road
+  // vertices on it (and along edges lying on it), so each open piece between two of those
+  // points is all inside, all outside, or on an edge: a piece from a point strictly inside
+  // is inside; otherwise the side the piece leaves its first end to tells (exact, no point
+  // of the piece is needed: its midpoint is no double in general).
+  std::vector<glm::dvec2> stops{a, b};
+  const glm::dvec2 lo = glm::min(a, b), hi = glm::max(a, b);
+  const double m = margin_;
+  const std::size_t i0 = row(lo.y - m), i1 = row(hi.y + m);
+  const std::size_t j0 = column(lo.x - m), j1 = column(hi.x + m);
+  const auto between = [&](const glm::dvec2& v) {
+    return v != a && v != b && v.x >= lo.x && v.x <= hi.x && v.y >= lo.y && v.y <= hi.y &&
+           orient(a, b, v) == 0;
+  };
+  for (std::size_t i = i0; i <= i1; ++i) {
+    for (std::size_t j = j0; j <= j1; ++j) {
+      const std::size_t c = i * nx_ + j;
+      for (std::uint32_t k = cells_[c].first; k < cells_[c + 1].first; ++k) {
+        const Edge& e = edges_[ids_[k]];
+        const int oa = orient(e.a, e.b, a), ob = orient(e.a, e.b, b);
+        if (oa * ob < 0 && orient(a, b, e.a) * orient(a, b, e.b) < 0) return false;
+        if (between(e.a)) stops.push_back(e.a);
+        if (between(e.b)) stops.push_back(e.b);
+      }
+    }
+  }
+  // Along a -> b (a is the lexicographically smaller end: the order of the points on it).
+  std::sort(stops.begin(), stops.end(), [](const glm::dvec2& u, const glm::dvec2& v) {
+    return u.x < v.x || (u.x == v.x && u.y < v.y);
+  });
+  stops.erase(std::unique(stops.begin(), stops.end()), stops.end());
+  Where here = where(stops[0]);
+  for (std::size_t s = 0; s + 1 < stops.size(); ++s) {
+    const Where next = where(stops[s + 1]);
+    if (here == Where::Off || next == Where::Off) return false;
+    if (here != Where::Inside && next != Where::Inside) {
+      std::optional<bool> on = toward(stops[s], stops[s + 1]);
+      if (!on) on = onRoad(0.5 * (stops[s] + stops[s + 1]));  // an invalid road: near enough
+      if (!*on) return false;
+    }
+    here = next;
   }
   return true;
 }

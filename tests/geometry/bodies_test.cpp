@@ -14,6 +14,7 @@
 #include <fstream>
 #include <limits>
 #include <numbers>
+#include <numeric>
 #include <random>
 #include <sstream>
 #include <string>
@@ -198,6 +199,81 @@ TEST(Bodies, BodiesOnARingRoadAndTheirClearanceAgreeWithGeos) {
 
 // The curvature of a closed uniform cubic B-spline, by a brute force of 10^5 samples per span
 // on small rings (within 1e-6 relative: the samples bracket the minimum finely enough).
+// A lattice road with a notch and three holes, one of them counter-clockwise (the locator
+// takes the side of the road from the rings, not from their order), and every flat body (a
+// segment: width 0) and every axis-aligned rectangle between its lattice points. Oracles, by
+// brute force over the edges: a segment from A to B is on the road iff its ends are, no edge
+// crosses it properly, and the midpoint of every piece between lattice points on it is (the
+// boundary meets it only at lattice points then, and those midpoints are exact half-integers);
+// a rectangle iff all its quarter-lattice points are (any part of a hole or of the outside in a
+// lattice rectangle holds one of them, for these rings). Finding 20: a flat body through a hole
+// between two of its vertices was on the road.
+TEST(Bodies, FlatBodiesAndLatticeRectanglesOnALatticeRoadMatchBruteForce) {
+  const Ring loop{{0, 0}, {12, 0}, {12, 12}, {8, 12}, {8, 8}, {4, 8}, {4, 12}, {0, 12}};
+  const Ring clockwise{{2, 2}, {2, 4}, {4, 4}, {4, 2}};
+  const Ring counterClockwise{{7, 2}, {10, 2}, {10, 5}, {7, 5}};
+  const Ring triangle{{2, 6}, {6, 6}, {4, 7}};
+  const Road road{{loop, clockwise, counterClockwise, triangle}};
+  ASSERT_TRUE(validate(road).valid);
+  const RoadLocator locator(road);
+  const auto cross = [](glm::dvec2 o, glm::dvec2 a, glm::dvec2 b) {
+    const double v = (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);  // exact here
+    return (v > 0) - (v < 0);
+  };
+  const auto segmentOracle = [&](glm::dvec2 a, glm::dvec2 b) {
+    if (!onRoad(road, a) || !onRoad(road, b)) return false;
+    for (const Ring& ring : road.rings)
+      for (std::size_t i = 0, prev = ring.size() - 1; i < ring.size(); prev = i++)
+        if (cross(a, b, ring[prev]) * cross(a, b, ring[i]) < 0 &&
+            cross(ring[prev], ring[i], a) * cross(ring[prev], ring[i], b) < 0)
+          return false;
+    const int g =
+        std::gcd(static_cast<int>(std::abs(b.x - a.x)), static_cast<int>(std::abs(b.y - a.y)));
+    const glm::dvec2 step = (b - a) / static_cast<double>(g);
+    for (int k = 0; k < g; ++k)
+      if (!onRoad(road, a + (k + 0.5) * step)) return false;
+    return true;
+  };
+  int on = 0, off = 0, throughHole = 0;
+  for (int x0 = 0; x0 <= 12; ++x0)
+    for (int y0 = 0; y0 <= 12; ++y0)
+      for (int x1 = 0; x1 <= 12; ++x1)
+        for (int y1 = 0; y1 <= 12; ++y1) {
+          const glm::dvec2 a(x0, y0), b(x1, y1);
+          if (a == b) continue;
+          const bool expected = segmentOracle(a, b);
+          EXPECT_EQ(locator.containsQuad({a, b, b, a}), expected)
+              << "(" << x0 << ", " << y0 << ") - (" << x1 << ", " << y1 << ")";
+          (expected ? on : off)++;
+          throughHole +=
+              !expected && onRoad(road, a) && onRoad(road, b) && !onRoad(road, 0.5 * (a + b));
+        }
+  EXPECT_GT(on, 2000);
+  EXPECT_GT(off, 2000);
+  EXPECT_GT(throughHole, 100);  // the case of finding 20 is well represented
+  int rectangles = 0, rectanglesOn = 0;
+  for (int x0 = 0; x0 < 12; ++x0)
+    for (int x1 = x0 + 1; x1 <= std::min(12, x0 + 5); ++x1)
+      for (int y0 = 0; y0 < 12; ++y0)
+        for (int y1 = y0 + 1; y1 <= std::min(12, y0 + 5); ++y1) {
+          bool expected = true;
+          for (int i = 4 * x0; i <= 4 * x1 && expected; ++i)
+            for (int j = 4 * y0; j <= 4 * y1 && expected; ++j)
+              expected = onRoad(road, {i / 4.0, j / 4.0});
+          const Quad q{glm::dvec2(x0, y0), glm::dvec2(x1, y0), glm::dvec2(x1, y1),
+                       glm::dvec2(x0, y1)};
+          EXPECT_EQ(locator.containsQuad(q), expected)
+              << "[" << x0 << ", " << x1 << "] x [" << y0 << ", " << y1 << "]";
+          ++rectangles;
+          rectanglesOn += expected;
+        }
+  EXPECT_GT(rectanglesOn, 200);
+  EXPECT_GT(rectangles - rectanglesOn, 200);
+  // The holes exactly: every corner on the boundary, the interior off the road.
+  EXPECT_FALSE(locator.containsQuad({glm::dvec2(2, 2), {4, 2}, {4, 4}, {2, 4}}));
+  EXPECT_FALSE(locator.containsQuad({glm::dvec2(7, 2), {10, 2}, {10, 5}, {7, 5}}));
+}
+
 TEST(Curvature, LeastRadiusMatchesADenseSearch) {
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> coord(-10.0, 10.0);

@@ -11,6 +11,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <vector>
 
 namespace roadloop::geometry {
@@ -79,6 +80,10 @@ class RoadLocator {
 
   enum class Where { Off, Boundary, Inside };
   Where where(glm::dvec2 p) const;  // onRoad, telling the boundary from the inside
+  // p on the boundary, q != p: whether the points of the segment p -> q just beyond p are on
+  // the road, from the edges holding p; none when they do not tell (an invalid road).
+  std::optional<bool> toward(glm::dvec2 p, glm::dvec2 q) const;
+  bool segmentOnRoad(glm::dvec2 a, glm::dvec2 b) const;  // a != b, both ends on the road
   Nearest nearestBoundary(const Quad& q, double cutoff, bool squares) const;
   std::size_t column(double x) const;
   std::size_t row(double y) const;
@@ -102,6 +107,7 @@ class RoadLocator {
   std::uint32_t buildTree(std::uint32_t begin, std::uint32_t end);
 
   std::vector<Edge> edges_;
+  std::vector<std::uint8_t> leftIn_;  // per edge: 1 when the road lies left of a -> b
   std::vector<Node> tree_;
   glm::dvec2 lo_{1.0, 1.0};  // bounds of all vertices; empty when lo_ > hi_
   glm::dvec2 hi_{-1.0, -1.0};
