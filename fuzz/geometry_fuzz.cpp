@@ -12,6 +12,8 @@
 #include "roadloop/geometry/triangulate.hpp"
 #include "roadloop/geometry/validate.hpp"
 
+#include <glm/geometric.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -259,8 +261,22 @@ void checkLive(const Road& road, int level, Bytes& in) {
     }
     ROADLOOP_FUZZ_CHECK(out.validation.valid == v.valid);
     ROADLOOP_FUZZ_CHECK(out.validation.problems == v.problems);
-    ROADLOOP_FUZZ_CHECK(same(out.validation.area, v.area));
-    ROADLOOP_FUZZ_CHECK(same(out.validation.perimeter, v.perimeter));
+    // LiveRoad's figures are exact sums rounded once, validate()'s compensated (area: about
+    // 2^-100 of the products' magnitudes) or plain (perimeter: an ulp per edge).
+    double products = 0.0, lengths = 0.0, edges = 0.0;
+    for (const Ring& mr : moved.rings)
+      for (std::size_t i = 0, n = mr.size(); i < n; ++i) {
+        const glm::dvec2 &a = mr[i], &b = mr[i + 1 == n ? 0 : i + 1];
+        products += std::abs(a.x * b.y) + std::abs(a.y * b.x);
+        lengths += glm::distance(a, b);
+        edges += 1.0;
+      }
+    const auto near = [&](double a, double b, double slack) {
+      return same(a, b) || (std::isfinite(b) && std::abs(a - b) <= slack);
+    };
+    ROADLOOP_FUZZ_CHECK(near(out.validation.area, v.area, 1e-15 * products + 1e-300));
+    ROADLOOP_FUZZ_CHECK(
+        near(out.validation.perimeter, v.perimeter, 2.3e-16 * (edges + 1.0) * lengths + 1e-300));
     ROADLOOP_FUZZ_CHECK(out.validation.orientation == v.orientation);
     if (!v.valid) {
       ROADLOOP_FUZZ_CHECK(out.preview.rings.empty());

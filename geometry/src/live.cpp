@@ -12,6 +12,7 @@
 // few edges moved since are kept aside and checked directly until the grid is rebuilt.
 #include "roadloop/geometry/live.hpp"
 
+#include "exact_sum.hpp"
 #include "live_fill.hpp"
 #include "predicates.hpp"
 #include "segment_grid.hpp"
@@ -80,6 +81,44 @@ struct LiveRoad::Impl {
   detail::LiveFill fill;
   bool liveFill = false;  // the fill is LiveFill's (valid road), updatable in place
   std::optional<PreviewEvaluator> evaluator;
+  // The figures as area() and perimeter() sum them, exactly, kept by each move's four terms:
+  // per ring twice its signed area, and every edge's length (see exact_sum.hpp).
+  std::vector<detail::ExactSum> twiceArea;
+  detail::ExactSum length;
+  bool sumsReady = false;  // finite sums of the current road
+
+  void buildSums() {
+    twiceArea.assign(road.rings.size(), detail::ExactSum{});
+    length = detail::ExactSum{};
+    for (std::size_t k = 0; k < road.rings.size(); ++k) {
+      const Ring& r = road.rings[k];
+      for (std::size_t i = 0, n = r.size(); i < n && n >= 2; ++i) {
+        const glm::dvec2 &a = r[i], &b = r[i + 1 == n ? 0 : i + 1];
+        if (n >= 3) twiceArea[k].addCross(a, b, 1.0);
+        length.add(detail::edgeLength(a, b));
+      }
+    }
+    sumsReady = figuresFinite();
+  }
+  bool figuresFinite() const {
+    if (!std::isfinite(length.value())) return false;
+    return std::all_of(twiceArea.begin(), twiceArea.end(),
+                       [](const detail::ExactSum& s) { return std::isfinite(s.value()); });
+  }
+  /// The edges a -> p -> b of a vertex: out of the sums (sign -1) or into them (+1).
+  void sumVertex(std::size_t ring, glm::dvec2 a, glm::dvec2 p, glm::dvec2 b, double sign) {
+    twiceArea[ring].addCross(a, p, sign);
+    twiceArea[ring].addCross(p, b, sign);
+    length.add(sign * detail::edgeLength(a, p));
+    length.add(sign * detail::edgeLength(p, b));
+  }
+  /// area(road) from the sums: the loop's less the holes', each rounded as signedArea does.
+  double areaFromSums() const {
+    if (twiceArea.empty()) return 0.0;
+    double a = std::abs(0.5 * twiceArea[0].value());
+    for (std::size_t k = 1; k < twiceArea.size(); ++k) a -= std::abs(0.5 * twiceArea[k].value());
+    return a;
+  }
 
   glm::dvec2 edgeStart(std::uint32_t id) const {
     const std::uint32_t k = ringOf[id];
@@ -207,6 +246,12 @@ struct LiveRoad::Impl {
 
     updatePreview(out);
     if (valid) buildIndex();
+    if (valid) buildSums();
+    sumsReady = sumsReady && valid;
+    if (sumsReady) {  // the figures every move will keep
+      out.validation.area = areaFromSums();
+      out.validation.perimeter = length.value();
+    }
   }
 
   void updatePreview(LiveResults& out) {
@@ -293,17 +338,35 @@ LiveUpdate LiveRoad::moveVertex(int ring, int index, glm::dvec2 p, LiveResults& 
     return LiveUpdate::Full;
   }
 
-  // Still valid: the figures by the same formulas as validate(), the fill and preview locally.
+  // Still valid: the figures from their exact sums, by the moved vertex's terms (O(1)); the
+  // fill and preview locally.
   Validation& v = out.validation;
-  v.area = area(m.road);
-  v.perimeter = perimeter(m.road);
-  if (ring == 0) v.orientation = detail::simpleRingOrientation(m.road.rings[0]);
+  if (m.sumsReady) {
+    m.sumVertex(k, a, p0, b, -1.0);
+    m.sumVertex(k, a, p, b, 1.0);
+    m.sumsReady = m.figuresFinite();
+  }
+  v.area = m.sumsReady ? m.areaFromSums() : area(m.road);
+  v.perimeter = m.sumsReady ? m.length.value() : perimeter(m.road);
+  // A simple ring turns the way its area's sign says (exact): the turn at its lowest-leftmost
+  // vertex that validate() reads, without finding that vertex.
+  const auto turn = [&](std::size_t ringIndex) {
+    return m.sumsReady && m.twiceArea[ringIndex].exact()
+               ? (m.twiceArea[ringIndex].value() > 0.0 ? Orientation::CounterClockwise
+                                                       : Orientation::Clockwise)
+               : detail::simpleRingOrientation(m.road.rings[ringIndex]);
+  };
+  if (ring == 0) v.orientation = turn(0);
   if (m.liveFill) {
-    m.fill.moveVertex(m.road, ring, index, out.triangulation);
-    // Both areas are sums of exact-difference cross products: they agree to ~1e-15 unless a
-    // face was marked on the wrong side. Never seen; cheap to check, and then rebuilt.
-    if (!(std::abs(out.triangulation.area - v.area) <= 1e-9 * std::abs(v.area) + 1e-300))
+    m.fill.moveVertex(m.road, ring, index, turn(k), out.triangulation);
+    // A valid road of n vertices and h holes fills with n + 2h - 2 triangles (no point is
+    // added); a face marked on the wrong side changes that count, and the fill is rebuilt.
+    // Their areas sum to the road's (exactly, in exact arithmetic): the figure above.
+    const std::size_t expected = m.offsets.back() + 2 * (m.road.rings.size() - 1) - 2;
+    if (out.triangulation.triangles.size() != expected)
       m.fill.reset(m.road, out.triangulation);
+    else
+      out.triangulation.area = v.area;
   }
   if (!out.preview.rings.empty() && m.evaluator) {
     try {

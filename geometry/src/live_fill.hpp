@@ -24,8 +24,11 @@ class LiveFill {
   void reset(const Road& road, Triangulation& out);
 
   /// Vertex `index` of ring `ring` moved; `road` is the road after the move, still valid, and
-  /// otherwise the road of the last call. `out` must hold what the last call wrote.
-  void moveVertex(const Road& road, int ring, int index, Triangulation& out);
+  /// otherwise the road of the last call; `ringOrientation` the moved ring's orientation now.
+  /// `out` must hold what the last call wrote. Updates out's triangles, not its area (the
+  /// caller knows the road's, which a correct fill's triangles sum to).
+  void moveVertex(const Road& road, int ring, int index, Orientation ringOrientation,
+                  Triangulation& out);
 
   /// Whether reset() built a triangulation that moveVertex() can update.
   bool ready() const;

@@ -365,12 +365,12 @@ struct LiveFill::Impl {
     return true;
   }
 
-  /// The inside faces' ids, read from the faces alone (no vertex is read).
+  /// The inside faces' ids, read from the faces alone (no vertex is read); the area is the
+  /// caller's (LiveFill::moveVertex).
   void listInside(Triangulation& out) {
     out.triangles.clear();
     for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f)
       if (f->info().nesting == 1) out.triangles.push_back(f->info().ids);
-    out.area = areaOf(out);
   }
 
   void extract(Triangulation& out) {
@@ -451,7 +451,8 @@ void LiveFill::reset(const Road& road, Triangulation& out) {
   m.ready = true;
 }
 
-void LiveFill::moveVertex(const Road& road, int ring, int index, Triangulation& out) {
+void LiveFill::moveVertex(const Road& road, int ring, int index, Orientation ringOrientation,
+                          Triangulation& out) {
   Impl& m = *impl_;
   const auto k = static_cast<std::size_t>(ring);
   const Ring& r = road.rings[k];
@@ -496,7 +497,7 @@ void LiveFill::moveVertex(const Road& road, int ring, int index, Triangulation& 
   m.cdt.insert_constraint(v, next);
   // A vertex move can turn its ring inside out (a triangle's apex across its base): every face
   // beside that ring changes side, so everything is marked again.
-  const char ccw = simpleRingOrientation(r) == Orientation::CounterClockwise;
+  const char ccw = ringOrientation == Orientation::CounterClockwise;
   if (ccw != m.ccw[k] || m.anyShared || !m.markAround({v, prev, next})) {
     m.ccw[k] = ccw;
     m.extract(out);

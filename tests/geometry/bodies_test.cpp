@@ -190,8 +190,12 @@ TEST(Bodies, BodiesOnARingRoadAndTheirClearanceAgreeWithGeos) {
       within = within && (b - a).x * (n.point - a).y - (b - a).y * (n.point - a).x >= 0.0;
     }
     if (within) toQuad = 0.0;
-    if (covers == 1) EXPECT_NEAR(toQuad, n.distance, 1e-9 * std::max(1.0, distance)) << lines[i];
-    if (distance == 0.0) EXPECT_LT(toQuad, 1e-9) << lines[i];
+    if (covers == 1) {
+      EXPECT_NEAR(toQuad, n.distance, 1e-9 * std::max(1.0, distance)) << lines[i];
+    }
+    if (distance == 0.0) {
+      EXPECT_LT(toQuad, 1e-9) << lines[i];
+    }
   }
   EXPECT_GT(inside, 200);
   EXPECT_LT(inside, 1800);

@@ -4,6 +4,7 @@
 // incremental path and the fall-backs; hand-made moves hit the cases the fast path must not
 // get wrong (a hole swept over without any crossing, a touch, a fold, an orientation flip).
 #include "roadloop/geometry/live.hpp"
+#include "support/figures.hpp"
 
 #include <gtest/gtest.h>
 
@@ -67,8 +68,7 @@ void expectSameAsFresh(const LiveRoad& live, const LiveResults& out, bool exactF
   ASSERT_EQ(out.validation.valid, v.valid);
   ASSERT_EQ(out.validation.problems, v.problems);
   EXPECT_EQ(out.validation.vertices, v.vertices);
-  EXPECT_EQ(out.validation.area, v.area);
-  EXPECT_EQ(out.validation.perimeter, v.perimeter);
+  EXPECT_TRUE(roadloop::test::figuresAgree(road, out.validation, v));
   EXPECT_EQ(out.validation.orientation, v.orientation);
 
   const Triangulation fresh = roadloop::geometry::triangulate(road);

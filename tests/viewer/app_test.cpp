@@ -5,6 +5,7 @@
 
 #include "roadloop/geometry/validate.hpp"
 #include "roadloop/scene/io.hpp"
+#include "support/figures.hpp"
 
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
@@ -350,8 +351,8 @@ void expectDerivedFresh(App& app) {
       scene::derive(app.doc.scene(), scene::previewLevel(app.doc.scene()), app.showPreview);
   EXPECT_EQ(app.pipeline.derived().validation.valid, fresh.validation.valid);
   EXPECT_EQ(app.pipeline.derived().validation.problems, fresh.validation.problems);
-  EXPECT_EQ(app.pipeline.derived().validation.area, fresh.validation.area);
-  EXPECT_EQ(app.pipeline.derived().validation.perimeter, fresh.validation.perimeter);
+  EXPECT_TRUE(roadloop::test::figuresAgree(app.doc.scene().road, app.pipeline.derived().validation,
+                                           fresh.validation));
   EXPECT_EQ(app.pipeline.derived().validation.orientation, fresh.validation.orientation);
   EXPECT_EQ(app.pipeline.derived().triangulation.triangles.size(),
             fresh.triangulation.triangles.size());

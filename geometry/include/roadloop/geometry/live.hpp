@@ -18,7 +18,9 @@
 namespace roadloop::geometry {
 
 /// What a LiveRoad keeps current. The caller owns it (and can draw it without copies); only
-/// the LiveRoad that last wrote it may update it.
+/// the LiveRoad that last wrote it may update it. Of a valid road with finite figures, the
+/// area and perimeter are the exact sums of their terms rounded once (kept by each move's
+/// terms), so they may differ from validate()'s compensated sums in the last bits.
 struct LiveResults {
   Validation validation;
   /// The filled road; empty when not wanted or the loop cannot be filled. Invalid roads are
@@ -56,7 +58,7 @@ class LiveRoad {
   /// Vertex `index` of ring `ring` moved to `p`; `out` holds what the last call wrote. The
   /// results equal a reset() of the moved road (the fill as a set of triangles; its vertex
   /// order may differ from triangulate()'s). Indices out of range or a non-finite p change
-  /// nothing and return Full.
+  /// nothing and return Full. O(1) but for the fill's list of inside triangles.
   LiveUpdate moveVertex(int ring, int index, glm::dvec2 p, LiveResults& out);
 
   /// New options for the same road: only what they change is recomputed (a preview level or
