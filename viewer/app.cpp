@@ -80,6 +80,7 @@ void App::updateDerived() {
   inputs.showPreview = showPreview;
   inputs.showComparison = showComparison;
   inputs.draggingVertex = drag.kind == Drag::Kind::Vertex;
+  inputs.movedVertex = doc.movedVertex();
   pipeline.update(doc.scene(), doc.revision(), inputs);
 }
 

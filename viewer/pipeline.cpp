@@ -1,5 +1,7 @@
 #include "pipeline.hpp"
 
+#include <glm/common.hpp>
+
 #include <algorithm>
 #include <chrono>
 #include <exception>
@@ -63,7 +65,8 @@ void Pipeline::requestChecks() {
   checksStale_ = true;
 }
 
-void Pipeline::updateRoadAndCars(const scene::Scene& s, const PipelineInputs& inputs) {
+void Pipeline::updateRoadAndCars(const scene::Scene& s, std::uint64_t revision,
+                                 const PipelineInputs& inputs) {
   const auto start = std::chrono::steady_clock::now();
   const geometry::LiveOptions options =
       scene::liveOptions(scene::previewLevel(s), inputs.showPreview);
@@ -72,9 +75,25 @@ void Pipeline::updateRoadAndCars(const scene::Scene& s, const PipelineInputs& in
                            live_.options().previewLevel == options.previewLevel;
   // A sharpness change moves no vertex but changes the preview: the road is redone whole
   // (a corner's stencils differ; O(n), rare next to drags).
-  const RoadChange change = liveReady_ && live_.road().corners == s.road.corners
-                                ? roadChange(live_.road(), s.road)
-                                : RoadChange{};
+  RoadChange change;
+  if (liveReady_ && live_.road().corners == s.road.corners) {
+    // The document says which vertex its last change moved: no need to compare the roads.
+    const auto& m = inputs.movedVertex;
+    const geometry::Road& before = live_.road();
+    if (m && revision == revision_ + 1 && (*m)[0] >= 0 &&
+        static_cast<std::size_t>((*m)[0]) < s.road.rings.size() &&
+        before.rings.size() == s.road.rings.size() &&
+        before.rings[static_cast<std::size_t>((*m)[0])].size() ==
+            s.road.rings[static_cast<std::size_t>((*m)[0])].size() &&
+        (*m)[1] >= 0 &&
+        static_cast<std::size_t>((*m)[1]) <
+            s.road.rings[static_cast<std::size_t>((*m)[0])].size()) {
+      change = {RoadChange::Kind::OneVertex, (*m)[0], (*m)[1]};
+    } else {
+      change = roadChange(before, s.road);
+    }
+  }
+  glm::dvec2 moved0{0.0, 0.0};  // the moved vertex before the move
   if (!sameOptions && change.kind == RoadChange::Kind::None) {
     // The preview switched or changed level on the same road: re-evaluate it alone (the
     // comparison, made from the preview, goes too).
@@ -90,8 +109,10 @@ void Pipeline::updateRoadAndCars(const scene::Scene& s, const PipelineInputs& in
   } else if (change.kind == RoadChange::Kind::None) {
     roadChanged = false;
   } else if (change.kind == RoadChange::Kind::OneVertex) {
-    const glm::dvec2 p =
-        s.road.rings[static_cast<std::size_t>(change.ring)][static_cast<std::size_t>(change.index)];
+    const auto ring = static_cast<std::size_t>(change.ring);
+    const auto index = static_cast<std::size_t>(change.index);
+    moved0 = live_.road().rings[ring][index];
+    const glm::dvec2 p = s.road.rings[ring][index];
     lastUpdate_ = live_.moveVertex(change.ring, change.index, p, derived_);
   } else {
     live_.reset(s.road, options, derived_);
@@ -107,7 +128,22 @@ void Pipeline::updateRoadAndCars(const scene::Scene& s, const PipelineInputs& in
     carsValid_ = true;
   }
   if (roadChanged) {
-    defaultCarSize_ = scene::defaultCarSize(s);
+    // The bounds stay unless the moved vertex was on them (then they are found again) or
+    // went beyond them.
+    const geometry::Bounds& b = roadBounds_;
+    const bool inside = change.kind == RoadChange::Kind::OneVertex && !b.empty() &&
+                        moved0.x > b.min.x && moved0.x < b.max.x && moved0.y > b.min.y &&
+                        moved0.y < b.max.y;
+    if (inside) {
+      const glm::dvec2 p =
+          s.road
+              .rings[static_cast<std::size_t>(change.ring)][static_cast<std::size_t>(change.index)];
+      roadBounds_.min = glm::min(b.min, p);
+      roadBounds_.max = glm::max(b.max, p);
+    } else {
+      roadBounds_ = geometry::bounds(s.road);
+    }
+    defaultCarSize_ = scene::defaultCarSize(roadBounds_);
     locatorStale_ = true;
     comparison_.reset();
     comparisonError_.clear();
@@ -185,7 +221,7 @@ void Pipeline::update(const scene::Scene& s, std::uint64_t revision, const Pipel
   const bool stale = revision != revision_ || inputs.showPreview != withPreview_ ||
                      scene::previewLevel(s) != live_.options().previewLevel;
   if (stale) {
-    updateRoadAndCars(s, inputs);
+    updateRoadAndCars(s, revision, inputs);
     revision_ = revision;
     withPreview_ = inputs.showPreview;
     ++version_;

@@ -14,6 +14,7 @@
 #include "roadloop/scene/road_check.hpp"
 #include "roadloop/scene/scene.hpp"
 
+#include <array>
 #include <cstdint>
 #include <future>
 #include <optional>
@@ -35,6 +36,10 @@ struct PipelineInputs {
   bool showPreview = true;      ///< evaluate the preview (default on)
   bool showComparison = false;  ///< compare the preview with the control rings (default off)
   bool draggingVertex = false;  ///< a vertex drag is under way (large roads wait for its end)
+  /// The document's movedVertex() at the revision given to update(): when the revision is the
+  /// next after the last one seen, the road is taken to differ in that vertex alone (no
+  /// comparison of the roads).
+  std::optional<std::array<int, 2>> movedVertex;
 };
 
 /// Derived data of the viewer's document, kept current by update().
@@ -83,7 +88,8 @@ class Pipeline {
   const geometry::LiveOptions& liveOptions() const { return live_.options(); }
 
  private:
-  void updateRoadAndCars(const scene::Scene& scene, const PipelineInputs& inputs);
+  void updateRoadAndCars(const scene::Scene& scene, std::uint64_t revision,
+                         const PipelineInputs& inputs);
   void updateChecks(const scene::Scene& scene);
   void collectChecks();
 
@@ -105,6 +111,7 @@ class Pipeline {
   std::uint64_t version_ = 0;
   double updateMs_ = 0.0;
   glm::dvec2 defaultCarSize_{1.0, 0.5};
+  geometry::Bounds roadBounds_;  ///< of the road defaultCarSize_ was computed for
 
   std::optional<geometry::RoadLocator> locator_;
   bool locatorStale_ = true;

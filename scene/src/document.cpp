@@ -512,6 +512,7 @@ bool Document::moveVertex(int ring, int i, glm::dvec2 p) {
   recordVertex(willChange(), ring, i);
   r[static_cast<std::size_t>(i)] = p;
   changed();
+  moved_ = {revision_, ring, i};
   return true;
 }
 

@@ -5,7 +5,11 @@
 namespace roadloop::scene {
 
 glm::dvec2 defaultCarSize(const Scene& scene) {
-  const double diagonal = geometry::bounds(scene.road).diagonal();
+  return defaultCarSize(geometry::bounds(scene.road));
+}
+
+glm::dvec2 defaultCarSize(const geometry::Bounds& roadBounds) {
+  const double diagonal = roadBounds.diagonal();
   const double length = diagonal > 0.0 ? 0.03 * diagonal : 1.0;
   return {length, 0.5 * length};
 }

@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
+
 #include <cmath>
 #include <filesystem>
 #include <numbers>
@@ -78,6 +80,23 @@ TEST(Document, MoveVertexUndoRedo) {
   EXPECT_EQ(doc.scene().road.rings[0][1], glm::dvec2(12, -1));
   EXPECT_TRUE(doc.dirty());
   EXPECT_FALSE(doc.redo());
+}
+
+TEST(Document, MovedVertexNamesOnlyAMoveThatMadeTheCurrentRevision) {
+  Document d(square());
+  EXPECT_FALSE(d.movedVertex());
+  ASSERT_TRUE(d.moveVertex(0, 2, {11, 11}));
+  ASSERT_TRUE(d.movedVertex());
+  EXPECT_EQ(*d.movedVertex(), (std::array<int, 2>{0, 2}));
+  ASSERT_TRUE(d.moveVertex(0, 1, {10, -1}));
+  EXPECT_EQ(*d.movedVertex(), (std::array<int, 2>{0, 1}));
+  EXPECT_FALSE(d.moveVertex(0, 1, {10, -1}));  // no change: still the last move's revision
+  EXPECT_EQ(*d.movedVertex(), (std::array<int, 2>{0, 1}));
+  ASSERT_TRUE(d.insertVertex(0, 0, {5, -1}));  // any other change: none
+  EXPECT_FALSE(d.movedVertex());
+  ASSERT_TRUE(d.moveVertex(0, 0, {-1, -1}));
+  ASSERT_TRUE(d.undo());  // undo restores the vertex, but is not a moveVertex
+  EXPECT_FALSE(d.movedVertex());
 }
 
 TEST(Document, RefusedEditsChangeNothing) {

@@ -6,6 +6,7 @@
 #include "roadloop/anim/keyframe.hpp"
 #include "roadloop/scene/scene.hpp"
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -40,6 +41,13 @@ class Document {
   /// Increases on every change (edits, undo, redo, load, reset): recompute derived data when it
   /// differs from the one last seen.
   std::uint64_t revision() const { return revision_; }
+  /// The vertex {ring, index} that the change to this revision moved, when that change was
+  /// one moveVertex (so derived data can follow it without comparing the roads); none
+  /// otherwise.
+  std::optional<std::array<int, 2>> movedVertex() const {
+    if (moved_.revision != revision_ || revision_ == 0) return std::nullopt;
+    return std::array<int, 2>{moved_.ring, moved_.index};
+  }
   /// The scene differs from what was last loaded or saved (undoing back to it makes it clean).
   bool dirty() const { return stateId_ != savedStateId_; }
 
@@ -170,6 +178,10 @@ class Document {
   Scene asLoaded_;
   std::string path_;
   std::uint64_t revision_ = 0;
+  struct Moved {
+    std::uint64_t revision = 0;  // the revision moveVertex made (0: none)
+    int ring = -1, index = -1;
+  } moved_;
   std::uint64_t stateId_ = 0;
   std::uint64_t savedStateId_ = 0;
   std::uint64_t loadedStateId_ = 0;

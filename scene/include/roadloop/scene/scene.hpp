@@ -78,6 +78,8 @@ glm::dvec2 carSize(const Scene& scene, const Car& car);
 /// The size of a car that gives none: length 3 % of the road's bounding-box diagonal, width
 /// half of that (1 x 0.5 when the road is empty). O(road vertices): compute it once per pass.
 glm::dvec2 defaultCarSize(const Scene& scene);
+/// The same, from the road's bounding box.
+glm::dvec2 defaultCarSize(const geometry::Bounds& roadBounds);
 /// The car's own size, else `defaultSize` (from defaultCarSize()).
 inline glm::dvec2 carSize(const Car& car, glm::dvec2 defaultSize) {
   return car.size ? *car.size : defaultSize;
