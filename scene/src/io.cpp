@@ -317,10 +317,6 @@ Scene parseScene(std::string_view text, std::string_view name, InputFormat forma
   return detail::parseSceneTwoPasses(text, name, format);
 }
 
-Scene parseScene(std::string_view text, std::string_view name, bool geojson) {
-  return parseScene(text, name, geojson ? InputFormat::GeoJson : InputFormat::Scene);
-}
-
 Scene loadScene(const std::string& path) {
   if (path == "-") return loadScene(path, InputFormat::Detect);
   return loadScene(path, isGeoJsonPath(path) ? InputFormat::GeoJson : InputFormat::Scene);

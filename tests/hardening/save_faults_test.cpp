@@ -197,7 +197,8 @@ TEST(SaveFaults, KilledMidSaveLeavesTheOldFileOrTheNewOneComplete) {
   const std::string dir = freshDir("kill");
   ASSERT_FALSE(dir.empty());
   const std::string oldText = slurp(kSource + "/scenes/oval.json");
-  const auto oldScene = roadloop::scene::parseScene(oldText, "old", false);
+  const auto oldScene =
+      roadloop::scene::parseScene(oldText, "old", roadloop::scene::InputFormat::Scene);
   spit(dir + "/big.json", bigScene(300000));  // about 12 MB: saving takes a while
   const auto newScene = roadloop::scene::loadScene(dir + "/big.json");
 

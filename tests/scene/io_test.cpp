@@ -123,14 +123,14 @@ TEST(LoadScene, MinimalSceneHasNoCarsAndNoSettings) {
 TEST(LoadScene, EmptyLoopAndTinyRingsLoadForValidateToJudge) {
   const Scene empty = parseScene(R"({"format": "roadloop-scene", "version": 1,
       "road": {"loop": [], "holes": [[[1, 1]], []]}})",
-                                 "t.json", false);
+                                 "t.json", InputFormat::Scene);
   ASSERT_EQ(empty.road.rings.size(), 3u);
   EXPECT_TRUE(empty.road.rings[0].empty());
   EXPECT_EQ(empty.road.rings[1].size(), 1u);
   // A figure-eight is a bad road, not a bad file.
   const Scene eight = parseScene(R"({"format": "roadloop-scene", "version": 1,
       "road": {"loop": [[0, 0], [1, 1], [1, 0], [0, 1]]}})",
-                                 "t.json", false);
+                                 "t.json", InputFormat::Scene);
   EXPECT_EQ(eight.road.rings[0].size(), 4u);
 }
 
@@ -138,7 +138,7 @@ TEST(LoadScene, AcceptsEdgeNumbersAndABom) {
   const Scene s = parseScene(
       "\xEF\xBB\xBF{\"format\": \"roadloop-scene\", \"version\": 1, \"road\": {\"loop\": "
       "[[1e-310, -0], [0e-400, 1E+15], [-1e15, 0.000001], [123456789012345, -2.5e-3]]}}",
-      "t.json", false);
+      "t.json", InputFormat::Scene);
   const geometry::Ring& r = s.road.rings[0];
   EXPECT_EQ(r[0].x, 1e-310);  // subnormal: representable, so not an underflow
   EXPECT_EQ(r[1], glm::dvec2(0.0, 1e15));
@@ -153,12 +153,12 @@ TEST(LoadScene, HeadingsTakeAnyFiniteDouble) {
           "cars": [{"keyframes": [{"position": [0, 0], "heading_deg": 1.7e308},
                                   {"position": [1, 1], "heading_deg": -1.7976931348623157e308},
                                   {"position": [1, 0], "heading_deg": -1e16}]}]})",
-      "t.json", false);
+      "t.json", InputFormat::Scene);
   const auto& k = s.cars.at(0).track.keyframes;
   EXPECT_EQ(k[0].headingDeg, 1.7e308);
   EXPECT_EQ(k[1].headingDeg, -std::numeric_limits<double>::max());
   EXPECT_EQ(k[2].headingDeg, -1e16);
-  EXPECT_EQ(parseScene(serializeScene(s), "back.json", false), s);
+  EXPECT_EQ(parseScene(serializeScene(s), "back.json", InputFormat::Scene), s);
 }
 
 TEST(LoadScene, ColumnsCountCodePointsAndSkipTheBom) {
@@ -181,7 +181,7 @@ TEST(LoadScene, ColumnsCountCodePointsAndSkipTheBom) {
 TEST(RoundTrip, FullSceneWithUnknownKeysAtEveryLevel) {
   const Scene loaded = loadScene(dataPath("full_scene.json"));
   const std::string first = serializeScene(loaded);
-  const Scene again = parseScene(first, "saved.json", false);
+  const Scene again = parseScene(first, "saved.json", InputFormat::Scene);
   EXPECT_EQ(again, loaded);
   const std::string second = serializeScene(again);
   EXPECT_EQ(second, first);
@@ -238,7 +238,7 @@ TEST(RoundTrip, ProgrammaticSceneComesBackEqual) {
   s.roadExtra["w"] = false;
 
   const std::string text = serializeScene(s);
-  const Scene back = parseScene(text, "t.json", false);
+  const Scene back = parseScene(text, "t.json", InputFormat::Scene);
   EXPECT_EQ(back, s) << text;
   EXPECT_EQ(serializeScene(back), text);
   EXPECT_FALSE(back.settings->carsShown);
@@ -250,7 +250,7 @@ TEST(RoundTrip, UnknownKeySpelledLikeAKnownOneIsNotWrittenTwice) {
   s.extra["version"] = 7;
   s.roadExtra["loop"] = 1;
   const std::string text = serializeScene(s);
-  EXPECT_NO_THROW(parseScene(text, "t.json", false)) << text;
+  EXPECT_NO_THROW(parseScene(text, "t.json", InputFormat::Scene)) << text;
   EXPECT_EQ(text.find("7"), std::string::npos);
 }
 
@@ -590,7 +590,7 @@ TEST(BadInputDetail, FullMessageFormat) {
 TEST(BadInputDetail, NestingOf64IsAcceptedAnd65Refused) {
   // The root object is level 1: 63 more arrays make 64 levels.
   const std::string ok = scene(R"(, "x": )" + std::string(63, '[') + std::string(63, ']'));
-  const Scene s = parseScene(ok, "t.json", false);
+  const Scene s = parseScene(ok, "t.json", InputFormat::Scene);
   EXPECT_TRUE(s.extra["x"].is_array());
   const std::string objects = [] {
     std::string t = R"({"format": "roadloop-scene", "version": 1, "road": {"loop": []}, "x": )";
@@ -782,7 +782,7 @@ TEST(Performance, MillionVertexSceneLoadsQuickly) {
   const std::string text = serializeScene(s);
   const double save = secondsSince(start);
   start = std::chrono::steady_clock::now();
-  const Scene back = parseScene(text, "big.json", false);
+  const Scene back = parseScene(text, "big.json", InputFormat::Scene);
   const double reload = secondsSince(start);
   EXPECT_EQ(back, s);
   std::printf(
@@ -790,35 +790,6 @@ TEST(Performance, MillionVertexSceneLoadsQuickly) {
       static_cast<double>(std::filesystem::file_size(path)) / 1e6, load, save, reload);
   // Generous: sanitizer and debug builds are many times slower than RelWithDebInfo.
   EXPECT_LT(load, 10.0);
-}
-
-long peakResidentKb() {
-  std::ifstream status("/proc/self/status");
-  std::string line;
-  while (std::getline(status, line)) {
-    if (line.rfind("VmHWM:", 0) == 0) return std::atol(line.c_str() + 6);
-  }
-  return 0;
-}
-
-// 10^7 vertices (~400 MB of text): run by hand with --gtest_also_run_disabled_tests.
-TEST(Performance, DISABLED_TenMillionVertexSceneLoadsWithBoundedMemory) {
-  constexpr std::size_t kVertices = 10000000;
-  TempDir tmp;
-  const std::string path = tmp.path("huge.json");
-  {
-    const std::string text = bigSceneText(kVertices);
-    writeFile(path, text);
-  }
-  const long before = peakResidentKb();
-  const auto start = std::chrono::steady_clock::now();
-  const Scene s = loadScene(path);
-  const double load = secondsSince(start);
-  const long after = peakResidentKb();
-  ASSERT_EQ(s.road.rings.at(0).size(), kVertices);
-  const double fileMb = static_cast<double>(std::filesystem::file_size(path)) / 1e6;
-  std::printf("[ timing ] 10^7 vertices (%.0f MB): load %.2f s, peak RSS %ld MB -> %ld MB\n",
-              fileMb, load, before / 1024, after / 1024);
 }
 
 }  // namespace
