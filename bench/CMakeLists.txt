@@ -25,3 +25,9 @@ target_link_libraries(check_bench PRIVATE roadloop::scene benchmark::benchmark)
 find_package(simdjson REQUIRED)
 add_executable(read_bench read_bench.cpp)
 target_link_libraries(read_bench PRIVATE roadloop::scene simdjson::simdjson benchmark::benchmark)
+
+# Issue 13 item 5: our spatial indexes against CGAL's box_intersection_d and AABB_tree and
+# Boost.Geometry's rtree, on the product's workloads (CGAL's headers stay in this one file).
+find_package(CGAL REQUIRED)
+add_executable(index_bench index_bench.cpp)
+target_link_libraries(index_bench PRIVATE roadloop::geometry CGAL::CGAL benchmark::benchmark)

@@ -34,6 +34,16 @@ double segmentDistanceSquared(glm::dvec2 p, glm::dvec2 a, glm::dvec2 b) {
 /// O(log n) per query (a uniform grid degrades on clustered vertices). Queries take an upper
 /// bound on the answer, which callers get from the edges the point is known to lie near;
 /// a tight bound prunes almost every box.
+///
+/// Kept against the libraries (issue 13 item 5, bench/index_bench.cpp BM_Nearest_*, 2026-12-16,
+/// CPU time, medians of 3, load 2-6): compare()'s distance step at level 3, builds included.
+///                  ours       CGAL 5.5 AABB_tree      Boost 1.74 rtree
+///                             (z = 0, hinted)         (rstar<16>, packed, nearest 1)
+///   smooth 10^4    20.2 ms    19.2 ms  (0.95x)        30.3 ms  (1.50x)
+///   smooth 10^5     266 ms     522 ms  (1.96x)         531 ms  (2.00x)
+///   jittered 10^4  69.1 ms     136 ms  (1.97x)        84.4 ms  (1.22x)
+///   jittered 10^5  2.60 s     10.4 s   (4.0x)         3.31 s   (1.28x)
+/// Only the smallest smooth road is within 1.2x.
 class NearestEdge {
  public:
   explicit NearestEdge(const Ring& ring) : ring_(ring) {
