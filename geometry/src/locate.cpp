@@ -54,6 +54,9 @@ bool visit(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& p, bool& 
   return p.x == b.x;  // the upper end itself
 }
 
+/// The most grid cells containsQuad scans for the edges under a body; beyond, it asks the tree.
+constexpr std::size_t kGridCells = 6;
+
 /// Edges per leaf of nearestBoundary's tree.
 constexpr std::uint32_t kLeafEdges = 8;
 
@@ -447,13 +450,33 @@ bool RoadLocator::containsQuad(const Quad& q) const {
   const double m = margin_;
   const std::size_t i0 = row(lo.y - m), i1 = row(hi.y + m);
   const std::size_t j0 = column(lo.x - m), j1 = column(hi.x + m);
-  for (std::size_t i = i0; i <= i1; ++i) {
-    for (std::size_t j = j0; j <= j1; ++j) {
-      const std::size_t c = i * nx_ + j;
-      for (std::uint32_t k = cells_[c].first; k < cells_[c + 1].first; ++k) {
-        const Edge& e = edges_[ids_[k]];
-        if (meetsInterior(e.a, e.b, q)) return false;
+  if ((i1 - i0 + 1) * (j1 - j0 + 1) <= kGridCells) {
+    for (std::size_t i = i0; i <= i1; ++i) {
+      for (std::size_t j = j0; j <= j1; ++j) {
+        const std::size_t c = i * nx_ + j;
+        for (std::uint32_t k = cells_[c].first; k < cells_[c + 1].first; ++k) {
+          const Edge& e = edges_[ids_[k]];
+          if (meetsInterior(e.a, e.b, q)) return false;
+        }
       }
+    }
+  } else {
+    // A body over many cells (a large car on a fine grid): the edge tree finds the few edges
+    // under it without visiting every empty cell (its boxes are the edges' exact bounds).
+    std::uint32_t stack[64];
+    std::size_t top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+      const std::uint32_t k = stack[--top];
+      const Node& node = tree_[k];
+      if (node.hi.x < lo.x || node.lo.x > hi.x || node.hi.y < lo.y || node.lo.y > hi.y) continue;
+      if (node.right == 0) {
+        for (std::uint32_t e = node.begin; e < node.end; ++e)
+          if (meetsInterior(edges_[e].a, edges_[e].b, q)) return false;
+        continue;
+      }
+      stack[top++] = node.right;
+      stack[top++] = k + 1;
     }
   }
   // The interior meets no boundary, so it is all on or all off the road: a corner strictly

@@ -3,6 +3,11 @@
 // (validate's exact pass: the edges the sweep flagged, queried with every edge). Each segment
 // is walked through the cells its path crosses (not its bounding box), so long thin edges stay
 // cheap. Conservative: any two segments that meet share a cell.
+// Kept against CGAL's box_self_intersection_d and Boost.Geometry's rtree (bench/index_bench.cpp,
+// 2026-12-16, build + queries + exact decisions, CPU at load 2-6): star {10007/11} 3.4 ms
+// against 4.9 / 6.1 ms; jittered star 10^5 526 against 721 / 1211 ms (half the candidates:
+// the cells a segment crosses, not its box). The libraries come within 1.1-1.2x only on smooth
+// stars, where validate does not use the grid (sweep and prune decides them).
 // Private to roadloop::geometry.
 
 #include <glm/common.hpp>

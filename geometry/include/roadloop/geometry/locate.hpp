@@ -95,6 +95,10 @@ class RoadLocator {
   void finishCell(std::size_t i, std::size_t j, std::vector<std::uint32_t>& ids,
                   std::vector<double>& right);
 
+  // Kept against CGAL's AABB_tree (point distance + box range) and Boost.Geometry's rtree
+  // (incremental nearest), bench/index_bench.cpp BM_Clearance_*, 2026-12-16 at load 2-6:
+  // clearance of 10^5 bodies on a 10^5-vertex road 0.66-0.75 s against 10.6-15.0 s and
+  // 105-116 s; the bound in the body's own frame is what prunes.
   // The bounding-box tree of nearestBoundary: node k's children are k + 1 and `right` (0 for
   // a leaf, which holds edges_[begin, end)); nodes in depth-first order, the root first.
   struct Node {
