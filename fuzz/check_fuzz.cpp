@@ -744,8 +744,7 @@ double run(const anim::Track& t) {
 }
 
 struct Expected {
-  bool error = false;      // CheckError must come
-  bool eitherWay = false;  // no car, more than 10^9 samples: the library refuses (see below)
+  bool error = false;  // CheckError must come
   double horizon = 0.0;
   std::uint64_t samples = 0;
   bool huge = false;  // K beyond 2^62
@@ -784,16 +783,15 @@ Expected expect(const scene::Scene& s, const scene::CheckOptions& o) {
     }
     e.samples = lo;
   }
-  const std::uint64_t limit = scene::kMaxBodySamples;
-  const bool over =
-      e.huge || e.samples > limit || (!s.cars.empty() && e.samples * s.cars.size() > limit);
-  // The header says "cars x samples"; with no car at all the library still refuses a count
-  // above 10^9 from its estimate floor(H * rate) (FUZZING.md, the check harness's notes).
+  // No car: nothing is sampled (K = 0) and nothing refused, whatever the horizon (SPEC
+  // section 7 refuses more than 10^9 cars x samples; FUZZING.md finding 22).
   if (s.cars.empty()) {
-    e.eitherWay = over;
-  } else {
-    e.error = over;
+    e.samples = 0;
+    e.huge = false;
+    return e;
   }
+  const std::uint64_t limit = scene::kMaxBodySamples;
+  e.error = e.huge || e.samples > limit || e.samples * s.cars.size() > limit;
   return e;
 }
 
@@ -878,15 +876,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   // Too many body samples for a fuzz input: a shorter horizon.
   // (With every track invalid the library still loops over the samples: 1 per sample.)
   const std::uint64_t perSample = std::max<std::size_t>(active.size(), 1);
-  if (!e.error && !e.eitherWay && n > 0 && e.samples * perSample > kBudget) {
+  if (!e.error && n > 0 && e.samples * perSample > kBudget) {
     options.until = static_cast<double>(kBudget / perSample) / options.rateHz;
     e = expect(s, options);
     ROADLOOP_FUZZ_CHECK(!e.error && e.samples * perSample <= kBudget);
   }
   if (printing()) {
     print(s, options);
-    std::fprintf(stderr, "expected: error %d either %d horizon %.17g samples %llu\n", e.error,
-                 e.eitherWay, e.horizon, static_cast<unsigned long long>(e.samples));
+    std::fprintf(stderr, "expected: error %d horizon %.17g samples %llu\n", e.error, e.horizon,
+                 static_cast<unsigned long long>(e.samples));
   }
 
   // checkSamples and checkRoad agree with the expectation.
@@ -899,7 +897,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     refused = true;
     if (printing()) std::fprintf(stderr, "CheckError: %s\n", err.what());
   }
-  if (!e.eitherWay) ROADLOOP_FUZZ_CHECK(refused == e.error);
+  ROADLOOP_FUZZ_CHECK(refused == e.error);
   if (refused) {
     bool again = false;
     try {
@@ -912,7 +910,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   ROADLOOP_FUZZ_CHECK(horizon == e.horizon);
   ROADLOOP_FUZZ_CHECK(samples == e.samples);
-  if (e.eitherWay) return 0;  // no car: nothing to sample
 
   scene::CheckResult result;
   try {

@@ -72,11 +72,14 @@ std::uint64_t checkSamples(const Scene& scene, const CheckOptions& options, doub
     }
   }
   if (horizonOut != nullptr) *horizonOut = horizon;
+  // No car: no body sample at all, so nothing to refuse (SPEC section 7 counts cars x samples)
+  // and nothing to count (a horizon of 1e300 s has no 64-bit sample count).
+  if (scene.cars.empty()) return 0;
   // The k with k / rate < horizon, counted from an estimate and corrected exactly.
   const double estimate = std::floor(horizon * rate);
   const double limit = static_cast<double>(kMaxBodySamples);
-  const double cars = static_cast<double>(std::max<std::size_t>(scene.cars.size(), 1));
-  if (!(estimate <= limit) || (scene.cars.size() > 0 && estimate * cars > limit + 2.0 * cars)) {
+  const double cars = static_cast<double>(scene.cars.size());
+  if (!(estimate <= limit) || estimate * cars > limit + 2.0 * cars) {
     throw CheckError("the check would take more than 10^9 body samples (" +
                      std::to_string(scene.cars.size()) + " cars x about " + number(estimate) +
                      " samples): lower --rate or --until");

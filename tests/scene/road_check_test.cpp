@@ -35,6 +35,29 @@ double sampleTime(std::uint64_t k, double rate = 60.0) {
 
 // At 8 Hz the sample times k / 8 and these linear poses are exact in doubles, so touching
 // happens exactly at a sample.
+// SPEC section 7 refuses more than 10^9 body samples, cars x samples: without a car there is
+// none, whatever the horizon (FUZZING.md finding 22); with one car the same horizon is refused.
+TEST(RoadCheck, WithoutCarsNothingIsSampledAndNoHorizonIsTooLong) {
+  Scene s = scene(Road{{kBig}}, {});
+  CheckOptions options;
+  for (const double until : {1.0, 1e6, 1e300}) {
+    options.until = until;
+    double horizon = 0.0;
+    EXPECT_EQ(checkSamples(s, options, &horizon), 0u) << until;
+    EXPECT_EQ(horizon, until);
+    const CheckResult r = checkRoad(s, options);
+    EXPECT_EQ(r.samplesPerCar, 0u);
+    EXPECT_TRUE(r.findings.empty());
+    EXPECT_TRUE(r.cars.empty());
+    ASSERT_EQ(r.rings.size(), 1u);  // the rings are still measured
+  }
+  s.cars.push_back(car({key({0, 0}), key({10, 0})}, true, {4.0, 2.0}));
+  options.until = 1e300;
+  EXPECT_THROW(checkSamples(s, options, nullptr), CheckError);
+  options.until = 1.0;
+  EXPECT_EQ(checkSamples(s, options, nullptr), 60u);
+}
+
 TEST(RoadCheck, ABodyLeavesWhenItsFrontCrossesTheEdge) {
   // A 4 x 2 car from x = 0 to x = 16 in 2 s, facing +x, in the square |x| <= 10: at sample k
   // its centre is at x = k, so its front x + 2 touches the edge at k = 8 (road) and is past it

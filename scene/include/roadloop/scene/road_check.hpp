@@ -85,8 +85,9 @@ class CheckError : public std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
-/// The number of samples per car: k / rateHz < horizon. Throws CheckError for bad options or
-/// when cars x samples exceeds kMaxBodySamples.
+/// The number of samples per car: k / rateHz < horizon (0 for a scene without cars: nothing
+/// is sampled). Throws CheckError for bad options or when cars x samples exceeds
+/// kMaxBodySamples (never without cars).
 std::uint64_t checkSamples(const Scene& scene, const CheckOptions& options, double* horizon);
 
 /// Runs the checks of section 7 on every car of the scene (not only the shown ones). The road
