@@ -6,6 +6,7 @@
 #include "roadloop/geometry/triangulate.hpp"
 
 #include "area_sum.hpp"
+#include "exact_sum.hpp"
 #include "live_fill.hpp"
 #include "predicates.hpp"
 
@@ -59,6 +60,19 @@ double areaOf(const Triangulation& t) {
     } else {
       sum.add(c, a, b);
     }
+  }
+  // Most of the products cancelled (slivers mixing 1e15 and 1e-231 corners: the rounded
+  // second-order terms are then no longer small beside the sum, FUZZING.md finding 26): the
+  // exact sum of every triangle's shoelace terms instead (rare; lost only below 2^-1074).
+  if (!(std::abs(sum.value()) > 0x1p-40 * sum.magnitude())) {
+    detail::ExactSum exact;
+    for (const auto& tri : t.triangles) {
+      const glm::dvec2 &a = t.vertices[tri[0]], &b = t.vertices[tri[1]], &c = t.vertices[tri[2]];
+      exact.addCross(a, b, 1.0);
+      exact.addCross(b, c, 1.0);
+      exact.addCross(c, a, 1.0);
+    }
+    if (std::isfinite(exact.value())) return 0.5 * exact.value();
   }
   return 0.5 * sum.value();
 }
