@@ -139,7 +139,12 @@ void checksSection(App& app) {
       ImGui::TextColored(ImVec4(0.85f, 0.15f, 0.1f, 1.0f), "now: %s %s", carName(i).c_str(),
                          now.colliding[i] ? "collides" : "leaves the road");
   }
-  if (checks->findings.empty()) {
+  // An invalid road has no findings and no clearances (SPEC section 7): say so, rather than
+  // "no findings" and "never wholly on the road" for every car.
+  const bool roadValid = checks->validation.valid;
+  if (!roadValid) {
+    ImGui::TextColored(ImVec4(0.85f, 0.15f, 0.1f, 1.0f), "invalid road: cars not checked");
+  } else if (checks->findings.empty()) {
     ImGui::TextColored(ImVec4(0.2f, 0.6f, 0.2f, 1.0f), "no findings over %.3g s (%llu samples)",
                        checks->horizon, static_cast<unsigned long long>(checks->samplesPerCar));
   } else {
@@ -163,6 +168,7 @@ void checksSection(App& app) {
     ImGui::EndChild();
   }
   for (const scene::Clearance& c : checks->cars) {
+    if (!roadValid) break;
     if (c.car >= scene::carsShown(s)) continue;
     if (c.distance) {
       char figure[48];
