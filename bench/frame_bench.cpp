@@ -126,6 +126,32 @@ void BM_DragStepFromScratch(benchmark::State& state) {
 }
 BENCHMARK(BM_DragStepFromScratch)->Arg(100000)->Unit(benchmark::kMillisecond)->Iterations(5);
 
+/// Insert a vertex at the middle of an edge, then delete it again, one frame after each (what
+/// a click on an edge and a drag off the window cost): an iteration is two edits. Issue 10 item 4's
+/// target is 16 ms at 10^5 and 30 ms at 10^6; these edits still rebuild the road's part whole.
+void BM_InsertDeleteVertex(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  viewer::App app;
+  openApp(app, roadScene(n, false));
+  const int edge = static_cast<int>(n / 7);
+  const geometry::Ring& loop = app.doc.scene().road.rings[0];
+  const glm::dvec2 mid =
+      0.5 * (loop[static_cast<std::size_t>(edge)] + loop[static_cast<std::size_t>(edge) + 1]);
+  for (auto _ : state) {
+    if (!app.doc.insertVertex(0, edge, mid)) state.SkipWithError("insert refused");
+    frame(app);
+    if (!app.doc.deleteVertex(0, edge + 1)) state.SkipWithError("delete refused");
+    frame(app);
+  }
+  if (!app.pipeline.derived().validation.valid) state.SkipWithError("the road became invalid");
+  state.SetLabel("one iteration = insert + frame + delete + frame: two edits");
+}
+BENCHMARK(BM_InsertDeleteVertex)
+    ->Arg(100000)
+    ->Arg(1000000)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
+
 /// n cars of 6 keyframes over the star's disc, every mode mixed, on a 10^5-vertex road.
 scene::Scene carScene(std::size_t n) {
   scene::Scene s;
