@@ -157,7 +157,13 @@ void checksSection(App& app) {
     for (std::size_t i = 0; i < checks->findings.size(); ++i) {
       const scene::Finding& f = checks->findings[i];
       std::string label = std::string(scene::kindName(f.kind)) + ": " + carName(f.car);
-      if (f.kind == scene::Finding::Kind::Collision) label += " and " + carName(f.other);
+      if (f.kind == scene::Finding::Kind::Collision) {
+        // Two cars of one name (a copy keeps its original's) are told apart by their numbers.
+        const bool same = carName(f.car) == carName(f.other);
+        if (same) label += " (car " + std::to_string(f.car) + ")";
+        label += " and " + carName(f.other);
+        if (same) label += " (car " + std::to_string(f.other) + ")";
+      }
       char times[64];
       std::snprintf(times, sizeof times, ", %zu time%s from %.3f s", f.intervals.size(),
                     f.intervals.size() == 1 ? "" : "s", f.intervals.front().first);
