@@ -74,6 +74,17 @@ class ExactSum {
     addProduct(-sign * a.y, b.x);
   }
 
+  /// Adds sign * other (sign +1 or -1), exactly.
+  void add(const ExactSum& other, double sign) {
+    std::array<std::int64_t, kLimbs> l = other.limbs_;
+    normalize(l);
+    carry();
+    const std::int64_t m = sign < 0 ? -1 : 1;
+    for (int k = 0; k < kLimbs; ++k) limbs_[k] += m * l[k];
+    special_ += sign * other.special_;
+    inexact_ = inexact_ || other.inexact_;
+  }
+
   /// The sum, rounded to nearest (ties to even) once; a subnormal result is rounded twice.
   double value() const {
     if (special_ != 0.0 || std::isnan(special_)) return special_;

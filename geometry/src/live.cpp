@@ -115,8 +115,22 @@ struct LiveRoad::Impl {
   /// area(road) from the sums: the loop's less the holes', each rounded as signedArea does.
   double areaFromSums() const {
     if (twiceArea.empty()) return 0.0;
-    double a = std::abs(0.5 * twiceArea[0].value());
-    for (std::size_t k = 1; k < twiceArea.size(); ++k) a -= std::abs(0.5 * twiceArea[k].value());
+    const double loop = 0.5 * twiceArea[0].value();
+    double a = std::abs(loop), scale = std::abs(loop);
+    for (std::size_t k = 1; k < twiceArea.size(); ++k) {
+      const double hole = std::abs(0.5 * twiceArea[k].value());
+      a -= hole;
+      scale += hole;
+    }
+    // Holes that almost fill the loop: the rings' sums merged exactly, as area() does.
+    if (twiceArea.size() > 1 && !(std::abs(a) > 0x1p-40 * scale)) {
+      detail::ExactSum total;
+      for (std::size_t k = 0; k < twiceArea.size(); ++k) {
+        const double s = twiceArea[k].value();
+        total.add(twiceArea[k], (k == 0) == (s >= 0.0) ? 1.0 : -1.0);
+      }
+      if (std::isfinite(total.value())) return 0.5 * total.value();
+    }
     return a;
   }
 

@@ -1,6 +1,7 @@
 #include "roadloop/geometry/road.hpp"
 
 #include "area_sum.hpp"
+#include "exact_sum.hpp"
 
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
@@ -43,6 +44,21 @@ double Bounds::diagonal() const {
   return empty() ? 0.0 : glm::length(max - min);
 }
 
+namespace {
+
+detail::ExactSum exactShoelace(const Ring& ring, double sign) {
+  detail::ExactSum sum;
+  for (std::size_t i = 0, n = ring.size(); i < n && n >= 3; ++i)
+    sum.addCross(ring[i], ring[i + 1 == n ? 0 : i + 1], sign);
+  return sum;
+}
+
+double exactTwiceArea(const Ring& ring) {
+  return exactShoelace(ring, 1.0).value();
+}
+
+}  // namespace
+
 double signedArea(const Ring& ring) {
   const std::size_t n = ring.size();
   if (n < 3) return 0.0;
@@ -54,7 +70,14 @@ double signedArea(const Ring& ring) {
   for (std::size_t i = 1; i + 1 < n; ++i) fan.add(o, ring[i], ring[i + 1]);
   for (std::size_t i = 0; i < n; ++i)
     shoelace.add({0.0, 0.0}, ring[i], ring[i + 1 == n ? 0 : i + 1]);
-  return 0.5 * (fan.magnitude() <= shoelace.magnitude() ? fan.value() : shoelace.value());
+  const detail::CrossSum& best = fan.magnitude() <= shoelace.magnitude() ? fan : shoelace;
+  // Cancelled below 2^-40 of its products (a sliver mixing far and tiny coordinates): the
+  // rounded second-order terms are no longer small beside it; the exact shoelace sum then.
+  if (!(std::abs(best.value()) > 0x1p-40 * best.magnitude())) {
+    const double exact = exactTwiceArea(ring);
+    if (std::isfinite(exact)) return 0.5 * exact;
+  }
+  return 0.5 * best.value();
 }
 
 double perimeter(const Ring& ring) {
@@ -74,8 +97,25 @@ Orientation orientation(const Ring& ring) {
 
 double area(const Road& road) {
   if (road.rings.empty()) return 0.0;
-  double a = std::abs(signedArea(road.rings[0]));
-  for (std::size_t k = 1; k < road.rings.size(); ++k) a -= std::abs(signedArea(road.rings[k]));
+  const double loop = signedArea(road.rings[0]);
+  double a = std::abs(loop), scale = std::abs(loop);
+  for (std::size_t k = 1; k < road.rings.size(); ++k) {
+    const double hole = std::abs(signedArea(road.rings[k]));
+    a -= hole;
+    scale += hole;
+  }
+  // Holes that almost fill the loop (FUZZING.md finding 27): the rings' rounded areas cancel,
+  // so their terms are summed exactly, each ring with the sign that makes it count as road.
+  if (road.rings.size() > 1 && !(std::abs(a) > 0x1p-40 * scale)) {
+    detail::ExactSum total;
+    for (std::size_t k = 0; k < road.rings.size(); ++k) {
+      const double s = signedArea(road.rings[k]);
+      const double sign = (k == 0) == (s >= 0.0) ? 1.0 : -1.0;
+      total.add(exactShoelace(road.rings[k], sign), 1.0);
+    }
+    const double exact = total.value();
+    if (std::isfinite(exact)) return 0.5 * exact;
+  }
   return a;
 }
 

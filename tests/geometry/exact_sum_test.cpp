@@ -4,6 +4,8 @@
 // out restores the sum bit for bit.
 #include "../../geometry/src/exact_sum.hpp"
 
+#include "roadloop/geometry/road.hpp"
+
 #include <gtest/gtest.h>
 
 #include <boost/multiprecision/cpp_bin_float.hpp>
@@ -99,6 +101,30 @@ TEST(ExactSum, ZeroCancellationAndNonFiniteTerms) {
   ExactSum n;
   n.add(std::nan(""));
   EXPECT_TRUE(std::isnan(n.value()));
+}
+
+TEST(ExactSum, MergingSumsIsExact) {
+  std::mt19937_64 rng(7);
+  for (int round = 0; round < 50; ++round) {
+    const std::vector<double> xs = terms(rng, 30, -1000, 1000), ys = terms(rng, 30, -1000, 1000);
+    ExactSum a, b, both;
+    for (double x : xs) a.add(x), both.add(x);
+    for (double y : ys) b.add(y), both.add(-y);
+    a.add(b, -1.0);
+    EXPECT_EQ(a.value(), both.value());
+  }
+}
+
+// FUZZING.md finding 27: a hole that almost fills the loop. The rings' areas (about 5e29) were
+// rounded before they were subtracted, and the road's 6.000000000000053e15 came out as
+// 5.98e15; the exact value comes from Python's fractions.
+TEST(ExactSum, AreaOfAHoleThatAlmostFillsTheLoop) {
+  const Road road{{{{0, 0}, {-6, -8}, {1e15, 1e15}, {-1e15, 0}},
+                   {{-1e15, 0},
+                    {999999999999976, 999999999999983},
+                    {999999999999985, 999999999999985},
+                    {0, 2.9956404425523739e-202}}}};
+  EXPECT_EQ(area(road), 6000000000000053.0);
 }
 
 TEST(ExactSum, CrossProductsAreExact) {
