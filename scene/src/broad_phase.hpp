@@ -48,11 +48,15 @@ void overlappingPairs(const std::vector<std::array<glm::dvec2, 2>>& boxes,
     return static_cast<std::size_t>(std::clamp(c, 1.0, 4096.0));
   };
   const std::size_t nx = cellsAlong(span.x), ny = cellsAlong(span.y);
+  // Clamped as doubles: a far-off box over a fine grid is beyond any std::size_t (FUZZING.md
+  // finding 28).
   const auto column = [&](double x) {
-    return std::min(nx - 1, static_cast<std::size_t>(std::max(0.0, (x - lo.x) / cell)));
+    return static_cast<std::size_t>(
+        std::clamp((x - lo.x) / cell, 0.0, static_cast<double>(nx - 1)));
   };
   const auto row = [&](double y) {
-    return std::min(ny - 1, static_cast<std::size_t>(std::max(0.0, (y - lo.y) / cell)));
+    return static_cast<std::size_t>(
+        std::clamp((y - lo.y) / cell, 0.0, static_cast<double>(ny - 1)));
   };
   const auto forCells = [&](std::uint32_t i, auto&& g) {
     const std::size_t j0 = column(boxes[i][0].x), j1 = column(boxes[i][1].x);
