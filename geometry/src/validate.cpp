@@ -1,6 +1,8 @@
 // Validity by exact predicates (CGAL's Epick filtered orientation). Candidate edge pairs come
-// from a uniform grid whose cells each edge is walked through, so a valid road of short edges
-// is checked in about linear time; every candidate is then decided exactly.
+// from sweep and prune over the edges' x extents (most roads: about linear when few extents
+// overlap); where it would give up (long edges side by side), a Shamos-Hoey sweep flags the
+// edges that meet others and a uniform grid over those (segment_grid.hpp) finds their
+// candidates. Every candidate is then decided exactly (validate_paths.hpp picks a path).
 #include "roadloop/geometry/validate.hpp"
 
 #include "predicates.hpp"
