@@ -85,6 +85,9 @@ struct LiveRoad::Impl {
   // per ring twice its signed area, and every edge's length (see exact_sum.hpp).
   std::vector<detail::ExactSum> twiceArea;
   detail::ExactSum length;
+  // Their values, rounded once when a sum changes (a step rounds only the moved ring's).
+  std::vector<double> twiceAreaValue;
+  double lengthValue = 0.0;
   bool sumsReady = false;  // finite sums of the current road
 
   void buildSums() {
@@ -98,12 +101,17 @@ struct LiveRoad::Impl {
         length.add(detail::edgeLength(a, b));
       }
     }
-    sumsReady = figuresFinite();
+    twiceAreaValue.resize(twiceArea.size());
+    sumsReady = true;
+    for (std::size_t k = 0; k < twiceArea.size(); ++k) sumsReady = rounded(k) && sumsReady;
+    sumsReady = rounded(kLength) && sumsReady;
   }
-  bool figuresFinite() const {
-    if (!std::isfinite(length.value())) return false;
-    return std::all_of(twiceArea.begin(), twiceArea.end(),
-                       [](const detail::ExactSum& s) { return std::isfinite(s.value()); });
+  static constexpr std::size_t kLength = ~std::size_t{0};
+  /// Rounds ring k's sum (kLength: the length's) again; false when it is not finite.
+  bool rounded(std::size_t k) {
+    const double v =
+        k == kLength ? (lengthValue = length.value()) : (twiceAreaValue[k] = twiceArea[k].value());
+    return std::isfinite(v);
   }
   /// The edges a -> p -> b of a vertex: out of the sums (sign -1) or into them (+1).
   void sumVertex(std::size_t ring, glm::dvec2 a, glm::dvec2 p, glm::dvec2 b, double sign) {
@@ -115,10 +123,10 @@ struct LiveRoad::Impl {
   /// area(road) from the sums: the loop's less the holes', each rounded as signedArea does.
   double areaFromSums() const {
     if (twiceArea.empty()) return 0.0;
-    const double loop = 0.5 * twiceArea[0].value();
+    const double loop = 0.5 * twiceAreaValue[0];
     double a = std::abs(loop), scale = std::abs(loop);
     for (std::size_t k = 1; k < twiceArea.size(); ++k) {
-      const double hole = std::abs(0.5 * twiceArea[k].value());
+      const double hole = std::abs(0.5 * twiceAreaValue[k]);
       a -= hole;
       scale += hole;
     }
@@ -126,8 +134,7 @@ struct LiveRoad::Impl {
     if (twiceArea.size() > 1 && !(std::abs(a) > 0x1p-40 * scale)) {
       detail::ExactSum total;
       for (std::size_t k = 0; k < twiceArea.size(); ++k) {
-        const double s = twiceArea[k].value();
-        total.add(twiceArea[k], (k == 0) == (s >= 0.0) ? 1.0 : -1.0);
+        total.add(twiceArea[k], (k == 0) == (twiceAreaValue[k] >= 0.0) ? 1.0 : -1.0);
       }
       if (std::isfinite(total.value())) return 0.5 * total.value();
     }
@@ -264,7 +271,7 @@ struct LiveRoad::Impl {
     sumsReady = sumsReady && valid;
     if (sumsReady) {  // the figures every move will keep
       out.validation.area = areaFromSums();
-      out.validation.perimeter = length.value();
+      out.validation.perimeter = lengthValue;
     }
   }
 
@@ -358,16 +365,16 @@ LiveUpdate LiveRoad::moveVertex(int ring, int index, glm::dvec2 p, LiveResults& 
   if (m.sumsReady) {
     m.sumVertex(k, a, p0, b, -1.0);
     m.sumVertex(k, a, p, b, 1.0);
-    m.sumsReady = m.figuresFinite();
+    m.sumsReady = m.rounded(k) && m.rounded(Impl::kLength);
   }
   v.area = m.sumsReady ? m.areaFromSums() : area(m.road);
-  v.perimeter = m.sumsReady ? m.length.value() : perimeter(m.road);
+  v.perimeter = m.sumsReady ? m.lengthValue : perimeter(m.road);
   // A simple ring turns the way its area's sign says (exact): the turn at its lowest-leftmost
   // vertex that validate() reads, without finding that vertex.
   const auto turn = [&](std::size_t ringIndex) {
     return m.sumsReady && m.twiceArea[ringIndex].exact()
-               ? (m.twiceArea[ringIndex].value() > 0.0 ? Orientation::CounterClockwise
-                                                       : Orientation::Clockwise)
+               ? (m.twiceAreaValue[ringIndex] > 0.0 ? Orientation::CounterClockwise
+                                                    : Orientation::Clockwise)
                : detail::simpleRingOrientation(m.road.rings[ringIndex]);
   };
   if (ring == 0) v.orientation = turn(0);

@@ -57,7 +57,6 @@ enum class InputFormat {
 /// counts code points, 1-based) and the JSON path. Throws FileError(Parse) on the first defect.
 Scene parseScene(std::string_view text, std::string_view name, InputFormat format);
 
-
 /// Reads a scene file ("-" reads standard input, as a scene unless it looks like GeoJSON;
 /// errors then name "<stdin>"); a name ending in ".geojson" (any case) is read as GeoJSON.
 /// Throws FileError(Read) `FILE: cannot read: REASON` when the file cannot be read, else as
