@@ -1,0 +1,329 @@
+// Issue 10 items 5 and 6: what the viewer's state costs in memory, part by part, measured (not
+// estimated) on the frame_bench scene: a smooth star of n vertices (default 10^6) with a hole of
+// n / 20, three cars. A plain program printing Markdown tables (a memory figure is one
+// measurement, not a timing loop):
+//  1. the viewer as it opens the scene (viewer/app.hpp without a window, as frame_bench): the
+//     heap in use (glibc mallinfo2) and the resident set (VmRSS, VmHWM from /proc/self/status)
+//     after each stage, the peak since the start;
+//  2. each part alone, in the order the viewer builds them: the heap it keeps and the rise of
+//     the resident set while it is built (freed heap trimmed and VmHWM reset first);
+//  3. 1 000 single-vertex moveVertex edits, each its own undo step and followed by the
+//     pipeline's update, then undo and redo of one: time and bytes.
+// Usage: memory_bench [n]
+#include "polygons.hpp"
+
+#include "app.hpp"
+
+#include <glm/geometric.hpp>
+
+#include <malloc.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace roadloop::bench {
+namespace {
+
+constexpr double kMiB = 1024.0 * 1024.0;
+
+/// A field of /proc/self/status in KiB (VmRSS, VmHWM), -1 when absent.
+long statusKb(const char* field) {
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  const std::string prefix = std::string(field) + ":";
+  while (std::getline(status, line)) {
+    if (line.rfind(prefix, 0) == 0) return std::atol(line.c_str() + prefix.size());
+  }
+  return -1;
+}
+
+/// Bytes the program holds from malloc now (arena chunks in use plus mmapped blocks).
+double heapBytes() {
+  const struct mallinfo2 m = ::mallinfo2();
+  return static_cast<double>(m.uordblks + m.hblkhd);
+}
+
+/// Gives freed heap back to the system and resets the resident set's high-water mark to the
+/// current resident set, so the next VmHWM is the peak of what follows.
+void resetPeak() {
+  ::malloc_trim(0);
+  std::ofstream("/proc/self/clear_refs") << "5";
+}
+
+double seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+/// The frame_bench scene: a star road of n vertices with a hole of n / 20 (at least 8)
+/// vertices, three cars.
+scene::Scene roadScene(std::size_t n) {
+  scene::Scene s;
+  s.road.rings.push_back(starPolygon(n, false));
+  geometry::Ring hole;
+  const std::size_t m = std::max<std::size_t>(8, n / 20);
+  for (std::size_t i = 0; i < m; ++i) {
+    const double t = -2.0 * M_PI * static_cast<double>(i) / static_cast<double>(m);
+    hole.push_back({250.0 * std::cos(t), 250.0 * std::sin(t)});
+  }
+  s.road.rings.push_back(hole);
+  for (int c = 0; c < 3; ++c) {
+    scene::Car car;
+    for (int k = 0; k < 4; ++k) {
+      const double t = M_PI / 2.0 * k + 0.3 * c;
+      car.track.keyframes.push_back({{600.0 * std::cos(t), 600.0 * std::sin(t)},
+                                     t * 180.0 / M_PI + 90.0,
+                                     20.0,
+                                     static_cast<anim::Mode>(c),
+                                     2.0});
+    }
+    s.cars.push_back(car);
+  }
+  return s;
+}
+
+/// One part alone: runs `build` (which keeps what it builds alive until `release` frees it)
+/// and reports the heap it keeps, the resident set's rise while building, and the time.
+struct PartRow {
+  std::string part;
+  double kept = 0.0;  // bytes still held after build
+  double peak = 0.0;  // rise of VmHWM over VmRSS before, bytes
+  double sec = 0.0;
+  std::string note;
+};
+
+PartRow measurePart(std::string name, const std::function<void()>& build, std::string note = {}) {
+  resetPeak();
+  const long rss0 = statusKb("VmRSS");
+  const double heap0 = heapBytes();
+  const auto start = std::chrono::steady_clock::now();
+  build();
+  PartRow row;
+  row.sec = seconds(start);
+  row.kept = heapBytes() - heap0;
+  row.peak = 1024.0 * static_cast<double>(statusKb("VmHWM") - rss0);
+  row.part = std::move(name);
+  row.note = std::move(note);
+  return row;
+}
+
+}  // namespace
+}  // namespace roadloop::bench
+
+int main(int argc, char** argv) {
+  using namespace roadloop;
+  using namespace roadloop::bench;
+  const std::size_t n = argc > 1 ? static_cast<std::size_t>(std::atoll(argv[1])) : 1000000;
+  const std::size_t holeN = std::max<std::size_t>(8, n / 20);
+  const double vertices = static_cast<double>(n + holeN);
+  std::printf(
+      "# memory_bench: smooth star of %zu vertices + hole of %zu, 3 cars, preview level 3\n", n,
+      holeN);
+
+  // --- 1. the viewer as it opens the scene -------------------------------------------------
+  struct StageRow {
+    std::string stage;
+    double heap, added, rss, hwm, sec;
+  };
+  std::vector<StageRow> stages;
+  resetPeak();
+  double lastHeap = heapBytes();
+  auto stage = [&](std::string name, std::chrono::steady_clock::time_point start) {
+    const double sec = seconds(start);
+    const double heap = heapBytes();
+    stages.push_back({std::move(name), heap, heap - lastHeap,
+                      1024.0 * static_cast<double>(statusKb("VmRSS")),
+                      1024.0 * static_cast<double>(statusKb("VmHWM")), sec});
+    lastHeap = heap;
+  };
+  stage("start", std::chrono::steady_clock::now());
+  auto app = std::make_unique<viewer::App>();
+  auto t = std::chrono::steady_clock::now();
+  scene::Scene scene = roadScene(n);
+  stage("scene built (the file's arrays)", t);
+  t = std::chrono::steady_clock::now();
+  app->pipeline.setBackgroundChecks(true);  // as viewer/main.cpp
+  app->doc = scene::Document(std::move(scene));
+  app->setWindowSize(1280, 800, 1280);
+  app->roadEditor = true;
+  app->fitView();
+  stage("Document (scene + asLoaded copy)", t);
+  t = std::chrono::steady_clock::now();
+  app->updateDerived();
+  stage("Pipeline::update (LiveRoad, derived, locator, warnings)", t);
+  t = std::chrono::steady_clock::now();
+  app->sceneLayer();
+  stage("scene layer (draw list)", t);
+  t = std::chrono::steady_clock::now();
+  app->carLayer();
+  stage("car layer (draw list)", t);
+  const double viewerHeap = stages.back().heap - stages.front().heap;
+  const double viewerPeak = stages.back().hwm;
+
+  std::printf("\n## The viewer opening the scene (one process, stages in order)\n\n");
+  std::printf("| stage | heap added MiB | heap in use MiB | VmRSS MiB | VmHWM (peak) MiB | s |\n");
+  std::printf("|---|---:|---:|---:|---:|---:|\n");
+  for (const StageRow& r : stages)
+    std::printf("| %s | %.1f | %.1f | %.1f | %.1f | %.2f |\n", r.stage.c_str(), r.added / kMiB,
+                r.heap / kMiB, r.rss / kMiB, r.hwm / kMiB, r.sec);
+  std::printf("\nviewer state: %.1f MiB of heap (%.0f B a vertex), peak resident %.1f MiB\n",
+              viewerHeap / kMiB, viewerHeap / vertices, viewerPeak / kMiB);
+
+  // --- 2. each part alone ------------------------------------------------------------------
+  const scene::Scene& doc = app->doc.scene();
+  const geometry::LiveOptions options = app->pipeline.liveOptions();
+  std::vector<PartRow> parts;
+  {
+    scene::Scene copy;
+    parts.push_back(measurePart(
+        "a copy of the road (Scene)", [&] { copy = doc; },
+        "what the document's scene, its asLoaded copy and LiveRoad's "
+        "road each hold"));
+  }
+  {
+    scene::Document d;
+    parts.push_back(measurePart(
+        "Document(scene)", [&] { d = scene::Document(doc); },
+        "the scene and its asLoaded copy (the argument's copy moved in)"));
+  }
+  {
+    geometry::LiveRoad live;
+    geometry::LiveResults out;
+    geometry::LiveOptions o = options;
+    o.fill = false;
+    o.preview = false;
+    parts.push_back(measurePart(
+        "LiveRoad: validate only", [&] { live.reset(doc.road, o, out); },
+        "its road copy, the segment grid, edge ids, exact sums"));
+  }
+  double fillKept = 0.0, triangulationBytes = 0.0;
+  {
+    geometry::LiveRoad live;
+    geometry::LiveResults out;
+    geometry::LiveOptions o = options;
+    o.preview = false;
+    parts.push_back(measurePart(
+        "LiveRoad: + fill", [&] { live.reset(doc.road, o, out); },
+        "+ the CDT (LiveFill) and the triangulation it lists"));
+    fillKept = parts.back().kept;
+    const double before = heapBytes();
+    out.triangulation = {};
+    triangulationBytes = before - heapBytes();
+  }
+  double previewBytes = 0.0;
+  {
+    geometry::LiveRoad live;
+    geometry::LiveResults out;
+    parts.push_back(measurePart(
+        "LiveRoad: + fill + preview (the viewer's)", [&] { live.reset(doc.road, options, out); },
+        "+ the preview rings and the evaluator"));
+    const double before = heapBytes();
+    out.preview = {};
+    previewBytes = before - heapBytes();
+  }
+  {
+    std::optional<geometry::RoadLocator> locator;
+    parts.push_back(measurePart(
+        "RoadLocator", [&] { locator.emplace(doc.road); }, "grid, edges, box tree"));
+  }
+  {
+    render::DrawList list;
+    render::DrawOptions o;
+    o.defaultCarSize = app->pipeline.defaultCarSize();
+    o.showPreview = app->showPreview;
+    o.showVertices = app->roadEditor;
+    parts.push_back(measurePart(
+        "scene layer (DrawList)",
+        [&] {
+          render::buildDrawList(doc, app->pipeline.derived(), o, list, render::Layers::Scene);
+        },
+        "fill triangles (3 float vertices each), control and preview "
+        "polylines"));
+  }
+  std::printf(
+      "\n## Each part alone (heap kept: mallinfo2 after - before; RSS rise: VmHWM - VmRSS "
+      "before, freed heap trimmed first)\n\n");
+  std::printf("| part | heap kept MiB | B/vertex | RSS rise while built MiB | build s | holds |\n");
+  std::printf("|---|---:|---:|---:|---:|---|\n");
+  for (const PartRow& r : parts)
+    std::printf("| %s | %.1f | %.0f | %.1f | %.2f | %s |\n", r.part.c_str(), r.kept / kMiB,
+                r.kept / vertices, r.peak / kMiB, r.sec, r.note.c_str());
+  std::printf(
+      "\nof LiveRoad + fill: the triangulation (LiveResults) %.1f MiB, so CDT + index "
+      "%.1f MiB; of the viewer's LiveRoad: the preview rings %.1f MiB\n",
+      triangulationBytes / kMiB, (fillKept - triangulationBytes) / kMiB, previewBytes / kMiB);
+
+  // --- 3. undo: 1 000 single-vertex edits --------------------------------------------------
+  viewer::App& a = *app;
+  const geometry::Ring& loop = a.doc.scene().road.rings[0];
+  constexpr int kEdits = 1000;
+  // Every edit moves a different vertex of the loop outwards by a tenth of its edge (the road
+  // stays valid), each its own undo step, and the pipeline follows as the viewer's frame does.
+  const double heap0 = heapBytes();
+  const std::size_t history0 = a.doc.historyBytes();
+  int incremental = 0;
+  t = std::chrono::steady_clock::now();
+  for (int e = 0; e < kEdits; ++e) {
+    const std::size_t i = (static_cast<std::size_t>(e) * 997 + 13) % n;
+    const glm::dvec2 v = loop[i];
+    const double edge = glm::length(loop[(i + 1) % n] - v);
+    if (!a.doc.moveVertex(0, static_cast<int>(i), v + 0.1 * edge * glm::normalize(v))) {
+      std::fprintf(stderr, "memory_bench: edit %d refused\n", e);
+      return 1;
+    }
+    a.updateDerived();
+    if (a.pipeline.lastUpdate() == geometry::LiveUpdate::Incremental) ++incremental;
+  }
+  const double editSec = seconds(t);
+  const double editHeap = heapBytes() - heap0;
+  const std::size_t history = a.doc.historyBytes() - history0;
+  t = std::chrono::steady_clock::now();
+  a.sceneLayer();
+  a.carLayer();
+  const double layerSec = seconds(t);
+  const double layerHeap = heapBytes() - heap0 - editHeap;
+  if (!a.pipeline.derived().validation.valid) {
+    std::fprintf(stderr, "memory_bench: the edits made the road invalid\n");
+    return 1;
+  }
+
+  auto step = [&](bool undo) {
+    const double h = heapBytes();
+    const auto s = std::chrono::steady_clock::now();
+    const bool done = undo ? a.doc.undo() : a.doc.redo();
+    const double docSec = seconds(s);
+    a.updateDerived();
+    const double pipeSec = seconds(s) - docSec;
+    const bool inc = a.pipeline.lastUpdate() == geometry::LiveUpdate::Incremental;
+    a.sceneLayer();
+    a.carLayer();
+    const double frameSec = seconds(s) - docSec - pipeSec;
+    std::printf("| %s of one edit | %s | %.3f ms | %.2f ms (%s) | %.1f ms | %+.1f KiB |\n",
+                undo ? "undo" : "redo", done ? "done" : "REFUSED", 1e3 * docSec, 1e3 * pipeSec,
+                inc ? "incremental" : "FULL", 1e3 * frameSec, (heapBytes() - h) / 1024.0);
+  };
+  std::printf("\n## Undo (SPEC section 10; kMaxUndoSteps = %zu)\n\n",
+              scene::Document::kMaxUndoSteps);
+  std::printf(
+      "| %d single-vertex moveVertex edits + Pipeline::update each | %.2f ms an edit | "
+      "%d/%d incremental | history %.1f KiB (historyBytes) | heap %+.2f MiB | then both "
+      "layers once: %.0f ms, %+.2f MiB |\n",
+      kEdits, 1e3 * editSec / kEdits, incremental, kEdits, static_cast<double>(history) / 1024.0,
+      editHeap / kMiB, 1e3 * layerSec, layerHeap / kMiB);
+  std::printf("\n| step | | document | Pipeline::update | both layers | heap |\n");
+  std::printf("|---|---|---:|---:|---:|---:|\n");
+  step(true);
+  step(false);
+  std::printf("\npeak resident over the run: %.1f MiB (VmHWM since part 2's last reset)\n",
+              static_cast<double>(statusKb("VmHWM")) / 1024.0);
+  return 0;
+}
