@@ -31,3 +31,10 @@ target_link_libraries(read_bench PRIVATE roadloop::scene simdjson::simdjson benc
 find_package(CGAL REQUIRED)
 add_executable(index_bench index_bench.cpp)
 target_link_libraries(index_bench PRIVATE roadloop::geometry CGAL::CGAL benchmark::benchmark)
+
+# Issue 10 items 5 and 6: the viewer's state at 10^6 vertices in memory, part by part, and what
+# 1 000 single-vertex edits add to the undo history (a plain program printing tables).
+if(TARGET roadloop_viewer_core)
+  add_executable(memory_bench memory_bench.cpp)
+  target_link_libraries(memory_bench PRIVATE roadloop_viewer_core)
+endif()
