@@ -38,3 +38,10 @@ if(TARGET roadloop_viewer_core)
   add_executable(memory_bench memory_bench.cpp)
   target_link_libraries(memory_bench PRIVATE roadloop_viewer_core)
 endif()
+
+# Issue 10 item 7: roadloop render's frame loop on scenes/large_star.json, step by step.
+if(TARGET roadloop_render)
+  add_executable(render_bench render_bench.cpp)
+  target_link_libraries(render_bench PRIVATE roadloop::render benchmark::benchmark)
+  target_compile_definitions(render_bench PRIVATE ROADLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
