@@ -67,6 +67,52 @@ double length(double dx, double dy) {
   return s < 1e300 && s > 1e-290 ? std::sqrt(s) : std::hypot(dx, dy);
 }
 
+double dot(glm::dvec2 a, glm::dvec2 b) {
+  return a.x * b.x + a.y * b.y;
+}
+
+// The point of segment ab nearest to p.
+glm::dvec2 nearestOnSegment(glm::dvec2 a, glm::dvec2 b, glm::dvec2 p) {
+  const glm::dvec2 d = b - a;
+  const double len2 = dot(d, d);
+  if (!(len2 > 0.0)) return a;
+  const double t = std::clamp(dot(p - a, d) / len2, 0.0, 1.0);
+  return a + t * d;
+}
+
+/// The distance from p to segment ab.
+double segmentDistance(glm::dvec2 a, glm::dvec2 b, glm::dvec2 p) {
+  const glm::dvec2 d = p - nearestOnSegment(a, b, p);
+  return length(d.x, d.y);
+}
+
+/// The distance between the rectangle [ulo, uhi] x [vlo, vhi] and segment pq (0 when they
+/// meet): by the separating axes of a box and a segment (the box's two and the segment's
+/// normal), else the least of the ends' distances to the box and the corners' to the segment.
+double rectangleSegmentDistance(double ulo, double uhi, double vlo, double vhi, glm::dvec2 p,
+                                glm::dvec2 q) {
+  const auto toBox = [&](glm::dvec2 a) {
+    return length(std::max({0.0, ulo - a.x, a.x - uhi}), std::max({0.0, vlo - a.y, a.y - vhi}));
+  };
+  const std::array<glm::dvec2, 4> corners{glm::dvec2(ulo, vlo), glm::dvec2(uhi, vlo),
+                                          glm::dvec2(uhi, vhi), glm::dvec2(ulo, vhi)};
+  const bool boxesMeet = std::min(p.x, q.x) <= uhi && std::max(p.x, q.x) >= ulo &&
+                         std::min(p.y, q.y) <= vhi && std::max(p.y, q.y) >= vlo;
+  if (boxesMeet) {
+    const glm::dvec2 d = q - p;
+    int below = 0, above = 0;
+    for (const glm::dvec2& c : corners) {
+      const double side = d.x * (c.y - p.y) - d.y * (c.x - p.x);
+      below += side <= 0.0;
+      above += side >= 0.0;
+    }
+    if (below > 0 && above > 0) return 0.0;
+  }
+  double best = std::min(toBox(p), toBox(q));
+  for (const glm::dvec2& c : corners) best = std::min(best, segmentDistance(p, q, c));
+  return best;
+}
+
 /// The distance between the boxes [alo, ahi] and [blo, bhi] (0 when they meet).
 double boxDistance(glm::dvec2 alo, glm::dvec2 ahi, glm::dvec2 blo, glm::dvec2 bhi) {
   const double dx = std::max({0.0, blo.x - ahi.x, alo.x - bhi.x});
@@ -158,12 +204,28 @@ RoadLocator::RoadLocator(const Road& road) {
 
 std::uint32_t RoadLocator::buildTree(std::uint32_t begin, std::uint32_t end) {
   const auto k = static_cast<std::uint32_t>(tree_.size());
-  tree_.push_back({edges_[begin].a, edges_[begin].a, begin, end, 0});
+  tree_.push_back({edges_[begin].a, edges_[begin].a, 0.0, begin, end, 0, 0});
+  {
+    const Edge &first = edges_[begin], &last = edges_[end - 1];
+    double farthest = -1.0;
+    for (std::uint8_t ends = 0; ends < 4; ++ends) {
+      const glm::dvec2 d = (ends & 2 ? last.b : last.a) - (ends & 1 ? first.b : first.a);
+      if (dot(d, d) > farthest) {
+        farthest = dot(d, d);
+        tree_[k].chordEnds = ends;
+      }
+    }
+  }
+  const auto [ca, cb] = chord(tree_[k]);
+  // The distance to the chord is convex, so over an edge it is largest at an end: the ends'
+  // distances bound the edges', and a child's chord ends' bound its chord's.
   if (end - begin <= kLeafEdges) {
     Node& leaf = tree_[k];
     for (std::uint32_t e = begin; e < end; ++e) {
       leaf.lo = glm::min(leaf.lo, glm::min(edges_[e].a, edges_[e].b));
       leaf.hi = glm::max(leaf.hi, glm::max(edges_[e].a, edges_[e].b));
+      leaf.deviation = std::max({leaf.deviation, segmentDistance(ca, cb, edges_[e].a),
+                                 segmentDistance(ca, cb, edges_[e].b)});
     }
     return k;
   }
@@ -174,6 +236,12 @@ std::uint32_t RoadLocator::buildTree(std::uint32_t begin, std::uint32_t end) {
   node.right = right;
   node.lo = glm::min(tree_[k + 1].lo, tree_[right].lo);
   node.hi = glm::max(tree_[k + 1].hi, tree_[right].hi);
+  for (const Node* child : {&tree_[k + 1], &tree_[right]}) {
+    const auto [a, b] = chord(*child);
+    node.deviation = std::max(
+        node.deviation,
+        child->deviation + std::max(segmentDistance(ca, cb, a), segmentDistance(ca, cb, b)));
+  }
   return k;
 }
 
@@ -398,19 +466,6 @@ bool strictlyInside(const Quad& q, const glm::dvec2& p) {
   return any;
 }
 
-double dot(glm::dvec2 a, glm::dvec2 b) {
-  return a.x * b.x + a.y * b.y;
-}
-
-// The point of segment ab nearest to p.
-glm::dvec2 nearestOnSegment(glm::dvec2 a, glm::dvec2 b, glm::dvec2 p) {
-  const glm::dvec2 d = b - a;
-  const double len2 = dot(d, d);
-  if (!(len2 > 0.0)) return a;
-  const double t = std::clamp(dot(p - a, d) / len2, 0.0, 1.0);
-  return a + t * d;
-}
-
 // Whether closed segments ab and cd meet (exact).
 bool segmentsMeet(glm::dvec2 a, glm::dvec2 b, glm::dvec2 c, glm::dvec2 d) {
   const int o1 = orient(a, b, c), o2 = orient(a, b, d), o3 = orient(c, d, a), o4 = orient(c, d, b);
@@ -426,6 +481,21 @@ bool segmentsMeet(glm::dvec2 a, glm::dvec2 b, glm::dvec2 c, glm::dvec2 d) {
 }  // namespace
 
 bool RoadLocator::containsQuad(const Quad& q) const {
+  if (cells_.empty()) return false;
+  const auto [lo, hi] = quadBounds(q);
+  // A corner beyond the road's bounds is off it (and so is a NaN one).
+  if (!(lo.x >= lo_.x && hi.x <= hi_.x && lo.y >= lo_.y && hi.y <= hi_.y)) return false;
+  const double m = margin_;
+  const std::size_t i0 = row(lo.y - m), i1 = row(hi.y + m);
+  const std::size_t j0 = column(lo.x - m), j1 = column(hi.x + m);
+  // No edge in the cells under the body's bounds (a row's cells are consecutive entries):
+  // the body lies in one face, so one corner tells. Most bodies on a road are there.
+  if (i1 - i0 < 16) {
+    bool empty = true;
+    for (std::size_t i = i0; i <= i1 && empty; ++i)
+      empty = cells_[i * nx_ + j0].first == cells_[i * nx_ + j1 + 1].first;
+    if (empty) return where(q[0]) == Where::Inside;
+  }
   bool cornerInside = false;  // a corner strictly inside the road
   for (const glm::dvec2& c : q) {
     const Where w = where(c);
@@ -446,10 +516,6 @@ bool RoadLocator::containsQuad(const Quad& q) const {
   if (std::all_of(q.begin(), q.end(),
                   [&](const glm::dvec2& c) { return orient(first, last, c) == 0; }))
     return segmentOnRoad(first, last);
-  const auto [lo, hi] = quadBounds(q);
-  const double m = margin_;
-  const std::size_t i0 = row(lo.y - m), i1 = row(hi.y + m);
-  const std::size_t j0 = column(lo.x - m), j1 = column(hi.x + m);
   if ((i1 - i0 + 1) * (j1 - j0 + 1) <= kGridCells) {
     for (std::size_t i = i0; i <= i1; ++i) {
       for (std::size_t j = j0; j <= j1; ++j) {
@@ -631,13 +697,21 @@ RoadLocator::Nearest RoadLocator::nearestBoundary(const Quad& q, double cutoff,
     return std::max({0.0, lo2 - hi1, lo1 - hi2});
   };
   const auto skip = [&](double bound) { return bound > best.distance * (1.0 + 1e-12) + tolerance; };
-  const auto farther = [&](glm::dvec2 blo, glm::dvec2 bhi) {
-    if (skip(boxDistance(lo, hi, blo, bhi))) return true;
-    if (!frame) return false;
-    const glm::dvec2 c = 0.5 * (blo + bhi), h = 0.5 * (bhi - blo);
+  // A lower bound of the distance from q to a node's edges: its box's distance, in x and y
+  // and in q's frame, and its chord's in q's frame less its deviation.
+  const auto nodeBound = [&](const Node& node) {
+    const double box = boxDistance(lo, hi, node.lo, node.hi);
+    if (!frame) return box;
+    const glm::dvec2 c = 0.5 * (node.lo + node.hi), h = 0.5 * (node.hi - node.lo);
     const double cu = dot(c, ax), ru = std::abs(ax.x) * h.x + std::abs(ax.y) * h.y;
     const double cv = dot(c, ay), rv = std::abs(ay.x) * h.x + std::abs(ay.y) * h.y;
-    return skip(length(gap(umin, umax, cu - ru, cu + ru), gap(vmin, vmax, cv - rv, cv + rv)));
+    const double inFrame =
+        length(gap(umin, umax, cu - ru, cu + ru), gap(vmin, vmax, cv - rv, cv + rv));
+    const auto [a, b] = chord(node);
+    const double near = rectangleSegmentDistance(umin, umax, vmin, vmax, {dot(a, ax), dot(a, ay)},
+                                                 {dot(b, ax), dot(b, ay)}) -
+                        node.deviation;
+    return std::max({box, inFrame, near});
   };
   const auto edgeFarther = [&](const glm::dvec2& a, const glm::dvec2& b) {
     if (!frame) return false;
@@ -697,23 +771,29 @@ RoadLocator::Nearest RoadLocator::nearestBoundary(const Quad& q, double cutoff,
       take(nearestOnSegment(u, v, e.b), e.b);
     }
   };
-  // Depth-first, the nearer child first; a balanced tree of < 2^32 edges is < 64 deep.
-  std::uint32_t stack[64];
+  // Depth-first, the child of the lesser bound first; a balanced tree of < 2^32 edges is < 64
+  // deep (so the stack holds < 128 nodes).
+  struct Entry {
+    std::uint32_t node;
+    double bound;
+  };
+  Entry stack[128];
   std::size_t top = 0;
-  stack[top++] = 0;
+  stack[top++] = {0, nodeBound(tree_[0])};
   while (top > 0 && best.distance > 0.0) {
-    const Node& node = tree_[stack[--top]];
-    if (farther(node.lo, node.hi)) continue;
+    const Entry entry = stack[--top];
+    if (skip(entry.bound)) continue;
+    const Node& node = tree_[entry.node];
     if (node.right == 0) {
       for (std::uint32_t e = node.begin; e < node.end && best.distance > 0.0; ++e)
         consider(edges_[e]);
       continue;
     }
-    const std::uint32_t left = static_cast<std::uint32_t>(&node - tree_.data()) + 1;
-    const Node &a = tree_[left], &b = tree_[node.right];
-    const bool leftFirst = boxDistance(lo, hi, a.lo, a.hi) <= boxDistance(lo, hi, b.lo, b.hi);
-    stack[top++] = leftFirst ? node.right : left;
-    stack[top++] = leftFirst ? left : node.right;
+    const Entry a{entry.node + 1, nodeBound(tree_[entry.node + 1])};
+    const Entry b{node.right, nodeBound(tree_[node.right])};
+    const bool aFirst = a.bound <= b.bound;
+    stack[top++] = aFirst ? b : a;
+    stack[top++] = aFirst ? a : b;
   }
   if (!found) return {inf, {0.0, 0.0}};
   return best;

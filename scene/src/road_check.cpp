@@ -217,15 +217,31 @@ CheckResult checkRoad(const Scene& scene, const CheckOptions& options) {
             moved = std::max(moved, glm::length(body[i] - from[i]));
           return distance - moved;
         };
+        // A probe is searched too only when its bound from the last one searched could beat
+        // the least so far; otherwise that bound is its own.
+        const auto beats = [&](double lower) {
+          const double least = *clearance.distance;
+          return !(lower > least + 1e-9 * std::max(1.0, least));
+        };
+        geometry::Quad anchor{};
+        double anchorBound = -std::numeric_limits<double>::infinity();
         probes.assign((samples + kStride - 1) / kStride, Probe{});
         for (std::size_t j = 0; j < probes.size(); ++j) {
           Probe& p = probes[j];
           p.body = at(c, j * kStride);
           p.onRoad = locator.containsQuad(p.body);
-          if (p.onRoad) p.bound = search(p.body, j * kStride);
+          if (!p.onRoad) continue;
+          if (clearance.distance) {
+            const double lower = bound(anchor, anchorBound, p.body);
+            if (!beats(lower)) {
+              p.bound = lower;
+              continue;
+            }
+          }
+          p.bound = anchorBound = search(p.body, j * kStride);
+          anchor = p.body;
         }
-        geometry::Quad anchor{};
-        double anchorBound = -std::numeric_limits<double>::infinity();
+        anchorBound = -std::numeric_limits<double>::infinity();
         for (std::uint64_t k = 0; k < samples; ++k) {
           const double t = static_cast<double>(k) / options.rateHz;
           const std::size_t j = static_cast<std::size_t>(k / kStride);
@@ -243,8 +259,7 @@ CheckResult checkRoad(const Scene& scene, const CheckOptions& options) {
             lower = std::max(lower, bound(probes[j].body, probes[j].bound, body));
             if (j + 1 < probes.size())
               lower = std::max(lower, bound(probes[j + 1].body, probes[j + 1].bound, body));
-            const double least = *clearance.distance;
-            if (lower > least + 1e-9 * std::max(1.0, least)) continue;
+            if (!beats(lower)) continue;
           }
           anchorBound = search(body, k);
           anchor = body;

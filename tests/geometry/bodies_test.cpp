@@ -278,6 +278,101 @@ TEST(Bodies, FlatBodiesAndLatticeRectanglesOnALatticeRoadMatchBruteForce) {
   EXPECT_FALSE(locator.containsQuad({glm::dvec2(7, 2), {10, 2}, {10, 5}, {7, 5}}));
 }
 
+/// The distance from quad q to segment ab by brute force: 0 when they meet (an end inside q or
+/// a crossing, exact), else the least of the end-to-segment distances in long double.
+long double quadSegmentDistance(const Quad& q, glm::dvec2 a, glm::dvec2 b) {
+  const auto toSegment = [](glm::dvec2 p, glm::dvec2 u, glm::dvec2 v) {
+    const long double dx = static_cast<long double>(v.x) - u.x,
+                      dy = static_cast<long double>(v.y) - u.y;
+    const long double px = static_cast<long double>(p.x) - u.x,
+                      py = static_cast<long double>(p.y) - u.y;
+    const long double len2 = dx * dx + dy * dy;
+    const long double t = len2 > 0 ? std::clamp((px * dx + py * dy) / len2, 0.0L, 1.0L) : 0.0L;
+    return std::hypot(px - t * dx, py - t * dy);
+  };
+  const auto cross = [](glm::dvec2 o, glm::dvec2 u, glm::dvec2 v) {
+    return (static_cast<long double>(u.x) - o.x) * (static_cast<long double>(v.y) - o.y) -
+           (static_cast<long double>(u.y) - o.y) * (static_cast<long double>(v.x) - o.x);
+  };
+  const auto inside = [&](glm::dvec2 p) {
+    for (int k = 0; k < 4; ++k)
+      if (cross(q[k], q[(k + 1) % 4], p) < 0) return false;
+    return true;
+  };
+  if (inside(a) || inside(b)) return 0.0L;
+  long double best = std::numeric_limits<long double>::infinity();
+  for (int k = 0; k < 4; ++k) {
+    const glm::dvec2 u = q[k], v = q[(k + 1) % 4];
+    const long double o1 = cross(u, v, a), o2 = cross(u, v, b), o3 = cross(a, b, u),
+                      o4 = cross(a, b, v);
+    if (((o1 < 0 && o2 > 0) || (o1 > 0 && o2 < 0)) && ((o3 < 0 && o4 > 0) || (o3 > 0 && o4 < 0)))
+      return 0.0L;
+    best = std::min(
+        {best, toSegment(u, a, b), toSegment(v, a, b), toSegment(a, u, v), toSegment(b, u, v)});
+  }
+  return best;
+}
+
+TEST(Bodies, NearestBoundaryMatchesAllEdgesNearAndFarWithCutoffs) {
+  // The search's bounds (boxes, the body's own frame, each node's chord widened by its
+  // deviation) lose nothing: on a jittered star with three holes and on a smooth ring road
+  // of 6000 vertices (where the chords bound far tighter than the boxes), bodies near the
+  // boundary, across it and up to twice the road's size away get the distance of a brute
+  // force over every edge; with a cutoff, an answer exactly when the distance is below it.
+  Ring star;
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int i = 0; i < 700; ++i) {
+    const double a = 2.0 * std::numbers::pi * i / 700.0;
+    const double r = 60.0 * (1.0 + 0.3 * unit(rng));
+    star.push_back({r * std::cos(a), r * std::sin(a)});
+  }
+  const Ring h1{{-22, -2}, {-22, 2}, {-18, 2}, {-18, -2}}, h2{{-2, 18}, {-2, 22}, {2, 22}, {2, 18}},
+      h3{{18, -7}, {18, -3}, {22, -3}, {22, -7}};
+  Ring outer, inner;
+  for (int i = 0; i < 4000; ++i) {
+    const double a = 2.0 * std::numbers::pi * i / 4000.0;
+    outer.push_back({1000.0 * std::cos(a), 1000.0 * std::sin(a)});
+  }
+  for (int i = 0; i < 2000; ++i) {
+    const double a = -2.0 * std::numbers::pi * i / 2000.0;
+    inner.push_back({300.0 * std::cos(a), 300.0 * std::sin(a)});
+  }
+  for (const Road& road : {Road{{star, h1, h2, h3}}, Road{{outer, inner}}}) {
+    ASSERT_TRUE(validate(road).valid);
+    const RoadLocator locator(road);
+    const double size = road.rings[0][0].x;  // about the outer radius
+    std::uniform_real_distribution<double> pos(-2.0 * size, 2.0 * size), heading(0.0, 360.0),
+        length(0.0, 0.2 * size), scale(0.5, 1.5);
+    int meets = 0, cut = 0;
+    for (int i = 0; i < 1500; ++i) {
+      const Quad q = bodyRectangle({pos(rng), pos(rng)}, heading(rng),
+                                   {length(rng), i % 5 == 0 ? 0.0 : 0.3 * length(rng)});
+      long double want = std::numeric_limits<long double>::infinity();
+      for (const Ring& ring : road.rings)
+        for (std::size_t k = 0, j = ring.size() - 1; k < ring.size(); j = k++)
+          want = std::min(want, quadSegmentDistance(q, ring[j], ring[k]));
+      const double expected = static_cast<double>(want);
+      meets += expected == 0.0;
+      const RoadLocator::Nearest n = locator.nearestBoundary(q);
+      ASSERT_NEAR(n.distance, expected, 1e-9 * std::max(1.0, expected)) << wkt(q);
+      EXPECT_NEAR(static_cast<double>(quadSegmentDistance(q, n.point, n.point)), n.distance,
+                  1e-9 * std::max(1.0, expected))
+          << "the point is not at the distance: " << wkt(q);
+      const double cutoff = expected * scale(rng);
+      const RoadLocator::Nearest c = locator.nearestBoundary(q, cutoff);
+      if (expected < cutoff * (1.0 - 1e-9)) {
+        EXPECT_NEAR(c.distance, expected, 1e-9 * std::max(1.0, expected)) << wkt(q);
+      } else if (expected > cutoff * (1.0 + 1e-9)) {
+        EXPECT_TRUE(std::isinf(c.distance)) << wkt(q) << " cutoff " << cutoff;
+        ++cut;
+      }
+    }
+    EXPECT_GT(meets, 20);
+    EXPECT_GT(cut, 300);
+  }
+}
+
 TEST(Curvature, LeastRadiusMatchesADenseSearch) {
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> coord(-10.0, 10.0);

@@ -8,6 +8,7 @@
 
 #include <glm/vec2.hpp>
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
@@ -52,8 +53,10 @@ class RoadLocator {
   /// Nearest boundary point to the quad (0 when the boundary meets it), looking only for
   /// points nearer than `cutoff`: when none is, the distance is +inf (as for the empty
   /// locator). A branch-and-bound descent of a bounding-box tree over the edges in ring order,
-  /// nearer child first, skipping every box farther from q's bounds than the best so far (or
-  /// the cutoff), so a small cutoff makes the search cheap. Allocation-free; never fails.
+  /// the child of the lesser bound first, skipping every node farther than the best so far (or
+  /// the cutoff) by its box, its box in q's own frame, or its chord widened by how far its
+  /// edges stray from it, so a small cutoff makes the search cheap. Allocation-free; never
+  /// fails.
   Nearest nearestBoundary(const Quad& q,
                           double cutoff = std::numeric_limits<double>::infinity()) const;
 
@@ -101,13 +104,25 @@ class RoadLocator {
   // 105-116 s; the bound in the body's own frame is what prunes.
   // The bounding-box tree of nearestBoundary: node k's children are k + 1 and `right` (0 for
   // a leaf, which holds edges_[begin, end)); nodes in depth-first order, the root first.
+  // Beside its box, a node bounds its edges by its chord (an end of edges_[begin] to an end of
+  // edges_[end - 1], the farther pair: on a chain of the ring its first and last vertex)
+  // widened by `deviation` (every point of its edges lies that near the chord): on a smooth
+  // ring the chord is a far tighter bound than the box where the boundary runs nearly
+  // tangent to the distance circle.
   struct Node {
     glm::dvec2 lo{0.0, 0.0};
     glm::dvec2 hi{0.0, 0.0};
+    double deviation = 0.0;
     std::uint32_t begin = 0;
     std::uint32_t end = 0;
     std::uint32_t right = 0;
+    std::uint8_t chordEnds = 0;  // bit 0: the chord starts at edges_[begin].b, not .a; bit 1:
+                                 // it ends at edges_[end - 1].b, not .a
   };
+  std::array<glm::dvec2, 2> chord(const Node& node) const {
+    const Edge &first = edges_[node.begin], &last = edges_[node.end - 1];
+    return {node.chordEnds & 1 ? first.b : first.a, node.chordEnds & 2 ? last.b : last.a};
+  }
   std::uint32_t buildTree(std::uint32_t begin, std::uint32_t end);
 
   std::vector<Edge> edges_;
