@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <utility>
 
 namespace roadloop::cli {
 
@@ -113,19 +114,33 @@ Command addRender(CLI::App& app) {
       throw Failure(kCannotWrite, e.what());
     }
 
+    // The scene layer does not change over the sequence: it is built and drawn once, and each
+    // frame draws its posed cars over that picture (the same pixels as drawing it all). A
+    // frame whose cars are those of the frame before is that frame again.
     render::DrawOptions options;
     const glm::dvec2 defaultSize = scene::defaultCarSize(s);
     options.defaultCarSize = defaultSize;
+    render::DrawList cars, previousCars;
+    std::string png;
+    try {
+      render::DrawList sceneLayer;
+      render::buildDrawList(s, derived, options, sceneLayer, render::Layers::Scene);
+      context->keepScene(sceneLayer, camera);
+    } catch (const std::runtime_error& e) {
+      throw Failure(kCannotWrite, e.what());
+    }
     for (long i = 0; i < count; ++i) {
       options.time = args->time + static_cast<double>(i) / args->fps;
       options.offRoad = scene::warningFlagsAt(s, derived, locator ? &*locator : nullptr,
                                               options.time, defaultSize);
-      std::string png;
-      try {
-        png =
-            render::encodePng(context->render(render::buildDrawList(s, derived, options), camera));
-      } catch (const std::runtime_error& e) {
-        throw Failure(kCannotWrite, e.what());
+      render::buildDrawList(s, derived, options, cars, render::Layers::Cars);
+      if (i == 0 || cars != previousCars) {
+        try {
+          png = render::encodePng(context->renderOver(cars));
+        } catch (const std::runtime_error& e) {
+          throw Failure(kCannotWrite, e.what());
+        }
+        std::swap(cars, previousCars);
       }
       if (args->outDir.empty()) {
         writeOutput(args->out, png);

@@ -5,11 +5,13 @@
 #include <epoxy/egl.h>
 #include <epoxy/gl.h>
 
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <mutex>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace roadloop::render {
 
@@ -69,6 +71,10 @@ struct OffscreenContext::Impl {
   EGLDisplay display = EGL_NO_DISPLAY;
   EGLContext context = EGL_NO_CONTEXT;
   GLuint framebuffer = 0, colour = 0;
+  // The kept scene (keepScene): its picture, its markers, its camera.
+  GLuint sceneFramebuffer = 0, sceneColour = 0;
+  DrawList sceneMarkers;
+  Camera sceneCamera;
   std::unique_ptr<Renderer> renderer;
 
   Impl(int w, int h) : width(w), height(h) {
@@ -116,12 +122,18 @@ struct OffscreenContext::Impl {
       throw std::runtime_error("cannot render: image size " + std::to_string(width) + "x" +
                                std::to_string(height) + " exceeds the GL limit of " +
                                std::to_string(maxSize));
-    glGenFramebuffers(1, &framebuffer);
-    glGenRenderbuffers(1, &colour);
-    glBindRenderbuffer(GL_RENDERBUFFER, colour);
+    makeFramebuffer(framebuffer, colour);
+    renderer = std::make_unique<Renderer>();
+  }
+
+  /// A width x height RGBA8 framebuffer, left bound.
+  void makeFramebuffer(GLuint& fbo, GLuint& rbo) {
+    glGenFramebuffers(1, &fbo);
+    glGenRenderbuffers(1, &rbo);
+    glBindRenderbuffer(GL_RENDERBUFFER, rbo);
     glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, width, height);
-    glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, colour);
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, rbo);
     const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
     if (status != GL_FRAMEBUFFER_COMPLETE) {
       char code[16];
@@ -129,7 +141,6 @@ struct OffscreenContext::Impl {
       throw std::runtime_error(std::string("cannot render: framebuffer incomplete (status ") +
                                code + ")");
     }
-    renderer = std::make_unique<Renderer>();
   }
 
   void makeCurrent() {
@@ -141,8 +152,10 @@ struct OffscreenContext::Impl {
     if (context != EGL_NO_CONTEXT) {
       if (eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, context) == EGL_TRUE) {
         renderer.reset();
-        if (colour) glDeleteRenderbuffers(1, &colour);
-        if (framebuffer) glDeleteFramebuffers(1, &framebuffer);
+        for (GLuint rbo : {colour, sceneColour})
+          if (rbo) glDeleteRenderbuffers(1, &rbo);
+        for (GLuint fbo : {framebuffer, sceneFramebuffer})
+          if (fbo) glDeleteFramebuffers(1, &fbo);
       }
       eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
       eglDestroyContext(display, context);
@@ -154,6 +167,47 @@ struct OffscreenContext::Impl {
     makeCurrent();
     glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
     renderer->draw(list, camera, width, height);
+    return readBack();
+  }
+
+  void keepScene(const DrawList& scene, const Camera& camera) {
+    makeCurrent();
+    if (!sceneFramebuffer) makeFramebuffer(sceneFramebuffer, sceneColour);
+    glBindFramebuffer(GL_FRAMEBUFFER, sceneFramebuffer);
+    renderer->draw(scene, camera, width, height, 1.0f, true, {true, true, false});
+    checkGl();
+    sceneMarkers.markers = scene.markers;
+    sceneCamera = camera;
+  }
+
+  Image renderOver(const DrawList& overlay) {
+    if (!sceneFramebuffer) return render(overlay, Camera{});
+    makeCurrent();
+    // A same-sized nearest blit copies the kept pixels exactly: the frame starts where drawing
+    // the scene's shapes and cars would have left it.
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, sceneFramebuffer);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, framebuffer);
+    glBlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
+    renderer->draw(overlay, sceneCamera, width, height, 1.0f, false, {true, true, false});
+    renderer->draw(sceneMarkers, sceneCamera, width, height, 1.0f, false, {false, false, true});
+    renderer->draw(overlay, sceneCamera, width, height, 1.0f, false, {false, false, true});
+    return readBack();
+  }
+
+  /// Throws "cannot render: drawing failed (GL error ...)" when GL has recorded an error.
+  static void checkGl() {
+    const GLenum error = glGetError();
+    if (error != GL_NO_ERROR) {
+      char code[16];
+      std::snprintf(code, sizeof code, "0x%04x", static_cast<unsigned>(error));
+      throw std::runtime_error(std::string("cannot render: drawing failed (GL error ") + code +
+                               ")");
+    }
+  }
+
+  /// The bound framebuffer's pixels, row 0 the top one.
+  Image readBack() {
     Image image;
     image.width = width;
     image.height = height;
@@ -162,13 +216,7 @@ struct OffscreenContext::Impl {
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
     glReadBuffer(GL_COLOR_ATTACHMENT0);
     glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, image.rgba.data());
-    const GLenum error = glGetError();
-    if (error != GL_NO_ERROR) {
-      char code[16];
-      std::snprintf(code, sizeof code, "0x%04x", static_cast<unsigned>(error));
-      throw std::runtime_error(std::string("cannot render: drawing failed (GL error ") + code +
-                               ")");
-    }
+    checkGl();
     // GL's row 0 is the bottom one; an Image's is the top.
     std::vector<std::uint8_t> swap(row);
     for (int y = 0; y < height / 2; ++y) {
@@ -189,6 +237,14 @@ OffscreenContext::~OffscreenContext() = default;
 
 Image OffscreenContext::render(const DrawList& list, const Camera& camera) {
   return impl_->render(list, camera);
+}
+
+void OffscreenContext::keepScene(const DrawList& scene, const Camera& camera) {
+  impl_->keepScene(scene, camera);
+}
+
+Image OffscreenContext::renderOver(const DrawList& overlay) {
+  return impl_->renderOver(overlay);
 }
 
 }  // namespace roadloop::render

@@ -414,7 +414,7 @@ struct Renderer::Impl {
   }
 
   void draw(const DrawList& list, const Camera& camera, int width, int height, float scale,
-            bool clear) {
+            bool clear, DrawParts parts) {
     glViewport(0, 0, width, height);
     glDisable(GL_DEPTH_TEST);
     glDisable(GL_CULL_FACE);
@@ -429,6 +429,14 @@ struct Renderer::Impl {
     glEnable(GL_BLEND);
     glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
 
+    if (parts.shapes) drawShapes(list, camera, width, height, scale);
+    if (parts.cars) drawCars(list, camera, width, height, scale);
+    if (parts.markers) drawMarkers(list, camera, width, height, scale);
+    glBindVertexArray(0);
+    glUseProgram(0);
+  }
+
+  void drawShapes(const DrawList& list, const Camera& camera, int width, int height, float scale) {
     shapes.clear();
     indices.clear();
     for (const TriangleBatch& batch : list.triangles) detail::tessellateTriangles(batch, shapes);
@@ -447,7 +455,9 @@ struct Renderer::Impl {
                        nullptr);
       }
     }
+  }
 
+  void drawCars(const DrawList& list, const Camera& camera, int width, int height, float scale) {
     cars.clear();
     for (const CarInstance& c : list.cars) {
       if (!finite(c.position) || !std::isfinite(c.headingRad) || !finite(c.size)) continue;
@@ -468,7 +478,9 @@ struct Renderer::Impl {
       carInstances.upload(cars.data(), cars.size() * sizeof(CarVertex));
       glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, static_cast<GLsizei>(cars.size()));
     }
+  }
 
+  void drawMarkers(const DrawList& list, const Camera& camera, int width, int height, float scale) {
     markers.clear();
     for (const Marker& m : list.markers) {
       if (!finite(m.position) || !std::isfinite(m.sizePx)) continue;
@@ -487,8 +499,6 @@ struct Renderer::Impl {
       markerInstances.upload(markers.data(), markers.size() * sizeof(MarkerVertex));
       glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, static_cast<GLsizei>(markers.size()));
     }
-    glBindVertexArray(0);
-    glUseProgram(0);
   }
 };
 
@@ -497,10 +507,10 @@ Renderer::Renderer() : impl_(std::make_unique<Impl>()) {}
 Renderer::~Renderer() = default;
 
 void Renderer::draw(const DrawList& list, const Camera& camera, int framebufferWidth,
-                    int framebufferHeight, float pixelScale, bool clear) {
+                    int framebufferHeight, float pixelScale, bool clear, DrawParts parts) {
   if (framebufferWidth <= 0 || framebufferHeight <= 0) return;
   const float scale = std::isfinite(pixelScale) && pixelScale > 0.0f ? pixelScale : 1.0f;
-  impl_->draw(list, camera, framebufferWidth, framebufferHeight, scale, clear);
+  impl_->draw(list, camera, framebufferWidth, framebufferHeight, scale, clear, parts);
 }
 
 }  // namespace roadloop::render

@@ -7,12 +7,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wconversion"
@@ -179,6 +181,161 @@ TEST(Offscreen, ManyCarsAndRepeatableFrames) {
   const glm::dvec2 at = camera.toPixel({1, 0}, kW, kH);
   EXPECT_TRUE(near(pixel(a, at), {51, 102, 230}, 30)) << show(pixel(a, at));
   keep(a, "offscreen_many_cars.png");
+}
+
+/// How many bytes of two pictures differ (all of them when the sizes do).
+std::size_t differingBytes(const render::Image& a, const render::Image& b) {
+  if (a.width != b.width || a.height != b.height || a.rgba.size() != b.rgba.size())
+    return std::max(a.rgba.size(), b.rgba.size());
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < a.rgba.size(); ++i) n += a.rgba[i] != b.rgba[i];
+  return n;
+}
+
+/// figure_eight with a blue car driving along y = 0.25 through the crossing (at t = 1) and a
+/// second car parked on the left lobe.
+scene::Scene eightWithCars() {
+  scene::Scene s = loadExample("figure_eight.json");
+  scene::Car through;
+  through.color = "#3050d0";
+  through.size = glm::dvec2(16.0, 6.0);
+  through.track.keyframes = {{{-40.0, 0.25}, 0.0, 40.0, roadloop::anim::Mode::Linear, 2.0},
+                             {{40.0, 0.25}, 0.0, 40.0, roadloop::anim::Mode::Linear, 2.0}};
+  through.track.closed = false;
+  s.cars.push_back(through);
+  scene::Car parked;
+  parked.track.keyframes = {{{-60.0, 0.0}, 90.0, 0.0, roadloop::anim::Mode::Linear, 1.0},
+                            {{-60.0, 0.0}, 90.0, 0.0, roadloop::anim::Mode::Linear, 1.0}};
+  s.cars.push_back(parked);
+  return s;
+}
+
+// roadloop render draws the scene layer once (keepScene) and each frame's cars over it
+// (renderOver); the reference is the whole Layers::All list drawn at once, as before. Equal
+// bytes, for scenes with moving cars, problems, vertex and selection markers, holes.
+TEST(Offscreen, KeptSceneFramesEqualWholeListFrames) {
+  constexpr int kW = 360, kH = 270;
+  ROADLOOP_CONTEXT(context, kW, kH);
+  struct Case {
+    std::string name;
+    scene::Scene scene;
+    int selectedCar, selectedKeyframe;
+  };
+  const std::vector<Case> cases = {
+      {"oval.json", loadExample("oval.json"), -1, -1},
+      {"oval.json selected", loadExample("oval.json"), 0, 1},
+      {"crossing.json", loadExample("crossing.json"), 1, 0},
+      {"ring_road.json", loadExample("ring_road.json"), -1, -1},
+      {"plaza_corners.json", loadExample("plaza_corners.json"), -1, -1},
+      {"figure_eight + cars", eightWithCars(), -1, -1},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    const scene::Derived d = scene::derive(c.scene, scene::previewLevel(c.scene));
+    const render::Camera camera = render::Camera::fit(render::sceneBounds(c.scene), kW, kH);
+    render::DrawOptions options;
+    options.selectedCar = c.selectedCar;
+    options.selectedKeyframe = c.selectedKeyframe;
+    render::DrawList sceneLayer, cars;
+    render::buildDrawList(c.scene, d, options, sceneLayer, render::Layers::Scene);
+    context->keepScene(sceneLayer, camera);
+    std::vector<render::Image> frames;
+    for (const double t : {0.0, 0.7, 1.0, 2.3}) {
+      options.time = t;
+      options.offRoad.assign(c.scene.cars.size(), false);
+      if (!options.offRoad.empty()) options.offRoad[0] = true;  // the halo too
+      const render::Image whole =
+          context->render(render::buildDrawList(c.scene, d, options), camera);
+      render::buildDrawList(c.scene, d, options, cars, render::Layers::Cars);
+      const render::Image over = context->renderOver(cars);
+      EXPECT_EQ(differingBytes(whole, over), 0u) << "t = " << t;
+      frames.push_back(whole);
+    }
+    // The cars move, so the frames compared above are not all one picture.
+    if (c.name != "plaza_corners.json" && c.name != "ring_road.json") {
+      EXPECT_GT(differingBytes(frames[0], frames[1]), 0u);
+    }
+  }
+}
+
+// The kept scene's markers lie over the posed cars, as in the whole list: at t = 1 the blue car
+// is on the figure eight's crossing, whose problem dot stays red on top of it.
+TEST(Offscreen, KeptMarkersLieOverThePosedCars) {
+  constexpr int kW = 500, kH = 320;
+  ROADLOOP_CONTEXT(context, kW, kH);
+  const scene::Scene s = eightWithCars();
+  const scene::Derived d = scene::derive(s, 3);
+  ASSERT_EQ(d.validation.problems.size(), 1u);
+  const render::Camera camera = render::Camera::fit(render::sceneBounds(s), kW, kH);
+  render::DrawOptions options;
+  options.showKeyframes = false;
+  render::DrawList sceneLayer, cars;
+  render::buildDrawList(s, d, options, sceneLayer, render::Layers::Scene);
+  context->keepScene(sceneLayer, camera);
+  options.time = 1.0;
+  render::buildDrawList(s, d, options, cars, render::Layers::Cars);
+  ASSERT_EQ(cars.cars.size(), 2u);
+  const render::Image image = context->renderOver(cars);
+  const glm::dvec2 crossing = camera.toPixel(d.validation.problems[0].point, kW, kH);
+  EXPECT_TRUE(near(pixel(image, crossing), {0xe0, 0x20, 0x1a}, 16)) << show(pixel(image, crossing));
+  // Past the ring round the dot, still on the car (half its length is 17 px), its own blue.
+  const glm::dvec2 beside = crossing + glm::dvec2(12.5, 0.0);
+  EXPECT_TRUE(near(pixel(image, beside), {0x30, 0x50, 0xd0}, 12)) << show(pixel(image, beside));
+  keep(image, "offscreen_kept_markers.png");
+}
+
+// The 10^5-vertex road itself (scenes/large_star.json, with cars added): equal bytes.
+TEST(Offscreen, KeptLargeStarFrameEqualsWholeListFrame) {
+  constexpr int kW = 800, kH = 600;
+  ROADLOOP_CONTEXT(context, kW, kH);
+  scene::Scene s = loadExample("large_star.json");
+  ASSERT_EQ(s.road.vertexCount(), 100000u);
+  for (int c = 0; c < 3; ++c) {
+    scene::Car car;
+    for (int k = 0; k < 4; ++k) {
+      const double t = M_PI / 2.0 * k + 0.4 * c;
+      car.track.keyframes.push_back({{970.0 * std::cos(t), 970.0 * std::sin(t)},
+                                     t * 180.0 / M_PI + 90.0,
+                                     40.0,
+                                     static_cast<roadloop::anim::Mode>(c),
+                                     2.0});
+    }
+    s.cars.push_back(car);
+  }
+  const scene::Derived d = scene::derive(s, scene::previewLevel(s));
+  const render::Camera camera = render::Camera::fit(render::sceneBounds(s), kW, kH);
+  render::DrawOptions options;
+  options.time = 1.3;
+  render::DrawList sceneLayer, cars;
+  render::buildDrawList(s, d, options, sceneLayer, render::Layers::Scene);
+  context->keepScene(sceneLayer, camera);
+  render::buildDrawList(s, d, options, cars, render::Layers::Cars);
+  const render::Image over = context->renderOver(cars);
+  const render::Image whole = context->render(render::buildDrawList(s, d, options), camera);
+  EXPECT_EQ(differingBytes(whole, over), 0u);
+  keep(over, "offscreen_large_star.png");
+  // Its PNG (zlib's deflate, png.cpp) decodes to the same pixels in stb_image's own inflate.
+  const std::string png = render::encodePng(over);
+  int w = 0, h = 0, channels = 0;
+  unsigned char* decoded =
+      stbi_load_from_memory(reinterpret_cast<const unsigned char*>(png.data()),
+                            static_cast<int>(png.size()), &w, &h, &channels, 4);
+  ASSERT_NE(decoded, nullptr) << stbi_failure_reason();
+  EXPECT_EQ(w, kW);
+  EXPECT_EQ(h, kH);
+  EXPECT_TRUE(std::equal(over.rgba.begin(), over.rgba.end(), decoded));
+  stbi_image_free(decoded);
+  EXPECT_LT(png.size(), over.rgba.size() / 10);  // flat colours compress
+}
+
+TEST(Offscreen, RenderOverWithoutAKeptSceneIsRender) {
+  ROADLOOP_CONTEXT(context, 64, 48);
+  render::DrawList list;
+  list.cars.push_back({{0.5f, 0.5f}, 0.3f, {0.4f, 0.2f}, {0.2f, 0.4f, 0.9f, 1.0f}});
+  list.markers.push_back({{0.2f, 0.2f}, 8.0f});
+  const render::Image over = context->renderOver(list);
+  EXPECT_EQ(differingBytes(over, context->render(list, render::Camera{})), 0u);
+  EXPECT_GT(differingBytes(over, context->render(render::DrawList{}, render::Camera{})), 0u);
 }
 
 TEST(Offscreen, TwoContextsLiveTogether) {

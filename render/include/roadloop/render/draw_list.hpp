@@ -73,6 +73,8 @@ struct TriangleBatch {
   std::vector<glm::vec2> vertices;  ///< 3 per triangle, world coordinates
   Color color{1.0f};
   Part part = Part::Other;  ///< default Other
+
+  bool operator==(const TriangleBatch&) const = default;
 };
 
 /// A polyline of constant width in pixels (the control loop, the preview, trajectories).
@@ -83,6 +85,8 @@ struct Polyline {
   Color color{1.0f};              ///< default white
   bool dashed = false;            ///< kDashPx dashes, kDashGapPx gaps (default solid)
   Part part = Part::Other;        ///< default Other
+
+  bool operator==(const Polyline&) const = default;
 };
 
 /// A screen-sized marker at a world point (vertices, problem points, handles).
@@ -94,6 +98,8 @@ struct Marker {
   Shape shape = Shape::Disc;  ///< default disc
   Color color{1.0f};          ///< default white
   Part part = Part::Other;    ///< default Other
+
+  bool operator==(const Marker&) const = default;
 };
 
 /// One car body: a rectangle of `size` (length along the heading, width across) at `position`.
@@ -105,6 +111,8 @@ struct CarInstance {
   Color color{1.0f};           ///< body colour; its alpha fades the whole car
   bool offRoad = false;        ///< drawn with a warning outline (default false)
   Part part = Part::Other;     ///< default Other
+
+  bool operator==(const CarInstance&) const = default;
 };
 
 /// Everything one frame draws, back to front: triangles, polylines, cars, markers.
@@ -116,6 +124,8 @@ struct DrawList {
   std::vector<Marker> markers;
 
   std::size_t primitiveCount() const;  ///< total triangles, line points, cars and markers
+
+  bool operator==(const DrawList&) const = default;
 };
 
 /// The world rectangle shown: centre and world units per pixel (the same on both axes). The

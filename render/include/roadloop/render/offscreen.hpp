@@ -35,6 +35,19 @@ class OffscreenContext {
   /// std::runtime_error when EGL cannot make the context current or GL reports an error.
   Image render(const DrawList& list, const Camera& camera);
 
+  /// Draws `scene`'s triangles, polylines and cars over its background into a kept picture
+  /// and keeps a copy of its markers and the camera, for renderOver: a frame sequence whose
+  /// scene layer (buildDrawList with Layers::Scene) does not change draws it once. Replaces
+  /// what was kept. Throws as render().
+  void keepScene(const DrawList& scene, const Camera& camera);
+
+  /// One frame over the kept scene, read back as by render(): the kept picture, then
+  /// `overlay`'s triangles, polylines and cars, then the kept markers, then `overlay`'s,
+  /// seen through the kept camera. For the Layers::Cars list of the same document and options
+  /// this is, pixel for pixel, render() of the Layers::All list. Without keepScene, render()
+  /// of `overlay` with a default Camera. Throws as render().
+  Image renderOver(const DrawList& overlay);
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;

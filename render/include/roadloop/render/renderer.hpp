@@ -12,6 +12,15 @@
 
 namespace roadloop::render {
 
+/// Which kinds of a list's primitives Renderer::draw draws, so a caller can draw one list in
+/// parts (the scene's shapes and cars once into a kept picture, its markers every frame over
+/// the cars) and still get the picture of drawing it whole.
+struct DrawParts {
+  bool shapes = true;   ///< triangles and polylines (default on)
+  bool cars = true;     ///< car instances (default on)
+  bool markers = true;  ///< markers (default on)
+};
+
 /// Draws draw lists. Create and use it only while a GL 3.3+ core context is current.
 class Renderer {
  public:
@@ -27,9 +36,10 @@ class Renderer {
   /// in logical pixels. Non-finite primitives are skipped; a zero-sized viewport draws nothing.
   /// Changes GL state (viewport, blending, bound program and VAO); never throws except
   /// std::bad_alloc. With `clear` false the list is drawn over what the framebuffer holds (a
-  /// second layer, e.g. the posed cars over the scene).
+  /// second layer, e.g. the posed cars over the scene). `parts` leaves kinds of primitives
+  /// out; the rest are drawn exactly as when all are.
   void draw(const DrawList& list, const Camera& camera, int framebufferWidth, int framebufferHeight,
-            float pixelScale = 1.0f, bool clear = true);
+            float pixelScale = 1.0f, bool clear = true, DrawParts parts = {});
 
  private:
   struct Impl;
