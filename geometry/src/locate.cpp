@@ -89,28 +89,38 @@ double segmentDistance(glm::dvec2 a, glm::dvec2 b, glm::dvec2 p) {
 /// The distance between the rectangle [ulo, uhi] x [vlo, vhi] and segment pq (0 when they
 /// meet): by the separating axes of a box and a segment (the box's two and the segment's
 /// normal), else the least of the ends' distances to the box and the corners' to the segment.
+/// Squares compare, one root: for coordinates below 1e150 (the caller's), squares cannot
+/// overflow, and one that underflows only makes the distance smaller.
 double rectangleSegmentDistance(double ulo, double uhi, double vlo, double vhi, glm::dvec2 p,
                                 glm::dvec2 q) {
-  const auto toBox = [&](glm::dvec2 a) {
-    return length(std::max({0.0, ulo - a.x, a.x - uhi}), std::max({0.0, vlo - a.y, a.y - vhi}));
-  };
-  const std::array<glm::dvec2, 4> corners{glm::dvec2(ulo, vlo), glm::dvec2(uhi, vlo),
-                                          glm::dvec2(uhi, vhi), glm::dvec2(ulo, vhi)};
-  const bool boxesMeet = std::min(p.x, q.x) <= uhi && std::max(p.x, q.x) >= ulo &&
-                         std::min(p.y, q.y) <= vhi && std::max(p.y, q.y) >= vlo;
-  if (boxesMeet) {
-    const glm::dvec2 d = q - p;
-    int below = 0, above = 0;
-    for (const glm::dvec2& c : corners) {
-      const double side = d.x * (c.y - p.y) - d.y * (c.x - p.x);
-      below += side <= 0.0;
-      above += side >= 0.0;
-    }
-    if (below > 0 && above > 0) return 0.0;
+  const glm::dvec2 d = q - p;
+  if (std::min(p.x, q.x) <= uhi && std::max(p.x, q.x) >= ulo && std::min(p.y, q.y) <= vhi &&
+      std::max(p.y, q.y) >= vlo) {
+    // The boxes meet: they meet unless the segment's line leaves every corner on one side.
+    const double s1 = d.x * (vlo - p.y) - d.y * (ulo - p.x);
+    const double s2 = d.x * (vlo - p.y) - d.y * (uhi - p.x);
+    const double s3 = d.x * (vhi - p.y) - d.y * (uhi - p.x);
+    const double s4 = d.x * (vhi - p.y) - d.y * (ulo - p.x);
+    const bool below = s1 <= 0.0 || s2 <= 0.0 || s3 <= 0.0 || s4 <= 0.0;
+    const bool above = s1 >= 0.0 || s2 >= 0.0 || s3 >= 0.0 || s4 >= 0.0;
+    if (below && above) return 0.0;
   }
+  const auto toBox = [&](glm::dvec2 a) {
+    const double dx = std::max({0.0, ulo - a.x, a.x - uhi});
+    const double dy = std::max({0.0, vlo - a.y, a.y - vhi});
+    return dx * dx + dy * dy;
+  };
   double best = std::min(toBox(p), toBox(q));
-  for (const glm::dvec2& c : corners) best = std::min(best, segmentDistance(p, q, c));
-  return best;
+  const double len2 = d.x * d.x + d.y * d.y;
+  const double inv = len2 > 0.0 ? 1.0 / len2 : 0.0;
+  const auto toSegment = [&](double cx, double cy) {
+    const double t = std::clamp(((cx - p.x) * d.x + (cy - p.y) * d.y) * inv, 0.0, 1.0);
+    const double ex = cx - (p.x + t * d.x), ey = cy - (p.y + t * d.y);
+    return ex * ex + ey * ey;
+  };
+  best = std::min(
+      {best, toSegment(ulo, vlo), toSegment(uhi, vlo), toSegment(uhi, vhi), toSegment(ulo, vhi)});
+  return std::sqrt(best);
 }
 
 /// The distance between the boxes [alo, ahi] and [blo, bhi] (0 when they meet).
@@ -699,14 +709,16 @@ RoadLocator::Nearest RoadLocator::nearestBoundary(const Quad& q, double cutoff,
   const auto skip = [&](double bound) { return bound > best.distance * (1.0 + 1e-12) + tolerance; };
   // A lower bound of the distance from q to a node's edges: its box's distance, in x and y
   // and in q's frame, and its chord's in q's frame less its deviation.
+  // (A bound that already skips the node is returned without the dearer ones.)
   const auto nodeBound = [&](const Node& node) {
     const double box = boxDistance(lo, hi, node.lo, node.hi);
-    if (!frame) return box;
+    if (!frame || skip(box)) return box;
     const glm::dvec2 c = 0.5 * (node.lo + node.hi), h = 0.5 * (node.hi - node.lo);
     const double cu = dot(c, ax), ru = std::abs(ax.x) * h.x + std::abs(ax.y) * h.y;
     const double cv = dot(c, ay), rv = std::abs(ay.x) * h.x + std::abs(ay.y) * h.y;
     const double inFrame =
         length(gap(umin, umax, cu - ru, cu + ru), gap(vmin, vmax, cv - rv, cv + rv));
+    if (skip(inFrame)) return inFrame;
     const auto [a, b] = chord(node);
     const double near = rectangleSegmentDistance(umin, umax, vmin, vmax, {dot(a, ax), dot(a, ay)},
                                                  {dot(b, ax), dot(b, ay)}) -

@@ -272,35 +272,44 @@ CheckResult checkRoad(const Scene& scene, const CheckOptions& options) {
 
   // Pass 2, per sample (samples split in contiguous shares): collisions, the exact test on
   // the pairs whose boxes overlap (broad_phase.hpp). Each worker lists (pair, sample) events;
-  // sorted, they give the runs.
+  // sorted, they give the runs. The bodies are posed a block of samples at a time car by car,
+  // so each car's timeline is read once a block, not once a sample (10^4 timelines do not
+  // stay in the cache).
+  constexpr std::uint64_t kBlock = 16;
   std::vector<std::vector<std::pair<std::uint64_t, std::uint64_t>>> events(threads);
   parallel([&](std::size_t worker) {
     const std::uint64_t begin = samples * worker / threads;
     const std::uint64_t end = samples * (worker + 1) / threads;
-    std::vector<geometry::Quad> bodies(n);
+    std::vector<geometry::Quad> block(kBlock * n);  // the body of car c at sample s: s * n + c
     std::vector<std::array<glm::dvec2, 2>> bounds(n);
     std::vector<std::uint32_t> ids;
     ids.reserve(active.size());
     detail::BroadPhaseScratch scratch;
-    for (std::uint64_t k = begin; k < end; ++k) {
-      ids.clear();
-      for (const std::size_t c : active) {
-        bodies[c] = at(c, k);
-        bounds[c] = geometry::quadBounds(bodies[c]);
-        const auto& b = bounds[c];
-        if (std::isfinite(b[0].x) && std::isfinite(b[0].y) && std::isfinite(b[1].x) &&
-            std::isfinite(b[1].y))
-          ids.push_back(static_cast<std::uint32_t>(c));  // else no interior: meets nothing
+    for (std::uint64_t first = begin; first < end; first += kBlock) {
+      const std::uint64_t count = std::min(kBlock, end - first);
+      for (const std::size_t c : active)
+        for (std::uint64_t s = 0; s < count; ++s) block[s * n + c] = at(c, first + s);
+      for (std::uint64_t s = 0; s < count; ++s) {
+        const std::uint64_t k = first + s;
+        const geometry::Quad* bodies = block.data() + s * n;
+        ids.clear();
+        for (const std::size_t c : active) {
+          bounds[c] = geometry::quadBounds(bodies[c]);
+          const auto& b = bounds[c];
+          if (std::isfinite(b[0].x) && std::isfinite(b[0].y) && std::isfinite(b[1].x) &&
+              std::isfinite(b[1].y))
+            ids.push_back(static_cast<std::uint32_t>(c));  // else no interior: meets nothing
+        }
+        detail::overlappingPairs(
+            bounds, ids, scratch, [](std::uint32_t, std::uint32_t) { return false; },
+            [&](std::uint32_t a, std::uint32_t b) {
+              if (!geometry::interiorsIntersect(bodies[a], bodies[b])) return;
+              events[worker].push_back(
+                  {static_cast<std::uint64_t>(std::min(a, b)) * n + std::max(a, b), k});
+            });
+        done.fetch_add(active.size(), std::memory_order_relaxed);
+        report(worker);
       }
-      detail::overlappingPairs(
-          bounds, ids, scratch, [](std::uint32_t, std::uint32_t) { return false; },
-          [&](std::uint32_t a, std::uint32_t b) {
-            if (!geometry::interiorsIntersect(bodies[a], bodies[b])) return;
-            events[worker].push_back(
-                {static_cast<std::uint64_t>(std::min(a, b)) * n + std::max(a, b), k});
-          });
-      done.fetch_add(active.size(), std::memory_order_relaxed);
-      report(worker);
     }
   });
   std::vector<std::pair<std::uint64_t, std::uint64_t>> all;
