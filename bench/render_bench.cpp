@@ -78,6 +78,14 @@ void writeFile(const std::string& bytes) {
   std::fclose(f);
 }
 
+// Once per process, not per frame: reading the file and deriving the fill and the preview.
+void ReadAndDerive(benchmark::State& state) {
+  for (auto _ : state) {
+    const scene::Scene s = scene::loadScene(ROADLOOP_SOURCE_DIR "/scenes/large_star.json");
+    benchmark::DoNotOptimize(scene::derive(s, scene::previewLevel(s)));
+  }
+}
+
 // Before issue 10 item 7: every frame built the whole draw list and drew all of it.
 
 void BuildAll(benchmark::State& state) {
@@ -128,15 +136,70 @@ void FrameBefore(benchmark::State& state) {
   }
 }
 
+// After: the scene layer built and drawn once per sequence (keepScene), each frame the cars
+// layer alone over it (renderOver), as roadloop render does now.
+
+void KeepScene(benchmark::State& state) {
+  const Setup& s = setup(state.range(0) != 0);
+  render::DrawList scene;
+  for (auto _ : state) {
+    render::buildDrawList(s.scene, s.derived, at(s, 0), scene, render::Layers::Scene);
+    context().keepScene(scene, s.camera);
+    benchmark::DoNotOptimize(context().renderOver(render::DrawList{}));  // waits for the GL
+  }
+}
+
+void BuildCars(benchmark::State& state) {
+  const Setup& s = setup(state.range(0) != 0);
+  render::DrawList cars;
+  std::int64_t frame = 0;
+  for (auto _ : state) {
+    render::buildDrawList(s.scene, s.derived, at(s, frame++), cars, render::Layers::Cars);
+    benchmark::DoNotOptimize(cars.cars.data());
+  }
+}
+
+/// Keeps large_star's scene layer in the context (what KeepScene times).
+void keepLargeStar(const Setup& s) {
+  render::DrawList scene;
+  render::buildDrawList(s.scene, s.derived, at(s, 0), scene, render::Layers::Scene);
+  context().keepScene(scene, s.camera);
+}
+
+void DrawOverAndRead(benchmark::State& state) {
+  const Setup& s = setup(state.range(0) != 0);
+  keepLargeStar(s);
+  render::DrawList cars;
+  render::buildDrawList(s.scene, s.derived, at(s, 0), cars, render::Layers::Cars);
+  for (auto _ : state) benchmark::DoNotOptimize(context().renderOver(cars));
+}
+
+/// Every frame drawn and encoded, even when its cars are the frame before's.
+void FrameAfter(benchmark::State& state) {
+  const Setup& s = setup(state.range(0) != 0);
+  keepLargeStar(s);
+  render::DrawList cars;
+  std::int64_t frame = 0;
+  for (auto _ : state) {
+    render::buildDrawList(s.scene, s.derived, at(s, frame++), cars, render::Layers::Cars);
+    writeFile(render::encodePng(context().renderOver(cars)));
+  }
+}
+
 #define ROADLOOP_RENDER_BENCH(name) \
   BENCHMARK(name)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime()
 
+BENCHMARK(ReadAndDerive)->Unit(benchmark::kMillisecond)->UseRealTime();
 ROADLOOP_RENDER_BENCH(BuildAll);
 ROADLOOP_RENDER_BENCH(DrawAllAndRead);
 BENCHMARK(ClearAndRead)->Unit(benchmark::kMillisecond)->UseRealTime();
 ROADLOOP_RENDER_BENCH(EncodePng);
 ROADLOOP_RENDER_BENCH(WriteFile);
 ROADLOOP_RENDER_BENCH(FrameBefore);
+ROADLOOP_RENDER_BENCH(KeepScene);
+ROADLOOP_RENDER_BENCH(BuildCars);
+ROADLOOP_RENDER_BENCH(DrawOverAndRead);
+ROADLOOP_RENDER_BENCH(FrameAfter);
 
 }  // namespace
 }  // namespace roadloop::bench
