@@ -30,9 +30,10 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
 pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
 find_path(ROADLOOP_STB_INCLUDE_DIR stb_image_write.h PATH_SUFFIXES stb REQUIRED)
+find_package(ZLIB REQUIRED)  # PNG's deflate (png.cpp)
 target_include_directories(roadloop_render SYSTEM PRIVATE ${ROADLOOP_STB_INCLUDE_DIR})
 target_link_libraries(roadloop_render PUBLIC roadloop::render_core
-                      PRIVATE PkgConfig::EPOXY PkgConfig::EGL)
+                      PRIVATE PkgConfig::EPOXY PkgConfig::EGL ZLIB::ZLIB)
 roadloop_target_defaults(roadloop_render)
 
 # 5. tests: tests/render (draw lists, tessellation and SVG need no GL context)
