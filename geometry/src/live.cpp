@@ -71,13 +71,13 @@ struct LiveRoad::Impl {
   LiveOptions options;
   bool valid = false;
   bool gridReady = false;
-  std::vector<std::uint32_t> offsets;  // ring k's edges are ids offsets[k] .. offsets[k+1]-1
-  std::vector<std::uint32_t> ringOf;   // edge id -> ring
+  // Ring k's edges are ids offsets[k] .. offsets[k+1]-1; an edge's ring is found in it (no
+  // per-edge array: issue 10 item 5, memory).
+  std::vector<std::uint32_t> offsets;
   detail::SegmentGrid grid;
-  std::vector<char> moved;  // edge id -> its grid entry is stale
+  std::vector<bool> moved;  // edge id -> its grid entry is stale (a bit an edge)
   std::vector<std::uint32_t> movedList;
-  std::vector<std::uint32_t> seen;  // edge id -> stamp of the last query that saw it
-  std::uint32_t stamp = 0;
+  std::vector<std::uint32_t> candidates;  // one query's edge ids, sorted to visit each once
   detail::LiveFill fill;
   bool liveFill = false;  // the fill is LiveFill's (valid road), updatable in place
   std::optional<PreviewEvaluator> evaluator;
@@ -141,12 +141,19 @@ struct LiveRoad::Impl {
     return a;
   }
 
+  /// The ring of edge `id` (a binary search over the rings' first edges).
+  std::uint32_t ringOf(std::uint32_t id) const {
+    if (offsets.size() <= 2) return 0;
+    const auto it = std::upper_bound(offsets.begin() + 1, offsets.end(), id);
+    return static_cast<std::uint32_t>(it - offsets.begin() - 1);
+  }
+
   glm::dvec2 edgeStart(std::uint32_t id) const {
-    const std::uint32_t k = ringOf[id];
+    const std::uint32_t k = ringOf(id);
     return road.rings[k][id - offsets[k]];
   }
   glm::dvec2 edgeEnd(std::uint32_t id) const {
-    const std::uint32_t k = ringOf[id];
+    const std::uint32_t k = ringOf(id);
     const Ring& r = road.rings[k];
     const std::uint32_t i = id - offsets[k] + 1;
     return r[i == r.size() ? 0 : i];
@@ -154,7 +161,6 @@ struct LiveRoad::Impl {
 
   void buildIndex() {
     offsets.clear();
-    ringOf.clear();
     std::vector<detail::GridSegment> segments;
     segments.reserve(road.vertexCount());
     for (std::size_t k = 0; k < road.rings.size(); ++k) {
@@ -162,15 +168,12 @@ struct LiveRoad::Impl {
       offsets.push_back(static_cast<std::uint32_t>(segments.size()));
       for (std::size_t i = 0; i < r.size(); ++i) {
         segments.push_back({r[i], r[i + 1 == r.size() ? 0 : i + 1]});
-        ringOf.push_back(static_cast<std::uint32_t>(k));
       }
     }
     offsets.push_back(static_cast<std::uint32_t>(segments.size()));
     grid.build(segments);
-    moved.assign(segments.size(), 0);
+    moved.assign(segments.size(), false);
     movedList.clear();
-    seen.assign(segments.size(), 0);
-    stamp = 0;
     gridReady = true;
   }
 
@@ -178,19 +181,14 @@ struct LiveRoad::Impl {
   /// segment (or, for a box query, the box).
   template <class Query, class F>
   void forCandidates(Query&& query, F&& f) {
-    if (++stamp == 0) {
-      std::fill(seen.begin(), seen.end(), 0);
-      stamp = 1;
-    }
-    auto visit = [&](std::uint32_t id) {
-      if (seen[id] == stamp) return;
-      seen[id] = stamp;
-      f(id);
-    };
+    candidates.clear();
     query([&](std::uint32_t id) {
-      if (!moved[id]) visit(id);
+      if (!moved[id]) candidates.push_back(id);
     });
-    for (std::uint32_t id : movedList) visit(id);
+    candidates.insert(candidates.end(), movedList.begin(), movedList.end());
+    std::sort(candidates.begin(), candidates.end());
+    candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
+    for (std::uint32_t id : candidates) f(id);
   }
 
   /// Whether edge `e` (current geometry) meets any other edge other than at the vertex it
@@ -198,7 +196,7 @@ struct LiveRoad::Impl {
   bool edgeMeetsOthers(std::uint32_t e) {
     const glm::dvec2 a = edgeStart(e), b = edgeEnd(e);
     if (a == b) return true;
-    const std::uint32_t k = ringOf[e];
+    const std::uint32_t k = ringOf(e);
     const std::uint32_t begin = offsets[k], end = offsets[k + 1];
     const std::uint32_t prev = e == begin ? end - 1 : e - 1;
     const std::uint32_t next = e + 1 == end ? begin : e + 1;
@@ -227,7 +225,7 @@ struct LiveRoad::Impl {
     bool swept = false;
     forCandidates([&](auto&& f) { grid.forEachInBox(lo, hi, f); },
                   [&](std::uint32_t c) {
-                    if (swept || ringOf[c] == ring) return;
+                    if (swept || ringOf(c) == ring) return;
                     const glm::dvec2 q = edgeStart(c);
                     swept = inClosedTriangle(a, p0, p1, q) || inClosedTriangle(p0, p1, b, q);
                   });
@@ -236,7 +234,7 @@ struct LiveRoad::Impl {
 
   void markMoved(std::uint32_t id) {
     if (moved[id]) return;
-    moved[id] = 1;
+    moved[id] = true;
     movedList.push_back(id);
   }
 
@@ -252,6 +250,11 @@ struct LiveRoad::Impl {
     out.triangulation = {};
     if (options.fill && !road.rings.empty() && !nonFinite && hasThreeDistinct(road.loop())) {
       if (valid) {
+        // Exactly what a valid road fills with (n vertices, n + 2h - 2 triangles), so that the
+        // ring-by-ring appends and the triangle list do not grow the vectors to twice that.
+        const std::size_t n = road.vertexCount(), h = road.rings.size() - 1;
+        out.triangulation.vertices.reserve(n);
+        if (n + 2 * h >= 2) out.triangulation.triangles.reserve(n + 2 * h - 2);
         fill.reset(road, out.triangulation);
         liveFill = fill.ready();
       } else {
