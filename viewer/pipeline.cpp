@@ -228,9 +228,13 @@ void Pipeline::update(const scene::Scene& s, std::uint64_t revision, const Pipel
   }
   if (warningsStale_ && !waiting) {
     if (locatorStale_) {
+      // Only cars ask where the road is (their warnings, body flags and outlines): a road
+      // without cars keeps no locator (about 130 bytes a vertex) and gets one when a car
+      // comes, whose change makes the warnings stale.
       locator_.reset();
-      if (derived_.validation.valid) locator_.emplace(s.road);
-      locatorStale_ = false;
+      const bool wanted = derived_.validation.valid && !s.cars.empty();
+      if (wanted) locator_.emplace(s.road);
+      locatorStale_ = derived_.validation.valid && !wanted;
     }
     warnings_ = scene::checkScene(s, locator());
     warningsStale_ = false;

@@ -64,7 +64,7 @@ class Pipeline {
 
   /// Validation, fill, preview, timelines and trajectories.
   const scene::Derived& derived() const { return derived_; }
-  /// The point locator of a valid road, else null.
+  /// The point locator of a valid road with cars (only cars ask where the road is), else null.
   const geometry::RoadLocator* locator() const { return locator_ ? &*locator_ : nullptr; }
   /// off_road and speed_clamped warnings of the cars (SPEC section 4).
   const std::vector<scene::Warning>& warnings() const { return warnings_; }
