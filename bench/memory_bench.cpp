@@ -9,10 +9,13 @@
 //     the resident set while it is built (freed heap trimmed and VmHWM reset first);
 //  3. 1 000 single-vertex moveVertex edits, each its own undo step and followed by the
 //     pipeline's update, then undo and redo of one: time and bytes.
+//  4. the same road without cars (the pipeline then keeps no locator).
 // Usage: memory_bench [n]
 #include "polygons.hpp"
 
 #include "app.hpp"
+
+#include "roadloop/render/offscreen.hpp"
 
 #include <glm/geometric.hpp>
 
@@ -23,6 +26,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <exception>
 #include <fstream>
 #include <functional>
 #include <memory>
@@ -122,6 +126,7 @@ PartRow measurePart(std::string name, const std::function<void()>& build, std::s
 int main(int argc, char** argv) {
   using namespace roadloop;
   using namespace roadloop::bench;
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // rows appear as they are measured
   const std::size_t n = argc > 1 ? static_cast<std::size_t>(std::atoll(argv[1])) : 1000000;
   const std::size_t holeN = std::max<std::size_t>(8, n / 20);
   const double vertices = static_cast<double>(n + holeN);
@@ -168,6 +173,17 @@ int main(int argc, char** argv) {
   stage("car layer (draw list)", t);
   const double viewerHeap = stages.back().heap - stages.front().heap;
   const double viewerPeak = stages.back().hwm;
+  // The GL side, which the viewer adds: the scene layer drawn once in an offscreen context
+  // (the Renderer's tessellation and the driver's copy of the buffers; Mesa here, not a GPU).
+  std::string glNote;
+  try {
+    t = std::chrono::steady_clock::now();
+    render::OffscreenContext gl(1280, 800);
+    gl.render(app->sceneLayer(), app->view.camera);
+    stage("+ GL: the scene layer drawn once (offscreen EGL, then freed)", t);
+  } catch (const std::exception& e) {
+    glNote = std::string("GL not measured: ") + e.what();
+  }
 
   std::printf("\n## The viewer opening the scene (one process, stages in order)\n\n");
   std::printf("| stage | heap added MiB | heap in use MiB | VmRSS MiB | VmHWM (peak) MiB | s |\n");
@@ -175,8 +191,10 @@ int main(int argc, char** argv) {
   for (const StageRow& r : stages)
     std::printf("| %s | %.1f | %.1f | %.1f | %.1f | %.2f |\n", r.stage.c_str(), r.added / kMiB,
                 r.heap / kMiB, r.rss / kMiB, r.hwm / kMiB, r.sec);
-  std::printf("\nviewer state: %.1f MiB of heap (%.0f B a vertex), peak resident %.1f MiB\n",
-              viewerHeap / kMiB, viewerHeap / vertices, viewerPeak / kMiB);
+  if (!glNote.empty()) std::printf("\n%s\n", glNote.c_str());
+  std::printf(
+      "\nviewer state without GL: %.1f MiB of heap (%.0f B a vertex), peak resident %.1f MiB\n",
+      viewerHeap / kMiB, viewerHeap / vertices, viewerPeak / kMiB);
 
   // --- 2. each part alone ------------------------------------------------------------------
   const scene::Scene& doc = app->doc.scene();
@@ -263,67 +281,115 @@ int main(int argc, char** argv) {
       triangulationBytes / kMiB, (fillKept - triangulationBytes) / kMiB, previewBytes / kMiB);
 
   // --- 3. undo: 1 000 single-vertex edits --------------------------------------------------
+  // Every edit moves a different vertex of the loop outwards by a tenth of its edge (the road
+  // stays valid), each its own undo step (no gesture). The pipeline follows each edit as during
+  // a vertex drag (validity, fill and preview; on a road this large the locator and warnings
+  // wait for the release, kLargeRoadVertices), then once as after a release. A few edits are
+  // then timed as the viewer does them outside a drag (each rebuilds the locator: O(n)).
   viewer::App& a = *app;
   const geometry::Ring& loop = a.doc.scene().road.rings[0];
-  constexpr int kEdits = 1000;
-  // Every edit moves a different vertex of the loop outwards by a tenth of its edge (the road
-  // stays valid), each its own undo step, and the pipeline follows as the viewer's frame does.
-  const double heap0 = heapBytes();
-  const std::size_t history0 = a.doc.historyBytes();
-  int incremental = 0;
-  t = std::chrono::steady_clock::now();
-  for (int e = 0; e < kEdits; ++e) {
+  auto edit = [&](int e) {
     const std::size_t i = (static_cast<std::size_t>(e) * 997 + 13) % n;
     const glm::dvec2 v = loop[i];
     const double edge = glm::length(loop[(i + 1) % n] - v);
-    if (!a.doc.moveVertex(0, static_cast<int>(i), v + 0.1 * edge * glm::normalize(v))) {
-      std::fprintf(stderr, "memory_bench: edit %d refused\n", e);
-      return 1;
-    }
-    a.updateDerived();
-    if (a.pipeline.lastUpdate() == geometry::LiveUpdate::Incremental) ++incremental;
+    if (a.doc.moveVertex(0, static_cast<int>(i), v + 0.1 * edge * glm::normalize(v))) return true;
+    std::fprintf(stderr, "memory_bench: edit %d refused\n", e);
+    return false;
+  };
+  auto followAsDrag = [&] {
+    viewer::PipelineInputs in;
+    in.showPreview = a.showPreview;
+    in.draggingVertex = true;
+    in.movedVertex = a.doc.movedVertex();
+    a.pipeline.update(a.doc.scene(), a.doc.revision(), in);
+    return a.pipeline.lastUpdate() == geometry::LiveUpdate::Incremental;
+  };
+  constexpr int kEdits = 1000;
+  const double heap0 = heapBytes();
+  const std::size_t history0 = a.doc.historyBytes();
+  int incremental = 0;
+  double docSec = 0.0;
+  t = std::chrono::steady_clock::now();
+  for (int e = 0; e < kEdits; ++e) {
+    const auto s = std::chrono::steady_clock::now();
+    if (!edit(e)) return 1;
+    docSec += seconds(s);
+    if (followAsDrag()) ++incremental;
   }
   const double editSec = seconds(t);
   const double editHeap = heapBytes() - heap0;
   const std::size_t history = a.doc.historyBytes() - history0;
   t = std::chrono::steady_clock::now();
+  a.updateDerived();
   a.sceneLayer();
   a.carLayer();
-  const double layerSec = seconds(t);
-  const double layerHeap = heapBytes() - heap0 - editHeap;
+  const double releaseSec = seconds(t);
+  const double releaseHeap = heapBytes() - heap0 - editHeap;
   if (!a.pipeline.derived().validation.valid) {
     std::fprintf(stderr, "memory_bench: the edits made the road invalid\n");
     return 1;
   }
+  constexpr int kViewerEdits = 5;
+  t = std::chrono::steady_clock::now();
+  for (int e = kEdits; e < kEdits + kViewerEdits; ++e) {
+    if (!edit(e)) return 1;
+    a.updateDerived();
+    a.sceneLayer();
+    a.carLayer();
+  }
+  const double viewerEditSec = seconds(t) / kViewerEdits;
+
+  std::printf("\n## Undo (SPEC section 10; Document::kMaxUndoSteps = %zu, older steps dropped)\n\n",
+              scene::Document::kMaxUndoSteps);
+  std::printf("| what | time | heap | history (historyBytes) |\n|---|---:|---:|---:|\n");
+  std::printf(
+      "| %d single-vertex moveVertex edits, each its own step, each followed by "
+      "Pipeline::update as in a drag (%d/%d incremental) | %.3f ms an edit (document "
+      "%.2f us) | %+.2f MiB | %+.1f KiB |\n",
+      kEdits, incremental, kEdits, 1e3 * editSec / kEdits, 1e6 * docSec / kEdits, editHeap / kMiB,
+      static_cast<double>(history) / 1024.0);
+  std::printf(
+      "| then the release: Pipeline::update (locator, warnings) and both layers | %.0f ms "
+      "| %+.2f MiB | |\n",
+      1e3 * releaseSec, releaseHeap / kMiB);
+  std::printf(
+      "| an edit as the viewer does it outside a drag (update + both layers; mean of %d) "
+      "| %.0f ms | | |\n",
+      kViewerEdits, 1e3 * viewerEditSec);
 
   auto step = [&](bool undo) {
     const double h = heapBytes();
     const auto s = std::chrono::steady_clock::now();
     const bool done = undo ? a.doc.undo() : a.doc.redo();
-    const double docSec = seconds(s);
-    a.updateDerived();
-    const double pipeSec = seconds(s) - docSec;
-    const bool inc = a.pipeline.lastUpdate() == geometry::LiveUpdate::Incremental;
-    a.sceneLayer();
-    a.carLayer();
-    const double frameSec = seconds(s) - docSec - pipeSec;
-    std::printf("| %s of one edit | %s | %.3f ms | %.2f ms (%s) | %.1f ms | %+.1f KiB |\n",
-                undo ? "undo" : "redo", done ? "done" : "REFUSED", 1e3 * docSec, 1e3 * pipeSec,
-                inc ? "incremental" : "FULL", 1e3 * frameSec, (heapBytes() - h) / 1024.0);
+    const double stepSec = seconds(s);
+    const bool inc = followAsDrag();
+    const double pipeSec = seconds(s) - stepSec;
+    std::printf(
+        "| %s of one edit: document, then Pipeline::update as in a drag (%s) | %.3f ms "
+        "+ %.2f ms | %+.1f KiB | %s |\n",
+        undo ? "undo" : "redo", inc ? "incremental" : "FULL", 1e3 * stepSec, 1e3 * pipeSec,
+        (heapBytes() - h) / 1024.0, done ? "" : "REFUSED");
   };
-  std::printf("\n## Undo (SPEC section 10; kMaxUndoSteps = %zu)\n\n",
-              scene::Document::kMaxUndoSteps);
-  std::printf(
-      "| %d single-vertex moveVertex edits + Pipeline::update each | %.2f ms an edit | "
-      "%d/%d incremental | history %.1f KiB (historyBytes) | heap %+.2f MiB | then both "
-      "layers once: %.0f ms, %+.2f MiB |\n",
-      kEdits, 1e3 * editSec / kEdits, incremental, kEdits, static_cast<double>(history) / 1024.0,
-      editHeap / kMiB, 1e3 * layerSec, layerHeap / kMiB);
-  std::printf("\n| step | | document | Pipeline::update | both layers | heap |\n");
-  std::printf("|---|---|---:|---:|---:|---:|\n");
   step(true);
   step(false);
-  std::printf("\npeak resident over the run: %.1f MiB (VmHWM since part 2's last reset)\n",
+  std::printf("\nprocess peak resident since part 2's last reset: %.1f MiB\n",
               static_cast<double>(statusKb("VmHWM")) / 1024.0);
+
+  // --- 4. the same road without cars --------------------------------------------------------
+  app.reset();
+  {
+    scene::Scene bare = roadScene(n);
+    bare.cars.clear();
+    viewer::App b;
+    b.pipeline.setBackgroundChecks(true);
+    b.doc = scene::Document(std::move(bare));
+    b.setWindowSize(1280, 800, 1280);
+    b.roadEditor = true;
+    const PartRow row = measurePart("", [&] { b.updateDerived(); });
+    std::printf(
+        "\nthe same road without cars: Pipeline::update keeps %.1f MiB (%.0f B a vertex; "
+        "locator %s)\n",
+        row.kept / kMiB, row.kept / vertices, b.pipeline.locator() ? "built" : "none");
+  }
   return 0;
 }
