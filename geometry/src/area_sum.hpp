@@ -28,6 +28,23 @@ class CrossSum {
     lo_ += e4 + small;
     magnitude_ += std::abs(p1) + std::abs(p2);
   }
+  /// Adds cross(p, q) (o at the origin: the differences are p and q themselves).
+  void add(const glm::dvec2& p, const glm::dvec2& q) {
+    const double p1 = p.x * q.y, e1 = std::fma(p.x, q.y, -p1);
+    const double p2 = p.y * q.x, e2 = std::fma(p.y, q.x, -p2);
+    double e3, e4;
+    const double main = twoSum(p1, -p2, e3);
+    hi_ = twoSum(hi_, main, e4);
+    lo_ += e4 + ((e1 - e2) + e3);
+    magnitude_ += std::abs(p1) + std::abs(p2);
+  }
+  /// Adds another sum (kept apart so that independent chains of additions overlap).
+  void add(const CrossSum& other) {
+    double e;
+    hi_ = twoSum(hi_, other.hi_, e);
+    lo_ += e + other.lo_;
+    magnitude_ += other.magnitude_;
+  }
   /// The sum, rounded once.
   double value() const { return hi_ + lo_; }
   /// The sum of the magnitudes of the added cross products: the error is about 2^-100 of it.

@@ -65,11 +65,25 @@ double signedArea(const Ring& ring) {
   // In double-double, twice: as a fan from the first point (small products for a far-off
   // ring) and as the shoelace about the origin (small products for a sliver at the origin
   // whose first point is far from where its area is); the one with the smaller products wins.
+  // Both in one pass, each in two halves (even and odd terms) so that four chains of
+  // dependent additions overlap instead of waiting on each other.
   const glm::dvec2 o = ring[0];
-  detail::CrossSum fan, shoelace;
-  for (std::size_t i = 1; i + 1 < n; ++i) fan.add(o, ring[i], ring[i + 1]);
-  for (std::size_t i = 0; i < n; ++i)
-    shoelace.add({0.0, 0.0}, ring[i], ring[i + 1 == n ? 0 : i + 1]);
+  detail::CrossSum fan, shoelace, fan2, shoelace2;
+  std::size_t i = 1;
+  for (; i + 2 < n; i += 2) {
+    fan.add(o, ring[i], ring[i + 1]);
+    fan2.add(o, ring[i + 1], ring[i + 2]);
+    shoelace.add(ring[i - 1], ring[i]);
+    shoelace2.add(ring[i], ring[i + 1]);
+  }
+  for (; i + 1 < n; ++i) {
+    fan.add(o, ring[i], ring[i + 1]);
+    shoelace.add(ring[i - 1], ring[i]);
+  }
+  // The shoelace terms not yet added: (i - 1, i) up to (n - 1, 0).
+  for (std::size_t j = i - 1; j < n; ++j) shoelace.add(ring[j], ring[j + 1 == n ? 0 : j + 1]);
+  fan.add(fan2);
+  shoelace.add(shoelace2);
   const detail::CrossSum& best = fan.magnitude() <= shoelace.magnitude() ? fan : shoelace;
   // Cancelled below 2^-40 of its products (a sliver mixing far and tiny coordinates): the
   // rounded second-order terms are no longer small beside it; the exact shoelace sum then.
@@ -83,8 +97,8 @@ double signedArea(const Ring& ring) {
 double perimeter(const Ring& ring) {
   const std::size_t n = ring.size();
   if (n < 2) return 0.0;
-  double sum = 0.0;
-  for (std::size_t i = 0; i < n; ++i) sum += glm::distance(ring[i], ring[(i + 1) % n]);
+  double sum = glm::distance(ring[n - 1], ring[0]);
+  for (std::size_t i = 0; i + 1 < n; ++i) sum += glm::distance(ring[i], ring[i + 1]);
   return sum;
 }
 
