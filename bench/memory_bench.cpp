@@ -266,6 +266,30 @@ int main(int argc, char** argv) {
         },
         "fill triangles (3 float vertices each), control and preview "
         "polylines"));
+    // The GL side of that layer, by kind of primitive: each drawn once into a new offscreen
+    // context (kept until the row is measured), after an empty list for the context itself.
+    render::DrawList triangles, polylines, empty;
+    triangles.triangles = list.triangles;
+    polylines.polylines = list.polylines;
+    const auto drawn = [&](const char* name, const render::DrawList& what, const char* note) {
+      try {
+        std::optional<render::OffscreenContext> gl;
+        parts.push_back(measurePart(
+            name,
+            [&] {
+              gl.emplace(1280, 800);
+              gl->render(what, app->view.camera);
+            },
+            note));
+      } catch (const std::exception& e) {
+        parts.push_back({name, 0.0, 0.0, 0.0, std::string("not measured: ") + e.what()});
+      }
+    };
+    drawn("GL: a context, an empty list drawn", empty, "EGL + Mesa, the Renderer's shaders");
+    drawn("GL: the layer's fill triangles drawn", triangles,
+          "the context + the Renderer's buffers + the driver's copy");
+    drawn("GL: the layer's polylines drawn", polylines,
+          "the same for the control and preview polylines (tessellated to triangles)");
   }
   std::printf(
       "\n## Each part alone (heap kept: mallinfo2 after - before; RSS rise: VmHWM - VmRSS "
