@@ -12,7 +12,7 @@ packages=(
   clang-14 libclang-rt-14-dev
   python3-shapely python3-mapbox-earcut
   pybind11-dev python3-dev python3-numpy python3-pytest python3-dask python3-distributed
-  libsimdjson-dev
+  libsimdjson-dev zlib1g-dev
 )
 
 missing=()
