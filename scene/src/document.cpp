@@ -429,6 +429,9 @@ void Document::setCornerAt(int ring, int i, std::optional<double> sharpness) {
 
 void Document::insertVertexAt(int ring, int i, glm::dvec2 p, std::optional<double> sharpness) {
   geometry::Ring& r = scene_.road.rings[static_cast<std::size_t>(ring)];
+  // A full ring grows by a sixty-fourth, not twofold (16 MB unused at 10^6 vertices): the copy
+  // every n/64 inserts adds about 64 element moves an insert to the n/2 the insertion makes.
+  if (r.size() == r.capacity()) r.reserve(r.size() + r.size() / 64 + 16);
   r.insert(r.begin() + i, p);
   std::vector<geometry::Corner>& corners = scene_.road.corners;
   for (auto it = cornerFrom(corners, static_cast<std::size_t>(ring), static_cast<std::size_t>(i));
