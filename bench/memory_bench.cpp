@@ -2,20 +2,22 @@
 // estimated) on the frame_bench scene: a smooth star of n vertices (default 10^6) with a hole of
 // n / 20, three cars. A plain program printing Markdown tables (a memory figure is one
 // measurement, not a timing loop):
-//  1. the viewer as it opens the scene (viewer/app.hpp without a window, as frame_bench): the
-//     heap in use (glibc mallinfo2) and the resident set (VmRSS, VmHWM from /proc/self/status)
-//     after each stage, the peak since the start;
+//  1. the viewer opening the scene (App's document, pipeline and layers, without a window):
+//     the heap in use (glibc mallinfo2) and the resident set (VmRSS, VmHWM from
+//     /proc/self/status) after each stage; then the GL side, the scene layer drawn offscreen;
 //  2. each part alone, in the order the viewer builds them: the heap it keeps and the rise of
 //     the resident set while it is built (freed heap trimmed and VmHWM reset first);
 //  3. 1 000 single-vertex moveVertex edits, each its own undo step and followed by the
-//     pipeline's update, then undo and redo of one: time and bytes.
+//     pipeline's update, then undo and redo of one, then an insertVertex: time and bytes;
 //  4. the same road without cars (the pipeline then keeps no locator).
 // Usage: memory_bench [n]
 #include "polygons.hpp"
 
-#include "app.hpp"
+#include "pipeline.hpp"
 
+#include "roadloop/render/draw_list.hpp"
 #include "roadloop/render/offscreen.hpp"
+#include "roadloop/scene/document.hpp"
 
 #include <glm/geometric.hpp>
 
@@ -95,6 +97,52 @@ scene::Scene roadScene(std::size_t n) {
   return s;
 }
 
+/// The viewer's state as viewer::App keeps it (viewer/app.hpp), without the window and without
+/// App itself (whose interface is not this benchmark's concern): the document, the pipeline and
+/// the two draw-list layers, updated as App::updateDerived, sceneLayer and carLayer do, seen
+/// through the camera App::fitView gives a 1280 x 800 window.
+struct Viewer {
+  scene::Document doc;
+  viewer::Pipeline pipeline;
+  render::DrawList scene, cars;
+  render::Camera camera;
+  bool showPreview = true;
+
+  explicit Viewer(scene::Scene s) : doc(std::move(s)) {
+    pipeline.setBackgroundChecks(true);  // as viewer/main.cpp
+    camera = render::Camera::fit(render::sceneBounds(doc.scene()), 1280, 800);
+  }
+  /// App::updateDerived; `dragging`: a vertex drag is under way (large roads then keep their
+  /// locator and warnings for its release).
+  void updateDerived(bool dragging = false) {
+    viewer::PipelineInputs in;
+    in.showPreview = showPreview;
+    in.draggingVertex = dragging;
+    in.movedVertex = doc.movedVertex();
+    pipeline.update(doc.scene(), doc.revision(), in);
+  }
+  /// App::sceneLayer with the road editor on (its cache left out: every call rebuilds).
+  const render::DrawList& sceneLayer() {
+    render::buildDrawList(doc.scene(), pipeline.derived(), layerOptions(), scene,
+                          render::Layers::Scene);
+    return scene;
+  }
+  /// App::carLayer at time 0 (the cars posed by buildDrawList, not by App; no overlays).
+  const render::DrawList& carLayer() {
+    render::buildDrawList(doc.scene(), pipeline.derived(), layerOptions(), cars,
+                          render::Layers::Cars);
+    return cars;
+  }
+  render::DrawOptions layerOptions() const {
+    render::DrawOptions o;
+    o.defaultCarSize = pipeline.defaultCarSize();
+    o.showPreview = showPreview;
+    o.showVertices = true;
+    if (pipeline.checks()) o.checks = &*pipeline.checks();
+    return o;
+  }
+};
+
 /// One part alone: runs `build` (which keeps what it builds alive until `release` frees it)
 /// and reports the heap it keeps, the resident set's rise while building, and the time.
 struct PartRow {
@@ -151,16 +199,11 @@ int main(int argc, char** argv) {
     lastHeap = heap;
   };
   stage("start", std::chrono::steady_clock::now());
-  auto app = std::make_unique<viewer::App>();
   auto t = std::chrono::steady_clock::now();
   scene::Scene scene = roadScene(n);
   stage("scene built (the file's arrays)", t);
   t = std::chrono::steady_clock::now();
-  app->pipeline.setBackgroundChecks(true);  // as viewer/main.cpp
-  app->doc = scene::Document(std::move(scene));
-  app->setWindowSize(1280, 800, 1280);
-  app->roadEditor = true;
-  app->fitView();
+  auto app = std::make_unique<Viewer>(std::move(scene));
   stage("Document (scene + asLoaded copy)", t);
   t = std::chrono::steady_clock::now();
   app->updateDerived();
@@ -179,7 +222,7 @@ int main(int argc, char** argv) {
   try {
     t = std::chrono::steady_clock::now();
     render::OffscreenContext gl(1280, 800);
-    gl.render(app->sceneLayer(), app->view.camera);
+    gl.render(app->sceneLayer(), app->camera);
     stage("+ GL: the scene layer drawn once (offscreen EGL, then freed)", t);
   } catch (const std::exception& e) {
     glNote = std::string("GL not measured: ") + e.what();
@@ -255,10 +298,7 @@ int main(int argc, char** argv) {
   }
   {
     render::DrawList list;
-    render::DrawOptions o;
-    o.defaultCarSize = app->pipeline.defaultCarSize();
-    o.showPreview = app->showPreview;
-    o.showVertices = app->roadEditor;
+    const render::DrawOptions o = app->layerOptions();
     parts.push_back(measurePart(
         "scene layer (DrawList)",
         [&] {
@@ -278,7 +318,7 @@ int main(int argc, char** argv) {
             name,
             [&] {
               gl.emplace(1280, 800);
-              gl->render(what, app->view.camera);
+              gl->render(what, app->camera);
             },
             note));
       } catch (const std::exception& e) {
@@ -310,7 +350,7 @@ int main(int argc, char** argv) {
   // a vertex drag (validity, fill and preview; on a road this large the locator and warnings
   // wait for the release, kLargeRoadVertices), then once as after a release. A few edits are
   // then timed as the viewer does them outside a drag (each rebuilds the locator: O(n)).
-  viewer::App& a = *app;
+  Viewer& a = *app;
   const geometry::Ring& loop = a.doc.scene().road.rings[0];
   auto edit = [&](int e) {
     const std::size_t i = (static_cast<std::size_t>(e) * 997 + 13) % n;
@@ -321,11 +361,7 @@ int main(int argc, char** argv) {
     return false;
   };
   auto followAsDrag = [&] {
-    viewer::PipelineInputs in;
-    in.showPreview = a.showPreview;
-    in.draggingVertex = true;
-    in.movedVertex = a.doc.movedVertex();
-    a.pipeline.update(a.doc.scene(), a.doc.revision(), in);
+    a.updateDerived(true);
     return a.pipeline.lastUpdate() == geometry::LiveUpdate::Incremental;
   };
   constexpr int kEdits = 1000;
@@ -362,7 +398,6 @@ int main(int argc, char** argv) {
     a.carLayer();
   }
   const double viewerEditSec = seconds(t) / kViewerEdits;
-
   std::printf("\n## Undo (SPEC section 10; Document::kMaxUndoSteps = %zu, older steps dropped)\n\n",
               scene::Document::kMaxUndoSteps);
   std::printf("| what | time | heap | history (historyBytes) |\n|---|---:|---:|---:|\n");
@@ -396,7 +431,20 @@ int main(int argc, char** argv) {
   };
   step(true);
   step(false);
-  std::printf("\nprocess peak resident since part 2's last reset: %.1f MiB\n",
+  // A vertex inserted mid-edge: the road's part is rebuilt whole (LiveRoad::reset) while the
+  // old one and both layers are alive, the viewer's worst peak short of loading a file.
+  const PartRow insert = measurePart("", [&] {
+    const std::size_t i = n / 3;
+    a.doc.insertVertex(0, static_cast<int>(i), 0.5 * (loop[i] + loop[i + 1]));
+    a.updateDerived();
+    a.sceneLayer();
+    a.carLayer();
+  });
+  std::printf(
+      "| an insertVertex as the viewer does it (rebuilds the road's part whole) | %.0f ms | "
+      "%+.2f MiB kept, resident set %+.1f MiB at its peak | |\n",
+      1e3 * insert.sec, insert.kept / kMiB, insert.peak / kMiB);
+  std::printf("\nprocess peak resident during the insertVertex (everything alive): %.1f MiB\n",
               static_cast<double>(statusKb("VmHWM")) / 1024.0);
 
   // --- 4. the same road without cars --------------------------------------------------------
@@ -404,11 +452,7 @@ int main(int argc, char** argv) {
   {
     scene::Scene bare = roadScene(n);
     bare.cars.clear();
-    viewer::App b;
-    b.pipeline.setBackgroundChecks(true);
-    b.doc = scene::Document(std::move(bare));
-    b.setWindowSize(1280, 800, 1280);
-    b.roadEditor = true;
+    Viewer b(std::move(bare));
     const PartRow row = measurePart("", [&] { b.updateDerived(); });
     std::printf(
         "\nthe same road without cars: Pipeline::update keeps %.1f MiB (%.0f B a vertex; "
