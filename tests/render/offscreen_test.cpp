@@ -2,7 +2,9 @@
 #include "roadloop/render/offscreen.hpp"
 
 #include "roadloop/anim/timeline.hpp"
+#include "roadloop/geometry/locate.hpp"
 #include "roadloop/scene/io.hpp"
+#include "support/process.hpp"
 #include "support/scenes.hpp"
 
 #include <gtest/gtest.h>
@@ -11,7 +13,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -326,6 +330,52 @@ TEST(Offscreen, KeptLargeStarFrameEqualsWholeListFrame) {
   EXPECT_TRUE(std::equal(over.rgba.begin(), over.rgba.end(), decoded));
   stbi_image_free(decoded);
   EXPECT_LT(png.size(), over.rgba.size() / 10);  // flat colours compress
+}
+
+/// The PNG file's pixels (an empty image when it cannot be read).
+render::Image decodePng(const std::string& path) {
+  render::Image image;
+  int channels = 0;
+  unsigned char* data = stbi_load(path.c_str(), &image.width, &image.height, &channels, 4);
+  if (!data) return {};
+  image.rgba.assign(data, data + static_cast<std::size_t>(image.width) *
+                                     static_cast<std::size_t>(image.height) * 4);
+  stbi_image_free(data);
+  return image;
+}
+
+// roadloop render's frames, as files, against the whole Layers::All list drawn in this process
+// the way the command drew every frame before it kept the scene: oval's cars move (every frame
+// drawn), figure_eight has none (frames after the first reuse it) and is invalid (exit 1).
+TEST(Offscreen, CliFramesEqualWholeListFrames) {
+  constexpr int kW = 240, kH = 180;
+  ROADLOOP_CONTEXT(context, kW, kH);
+  const std::string dir = roadloop::test::freshDir("render_frames");
+  for (const std::string name : {"oval.json", "figure_eight.json"}) {
+    SCOPED_TRACE(name);
+    const std::string out = dir + "/" + name;
+    std::filesystem::create_directories(out);
+    const roadloop::test::Outcome r =
+        roadloop::test::roadloopShell("render scenes/" + name + " --out-dir " + out +
+                                      " --frames 3 --fps 4 --time 0.3 --size 240x180");
+    const scene::Scene s = loadExample(name);
+    const scene::Derived d = scene::derive(s, scene::previewLevel(s));
+    ASSERT_EQ(r.code, d.validation.valid ? 0 : 1) << r.err;
+    std::optional<roadloop::geometry::RoadLocator> locator;
+    if (d.validation.valid) locator.emplace(s.road);
+    const render::Camera camera = render::Camera::fit(render::sceneBounds(s), kW, kH);
+    render::DrawOptions options;
+    options.defaultCarSize = scene::defaultCarSize(s);
+    for (int i = 0; i < 3; ++i) {
+      options.time = 0.3 + i / 4.0;
+      options.offRoad = scene::warningFlagsAt(s, d, locator ? &*locator : nullptr, options.time,
+                                              *options.defaultCarSize);
+      const render::Image whole = context->render(render::buildDrawList(s, d, options), camera);
+      const render::Image file = decodePng(out + "/frame_0000" + std::to_string(i) + ".png");
+      ASSERT_EQ(file.width, kW) << i;
+      EXPECT_EQ(differingBytes(whole, file), 0u) << "frame " << i;
+    }
+  }
 }
 
 TEST(Offscreen, RenderOverWithoutAKeptSceneIsRender) {
