@@ -46,10 +46,10 @@ scene::Scene roadScene(std::size_t n, bool jittered) {
 
 /// An app on `scene` in a 1280 x 800 window, road editor on, derived data and layers built.
 void openApp(viewer::App& app, scene::Scene scene) {
-  app.pipeline.setBackgroundChecks(true);  // as viewer/main.cpp: checks off the frame path
-  app.doc = scene::Document(std::move(scene));
+  app.setBackgroundChecks(true);  // as viewer/main.cpp: checks off the frame path
+  app.setDocument(scene::Document(std::move(scene)));
   app.setWindowSize(1280, 800, 1280);
-  app.roadEditor = true;
+  if (!app.roadEditor()) app.run(viewer::Command::ToggleRoadEditor);
   app.fitView();
   app.updateDerived();
   app.sceneLayer();
@@ -70,15 +70,14 @@ void dragLoop(benchmark::State& state, bool jittered) {
   viewer::App app;
   openApp(app, roadScene(n, jittered));
   const std::size_t index = n / 7;
-  const glm::dvec2 v = app.doc.scene().road.rings[0][index];
-  const double edge = glm::length(app.doc.scene().road.rings[0][index + 1] - v);
-  app.view.camera.centre = v;
-  app.view.camera.unitsPerPixel = edge / 6.0;
-  const glm::dvec2 start = app.view.toPixel(v);
+  const glm::dvec2 v = app.doc().scene().road.rings[0][index];
+  const double edge = glm::length(app.doc().scene().road.rings[0][index + 1] - v);
+  app.zoomTo(v, edge / 6.0);
+  const glm::dvec2 start = app.view().toPixel(v);
   const glm::dvec2 out = glm::normalize(glm::dvec2(v.x, -v.y));  // outwards, in pixels (y down)
   app.onCursor(start);
   app.onMouseButton(kLeftButton, true, 0, false);
-  if (app.drag.kind != viewer::Drag::Kind::Vertex) {
+  if (app.drag().kind != viewer::Drag::Kind::Vertex) {
     state.SkipWithError("the vertex was not picked");
     return;
   }
@@ -89,9 +88,9 @@ void dragLoop(benchmark::State& state, bool jittered) {
     app.onCursor(start + reach * out);
     frame(app);
     ++frames;
-    if (app.pipeline.lastUpdate() == geometry::LiveUpdate::Incremental) ++incremental;
+    if (app.pipeline().lastUpdate() == geometry::LiveUpdate::Incremental) ++incremental;
   }
-  if (!app.pipeline.derived().validation.valid)
+  if (!app.pipeline().derived().validation.valid)
     state.SkipWithError("the drag made the road invalid");
   state.counters["incremental"] =
       benchmark::Counter(frames > 0 ? static_cast<double>(incremental) / frames : 0.0);
@@ -134,16 +133,16 @@ void BM_InsertDeleteVertex(benchmark::State& state) {
   viewer::App app;
   openApp(app, roadScene(n, false));
   const int edge = static_cast<int>(n / 7);
-  const geometry::Ring& loop = app.doc.scene().road.rings[0];
+  const geometry::Ring& loop = app.doc().scene().road.rings[0];
   const glm::dvec2 mid =
       0.5 * (loop[static_cast<std::size_t>(edge)] + loop[static_cast<std::size_t>(edge) + 1]);
   for (auto _ : state) {
-    if (!app.doc.insertVertex(0, edge, mid)) state.SkipWithError("insert refused");
+    if (!app.edit().insertVertex(0, edge, mid)) state.SkipWithError("insert refused");
     frame(app);
-    if (!app.doc.deleteVertex(0, edge + 1)) state.SkipWithError("delete refused");
+    if (!app.edit().deleteVertex(0, edge + 1)) state.SkipWithError("delete refused");
     frame(app);
   }
-  if (!app.pipeline.derived().validation.valid) state.SkipWithError("the road became invalid");
+  if (!app.pipeline().derived().validation.valid) state.SkipWithError("the road became invalid");
   state.SetLabel("one iteration = insert + frame + delete + frame: two edits");
 }
 BENCHMARK(BM_InsertDeleteVertex)
@@ -177,8 +176,8 @@ scene::Scene carScene(std::size_t n) {
 void BM_PlayCars(benchmark::State& state) {
   viewer::App app;
   openApp(app, carScene(static_cast<std::size_t>(state.range(0))));
-  app.roadEditor = false;
-  app.playing = true;
+  if (app.roadEditor()) app.run(viewer::Command::ToggleRoadEditor);
+  app.setPlaying(true);
   frame(app);
   for (auto _ : state) {
     app.advance(1.0 / 60.0);

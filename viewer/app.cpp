@@ -46,102 +46,119 @@ double headingTowards(glm::dvec2 from, glm::dvec2 to, double near) {
 
 void App::open(const std::string& path) {
   if (!path.empty()) {
-    doc = scene::Document::load(path);
+    doc_ = scene::Document::load(path);
   } else if (std::filesystem::exists(kDefaultScene)) {
-    doc = scene::Document(scene::loadScene(kDefaultScene));
+    doc_ = scene::Document(scene::loadScene(kDefaultScene));
   } else {
-    doc = scene::Document();
+    doc_ = scene::Document();
   }
-  autosaver = {};
-  autosaveOffer = scene::autosaveToOffer(doc.path());
-  selectedCar = -1;
-  selectedKeyframe = -1;
-  time = 0.0;
-  pipeline.reset();
+  autosaver_ = {};
+  autosaveOffer_ = scene::autosaveToOffer(doc_.path());
+  selectedCar_ = -1;
+  selectedKeyframe_ = -1;
+  time_ = 0.0;
+  pipeline_.reset();
   sceneLayerKey_.reset();
 }
 
+void App::setDocument(scene::Document doc) {
+  doc_ = std::move(doc);
+  autosaver_ = {};
+  autosaveOffer_.reset();
+  selectedCar_ = -1;
+  selectedKeyframe_ = -1;
+  selectedVertex_.reset();
+  time_ = 0.0;
+  pipeline_.reset();
+  sceneLayerKey_.reset();
+}
+
+bool App::writeAutosaveNow() {
+  return autosaver_.writeNow(doc_);
+}
+
 void App::fitView() {
-  geometry::Bounds b = render::sceneBounds(doc.scene());
+  geometry::Bounds b = render::sceneBounds(doc_.scene());
   if (b.empty()) b = {{-10.0, -10.0}, {10.0, 10.0}};
   // Frame the part of the window the panel leaves free, when enough of it is left.
   const int panel = static_cast<int>(panelWidthPx_);
-  const int free = view.width - panel;
-  if (panel > 0 && free >= view.width / 2) {
-    view.camera = render::Camera::fit(b, free, view.height);
-    view.camera.centre.x -= 0.5 * panel * view.camera.unitsPerPixel;
+  const int free = view_.width - panel;
+  if (panel > 0 && free >= view_.width / 2) {
+    view_.camera = render::Camera::fit(b, free, view_.height);
+    view_.camera.centre.x -= 0.5 * panel * view_.camera.unitsPerPixel;
   } else {
-    view.camera = render::Camera::fit(b, view.width, view.height);
+    view_.camera = render::Camera::fit(b, view_.width, view_.height);
   }
 }
 
 void App::updateDerived() {
   PipelineInputs inputs;
-  inputs.showPreview = showPreview;
-  inputs.showComparison = showComparison;
-  inputs.draggingVertex = drag.kind == Drag::Kind::Vertex;
-  inputs.movedVertex = doc.movedVertex();
-  pipeline.update(doc.scene(), doc.revision(), inputs);
+  inputs.showPreview = showPreview_;
+  inputs.showComparison = showComparison_;
+  inputs.draggingVertex = drag_.kind == Drag::Kind::Vertex;
+  inputs.movedVertex = doc_.movedVertex();
+  pipeline_.update(doc_.scene(), doc_.revision(), inputs);
 }
 
 void App::setTime(double seconds) {
   if (!std::isfinite(seconds)) return;
   const double p = period();
-  time = p > 0.0 && seconds >= p ? std::fmod(seconds, p) : std::max(seconds, 0.0);
+  time_ = p > 0.0 && seconds >= p ? std::fmod(seconds, p) : std::max(seconds, 0.0);
 }
 
 void App::setPlaybackSpeed(double speed) {
-  if (std::isfinite(speed)) playbackSpeed = std::clamp(speed, 0.0, 4.0);
+  if (std::isfinite(speed)) playbackSpeed_ = std::clamp(speed, 0.0, 4.0);
 }
 
 void App::selectCar(int car) {
-  const int cars = static_cast<int>(scene::carsShown(doc.scene()));
+  const int cars = static_cast<int>(scene::carsShown(doc_.scene()));
   if (car < -1 || car >= cars) return;
-  if (car != selectedCar) selectedKeyframe = -1;
-  selectedCar = car;
+  if (car != selectedCar_) selectedKeyframe_ = -1;
+  selectedCar_ = car;
 }
 
 void App::selectKeyframe(int keyframe) {
-  if (selectedCar < 0) return;
-  const auto& car = doc.scene().cars[static_cast<std::size_t>(selectedCar)];
+  if (selectedCar_ < 0) return;
+  const auto& car = doc_.scene().cars[static_cast<std::size_t>(selectedCar_)];
   if (keyframe < -1 || keyframe >= static_cast<int>(car.track.keyframes.size())) return;
-  selectedKeyframe = keyframe;
+  selectedKeyframe_ = keyframe;
 }
 
 void App::forgetDeletedVertex(int ring, int index) {
-  if (!selectedVertex || selectedVertex->ring != ring) return;
-  if (selectedVertex->index == index)
-    selectedVertex.reset();
-  else if (selectedVertex->index > index)
-    --selectedVertex->index;
+  if (!selectedVertex_ || selectedVertex_->ring != ring) return;
+  if (selectedVertex_->index == index)
+    selectedVertex_.reset();
+  else if (selectedVertex_->index > index)
+    --selectedVertex_->index;
 }
 
 void App::setSelectedSharpness(double sharpness) {
-  if (!selectedVertex || !std::isfinite(sharpness)) return;
-  doc.setSharpness(selectedVertex->ring, selectedVertex->index, std::clamp(sharpness, 0.0, 10.0));
+  if (!selectedVertex_ || !std::isfinite(sharpness)) return;
+  doc_.setSharpness(selectedVertex_->ring, selectedVertex_->index,
+                    std::clamp(sharpness, 0.0, 10.0));
 }
 
 void App::showFinding(std::size_t car, double seconds) {
-  playing = false;
-  if (car < scene::carsShown(doc.scene())) selectCar(static_cast<int>(car));
+  playing_ = false;
+  if (car < scene::carsShown(doc_.scene())) selectCar(static_cast<int>(car));
   setTime(seconds);
   char text[64];
-  std::snprintf(text, sizeof text, " at %.3f s", time);
+  std::snprintf(text, sizeof text, " at %.3f s", time_);
   say("car " + std::to_string(car) + text);
 }
 
 void App::advance(double dt) {
-  if (!playing) return;
-  time += dt * playbackSpeed;
+  if (!playing_) return;
+  time_ += dt * playbackSpeed_;
   const double p = period();
   // Keep the clock within a period so the slider stays meaningful; cars loop by themselves.
-  if (p > 0.0 && time >= p) time = std::fmod(time, p);
+  if (p > 0.0 && time_ >= p) time_ = std::fmod(time_, p);
 }
 
 double App::period() const {
   double longest = 0.0;
-  const std::size_t shown = scene::carsShown(doc.scene());
-  const scene::Derived& derived = pipeline.derived();
+  const std::size_t shown = scene::carsShown(doc_.scene());
+  const scene::Derived& derived = pipeline_.derived();
   for (std::size_t i = 0; i < shown && i < derived.timelines.size(); ++i) {
     if (derived.timelines[i]) longest = std::max(longest, derived.timelines[i]->period());
   }
@@ -149,18 +166,18 @@ double App::period() const {
 }
 
 const render::DrawList& App::sceneLayer() {
-  const SceneLayerKey key{pipeline.version(), showPreview, roadEditor,
-                          showComb,           selectedCar, selectedKeyframe};
+  const SceneLayerKey key{pipeline_.version(), showPreview_, roadEditor_,
+                          showComb_,           selectedCar_, selectedKeyframe_};
   if (!sceneLayerKey_ || !(*sceneLayerKey_ == key)) {
     render::DrawOptions options;
-    options.defaultCarSize = pipeline.defaultCarSize();
-    options.showPreview = showPreview;
-    options.showVertices = roadEditor;
-    options.selectedCar = selectedCar;
-    options.selectedKeyframe = selectedKeyframe;
-    options.showCurvatureComb = showComb;
-    if (pipeline.checks()) options.checks = &*pipeline.checks();
-    render::buildDrawList(doc.scene(), pipeline.derived(), options, sceneLayer_,
+    options.defaultCarSize = pipeline_.defaultCarSize();
+    options.showPreview = showPreview_;
+    options.showVertices = roadEditor_;
+    options.selectedCar = selectedCar_;
+    options.selectedKeyframe = selectedKeyframe_;
+    options.showCurvatureComb = showComb_;
+    if (pipeline_.checks()) options.checks = &*pipeline_.checks();
+    render::buildDrawList(doc_.scene(), pipeline_.derived(), options, sceneLayer_,
                           render::Layers::Scene);
     sceneLayerKey_ = key;
   }
@@ -168,56 +185,57 @@ const render::DrawList& App::sceneLayer() {
 }
 
 const render::DrawList& App::carLayer() {
-  const scene::Derived& derived = pipeline.derived();
+  const scene::Derived& derived = pipeline_.derived();
   render::DrawOptions options;
-  options.time = time;
-  options.selectedCar = selectedCar;
-  options.selectedKeyframe = selectedKeyframe;
-  options.defaultCarSize = pipeline.defaultCarSize();
+  options.time = time_;
+  options.selectedCar = selectedCar_;
+  options.selectedKeyframe = selectedKeyframe_;
+  options.defaultCarSize = pipeline_.defaultCarSize();
   poses_.clear();
-  for (std::size_t i = 0; i < scene::carsShown(doc.scene()); ++i) {
+  for (std::size_t i = 0; i < scene::carsShown(doc_.scene()); ++i) {
     const bool drivable = i < derived.timelines.size() && derived.timelines[i];
     // A car that cannot be driven is not drawn posed; its dummy pose is never looked at.
-    poses_.push_back(drivable ? derived.timelines[i]->at(time).pose : anim::Pose{});
+    poses_.push_back(drivable ? derived.timelines[i]->at(time_).pose : anim::Pose{});
   }
   // The warning outline: the car's point off the road (off_road), its body leaving the road
-  // or meeting another body (SPEC section 7), decided at this frame's time.
-  bodyFlags_ = bodyFlags(doc.scene(), derived, pipeline.locator(), poses_, *options.defaultCarSize);
+  // or meeting another body (SPEC section 7), decided at this frame's time_.
+  bodyFlags_ =
+      bodyFlags(doc_.scene(), derived, pipeline_.locator(), poses_, *options.defaultCarSize);
   options.offRoad.assign(poses_.size(), false);
-  if (const geometry::RoadLocator* locator = pipeline.locator())
+  if (const geometry::RoadLocator* locator = pipeline_.locator())
     options.offRoad = scene::offRoadNow(*locator, poses_);
   for (std::size_t i = 0; i < poses_.size(); ++i)
     options.offRoad[i] = options.offRoad[i] || bodyFlags_.offRoad[i] || bodyFlags_.colliding[i];
   options.poses.swap(poses_);  // evaluated once per frame; swapped back below
   render::DrawList& list = carLayer_;
-  render::buildDrawList(doc.scene(), derived, options, list, render::Layers::Cars);
+  render::buildDrawList(doc_.scene(), derived, options, list, render::Layers::Cars);
   poses_.swap(options.poses);
   list.background = sceneLayer_.background;
-  if (roadEditor) {
-    const auto& rings = doc.scene().road.rings;
+  if (roadEditor_) {
+    const auto& rings = doc_.scene().road.rings;
     auto point = [&](const VertexHit& h, int offset) {
       const geometry::Ring& ring = rings[static_cast<std::size_t>(h.ring)];
       const std::size_t i =
           (static_cast<std::size_t>(h.index) + static_cast<std::size_t>(offset)) % ring.size();
       return ring[i];
     };
-    if (drag.kind == Drag::Kind::Vertex) {
-      const glm::dvec2 p = point({drag.ring, drag.index, 0.0}, 0);
+    if (drag_.kind == Drag::Kind::Vertex) {
+      const glm::dvec2 p = point({drag_.ring, drag_.index, 0.0}, 0);
       const bool off =
-          cursor.x < 0 || cursor.y < 0 || cursor.x >= view.width || cursor.y >= view.height;
+          cursor_.x < 0 || cursor_.y < 0 || cursor_.x >= view_.width || cursor_.y >= view_.height;
       list.markers.push_back({glm::vec2(p), 16.0f,
                               off ? render::Marker::Shape::Cross : render::Marker::Shape::Ring,
                               kHover});
-    } else if (hoverVertex && static_cast<std::size_t>(hoverVertex->ring) < rings.size() &&
-               static_cast<std::size_t>(hoverVertex->index) <
-                   rings[static_cast<std::size_t>(hoverVertex->ring)].size()) {
+    } else if (hoverVertex_ && static_cast<std::size_t>(hoverVertex_->ring) < rings.size() &&
+               static_cast<std::size_t>(hoverVertex_->index) <
+                   rings[static_cast<std::size_t>(hoverVertex_->ring)].size()) {
       list.markers.push_back(
-          {glm::vec2(point(*hoverVertex, 0)), 14.0f, render::Marker::Shape::Ring, kHover});
-    } else if (hoverEdge && static_cast<std::size_t>(hoverEdge->ring) < rings.size() &&
-               static_cast<std::size_t>(hoverEdge->index) <
-                   rings[static_cast<std::size_t>(hoverEdge->ring)].size()) {
-      const glm::dvec2 a = point(*hoverEdge, 0);
-      const glm::dvec2 b = point(*hoverEdge, 1);
+          {glm::vec2(point(*hoverVertex_, 0)), 14.0f, render::Marker::Shape::Ring, kHover});
+    } else if (hoverEdge_ && static_cast<std::size_t>(hoverEdge_->ring) < rings.size() &&
+               static_cast<std::size_t>(hoverEdge_->index) <
+                   rings[static_cast<std::size_t>(hoverEdge_->ring)].size()) {
+      const glm::dvec2 a = point(*hoverEdge_, 0);
+      const glm::dvec2 b = point(*hoverEdge_, 1);
       render::Polyline edge;
       edge.points = {glm::vec2(a), glm::vec2(b)};
       edge.widthPx = 3.0f;
@@ -240,7 +258,7 @@ render::DrawList App::drawList() {
 }
 
 glm::dvec2 App::cursorWorldOn(glm::dvec2 a, glm::dvec2 b) const {
-  const glm::dvec2 p = view.toWorld(cursor);
+  const glm::dvec2 p = view_.toWorld(cursor_);
   const glm::dvec2 ab = b - a;
   const double length2 = glm::dot(ab, ab);
   if (!(length2 > 0.0)) return a;
@@ -249,50 +267,51 @@ glm::dvec2 App::cursorWorldOn(glm::dvec2 a, glm::dvec2 b) const {
 }
 
 void App::clampSelection() {
-  const auto& cars = doc.scene().cars;
-  if (selectedCar >= static_cast<int>(scene::carsShown(doc.scene())) ||
-      selectedCar >= static_cast<int>(cars.size())) {
-    selectedCar = -1;
+  const auto& cars = doc_.scene().cars;
+  if (selectedCar_ >= static_cast<int>(scene::carsShown(doc_.scene())) ||
+      selectedCar_ >= static_cast<int>(cars.size())) {
+    selectedCar_ = -1;
   }
-  if (selectedCar < 0) {
-    selectedKeyframe = -1;
-  } else if (selectedKeyframe >=
-             static_cast<int>(cars[static_cast<std::size_t>(selectedCar)].track.keyframes.size())) {
-    selectedKeyframe = -1;
+  if (selectedCar_ < 0) {
+    selectedKeyframe_ = -1;
+  } else if (selectedKeyframe_ >=
+             static_cast<int>(
+                 cars[static_cast<std::size_t>(selectedCar_)].track.keyframes.size())) {
+    selectedKeyframe_ = -1;
   }
-  const auto& rings = doc.scene().road.rings;
+  const auto& rings = doc_.scene().road.rings;
   auto valid = [&](const std::optional<VertexHit>& h) {
     return h && static_cast<std::size_t>(h->ring) < rings.size() &&
            static_cast<std::size_t>(h->index) < rings[static_cast<std::size_t>(h->ring)].size();
   };
-  if (!valid(hoverVertex)) hoverVertex.reset();
-  if (!valid(hoverEdge)) hoverEdge.reset();
-  if (!valid(selectedVertex)) selectedVertex.reset();
+  if (!valid(hoverVertex_)) hoverVertex_.reset();
+  if (!valid(hoverEdge_)) hoverEdge_.reset();
+  if (!valid(selectedVertex_)) selectedVertex_.reset();
 }
 
 void App::tickAutosave(double now) {
-  if (autosaveOffer) return;
-  const std::string before = autosaver.lastError();
-  autosaver.tick(doc, now);
-  const std::string& error = autosaver.lastError();
+  if (autosaveOffer_) return;
+  const std::string before = autosaver_.lastError();
+  autosaver_.tick(doc_, now);
+  const std::string& error = autosaver_.lastError();
   if (!error.empty() && error != before) {
     say("cannot autosave: " + error);
-    std::fprintf(stderr, "roadloop-view: autosave: %s\n", error.c_str());
+    std::fprintf(stderr, "roadloop-view_: autosave: %s\n", error.c_str());
   }
 }
 
 void App::answerAutosave(AutosaveAnswer answer) {
-  if (!autosaveOffer) return;
-  const std::string file = *autosaveOffer;
-  autosaveOffer.reset();
+  if (!autosaveOffer_) return;
+  const std::string file = *autosaveOffer_;
+  autosaveOffer_.reset();
   if (answer == AutosaveAnswer::Restore) {
     try {
-      doc.replaceScene(scene::loadAutosave(file));
+      doc_.replaceScene(scene::loadAutosave(file));
       say("restored the unsaved changes (s saves them, Ctrl+Z undoes)");
     } catch (const std::exception& e) {
-      // Kept: it is offered again next time.
+      // Kept: it is offered again next time_.
       say(std::string("cannot restore: ") + e.what());
-      std::fprintf(stderr, "roadloop-view: %s\n", e.what());
+      std::fprintf(stderr, "roadloop-view_: %s\n", e.what());
     }
     clampSelection();
     return;
@@ -304,40 +323,40 @@ void App::answerAutosave(AutosaveAnswer answer) {
 
 void App::save() {
   try {
-    if (doc.path().empty()) doc.setPath(scene::kUntitledScene);
-    doc.save();
-    autosaver.remove(doc);
-    say("saved " + doc.path());
+    if (doc_.path().empty()) doc_.setPath(scene::kUntitledScene);
+    doc_.save();
+    autosaver_.remove(doc_);
+    say("saved " + doc_.path());
   } catch (const std::exception& e) {
     say(std::string("cannot save: ") + e.what());
-    std::fprintf(stderr, "roadloop-view: %s\n", e.what());
+    std::fprintf(stderr, "roadloop-view_: %s\n", e.what());
   }
 }
 
 std::string App::title() const {
   std::string t = "roadloop \xE2\x80\x94 ";
-  t += doc.path().empty() ? "(untitled)" : std::filesystem::path(doc.path()).filename().string();
-  if (doc.dirty()) t += " *";
+  t += doc_.path().empty() ? "(untitled)" : std::filesystem::path(doc_.path()).filename().string();
+  if (doc_.dirty()) t += " *";
   return t;
 }
 
 void App::say(std::string text) {
-  status = std::move(text);
-  statusUntil = clock_ + kStatusSeconds;
+  status_ = std::move(text);
+  statusUntil_ = clock_ + kStatusSeconds;
 }
 
 void App::onKey(int key, int mods, bool repeat, bool uiWantsKeyboard) {
-  const KeyMode mode = autosaveOffer  ? KeyMode::AutosaveDialog
-                       : askingToQuit ? KeyMode::QuitDialog
-                                      : KeyMode::Normal;
+  const KeyMode mode = autosaveOffer_  ? KeyMode::AutosaveDialog
+                       : askingToQuit_ ? KeyMode::QuitDialog
+                                       : KeyMode::Normal;
   const KeyBinding* binding = findBinding(key, mods, mode);
   if (binding == nullptr || (repeat && !binding->repeats)) return;
   if (mode == KeyMode::Normal && !binding->always) {
     if (uiWantsKeyboard) return;  // typing in a field
-    // A key ends a drag of the document first, so undo, reset or load never race with it.
-    if (drag.kind != Drag::Kind::None && drag.kind != Drag::Kind::Pan) {
-      doc.endGesture();
-      drag = {};
+    // A key ends a drag_ of the document first, so undo, reset or load never race with it.
+    if (drag_.kind != Drag::Kind::None && drag_.kind != Drag::Kind::Pan) {
+      doc_.endGesture();
+      drag_ = {};
     }
   }
   run(binding->command, binding->arg);
@@ -350,133 +369,133 @@ void App::run(Command command, int arg) {
                            : arg == 1 ? anim::Mode::Bezier
                                       : anim::Mode::Circular;
       const std::string name(anim::modeName(m));
-      if (selectedCar >= 0 && selectedKeyframe >= 0) {
-        doc.setMode(selectedCar, selectedKeyframe, m);
-        say("keyframe " + std::to_string(selectedKeyframe) + ": " + name);
+      if (selectedCar_ >= 0 && selectedKeyframe_ >= 0) {
+        doc_.setMode(selectedCar_, selectedKeyframe_, m);
+        say("keyframe " + std::to_string(selectedKeyframe_) + ": " + name);
       } else {
-        doc.setMode(-1, -1, m);
+        doc_.setMode(-1, -1, m);
         say("every keyframe: " + name);
       }
       break;
     }
     case Command::ToggleRoadEditor:
-      roadEditor = !roadEditor;
-      hoverVertex.reset();
-      hoverEdge.reset();
-      say(roadEditor ? "road editor on" : "road editor off (road locked)");
+      roadEditor_ = !roadEditor_;
+      hoverVertex_.reset();
+      hoverEdge_.reset();
+      say(roadEditor_ ? "road editor on" : "road editor off (road locked)");
       break;
     case Command::ShowCars:
-      doc.setCarsShown(arg);
+      doc_.setCarsShown(arg);
       say("showing " + std::to_string(arg) + (arg == 1 ? " car" : " cars"));
       clampSelection();
       break;
     case Command::SetKeyframes:
-      doc.setKeyframeCount(arg);
+      doc_.setKeyframeCount(arg);
       say(std::to_string(arg) + " keyframes per car");
       clampSelection();
       break;
     case Command::TogglePlay:
-      playing = !playing;
-      say(playing ? "playing" : "paused");
+      playing_ = !playing_;
+      say(playing_ ? "playing_" : "paused");
       break;
     case Command::Save:
       save();
       break;
     case Command::Load:
-      if (doc.path().empty()) {
+      if (doc_.path().empty()) {
         say("no file to load: the scene was never saved");
         break;
       }
       try {
-        doc.reload();
-        say("loaded " + doc.path());
+        doc_.reload();
+        say("loaded " + doc_.path());
       } catch (const std::exception& e) {
         say(std::string("cannot load: ") + e.what());
-        std::fprintf(stderr, "roadloop-view: %s\n", e.what());
+        std::fprintf(stderr, "roadloop-view_: %s\n", e.what());
       }
       clampSelection();
       break;
     case Command::Reset:
-      doc.resetToLoaded();
-      time = 0.0;
+      doc_.resetToLoaded();
+      time_ = 0.0;
       say("reset to the scene as loaded");
       clampSelection();
       break;
     case Command::Undo:
-      say(doc.undo() ? "undo" : "nothing to undo");
+      say(doc_.undo() ? "undo" : "nothing to undo");
       clampSelection();
       break;
     case Command::Redo:
-      say(doc.redo() ? "redo" : "nothing to redo");
+      say(doc_.redo() ? "redo" : "nothing to redo");
       clampSelection();
       break;
     case Command::TogglePreview:
-      showPreview = !showPreview;
-      say(showPreview ? "preview on" : "preview off");
+      showPreview_ = !showPreview_;
+      say(showPreview_ ? "preview on" : "preview off");
       break;
     case Command::PreviewLevel: {
-      const int level = scene::previewLevel(doc.scene()) + arg;
-      if (doc.setPreviewLevel(level)) say("preview level " + std::to_string(level));
+      const int level = scene::previewLevel(doc_.scene()) + arg;
+      if (doc_.setPreviewLevel(level)) say("preview level " + std::to_string(level));
       break;
     }
     case Command::ToggleComparison:
-      showComparison = !showComparison;
-      if (showComparison && !showPreview) showPreview = true;
+      showComparison_ = !showComparison_;
+      if (showComparison_ && !showPreview_) showPreview_ = true;
       break;
     case Command::ToggleCorner: {
-      std::optional<VertexHit> v = roadEditor && hoverVertex ? hoverVertex : selectedVertex;
-      if (!roadEditor || !v) {
+      std::optional<VertexHit> v = roadEditor_ && hoverVertex_ ? hoverVertex_ : selectedVertex_;
+      if (!roadEditor_ || !v) {
         say("road editor on (r), then point at a vertex to make it a corner");
         break;
       }
-      selectedVertex = v;
-      const bool sharp = doc.sharpness(v->ring, v->index) > 0.0;
-      doc.setSharpness(v->ring, v->index, sharp ? 0.0 : 10.0);
+      selectedVertex_ = v;
+      const bool sharp = doc_.sharpness(v->ring, v->index) > 0.0;
+      doc_.setSharpness(v->ring, v->index, sharp ? 0.0 : 10.0);
       say("vertex " + std::to_string(v->index) +
           (v->ring == 0 ? "" : " of hole " + std::to_string(v->ring - 1)) +
           (sharp ? ": smooth" : ": corner (sharpness 10)"));
       break;
     }
     case Command::ToggleComb:
-      showComb = !showComb;
-      if (showComb && !showPreview) showPreview = true;
-      say(showComb ? "curvature comb on" : "curvature comb off");
+      showComb_ = !showComb_;
+      if (showComb_ && !showPreview_) showPreview_ = true;
+      say(showComb_ ? "curvature comb on" : "curvature comb off");
       break;
     case Command::Rewind:
-      time = 0.0;
+      time_ = 0.0;
       break;
     case Command::RunChecks:
-      pipeline.requestChecks();
+      pipeline_.requestChecks();
       say("running the road checks");
       break;
     case Command::Fit:
       fitView();
       break;
     case Command::ToggleHelp:
-      showHelp = !showHelp;
+      showHelp_ = !showHelp_;
       break;
     case Command::Escape:
-      if (showHelp) {
-        showHelp = false;
+      if (showHelp_) {
+        showHelp_ = false;
       } else {
-        selectedCar = -1;
-        selectedKeyframe = -1;
+        selectedCar_ = -1;
+        selectedKeyframe_ = -1;
       }
       break;
     case Command::Screenshot:
       screenshotRequested_ = true;
       break;
     case Command::Quit:
-      requestQuit();  // with an autosave on offer, it stays to be offered next time
+      requestQuit();  // with an autosave on offer, it stays to be offered next time_
       break;
     case Command::DeleteVertex:
-      if (roadEditor && hoverVertex && drag.kind == Drag::Kind::None) {
-        if (!doc.deleteVertex(hoverVertex->ring, hoverVertex->index)) {
+      if (roadEditor_ && hoverVertex_ && drag_.kind == Drag::Kind::None) {
+        if (!doc_.deleteVertex(hoverVertex_->ring, hoverVertex_->index)) {
           say("a ring keeps at least 3 vertices");
         } else {
-          forgetDeletedVertex(hoverVertex->ring, hoverVertex->index);
+          forgetDeletedVertex(hoverVertex_->ring, hoverVertex_->index);
         }
-        hoverVertex.reset();
+        hoverVertex_.reset();
         clampSelection();
       }
       break;
@@ -500,171 +519,172 @@ void App::run(Command command, int arg) {
 
 void App::onMouseButton(int button, bool pressed, int /*mods*/, bool uiWantsMouse) {
   if (!pressed) {
-    if (drag.kind == Drag::Kind::Vertex) {
+    if (drag_.kind == Drag::Kind::Vertex) {
       const bool off =
-          cursor.x < 0 || cursor.y < 0 || cursor.x >= view.width || cursor.y >= view.height;
+          cursor_.x < 0 || cursor_.y < 0 || cursor_.x >= view_.width || cursor_.y >= view_.height;
       if (off) {
-        if (doc.deleteVertex(drag.ring, drag.index)) {
-          forgetDeletedVertex(drag.ring, drag.index);
+        if (doc_.deleteVertex(drag_.ring, drag_.index)) {
+          forgetDeletedVertex(drag_.ring, drag_.index);
           say("vertex deleted");
         } else {
-          doc.moveVertex(drag.ring, drag.index, drag.grabOffset);  // back where it was
+          doc_.moveVertex(drag_.ring, drag_.index, drag_.grabOffset);  // back where it was
           say("a ring keeps at least 3 vertices");
         }
       }
     }
-    if (drag.kind != Drag::Kind::None) doc.endGesture();
-    drag = {};
+    if (drag_.kind != Drag::Kind::None) doc_.endGesture();
+    drag_ = {};
     clampSelection();
     return;
   }
-  if (askingToQuit || autosaveOffer || uiWantsMouse || drag.kind != Drag::Kind::None) return;
-  const glm::dvec2 world = view.toWorld(cursor);
+  if (askingToQuit_ || autosaveOffer_ || uiWantsMouse || drag_.kind != Drag::Kind::None) return;
+  const glm::dvec2 world = view_.toWorld(cursor_);
   if (button == GLFW_MOUSE_BUTTON_RIGHT || button == GLFW_MOUSE_BUTTON_MIDDLE) {
-    drag.kind = Drag::Kind::Pan;
-    drag.lastPixel = cursor;
+    drag_.kind = Drag::Kind::Pan;
+    drag_.lastPixel = cursor_;
     return;
   }
   if (button != GLFW_MOUSE_BUTTON_LEFT) return;
   const double pick = kPickRadiusPx * pixelScale_;
-  const scene::Scene& s = doc.scene();
-  if (roadEditor) {
-    if (auto v = pickVertex(s, view, cursor, pick)) {
-      doc.beginGesture();
-      selectedVertex = *v;
-      drag.kind = Drag::Kind::Vertex;
-      drag.ring = v->ring;
-      drag.index = v->index;
-      // For a vertex drag, grabOffset keeps the vertex's start (to put it back when refused).
-      drag.grabOffset =
+  const scene::Scene& s = doc_.scene();
+  if (roadEditor_) {
+    if (auto v = pickVertex(s, view_, cursor_, pick)) {
+      doc_.beginGesture();
+      selectedVertex_ = *v;
+      drag_.kind = Drag::Kind::Vertex;
+      drag_.ring = v->ring;
+      drag_.index = v->index;
+      // For a vertex drag_, grabOffset keeps the vertex's start (to put it back when refused).
+      drag_.grabOffset =
           s.road.rings[static_cast<std::size_t>(v->ring)][static_cast<std::size_t>(v->index)];
       return;
     }
-    if (auto e = pickEdgeMiddle(s, view, cursor, pick)) {
+    if (auto e = pickEdgeMiddle(s, view_, cursor_, pick)) {
       const geometry::Ring& ring = s.road.rings[static_cast<std::size_t>(e->ring)];
       const glm::dvec2 a = ring[static_cast<std::size_t>(e->index)];
       const glm::dvec2 b = ring[(static_cast<std::size_t>(e->index) + 1) % ring.size()];
       const glm::dvec2 p = cursorWorldOn(a, b);
-      doc.beginGesture();
-      if (doc.insertVertex(e->ring, e->index, p)) {
-        selectedVertex = VertexHit{e->ring, e->index + 1, 0.0};
-        drag.kind = Drag::Kind::Vertex;
-        drag.ring = e->ring;
-        drag.index = e->index + 1;
-        drag.grabOffset = p;
-        hoverEdge.reset();
+      doc_.beginGesture();
+      if (doc_.insertVertex(e->ring, e->index, p)) {
+        selectedVertex_ = VertexHit{e->ring, e->index + 1, 0.0};
+        drag_.kind = Drag::Kind::Vertex;
+        drag_.ring = e->ring;
+        drag_.index = e->index + 1;
+        drag_.grabOffset = p;
+        hoverEdge_.reset();
         say("vertex inserted");
       } else {
-        doc.endGesture();
+        doc_.endGesture();
       }
       return;
     }
   } else {
     const double handle = kHandleRadiusPx * pixelScale_;
-    if (selectedCar >= 0 && selectedKeyframe >= 0) {
-      const glm::dvec2 tip = view.toPixel(headingHandle(s, selectedCar, selectedKeyframe));
-      if (glm::distance(tip, cursor) <= handle) {
-        doc.beginGesture();
-        drag.kind = Drag::Kind::Heading;
-        drag.index = selectedKeyframe;
+    if (selectedCar_ >= 0 && selectedKeyframe_ >= 0) {
+      const glm::dvec2 tip = view_.toPixel(headingHandle(s, selectedCar_, selectedKeyframe_));
+      if (glm::distance(tip, cursor_) <= handle) {
+        doc_.beginGesture();
+        drag_.kind = Drag::Kind::Heading;
+        drag_.index = selectedKeyframe_;
         return;
       }
     }
-    if (selectedCar >= 0) {
-      const int k = pickKeyframe(s, view, selectedCar, cursor, handle);
+    if (selectedCar_ >= 0) {
+      const int k = pickKeyframe(s, view_, selectedCar_, cursor_, handle);
       if (k >= 0) {
-        selectedKeyframe = k;
-        doc.beginGesture();
-        drag.kind = Drag::Kind::Keyframe;
-        drag.index = k;
-        const auto& key = s.cars[static_cast<std::size_t>(selectedCar)]
+        selectedKeyframe_ = k;
+        doc_.beginGesture();
+        drag_.kind = Drag::Kind::Keyframe;
+        drag_.index = k;
+        const auto& key = s.cars[static_cast<std::size_t>(selectedCar_)]
                               .track.keyframes[static_cast<std::size_t>(k)];
-        drag.grabOffset = key.position - world;
+        drag_.grabOffset = key.position - world;
         return;
       }
     }
-    const int car = pickCar(s, view, cursor, time, 3.0 * pixelScale_);
+    const int car = pickCar(s, view_, cursor_, time_, 3.0 * pixelScale_);
     if (car >= 0) {
-      if (car != selectedCar) selectedKeyframe = -1;
-      selectedCar = car;
+      if (car != selectedCar_) selectedKeyframe_ = -1;
+      selectedCar_ = car;
       const std::string name =
           s.cars[static_cast<std::size_t>(car)].name.value_or("car " + std::to_string(car));
-      say("editing " + name + ": drag its keyframes (0 first)");
+      say("editing " + name + ": drag_ its keyframes (0 first)");
       return;
     }
-    selectedCar = -1;
-    selectedKeyframe = -1;
+    selectedCar_ = -1;
+    selectedKeyframe_ = -1;
   }
-  // Nothing under the cursor: the left button pans too.
-  drag.kind = Drag::Kind::Pan;
-  drag.lastPixel = cursor;
+  // Nothing under the cursor_: the left button pans too.
+  drag_.kind = Drag::Kind::Pan;
+  drag_.lastPixel = cursor_;
 }
 
 void App::onCursor(glm::dvec2 pixel) {
-  cursor = pixel;
-  const glm::dvec2 world = view.toWorld(pixel);
-  switch (drag.kind) {
+  cursor_ = pixel;
+  const glm::dvec2 world = view_.toWorld(pixel);
+  switch (drag_.kind) {
     case Drag::Kind::Vertex:
-      doc.moveVertex(drag.ring, drag.index, world);
+      doc_.moveVertex(drag_.ring, drag_.index, world);
       return;
     case Drag::Kind::Keyframe:
-      doc.moveKeyframe(selectedCar, drag.index, world + drag.grabOffset);
+      doc_.moveKeyframe(selectedCar_, drag_.index, world + drag_.grabOffset);
       return;
     case Drag::Kind::Heading: {
-      const auto& key = doc.scene()
-                            .cars[static_cast<std::size_t>(selectedCar)]
-                            .track.keyframes[static_cast<std::size_t>(drag.index)];
-      doc.setHeading(selectedCar, drag.index, headingTowards(key.position, world, key.headingDeg));
+      const auto& key = doc_.scene()
+                            .cars[static_cast<std::size_t>(selectedCar_)]
+                            .track.keyframes[static_cast<std::size_t>(drag_.index)];
+      doc_.setHeading(selectedCar_, drag_.index,
+                      headingTowards(key.position, world, key.headingDeg));
       return;
     }
     case Drag::Kind::Pan: {
-      const glm::dvec2 d = pixel - drag.lastPixel;
-      view.camera.centre += glm::dvec2(-d.x, d.y) * view.camera.unitsPerPixel;
-      drag.lastPixel = pixel;
+      const glm::dvec2 d = pixel - drag_.lastPixel;
+      view_.camera.centre += glm::dvec2(-d.x, d.y) * view_.camera.unitsPerPixel;
+      drag_.lastPixel = pixel;
       return;
     }
     case Drag::Kind::None:
       break;
   }
-  if (roadEditor) {
+  if (roadEditor_) {
     const double pick = kPickRadiusPx * pixelScale_;
-    hoverVertex = pickVertex(doc.scene(), view, pixel, pick);
-    hoverEdge = hoverVertex ? std::nullopt : pickEdgeMiddle(doc.scene(), view, pixel, pick);
+    hoverVertex_ = pickVertex(doc_.scene(), view_, pixel, pick);
+    hoverEdge_ = hoverVertex_ ? std::nullopt : pickEdgeMiddle(doc_.scene(), view_, pixel, pick);
   }
 }
 
 void App::onScroll(double steps, bool uiWantsMouse) {
   if (uiWantsMouse || steps == 0.0) return;
-  const glm::dvec2 before = view.toWorld(cursor);
-  view.camera.unitsPerPixel /= std::pow(kZoomPerNotch, steps);
-  view.camera.unitsPerPixel = std::clamp(view.camera.unitsPerPixel, 1e-9, 1e12);
-  view.camera.centre += before - view.toWorld(cursor);
+  const glm::dvec2 before = view_.toWorld(cursor_);
+  view_.camera.unitsPerPixel /= std::pow(kZoomPerNotch, steps);
+  view_.camera.unitsPerPixel = std::clamp(view_.camera.unitsPerPixel, 1e-9, 1e12);
+  view_.camera.centre += before - view_.toWorld(cursor_);
 }
 
 void App::requestQuit() {
-  if (drag.kind != Drag::Kind::None) {
-    doc.endGesture();
-    drag = {};
+  if (drag_.kind != Drag::Kind::None) {
+    doc_.endGesture();
+    drag_ = {};
   }
-  if (doc.dirty()) {
-    askingToQuit = true;
+  if (doc_.dirty()) {
+    askingToQuit_ = true;
   } else {
-    // Nothing unsaved: no autosave is needed (but an unanswered offer stays for next time).
-    if (!autosaveOffer) autosaver.remove(doc);
-    quit = true;
+    // Nothing unsaved: no autosave is needed (but an unanswered offer stays for next time_).
+    if (!autosaveOffer_) autosaver_.remove(doc_);
+    quit_ = true;
   }
 }
 
 void App::answerQuit(QuitAnswer answer) {
-  askingToQuit = false;
+  askingToQuit_ = false;
   switch (answer) {
     case QuitAnswer::Save:
       save();
-      quit = !doc.dirty();
+      quit_ = !doc_.dirty();
       break;
     case QuitAnswer::Discard:
-      autosaver.remove(doc);  // the user let the changes go: nothing to offer next time
-      quit = true;
+      autosaver_.remove(doc_);  // the user let the changes go: nothing to offer next time_
+      quit_ = true;
       break;
     case QuitAnswer::Cancel:
       break;
@@ -676,8 +696,8 @@ void App::answerQuit(QuitAnswer answer) {
 namespace roadloop::viewer {
 
 void App::setWindowSize(int framebufferWidth, int framebufferHeight, int windowWidth) {
-  view.width = std::max(framebufferWidth, 1);
-  view.height = std::max(framebufferHeight, 1);
+  view_.width = std::max(framebufferWidth, 1);
+  view_.height = std::max(framebufferHeight, 1);
   pixelScale_ = windowWidth > 0 ? static_cast<double>(framebufferWidth) / windowWidth : 1.0;
 }
 

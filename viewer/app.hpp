@@ -12,6 +12,7 @@
 #include "roadloop/scene/checks.hpp"
 #include "roadloop/scene/document.hpp"
 
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -31,42 +32,63 @@ struct Drag {
   glm::dvec2 grabOffset{0.0};
 };
 
-/// The whole viewer: document, derived data, view, selection and toggles.
-struct App {
-  scene::Document doc;
-  View view;
-
-  /// Derived data (validation, fill, preview, timelines, warnings, comparison, road
-  /// checks), kept current by updateDerived(); read-only outside it.
-  Pipeline pipeline;
+/// The whole viewer: the document, its derived data, the view, the selection and the toggles,
+/// and the input handling that turns events into commands. Its state is read through the
+/// accessors below and changed only through its methods: the document by its own commands
+/// (edit()), everything else by run() (the key table's commands), the input handlers and the
+/// setters here. The pipeline sees a document change by its revision.
+class App {
+ public:
+  // --- state, read-only ------------------------------------------------------------------
+  const scene::Document& doc() const { return doc_; }
+  /// The document's commands (moveVertex, setHeading, undo, ...): Document has no other way
+  /// in, and each change bumps its revision, which updateDerived() follows.
+  scene::Document& edit() { return doc_; }
+  const View& view() const { return view_; }
+  /// Derived data (validation, fill, preview, timelines, warnings, comparison, road checks),
+  /// kept current by updateDerived().
+  const Pipeline& pipeline() const { return pipeline_; }
 
   // Selection: a car of the scene and one of its keyframes, -1 for none.
-  int selectedCar = -1;
-  int selectedKeyframe = -1;
-  std::optional<VertexHit> hoverVertex;
+  int selectedCar() const { return selectedCar_; }
+  int selectedKeyframe() const { return selectedKeyframe_; }
+  const std::optional<VertexHit>& hoverVertex() const { return hoverVertex_; }
   /// Road editor: the vertex last pressed or inserted (its sharpness is in the panel).
-  std::optional<VertexHit> selectedVertex;
-  std::optional<VertexHit> hoverEdge;
+  const std::optional<VertexHit>& selectedVertex() const { return selectedVertex_; }
+  const std::optional<VertexHit>& hoverEdge() const { return hoverEdge_; }
 
-  // Toggles.
-  bool roadEditor = false;      ///< `r`: off = the road is locked
-  bool playing = false;         ///< space
-  bool showPreview = true;      ///< `p`
-  bool showComparison = false;  ///< `c`
-  bool showComb = false;        ///< `k`: the curvature comb along the preview
-  bool showHelp = false;        ///< F1 or `?`
-  double time = 0.0;            ///< animation time, seconds
-  double playbackSpeed = 1.0;
+  // Toggles (run() flips them: ToggleRoadEditor, TogglePlay, TogglePreview, ...).
+  bool roadEditor() const { return roadEditor_; }          ///< `r`: off = the road is locked
+  bool playing() const { return playing_; }                ///< space
+  bool showPreview() const { return showPreview_; }        ///< `p`
+  bool showComparison() const { return showComparison_; }  ///< `c`
+  bool showComb() const { return showComb_; }  ///< `k`: the curvature comb along the preview
+  bool showHelp() const { return showHelp_; }  ///< F1 or `?`
+  double time() const { return time_; }        ///< animation time, seconds
+  double playbackSpeed() const { return playbackSpeed_; }
 
   // Quitting with unsaved changes asks first.
-  bool quitRequested = false;  ///< the user wants to quit: ask when dirty
-  bool askingToQuit = false;   ///< the "Save changes?" modal is open
-  bool quit = false;           ///< leave the frame loop now
+  bool askingToQuit() const { return askingToQuit_; }  ///< the "Save changes?" modal is open
+  bool quit() const { return quit_; }                  ///< leave the frame loop now
 
-  Drag drag;
-  glm::dvec2 cursor{0.0};  ///< last cursor position, framebuffer pixels
-  std::string status;      ///< one line for the status bar (last action or error)
-  double statusUntil = 0.0;
+  const Drag& drag() const { return drag_; }
+  glm::dvec2 cursor() const { return cursor_; }  ///< last cursor position, framebuffer pixels
+  const std::string& status() const { return status_; }  ///< the status bar's line
+  double statusUntil() const { return statusUntil_; }    ///< clock() until which it shows
+
+  /// Replaces the document (a scene built in memory, no file to look for an autosave of):
+  /// as open() does, selection, time and derived data start over.
+  void setDocument(scene::Document doc);
+  /// Whether the road checks run on a worker thread (the window) or at once (tests).
+  void setBackgroundChecks(bool on) { pipeline_.setBackgroundChecks(on); }
+  /// The frame loop stays after all: quit() is false again (a test carrying on after one).
+  void keepRunning() { quit_ = false; }
+  /// Starts or stops playback (TogglePlay flips it).
+  void setPlaying(bool on) { playing_ = on; }
+  /// Writes the autosave now, whatever its timer says (the frame loop on a signal); false and
+  /// autosaveError() when that failed.
+  bool writeAutosaveNow();
+  const std::string& autosaveError() const { return autosaver_.lastError(); }
 
   /// Loads `path` (empty: the built-in default scene, unsaved) and looks for an autosave to
   /// offer. Throws scene::FileError.
@@ -100,7 +122,13 @@ struct App {
   /// Selects keyframe `keyframe` of the selected car (-1: none).
   void selectKeyframe(int keyframe);
   /// Centres the view on a world point (a problem, a check's mark).
-  void centreOn(glm::dvec2 world) { view.camera.centre = world; }
+  void centreOn(glm::dvec2 world) { view_.camera.centre = world; }
+  /// Centres the view on a world point at a zoom (world units per framebuffer pixel, > 0).
+  void zoomTo(glm::dvec2 world, double unitsPerPixel) {
+    view_.camera.centre = world;
+    if (unitsPerPixel > 0.0 && std::isfinite(unitsPerPixel))
+      view_.camera.unitsPerPixel = unitsPerPixel;
+  }
   /// Keeps selectedVertex on its vertex after vertex `index` of `ring` was deleted.
   void forgetDeletedVertex(int ring, int index);
   /// Sets the corner sharpness (0..10) of the selected vertex; inside a gesture (a slider drag)
@@ -137,8 +165,8 @@ struct App {
   // Autosave (SPEC section 10): `.NAME.autosave` beside the scene, kept current by
   // tickAutosave; an autosave newer than the file found on opening is offered, never applied
   // or deleted without an answer (the "Restore unsaved changes?" modal; edits wait for it).
-  scene::Autosaver autosaver;
-  std::optional<std::string> autosaveOffer;  ///< the autosave to offer, until answered
+  /// The autosave to offer, until answered.
+  const std::optional<std::string>& autosaveOffer() const { return autosaveOffer_; }
   /// Writes or removes the autosave as the document needs; `now` in seconds (the frame
   /// loop's clock). Does nothing while an offer is open. A failure goes to the status line.
   void tickAutosave(double now);
@@ -148,6 +176,31 @@ struct App {
   void answerAutosave(AutosaveAnswer answer);
 
  private:
+  scene::Document doc_;
+  View view_;
+  Pipeline pipeline_;
+  int selectedCar_ = -1;
+  int selectedKeyframe_ = -1;
+  std::optional<VertexHit> hoverVertex_;
+  std::optional<VertexHit> selectedVertex_;
+  std::optional<VertexHit> hoverEdge_;
+  bool roadEditor_ = false;
+  bool playing_ = false;
+  bool showPreview_ = true;
+  bool showComparison_ = false;
+  bool showComb_ = false;
+  bool showHelp_ = false;
+  double time_ = 0.0;
+  double playbackSpeed_ = 1.0;
+  bool askingToQuit_ = false;
+  bool quit_ = false;
+  Drag drag_;
+  glm::dvec2 cursor_{0.0};
+  std::string status_;
+  double statusUntil_ = 0.0;
+  scene::Autosaver autosaver_;
+  std::optional<std::string> autosaveOffer_;
+
   struct SceneLayerKey {
     std::uint64_t version;
     bool preview, vertices, comb;

@@ -127,8 +127,8 @@ void writeScreenshot(App& app, int width, int height) {
     // The camera too, so a test driving the window can aim at world points.
     std::printf(
         "roadloop-view: screenshot %s (camera centre %.17g %.17g, %.17g units per pixel, %dx%d)\n",
-        file.c_str(), app.view.camera.centre.x, app.view.camera.centre.y,
-        app.view.camera.unitsPerPixel, width, height);
+        file.c_str(), app.view().camera.centre.x, app.view().camera.centre.y,
+        app.view().camera.unitsPerPixel, width, height);
     std::fflush(stdout);
     app.say("screenshot " + file.string());
   } catch (const std::exception& e) {
@@ -140,19 +140,18 @@ void writeScreenshot(App& app, int width, int height) {
 // Stopped by a signal with unsaved changes: they go to the autosave now (SPEC section 10), to
 // be offered on the next open, never to the scene file itself.
 void keepUnsavedWork(App& app) {
-  if (!app.doc.dirty()) return;
-  app.autosaver.writeNow(app.doc);
-  if (!app.autosaver.lastError().empty()) {
-    std::fprintf(stderr, "roadloop-view: %s\n", app.autosaver.lastError().c_str());
+  if (!app.doc().dirty()) return;
+  if (!app.writeAutosaveNow()) {
+    std::fprintf(stderr, "roadloop-view: %s\n", app.autosaveError().c_str());
     return;
   }
   std::fprintf(stderr, "roadloop-view: stopped with unsaved changes; they are in %s\n",
-               roadloop::scene::autosavePath(app.doc.path()).c_str());
+               roadloop::scene::autosavePath(app.doc().path()).c_str());
 }
 
 int run(const std::string& path) {
   App app;
-  app.pipeline.setBackgroundChecks(true);  // the road checks never hold up a frame
+  app.setBackgroundChecks(true);  // the road checks never hold up a frame
   try {
     app.open(path);
   } catch (const std::exception& e) {
@@ -214,13 +213,13 @@ int run(const std::string& path) {
     double last = glfwGetTime();
     bool statusWasShown = false;
     gFramesToDraw = kFramesAfterEvent;
-    while (!app.quit) {
+    while (!app.quit()) {
       // About 60 frames a second while something moves; otherwise frames are drawn only after
       // events (no busy loop where swapping does not wait for the display, as under Xvfb, and
       // no redrawing a large scene for nothing).
       // Checks running on the worker keep the frames coming until their results are shown.
-      const bool moving = app.playing || app.drag.kind != roadloop::viewer::Drag::Kind::None;
-      const bool checking = app.pipeline.checksRunning();
+      const bool moving = app.playing() || app.drag().kind != roadloop::viewer::Drag::Kind::None;
+      const bool checking = app.pipeline().checksRunning();
       const double budget = moving                          ? 1.0 / 60.0 - (glfwGetTime() - last)
                             : gFramesToDraw > 0 || checking ? 1.0 / 60.0
                                                             : 0.5;
@@ -234,9 +233,9 @@ int run(const std::string& path) {
         break;
       }
       app.tickAutosave(glfwGetTime());
-      const bool statusShown = glfwGetTime() < app.statusUntil;
+      const bool statusShown = glfwGetTime() < app.statusUntil();
       if (!moving && !checking && gFramesToDraw == 0 && statusShown == statusWasShown &&
-          !app.quit) {
+          !app.quit()) {
         last = glfwGetTime();
         continue;
       }
@@ -269,13 +268,13 @@ int run(const std::string& path) {
         fitted = true;
       }
 
-      renderer.draw(app.sceneLayer(), app.view.camera, app.view.width, app.view.height,
+      renderer.draw(app.sceneLayer(), app.view().camera, app.view().width, app.view().height,
                     static_cast<float>(app.pixelScale()));
-      renderer.draw(app.carLayer(), app.view.camera, app.view.width, app.view.height,
+      renderer.draw(app.carLayer(), app.view().camera, app.view().width, app.view().height,
                     static_cast<float>(app.pixelScale()), /*clear=*/false);
       ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
       if (app.takeScreenshotRequest()) {
-        writeScreenshot(app, app.view.width, app.view.height);
+        writeScreenshot(app, app.view().width, app.view().height);
       }
       glfwSwapBuffers(window);
     }

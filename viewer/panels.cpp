@@ -21,10 +21,10 @@ constexpr const char* kAutosavePopup = "Restore unsaved changes?";
 
 // Begin/end the document gesture around the last ImGui item, so dragging a field is one undo.
 void beginIfActivated(App& app) {
-  if (ImGui::IsItemActivated()) app.doc.beginGesture();
+  if (ImGui::IsItemActivated()) app.edit().beginGesture();
 }
 void endIfDeactivated(App& app) {
-  if (ImGui::IsItemDeactivated()) app.doc.endGesture();
+  if (ImGui::IsItemDeactivated()) app.edit().endGesture();
 }
 
 bool dragDouble(App& app, const char* label, double* value, float speed, double min, double max,
@@ -36,7 +36,7 @@ bool dragDouble(App& app, const char* label, double* value, float speed, double 
 }
 
 void problemsSection(App& app) {
-  const geometry::Validation& v = app.pipeline.derived().validation;
+  const geometry::Validation& v = app.pipeline().derived().validation;
   if (v.valid) {
     ImGui::TextColored(ImVec4(0.2f, 0.6f, 0.2f, 1.0f), "valid road");
   } else {
@@ -44,7 +44,7 @@ void problemsSection(App& app) {
                        v.problems.size(), v.problems.size() == 1 ? "" : "s");
   }
   ImGui::Text("%zu vertices, area %.6g, perimeter %.6g", v.vertices, v.area, v.perimeter);
-  for (const scene::Warning& w : app.pipeline.warnings()) {
+  for (const scene::Warning& w : app.pipeline().warnings()) {
     const std::string name = std::string(scene::kindName(w.kind));
     if (w.kind == scene::WarningKind::SpeedClamped) {
       ImGui::TextColored(ImVec4(0.8f, 0.45f, 0.05f, 1.0f), "%s: car %zu segment %zu, factor %.3g",
@@ -74,7 +74,7 @@ void problemsSection(App& app) {
 // Finding intervals as bars under the time slider: red for the selected car's (or, with none
 // selected, every car's) body off the road or colliding.
 void timelineMarks(const App& app, double period) {
-  const auto& checks = app.pipeline.checks();
+  const auto& checks = app.pipeline().checks();
   if (!checks || checks->findings.empty() || !(period > 0.0)) return;
   const ImVec2 origin = ImGui::GetCursorScreenPos();
   const float width = ImGui::CalcItemWidth();
@@ -82,7 +82,7 @@ void timelineMarks(const App& app, double period) {
   ImDrawList* draw = ImGui::GetWindowDrawList();
   draw->AddRectFilled(origin, ImVec2(origin.x + width, origin.y + kHeight),
                       IM_COL32(200, 200, 200, 255));
-  const int selected = app.selectedCar;
+  const int selected = app.selectedCar();
   for (const scene::Finding& f : checks->findings) {
     const bool mine = selected < 0 || f.car == static_cast<std::size_t>(selected) ||
                       (f.kind == scene::Finding::Kind::Collision &&
@@ -101,34 +101,34 @@ void timelineMarks(const App& app, double period) {
 }
 
 void timelineSection(App& app) {
-  if (ImGui::Button(app.playing ? "Pause" : "Play")) app.run(Command::TogglePlay);
+  if (ImGui::Button(app.playing() ? "Pause" : "Play")) app.run(Command::TogglePlay);
   ImGui::SameLine();
   if (ImGui::Button("Rewind")) app.run(Command::Rewind);
   ImGui::SameLine();
   ImGui::TextDisabled("(space)");
   const double period = app.period();
-  double t = app.time;
+  double t = app.time();
   const double zero = 0.0;
   const double end = std::max(period, 1e-9);
   if (ImGui::SliderScalar("time (s)", ImGuiDataType_Double, &t, &zero, &end, "%.3f")) {
     app.setTime(t);
   }
   timelineMarks(app, period);
-  float speed = static_cast<float>(app.playbackSpeed);
+  float speed = static_cast<float>(app.playbackSpeed());
   if (ImGui::SliderFloat("playback", &speed, 0.0f, 4.0f, "%.2fx")) app.setPlaybackSpeed(speed);
 }
 
 // SPEC section 7 in the panel: the findings (click one to jump to its car and first time), the
 // bodies flagged now, each car's least clearance and each ring's least radius of curvature.
 void checksSection(App& app) {
-  const auto& checks = app.pipeline.checks();
-  const scene::Scene& s = app.doc.scene();
+  const auto& checks = app.pipeline().checks();
+  const scene::Scene& s = app.doc().scene();
   const auto carName = [&](std::size_t c) {
     return c < s.cars.size() ? s.cars[c].name.value_or("car " + std::to_string(c))
                              : "car " + std::to_string(c);
   };
   if (!checks) {
-    const std::string& note = app.pipeline.checksNote();
+    const std::string& note = app.pipeline().checksNote();
     ImGui::TextDisabled("%s", note.empty() ? "no road checks yet" : note.c_str());
     if (ImGui::Button("Run checks")) app.run(Command::RunChecks);
     return;
@@ -195,7 +195,7 @@ void checksSection(App& app) {
 }
 
 void carSection(App& app) {
-  const scene::Scene& s = app.doc.scene();
+  const scene::Scene& s = app.doc().scene();
   const std::size_t shown = scene::carsShown(s);
   ImGui::Text("%zu of %zu cars shown (Shift+1..6)", shown, s.cars.size());
   for (std::size_t i = 0; i < shown; ++i) {
@@ -203,27 +203,28 @@ void carSection(App& app) {
     const std::string label = car.name.value_or("car " + std::to_string(i)) + " (" +
                               std::to_string(car.track.keyframes.size()) + " keyframes)##car" +
                               std::to_string(i);
-    if (ImGui::Selectable(label.c_str(), app.selectedCar == static_cast<int>(i)))
+    if (ImGui::Selectable(label.c_str(), app.selectedCar() == static_cast<int>(i)))
       app.selectCar(static_cast<int>(i));
   }
-  if (app.selectedCar < 0) {
-    ImGui::TextDisabled("road editor off: click a car to edit it");
+  if (app.selectedCar() < 0) {
+    ImGui::TextDisabled(app.roadEditor() ? "pick a car above (r locks the road: then click one)"
+                                         : "click a car to edit it");
     return;
   }
-  const int c = app.selectedCar;
+  const int c = app.selectedCar();
   const scene::Car& car = s.cars[static_cast<std::size_t>(c)];
   ImGui::Separator();
   ImGui::Text("keyframe:");
   for (std::size_t k = 0; k < car.track.keyframes.size(); ++k) {
     ImGui::SameLine();
     const std::string label = std::to_string(k) + "##kf";
-    const bool selected = app.selectedKeyframe == static_cast<int>(k);
+    const bool selected = app.selectedKeyframe() == static_cast<int>(k);
     if (selected)
       ImGui::PushStyleColor(ImGuiCol_Button, ImGui::GetStyleColorVec4(ImGuiCol_ButtonActive));
     if (ImGui::SmallButton(label.c_str())) app.selectKeyframe(static_cast<int>(k));
     if (selected) ImGui::PopStyleColor();
   }
-  const int k = app.selectedKeyframe;
+  const int k = app.selectedKeyframe();
   if (k < 0) {
     ImGui::TextDisabled("drag a keyframe (0 first) or pick one above");
     return;
@@ -232,35 +233,35 @@ void carSection(App& app) {
   int mode = static_cast<int>(key.mode);
   const std::array<const char*, 3> modes{"linear (0)", "bezier (1)", "circular (2)"};
   if (ImGui::Combo("mode", &mode, modes.data(), static_cast<int>(modes.size()))) {
-    app.doc.setMode(c, k, static_cast<anim::Mode>(mode));
+    app.edit().setMode(c, k, static_cast<anim::Mode>(mode));
   }
   double heading = key.headingDeg;
   if (dragDouble(app, "heading (deg)", &heading, 0.5f, -1e6, 1e6, "%.2f")) {
-    app.doc.setHeading(c, k, heading);
+    app.edit().setHeading(c, k, heading);
   }
   endIfDeactivated(app);
   double speed = key.speed;
   if (dragDouble(app, "speed (units/s)", &speed, 0.1f, 0.0, 1e6, "%.3f")) {
-    app.doc.setSpeed(c, k, std::max(0.0, speed));
+    app.edit().setSpeed(c, k, std::max(0.0, speed));
   }
   endIfDeactivated(app);
   double duration = key.duration;
   if (dragDouble(app, "duration (s)", &duration, 0.01f, 0.01, 1e6, "%.3f")) {
-    app.doc.setDuration(c, k, std::max(0.01, duration));
+    app.edit().setDuration(c, k, std::max(0.01, duration));
   }
   endIfDeactivated(app);
   ImGui::Text("position (%.4g, %.4g)", key.position.x, key.position.y);
 }
 
 void speedGraphSection(App& app) {
-  const scene::Scene& s = app.doc.scene();
-  if (app.selectedCar < 0 || app.selectedKeyframe < 0) {
+  const scene::Scene& s = app.doc().scene();
+  if (app.selectedCar() < 0 || app.selectedKeyframe() < 0) {
     ImGui::TextDisabled("select a keyframe: the graph shows its segment");
     return;
   }
-  const scene::Car& car = s.cars[static_cast<std::size_t>(app.selectedCar)];
+  const scene::Car& car = s.cars[static_cast<std::size_t>(app.selectedCar())];
   const std::size_t n = car.track.keyframes.size();
-  const auto k = static_cast<std::size_t>(app.selectedKeyframe);
+  const auto k = static_cast<std::size_t>(app.selectedKeyframe());
   if (n < 2 || (!car.track.closed && k + 1 >= n)) {
     ImGui::TextDisabled("the last keyframe of an open car starts no segment");
     return;
@@ -301,20 +302,20 @@ void comparisonFigures(const geometry::Comparison& c) {
 }
 
 void previewSection(App& app) {
-  bool preview = app.showPreview;
+  bool preview = app.showPreview();
   if (ImGui::Checkbox("smooth preview (p)", &preview)) app.run(Command::TogglePreview);
-  int level = scene::previewLevel(app.doc.scene());
+  int level = scene::previewLevel(app.doc().scene());
   if (ImGui::SliderInt("level ([ ])", &level, 0, geometry::kMaxPreviewLevel)) {
-    app.doc.setPreviewLevel(level);
+    app.edit().setPreviewLevel(level);
   }
-  bool comparison = app.showComparison;
+  bool comparison = app.showComparison();
   if (ImGui::Checkbox("compare with the control loop (c)", &comparison))
     app.run(Command::ToggleComparison);
-  bool comb = app.showComb;
+  bool comb = app.showComb();
   if (ImGui::Checkbox("curvature comb (k)", &comb)) app.run(Command::ToggleComb);
-  if (app.roadEditor && app.selectedVertex) {
-    const VertexHit& v = *app.selectedVertex;
-    float sharpness = static_cast<float>(app.doc.sharpness(v.ring, v.index));
+  if (app.roadEditor() && app.selectedVertex()) {
+    const VertexHit& v = *app.selectedVertex();
+    float sharpness = static_cast<float>(app.doc().sharpness(v.ring, v.index));
     const std::string label = "sharpness of vertex " + std::to_string(v.index) +
                               (v.ring == 0 ? "" : " (hole " + std::to_string(v.ring - 1) + ")") +
                               " (x)";
@@ -325,11 +326,11 @@ void previewSection(App& app) {
   } else {
     ImGui::TextDisabled("road editor on: press a vertex to set its sharpness");
   }
-  if (!app.showComparison) return;
-  if (app.pipeline.comparison()) {
-    comparisonFigures(*app.pipeline.comparison());
-  } else if (!app.pipeline.comparisonError().empty()) {
-    ImGui::TextDisabled("%s", app.pipeline.comparisonError().c_str());
+  if (!app.showComparison()) return;
+  if (app.pipeline().comparison()) {
+    comparisonFigures(*app.pipeline().comparison());
+  } else if (!app.pipeline().comparisonError().empty()) {
+    ImGui::TextDisabled("%s", app.pipeline().comparisonError().c_str());
   }
 }
 
@@ -348,12 +349,12 @@ void mainPanel(App& app) {
     ImGui::End();
     return;
   }
-  ImGui::Text("road editor: %s (r)", app.roadEditor ? "ON" : "off, road locked");
+  ImGui::Text("road editor: %s (r)", app.roadEditor() ? "ON" : "off, road locked");
   ImGui::SameLine();
   ImGui::TextDisabled("F1: help");
-  if (ImGui::Button("Undo")) app.doc.undo();
+  if (ImGui::Button("Undo")) app.edit().undo();
   ImGui::SameLine();
-  if (ImGui::Button("Redo")) app.doc.redo();
+  if (ImGui::Button("Redo")) app.edit().redo();
   ImGui::SameLine();
   if (ImGui::Button("Save")) app.save();
   ImGui::SameLine();
@@ -363,14 +364,14 @@ void mainPanel(App& app) {
   if (ImGui::CollapsingHeader("Timeline", ImGuiTreeNodeFlags_DefaultOpen)) timelineSection(app);
   if (ImGui::CollapsingHeader("Cars", ImGuiTreeNodeFlags_DefaultOpen)) carSection(app);
   if (ImGui::CollapsingHeader("Speed graph")) speedGraphSection(app);
-  if (ImGui::CollapsingHeader("Preview", app.roadEditor ? ImGuiTreeNodeFlags_DefaultOpen : 0))
+  if (ImGui::CollapsingHeader("Preview", app.roadEditor() ? ImGuiTreeNodeFlags_DefaultOpen : 0))
     previewSection(app);
   ImGui::End();
   app.clampSelection();
 }
 
 void comparisonOverlay(App& app) {
-  if (!app.showComparison) return;
+  if (!app.showComparison()) return;
   const ImGuiViewport* vp = ImGui::GetMainViewport();
   ImGui::SetNextWindowPos(ImVec2(vp->WorkPos.x + vp->WorkSize.x - 8, vp->WorkPos.y + 8),
                           ImGuiCond_Always, ImVec2(1, 0));
@@ -379,19 +380,19 @@ void comparisonOverlay(App& app) {
                                  ImGuiWindowFlags_NoSavedSettings |
                                  ImGuiWindowFlags_NoFocusOnAppearing | ImGuiWindowFlags_NoNav;
   if (ImGui::Begin("comparison", nullptr, flags)) {
-    ImGui::Text("control vs preview, level %d (c)", scene::previewLevel(app.doc.scene()));
+    ImGui::Text("control vs preview, level %d (c)", scene::previewLevel(app.doc().scene()));
     ImGui::Separator();
-    if (app.pipeline.comparison()) {
-      comparisonFigures(*app.pipeline.comparison());
+    if (app.pipeline().comparison()) {
+      comparisonFigures(*app.pipeline().comparison());
     } else {
-      ImGui::TextDisabled("%s", app.pipeline.comparisonError().c_str());
+      ImGui::TextDisabled("%s", app.pipeline().comparisonError().c_str());
     }
   }
   ImGui::End();
 }
 
 void helpOverlay(App& app) {
-  if (!app.showHelp) return;
+  if (!app.showHelp()) return;
   const ImGuiViewport* vp = ImGui::GetMainViewport();
   ImGui::SetNextWindowPos(
       ImVec2(vp->WorkPos.x + vp->WorkSize.x * 0.5f, vp->WorkPos.y + vp->WorkSize.y * 0.5f),
@@ -431,52 +432,52 @@ void statusBar(App& app) {
                                  ImGuiWindowFlags_NoFocusOnAppearing | ImGuiWindowFlags_NoNav |
                                  ImGuiWindowFlags_NoInputs;
   if (ImGui::Begin("status", nullptr, flags)) {
-    ImGui::Text("%s | t = %.2f s %s | %s%s", app.roadEditor ? "road editor ON" : "road locked",
-                app.time, app.playing ? "playing" : "paused",
-                app.doc.dirty() ? "unsaved changes" : "saved",
-                app.clock() < app.statusUntil ? (" | " + app.status).c_str() : "");
+    ImGui::Text("%s | t = %.2f s %s | %s%s", app.roadEditor() ? "road editor ON" : "road locked",
+                app.time(), app.playing() ? "playing" : "paused",
+                app.doc().dirty() ? "unsaved changes" : "saved",
+                app.clock() < app.statusUntil() ? (" | " + app.status()).c_str() : "");
   }
   ImGui::End();
 }
 
 void autosaveModal(App& app) {
-  if (app.autosaveOffer && !ImGui::IsPopupOpen(kAutosavePopup)) ImGui::OpenPopup(kAutosavePopup);
+  if (app.autosaveOffer() && !ImGui::IsPopupOpen(kAutosavePopup)) ImGui::OpenPopup(kAutosavePopup);
   if (!ImGui::BeginPopupModal(kAutosavePopup, nullptr, ImGuiWindowFlags_AlwaysAutoResize)) return;
-  if (!app.autosaveOffer) {
+  if (!app.autosaveOffer()) {
     ImGui::CloseCurrentPopup();
     ImGui::EndPopup();
     return;
   }
-  const std::string scene = app.doc.path().empty()
+  const std::string scene = app.doc().path().empty()
                                 ? std::string("The untitled scene")
-                                : std::filesystem::path(app.doc.path()).filename().string();
+                                : std::filesystem::path(app.doc().path()).filename().string();
   ImGui::Text("%s has unsaved changes from an earlier session", scene.c_str());
-  ImGui::Text("(in %s, newer than the file).", app.autosaveOffer->c_str());
+  ImGui::Text("(in %s, newer than the file).", app.autosaveOffer()->c_str());
   ImGui::Text("Restore them, or discard the autosave?");
   if (ImGui::Button("Restore (R)")) app.answerAutosave(App::AutosaveAnswer::Restore);
   ImGui::SameLine();
   if (ImGui::Button("Discard (D)")) app.answerAutosave(App::AutosaveAnswer::Discard);
-  if (!app.autosaveOffer) ImGui::CloseCurrentPopup();
+  if (!app.autosaveOffer()) ImGui::CloseCurrentPopup();
   ImGui::EndPopup();
 }
 
 void quitModal(App& app) {
-  if (app.askingToQuit && !ImGui::IsPopupOpen(kQuitPopup)) ImGui::OpenPopup(kQuitPopup);
+  if (app.askingToQuit() && !ImGui::IsPopupOpen(kQuitPopup)) ImGui::OpenPopup(kQuitPopup);
   if (!ImGui::BeginPopupModal(kQuitPopup, nullptr, ImGuiWindowFlags_AlwaysAutoResize)) return;
-  if (!app.askingToQuit) {
+  if (!app.askingToQuit()) {
     ImGui::CloseCurrentPopup();
     ImGui::EndPopup();
     return;
   }
   ImGui::Text("%s has unsaved changes.",
-              app.doc.path().empty() ? "The scene" : app.doc.path().c_str());
+              app.doc().path().empty() ? "The scene" : app.doc().path().c_str());
   ImGui::Spacing();
   if (ImGui::Button("Save (S)")) app.answerQuit(App::QuitAnswer::Save);
   ImGui::SameLine();
   if (ImGui::Button("Discard (D)")) app.answerQuit(App::QuitAnswer::Discard);
   ImGui::SameLine();
   if (ImGui::Button("Cancel (Esc)")) app.answerQuit(App::QuitAnswer::Cancel);
-  if (!app.askingToQuit) ImGui::CloseCurrentPopup();
+  if (!app.askingToQuit()) ImGui::CloseCurrentPopup();
   ImGui::EndPopup();
 }
 

@@ -39,7 +39,7 @@ class AppTest : public ::testing::Test {
   void TearDown() override { std::filesystem::remove_all(dir_); }
 
   void key(int k, int mods = 0) { app_.onKey(k, mods, false, false); }
-  glm::dvec2 pixel(glm::dvec2 world) const { return app_.view.toPixel(world); }
+  glm::dvec2 pixel(glm::dvec2 world) const { return app_.view().toPixel(world); }
   void press(glm::dvec2 at) {
     app_.onCursor(at);
     app_.onMouseButton(GLFW_MOUSE_BUTTON_LEFT, true, 0, false);
@@ -50,7 +50,7 @@ class AppTest : public ::testing::Test {
     for (int i = 1; i <= 4; ++i) app_.onCursor(from + (to - from) * (i / 4.0));
     release();
   }
-  const scene::Scene& scene() const { return app_.doc.scene(); }
+  const scene::Scene& scene() const { return app_.doc().scene(); }
   std::set<anim::Mode> modes() const {
     std::set<anim::Mode> m;
     for (const auto& car : scene().cars) {
@@ -71,14 +71,15 @@ TEST_F(AppTest, ModeKeysSetEveryKeyframeOrTheSelectedOne) {
   EXPECT_EQ(modes(), std::set<anim::Mode>{anim::Mode::Circular});
   key(GLFW_KEY_0);
   EXPECT_EQ(modes(), std::set<anim::Mode>{anim::Mode::Linear});
-  app_.selectedCar = 1;
-  app_.selectedKeyframe = 2;
+  app_.selectCar(1);
+  app_.selectKeyframe(2);
+  ASSERT_EQ(app_.selectedKeyframe(), 2);
   key(GLFW_KEY_2);
   EXPECT_EQ(scene().cars[1].track.keyframes[2].mode, anim::Mode::Circular);
   EXPECT_EQ(scene().cars[1].track.keyframes[1].mode, anim::Mode::Linear);
   EXPECT_EQ(scene().cars[0].track.keyframes[2].mode, anim::Mode::Linear);
   key(GLFW_KEY_ESCAPE);
-  EXPECT_EQ(app_.selectedCar, -1);
+  EXPECT_EQ(app_.selectedCar(), -1);
 }
 
 TEST_F(AppTest, ShiftDigitsShowCarsAndDigitsSetKeyframes) {
@@ -96,27 +97,27 @@ TEST_F(AppTest, ShiftDigitsShowCarsAndDigitsSetKeyframes) {
 }
 
 TEST_F(AppTest, ToggleKeys) {
-  EXPECT_FALSE(app_.roadEditor);
+  EXPECT_FALSE(app_.roadEditor());
   key(GLFW_KEY_R);
-  EXPECT_TRUE(app_.roadEditor);
+  EXPECT_TRUE(app_.roadEditor());
   key(GLFW_KEY_SPACE);
-  EXPECT_TRUE(app_.playing);
+  EXPECT_TRUE(app_.playing());
   app_.advance(0.5);
-  EXPECT_DOUBLE_EQ(app_.time, 0.5);
+  EXPECT_DOUBLE_EQ(app_.time(), 0.5);
   key(GLFW_KEY_SPACE);
-  EXPECT_FALSE(app_.playing);
+  EXPECT_FALSE(app_.playing());
   key(GLFW_KEY_P);
-  EXPECT_FALSE(app_.showPreview);
+  EXPECT_FALSE(app_.showPreview());
   key(GLFW_KEY_C);
-  EXPECT_TRUE(app_.showComparison);
-  EXPECT_TRUE(app_.showPreview);
+  EXPECT_TRUE(app_.showComparison());
+  EXPECT_TRUE(app_.showPreview());
   app_.updateDerived();
-  ASSERT_TRUE(app_.pipeline.comparison().has_value());
-  EXPECT_GT(app_.pipeline.comparison()->hausdorff, 0.0);
+  ASSERT_TRUE(app_.pipeline().comparison().has_value());
+  EXPECT_GT(app_.pipeline().comparison()->hausdorff, 0.0);
   key(GLFW_KEY_F1);
-  EXPECT_TRUE(app_.showHelp);
+  EXPECT_TRUE(app_.showHelp());
   key(GLFW_KEY_SLASH, GLFW_MOD_SHIFT);
-  EXPECT_FALSE(app_.showHelp);
+  EXPECT_FALSE(app_.showHelp());
   const int level = scene::previewLevel(scene());
   key(GLFW_KEY_RIGHT_BRACKET);
   EXPECT_EQ(scene::previewLevel(scene()), level + 1);
@@ -127,15 +128,15 @@ TEST_F(AppTest, ToggleKeys) {
 TEST_F(AppTest, KeysAreIgnoredWhileTheUiHasTheKeyboard) {
   app_.onKey(GLFW_KEY_1, 0, false, true);
   app_.onKey(GLFW_KEY_R, 0, false, true);
-  EXPECT_FALSE(app_.doc.dirty());
-  EXPECT_FALSE(app_.roadEditor);
+  EXPECT_FALSE(app_.doc().dirty());
+  EXPECT_FALSE(app_.roadEditor());
 }
 
 TEST_F(AppTest, SaveLoadResetUndoRedo) {
   const scene::Scene loaded = scene();
   key(GLFW_KEY_5);
   key(GLFW_KEY_S);
-  EXPECT_FALSE(app_.doc.dirty());
+  EXPECT_FALSE(app_.doc().dirty());
   EXPECT_EQ(scene::loadScene(path_), scene());
   key(GLFW_KEY_H);
   EXPECT_EQ(scene(), loaded);
@@ -152,29 +153,29 @@ TEST_F(AppTest, SaveLoadResetUndoRedo) {
 
 TEST_F(AppTest, QuittingWithUnsavedChangesAsks) {
   app_.requestQuit();
-  EXPECT_TRUE(app_.quit);  // nothing to save
-  app_.quit = false;
+  EXPECT_TRUE(app_.quit());  // nothing to save
+  app_.keepRunning();
   key(GLFW_KEY_4);
   key(GLFW_KEY_Q, GLFW_MOD_CONTROL);
-  EXPECT_TRUE(app_.askingToQuit);
-  EXPECT_FALSE(app_.quit);
+  EXPECT_TRUE(app_.askingToQuit());
+  EXPECT_FALSE(app_.quit());
   key(GLFW_KEY_ESCAPE);
-  EXPECT_FALSE(app_.askingToQuit);
-  EXPECT_FALSE(app_.quit);
+  EXPECT_FALSE(app_.askingToQuit());
+  EXPECT_FALSE(app_.quit());
   key(GLFW_KEY_Q, GLFW_MOD_CONTROL);
   key(GLFW_KEY_D);
-  EXPECT_TRUE(app_.quit);
+  EXPECT_TRUE(app_.quit());
   EXPECT_NE(scene::loadScene(path_), scene());  // discarded
-  app_.quit = false;
+  app_.keepRunning();
   key(GLFW_KEY_Q, GLFW_MOD_CONTROL);
   key(GLFW_KEY_S);
-  EXPECT_TRUE(app_.quit);
+  EXPECT_TRUE(app_.quit());
   EXPECT_EQ(scene::loadScene(path_), scene());  // saved
 }
 
 TEST_F(AppTest, AutosaveFollowsUnsavedChangesAndGoesOnSave) {
   const std::string autosave = (dir_ / ".oval.json.autosave").string();
-  EXPECT_FALSE(app_.autosaveOffer);
+  EXPECT_FALSE(app_.autosaveOffer());
   key(GLFW_KEY_5);
   app_.tickAutosave(10.0);
   EXPECT_FALSE(std::filesystem::exists(autosave));  // a change settles first
@@ -190,15 +191,15 @@ TEST_F(AppTest, AutosaveFollowsUnsavedChangesAndGoesOnSave) {
   ASSERT_TRUE(std::filesystem::exists(autosave));
   key(GLFW_KEY_S, GLFW_MOD_CONTROL);
   EXPECT_FALSE(std::filesystem::exists(autosave));
-  EXPECT_FALSE(app_.doc.dirty());
+  EXPECT_FALSE(app_.doc().dirty());
   key(GLFW_KEY_3);
   app_.tickAutosave(50.0);
   app_.tickAutosave(53.0);
   ASSERT_TRUE(std::filesystem::exists(autosave));
   app_.requestQuit();
-  ASSERT_TRUE(app_.askingToQuit);
+  ASSERT_TRUE(app_.askingToQuit());
   key(GLFW_KEY_D);  // discard: the changes go, and so does their autosave
-  EXPECT_TRUE(app_.quit);
+  EXPECT_TRUE(app_.quit());
   EXPECT_FALSE(std::filesystem::exists(autosave));
 }
 
@@ -206,7 +207,7 @@ TEST_F(AppTest, ANewerAutosaveIsOfferedAndRestoredOrDiscarded) {
   const std::string autosave = (dir_ / ".oval.json.autosave").string();
   key(GLFW_KEY_6);
   const scene::Scene edited = scene();
-  ASSERT_TRUE(app_.autosaver.writeNow(app_.doc));
+  ASSERT_TRUE(app_.writeAutosaveNow());
   const scene::Scene original = scene::loadScene(path_);
   // The file's clock ticks coarsely: make the scene file clearly older than its autosave.
   const auto setSceneAge = [&](int seconds) {
@@ -218,42 +219,42 @@ TEST_F(AppTest, ANewerAutosaveIsOfferedAndRestoredOrDiscarded) {
   // Reopened: the offer is open and every other key or click waits for it.
   App again;
   again.open(path_);
-  ASSERT_EQ(again.autosaveOffer, autosave);
-  EXPECT_EQ(again.doc.scene(), original);
+  ASSERT_EQ(again.autosaveOffer(), autosave);
+  EXPECT_EQ(again.doc().scene(), original);
   again.onKey(GLFW_KEY_4, 0, false, false);
-  EXPECT_EQ(again.doc.scene(), original);
+  EXPECT_EQ(again.doc().scene(), original);
   again.tickAutosave(100.0);
   again.tickAutosave(200.0);
   EXPECT_EQ(scene::loadAutosave(autosave), edited);  // untouched while offered
   again.onKey(GLFW_KEY_R, 0, false, false);
-  EXPECT_FALSE(again.autosaveOffer);
-  EXPECT_EQ(again.doc.scene(), edited);
-  EXPECT_TRUE(again.doc.dirty());
-  EXPECT_FALSE(again.roadEditor);  // R answered the question; it did not toggle the editor
-  ASSERT_TRUE(again.doc.undo());   // restoring is one undo step
-  EXPECT_EQ(again.doc.scene(), original);
+  EXPECT_FALSE(again.autosaveOffer());
+  EXPECT_EQ(again.doc().scene(), edited);
+  EXPECT_TRUE(again.doc().dirty());
+  EXPECT_FALSE(again.roadEditor());  // R answered the question; it did not toggle the editor
+  ASSERT_TRUE(again.edit().undo());  // restoring is one undo step
+  EXPECT_EQ(again.doc().scene(), original);
 
   // Discard removes the file; an autosave older than the scene file is not offered.
   App third;
   third.open(path_);
-  ASSERT_TRUE(third.autosaveOffer);
+  ASSERT_TRUE(third.autosaveOffer());
   third.onKey(GLFW_KEY_D, 0, false, false);
-  EXPECT_FALSE(third.autosaveOffer);
+  EXPECT_FALSE(third.autosaveOffer());
   EXPECT_FALSE(std::filesystem::exists(autosave));
-  ASSERT_TRUE(app_.doc.moveKeyframe(0, 0, {1.0, 2.0}));
-  ASSERT_TRUE(app_.autosaver.writeNow(app_.doc));
+  ASSERT_TRUE(app_.edit().moveKeyframe(0, 0, {1.0, 2.0}));
+  ASSERT_TRUE(app_.writeAutosaveNow());
   setSceneAge(-30);  // saved by another program after the autosave
   App fourth;
   fourth.open(path_);
-  EXPECT_FALSE(fourth.autosaveOffer);
+  EXPECT_FALSE(fourth.autosaveOffer());
   EXPECT_TRUE(std::filesystem::exists(autosave));  // not offered, not deleted either
   // Quitting with the offer unanswered keeps the autosave.
   setSceneAge(30);
   App fifth;
   fifth.open(path_);
-  ASSERT_TRUE(fifth.autosaveOffer);
+  ASSERT_TRUE(fifth.autosaveOffer());
   fifth.requestQuit();
-  EXPECT_TRUE(fifth.quit);
+  EXPECT_TRUE(fifth.quit());
   EXPECT_TRUE(std::filesystem::exists(autosave));
 }
 
@@ -266,7 +267,7 @@ TEST_F(AppTest, RoadEditorDragsInsertsAndDeletes) {
   key(GLFW_KEY_R);
   const glm::dvec2 target = pixel(loop[0]) + glm::dvec2(30, -10);
   drag(pixel(loop[0]), target);
-  EXPECT_NEAR(glm::distance(scene().road.rings[0][0], app_.view.toWorld(target)), 0.0, 1e-9);
+  EXPECT_NEAR(glm::distance(scene().road.rings[0][0], app_.view().toWorld(target)), 0.0, 1e-9);
   EXPECT_EQ(scene().road.rings[0].size(), loop.size());
   key(GLFW_KEY_Z, GLFW_MOD_CONTROL);  // the whole drag is one step
   EXPECT_EQ(scene().road.rings[0], loop);
@@ -287,7 +288,7 @@ TEST_F(AppTest, RoadEditorDragsInsertsAndDeletes) {
 TEST_F(AppTest, DeletingBelowThreeVerticesPutsTheVertexBack) {
   scene::Scene s = scene();
   s.road.rings[0] = {{-100, -60}, {100, -60}, {0, 60}};
-  app_.doc.replaceScene(s);
+  app_.edit().replaceScene(s);
   app_.fitView();
   key(GLFW_KEY_R);
   drag(pixel({0, 60}), glm::dvec2(450, -50));
@@ -300,13 +301,13 @@ TEST_F(AppTest, CarsAreSelectedThenTheirKeyframesDraggedAndTurned) {
   const glm::dvec2 k1 = car.track.keyframes[1].position;
   press(pixel(k0));
   release();
-  EXPECT_EQ(app_.selectedCar, 0);
-  EXPECT_FALSE(app_.doc.dirty());  // selecting changes nothing
+  EXPECT_EQ(app_.selectedCar(), 0);
+  EXPECT_FALSE(app_.doc().dirty());  // selecting changes nothing
   const glm::dvec2 target = pixel(k1) + glm::dvec2(15, 10);
   drag(pixel(k1), target);
-  EXPECT_EQ(app_.selectedKeyframe, 1);
+  EXPECT_EQ(app_.selectedKeyframe(), 1);
   const glm::dvec2 moved = scene().cars[0].track.keyframes[1].position;
-  EXPECT_NEAR(glm::distance(moved, app_.view.toWorld(target)), 0.0, 1e-9);
+  EXPECT_NEAR(glm::distance(moved, app_.view().toWorld(target)), 0.0, 1e-9);
   EXPECT_EQ(scene().cars[0].track.keyframes[0], car.track.keyframes[0]);
   // The heading dot: drag it a quarter turn round the keyframe.
   const double h = scene().cars[0].track.keyframes[1].headingDeg;
@@ -317,29 +318,31 @@ TEST_F(AppTest, CarsAreSelectedThenTheirKeyframesDraggedAndTurned) {
   // Clicking empty space deselects.
   press(glm::dvec2(890, 670));
   release();
-  EXPECT_EQ(app_.selectedCar, -1);
+  EXPECT_EQ(app_.selectedCar(), -1);
 }
 
 TEST_F(AppTest, WheelZoomsAroundTheCursor) {
   const glm::dvec2 at{700, 200};
   app_.onCursor(at);
-  const glm::dvec2 before = app_.view.toWorld(at);
-  const double upp = app_.view.camera.unitsPerPixel;
+  const glm::dvec2 before = app_.view().toWorld(at);
+  const double upp = app_.view().camera.unitsPerPixel;
   app_.onScroll(2.0, false);
-  EXPECT_LT(app_.view.camera.unitsPerPixel, upp);
-  const glm::dvec2 after = app_.view.toWorld(at);
+  EXPECT_LT(app_.view().camera.unitsPerPixel, upp);
+  const glm::dvec2 after = app_.view().toWorld(at);
   EXPECT_NEAR(after.x, before.x, 1e-9);
   EXPECT_NEAR(after.y, before.y, 1e-9);
   app_.onScroll(1.0, true);  // over a panel: ignored
-  EXPECT_NEAR(app_.view.toWorld(at).x, before.x, 1e-9);
+  EXPECT_NEAR(app_.view().toWorld(at).x, before.x, 1e-9);
 }
 
 TEST_F(AppTest, SelectionSurvivesFewerCarsAndKeyframes) {
-  app_.selectedCar = 2;
-  app_.selectedKeyframe = 4;
+  app_.selectCar(2);
+  app_.selectKeyframe(4);
+  ASSERT_EQ(app_.selectedCar(), 2);
+  ASSERT_EQ(app_.selectedKeyframe(), 4);
   key(GLFW_KEY_1, GLFW_MOD_SHIFT);
-  EXPECT_EQ(app_.selectedCar, -1);
-  EXPECT_EQ(app_.selectedKeyframe, -1);
+  EXPECT_EQ(app_.selectedCar(), -1);
+  EXPECT_EQ(app_.selectedKeyframe(), -1);
   const render::DrawList list = app_.drawList();
   EXPECT_FALSE(list.cars.empty());
 }
@@ -348,44 +351,44 @@ TEST_F(AppTest, SelectionSurvivesFewerCarsAndKeyframes) {
 void expectDerivedFresh(App& app) {
   app.updateDerived();
   const scene::Derived fresh =
-      scene::derive(app.doc.scene(), scene::previewLevel(app.doc.scene()), app.showPreview);
-  EXPECT_EQ(app.pipeline.derived().validation.valid, fresh.validation.valid);
-  EXPECT_EQ(app.pipeline.derived().validation.problems, fresh.validation.problems);
-  EXPECT_TRUE(roadloop::test::figuresAgree(app.doc.scene().road, app.pipeline.derived().validation,
-                                           fresh.validation));
-  EXPECT_EQ(app.pipeline.derived().validation.orientation, fresh.validation.orientation);
-  EXPECT_EQ(app.pipeline.derived().triangulation.triangles.size(),
+      scene::derive(app.doc().scene(), scene::previewLevel(app.doc().scene()), app.showPreview());
+  EXPECT_EQ(app.pipeline().derived().validation.valid, fresh.validation.valid);
+  EXPECT_EQ(app.pipeline().derived().validation.problems, fresh.validation.problems);
+  EXPECT_TRUE(roadloop::test::figuresAgree(app.doc().scene().road,
+                                           app.pipeline().derived().validation, fresh.validation));
+  EXPECT_EQ(app.pipeline().derived().validation.orientation, fresh.validation.orientation);
+  EXPECT_EQ(app.pipeline().derived().triangulation.triangles.size(),
             fresh.triangulation.triangles.size());
-  EXPECT_NEAR(app.pipeline.derived().triangulation.area, fresh.triangulation.area,
+  EXPECT_NEAR(app.pipeline().derived().triangulation.area, fresh.triangulation.area,
               1e-9 * std::abs(fresh.triangulation.area) + 1e-12);
-  ASSERT_EQ(app.pipeline.derived().preview.rings.size(), fresh.preview.rings.size());
+  ASSERT_EQ(app.pipeline().derived().preview.rings.size(), fresh.preview.rings.size());
   for (std::size_t k = 0; k < fresh.preview.rings.size(); ++k) {
-    ASSERT_EQ(app.pipeline.derived().preview.rings[k].size(), fresh.preview.rings[k].size());
+    ASSERT_EQ(app.pipeline().derived().preview.rings[k].size(), fresh.preview.rings[k].size());
     for (std::size_t j = 0; j < fresh.preview.rings[k].size(); ++j)
       EXPECT_NEAR(
-          glm::distance(app.pipeline.derived().preview.rings[k][j], fresh.preview.rings[k][j]), 0.0,
-          1e-9);
+          glm::distance(app.pipeline().derived().preview.rings[k][j], fresh.preview.rings[k][j]),
+          0.0, 1e-9);
   }
-  EXPECT_EQ(app.pipeline.derived().trajectories, fresh.trajectories);
+  EXPECT_EQ(app.pipeline().derived().trajectories, fresh.trajectories);
 }
 
 TEST_F(AppTest, AVertexDragUpdatesDerivedDataIncrementally) {
   key(GLFW_KEY_R);
   const geometry::Ring loop = scene().road.rings[0];
-  const std::uint64_t before = app_.pipeline.version();
+  const std::uint64_t before = app_.pipeline().version();
   press(pixel(loop[3]));
-  ASSERT_EQ(app_.drag.kind, Drag::Kind::Vertex);
+  ASSERT_EQ(app_.drag().kind, Drag::Kind::Vertex);
   for (int i = 1; i <= 6; ++i) {
     app_.onCursor(pixel(loop[3]) + glm::dvec2(3.0 * i, -2.0 * i));
     app_.updateDerived();
-    EXPECT_EQ(app_.pipeline.lastUpdate(), geometry::LiveUpdate::Incremental);
+    EXPECT_EQ(app_.pipeline().lastUpdate(), geometry::LiveUpdate::Incremental);
     expectDerivedFresh(app_);
   }
-  EXPECT_GT(app_.pipeline.version(), before);
+  EXPECT_GT(app_.pipeline().version(), before);
   // Across the road: invalid (a full update), the crossing listed and drawn.
   app_.onCursor(pixel(loop[30]) + glm::dvec2(0, 40));
   app_.updateDerived();
-  EXPECT_FALSE(app_.pipeline.derived().validation.valid);
+  EXPECT_FALSE(app_.pipeline().derived().validation.valid);
   expectDerivedFresh(app_);
   const render::DrawList& layer = app_.sceneLayer();
   EXPECT_FALSE(layer.markers.empty());  // the problem points
@@ -394,9 +397,9 @@ TEST_F(AppTest, AVertexDragUpdatesDerivedDataIncrementally) {
   key(GLFW_KEY_Z, GLFW_MOD_CONTROL);
   EXPECT_EQ(scene().road.rings[0], loop);
   expectDerivedFresh(app_);
-  EXPECT_TRUE(app_.pipeline.derived().validation.valid);
+  EXPECT_TRUE(app_.pipeline().derived().validation.valid);
   // Cars edited, road alone: the road's part stays, the cars' part follows.
-  app_.selectedCar = 0;
+  app_.selectCar(0);
   key(GLFW_KEY_2);
   expectDerivedFresh(app_);
   // Preview level and preview off / on: the preview alone is re-evaluated.
@@ -404,13 +407,13 @@ TEST_F(AppTest, AVertexDragUpdatesDerivedDataIncrementally) {
   key(GLFW_KEY_RIGHT_BRACKET);
   EXPECT_EQ(scene::previewLevel(scene()), level + 1);
   expectDerivedFresh(app_);
-  EXPECT_EQ(app_.pipeline.derived().preview.level, level + 1);
+  EXPECT_EQ(app_.pipeline().derived().preview.level, level + 1);
   key(GLFW_KEY_P);
   expectDerivedFresh(app_);
-  EXPECT_TRUE(app_.pipeline.derived().preview.rings.empty());
+  EXPECT_TRUE(app_.pipeline().derived().preview.rings.empty());
   key(GLFW_KEY_P);
   expectDerivedFresh(app_);
-  EXPECT_FALSE(app_.pipeline.derived().preview.rings.empty());
+  EXPECT_FALSE(app_.pipeline().derived().preview.rings.empty());
 }
 
 TEST_F(AppTest, LayersAreKeptUntilSomethingChanges) {
@@ -427,11 +430,11 @@ TEST_F(AppTest, LayersAreKeptUntilSomethingChanges) {
     return false;
   };
   EXPECT_FALSE(shows(before));
-  ASSERT_TRUE(app_.doc.moveVertex(0, 7, glm::dvec2(moved)));
+  ASSERT_TRUE(app_.edit().moveVertex(0, 7, glm::dvec2(moved)));
   app_.updateDerived();
   EXPECT_TRUE(shows(app_.sceneLayer()));
   // The cars move with the clock, the scene layer does not change.
-  app_.playing = true;
+  app_.setPlaying(true);
   const render::DrawList cars0 = app_.carLayer();
   app_.advance(0.5);
   const render::DrawList& cars1 = app_.carLayer();

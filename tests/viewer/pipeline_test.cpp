@@ -166,19 +166,18 @@ TEST(Pipeline, BigChecksWaitUntilAsked) {
 
 TEST(Pipeline, AFindingJumpsToItsCarAndTimeAndTheCarIsDrawnInWarning) {
   App app;
-  app.doc = scene::Document(crowdedScene());
-  app.pipeline.reset();
+  app.setDocument(scene::Document(crowdedScene()));
   app.updateDerived();
-  ASSERT_TRUE(app.pipeline.checks());
+  ASSERT_TRUE(app.pipeline().checks());
   const scene::Finding* collision = nullptr;
-  for (const scene::Finding& f : app.pipeline.checks()->findings)
+  for (const scene::Finding& f : app.pipeline().checks()->findings)
     if (f.kind == scene::Finding::Kind::Collision) collision = &f;
   ASSERT_NE(collision, nullptr);
-  app.playing = true;
+  app.setPlaying(true);
   app.showFinding(collision->car, collision->intervals.front().first);
-  EXPECT_FALSE(app.playing);
-  EXPECT_EQ(app.selectedCar, static_cast<int>(collision->car));
-  EXPECT_DOUBLE_EQ(app.time, collision->intervals.front().first);
+  EXPECT_FALSE(app.playing());
+  EXPECT_EQ(app.selectedCar(), static_cast<int>(collision->car));
+  EXPECT_DOUBLE_EQ(app.time(), collision->intervals.front().first);
   const render::DrawList& cars = app.carLayer();
   EXPECT_TRUE(app.bodyFlagsNow().colliding.at(collision->car));
   EXPECT_TRUE(app.bodyFlagsNow().colliding.at(collision->other));
@@ -193,8 +192,7 @@ TEST(Pipeline, AFindingJumpsToItsCarAndTimeAndTheCarIsDrawnInWarning) {
 
 TEST(Pipeline, TheKeyKTogglesTheCombAndTheChecksMarkTheirPoints) {
   App app;
-  app.doc = scene::Document(crowdedScene());
-  app.pipeline.reset();
+  app.setDocument(scene::Document(crowdedScene()));
   app.updateDerived();
   const auto count = [](const render::DrawList& list, render::Part part) {
     std::size_t n = 0;
@@ -204,13 +202,13 @@ TEST(Pipeline, TheKeyKTogglesTheCombAndTheChecksMarkTheirPoints) {
   };
   EXPECT_EQ(count(app.sceneLayer(), render::Part::Comb), 0u);
   app.onKey(GLFW_KEY_K, 0, false, false);
-  EXPECT_TRUE(app.showComb);
+  EXPECT_TRUE(app.showComb());
   EXPECT_GT(count(app.sceneLayer(), render::Part::Comb), 0u);
   app.onKey(GLFW_KEY_K, 0, false, false);
   EXPECT_EQ(count(app.sceneLayer(), render::Part::Comb), 0u);
   // One cross per ring at its least radius, one ring at the least clearance.
   const render::DrawList& layer = app.sceneLayer();
-  const scene::CheckResult& r = *app.pipeline.checks();
+  const scene::CheckResult& r = *app.pipeline().checks();
   std::size_t crosses = 0, rings = 0;
   for (const render::Marker& m : layer.markers) {
     if (m.part != render::Part::Check) continue;
@@ -233,45 +231,44 @@ TEST(Pipeline, TheKeyXMakesTheVertexUnderTheCursorACorner) {
   App app;
   scene::Scene s;
   s.road.rings = {{{0, 0}, {40, 0}, {40, 30}, {20, 45}, {0, 30}}};
-  app.doc = scene::Document(s);
+  app.setDocument(scene::Document(s));
   app.setWindowSize(800, 600, 800);
   app.fitView();
-  app.pipeline.reset();
   app.updateDerived();
-  const int level = app.pipeline.derived().preview.level;
+  const int level = app.pipeline().derived().preview.level;
   const std::size_t at = 2u << level;  // the preview point at vertex 2's parameter
-  EXPECT_GT(glm::distance(app.pipeline.derived().preview.rings[0][at], glm::dvec2(40, 30)), 1.0);
+  EXPECT_GT(glm::distance(app.pipeline().derived().preview.rings[0][at], glm::dvec2(40, 30)), 1.0);
   app.onKey(GLFW_KEY_X, 0, false, false);  // road editor off: nothing but a hint
-  EXPECT_EQ(app.doc.sharpness(0, 2), 0.0);
+  EXPECT_EQ(app.doc().sharpness(0, 2), 0.0);
   app.onKey(GLFW_KEY_R, 0, false, false);
-  app.onCursor(app.view.toPixel({40, 30}));
+  app.onCursor(app.view().toPixel({40, 30}));
   app.onKey(GLFW_KEY_X, 0, false, false);
-  EXPECT_EQ(app.doc.sharpness(0, 2), 10.0);
+  EXPECT_EQ(app.doc().sharpness(0, 2), 10.0);
   app.updateDerived();
-  EXPECT_EQ(app.pipeline.derived().preview.rings[0][at], glm::dvec2(40, 30));
+  EXPECT_EQ(app.pipeline().derived().preview.rings[0][at], glm::dvec2(40, 30));
   // Drawn as a square among the vertex discs.
   std::size_t squares = 0;
   for (const render::Marker& m : app.sceneLayer().markers)
     squares += m.part == render::Part::Vertex && m.shape == render::Marker::Shape::Square;
   EXPECT_EQ(squares, 1u);
   app.run(Command::Undo);
-  EXPECT_EQ(app.doc.sharpness(0, 2), 0.0);
+  EXPECT_EQ(app.doc().sharpness(0, 2), 0.0);
   app.run(Command::Redo);
-  EXPECT_EQ(app.doc.sharpness(0, 2), 10.0);
+  EXPECT_EQ(app.doc().sharpness(0, 2), 10.0);
   // The slider: a gesture of several values is one undo step.
-  ASSERT_TRUE(app.selectedVertex.has_value());
-  app.doc.beginGesture();
+  ASSERT_TRUE(app.selectedVertex().has_value());
+  app.edit().beginGesture();
   for (double v : {8.0, 5.0, 2.5}) app.setSelectedSharpness(v);
-  app.doc.endGesture();
-  EXPECT_EQ(app.doc.sharpness(0, 2), 2.5);
+  app.edit().endGesture();
+  EXPECT_EQ(app.doc().sharpness(0, 2), 2.5);
   app.run(Command::Undo);
-  EXPECT_EQ(app.doc.sharpness(0, 2), 10.0);
+  EXPECT_EQ(app.doc().sharpness(0, 2), 10.0);
   // Deleting vertex 0 moves the corner and the selection to index 1.
-  app.onCursor(app.view.toPixel({0, 0}));
+  app.onCursor(app.view().toPixel({0, 0}));
   app.run(Command::DeleteVertex);
-  ASSERT_TRUE(app.selectedVertex.has_value());
-  EXPECT_EQ(app.selectedVertex->index, 1);
-  EXPECT_EQ(app.doc.sharpness(0, 1), 10.0);
+  ASSERT_TRUE(app.selectedVertex().has_value());
+  EXPECT_EQ(app.selectedVertex()->index, 1);
+  EXPECT_EQ(app.doc().sharpness(0, 1), 10.0);
 }
 
 // On a regular 64-gon every preview point has the same curvature: each tooth is 6 % of the
