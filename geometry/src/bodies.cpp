@@ -35,7 +35,9 @@ Quad bodyRectangle(glm::dvec2 centre, double headingDeg, glm::dvec2 size) {
   // Reduce the angle first: a heading of 1e300 degrees is still a direction. Quarter turns
   // are exact (cos 180 degrees in doubles leaves a 1e-16 tilt that would make a body facing
   // -x overlap one it only touches).
-  const double reduced = std::remainder(headingDeg, 360.0);
+  // (remainder(x, 360) is x itself for |x| <= 180, the usual case: spare the library call.)
+  const double reduced =
+      std::abs(headingDeg) <= 180.0 ? headingDeg : std::remainder(headingDeg, 360.0);
   glm::dvec2 forward;
   if (reduced == 0.0) {
     forward = {1.0, 0.0};
