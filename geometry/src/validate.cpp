@@ -365,7 +365,9 @@ struct Scratch {
   std::vector<int> parent, ringsHere;
 
   /// Frees the buffers a large road grew (a 10^6-vertex road leaves ~50 MB), so a thread
-  /// keeps only what small roads need.
+  /// keeps only what roads up to ~2.5 * 10^5 vertices need (at most ~20 MB, about 5 MB at
+  /// 10^5): this VM pays ~10 us per fresh 4 KiB page, and a 10^5-vertex road faulting its
+  /// buffers in anew on every call took 32 ms instead of 6.
   void trim() {
     auto one = [](auto& v) {
       if (v.capacity() > kKeep) std::remove_reference_t<decltype(v)>().swap(v);
@@ -374,7 +376,7 @@ struct Scratch {
     one(outside), one(crossing), one(distinct), one(hits), one(touches), one(active);
     one(seenAtPoint), one(parent), one(ringsHere);
   }
-  static constexpr std::size_t kKeep = std::size_t{1} << 14;  // elements
+  static constexpr std::size_t kKeep = std::size_t{1} << 18;  // elements
 };
 
 Scratch& scratch() {
