@@ -82,6 +82,7 @@ class Writer {
     if (batches_ == out_.triangles.size()) out_.triangles.emplace_back();
     TriangleBatch& b = out_.triangles[batches_++];
     b.vertices.clear();
+    b.indices.clear();
     b.part = Part::Other;
     return b;
   }
@@ -249,9 +250,19 @@ std::array<std::uint8_t, 4> toRgba8(const Color& color) {
   return out;
 }
 
+std::optional<std::array<glm::vec2, 3>> TriangleBatch::triangle(std::size_t t) const {
+  std::array<glm::vec2, 3> corners;
+  for (std::size_t k = 0; k < 3; ++k) {
+    const std::size_t i = indices.empty() ? 3 * t + k : indices[3 * t + k];
+    if (i >= vertices.size()) return std::nullopt;
+    corners[k] = vertices[i];
+  }
+  return corners;
+}
+
 std::size_t DrawList::primitiveCount() const {
   std::size_t n = cars.size() + markers.size();
-  for (const TriangleBatch& b : triangles) n += b.vertices.size() / 3;
+  for (const TriangleBatch& b : triangles) n += b.triangleCount();
   for (const Polyline& l : polylines) n += l.points.size();
   return n;
 }
@@ -335,12 +346,17 @@ void buildDrawList(const scene::Scene& scene, const Derived& derived, const Draw
       TriangleBatch& fill = w.batch();
       fill.color = kRoadColor;
       fill.part = Part::Road;
-      fill.vertices.reserve(3 * tri.triangles.size());
+      // Indexed: each vertex once, shared by its triangles (about 20 bytes a road vertex, not
+      // 24), and the GL backend uploads these arrays as they are, with no 32-byte vertex per
+      // corner of its own.
+      fill.vertices.resize(tri.vertices.size());
+      std::transform(tri.vertices.begin(), tri.vertices.end(), fill.vertices.begin(), toFloat);
+      fill.indices.reserve(3 * tri.triangles.size());
       for (const auto& t : tri.triangles) {
         if (t[0] >= tri.vertices.size() || t[1] >= tri.vertices.size() ||
             t[2] >= tri.vertices.size())
           continue;
-        for (std::uint32_t v : t) fill.vertices.push_back(toFloat(tri.vertices[v]));
+        fill.indices.insert(fill.indices.end(), t.begin(), t.end());
       }
     }
 

@@ -71,8 +71,8 @@ struct OffscreenContext::Impl {
   EGLDisplay display = EGL_NO_DISPLAY;
   EGLContext context = EGL_NO_CONTEXT;
   GLuint framebuffer = 0, colour = 0;
-  // The kept scene (keepScene): its picture, its markers, its camera.
-  GLuint sceneFramebuffer = 0, sceneColour = 0;
+  // The kept scene (keepScene): its picture (the Renderer's), its markers, its camera.
+  bool sceneKept = false;
   DrawList sceneMarkers;
   Camera sceneCamera;
   std::unique_ptr<Renderer> renderer;
@@ -152,10 +152,8 @@ struct OffscreenContext::Impl {
     if (context != EGL_NO_CONTEXT) {
       if (eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, context) == EGL_TRUE) {
         renderer.reset();
-        for (GLuint rbo : {colour, sceneColour})
-          if (rbo) glDeleteRenderbuffers(1, &rbo);
-        for (GLuint fbo : {framebuffer, sceneFramebuffer})
-          if (fbo) glDeleteFramebuffers(1, &fbo);
+        if (colour) glDeleteRenderbuffers(1, &colour);
+        if (framebuffer) glDeleteFramebuffers(1, &framebuffer);
       }
       eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
       eglDestroyContext(display, context);
@@ -163,35 +161,39 @@ struct OffscreenContext::Impl {
     }
   }
 
-  Image render(const DrawList& list, const Camera& camera) {
+  Image render(const DrawList& list, const Camera& camera, DrawParts parts) {
     makeCurrent();
     glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
-    renderer->draw(list, camera, width, height);
+    renderer->draw(list, camera, width, height, 1.0f, true, parts);
     return readBack();
   }
 
   void keepScene(const DrawList& scene, const Camera& camera) {
     makeCurrent();
-    if (!sceneFramebuffer) makeFramebuffer(sceneFramebuffer, sceneColour);
-    glBindFramebuffer(GL_FRAMEBUFFER, sceneFramebuffer);
-    renderer->draw(scene, camera, width, height, 1.0f, true, {true, true, false});
+    glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
+    sceneKept = false;
+    DrawParts parts;
+    parts.markers = false;
+    renderer->keep(scene, camera, width, height, 1.0f, parts);
     checkGl();
     sceneMarkers.markers = scene.markers;
     sceneCamera = camera;
+    sceneKept = true;
   }
 
   Image renderOver(const DrawList& overlay) {
-    if (!sceneFramebuffer) return render(overlay, Camera{});
+    if (!sceneKept) return render(overlay, Camera{}, {});
     makeCurrent();
-    // A same-sized nearest blit copies the kept pixels exactly: the frame starts where drawing
-    // the scene's shapes and cars would have left it.
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, sceneFramebuffer);
-    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, framebuffer);
-    glBlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    // The kept pixels copied exactly: the frame starts where drawing the scene's shapes and
+    // cars would have left it.
     glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
-    renderer->draw(overlay, sceneCamera, width, height, 1.0f, false, {true, true, false});
-    renderer->draw(sceneMarkers, sceneCamera, width, height, 1.0f, false, {false, false, true});
-    renderer->draw(overlay, sceneCamera, width, height, 1.0f, false, {false, false, true});
+    renderer->drawKept(width, height);
+    DrawParts shapesAndCars, markers;
+    shapesAndCars.markers = false;
+    markers.shapes = markers.cars = false;
+    renderer->draw(overlay, sceneCamera, width, height, 1.0f, false, shapesAndCars);
+    renderer->draw(sceneMarkers, sceneCamera, width, height, 1.0f, false, markers);
+    renderer->draw(overlay, sceneCamera, width, height, 1.0f, false, markers);
     return readBack();
   }
 
@@ -235,8 +237,8 @@ OffscreenContext::OffscreenContext(int width, int height)
 
 OffscreenContext::~OffscreenContext() = default;
 
-Image OffscreenContext::render(const DrawList& list, const Camera& camera) {
-  return impl_->render(list, camera);
+Image OffscreenContext::render(const DrawList& list, const Camera& camera, DrawParts parts) {
+  return impl_->render(list, camera, parts);
 }
 
 void OffscreenContext::keepScene(const DrawList& scene, const Camera& camera) {

@@ -10,6 +10,8 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -273,19 +275,31 @@ GLuint link(const char* vertexBody, const char* fragmentBody, const char* name) 
   return program;
 }
 
-/// A GL buffer that keeps its storage: it grows (glBufferData) only when the data outgrows it.
+/// A GL buffer that keeps its storage: it grows (glBufferData) only when the data outgrows it,
+/// and shrinks to fit when a large one is used under a quarter.
 struct Buffer {
   GLuint id = 0;
   GLenum target = GL_ARRAY_BUFFER;
   std::size_t capacity = 0;
 
-  void upload(const void* data, std::size_t bytes) {
+  /// Room for `bytes`, contents undefined; the buffer is left bound.
+  void reserve(std::size_t bytes) {
+    constexpr std::size_t kShrinkAbove = std::size_t{1} << 20;
     glBindBuffer(target, id);
-    if (bytes > capacity) {
-      capacity = std::max(bytes, capacity + capacity / 2);
+    if (bytes > capacity || (capacity > kShrinkAbove && bytes < capacity / 4)) {
+      capacity = bytes > capacity ? std::max(bytes, capacity + capacity / 2) : bytes;
       glBufferData(target, static_cast<GLsizeiptr>(capacity), nullptr, GL_DYNAMIC_DRAW);
     }
-    if (bytes > 0) glBufferSubData(target, 0, static_cast<GLsizeiptr>(bytes), data);
+  }
+  /// Writes `bytes` at byte `at` (within the reserved room).
+  void write(std::size_t at, const void* data, std::size_t bytes) {
+    if (bytes == 0) return;
+    glBindBuffer(target, id);
+    glBufferSubData(target, static_cast<GLintptr>(at), static_cast<GLsizeiptr>(bytes), data);
+  }
+  void upload(const void* data, std::size_t bytes) {
+    reserve(bytes);
+    write(0, data, bytes);
   }
 };
 
@@ -309,16 +323,102 @@ struct Uniforms {
   }
 };
 
+/// One triangle batch's draw call within a slot's fill buffers.
+struct FillDraw {
+  GLint baseVertex = 0;         ///< first vertex in the vertex buffer
+  GLsizei count = 0;            ///< vertices (arrays) or indices drawn
+  std::size_t indexOffset = 0;  ///< bytes into the index buffer (indexed)
+  bool arrays = false;          ///< glDrawArrays, not glDrawElements
+};
+
+/// The GL side of a list's triangles and polylines: the fill (positions, indices, one
+/// constant ShapeVertex per batch for its colour) and the polylines' quads, with what they
+/// were uploaded for.
+struct ShapeSlot {
+  GLuint fillVao = 0, lineVao = 0;
+  Buffer fillVertices, fillIndices, fillConstants, lineVertices, lineIndices;
+  std::vector<FillDraw> fills;
+  GLsizei lineIndexCount = 0;
+  std::uint64_t stamp = 0;  ///< DrawParts::shapesStamp of the upload, 0: none
+  double unitsPerPixel = std::numeric_limits<double>::quiet_NaN();  ///< of the polylines
+
+  void create() {
+    GLuint buffers[5];
+    glGenBuffers(5, buffers);
+    fillVertices.id = buffers[0];
+    fillIndices.id = buffers[1];
+    fillIndices.target = GL_ELEMENT_ARRAY_BUFFER;
+    fillConstants.id = buffers[2];
+    lineVertices.id = buffers[3];
+    lineIndices.id = buffers[4];
+    lineIndices.target = GL_ELEMENT_ARRAY_BUFFER;
+    GLuint vaos[2];
+    glGenVertexArrays(2, vaos);
+    fillVao = vaos[0];
+    lineVao = vaos[1];
+
+    constexpr GLsizei kShape = sizeof(ShapeVertex);
+    glBindVertexArray(lineVao);
+    glBindBuffer(GL_ARRAY_BUFFER, lineVertices.id);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, lineIndices.id);
+    attribute(0, 2, GL_FLOAT, false, kShape, offsetof(ShapeVertex, world), 0);
+    attribute(1, 2, GL_FLOAT, false, kShape, offsetof(ShapeVertex, offset), 0);
+    attribute(2, 3, GL_FLOAT, false, kShape, offsetof(ShapeVertex, line), 0);
+    attribute(3, 4, GL_UNSIGNED_BYTE, true, kShape, offsetof(ShapeVertex, color), 0);
+
+    // The fill's positions are plain vec2s; the rest of the shape program's input comes from
+    // the batch's constant vertex, read with divisor 1 (a draw that is not instanced is
+    // instance 0: every vertex reads element 0), so it passes through the same attribute
+    // formats as the polylines' vertices.
+    glBindVertexArray(fillVao);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, fillIndices.id);
+    glBindBuffer(GL_ARRAY_BUFFER, fillVertices.id);
+    attribute(0, 2, GL_FLOAT, false, sizeof(glm::vec2), 0, 0);
+    pointFillConstants(0);
+    glBindVertexArray(0);
+  }
+
+  /// The fill VAO's constant attributes at batch `k`'s constant vertex (the VAO bound).
+  void pointFillConstants(std::size_t k) {
+    constexpr GLsizei kShape = sizeof(ShapeVertex);
+    const std::size_t at = k * sizeof(ShapeVertex);
+    glBindBuffer(GL_ARRAY_BUFFER, fillConstants.id);
+    attribute(1, 2, GL_FLOAT, false, kShape, at + offsetof(ShapeVertex, offset), 1);
+    attribute(2, 3, GL_FLOAT, false, kShape, at + offsetof(ShapeVertex, line), 1);
+    attribute(3, 4, GL_UNSIGNED_BYTE, true, kShape, at + offsetof(ShapeVertex, color), 1);
+  }
+
+  void release() {
+    const GLuint vaos[2] = {fillVao, lineVao};
+    if (fillVao) glDeleteVertexArrays(2, vaos);
+    const GLuint buffers[5] = {fillVertices.id, fillIndices.id, fillConstants.id, lineVertices.id,
+                               lineIndices.id};
+    if (fillVertices.id) glDeleteBuffers(5, buffers);
+    fillVao = lineVao = 0;
+    fillVertices.id = fillIndices.id = fillConstants.id = lineVertices.id = lineIndices.id = 0;
+  }
+};
+
 }  // namespace
 
 struct Renderer::Impl {
   GLuint shapeProgram = 0, carProgram = 0, markerProgram = 0;
   Uniforms shapeUniforms, carUniforms, markerUniforms;
-  GLuint shapeVao = 0, carVao = 0, markerVao = 0;
-  Buffer shapeVertices, shapeIndices, carInstances, markerInstances, quad;
-  // CPU staging, kept between frames so a steady scene allocates nothing.
+  GLuint carVao = 0, markerVao = 0;
+  Buffer carInstances, markerInstances, quad;
+  // Stamped draws' shapes (kept for the next draw of the same stamp) and the others'.
+  ShapeSlot stamped, unstamped;
+  // The kept picture (keep, drawKept).
+  GLuint pictureFramebuffer = 0, pictureColour = 0;
+  int pictureWidth = 0, pictureHeight = 0;
+  bool pictureKept = false;
+  // CPU staging, kept between frames so a steady scene allocates nothing; the polylines' is
+  // let go after an upload when it grew large (a big road seen close up).
   std::vector<ShapeVertex> shapes;
   std::vector<std::uint32_t> indices;
+  std::vector<ShapeVertex> fillConstants;
+  std::vector<detail::FillMesh> fillMeshes;
+  std::vector<std::vector<std::uint32_t>> fillScratch;
   std::vector<CarVertex> cars;
   std::vector<MarkerVertex> markers;
   detail::PolylineScratch scratch;
@@ -339,28 +439,17 @@ struct Renderer::Impl {
     carUniforms = Uniforms(carProgram);
     markerUniforms = Uniforms(markerProgram);
 
-    GLuint buffers[5];
-    glGenBuffers(5, buffers);
-    shapeVertices.id = buffers[0];
-    shapeIndices.id = buffers[1];
-    shapeIndices.target = GL_ELEMENT_ARRAY_BUFFER;
-    carInstances.id = buffers[2];
-    markerInstances.id = buffers[3];
-    quad.id = buffers[4];
-    GLuint vaos[3];
-    glGenVertexArrays(3, vaos);
-    shapeVao = vaos[0];
-    carVao = vaos[1];
-    markerVao = vaos[2];
-
-    glBindVertexArray(shapeVao);
-    glBindBuffer(GL_ARRAY_BUFFER, shapeVertices.id);
-    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, shapeIndices.id);
-    constexpr GLsizei kShape = sizeof(ShapeVertex);
-    attribute(0, 2, GL_FLOAT, false, kShape, offsetof(ShapeVertex, world), 0);
-    attribute(1, 2, GL_FLOAT, false, kShape, offsetof(ShapeVertex, offset), 0);
-    attribute(2, 3, GL_FLOAT, false, kShape, offsetof(ShapeVertex, line), 0);
-    attribute(3, 4, GL_UNSIGNED_BYTE, true, kShape, offsetof(ShapeVertex, color), 0);
+    stamped.create();
+    unstamped.create();
+    GLuint buffers[3];
+    glGenBuffers(3, buffers);
+    carInstances.id = buffers[0];
+    markerInstances.id = buffers[1];
+    quad.id = buffers[2];
+    GLuint vaos[2];
+    glGenVertexArrays(2, vaos);
+    carVao = vaos[0];
+    markerVao = vaos[1];
 
     const float corners[8] = {-1.0f, -1.0f, 1.0f, -1.0f, -1.0f, 1.0f, 1.0f, 1.0f};
     quad.upload(corners, sizeof corners);
@@ -391,16 +480,20 @@ struct Renderer::Impl {
   ~Impl() { release(); }
 
   void release() {
-    const GLuint vaos[3] = {shapeVao, carVao, markerVao};
-    if (shapeVao) glDeleteVertexArrays(3, vaos);
-    const GLuint buffers[5] = {shapeVertices.id, shapeIndices.id, carInstances.id,
-                               markerInstances.id, quad.id};
-    if (quad.id) glDeleteBuffers(5, buffers);
+    stamped.release();
+    unstamped.release();
+    const GLuint vaos[2] = {carVao, markerVao};
+    if (carVao) glDeleteVertexArrays(2, vaos);
+    const GLuint buffers[3] = {carInstances.id, markerInstances.id, quad.id};
+    if (quad.id) glDeleteBuffers(3, buffers);
     for (GLuint p : {shapeProgram, carProgram, markerProgram})
       if (p) glDeleteProgram(p);
-    shapeVao = carVao = markerVao = 0;
-    shapeVertices.id = shapeIndices.id = carInstances.id = markerInstances.id = quad.id = 0;
+    if (pictureColour) glDeleteRenderbuffers(1, &pictureColour);
+    if (pictureFramebuffer) glDeleteFramebuffers(1, &pictureFramebuffer);
+    carVao = markerVao = 0;
+    carInstances.id = markerInstances.id = quad.id = 0;
     shapeProgram = carProgram = markerProgram = 0;
+    pictureColour = pictureFramebuffer = 0;
   }
 
   void setUniforms(const Uniforms& u, const Camera& camera, int width, int height, float scale) {
@@ -429,31 +522,103 @@ struct Renderer::Impl {
     glEnable(GL_BLEND);
     glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
 
-    if (parts.shapes) drawShapes(list, camera, width, height, scale);
+    if (parts.shapes) drawShapes(list, camera, width, height, scale, parts.shapesStamp);
     if (parts.cars) drawCars(list, camera, width, height, scale);
     if (parts.markers) drawMarkers(list, camera, width, height, scale);
     glBindVertexArray(0);
     glUseProgram(0);
   }
 
-  void drawShapes(const DrawList& list, const Camera& camera, int width, int height, float scale) {
+  /// The list's triangle batches into the slot's fill buffers, straight from the batches'
+  /// arrays (detail::fillMesh copies only the indices of batches that lose triangles).
+  void uploadFill(const DrawList& list, ShapeSlot& slot) {
+    slot.fills.clear();
+    fillConstants.clear();
+    fillMeshes.clear();
+    fillScratch.resize(list.triangles.size());
+    std::size_t vertexCount = 0, indexCount = 0;
+    for (std::size_t k = 0; k < list.triangles.size(); ++k) {
+      const TriangleBatch& batch = list.triangles[k];
+      const detail::FillMesh mesh = detail::fillMesh(batch, fillScratch[k]);
+      if (mesh.triangles == 0) continue;
+      FillDraw d;
+      d.baseVertex = static_cast<GLint>(vertexCount);
+      d.arrays = mesh.arrays;
+      d.count = static_cast<GLsizei>(mesh.arrays ? 3 * mesh.triangles : mesh.indices.size());
+      d.indexOffset = indexCount * sizeof(std::uint32_t);
+      vertexCount += mesh.arrays ? 3 * mesh.triangles : mesh.vertices.size();
+      indexCount += mesh.indices.size();
+      slot.fills.push_back(d);
+      fillMeshes.push_back(mesh);
+      ShapeVertex constant{};
+      constant.line[1] = 1e9f;  // no edge: fully covered everywhere
+      constant.line[2] = -1.0f;
+      packColor(batch.color, constant.color);
+      fillConstants.push_back(constant);
+    }
+    glBindVertexArray(slot.fillVao);  // the index buffer's binding is the VAO's
+    slot.fillVertices.reserve(vertexCount * sizeof(glm::vec2));
+    slot.fillIndices.reserve(indexCount * sizeof(std::uint32_t));
+    for (std::size_t k = 0; k < fillMeshes.size(); ++k) {
+      const detail::FillMesh& mesh = fillMeshes[k];
+      const FillDraw& d = slot.fills[k];
+      const std::size_t vertices = mesh.arrays ? 3 * mesh.triangles : mesh.vertices.size();
+      slot.fillVertices.write(static_cast<std::size_t>(d.baseVertex) * sizeof(glm::vec2),
+                              mesh.vertices.data(), vertices * sizeof(glm::vec2));
+      slot.fillIndices.write(d.indexOffset, mesh.indices.data(),
+                             mesh.indices.size() * sizeof(std::uint32_t));
+    }
+    slot.fillConstants.upload(fillConstants.data(), fillConstants.size() * sizeof(ShapeVertex));
+    fillMeshes.clear();
+    fillScratch.clear();  // only batches that lost triangles used theirs
+  }
+
+  /// The list's polylines as quads at `unitsPerPixel` into the slot's line buffers.
+  void uploadLines(const DrawList& list, double unitsPerPixel, ShapeSlot& slot) {
     shapes.clear();
     indices.clear();
-    for (const TriangleBatch& batch : list.triangles) detail::tessellateTriangles(batch, shapes);
-    const GLsizei fillCount = static_cast<GLsizei>(shapes.size());
     for (const Polyline& line : list.polylines)
-      detail::tessellatePolyline(line, camera.unitsPerPixel, shapes, indices, scratch);
-    if (!shapes.empty()) {
-      glUseProgram(shapeProgram);
-      setUniforms(shapeUniforms, camera, width, height, scale);
-      glBindVertexArray(shapeVao);
-      shapeVertices.upload(shapes.data(), shapes.size() * sizeof(ShapeVertex));
-      if (fillCount > 0) glDrawArrays(GL_TRIANGLES, 0, fillCount);
-      if (!indices.empty()) {
-        shapeIndices.upload(indices.data(), indices.size() * sizeof(std::uint32_t));
-        glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(indices.size()), GL_UNSIGNED_INT,
-                       nullptr);
+      detail::tessellatePolyline(line, unitsPerPixel, shapes, indices, scratch);
+    glBindVertexArray(slot.lineVao);
+    slot.lineVertices.upload(shapes.data(), shapes.size() * sizeof(ShapeVertex));
+    slot.lineIndices.upload(indices.data(), indices.size() * sizeof(std::uint32_t));
+    slot.lineIndexCount = static_cast<GLsizei>(indices.size());
+    constexpr std::size_t kKeepStagingBytes = std::size_t{16} << 20;
+    if (shapes.capacity() * sizeof(ShapeVertex) + indices.capacity() * sizeof(std::uint32_t) >
+        kKeepStagingBytes) {
+      shapes = {};
+      indices = {};
+    }
+  }
+
+  void drawShapes(const DrawList& list, const Camera& camera, int width, int height, float scale,
+                  std::uint64_t stamp) {
+    ShapeSlot& slot = stamp != 0 ? stamped : unstamped;
+    const bool same = stamp != 0 && slot.stamp == stamp;
+    if (!same) uploadFill(list, slot);
+    if (!same || slot.unitsPerPixel != camera.unitsPerPixel)
+      uploadLines(list, camera.unitsPerPixel, slot);
+    slot.stamp = stamp;
+    slot.unitsPerPixel = camera.unitsPerPixel;
+    if (slot.fills.empty() && slot.lineIndexCount == 0) return;
+    glUseProgram(shapeProgram);
+    setUniforms(shapeUniforms, camera, width, height, scale);
+    if (!slot.fills.empty()) {
+      glBindVertexArray(slot.fillVao);
+      for (std::size_t k = 0; k < slot.fills.size(); ++k) {
+        const FillDraw& d = slot.fills[k];
+        slot.pointFillConstants(k);
+        if (d.arrays) {
+          glDrawArrays(GL_TRIANGLES, d.baseVertex, d.count);
+        } else {
+          glDrawElementsBaseVertex(GL_TRIANGLES, d.count, GL_UNSIGNED_INT,
+                                   reinterpret_cast<const void*>(d.indexOffset), d.baseVertex);
+        }
       }
+    }
+    if (slot.lineIndexCount > 0) {
+      glBindVertexArray(slot.lineVao);
+      glDrawElements(GL_TRIANGLES, slot.lineIndexCount, GL_UNSIGNED_INT, nullptr);
     }
   }
 
@@ -500,17 +665,92 @@ struct Renderer::Impl {
       glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, static_cast<GLsizei>(markers.size()));
     }
   }
+
+  /// The kept picture's framebuffer at width x height (made or resized as needed), bound for
+  /// drawing.
+  void bindPicture(int width, int height) {
+    if (!pictureFramebuffer) {
+      glGenFramebuffers(1, &pictureFramebuffer);
+      glGenRenderbuffers(1, &pictureColour);
+    }
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, pictureFramebuffer);
+    if (width == pictureWidth && height == pictureHeight) return;
+    pictureKept = false;
+    glBindRenderbuffer(GL_RENDERBUFFER, pictureColour);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, width, height);
+    glFramebufferRenderbuffer(GL_DRAW_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER,
+                              pictureColour);
+    const GLenum status = glCheckFramebufferStatus(GL_DRAW_FRAMEBUFFER);
+    if (status != GL_FRAMEBUFFER_COMPLETE) {
+      pictureWidth = pictureHeight = 0;
+      char code[16];
+      std::snprintf(code, sizeof code, "0x%04x", static_cast<unsigned>(status));
+      throw std::runtime_error(
+          std::string("cannot keep the picture: its framebuffer is incomplete (status ") + code +
+          ")");
+    }
+    pictureWidth = width;
+    pictureHeight = height;
+  }
+
+  void keep(const DrawList& list, const Camera& camera, int width, int height, float scale,
+            DrawParts parts) {
+    GLint previous = 0;
+    glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &previous);
+    try {
+      bindPicture(width, height);
+    } catch (...) {
+      glBindFramebuffer(GL_DRAW_FRAMEBUFFER, static_cast<GLuint>(previous));
+      throw;
+    }
+    draw(list, camera, width, height, scale, true, parts);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, static_cast<GLuint>(previous));
+    pictureKept = true;
+  }
+
+  bool drawKept(int width, int height) {
+    if (!pictureKept || width != pictureWidth || height != pictureHeight) return false;
+    GLint previous = 0;
+    glGetIntegerv(GL_READ_FRAMEBUFFER_BINDING, &previous);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, pictureFramebuffer);
+    glDisable(GL_SCISSOR_TEST);  // the blit would honour it
+    // Same size, nearest: an exact copy.
+    glBlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, static_cast<GLuint>(previous));
+    return true;
+  }
 };
 
 Renderer::Renderer() : impl_(std::make_unique<Impl>()) {}
 
 Renderer::~Renderer() = default;
 
+namespace {
+
+float validScale(float pixelScale) {
+  return std::isfinite(pixelScale) && pixelScale > 0.0f ? pixelScale : 1.0f;
+}
+
+}  // namespace
+
 void Renderer::draw(const DrawList& list, const Camera& camera, int framebufferWidth,
                     int framebufferHeight, float pixelScale, bool clear, DrawParts parts) {
   if (framebufferWidth <= 0 || framebufferHeight <= 0) return;
-  const float scale = std::isfinite(pixelScale) && pixelScale > 0.0f ? pixelScale : 1.0f;
-  impl_->draw(list, camera, framebufferWidth, framebufferHeight, scale, clear, parts);
+  impl_->draw(list, camera, framebufferWidth, framebufferHeight, validScale(pixelScale), clear,
+              parts);
+}
+
+void Renderer::keep(const DrawList& list, const Camera& camera, int framebufferWidth,
+                    int framebufferHeight, float pixelScale, DrawParts parts) {
+  if (framebufferWidth <= 0 || framebufferHeight <= 0) {
+    impl_->pictureKept = false;
+    return;
+  }
+  impl_->keep(list, camera, framebufferWidth, framebufferHeight, validScale(pixelScale), parts);
+}
+
+bool Renderer::drawKept(int framebufferWidth, int framebufferHeight) {
+  return impl_->drawKept(framebufferWidth, framebufferHeight);
 }
 
 }  // namespace roadloop::render

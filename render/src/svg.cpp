@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <map>
 #include <numbers>
+#include <optional>
 #include <string_view>
 #include <unordered_map>
 #include <vector>
@@ -220,11 +221,13 @@ std::vector<std::vector<glm::vec2>> outline(const TriangleBatch& batch) {
     }
     ++edges[edgeKey(a, b)];
   };
-  const std::size_t n = batch.vertices.size() / 3 * 3;
-  ids.reserve(n / 2);
-  edges.reserve(n);
-  for (std::size_t i = 0; i < n; i += 3) {
-    const glm::vec2* t = &batch.vertices[i];
+  const std::size_t n = batch.triangleCount();
+  ids.reserve(batch.indices.empty() ? 3 * n / 2 : batch.vertices.size());
+  edges.reserve(3 * n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::optional<std::array<glm::vec2, 3>> corners = batch.triangle(i);
+    if (!corners) continue;
+    const std::array<glm::vec2, 3>& t = *corners;
     if (!finite(t[0]) || !finite(t[1]) || !finite(t[2])) continue;
     const glm::dvec2 u = glm::dvec2(t[1]) - glm::dvec2(t[0]);
     const glm::dvec2 v = glm::dvec2(t[2]) - glm::dvec2(t[0]);

@@ -102,22 +102,44 @@ void tessellatePolyline(const Polyline& line, double unitsPerPixel,
   }
 }
 
-void tessellateTriangles(const TriangleBatch& batch, std::vector<ShapeVertex>& vertices) {
-  ShapeVertex v{};
-  packColor(batch.color, v.color);
-  v.line[1] = 1e9f;  // no edge: fully covered everywhere
-  v.line[2] = -1.0f;
-  const std::size_t n = batch.vertices.size() / 3 * 3;
-  for (std::size_t i = 0; i < n; i += 3) {
-    if (!finite(batch.vertices[i]) || !finite(batch.vertices[i + 1]) ||
-        !finite(batch.vertices[i + 2]))
-      continue;
-    for (std::size_t k = 0; k < 3; ++k) {
-      v.world[0] = batch.vertices[i + k].x;
-      v.world[1] = batch.vertices[i + k].y;
-      vertices.push_back(v);
+FillMesh fillMesh(const TriangleBatch& batch, std::vector<std::uint32_t>& scratch) {
+  const std::vector<glm::vec2>& v = batch.vertices;
+  FillMesh mesh;
+  mesh.vertices = v;
+  const bool allFinite = std::all_of(v.begin(), v.end(), [](glm::vec2 p) { return finite(p); });
+  const std::size_t n = batch.triangleCount();
+  if (batch.indices.empty()) {
+    mesh.arrays = true;
+    mesh.triangles = n;
+    if (allFinite) return mesh;
+    mesh.arrays = false;
+    scratch.clear();
+    for (std::uint32_t i = 0; i < 3 * n; i += 3)
+      if (finite(v[i]) && finite(v[i + 1]) && finite(v[i + 2]))
+        scratch.insert(scratch.end(), {i, i + 1, i + 2});
+  } else {
+    const std::vector<std::uint32_t>& index = batch.indices;
+    const auto drawn = [&](std::size_t t) {
+      for (std::size_t k = 3 * t; k < 3 * t + 3; ++k)
+        if (index[k] >= v.size() || (!allFinite && !finite(v[index[k]]))) return false;
+      return true;
+    };
+    std::size_t t = 0;
+    while (t < n && drawn(t)) ++t;
+    if (t == n) {
+      mesh.indices = std::span<const std::uint32_t>(index.data(), 3 * n);
+      mesh.triangles = n;
+      return mesh;
     }
+    scratch.assign(index.begin(), index.begin() + static_cast<std::ptrdiff_t>(3 * t));
+    for (++t; t < n; ++t)
+      if (drawn(t))
+        scratch.insert(scratch.end(), index.begin() + static_cast<std::ptrdiff_t>(3 * t),
+                       index.begin() + static_cast<std::ptrdiff_t>(3 * t + 3));
   }
+  mesh.indices = scratch;
+  mesh.triangles = scratch.size() / 3;
+  return mesh;
 }
 
 }  // namespace roadloop::render::detail

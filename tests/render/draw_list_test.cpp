@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <glm/geometric.hpp>
 #include <glm/vec3.hpp>
 
 #include <algorithm>
@@ -13,6 +14,7 @@
 #include <limits>
 #include <numbers>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -75,14 +77,25 @@ TEST(DrawList, FillHasTheTriangulationsTriangles) {
   ASSERT_FALSE(d.triangulation.triangles.empty());
   const DrawList list = render::buildDrawList(s, d);
   ASSERT_EQ(list.triangles.size(), 1u);
-  EXPECT_EQ(list.triangles[0].vertices.size(), 3 * d.triangulation.triangles.size());
+  // Indexed: the triangulation's vertices once each, its triangles as they are.
+  const render::TriangleBatch& fill = list.triangles[0];
+  ASSERT_EQ(fill.vertices.size(), d.triangulation.vertices.size());
+  ASSERT_EQ(fill.triangleCount(), d.triangulation.triangles.size());
+  for (std::size_t t = 0; t < fill.triangleCount(); ++t) {
+    const auto corners = fill.triangle(t);
+    ASSERT_TRUE(corners);
+    for (std::size_t k = 0; k < 3; ++k) {
+      const glm::dvec2 v = d.triangulation.vertices[d.triangulation.triangles[t][k]];
+      EXPECT_EQ((*corners)[k], glm::vec2(static_cast<float>(v.x), static_cast<float>(v.y)));
+    }
+  }
   // Control ring and preview ring both drawn; one vertex marker per control vertex.
   EXPECT_EQ(d.preview.rings.size(), 1u);
   EXPECT_EQ(std::count_if(list.polylines.begin(), list.polylines.end(),
                           [](const Polyline& p) { return p.dashed; }),
             1);
   EXPECT_GE(list.markers.size(), s.road.vertexCount());
-  EXPECT_GT(list.primitiveCount(), list.triangles[0].vertices.size() / 3);
+  EXPECT_GT(list.primitiveCount(), fill.triangleCount());
 }
 
 TEST(DrawList, FigureEightShowsCrossingEdgesAndPoint) {

@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -330,6 +331,121 @@ TEST(Offscreen, KeptLargeStarFrameEqualsWholeListFrame) {
   EXPECT_TRUE(std::equal(over.rgba.begin(), over.rgba.end(), decoded));
   stbi_image_free(decoded);
   EXPECT_LT(png.size(), over.rgba.size() / 10);  // flat colours compress
+}
+
+/// The list with its triangle batches not indexed: each triangle's three corners in turn.
+render::DrawList cornersEach(render::DrawList list) {
+  for (render::TriangleBatch& batch : list.triangles) {
+    std::vector<glm::vec2> corners;
+    for (std::size_t t = 0; t < batch.triangleCount(); ++t)
+      if (const auto c = batch.triangle(t)) corners.insert(corners.end(), c->begin(), c->end());
+    batch.vertices = corners;
+    batch.indices.clear();
+  }
+  return list;
+}
+
+// The road's fill is indexed (one vertex per road vertex): it draws what its triangles drawn
+// three corners each draw, byte for byte, on the example scenes and the 10^5-vertex star.
+TEST(Offscreen, IndexedFillDrawsWhatItsTrianglesCornerByCornerDraw) {
+  constexpr int kW = 400, kH = 300;
+  ROADLOOP_CONTEXT(context, kW, kH);
+  for (const char* name :
+       {"oval.json", "ring_road.json", "plaza.geojson", "crossing.json", "large_star.json"}) {
+    SCOPED_TRACE(name);
+    const scene::Scene s = loadExample(name);
+    const scene::Derived d = scene::derive(s, scene::previewLevel(s));
+    const render::DrawList list = render::buildDrawList(s, d);
+    ASSERT_FALSE(list.triangles.empty());
+    ASSERT_FALSE(list.triangles[0].indices.empty());
+    const render::DrawList plain = cornersEach(list);
+    ASSERT_EQ(plain.triangles[0].vertices.size(), 3 * d.triangulation.triangles.size());
+    const render::Camera camera = render::Camera::fit(render::sceneBounds(s), kW, kH);
+    // Zoomed in on a vertex of the loop too: triangles larger than the picture, cut by its
+    // edges.
+    for (const double zoom : {1.0, 0.05}) {
+      render::Camera c = camera;
+      c.unitsPerPixel *= zoom;
+      if (zoom != 1.0) c.centre = s.road.rings[0][0];
+      const render::Image indexed = context->render(list, c);
+      EXPECT_EQ(differingBytes(indexed, context->render(plain, c)), 0u) << zoom;
+      EXPECT_GT(differingBytes(indexed, context->render(render::DrawList{}, c)), 0u) << zoom;
+    }
+  }
+}
+
+// Triangles with a non-finite corner or an index out of range are left out; the rest are drawn,
+// in both kinds of batch.
+TEST(Offscreen, TrianglesThatCannotBeDrawnAreLeftOut) {
+  ROADLOOP_CONTEXT(context, 120, 100);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  render::TriangleBatch good;
+  good.vertices = {{0, 0}, {4, 0}, {0, 4}, {4, 4}, {0, 4}, {4, 0}, {5, 5}, {9, 5}, {5, 9}};
+  good.color = {0.1f, 0.6f, 0.3f, 0.8f};
+  render::TriangleBatch indexed = good;
+  indexed.vertices = {{0, 0}, {4, 0}, {0, 4}, {4, 4}, {nan, 1}, {5, 5}, {9, 5}, {5, 9}};
+  indexed.indices = {0, 1, 2, 3, 2, 4, 3, 2, 1, 0, 1, 99, 5, 6, 7};
+  render::TriangleBatch arrays = good;
+  arrays.vertices = {{0, 0}, {4, 0}, {0, 4}, {nan, 0}, {1, 1}, {2, 2},
+                     {4, 4}, {0, 4}, {4, 0}, {5, 5},   {9, 5}, {5, 9}};
+  render::Camera camera;
+  camera.centre = {4.5, 4.5};
+  camera.unitsPerPixel = 0.1;
+  render::DrawList expected, a, b;
+  expected.triangles = {good};
+  a.triangles = {indexed};
+  b.triangles = {arrays};
+  const render::Image image = context->render(expected, camera);
+  EXPECT_EQ(differingBytes(context->render(a, camera), image), 0u);
+  EXPECT_EQ(differingBytes(context->render(b, camera), image), 0u);
+  // 80 % of (0.1, 0.6, 0.3) over the background #eef3e6.
+  EXPECT_TRUE(near(pixel(image, camera.toPixel({1, 1}, 120, 100)), {69, 171, 107}, 2))
+      << show(pixel(image, camera.toPixel({1, 1}, 120, 100)));
+}
+
+// A stamped draw reuses the shapes uploaded by the last draw of its stamp (the viewer's scene
+// layer, redrawn when the view moves): the list's own are not read again until the stamp
+// changes, its polylines are tessellated again when the zoom changes, and unstamped draws in
+// between leave the kept ones alone.
+TEST(Offscreen, StampedDrawsReuseTheirShapes) {
+  constexpr int kW = 300, kH = 240;
+  ROADLOOP_CONTEXT(context, kW, kH);
+  const scene::Scene oval = loadExample("oval.json");
+  const scene::Scene ring = loadExample("ring_road.json");
+  render::DrawList a, b;
+  render::buildDrawList(oval, scene::derive(oval, 3), {}, a, render::Layers::Scene);
+  render::buildDrawList(ring, scene::derive(ring, 3), {}, b, render::Layers::Scene);
+  const render::Camera camera = render::Camera::fit(render::sceneBounds(oval), kW, kH);
+  render::DrawParts shapes;
+  shapes.cars = shapes.markers = false;
+  render::DrawParts stamp1 = shapes, stamp2 = shapes;
+  stamp1.shapesStamp = 1;
+  stamp2.shapesStamp = 2;
+
+  const render::Image first = context->render(a, camera, stamp1);
+  EXPECT_EQ(differingBytes(first, context->render(a, camera, shapes)), 0u);
+  EXPECT_EQ(differingBytes(context->render(b, camera, stamp1), first), 0u);  // a's, kept
+  const render::Image ringImage = context->render(b, camera, stamp2);
+  EXPECT_EQ(differingBytes(ringImage, context->render(b, camera, shapes)), 0u);
+  EXPECT_GT(differingBytes(ringImage, first), 0u);
+  EXPECT_EQ(differingBytes(context->render(a, camera, stamp2), ringImage), 0u);
+  // Panned: the same quads seen elsewhere (a's not read); zoomed: the lines tessellated again
+  // at the new scale, from the list of the stamp.
+  for (const double zoom : {1.0, 0.5, 2.0}) {
+    render::Camera moved = camera;
+    moved.centre += glm::dvec2(7.0, -3.0);
+    moved.unitsPerPixel *= zoom;
+    const render::DrawList& list = zoom == 1.0 ? a : b;
+    EXPECT_EQ(
+        differingBytes(context->render(list, moved, stamp2), context->render(b, moved, shapes)), 0u)
+        << zoom;
+  }
+  // The kept picture of a stamped list, shown under an unstamped overlay.
+  render::DrawParts all;
+  all.shapesStamp = 2;
+  context->keepScene(b, camera);
+  EXPECT_EQ(
+      differingBytes(context->renderOver(render::DrawList{}), context->render(b, camera, all)), 0u);
 }
 
 /// The PNG file's pixels (an empty image when it cannot be read).

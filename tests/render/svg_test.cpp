@@ -433,7 +433,10 @@ TEST(Svg, TheFillsOutlineCoversExactlyItsTriangles) {
     const auto loops = pathLoops(svg.substr(from, svg.find('"', from) - from));
     std::size_t points = 0;
     for (const auto& loop : loops) points += loop.size();
-    const std::vector<glm::vec2>& corners = list.triangles[0].vertices;
+    std::vector<glm::vec2> corners;
+    for (std::size_t t = 0; t < list.triangles[0].triangleCount(); ++t)
+      if (const auto c = list.triangles[0].triangle(t))
+        corners.insert(corners.end(), c->begin(), c->end());
     EXPECT_LT(points, corners.size()) << name;
     if (std::string(name) != "figure_eight.json") {
       std::size_t vertices = 0;

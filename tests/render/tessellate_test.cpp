@@ -1,4 +1,4 @@
-// The GL backend's CPU half without a GL context: polylines as quads, triangles as vertices.
+// The GL backend's CPU half without a GL context: polylines as quads, what is drawn of triangles.
 #include "roadloop/render/tessellate.hpp"
 
 #include <gtest/gtest.h>
@@ -6,6 +6,7 @@
 #include <glm/geometric.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -278,27 +279,63 @@ TEST(Simplify, MergesPointsUnderHalfAPixelAndKeepsTheLastOne) {
   EXPECT_TRUE(detail::simplifyPolyline(line, 0.1, out));
 }
 
-TEST(Tessellate, TrianglesKeepFiniteOnesInOrderWithNoEdge) {
-  render::TriangleBatch batch;
+// The fill is uploaded from the batch's own arrays when every triangle is drawn.
+TEST(FillMesh, ACleanBatchIsViewedNotCopied) {
+  render::TriangleBatch indexed;
+  indexed.vertices = {{0, 0}, {1, 0}, {0, 1}, {1, 1}};
+  indexed.indices = {0, 1, 2, 2, 1, 3, 0};  // a stray index at the end
+  std::vector<std::uint32_t> scratch;
+  detail::FillMesh mesh = detail::fillMesh(indexed, scratch);
+  EXPECT_FALSE(mesh.arrays);
+  EXPECT_EQ(mesh.triangles, 2u);
+  EXPECT_EQ(mesh.vertices.data(), indexed.vertices.data());
+  EXPECT_EQ(mesh.vertices.size(), 4u);
+  EXPECT_EQ(mesh.indices.data(), indexed.indices.data());
+  EXPECT_EQ(mesh.indices.size(), 6u);
+  EXPECT_TRUE(scratch.empty());
+
+  render::TriangleBatch arrays;
+  arrays.vertices = {{0, 0}, {1, 0}, {0, 1}, {1, 1}};  // one triangle and a stray vertex
+  mesh = detail::fillMesh(arrays, scratch);
+  EXPECT_TRUE(mesh.arrays);
+  EXPECT_EQ(mesh.triangles, 1u);
+  EXPECT_EQ(mesh.vertices.data(), arrays.vertices.data());
+  EXPECT_TRUE(mesh.indices.empty());
+  EXPECT_TRUE(scratch.empty());
+
+  EXPECT_EQ(detail::fillMesh(render::TriangleBatch{}, scratch).triangles, 0u);
+}
+
+// A triangle with a non-finite corner or an index out of range goes; the others stay, in order.
+TEST(FillMesh, TrianglesThatCannotBeDrawnAreLeftOut) {
   const float nan = std::numeric_limits<float>::quiet_NaN();
-  batch.vertices = {
+  render::TriangleBatch arrays;
+  arrays.vertices = {
       {0, 0}, {1, 0}, {0, 1}, {nan, 0}, {1, 1},
       {2, 2}, {3, 3}, {4, 3}, {3, 4},   {9, 9}};  // a NaN triangle and a stray vertex at the end
-  batch.color = {1.0f, 0.5f, 0.0f, 0.25f};
-  std::vector<ShapeVertex> vertices;
-  detail::tessellateTriangles(batch, vertices);
-  ASSERT_EQ(vertices.size(), 6u);
-  EXPECT_EQ(world(vertices[0]), glm::vec2(0, 0));
-  EXPECT_EQ(world(vertices[3]), glm::vec2(3, 3));
-  for (const ShapeVertex& v : vertices) {
-    EXPECT_EQ(offset(v), glm::vec2(0.0f));
-    EXPECT_GE(v.line[1], 1e8f);
-    EXPECT_EQ(v.line[2], -1.0f);
-    EXPECT_EQ(v.color[0], 255);
-    EXPECT_EQ(v.color[1], 128);
-    EXPECT_EQ(v.color[2], 0);
-    EXPECT_EQ(v.color[3], 64);
-  }
+  std::vector<std::uint32_t> scratch;
+  detail::FillMesh mesh = detail::fillMesh(arrays, scratch);
+  EXPECT_FALSE(mesh.arrays);
+  EXPECT_EQ(mesh.triangles, 2u);
+  EXPECT_EQ(mesh.vertices.data(), arrays.vertices.data());
+  EXPECT_EQ(std::vector<std::uint32_t>(mesh.indices.begin(), mesh.indices.end()),
+            (std::vector<std::uint32_t>{0, 1, 2, 6, 7, 8}));
+
+  render::TriangleBatch indexed;
+  const float inf = std::numeric_limits<float>::infinity();
+  indexed.vertices = {{0, 0}, {1, 0}, {0, 1}, {1, 1}, {inf, 2}};
+  indexed.indices = {0, 1, 2, 1, 3, 4, 2, 1, 3, 3, 1, 9, 0, 2, 3};
+  mesh = detail::fillMesh(indexed, scratch);
+  EXPECT_FALSE(mesh.arrays);
+  EXPECT_EQ(mesh.triangles, 3u);
+  EXPECT_EQ(mesh.vertices.size(), 5u);
+  EXPECT_EQ(std::vector<std::uint32_t>(mesh.indices.begin(), mesh.indices.end()),
+            (std::vector<std::uint32_t>{0, 1, 2, 2, 1, 3, 0, 2, 3}));
+  EXPECT_EQ(mesh.indices.data(), scratch.data());
+  // What the SVG backend and tests read: corners, or none for an index out of range.
+  EXPECT_EQ(indexed.triangleCount(), 5u);
+  EXPECT_EQ(indexed.triangle(2), (std::array<glm::vec2, 3>{{{0, 1}, {1, 0}, {1, 1}}}));
+  EXPECT_FALSE(indexed.triangle(3));
 }
 
 }  // namespace

@@ -68,11 +68,22 @@ enum class Part : std::uint8_t {
   Check,       ///< a road check's mark: least radius of curvature, least clearance
 };
 
-/// Filled triangles, one color per batch (the road's fill, problem highlights).
+/// Filled triangles, one color per batch (the road's fill, problem highlights): `vertices`
+/// taken three at a time, or, when `indices` is not empty, the triangles it lists (the road's
+/// fill: one vertex per road vertex, not three per triangle).
 struct TriangleBatch {
-  std::vector<glm::vec2> vertices;  ///< 3 per triangle, world coordinates
+  std::vector<glm::vec2> vertices;     ///< world coordinates
+  std::vector<std::uint32_t> indices;  ///< 3 per triangle into `vertices`; empty: not indexed
   Color color{1.0f};
   Part part = Part::Other;  ///< default Other
+
+  /// Triangles listed, a trailing incomplete one left out (whether or not they are finite).
+  std::size_t triangleCount() const {
+    return (indices.empty() ? vertices.size() : indices.size()) / 3;
+  }
+  /// The corners of triangle t < triangleCount(); nullopt when one of its indices is out of
+  /// range.
+  std::optional<std::array<glm::vec2, 3>> triangle(std::size_t t) const;
 
   bool operator==(const TriangleBatch&) const = default;
 };

@@ -3,6 +3,7 @@
 // needed) with a framebuffer object, read back as RGBA pixels and written as PNG.
 
 #include "roadloop/render/draw_list.hpp"
+#include "roadloop/render/renderer.hpp"
 
 #include <cstdint>
 #include <memory>
@@ -31,9 +32,10 @@ class OffscreenContext {
   OffscreenContext(const OffscreenContext&) = delete;
   OffscreenContext& operator=(const OffscreenContext&) = delete;
 
-  /// Makes the context current, draws one frame and reads it back (row 0 the top one). Throws
-  /// std::runtime_error when EGL cannot make the context current or GL reports an error.
-  Image render(const DrawList& list, const Camera& camera);
+  /// Makes the context current, draws one frame and reads it back (row 0 the top one); `parts`
+  /// as Renderer::draw's. Throws std::runtime_error when EGL cannot make the context current
+  /// or GL reports an error.
+  Image render(const DrawList& list, const Camera& camera, DrawParts parts = {});
 
   /// Draws `scene`'s triangles, polylines and cars over its background into a kept picture
   /// and keeps a copy of its markers and the camera, for renderOver: a frame sequence whose

@@ -2,12 +2,15 @@
 // The OpenGL 3.3 core backend: draws a DrawList with a Camera into the current GL context
 // (a GLFW window's, or the headless EGL one of offscreen.hpp). GL is loaded by libepoxy.
 // Keeps its buffers between frames; uploading reuses them (no allocation per frame at steady
-// state). Polylines become mitred quads on the CPU (tessellate.hpp: points under half a pixel
-// apart merged first); cars and markers are instanced quads shaped in the fragment shader
-// (shapes.hpp has the numbers, which the SVG backend shares).
+// state). Triangle batches are uploaded from the list's own arrays (no CPU copy); polylines
+// become mitred quads on the CPU (tessellate.hpp: points under half a pixel apart merged
+// first); cars and markers are instanced quads shaped in the fragment shader (shapes.hpp has
+// the numbers, which the SVG backend shares). A picture can be kept and shown again (keep,
+// drawKept), so a scene that does not change is drawn once, not every frame.
 
 #include "roadloop/render/draw_list.hpp"
 
+#include <cstdint>
 #include <memory>
 
 namespace roadloop::render {
@@ -19,6 +22,13 @@ struct DrawParts {
   bool shapes = true;   ///< triangles and polylines (default on)
   bool cars = true;     ///< car instances (default on)
   bool markers = true;  ///< markers (default on)
+  /// Names the list's triangles and polylines: a caller that changes it whenever they change
+  /// (the scene layer's version, say) lets later draws skip uploading them. 0 (default): they
+  /// are uploaded at every draw. A draw whose stamp is not 0 and equals the last stamped
+  /// draw's draws the triangles uploaded then, and its polylines too when the camera's
+  /// unitsPerPixel is also the same, without reading the list's. Stamped and unstamped draws
+  /// keep separate buffers: drawing other lists unstamped in between changes nothing.
+  std::uint64_t shapesStamp = 0;
 };
 
 /// Draws draw lists. Create and use it only while a GL 3.3+ core context is current.
@@ -40,6 +50,18 @@ class Renderer {
   /// out; the rest are drawn exactly as when all are.
   void draw(const DrawList& list, const Camera& camera, int framebufferWidth, int framebufferHeight,
             float pixelScale = 1.0f, bool clear = true, DrawParts parts = {});
+
+  /// Draws the list as draw() does (cleared first) into a picture the Renderer keeps, of the
+  /// given size, replacing the one kept before; the bound framebuffers stay bound. A zero-sized
+  /// viewport keeps nothing. Throws std::runtime_error when GL cannot make the picture's
+  /// framebuffer.
+  void keep(const DrawList& list, const Camera& camera, int framebufferWidth, int framebufferHeight,
+            float pixelScale = 1.0f, DrawParts parts = {});
+
+  /// Copies the kept picture into the bound draw framebuffer, pixel for pixel: one of 8 bits
+  /// a channel then holds exactly what keep() drew, as if the list had been drawn into it.
+  /// Returns false, copying nothing, when no picture of this size is kept.
+  bool drawKept(int framebufferWidth, int framebufferHeight);
 
  private:
   struct Impl;

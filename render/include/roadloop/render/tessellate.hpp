@@ -1,13 +1,16 @@
 #pragma once
-// The CPU half of the GL backend: polylines become quads with mitred joins and triangle
-// batches become vertices, in the layout the shape shader reads. Pure and GL-free, so it is
-// tested without a context; the shader's half (edge coverage, dashes) is stated here too.
+// The CPU half of the GL backend: polylines become quads with mitred joins, in the layout the
+// shape shader reads, and triangle batches lose the triangles that cannot be drawn. Pure and
+// GL-free, so it is tested without a context; the shader's half (edge coverage, dashes) is
+// stated here too.
 
 #include "roadloop/render/draw_list.hpp"
 
 #include <glm/vec2.hpp>
 
+#include <cstddef>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 namespace roadloop::render::detail {
@@ -55,8 +58,20 @@ void tessellatePolyline(const Polyline& line, double unitsPerPixel,
                         std::vector<ShapeVertex>& vertices, std::vector<std::uint32_t>& indices,
                         PolylineScratch& scratch);
 
-/// Appends the triangles of `batch` with all three vertices finite (3 vertices each, in
-/// order); a trailing incomplete triangle is ignored.
-void tessellateTriangles(const TriangleBatch& batch, std::vector<ShapeVertex>& vertices);
+/// What the GL backend draws of a triangle batch, viewing the batch's own arrays (uploaded as
+/// they are, no copy) unless some triangle must be left out.
+struct FillMesh {
+  std::span<const glm::vec2> vertices;     ///< the batch's vertices
+  std::span<const std::uint32_t> indices;  ///< 3 per triangle into `vertices`; empty: arrays
+  std::size_t triangles = 0;               ///< triangles drawn
+  /// Not indexed: `vertices` taken three at a time, the first 3 * triangles of them.
+  bool arrays = false;
+};
+
+/// The triangles of `batch` whose three corners are finite and whose indices are in range, in
+/// order; a trailing incomplete triangle is ignored. When every triangle qualifies, the mesh
+/// views the batch's arrays; otherwise `scratch` receives the indices of those that do (into
+/// the batch's vertices) and the mesh's indices view it.
+FillMesh fillMesh(const TriangleBatch& batch, std::vector<std::uint32_t>& scratch);
 
 }  // namespace roadloop::render::detail
