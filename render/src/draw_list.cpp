@@ -164,20 +164,25 @@ void addCurvatureComb(const geometry::Preview& preview, const geometry::Bounds& 
   constexpr std::size_t kMaxCombTeeth = 4000;
   const double diagonal = bounds.empty() ? 0.0 : glm::length(bounds.max - bounds.min);
   if (!(diagonal > 0.0) || !std::isfinite(diagonal)) return;
-  std::vector<double> magnitudes;
+  // Each tooth's curvature, computed once: for the percentile, then for the teeth, which
+  // walk the rings in the same order.
+  std::vector<double> curvatures;
   for (const geometry::Ring& ring : preview.rings) {
     const std::size_t n = ring.size();
     if (n < 3) continue;
     const std::size_t step = (n + kMaxCombTeeth - 1) / kMaxCombTeeth;
     for (std::size_t i = 0; i < n; i += step)
-      magnitudes.push_back(
-          std::abs(curvatureThrough(ring[(i + n - 1) % n], ring[i], ring[(i + 1) % n])));
+      curvatures.push_back(curvatureThrough(ring[(i + n - 1) % n], ring[i], ring[(i + 1) % n]));
   }
-  if (magnitudes.empty()) return;
+  if (curvatures.empty()) return;
+  std::vector<double> magnitudes(curvatures.size());
+  std::transform(curvatures.begin(), curvatures.end(), magnitudes.begin(),
+                 [](double k) { return std::abs(k); });
   const auto p95 = magnitudes.begin() + static_cast<std::ptrdiff_t>(magnitudes.size() * 95 / 100);
   std::nth_element(magnitudes.begin(), p95, magnitudes.end());
   if (!(*p95 > 0.0)) return;
   const double scale = 0.06 * diagonal / *p95;
+  auto curvature = curvatures.begin();
   for (const geometry::Ring& ring : preview.rings) {
     const std::size_t n = ring.size();
     if (n < 3) continue;
@@ -186,14 +191,14 @@ void addCurvatureComb(const geometry::Preview& preview, const geometry::Bounds& 
     std::vector<glm::vec2> tips;
     tips.reserve(n / step + 1);
     for (std::size_t i = 0; i < n; i += step) {
+      const double through = *curvature++;
       const glm::dvec2 a = ring[(i + n - 1) % n], b = ring[i], c = ring[(i + 1) % n];
       const glm::dvec2 chord = c - a;
       const double length = glm::length(chord);
       if (!(length > 0.0) || !finite(b)) continue;
       const glm::dvec2 left{-chord.y / length, chord.x / length};
       // Clamp: a corner's tooth would otherwise run off the picture.
-      const double k =
-          std::clamp(curvatureThrough(a, b, c) * scale, -0.25 * diagonal, 0.25 * diagonal);
+      const double k = std::clamp(through * scale, -0.25 * diagonal, 0.25 * diagonal);
       const glm::dvec2 tip = b - k * left;
       if (!finite(tip)) continue;
       Polyline& tooth = w.line();

@@ -399,4 +399,54 @@ TEST(DrawList, PrimitivesSayWhatTheyShow) {
   EXPECT_EQ(count(reused.polylines, Part::Preview), 1);
 }
 
+// The comb on an ellipse (curvature varying along it): each tooth at its preview point, along
+// the normal, away from the centre of curvature, as long as the curvature of the circle through
+// the point and its neighbours (Menger's 4 * area / product of the sides) times the scale that
+// takes the 95th percentile of those curvatures to 6 % of the road's diagonal.
+TEST(DrawList, CombTeethAreTheCurvatureTimesOneScale) {
+  scene::Scene s;
+  geometry::Ring ring;
+  for (int i = 0; i < 48; ++i) {
+    const double a = 2.0 * std::numbers::pi * i / 48.0;
+    ring.push_back({30.0 * std::cos(a), 12.0 * std::sin(a)});
+  }
+  s.road.rings = {ring};
+  const scene::Derived d = scene::derive(s, 3);
+  const geometry::Ring& preview = d.preview.rings.at(0);
+  const std::size_t n = preview.size();
+  ASSERT_LT(n, 4000u);  // every preview point gets its tooth
+  std::vector<double> k(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const glm::dvec2 a = preview[(i + n - 1) % n], b = preview[i], c = preview[(i + 1) % n];
+    const double twiceArea = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+    k[i] = 2.0 * twiceArea / (glm::length(b - a) * glm::length(c - b) * glm::length(c - a));
+  }
+  std::vector<double> sorted(n);
+  std::transform(k.begin(), k.end(), sorted.begin(), [](double v) { return std::abs(v); });
+  std::sort(sorted.begin(), sorted.end());
+  const geometry::Bounds bounds = geometry::bounds(s.road);
+  const double diagonal = glm::length(bounds.max - bounds.min);
+  const double scale = 0.06 * diagonal / sorted[n * 95 / 100];
+  ASSERT_GT(sorted.back(), 1.5 * sorted.front());  // not a circle
+
+  render::DrawOptions options;
+  options.showCurvatureComb = true;
+  const DrawList list = render::buildDrawList(s, d, options);
+  std::vector<const Polyline*> teeth;
+  for (const Polyline& l : list.polylines)
+    if (l.part == render::Part::Comb && !l.closed) teeth.push_back(&l);
+  ASSERT_EQ(teeth.size(), n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const glm::dvec2 a = preview[(i + n - 1) % n], b = preview[i], c = preview[(i + 1) % n];
+    const glm::dvec2 chord = glm::normalize(c - a);
+    const glm::dvec2 tip = b - std::clamp(k[i] * scale, -0.25 * diagonal, 0.25 * diagonal) *
+                                   glm::dvec2(-chord.y, chord.x);
+    ASSERT_EQ(teeth[i]->points.size(), 2u);
+    EXPECT_NEAR(teeth[i]->points[0].x, b.x, 1e-4) << i;
+    EXPECT_NEAR(teeth[i]->points[0].y, b.y, 1e-4) << i;
+    EXPECT_NEAR(teeth[i]->points[1].x, tip.x, 1e-4 * diagonal) << i;
+    EXPECT_NEAR(teeth[i]->points[1].y, tip.y, 1e-4 * diagonal) << i;
+  }
+}
+
 }  // namespace
