@@ -17,11 +17,13 @@
 #include <imgui_impl_opengl3.h>
 
 #include <csignal>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <exception>
 #include <filesystem>
+#include <optional>
 #include <string>
 
 namespace {
@@ -137,6 +139,65 @@ void writeScreenshot(App& app, int width, int height) {
   }
 }
 
+// The scene layer is drawn once into a kept picture and shown from it each frame, the cars
+// drawn over it; the picture is redrawn when the scene layer or the view changes. The scene
+// layer changes exactly when App::sceneLayer's cache key does, read here from App's
+// accessors; its version also lets the renderer keep its fill and lines' buffers.
+struct KeptScene {
+  struct Key {
+    std::uint64_t pipeline = 0;
+    bool preview = false, vertices = false, comb = false;
+    int car = -1, keyframe = -1;
+    bool operator==(const Key&) const = default;
+  };
+  std::optional<Key> key;
+  std::uint64_t version = 0;  // changes with key; the renderer's shapes stamp
+  roadloop::render::Camera camera;
+  int width = 0, height = 0;
+  double scale = 0.0;
+  bool drawn = false;  // the renderer holds the picture of all of the above
+
+  /// Whether the picture must be redrawn for the app as it is now (bumping the version when
+  /// the scene layer changed).
+  bool stale(const App& app) {
+    const Key now{app.pipeline().version(), app.showPreview(), app.roadEditor(),
+                  app.showComb(),           app.selectedCar(), app.selectedKeyframe()};
+    if (key != now) {
+      key = now;
+      ++version;
+      drawn = false;
+    }
+    const roadloop::render::Camera& c = app.view().camera;
+    return !drawn || c.centre != camera.centre || c.unitsPerPixel != camera.unitsPerPixel ||
+           app.view().width != width || app.view().height != height || app.pixelScale() != scale;
+  }
+  void keep(roadloop::render::Renderer& renderer, App& app) {
+    camera = app.view().camera;
+    width = app.view().width;
+    height = app.view().height;
+    scale = app.pixelScale();
+    roadloop::render::DrawParts parts;
+    parts.shapesStamp = version;
+    renderer.keep(app.sceneLayer(), camera, width, height, static_cast<float>(scale), parts);
+    drawn = true;
+  }
+};
+
+// Whether the window's framebuffer takes a kept picture exactly: 8 bits a colour channel, no
+// multisampling (else the scene is drawn into it every frame).
+bool windowTakesKeptPictures() {
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  GLint red = 0, green = 0, blue = 0, sampleBuffers = 0;
+  glGetFramebufferAttachmentParameteriv(GL_FRAMEBUFFER, GL_BACK_LEFT,
+                                        GL_FRAMEBUFFER_ATTACHMENT_RED_SIZE, &red);
+  glGetFramebufferAttachmentParameteriv(GL_FRAMEBUFFER, GL_BACK_LEFT,
+                                        GL_FRAMEBUFFER_ATTACHMENT_GREEN_SIZE, &green);
+  glGetFramebufferAttachmentParameteriv(GL_FRAMEBUFFER, GL_BACK_LEFT,
+                                        GL_FRAMEBUFFER_ATTACHMENT_BLUE_SIZE, &blue);
+  glGetIntegerv(GL_SAMPLE_BUFFERS, &sampleBuffers);
+  return red == 8 && green == 8 && blue == 8 && sampleBuffers == 0 && glGetError() == GL_NO_ERROR;
+}
+
 // Stopped by a signal with unsaved changes: they go to the autosave now (SPEC section 10), to
 // be offered on the next open, never to the scene file itself.
 void keepUnsavedWork(App& app) {
@@ -208,6 +269,8 @@ int run(const std::string& path) {
   int status = 0;
   try {
     roadloop::render::Renderer renderer;
+    const bool keepScene = windowTakesKeptPictures();
+    KeptScene kept;
     bool fitted = false;  // the first frame frames the scene, once the panel's size is known
     std::string title = app.title();
     double last = glfwGetTime();
@@ -268,8 +331,13 @@ int run(const std::string& path) {
         fitted = true;
       }
 
-      renderer.draw(app.sceneLayer(), app.view().camera, app.view().width, app.view().height,
-                    static_cast<float>(app.pixelScale()));
+      if (kept.stale(app) && keepScene) kept.keep(renderer, app);
+      if (!keepScene || !renderer.drawKept(app.view().width, app.view().height)) {
+        roadloop::render::DrawParts parts;
+        parts.shapesStamp = kept.version;
+        renderer.draw(app.sceneLayer(), app.view().camera, app.view().width, app.view().height,
+                      static_cast<float>(app.pixelScale()), /*clear=*/true, parts);
+      }
       renderer.draw(app.carLayer(), app.view().camera, app.view().width, app.view().height,
                     static_cast<float>(app.pixelScale()), /*clear=*/false);
       ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
