@@ -1,4 +1,5 @@
-// LiveRoad: the road's derived data kept current under vertex moves. The fast path needs the
+// LiveRoad: the road's derived data kept current under vertex moves and corner changes (which
+// touch the preview alone: a few spans, PreviewEvaluator::updateVertex). The fast path needs the
 // road valid before and after the move, and proves "after" from "before" locally:
 //  1. the two new edges meet no other edge (adjacent edges only at their shared vertex), so
 //     every ring stays simple and the rings stay pairwise disjoint, except for touches that
@@ -23,6 +24,7 @@
 #include <exception>
 #include <new>
 #include <optional>
+#include <utility>
 #include <vector>
 
 namespace roadloop::geometry {
@@ -402,6 +404,45 @@ LiveUpdate LiveRoad::moveVertex(int ring, int index, glm::dvec2 p, LiveResults& 
     }
   }
   if (m.movedList.size() > kMaxMovedEdges) m.buildIndex();
+  return LiveUpdate::Incremental;
+}
+
+LiveUpdate LiveRoad::setSharpness(int ring, int index, double sharpness, LiveResults& out) {
+  Impl& m = *impl_;
+  if (ring < 0 || static_cast<std::size_t>(ring) >= m.road.rings.size() || index < 0 ||
+      static_cast<std::size_t>(index) >= m.road.rings[static_cast<std::size_t>(ring)].size() ||
+      !(sharpness >= 0.0 && sharpness <= 10.0))
+    return LiveUpdate::Full;
+  // The entry of (ring, index) in the sorted corners, as Road keeps them.
+  std::vector<Corner>& corners = m.road.corners;
+  const auto r = static_cast<std::size_t>(ring), v = static_cast<std::size_t>(index);
+  const auto it =
+      std::lower_bound(corners.begin(), corners.end(), std::make_pair(r, v),
+                       [](const Corner& c, const std::pair<std::size_t, std::size_t>& k) {
+                         return std::make_pair(c.ring, c.vertex) < k;
+                       });
+  const bool has = it != corners.end() && it->ring == r && it->vertex == v;
+  if ((has ? it->sharpness : 0.0) == sharpness) return LiveUpdate::Incremental;
+  if (sharpness == 0.0)
+    corners.erase(it);
+  else if (has)
+    it->sharpness = sharpness;
+  else
+    corners.insert(it, Corner{r, v, sharpness});
+
+  // Validation, fill and figures know nothing of corners; the preview is there only for a
+  // valid road (else it stays empty, as a reset would leave it).
+  if (out.preview.rings.empty() || !m.evaluator) {
+    m.updatePreview(out);
+    return out.preview.rings.empty() ? LiveUpdate::Incremental : LiveUpdate::Full;
+  }
+  try {
+    m.evaluator->updateVertex(m.road, ring, index, out.preview);
+  } catch (const std::bad_alloc&) {
+    throw;
+  } catch (const std::exception&) {
+    out.preview.rings.clear();  // a corner of the ring refused: no preview, as evaluate()
+  }
   return LiveUpdate::Incremental;
 }
 

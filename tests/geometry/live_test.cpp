@@ -3,6 +3,8 @@
 // preview equal preview(). Random drags on jittered roads with holes exercise both the
 // incremental path and the fall-backs; hand-made moves hit the cases the fast path must not
 // get wrong (a hole swept over without any crossing, a touch, a fold, an orientation flip).
+// Random corner edits, moves and their undo and redo check setSharpness the same way, against a
+// road of corners kept apart from LiveRoad's.
 #include "roadloop/geometry/live.hpp"
 #include "support/figures.hpp"
 
@@ -12,17 +14,21 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <numbers>
 #include <random>
+#include <utility>
 #include <vector>
 
 namespace {
 
+using roadloop::geometry::Corner;
 using roadloop::geometry::LiveOptions;
 using roadloop::geometry::LiveResults;
 using roadloop::geometry::LiveRoad;
 using roadloop::geometry::LiveUpdate;
 using roadloop::geometry::Orientation;
+using roadloop::geometry::Preview;
 using roadloop::geometry::ProblemKind;
 using roadloop::geometry::Ring;
 using roadloop::geometry::Road;
@@ -376,6 +382,214 @@ TEST(LiveRoad, WithoutFillOrPreviewOnlyValidates) {
   EXPECT_EQ(live.moveVertex(0, 3, road.rings[0][3] * 1.01, out), LiveUpdate::Incremental);
   EXPECT_TRUE(out.triangulation.triangles.empty());
   EXPECT_TRUE(out.preview.rings.empty());
+}
+
+/// Whether two validations say the same (Validation has no ==).
+void expectSameValidation(const roadloop::geometry::Validation& a,
+                          const roadloop::geometry::Validation& b) {
+  EXPECT_EQ(a.valid, b.valid);
+  EXPECT_EQ(a.problems, b.problems);
+  EXPECT_EQ(a.vertices, b.vertices);
+  EXPECT_EQ(a.area, b.area);
+  EXPECT_EQ(a.perimeter, b.perimeter);
+  EXPECT_EQ(a.orientation, b.orientation);
+}
+
+/// One edit of the random corner test: a vertex's position or its sharpness, before and after.
+struct Edit {
+  bool corner = false;
+  int ring = 0, index = 0;
+  glm::dvec2 from{0.0}, to{0.0};     // a move
+  double before = 0.0, after = 0.0;  // a corner
+};
+
+TEST(LiveRoad, RandomCornerEditsUndoAndRedoMatchFreshFunctions) {
+  // Corners set, changed and removed at random vertices of a road with holes, between small
+  // moves (now and then one that breaks the road), and undone and redone at random as the
+  // viewer's undo does: after each, LiveRoad's road equals the road kept here and its results
+  // equal the fresh functions', the preview bit for bit. A corner changes only the spans on
+  // either side of its vertex.
+  std::mt19937 rng(2024);
+  Road road{{circle({0, 0}, 100, 70, true, rng), circle({-45, 0}, 18, 11, false, rng),
+             circle({45, 10}, 14, 4, false, rng), circle({0, -50}, 10, 3, false, rng)}};
+  LiveOptions options;
+  options.previewLevel = 3;
+  LiveRoad live;
+  LiveResults out;
+  live.reset(road, options, out);
+  ASSERT_TRUE(out.validation.valid);
+
+  std::map<std::pair<std::size_t, std::size_t>, double> corners;  // the oracle's corners
+  const auto expected = [&] {
+    Road r = road;
+    for (const auto& [key, s] : corners) r.corners.push_back({key.first, key.second, s});
+    return r;
+  };
+  const auto sharpnessAt = [&](int ring, int index) {
+    const auto it = corners.find({static_cast<std::size_t>(ring), static_cast<std::size_t>(index)});
+    return it == corners.end() ? 0.0 : it->second;
+  };
+  std::vector<Edit> history;
+  std::size_t done = 0;  // history[0, done) applied; the rest can be redone
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::uniform_int_distribution<int> pickRing(0, 3);
+  int cornerEdits = 0, cornerIncremental = 0, undos = 0, redos = 0, invalidSeen = 0;
+
+  const auto apply = [&](const Edit& e, bool forwards) {
+    const auto ring = static_cast<std::size_t>(e.ring), index = static_cast<std::size_t>(e.index);
+    const Preview before = out.preview;
+    const bool valid = out.validation.valid;
+    if (!e.corner) {
+      road.rings[ring][index] = forwards ? e.to : e.from;
+      live.moveVertex(e.ring, e.index, road.rings[ring][index], out);
+      return;
+    }
+    const double s = forwards ? e.after : e.before;
+    if (s == 0.0)
+      corners.erase({ring, index});
+    else
+      corners[{ring, index}] = s;
+    const LiveUpdate how = live.setSharpness(e.ring, e.index, s, out);
+    ++cornerEdits;
+    if (how == LiveUpdate::Incremental) ++cornerIncremental;
+    // On a valid road: incremental, and only spans index-1 and index changed.
+    if (!valid) return;
+    EXPECT_EQ(how, LiveUpdate::Incremental);
+    ASSERT_EQ(out.preview.rings.size(), before.rings.size());
+    const std::size_t n = road.rings[ring].size(), per = std::size_t{1} << options.previewLevel;
+    for (std::size_t k = 0; k < before.rings.size(); ++k) {
+      for (std::size_t j = 0; j < before.rings[k].size(); ++j) {
+        const std::size_t span = j / per;
+        if (k == ring && (span == index || span == (index + n - 1) % n)) continue;
+        ASSERT_EQ(out.preview.rings[k][j], before.rings[k][j])
+            << "ring " << k << " point " << j << " (corner at " << index << ")";
+      }
+    }
+  };
+
+  for (int step = 0; step < 3000; ++step) {
+    SCOPED_TRACE("step " + std::to_string(step));
+    const double what = unit(rng);
+    // As a user would, mostly take back what broke the road.
+    const double undoChance = out.validation.valid ? 0.15 : 0.7;
+    if (what < undoChance && done > 0) {
+      apply(history[--done], false);
+      ++undos;
+    } else if (what < undoChance + 0.15 && done < history.size()) {
+      apply(history[done++], true);
+      ++redos;
+    } else {
+      Edit e;
+      e.ring = pickRing(rng);
+      const Ring& r = road.rings[static_cast<std::size_t>(e.ring)];
+      e.index = std::uniform_int_distribution<int>(0, static_cast<int>(r.size()) - 1)(rng);
+      e.corner = what < 0.8;
+      if (e.corner) {
+        e.before = sharpnessAt(e.ring, e.index);
+        const double pick = unit(rng);
+        e.after = pick < 0.3 ? 0.0 : pick < 0.5 ? 10.0 : 10.0 * unit(rng);
+      } else {
+        e.from = r[static_cast<std::size_t>(e.index)];
+        const double reach = unit(rng) < 0.03 ? 60.0 : 2.0 * unit(rng);
+        const double angle = 2.0 * std::numbers::pi * unit(rng);
+        e.to = e.from + reach * glm::dvec2(std::cos(angle), std::sin(angle));
+      }
+      history.resize(done);
+      history.push_back(e);
+      apply(history[done++], true);
+    }
+    if (HasFatalFailure()) return;
+    if (!out.validation.valid) ++invalidSeen;
+    ASSERT_EQ(live.road(), expected());
+    expectSameAsFresh(live, out, true);
+    if (out.validation.valid) {
+      ASSERT_EQ(out.preview, roadloop::geometry::preview(live.road(), {options.previewLevel}));
+    }
+    if (HasFatalFailure()) return;
+  }
+  std::printf("corner edits %d (%d incremental), undos %d, redos %d, invalid after %d\n",
+              cornerEdits, cornerIncremental, undos, redos, invalidSeen);
+  EXPECT_GT(cornerEdits, 1500);
+  EXPECT_EQ(cornerIncremental, cornerEdits);
+  EXPECT_GT(undos, 300);
+  EXPECT_GT(redos, 40);
+  EXPECT_GT(invalidSeen, 5);
+  EXPECT_GT(live.road().corners.size(), 10u);
+}
+
+TEST(LiveRoad, SetSharpnessOnAnInvalidRoadOrWithoutPreviewKeepsTheRest) {
+  // A bow tie: no preview; the corner is kept and shows once a move makes the road valid.
+  Road road{{{{0, 0}, {10, 10}, {10, 0}, {0, 10}}}};
+  LiveRoad live;
+  LiveResults out;
+  live.reset(road, {}, out);
+  ASSERT_FALSE(out.validation.valid);
+  const LiveResults before = out;
+  EXPECT_EQ(live.setSharpness(0, 1, 10.0, out), LiveUpdate::Incremental);
+  expectSameValidation(out.validation, before.validation);
+  EXPECT_EQ(out.triangulation, before.triangulation);
+  EXPECT_TRUE(out.preview.rings.empty());
+  ASSERT_EQ(live.road().corners, (std::vector<Corner>{{0, 1, 10.0}}));
+  live.moveVertex(0, 1, {10, 0}, out);
+  live.moveVertex(0, 2, {10, 10}, out);  // a square, its corner at (10, 0)
+  ASSERT_TRUE(out.validation.valid);
+  expectSameAsFresh(live, out, false);
+  EXPECT_EQ(out.preview.rings[0][std::size_t{1} << out.preview.level], glm::dvec2(10, 0));
+
+  // Without a preview only the road's corners change.
+  LiveOptions options;
+  options.preview = false;
+  live.reset(live.road(), options, out);
+  const LiveResults square = out;
+  EXPECT_EQ(live.setSharpness(0, 3, 2.5, out), LiveUpdate::Incremental);
+  expectSameValidation(out.validation, square.validation);
+  EXPECT_EQ(out.triangulation, square.triangulation);
+  EXPECT_TRUE(out.preview.rings.empty());
+  // Switched on, the preview has both corners.
+  options.preview = true;
+  live.setOptions(options, out);
+  EXPECT_EQ(out.preview, roadloop::geometry::preview(live.road()));
+  EXPECT_EQ(live.road().corners, (std::vector<Corner>{{0, 1, 10.0}, {0, 3, 2.5}}));
+}
+
+TEST(LiveRoad, BadSharpnessChangesNothing) {
+  Road road{{{{0, 0}, {10, 0}, {5, 10}}}, {{0, 2, 4.0}}};
+  LiveRoad live;
+  LiveResults out;
+  live.reset(road, {}, out);
+  const LiveResults before = out;
+  EXPECT_EQ(live.setSharpness(1, 0, 1.0, out), LiveUpdate::Full);
+  EXPECT_EQ(live.setSharpness(0, 3, 1.0, out), LiveUpdate::Full);
+  EXPECT_EQ(live.setSharpness(0, -1, 1.0, out), LiveUpdate::Full);
+  EXPECT_EQ(live.setSharpness(0, 0, NAN, out), LiveUpdate::Full);
+  EXPECT_EQ(live.setSharpness(0, 0, 10.5, out), LiveUpdate::Full);
+  EXPECT_EQ(live.setSharpness(0, 0, -0.5, out), LiveUpdate::Full);
+  EXPECT_EQ(live.setSharpness(0, 2, 4.0, out), LiveUpdate::Incremental);  // no change
+  EXPECT_EQ(live.road(), road);
+  EXPECT_EQ(out.preview, before.preview);
+  // 0 removes the entry.
+  EXPECT_EQ(live.setSharpness(0, 2, 0.0, out), LiveUpdate::Incremental);
+  EXPECT_TRUE(live.road().corners.empty());
+  EXPECT_EQ(out.preview, roadloop::geometry::preview(Road{road.rings}));
+}
+
+TEST(LiveRoad, APreviewRefusedForItsCornersReturnsWhenTheCornerIsMended) {
+  // A sharpness above 10 breaks Road's invariant: no preview (preview() refuses it). Setting
+  // that vertex's sharpness mends it: the preview is evaluated whole (Full), then one corner
+  // changes incrementally again.
+  Road road{{{{0, 0}, {10, 0}, {10, 10}, {0, 10}}}, {{0, 2, 12.0}}};
+  LiveRoad live;
+  LiveResults out;
+  live.reset(road, {}, out);
+  ASSERT_TRUE(out.validation.valid);
+  EXPECT_TRUE(out.preview.rings.empty());
+  EXPECT_EQ(live.setSharpness(0, 1, 10.0, out), LiveUpdate::Incremental);  // still refused
+  EXPECT_TRUE(out.preview.rings.empty());
+  EXPECT_EQ(live.setSharpness(0, 2, 10.0, out), LiveUpdate::Full);
+  EXPECT_EQ(out.preview, roadloop::geometry::preview(live.road()));
+  EXPECT_EQ(live.setSharpness(0, 3, 1.5, out), LiveUpdate::Incremental);
+  EXPECT_EQ(out.preview, roadloop::geometry::preview(live.road()));
+  EXPECT_EQ(live.road().corners, (std::vector<Corner>{{0, 1, 10.0}, {0, 2, 10.0}, {0, 3, 1.5}}));
 }
 
 }  // namespace

@@ -1,9 +1,10 @@
 #pragma once
 // A road under edit and what is derived from it (validation, fill, smooth preview), kept
-// current as single vertices move. While the road stays valid a move costs about the size of
-// the neighbourhood it touches: the two moved edges are checked exactly against the edges a
-// spatial index finds near them, the fill is re-triangulated around the vertex, and the
-// preview re-applies the stencils of the 4 * 2^level points the vertex influences. Everything
+// current as single vertices move or change their corner sharpness. While the road stays
+// valid a move costs about the size of the neighbourhood it touches: the two moved edges are
+// checked exactly against the edges a spatial index finds near them, the fill is
+// re-triangulated around the vertex, and the preview re-applies the stencils of the
+// 4 * 2^level points the vertex influences (a new sharpness: those points alone). Everything
 // else (the road becomes or was invalid, another edit) recomputes from scratch, exactly as
 // validate(), triangulate() and preview() do.
 
@@ -60,6 +61,16 @@ class LiveRoad {
   /// order may differ from triangulate()'s). Indices out of range or a non-finite p change
   /// nothing and return Full. O(1) but for the fill's list of inside triangles.
   LiveUpdate moveVertex(int ring, int index, glm::dvec2 p, LiveResults& out);
+
+  /// Vertex `index` of ring `ring` gets corner sharpness `sharpness` (SPEC section 7: 0..10;
+  /// 0 removes its entry from road().corners, which stay sorted); `out` holds what the last
+  /// call wrote. Only the preview depends on corners: validation, fill and figures stay, and
+  /// of the preview the spans near the vertex are re-evaluated (PreviewEvaluator::updateVertex).
+  /// The results equal a reset() of the road with the new corner. An index out of range or a
+  /// sharpness outside 0..10 (NaN included) changes nothing and returns Full; so does nothing
+  /// else, except a preview that was wanted but missing (its corners refused before): then the
+  /// preview alone is evaluated whole (Full). O(corners) for the entry, O(2^level) the preview.
+  LiveUpdate setSharpness(int ring, int index, double sharpness, LiveResults& out);
 
   /// New options for the same road: only what they change is recomputed (a preview level or
   /// the preview switched on or off re-evaluates the preview alone). `out` holds what the
