@@ -200,8 +200,9 @@ bool Document::undo() {
   undo_.pop_back();
   for (auto it = step.exchanges.rbegin(); it != step.exchanges.rend(); ++it) apply(*it);
   std::swap(stateId_, step.stateId);
-  redo_.push_back(std::move(step));
   ++revision_;
+  noteVertex(step);
+  redo_.push_back(std::move(step));
   return true;
 }
 
@@ -212,8 +213,9 @@ bool Document::redo() {
   redo_.pop_back();
   for (Exchange& exchange : step.exchanges) apply(exchange);
   std::swap(stateId_, step.stateId);
-  undo_.push_back(std::move(step));
   ++revision_;
+  noteVertex(step);
+  undo_.push_back(std::move(step));
   return true;
 }
 
@@ -328,6 +330,7 @@ void Document::endGesture() {
     // Dragged back to where it started: no step, and the state is the old one again.
     stateId_ = gesture_.stateId;
     ++revision_;
+    noteVertex(gesture_);  // nothing changed at all: the road differs in no vertex
   } else {
     undo_.push_back(std::move(gesture_));
     if (undo_.size() > kMaxUndoSteps) undo_.erase(undo_.begin());
@@ -491,6 +494,19 @@ void Document::changed() {
   stateId_ = nextStateId_++;
 }
 
+void Document::noteVertex(const Step& step) {
+  // The road's exchanges of a step made of moveVertex and setSharpness of one vertex: Vertex
+  // and Sharpness of that vertex only (cars and settings are not the road's).
+  std::optional<std::array<int, 2>> vertex;
+  for (const Exchange& e : step.exchanges) {
+    if (e.kind == Exchange::Kind::Cars || e.kind == Exchange::Kind::Settings) continue;
+    const bool one = e.kind == Exchange::Kind::Vertex || e.kind == Exchange::Kind::Sharpness;
+    if (!one || (vertex && *vertex != std::array<int, 2>{e.ring, e.index})) return;
+    vertex = std::array<int, 2>{e.ring, e.index};
+  }
+  if (vertex) moved_ = {revision_, (*vertex)[0], (*vertex)[1]};
+}
+
 Car* Document::carAt(int car) {
   if (car < 0 || static_cast<std::size_t>(car) >= scene_.cars.size()) return nullptr;
   return &scene_.cars[static_cast<std::size_t>(car)];
@@ -552,6 +568,7 @@ bool Document::setSharpness(int ring, int i, double sharpness) {
   recordSharpness(willChange(), ring, i);
   setCornerAt(ring, i, want);
   changed();
+  moved_ = {revision_, ring, i};
   return true;
 }
 

@@ -11,9 +11,12 @@
 #include <array>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <numbers>
+#include <optional>
 #include <random>
+#include <set>
 #include <string>
 
 namespace roadloop::scene {
@@ -95,8 +98,53 @@ TEST(Document, MovedVertexNamesOnlyAMoveThatMadeTheCurrentRevision) {
   ASSERT_TRUE(d.insertVertex(0, 0, {5, -1}));  // any other change: none
   EXPECT_FALSE(d.movedVertex());
   ASSERT_TRUE(d.moveVertex(0, 0, {-1, -1}));
-  ASSERT_TRUE(d.undo());  // undo restores the vertex, but is not a moveVertex
+  ASSERT_TRUE(d.undo());  // undo and redo of a one-vertex step change that vertex alone
+  EXPECT_EQ(d.movedVertex(), (std::array<int, 2>{0, 0}));
+  EXPECT_EQ(d.scene().road.rings[0][0], glm::dvec2(0, 0));
+  ASSERT_TRUE(d.redo());
+  EXPECT_EQ(d.movedVertex(), (std::array<int, 2>{0, 0}));
+  ASSERT_TRUE(d.undo());
+  ASSERT_TRUE(d.undo());  // the insert: the ring's size changed
   EXPECT_FALSE(d.movedVertex());
+  ASSERT_TRUE(d.redo());
+  EXPECT_FALSE(d.movedVertex());
+  // A corner set, undone and redone: its vertex.
+  ASSERT_TRUE(d.setSharpness(0, 3, 10.0));
+  EXPECT_EQ(d.movedVertex(), (std::array<int, 2>{0, 3}));
+  ASSERT_TRUE(d.undo());
+  EXPECT_EQ(d.movedVertex(), (std::array<int, 2>{0, 3}));
+  ASSERT_TRUE(d.redo());
+  EXPECT_EQ(d.movedVertex(), (std::array<int, 2>{0, 3}));
+  ASSERT_TRUE(d.moveKeyframe(0, 0, {3, 3}));  // not the road: none
+  EXPECT_FALSE(d.movedVertex());
+  // A drag that also sets the dragged vertex's corner is one vertex; one over two is not.
+  d.beginGesture();
+  ASSERT_TRUE(d.moveVertex(0, 1, {9, -2}));
+  ASSERT_TRUE(d.setSharpness(0, 1, 2.0));
+  ASSERT_TRUE(d.moveKeyframe(0, 1, {4, 4}));
+  d.endGesture();
+  ASSERT_TRUE(d.undo());
+  EXPECT_EQ(d.movedVertex(), (std::array<int, 2>{0, 1}));
+  ASSERT_TRUE(d.redo());
+  EXPECT_EQ(d.movedVertex(), (std::array<int, 2>{0, 1}));
+  d.beginGesture();
+  ASSERT_TRUE(d.moveVertex(0, 1, {9, -3}));
+  ASSERT_TRUE(d.moveVertex(0, 2, {11, 12}));
+  d.endGesture();
+  ASSERT_TRUE(d.undo());
+  EXPECT_FALSE(d.movedVertex());
+  ASSERT_TRUE(d.redo());
+  EXPECT_FALSE(d.movedVertex());
+  // A drag back to where it started changes nothing: it may name its vertex.
+  const geometry::Road before = d.scene().road;
+  d.beginGesture();
+  ASSERT_TRUE(d.moveVertex(0, 2, {13, 13}));
+  ASSERT_TRUE(d.moveVertex(0, 2, {11, 12}));
+  const std::uint64_t revision = d.revision();
+  d.endGesture();
+  EXPECT_EQ(d.revision(), revision + 1);
+  EXPECT_EQ(d.movedVertex(), (std::array<int, 2>{0, 2}));
+  EXPECT_EQ(d.scene().road, before);
 }
 
 TEST(Document, RefusedEditsChangeNothing) {
@@ -681,6 +729,150 @@ TEST(Document, RandomEditsKeepCornersLikeABruteForceRenumbering) {
     ASSERT_EQ(doc.scene().road, model.road()) << step;
     ASSERT_EQ(geometry::cornersProblem(doc.scene().road), "") << step;
   }
+}
+
+// Whether road b differs from road a in vertex v alone (its position, its corner, both or
+// neither): a scan of both roads, independent of the document's exchanges.
+::testing::AssertionResult differsAtMostIn(const geometry::Road& a, const geometry::Road& b,
+                                           std::array<int, 2> v) {
+  if (a.rings.size() != b.rings.size()) return ::testing::AssertionFailure() << "ring count";
+  for (std::size_t k = 0; k < a.rings.size(); ++k) {
+    if (a.rings[k].size() != b.rings[k].size())
+      return ::testing::AssertionFailure() << "ring " << k << " size";
+    for (std::size_t i = 0; i < a.rings[k].size(); ++i)
+      if (a.rings[k][i] != b.rings[k][i] &&
+          std::array<int, 2>{static_cast<int>(k), static_cast<int>(i)} != v)
+        return ::testing::AssertionFailure() << "vertex " << k << ":" << i << " moved";
+  }
+  const auto others = [&](const std::vector<geometry::Corner>& corners) {
+    std::vector<geometry::Corner> out;
+    for (const geometry::Corner& c : corners)
+      if (std::array<int, 2>{static_cast<int>(c.ring), static_cast<int>(c.vertex)} != v)
+        out.push_back(c);
+    return out;
+  };
+  if (others(a.corners) != others(b.corners))
+    return ::testing::AssertionFailure() << "another corner changed";
+  return ::testing::AssertionSuccess();
+}
+
+TEST(Document, RandomEditsUndoAndRedoNameTheOneVertexTheyChange) {
+  // Whenever movedVertex() names a vertex, the road differs from the one before in that vertex
+  // alone (checked by scanning both); and it does name it for every moveVertex and
+  // setSharpness, and for the undo and redo of every step whose road edits all touched one
+  // vertex (the reference below records which vertices each step's commands touched).
+  std::mt19937 rng(5);
+  const auto pick = [&](int n) { return std::uniform_int_distribution<int>(0, n - 1)(rng); };
+  Document doc(squareWithHoleAndCorners());
+  struct Touched {
+    std::set<std::array<int, 2>> vertices;
+    bool other = false;  // an insert or delete
+    std::optional<std::array<int, 2>> one() const {
+      if (other || vertices.size() != 1) return std::nullopt;
+      return *vertices.begin();
+    }
+  };
+  std::vector<Touched> undo, redo;
+  Touched gesture;
+  Scene gestureStart;
+  bool inGesture = false;
+  int named = 0, namedUndoRedo = 0;
+  const auto endGesture = [&]() {
+    if (!inGesture) return;
+    doc.endGesture();
+    inGesture = false;
+    if (doc.scene() != gestureStart) {
+      undo.push_back(gesture);
+      redo.clear();
+    }
+  };
+  for (int step = 0; step < 4000; ++step) {
+    SCOPED_TRACE("step " + std::to_string(step));
+    const geometry::Road before = doc.scene().road;
+    const std::uint64_t revision = doc.revision();
+    const int ring = pick(2);
+    const int n = static_cast<int>(doc.scene().road.rings[static_cast<std::size_t>(ring)].size());
+    const int i = pick(n);
+    const glm::dvec2 p{pick(21) - 10.0, pick(21) - 10.0};
+    bool changed = false;
+    Touched touched;
+    std::optional<std::array<int, 2>> expected;  // what movedVertex() must name
+    switch (pick(10)) {
+      case 0:
+      case 1:
+        changed = doc.moveVertex(ring, i, p);
+        touched.vertices.insert({ring, i});
+        expected = std::array<int, 2>{ring, i};
+        break;
+      case 2:
+        changed = doc.insertVertex(ring, i, p);
+        touched.other = true;
+        break;
+      case 3:
+        changed = doc.deleteVertex(ring, i);
+        touched.other = true;
+        break;
+      case 4:
+      case 5:
+        changed = doc.setSharpness(ring, i, pick(3) == 0 ? 0.0 : pick(40) * 0.25);
+        touched.vertices.insert({ring, i});
+        expected = std::array<int, 2>{ring, i};
+        break;
+      case 6:
+        changed = doc.moveKeyframe(0, pick(3), p);  // the cars: not the road
+        break;
+      case 7:
+        if (!inGesture) {
+          doc.beginGesture();
+          gesture = {};
+          gestureStart = doc.scene();
+          inGesture = true;
+        } else {
+          endGesture();
+        }
+        break;
+      case 8:
+        endGesture();
+        ASSERT_EQ(doc.undo(), !undo.empty());
+        if (!undo.empty()) {
+          expected = undo.back().one();
+          redo.push_back(undo.back());
+          undo.pop_back();
+          namedUndoRedo += expected ? 1 : 0;
+        }
+        break;
+      case 9:
+        endGesture();
+        ASSERT_EQ(doc.redo(), !redo.empty());
+        if (!redo.empty()) {
+          expected = redo.back().one();
+          undo.push_back(redo.back());
+          redo.pop_back();
+          namedUndoRedo += expected ? 1 : 0;
+        }
+        break;
+    }
+    if (changed) {
+      if (inGesture) {
+        gesture.vertices.insert(touched.vertices.begin(), touched.vertices.end());
+        gesture.other = gesture.other || touched.other;
+      } else {
+        undo.push_back(touched);
+        redo.clear();
+      }
+    }
+    while (undo.size() > Document::kMaxUndoSteps) undo.erase(undo.begin());
+    if (doc.revision() == revision) continue;
+    if (const auto v = doc.movedVertex()) {
+      ++named;
+      ASSERT_TRUE(differsAtMostIn(before, doc.scene().road, *v));
+    }
+    if (expected) {
+      ASSERT_EQ(doc.movedVertex(), expected);
+    }
+  }
+  std::printf("named %d, of undos and redos %d\n", named, namedUndoRedo);
+  EXPECT_GT(namedUndoRedo, 100);
 }
 
 TEST_F(DocumentFile, SaveReloadAndReset) {

@@ -41,9 +41,12 @@ class Document {
   /// Increases on every change (edits, undo, redo, load, reset): recompute derived data when it
   /// differs from the one last seen.
   std::uint64_t revision() const { return revision_; }
-  /// The vertex {ring, index} that the change to this revision moved, when that change was
-  /// one moveVertex (so derived data can follow it without comparing the roads); none
-  /// otherwise.
+  /// The vertex {ring, index} that the change to this revision changed, when the road differs
+  /// from the previous revision's in that vertex alone: its position, its corner sharpness or
+  /// both; the ring sizes and every other vertex and corner entry as they were (so derived data
+  /// can follow it without comparing the roads). That is a moveVertex, a setSharpness, and the
+  /// undo or redo of a step made of those on one vertex (a drag, a slider drag; its cars and
+  /// settings may have changed too); none after any other change.
   std::optional<std::array<int, 2>> movedVertex() const {
     if (moved_.revision != revision_ || revision_ == 0) return std::nullopt;
     return std::array<int, 2>{moved_.ring, moved_.index};
@@ -173,13 +176,16 @@ class Document {
   void recordScene(Step& step);
   // Call after mutating scene_: a new revision and a new state.
   void changed();
+  // Call after a new revision that applied `step`: movedVertex() names its vertex when the
+  // step changed the road in one vertex only.
+  void noteVertex(const Step& step);
 
   Scene scene_;
   Scene asLoaded_;
   std::string path_;
   std::uint64_t revision_ = 0;
   struct Moved {
-    std::uint64_t revision = 0;  // the revision moveVertex made (0: none)
+    std::uint64_t revision = 0;  // the revision that changed this vertex alone (0: none)
     int ring = -1, index = -1;
   } moved_;
   std::uint64_t stateId_ = 0;
