@@ -45,6 +45,37 @@ RoadChange roadChange(const geometry::Road& a, const geometry::Road& b) {
   return c;
 }
 
+/// How corners b differ from corners a (both sorted by ring and vertex, as Road keeps them):
+/// not at all, in the entry of one vertex (added, removed or changed; `sharpness` is b's, 0
+/// for none), or otherwise. O(corners).
+struct CornerChange {
+  enum class Kind { None, OneVertex, Other } kind = Kind::None;
+  std::size_t ring = 0, vertex = 0;
+  double sharpness = 0.0;
+};
+
+CornerChange cornerChange(const std::vector<geometry::Corner>& a,
+                          const std::vector<geometry::Corner>& b) {
+  CornerChange c;
+  using Key = std::pair<std::size_t, std::size_t>;
+  constexpr Key kEnd{~std::size_t{0}, ~std::size_t{0}};
+  std::size_t i = 0, j = 0;
+  while (i < a.size() || j < b.size()) {
+    if (i < a.size() && j < b.size() && a[i] == b[j]) {
+      ++i, ++j;
+      continue;
+    }
+    const Key ka = i < a.size() ? Key{a[i].ring, a[i].vertex} : kEnd;
+    const Key kb = j < b.size() ? Key{b[j].ring, b[j].vertex} : kEnd;
+    const Key k = std::min(ka, kb);
+    if (c.kind != CornerChange::Kind::None) return {CornerChange::Kind::Other};
+    c = {CornerChange::Kind::OneVertex, k.first, k.second, kb == k ? b[j].sharpness : 0.0};
+    if (ka == k) ++i;
+    if (kb == k) ++j;
+  }
+  return c;
+}
+
 }  // namespace
 
 void Pipeline::reset() {
@@ -70,14 +101,17 @@ void Pipeline::updateRoadAndCars(const scene::Scene& s, std::uint64_t revision,
   const auto start = std::chrono::steady_clock::now();
   const geometry::LiveOptions options =
       scene::liveOptions(scene::previewLevel(s), inputs.showPreview);
-  bool roadChanged = true;
   const bool sameOptions = liveReady_ && live_.options().preview == options.preview &&
                            live_.options().previewLevel == options.previewLevel;
-  // A sharpness change moves no vertex but changes the preview: the road is redone whole
-  // (a corner's stencils differ; O(n), rare next to drags).
+  // A sharpness change moves no vertex and changes the preview alone, near its vertex: one
+  // changed corner entry is followed like a moved vertex (LiveRoad::setSharpness); more than
+  // one, and anything else, redo the road whole.
+  const CornerChange corner = liveReady_ ? cornerChange(live_.road().corners, s.road.corners)
+                                         : CornerChange{CornerChange::Kind::Other};
   RoadChange change;
-  if (liveReady_ && live_.road().corners == s.road.corners) {
-    // The document says which vertex its last change moved: no need to compare the roads.
+  if (liveReady_ && corner.kind != CornerChange::Kind::Other) {
+    // The document says which vertex its last change moved or re-cornered: no need to
+    // compare the roads.
     const auto& m = inputs.movedVertex;
     const geometry::Road& before = live_.road();
     if (m && revision == revision_ + 1 && (*m)[0] >= 0 &&
@@ -91,33 +125,52 @@ void Pipeline::updateRoadAndCars(const scene::Scene& s, std::uint64_t revision,
       change = {RoadChange::Kind::OneVertex, (*m)[0], (*m)[1]};
     } else {
       change = roadChange(before, s.road);
+      ++roadComparisons_;
     }
   }
-  glm::dvec2 moved0{0.0, 0.0};  // the moved vertex before the move
-  if (!sameOptions && change.kind == RoadChange::Kind::None) {
-    // The preview switched or changed level on the same road: re-evaluate it alone (the
-    // comparison, made from the preview, goes too).
-    live_.setOptions(options, derived_);
-    lastUpdate_ = geometry::LiveUpdate::Full;
-    comparison_.reset();
-    comparisonError_.clear();
-    roadChanged = false;
-  } else if (!sameOptions) {
+  const bool cornerChanged = corner.kind == CornerChange::Kind::OneVertex;
+  const bool sameRoad = change.kind == RoadChange::Kind::None && !cornerChanged;
+  // What changed of the road's rings: nothing, the vertex `change` names (it was at moved0),
+  // or possibly all of it.
+  enum class Rings { Same, OneVertex, Whole } rings = Rings::Same;
+  glm::dvec2 moved0{0.0, 0.0};
+  if (sameRoad) {
+    if (!sameOptions) {
+      // The preview switched or changed level on the same road: re-evaluate it alone (the
+      // comparison, made from the preview, goes too).
+      live_.setOptions(options, derived_);
+      lastUpdate_ = geometry::LiveUpdate::Full;
+      comparison_.reset();
+      comparisonError_.clear();
+    }
+  } else if (!sameOptions || change.kind == RoadChange::Kind::Other) {
     live_.reset(s.road, options, derived_);
     liveReady_ = true;
     lastUpdate_ = geometry::LiveUpdate::Full;
-  } else if (change.kind == RoadChange::Kind::None) {
-    roadChanged = false;
-  } else if (change.kind == RoadChange::Kind::OneVertex) {
-    const auto ring = static_cast<std::size_t>(change.ring);
-    const auto index = static_cast<std::size_t>(change.index);
-    moved0 = live_.road().rings[ring][index];
-    const glm::dvec2 p = s.road.rings[ring][index];
-    lastUpdate_ = live_.moveVertex(change.ring, change.index, p, derived_);
+    rings = Rings::Whole;
   } else {
-    live_.reset(s.road, options, derived_);
-    liveReady_ = true;
-    lastUpdate_ = geometry::LiveUpdate::Full;
+    const auto full = [](geometry::LiveUpdate a, geometry::LiveUpdate b) {
+      return a == geometry::LiveUpdate::Full ? a : b;
+    };
+    lastUpdate_ = geometry::LiveUpdate::Incremental;
+    if (cornerChanged)
+      lastUpdate_ = live_.setSharpness(static_cast<int>(corner.ring),
+                                       static_cast<int>(corner.vertex), corner.sharpness, derived_);
+    if (change.kind == RoadChange::Kind::OneVertex) {
+      const auto ring = static_cast<std::size_t>(change.ring);
+      const auto index = static_cast<std::size_t>(change.index);
+      moved0 = live_.road().rings[ring][index];
+      const glm::dvec2 p = s.road.rings[ring][index];
+      if (moved0 != p) rings = Rings::OneVertex;
+      lastUpdate_ = full(lastUpdate_, live_.moveVertex(change.ring, change.index, p, derived_));
+    }
+    // Corners that break Road's invariant (a vertex that does not exist, unsorted) are not
+    // followed entry by entry: the road is redone whole, as a reset reports them.
+    if (live_.road().corners != s.road.corners) {
+      live_.reset(s.road, options, derived_);
+      lastUpdate_ = geometry::LiveUpdate::Full;
+      rings = Rings::Whole;
+    }
   }
   const std::size_t shown = scene::carsShown(s);
   const bool carsChanged = !carsValid_ || s.cars != cars_ || shown != carsShown_;
@@ -127,13 +180,12 @@ void Pipeline::updateRoadAndCars(const scene::Scene& s, std::uint64_t revision,
     carsShown_ = shown;
     carsValid_ = true;
   }
-  if (roadChanged) {
+  if (rings != Rings::Same) {
     // The bounds stay unless the moved vertex was on them (then they are found again) or
     // went beyond them.
     const geometry::Bounds& b = roadBounds_;
-    const bool inside = change.kind == RoadChange::Kind::OneVertex && !b.empty() &&
-                        moved0.x > b.min.x && moved0.x < b.max.x && moved0.y > b.min.y &&
-                        moved0.y < b.max.y;
+    const bool inside = rings == Rings::OneVertex && !b.empty() && moved0.x > b.min.x &&
+                        moved0.x < b.max.x && moved0.y > b.min.y && moved0.y < b.max.y;
     if (inside) {
       const glm::dvec2 p =
           s.road
@@ -145,10 +197,15 @@ void Pipeline::updateRoadAndCars(const scene::Scene& s, std::uint64_t revision,
     }
     defaultCarSize_ = scene::defaultCarSize(roadBounds_);
     locatorStale_ = true;
+  }
+  if (rings != Rings::Same || cornerChanged) {
+    // The preview changed: the comparison made from it goes, and the checks (curvature) are
+    // stale. Corners alone leave the locator and the cars' warnings as they are.
     comparison_.reset();
     comparisonError_.clear();
+    checksStale_ = true;
   }
-  if (roadChanged || carsChanged) {
+  if (rings != Rings::Same || carsChanged) {
     warningsStale_ = true;
     checksStale_ = true;
   }
@@ -185,10 +242,11 @@ void Pipeline::updateChecks(const scene::Scene& s) {
     ChecksOutcome out;
     try {
       out.result = scene::checkRoad(scene, options);
-    } catch (const scene::CheckError& e) {
-      out.note = e.what();
     } catch (const std::bad_alloc&) {
       out.note = "out of memory while checking";
+    } catch (const std::exception& e) {
+      // CheckError, and what the curvature refuses (corners that break Road's invariant).
+      out.note = e.what();
     }
     return out;
   };

@@ -1,6 +1,7 @@
 #pragma once
 // The viewer's derived data, in one place that knows what depends on what:
-//   road  -> validation, fill, preview (geometry::LiveRoad, incremental for a moved vertex)
+//   road  -> validation, fill, preview (geometry::LiveRoad, incremental for one vertex moved
+//            or given a new corner sharpness)
 //         -> locator -> warnings, road checks;  preview -> comparison
 //   cars  -> timelines, trajectories -> warnings, road checks
 // update() recomputes only what the document's change makes stale. No GL, no ImGui: the
@@ -37,8 +38,9 @@ struct PipelineInputs {
   bool showComparison = false;  ///< compare the preview with the control rings (default off)
   bool draggingVertex = false;  ///< a vertex drag is under way (large roads wait for its end)
   /// The document's movedVertex() at the revision given to update(): when the revision is the
-  /// next after the last one seen, the road is taken to differ in that vertex alone (no
-  /// comparison of the roads).
+  /// next after the last one seen, the road's rings are taken to differ in that vertex alone
+  /// (no comparison of the roads); its corners are compared (O(corners)), and one changed
+  /// entry is followed incrementally with or without it.
   std::optional<std::array<int, 2>> movedVertex;
 };
 
@@ -78,8 +80,12 @@ class Pipeline {
   const std::string& checksNote() const { return checksNote_; }
   /// The size of cars without their own (scene::defaultCarSize of the current road).
   glm::dvec2 defaultCarSize() const { return defaultCarSize_; }
-  /// How the road's part last updated (Full, or incrementally for one moved vertex).
+  /// How the road's part last updated (Full, or incrementally for one moved vertex and/or one
+  /// changed corner).
   geometry::LiveUpdate lastUpdate() const { return lastUpdate_; }
+  /// How many updates compared the whole roads (O(n)) to find what changed, because the
+  /// document named no vertex for the revision (or revisions were skipped).
+  std::uint64_t roadComparisons() const { return roadComparisons_; }
   /// Milliseconds the last recomputation of the road and cars took.
   double lastUpdateMs() const { return updateMs_; }
   /// Increases whenever anything derived changes (the scene layer's cache key).
@@ -103,6 +109,7 @@ class Pipeline {
   geometry::LiveRoad live_;
   bool liveReady_ = false;
   geometry::LiveUpdate lastUpdate_ = geometry::LiveUpdate::Full;
+  std::uint64_t roadComparisons_ = 0;
   std::vector<scene::Car> cars_;  ///< the cars derived_ was computed for
   std::size_t carsShown_ = 0;
   bool carsValid_ = false;

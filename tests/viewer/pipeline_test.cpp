@@ -1,12 +1,15 @@
 // The viewer's derived-data pipeline and SPEC section 7 in the viewer: the road checks it runs
 // after an edit agree with the per-frame body flags at every sample time; a finding jumps to
 // its car and time; the curvature comb and the checks' marks in the draw list; big checks wait
-// to be asked for.
+// to be asked for; undo and redo of a drag and corner edits follow the document's one changed
+// vertex incrementally, to what a fresh derive() gives.
 
 #include "pipeline.hpp"
 #include "app.hpp"
 
 #include "roadloop/render/draw_list.hpp"
+#include "roadloop/scene/document.hpp"
+#include "support/figures.hpp"
 #include "support/scenes.hpp"
 
 #define GLFW_INCLUDE_NONE
@@ -17,6 +20,7 @@
 #include <chrono>
 #include <cmath>
 #include <numbers>
+#include <random>
 #include <thread>
 
 namespace roadloop::viewer {
@@ -269,6 +273,147 @@ TEST(Pipeline, TheKeyXMakesTheVertexUnderTheCursorACorner) {
   ASSERT_TRUE(app.selectedVertex().has_value());
   EXPECT_EQ(app.selectedVertex()->index, 1);
   EXPECT_EQ(app.doc().sharpness(0, 1), 10.0);
+}
+
+// A jittered ring of n points round the origin (counter-clockwise or clockwise).
+geometry::Ring jitteredRing(double radius, int n, bool ccw, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> jitter(0.95, 1.05);
+  geometry::Ring r;
+  for (int i = 0; i < n; ++i) {
+    const double a = 2.0 * std::numbers::pi * i / n * (ccw ? 1.0 : -1.0);
+    r.push_back(radius * jitter(rng) * glm::dvec2(std::cos(a), std::sin(a)));
+  }
+  return r;
+}
+
+/// The pipeline's road part and checks equal a fresh derive() and checkRoad() of the scene
+/// (the preview bit for bit: the same stencils applied to the same points).
+void expectFresh(const Pipeline& pipeline, const scene::Scene& s) {
+  const scene::Derived fresh = scene::derive(s, scene::previewLevel(s));
+  const scene::Derived& d = pipeline.derived();
+  EXPECT_EQ(d.validation.valid, fresh.validation.valid);
+  EXPECT_EQ(d.validation.problems, fresh.validation.problems);
+  EXPECT_TRUE(roadloop::test::figuresAgree(s.road, d.validation, fresh.validation));
+  EXPECT_EQ(d.triangulation.triangles.size(), fresh.triangulation.triangles.size());
+  EXPECT_NEAR(d.triangulation.area, fresh.triangulation.area, 1e-9 * fresh.triangulation.area);
+  EXPECT_EQ(d.preview, fresh.preview);
+  ASSERT_TRUE(pipeline.checks()) << pipeline.checksNote();
+  EXPECT_EQ(pipeline.checks()->rings, scene::checkRoad(s).rings);
+}
+
+TEST(Pipeline, UndoRedoOfADragAndCornerEditsAreIncremental) {
+  // The viewer's loop without App: an edit, then update() with the document's movedVertex().
+  // Every one-vertex change below (a drag step, a corner, the undo and redo of each) must be
+  // followed incrementally and end equal to a fresh derive(); the checks' least radius
+  // follows the corners (0 at a corner of sharpness 10).
+  scene::Scene s;
+  s.road.rings = {jitteredRing(50, 150, true, 1), jitteredRing(12, 30, false, 2)};
+  s.cars = {
+      car({key({30, 0}, 90, 5), key({0, 30}, 180, 5), key({-30, 0}, 270, 5), key({0, -30}, 0, 5)})};
+  scene::Document doc(s);
+  Pipeline pipeline;
+  const auto update = [&] {
+    PipelineInputs in;
+    in.movedVertex = doc.movedVertex();
+    pipeline.update(doc.scene(), doc.revision(), in);
+  };
+  update();
+  ASSERT_TRUE(pipeline.derived().validation.valid);
+  expectFresh(pipeline, doc.scene());
+  const auto incremental = [&](const char* what) {
+    SCOPED_TRACE(what);
+    const std::uint64_t compared = pipeline.roadComparisons();
+    update();
+    EXPECT_EQ(pipeline.lastUpdate(), geometry::LiveUpdate::Incremental);
+    EXPECT_EQ(pipeline.roadComparisons(), compared) << "the document named the vertex";
+    expectFresh(pipeline, doc.scene());
+  };
+
+  // A drag of vertex 17 outwards, one step of the gesture per update, then undo and redo.
+  const glm::dvec2 v = doc.scene().road.rings[0][17];
+  doc.beginGesture();
+  for (int i = 1; i <= 5; ++i) {
+    ASSERT_TRUE(doc.moveVertex(0, 17, v * (1.0 + 0.01 * i)));
+    incremental("drag step");
+  }
+  doc.endGesture();
+  ASSERT_TRUE(doc.undo());
+  EXPECT_EQ(doc.scene().road.rings[0][17], v);
+  incremental("undo of the drag");
+  ASSERT_TRUE(doc.redo());
+  incremental("redo of the drag");
+
+  // A corner at vertex 40: the preview passes through it and the least radius is 0 there.
+  const std::size_t per = std::size_t{1} << pipeline.derived().preview.level;
+  ASSERT_TRUE(doc.setSharpness(0, 40, 10.0));
+  incremental("corner");
+  EXPECT_EQ(pipeline.derived().preview.rings[0][40 * per], doc.scene().road.rings[0][40]);
+  EXPECT_EQ(pipeline.checks()->rings.at(0).radius, 0.0);
+  ASSERT_TRUE(doc.undo());
+  incremental("undo of the corner");
+  EXPECT_GT(pipeline.checks()->rings.at(0).radius, 0.0);
+  ASSERT_TRUE(doc.redo());
+  incremental("redo of the corner");
+  EXPECT_EQ(pipeline.checks()->rings.at(0).radius, 0.0);
+
+  // A slider drag over a hole's vertex: each value one update, the whole one undo step.
+  doc.beginGesture();
+  for (double value : {1.0, 4.5, 7.25}) {
+    ASSERT_TRUE(doc.setSharpness(1, 3, value));
+    incremental("slider");
+  }
+  doc.endGesture();
+  ASSERT_TRUE(doc.undo());
+  incremental("undo of the slider");
+  EXPECT_EQ(doc.scene().road.corners.size(), 1u);
+
+  // The corner dragged with its vertex (one gesture, one vertex): undo is still incremental.
+  doc.beginGesture();
+  ASSERT_TRUE(doc.moveVertex(0, 40, doc.scene().road.rings[0][40] * 0.98));
+  incremental("drag of a corner");
+  ASSERT_TRUE(doc.setSharpness(0, 40, 3.0));
+  incremental("its sharpness");
+  doc.endGesture();
+  ASSERT_TRUE(doc.undo());
+  incremental("undo of both");
+  EXPECT_EQ(doc.sharpness(0, 40), 10.0);
+}
+
+TEST(Pipeline, ACornerChangeWithoutTheDocumentsWordIsFoundAndStillIncremental) {
+  // Revisions that skip one (the pipeline missed a change) or no movedVertex: the roads are
+  // compared, and one changed corner is still followed incrementally; two changed corners,
+  // or a corner and a moved vertex elsewhere, are too.
+  scene::Scene s;
+  s.road.rings = {jitteredRing(50, 80, true, 3)};
+  Pipeline pipeline;
+  std::uint64_t revision = 1;
+  pipeline.update(s, revision, {});
+  ASSERT_TRUE(pipeline.derived().validation.valid);
+  s.road.corners = {{0, 5, 10.0}};
+  pipeline.update(s, revision += 2, {});
+  EXPECT_EQ(pipeline.lastUpdate(), geometry::LiveUpdate::Incremental);
+  EXPECT_EQ(pipeline.roadComparisons(), 1u);
+  expectFresh(pipeline, s);
+  // A corner and a move of another vertex in one change: both followed.
+  s.road.corners = {{0, 5, 10.0}, {0, 9, 2.0}};
+  s.road.rings[0][30] *= 1.01;
+  pipeline.update(s, revision += 2, {});
+  EXPECT_EQ(pipeline.lastUpdate(), geometry::LiveUpdate::Incremental);
+  expectFresh(pipeline, s);
+  // Two corners at once: the road redone whole, to the same result.
+  s.road.corners = {{0, 6, 1.0}, {0, 9, 3.0}};
+  pipeline.update(s, revision += 2, {});
+  EXPECT_EQ(pipeline.lastUpdate(), geometry::LiveUpdate::Full);
+  expectFresh(pipeline, s);
+  // A corner naming a vertex the ring lacks: redone whole (no preview, as derive() has it).
+  s.road.corners = {{0, 6, 1.0}, {0, 9, 3.0}, {0, 500, 3.0}};
+  pipeline.update(s, revision += 1, {});
+  EXPECT_EQ(pipeline.lastUpdate(), geometry::LiveUpdate::Full);
+  EXPECT_TRUE(pipeline.derived().preview.rings.empty());
+  s.road.corners = {{0, 6, 1.0}, {0, 9, 3.0}};
+  pipeline.update(s, revision += 1, {});
+  expectFresh(pipeline, s);
 }
 
 // On a regular 64-gon every preview point has the same curvature: each tooth is 6 % of the
