@@ -393,10 +393,13 @@ TEST_F(AppTest, AVertexDragUpdatesDerivedDataIncrementally) {
   const render::DrawList& layer = app_.sceneLayer();
   EXPECT_FALSE(layer.markers.empty());  // the problem points
   release();
-  // Undo is a whole-road change: recomputed, equal again.
+  // Undo of the drag: the document names the vertex it puts back, the pipeline follows it as
+  // a drag step (no road comparison), and everything is equal to a fresh derive again.
+  const std::uint64_t comparisons = app_.pipeline().roadComparisons();
   key(GLFW_KEY_Z, GLFW_MOD_CONTROL);
   EXPECT_EQ(scene().road.rings[0], loop);
   expectDerivedFresh(app_);
+  EXPECT_EQ(app_.pipeline().roadComparisons(), comparisons);
   EXPECT_TRUE(app_.pipeline().derived().validation.valid);
   // Cars edited, road alone: the road's part stays, the cars' part follows.
   app_.selectCar(0);
