@@ -180,6 +180,7 @@ const render::DrawList& App::sceneLayer() {
     render::buildDrawList(doc_.scene(), pipeline_.derived(), options, sceneLayer_,
                           render::Layers::Scene);
     sceneLayerKey_ = key;
+    ++sceneLayerVersion_;
   }
   return sceneLayer_;
 }

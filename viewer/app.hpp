@@ -104,6 +104,13 @@ class App {
   /// The picture without the posed cars: rebuilt only when derived data or what it shows
   /// changed (kept between frames, so a still scene costs nothing to rebuild).
   const render::DrawList& sceneLayer();
+  /// Increases whenever sceneLayer() rebuilds its list: what a kept picture of it (the frame
+  /// loop's, the renderer's uploaded shapes) compares against. Brings the layer up to date
+  /// first.
+  std::uint64_t sceneLayerVersion() {
+    sceneLayer();
+    return sceneLayerVersion_;
+  }
   /// The posed cars at `time` and the viewer's overlays (hover, edit marks), drawn over the
   /// scene layer; rebuilt every frame into reused storage.
   const render::DrawList& carLayer();
@@ -208,6 +215,7 @@ class App {
     bool operator==(const SceneLayerKey&) const = default;
   };
   std::optional<SceneLayerKey> sceneLayerKey_;
+  std::uint64_t sceneLayerVersion_ = 0;
   render::DrawList sceneLayer_, carLayer_;
   std::vector<anim::Pose> poses_;
 

@@ -140,31 +140,20 @@ void writeScreenshot(App& app, int width, int height) {
 }
 
 // The scene layer is drawn once into a kept picture and shown from it each frame, the cars
-// drawn over it; the picture is redrawn when the scene layer or the view changes. The scene
-// layer changes exactly when App::sceneLayer's cache key does, read here from App's
-// accessors; its version also lets the renderer keep its fill and lines' buffers.
+// drawn over it; the picture is redrawn when the scene layer (App::sceneLayerVersion) or the
+// view changes. The version also lets the renderer keep its fill and lines' buffers.
 struct KeptScene {
-  struct Key {
-    std::uint64_t pipeline = 0;
-    bool preview = false, vertices = false, comb = false;
-    int car = -1, keyframe = -1;
-    bool operator==(const Key&) const = default;
-  };
-  std::optional<Key> key;
-  std::uint64_t version = 0;  // changes with key; the renderer's shapes stamp
+  std::uint64_t version = 0;  // App::sceneLayerVersion of the picture; the shapes stamp
   roadloop::render::Camera camera;
   int width = 0, height = 0;
   double scale = 0.0;
   bool drawn = false;  // the renderer holds the picture of all of the above
 
-  /// Whether the picture must be redrawn for the app as it is now (bumping the version when
-  /// the scene layer changed).
-  bool stale(const App& app) {
-    const Key now{app.pipeline().version(), app.showPreview(), app.roadEditor(),
-                  app.showComb(),           app.selectedCar(), app.selectedKeyframe()};
-    if (key != now) {
-      key = now;
-      ++version;
+  /// Whether the picture must be redrawn for the app as it is now.
+  bool stale(App& app) {
+    const std::uint64_t now = app.sceneLayerVersion();
+    if (now != version) {
+      version = now;
       drawn = false;
     }
     const roadloop::render::Camera& c = app.view().camera;
