@@ -304,7 +304,7 @@ int main(int argc, char** argv) {
         [&] {
           render::buildDrawList(doc, app->pipeline.derived(), o, list, render::Layers::Scene);
         },
-        "fill triangles (3 float vertices each), control and preview "
+        "the fill (one float vertex per road vertex, uint32 triangles), control and preview "
         "polylines"));
     // The GL side of that layer, by kind of primitive: each drawn once into a new offscreen
     // context (kept until the row is measured), after an empty list for the context itself.

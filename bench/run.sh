@@ -18,3 +18,6 @@ echo "# $(date -u +%Y-%m-%d), $(nproc) cores, $(grep -m1 'model name' /proc/cpui
 python3 bench/table.py "$out/geometry.json" "$out/peers.json"
 build/bench/bench/anim_bench
 build/bench/bench/frame_bench --benchmark_min_time=1
+build/bench/bench/check_bench
+build/bench/bench/render_bench
+build/bench/bench/memory_bench
