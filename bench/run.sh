@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Builds the release benchmarks, runs them and the peers (GEOS, earcut) on the same polygons,
-# and prints the Markdown table for bench/RESULTS.md, then the animation and viewer frame-loop
-# benchmarks (anim_bench, frame_bench) as Google Benchmark prints them. Takes a few minutes at
-# 10^6 vertices.
+# and prints the Markdown table for bench/RESULTS.md, then the animation, viewer frame-loop,
+# road-check and render benchmarks (anim_bench, frame_bench, check_bench, render_bench) as
+# Google Benchmark prints them and memory_bench's tables. Takes several minutes at 10^6
+# vertices; run it on a quiet machine.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
