@@ -3,7 +3,7 @@
 // frame. What is timed is roadloop's own code (update and draw-list build); the GL driver is
 // not in the loop. Targets (issue 4): one drag step on a 10^5-vertex road <= 16 ms, a frame of
 // 10^4 animated cars <= 4 ms.
-#include "polygons.hpp"
+#include "support.hpp"
 
 #include "app.hpp"
 
@@ -17,32 +17,6 @@ namespace roadloop::bench {
 namespace {
 
 constexpr int kLeftButton = 0;  // GLFW_MOUSE_BUTTON_LEFT
-
-/// A star road of n vertices with a hole of n / 20 (at least 8) vertices, three cars.
-scene::Scene roadScene(std::size_t n, bool jittered) {
-  scene::Scene s;
-  s.road.rings.push_back(starPolygon(n, jittered));
-  geometry::Ring hole;
-  const std::size_t m = std::max<std::size_t>(8, n / 20);
-  for (std::size_t i = 0; i < m; ++i) {
-    const double t = -2.0 * M_PI * static_cast<double>(i) / static_cast<double>(m);
-    hole.push_back({250.0 * std::cos(t), 250.0 * std::sin(t)});
-  }
-  s.road.rings.push_back(hole);
-  for (int c = 0; c < 3; ++c) {
-    scene::Car car;
-    for (int k = 0; k < 4; ++k) {
-      const double t = M_PI / 2.0 * k + 0.3 * c;
-      car.track.keyframes.push_back({{600.0 * std::cos(t), 600.0 * std::sin(t)},
-                                     t * 180.0 / M_PI + 90.0,
-                                     20.0,
-                                     static_cast<anim::Mode>(c),
-                                     2.0});
-    }
-    s.cars.push_back(car);
-  }
-  return s;
-}
 
 /// An app on `scene` in a 1280 x 800 window, road editor on, derived data and layers built.
 void openApp(viewer::App& app, scene::Scene scene) {

@@ -11,7 +11,7 @@
 //     pipeline's update, then undo and redo of one, then an insertVertex: time and bytes;
 //  4. the same road without cars (the pipeline then keeps no locator).
 // Usage: memory_bench [n]
-#include "polygons.hpp"
+#include "support.hpp"
 
 #include "pipeline.hpp"
 
@@ -42,17 +42,6 @@ namespace {
 
 constexpr double kMiB = 1024.0 * 1024.0;
 
-/// A field of /proc/self/status in KiB (VmRSS, VmHWM), -1 when absent.
-long statusKb(const char* field) {
-  std::ifstream status("/proc/self/status");
-  std::string line;
-  const std::string prefix = std::string(field) + ":";
-  while (std::getline(status, line)) {
-    if (line.rfind(prefix, 0) == 0) return std::atol(line.c_str() + prefix.size());
-  }
-  return -1;
-}
-
 /// Bytes the program holds from malloc now (arena chunks in use plus mmapped blocks).
 double heapBytes() {
   const struct mallinfo2 m = ::mallinfo2();
@@ -68,33 +57,6 @@ void resetPeak() {
 
 double seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
-}
-
-/// The frame_bench scene: a star road of n vertices with a hole of n / 20 (at least 8)
-/// vertices, three cars.
-scene::Scene roadScene(std::size_t n) {
-  scene::Scene s;
-  s.road.rings.push_back(starPolygon(n, false));
-  geometry::Ring hole;
-  const std::size_t m = std::max<std::size_t>(8, n / 20);
-  for (std::size_t i = 0; i < m; ++i) {
-    const double t = -2.0 * M_PI * static_cast<double>(i) / static_cast<double>(m);
-    hole.push_back({250.0 * std::cos(t), 250.0 * std::sin(t)});
-  }
-  s.road.rings.push_back(hole);
-  for (int c = 0; c < 3; ++c) {
-    scene::Car car;
-    for (int k = 0; k < 4; ++k) {
-      const double t = M_PI / 2.0 * k + 0.3 * c;
-      car.track.keyframes.push_back({{600.0 * std::cos(t), 600.0 * std::sin(t)},
-                                     t * 180.0 / M_PI + 90.0,
-                                     20.0,
-                                     static_cast<anim::Mode>(c),
-                                     2.0});
-    }
-    s.cars.push_back(car);
-  }
-  return s;
 }
 
 /// The viewer's state as viewer::App keeps it (viewer/app.hpp), without the window and without
@@ -200,7 +162,7 @@ int main(int argc, char** argv) {
   };
   stage("start", std::chrono::steady_clock::now());
   auto t = std::chrono::steady_clock::now();
-  scene::Scene scene = roadScene(n);
+  scene::Scene scene = roadScene(n, false);
   stage("scene built (the file's arrays)", t);
   t = std::chrono::steady_clock::now();
   auto app = std::make_unique<Viewer>(std::move(scene));
@@ -450,7 +412,7 @@ int main(int argc, char** argv) {
   // --- 4. the same road without cars --------------------------------------------------------
   app.reset();
   {
-    scene::Scene bare = roadScene(n);
+    scene::Scene bare = roadScene(n, false);
     bare.cars.clear();
     Viewer b(std::move(bare));
     const PartRow row = measurePart("", [&] { b.updateDerived(); });

@@ -12,8 +12,8 @@
 // peak_x_arrays that rise over the 16 bytes per vertex of the result.
 // The peers check nothing our reader checks (duplicate keys, ranges, UTF-8 of keys, ...).
 
-#include "polygons.hpp"
 #include "roadloop/scene/io.hpp"
+#include "support.hpp"
 
 #if __has_include("../scene/src/scene_read.hpp")
 #include "../scene/src/scene_read.hpp"
@@ -43,6 +43,7 @@ namespace {
 
 using roadloop::geometry::Ring;
 namespace scene = roadloop::scene;
+using roadloop::bench::statusKb;
 
 /// One benchmark file and its text in memory.
 struct Input {
@@ -85,16 +86,6 @@ const Input& input(std::size_t vertices, bool geojson) {
   in->padded = simdjson::padded_string(in->text);
   current = std::move(in);
   return *current;
-}
-
-long statusKb(const char* field) {
-  std::ifstream status("/proc/self/status");
-  std::string line;
-  const std::string prefix = std::string(field) + ":";
-  while (std::getline(status, line)) {
-    if (line.rfind(prefix, 0) == 0) return std::atol(line.c_str() + prefix.size());
-  }
-  return -1;
 }
 
 /// Set in the child that measures memory: the peers then use a fresh parser, so that their
