@@ -6,6 +6,8 @@
 #include "roadloop/geometry/locate.hpp"
 #include "roadloop/geometry/validate.hpp"
 
+#include "support/distances.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -281,15 +283,6 @@ TEST(Bodies, FlatBodiesAndLatticeRectanglesOnALatticeRoadMatchBruteForce) {
 /// The distance from quad q to segment ab by brute force: 0 when they meet (an end inside q or
 /// a crossing, exact), else the least of the end-to-segment distances in long double.
 long double quadSegmentDistance(const Quad& q, glm::dvec2 a, glm::dvec2 b) {
-  const auto toSegment = [](glm::dvec2 p, glm::dvec2 u, glm::dvec2 v) {
-    const long double dx = static_cast<long double>(v.x) - u.x,
-                      dy = static_cast<long double>(v.y) - u.y;
-    const long double px = static_cast<long double>(p.x) - u.x,
-                      py = static_cast<long double>(p.y) - u.y;
-    const long double len2 = dx * dx + dy * dy;
-    const long double t = len2 > 0 ? std::clamp((px * dx + py * dy) / len2, 0.0L, 1.0L) : 0.0L;
-    return std::hypot(px - t * dx, py - t * dy);
-  };
   const auto cross = [](glm::dvec2 o, glm::dvec2 u, glm::dvec2 v) {
     return (static_cast<long double>(u.x) - o.x) * (static_cast<long double>(v.y) - o.y) -
            (static_cast<long double>(u.y) - o.y) * (static_cast<long double>(v.x) - o.x);
@@ -307,8 +300,7 @@ long double quadSegmentDistance(const Quad& q, glm::dvec2 a, glm::dvec2 b) {
                       o4 = cross(a, b, v);
     if (((o1 < 0 && o2 > 0) || (o1 > 0 && o2 < 0)) && ((o3 < 0 && o4 > 0) || (o3 > 0 && o4 < 0)))
       return 0.0L;
-    best = std::min(
-        {best, toSegment(u, a, b), toSegment(v, a, b), toSegment(a, u, v), toSegment(b, u, v)});
+    best = std::min(best, test::segmentSegmentDistance(u, v, a, b));
   }
   return best;
 }

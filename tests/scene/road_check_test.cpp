@@ -6,6 +6,7 @@
 #include "roadloop/anim/timeline.hpp"
 #include "roadloop/geometry/bodies.hpp"
 #include "roadloop/geometry/locate.hpp"
+#include "support/distances.hpp"
 #include "support/scenes.hpp"
 
 #include <gtest/gtest.h>
@@ -188,21 +189,6 @@ TEST(RoadCheck, BroadPhaseFindsWhatAllPairsFind) {
   EXPECT_EQ(got, want);
 }
 
-/// The distance between segments ab and cd that do not meet, from the four end-to-segment
-/// distances in long double (the oracle of the clearance test below).
-long double segmentDistance(glm::dvec2 a, glm::dvec2 b, glm::dvec2 c, glm::dvec2 d) {
-  const auto toSegment = [](glm::dvec2 p, glm::dvec2 u, glm::dvec2 v) {
-    const long double dx = static_cast<long double>(v.x) - u.x,
-                      dy = static_cast<long double>(v.y) - u.y;
-    const long double px = static_cast<long double>(p.x) - u.x,
-                      py = static_cast<long double>(p.y) - u.y;
-    const long double len2 = dx * dx + dy * dy;
-    const long double t = len2 > 0 ? std::clamp((px * dx + py * dy) / len2, 0.0L, 1.0L) : 0.0L;
-    return std::hypot(px - t * dx, py - t * dy);
-  };
-  return std::min({toSegment(a, c, d), toSegment(b, c, d), toSegment(c, a, b), toSegment(d, a, b)});
-}
-
 TEST(RoadCheck, ClearanceEqualsAllEdgesAndDoesNotDependOnThreads) {
   // 60 cars wandering on a 3000-vertex ring road (a circle of radius 100 less a circle of
   // radius 40): every car's least clearance equals the least over all its on-road samples of
@@ -258,7 +244,8 @@ TEST(RoadCheck, ClearanceEqualsAllEdgesAndDoesNotDependOnThreads) {
       for (const Ring& ring : s.road.rings)
         for (std::size_t i = 0, j = ring.size() - 1; i < ring.size(); j = i++)
           for (std::size_t e = 0; e < 4; ++e)
-            least = std::min(least, segmentDistance(ring[j], ring[i], q[e], q[(e + 1) % 4]));
+            least = std::min(least,
+                             test::segmentSegmentDistance(ring[j], ring[i], q[e], q[(e + 1) % 4]));
     }
     if (std::isinf(least)) {
       EXPECT_FALSE(one.cars[c].distance) << "car " << c;
