@@ -491,9 +491,9 @@ bool segmentsMeet(glm::dvec2 a, glm::dvec2 b, glm::dvec2 c, glm::dvec2 d) {
 }  // namespace
 
 bool RoadLocator::containsQuad(const Quad& q) const {
-  if (cells_.empty()) return false;
   const auto [lo, hi] = quadBounds(q);
-  // A corner beyond the road's bounds is off it (and so is a NaN one).
+  // A corner beyond the road's bounds is off it (and so is a NaN one; an empty locator's bounds
+  // hold nothing).
   if (!(lo.x >= lo_.x && hi.x <= hi_.x && lo.y >= lo_.y && hi.y <= hi_.y)) return false;
   const double m = margin_;
   const std::size_t i0 = row(lo.y - m), i1 = row(hi.y + m);
