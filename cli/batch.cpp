@@ -5,7 +5,9 @@
 // thread writes the lines in input order. They share a ring of slots, one per item in
 // flight: item i lives in slot i mod K, so at most K items are read but not yet written (that
 // bounds both the queue and the reorder window, hence memory), and each slot's buffers are
-// reused by every K-th item.
+// reused by every K-th item. Items go from the reader to a worker in runs of up to kRunItems
+// consecutive items, and the writer takes every finished item at its turn at once: each
+// hand-off costs a lock and perhaps a wake-up, far more than validating a small road.
 
 #include "common.hpp"
 
@@ -37,13 +39,16 @@ constexpr double kProgressSeconds = 2.0;
 constexpr std::size_t kOutputBytes = std::size_t{1} << 16;
 /// A slot's input buffer grown past this is given back after use (a rare huge feature).
 constexpr std::size_t kKeepBytes = std::size_t{8} << 20;
+/// A run handed to a worker ends after this many items or bytes, or where the input has no
+/// more bytes buffered (so that a slow pipe's features are not held back).
+constexpr std::size_t kRunItems = 32;
+constexpr std::size_t kRunBytes = std::size_t{1} << 20;
 
 /// What became of one item.
 enum class Verdict { Valid, Invalid, Error };
 
 struct Slot {
-  enum class State { Free, Queued, Done };
-  State state = State::Free;
+  bool done = false;  // validated, its line not yet written (under the batch's mutex)
   scene::FeatureItem item;
   std::string line;  // the output line, with its '\n'
   Verdict verdict = Verdict::Valid;
@@ -82,7 +87,9 @@ void process(Slot& slot, scene::StreamLayout layout, const std::string& name) {
 class Batch {
  public:
   Batch(scene::FeatureStream& stream, unsigned jobs)
-      : stream_(stream), slots_(4 * static_cast<std::size_t>(jobs) + 8), jobs_(jobs) {}
+      : stream_(stream),
+        slots_((2 * static_cast<std::size_t>(jobs) + 2) * kRunItems),
+        jobs_(jobs) {}
 
   /// Runs the batch to its end; the exit code.
   int run() {
@@ -109,6 +116,13 @@ class Batch {
   }
 
  private:
+  /// Items [first, first + count), read and waiting for (or in) a worker.
+  struct Run {
+    std::size_t first = 0, count = 0;
+  };
+
+  Slot& slot(std::size_t index) { return slots_[index % slots_.size()]; }
+
   void stop() {
     {
       std::lock_guard lock(mutex_);
@@ -120,27 +134,41 @@ class Batch {
   }
 
   void read() {
-    std::size_t index = 0;
+    const std::size_t k = slots_.size();
+    std::size_t index = 0;     // the next item's
+    std::size_t runFirst = 0;  // the first item not yet handed on
+    std::size_t runBytes = 0;
+    std::size_t freeBelow = k;  // items below this have a free slot
+    // Hands items [runFirst, index) to the workers.
+    const auto handOn = [&] {
+      if (index == runFirst) return;
+      bool wake = false;
+      {
+        std::lock_guard lock(mutex_);
+        if (runFirst == 0) layout_ = stream_.layout();
+        queue_.push_back({runFirst, index - runFirst});
+        wake = workersWaiting_ > 0;
+      }
+      if (wake) workAvailable_.notify_one();
+      runFirst = index;
+      runBytes = 0;
+    };
     try {
-      for (;; ++index) {
-        Slot& slot = slots_[index % slots_.size()];
-        {
+      for (;;) {
+        if (index == freeBelow) {
+          handOn();
           std::unique_lock lock(mutex_);
-          readerWaiting_ = true;
-          slotFree_.wait(lock, [&] { return stopping_ || slot.state == Slot::State::Free; });
-          readerWaiting_ = false;
+          readerNeeds_ = index + kRunItems;  // wait for a run's worth of slots, not one
+          slotFree_.wait(lock, [&] { return stopping_ || written_ + k >= readerNeeds_; });
+          readerNeeds_ = 0;
           if (stopping_) return;
+          freeBelow = written_ + k;
         }
-        if (!stream_.next(slot.item)) break;
-        bool wake = false;
-        {
-          std::lock_guard lock(mutex_);
-          if (index == 0) layout_ = stream_.layout();
-          slot.state = Slot::State::Queued;
-          queue_.push_back(index);
-          wake = workersWaiting_ > 0;
-        }
-        if (wake) workAvailable_.notify_one();
+        scene::FeatureItem& item = slot(index).item;
+        if (!stream_.next(item)) break;
+        runBytes += item.text.size();
+        ++index;
+        if (index - runFirst >= kRunItems || runBytes >= kRunBytes || !stream_.buffered()) handOn();
       }
     } catch (const scene::FileError& e) {
       std::lock_guard lock(mutex_);
@@ -149,6 +177,7 @@ class Batch {
       std::lock_guard lock(mutex_);
       inputError_ = stream_.name() + ": out of memory";
     }
+    handOn();  // the items before the end (or before the failure)
     {
       std::lock_guard lock(mutex_);
       total_ = index;
@@ -159,7 +188,7 @@ class Batch {
 
   void work() {
     for (;;) {
-      std::size_t index = 0;
+      Run run;
       scene::StreamLayout layout{};
       {
         std::unique_lock lock(mutex_);
@@ -167,17 +196,17 @@ class Batch {
         workAvailable_.wait(lock, [&] { return stopping_ || !queue_.empty(); });
         --workersWaiting_;
         if (queue_.empty()) return;  // stopping
-        index = queue_.front();
+        run = queue_.front();
         queue_.pop_front();
         layout = layout_;
       }
-      Slot& slot = slots_[index % slots_.size()];
-      process(slot, layout, stream_.name());
+      for (std::size_t i = run.first; i < run.first + run.count; ++i)
+        process(slot(i), layout, stream_.name());
       bool wake = false;
       {
         std::lock_guard lock(mutex_);
-        slot.state = Slot::State::Done;
-        wake = writerWaitsFor_ == index;
+        for (std::size_t i = run.first; i < run.first + run.count; ++i) slot(i).done = true;
+        wake = writerWaitsFor_ >= run.first && writerWaitsFor_ < run.first + run.count;
       }
       if (wake) slotDone_.notify_one();
     }
@@ -203,22 +232,26 @@ class Batch {
       printProgress(text);
       progressShown = true;
     };
+    const auto progressDue = [&] {
+      return std::chrono::steady_clock::now() - lastProgress >
+             std::chrono::duration<double>(kProgressSeconds);
+    };
     for (;;) {
-      Slot& slot = slots_[next % slots_.size()];
+      std::size_t ready = 0;  // items from `next` on that are done
       {
         std::unique_lock lock(mutex_);
-        const auto ready = [&] {
-          return slot.state == Slot::State::Done || (readerDone_ && next >= total_);
+        const auto count = [&] {
+          while (ready < slots_.size() && slot(next + ready).done) ++ready;
+          return ready > 0 || (readerDone_ && next >= total_);
         };
-        if (!ready()) {
+        if (!count()) {
           lock.unlock();
           flush(out);  // caught up: what is written shows before the input ends
           lock.lock();
           writerWaitsFor_ = next;
-          while (!ready()) {
+          while (!count()) {
             slotDone_.wait_for(lock, std::chrono::milliseconds(500));
-            if (!ready() && std::chrono::steady_clock::now() - lastProgress >
-                                std::chrono::duration<double>(kProgressSeconds)) {
+            if (!count() && progressDue()) {
               lock.unlock();
               showProgress("");
               lastProgress = std::chrono::steady_clock::now();
@@ -227,32 +260,35 @@ class Batch {
           }
           writerWaitsFor_ = kNobody;
         }
-        if (slot.state != Slot::State::Done) break;  // the end
+        if (ready == 0) break;  // the end
       }
-      out += slot.line;
-      switch (slot.verdict) {
-        case Verdict::Valid:
-          ++valid;
-          break;
-        case Verdict::Invalid:
-          ++invalid;
-          break;
-        case Verdict::Error:
-          ++errors;
-          break;
+      for (std::size_t i = next; i < next + ready; ++i) {
+        Slot& done = slot(i);
+        out += done.line;
+        switch (done.verdict) {
+          case Verdict::Valid:
+            ++valid;
+            break;
+          case Verdict::Invalid:
+            ++invalid;
+            break;
+          case Verdict::Error:
+            ++errors;
+            break;
+        }
+        if (done.item.text.capacity() > kKeepBytes) std::string().swap(done.item.text);
+        if (out.size() >= kOutputBytes) flush(out);
       }
-      if (slot.item.text.capacity() > kKeepBytes) std::string().swap(slot.item.text);
+      next += ready;
       bool wake = false;
       {
         std::lock_guard lock(mutex_);
-        slot.state = Slot::State::Free;
-        wake = readerWaiting_;
+        for (std::size_t i = next - ready; i < next; ++i) slot(i).done = false;
+        written_ = next;
+        wake = readerNeeds_ > 0 && written_ + slots_.size() >= readerNeeds_;
       }
       if (wake) slotFree_.notify_one();
-      ++next;
-      if (out.size() >= kOutputBytes) flush(out);
-      if (std::chrono::steady_clock::now() - lastProgress >
-          std::chrono::duration<double>(kProgressSeconds)) {
+      if (progressDue()) {
         showProgress("");
         lastProgress = std::chrono::steady_clock::now();
       }
@@ -286,12 +322,13 @@ class Batch {
 
   std::mutex mutex_;
   std::condition_variable slotFree_, workAvailable_, slotDone_;
-  std::deque<std::size_t> queue_;  // indices of queued items
+  std::deque<Run> queue_;  // runs read, waiting for a worker
   scene::StreamLayout layout_ = scene::StreamLayout::Lines;
+  std::size_t written_ = 0;  // items whose lines are written: their slots are free
   // Who waits, so that nobody is woken for nothing (a wake-up costs more than a small road).
   static constexpr std::size_t kNobody = static_cast<std::size_t>(-1);
   std::size_t writerWaitsFor_ = kNobody;
-  bool readerWaiting_ = false;
+  std::size_t readerNeeds_ = 0;  // while the reader waits: free slots up to this item
   int workersWaiting_ = 0;
   bool stopping_ = false;
   bool readerDone_ = false;

@@ -558,6 +558,17 @@ std::uint64_t FeatureStream::bytesRead() const {
   return impl_->bytesRead.load(std::memory_order_relaxed);
 }
 
+bool FeatureStream::buffered() const {
+  const Impl& s = *impl_;
+  if (s.fromMemory) return true;
+  // Framing (whitespace, RS, a collection's commas and closing brackets) starts no item.
+  for (std::size_t i = s.pos; i < s.end; ++i) {
+    const char c = s.buf[i];
+    if (!isSpace(c) && c != kRs && c != ',' && c != ']' && c != '}') return true;
+  }
+  return false;
+}
+
 namespace {
 
 /// `prefix` and a JSON path of the item: features[3] + geometry.type.

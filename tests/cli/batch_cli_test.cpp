@@ -183,14 +183,18 @@ TEST(Batch, EachLineIsWhatValidateSaysOfThatFeature) {
 }
 
 TEST(Batch, OrderIsKeptWithOneJobAndWithFour) {
-  // Large and small roads interleaved, so workers finish out of order.
+  // Large and small roads interleaved, so workers finish out of order; more features than
+  // the batch holds in flight with any of these job counts (it hands them on in runs, which
+  // the large ones cut short by their bytes), so the slots are reused many times.
   std::vector<std::string> features;
-  for (int i = 0; i < 300; ++i)
-    features.push_back(featureJson(std::to_string(i), {circle(i % 7 == 0 ? 20000 : 5, 10 + i)}));
+  for (int i = 0; i < 1000; ++i)
+    features.push_back(featureJson(std::to_string(i), {circle(i % 7 == 0 ? 12000 : 5, 10 + i)}));
   spit(dir() + "/order.ndjson", asLines(features));
   const Outcome one = batch({"order.ndjson", "--jobs", "1"});
+  const Outcome two = batch({"order.ndjson", "--jobs", "2"});
   const Outcome four = batch({"order.ndjson", "--jobs", "4"});
   EXPECT_EQ(one.code, 0) << one.err;
+  EXPECT_EQ(two.out, one.out);
   EXPECT_EQ(four.code, 0) << four.err;
   EXPECT_EQ(one.out, four.out);
   const std::vector<json> lines = parseLines(four.out);
@@ -198,7 +202,7 @@ TEST(Batch, OrderIsKeptWithOneJobAndWithFour) {
   for (std::size_t i = 0; i < lines.size(); ++i) {
     EXPECT_EQ(lines[i]["index"], i);
     EXPECT_EQ(lines[i]["id"], i);
-    EXPECT_EQ(lines[i]["vertices"], i % 7 == 0 ? 20000 : 5);
+    EXPECT_EQ(lines[i]["vertices"], i % 7 == 0 ? 12000 : 5);
   }
 }
 

@@ -69,6 +69,11 @@ class FeatureStream {
   const std::string& name() const;
   /// Bytes read from the input so far.
   std::uint64_t bytesRead() const;
+  /// Whether unread input other than framing (whitespace, RS, a collection's commas and
+  /// closing brackets) is already buffered: the next item has begun to arrive, so next() will
+  /// not wait long for it (always true for a text in memory). A batch hands on what it has read
+  /// before a next() that may wait on a slow pipe.
+  bool buffered() const;
 
  private:
   struct Impl;
