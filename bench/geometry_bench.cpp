@@ -8,6 +8,11 @@
 
 #include <benchmark/benchmark.h>
 
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
 namespace roadloop::bench {
 namespace {
 
@@ -28,6 +33,51 @@ void BM_Validate(benchmark::State& state) {
   state.SetLabel(state.range(1) ? "jittered" : "smooth");
 }
 BENCHMARK(BM_Validate)->Apply(sizes);
+
+/// The roads of the batch benchmark (bench/batch_input.py's distribution): 1000 stars of
+/// 20-200 vertices, radius times a uniform factor in [0.5, 1] per vertex, coordinates
+/// rounded to 6 decimals, every tenth with two vertices swapped (most of those self-intersect): the
+/// fixed cost of validate on the small roads a batch is made of. An iteration validates all
+/// 1000, so its time in ms is the time per road in us.
+void BM_ValidateBatchRoads(benchmark::State& state) {
+  std::mt19937_64 rng(1);
+  std::vector<geometry::Road> roads;
+  std::size_t vertices = 0;
+  for (int i = 0; i < 1000; ++i) {
+    const int n = std::uniform_int_distribution<int>(20, 200)(rng);
+    const double cx = std::uniform_real_distribution<double>(-1e5, 1e5)(rng);
+    const double cy = std::uniform_real_distribution<double>(-1e5, 1e5)(rng);
+    const double radius = std::uniform_real_distribution<double>(10, 1000)(rng);
+    const double step = 2 * 3.141592653589793 / n;
+    geometry::Ring ring;
+    for (int k = 0; k < n; ++k) {
+      const double a = k * step + std::uniform_real_distribution<double>(0, 0.9 * step)(rng);
+      const double r = radius * std::uniform_real_distribution<double>(0.5, 1.0)(rng);
+      ring.push_back({std::round((cx + r * std::cos(a)) * 1e6) / 1e6,
+                      std::round((cy + r * std::sin(a)) * 1e6) / 1e6});
+    }
+    if (i % 10 == 9) {
+      const int k = std::uniform_int_distribution<int>(0, n - 3)(rng);
+      std::swap(ring[k], ring[k + 2]);
+    }
+    vertices += ring.size();
+    roads.push_back({{std::move(ring)}});
+  }
+  std::size_t invalid = 0;
+  for (auto _ : state) {
+    invalid = 0;
+    for (const geometry::Road& road : roads) {
+      const geometry::Validation v = geometry::validate(road);
+      invalid += !v.valid;
+      benchmark::DoNotOptimize(v);
+    }
+  }
+  if (invalid == 0 || invalid > 100) state.SkipWithError("expected some tenth roads invalid");
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * roads.size()));
+  state.SetLabel(std::to_string(vertices / roads.size()) + " vertices a road, " +
+                 std::to_string(invalid) + " invalid");
+}
+BENCHMARK(BM_ValidateBatchRoads)->Unit(benchmark::kMillisecond);
 
 /// An invalid road with 10^5 crossings, every one reported (range(1) = 0), or validate stopped
 /// at 10 problems (range(1) = 10). range(0): 0 = 2*10^5 points on a circle visited in swapped

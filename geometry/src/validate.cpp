@@ -344,10 +344,42 @@ struct Hit {
   glm::dvec2 point;
 };
 
-/// An edge in the sweep-and-prune pass: its x extent's end and its y extent.
-struct PruneEdge {
-  double xmax, ymin, ymax;
-  Edge e;
+/// The edges active in the sweep-and-prune pass, as columns (the scan over them compares
+/// whole columns without branches): each one's x extent's end, y extent and edge.
+struct PruneActive {
+  std::vector<double> xmax, ymin, ymax;
+  std::vector<Edge> edge;
+  std::vector<std::uint32_t> hits;  // positions of the edges a new edge's box meets
+
+  std::size_t size() const { return xmax.size(); }
+  void clear() { xmax.clear(), ymin.clear(), ymax.clear(), edge.clear(); }
+  void push(double x1, double y0, double y1, const Edge& e) {
+    xmax.push_back(x1), ymin.push_back(y0), ymax.push_back(y1), edge.push_back(e);
+  }
+  void resize(std::size_t n) { xmax.resize(n), ymin.resize(n), ymax.resize(n), edge.resize(n); }
+  /// The edges whose box meets [x, +inf) x [y0, y1] (their positions into `hits`), and
+  /// forgets those left behind, ending before x (every later edge starts at x or right of it).
+  void scan(double x, double y0, double y1) {
+    const std::size_t n = size();
+    hits.resize(n);
+    std::size_t kept = 0, found = 0;
+    double* xs = xmax.data();
+    double* lo = ymin.data();
+    double* hi = ymax.data();
+    Edge* es = edge.data();
+    std::uint32_t* out = hits.data();
+    for (std::size_t k = 0; k < n; ++k) {
+      const double a = xs[k], b = lo[k], c = hi[k];
+      const Edge e = es[k];
+      const bool keep = a >= x;
+      xs[kept] = a, lo[kept] = b, hi[kept] = c, es[kept] = e;
+      out[found] = static_cast<std::uint32_t>(kept);
+      found += keep & (c >= y0) & (y1 >= b);
+      kept += keep;
+    }
+    resize(kept);
+    hits.resize(found);
+  }
 };
 
 /// Buffers reused by every validate() on this thread, so a call on a small road allocates
@@ -360,7 +392,7 @@ struct Scratch {
   std::vector<int> distinct;
   std::vector<Hit> hits;
   std::vector<Touch> touches;
-  std::vector<PruneEdge> active;
+  PruneActive active;
   std::vector<std::pair<int, int>> seenAtPoint;
   std::vector<int> parent, ringsHere;
 
@@ -373,7 +405,8 @@ struct Scratch {
       if (v.capacity() > kKeep) std::remove_reference_t<decltype(v)>().swap(v);
     };
     one(sorted), one(merged), one(runs), one(nextRuns), one(ringBase), one(usable);
-    one(outside), one(crossing), one(distinct), one(hits), one(touches), one(active);
+    one(outside), one(crossing), one(distinct), one(hits), one(touches), one(active.xmax);
+    one(active.ymin), one(active.ymax), one(active.edge), one(active.hits);
     one(seenAtPoint), one(parent), one(ringsHere);
   }
   static constexpr std::size_t kKeep = std::size_t{1} << 18;  // elements
@@ -445,55 +478,80 @@ class Checker {
     };
     std::vector<std::size_t>& runs = scratch_.runs;  // run k is [runs[k], runs[k + 1])
     runs.clear();
+    // A quick count of the runs first (turns of the lexicographic direction along each ring),
+    // so that a jagged road goes straight to std::sort without being cut into runs.
+    std::size_t turns = 0, vertices = 0;
     for (int r = 0; r < static_cast<int>(road_.rings.size()); ++r) {
-      if (!usable_[r]) continue;
-      const int n = size(r);
       const Ring& pts = ring(r);
-      const int m =
-          static_cast<int>(std::min_element(pts.begin(), pts.end(), lexLess) - pts.begin());
-      const std::size_t begin = sorted_.size();
-      for (int k = 0; k < n; ++k) {
-        const int i = m + k < n ? m + k : m + k - n;
-        sorted_.push_back({pts[i], r, i});
-      }
-      // Split [begin, end) into maximal runs, each ascending once reversed where needed.
-      const std::size_t end = sorted_.size();
-      for (std::size_t a = begin; a < end;) {
-        std::size_t b = a + 1;
-        if (b < end && less(sorted_[b], sorted_[a])) {
-          while (b + 1 < end && less(sorted_[b + 1], sorted_[b])) ++b;
-          std::reverse(sorted_.begin() + static_cast<std::ptrdiff_t>(a),
-                       sorted_.begin() + static_cast<std::ptrdiff_t>(b + 1));
-        } else {
-          while (b < end && less(sorted_[b - 1], sorted_[b])) ++b;
-          --b;
-        }
-        runs.push_back(a);
-        a = b + 1;
+      if (!usable_[r] || pts.empty()) continue;
+      const std::size_t n = pts.size();
+      vertices += n;
+      bool up = lexLess(pts[n - 1], pts[0]);
+      for (std::size_t i = 1; i < n; ++i) {
+        const bool next = lexLess(pts[i - 1], pts[i]);
+        turns += next != up;
+        up = next;
       }
     }
-    runs.push_back(sorted_.size());
-    const std::size_t runCount = runs.size() - 1;
-    if (runCount > 1 && runCount * kRunsPerSortedVertex > sorted_.size()) {
+    if (turns > 1 && turns * kRunsPerSortedVertex > vertices) {
+      for (int r = 0; r < static_cast<int>(road_.rings.size()); ++r) {
+        if (!usable_[r]) continue;
+        const Ring& pts = ring(r);
+        for (int i = 0; i < size(r); ++i) sorted_.push_back({pts[i], r, i});
+      }
       std::sort(sorted_.begin(), sorted_.end(), less);
-    } else if (runCount > 1) {
-      // Bottom-up pairwise merges, ping-ponging between sorted_ and a second buffer.
-      std::vector<VertexRef>& other = scratch_.merged;
-      other.resize(sorted_.size());
-      std::vector<std::size_t>& next = scratch_.nextRuns;
-      while (runs.size() > 2) {
-        next.clear();
-        for (std::size_t k = 0; k + 1 < runs.size(); k += 2) {
-          const auto a = sorted_.begin() + static_cast<std::ptrdiff_t>(runs[k]);
-          const auto b = sorted_.begin() + static_cast<std::ptrdiff_t>(runs[k + 1]);
-          const auto e =
-              k + 2 < runs.size() ? sorted_.begin() + static_cast<std::ptrdiff_t>(runs[k + 2]) : b;
-          std::merge(a, b, b, e, other.begin() + static_cast<std::ptrdiff_t>(runs[k]), less);
-          next.push_back(runs[k]);
+    } else {
+      for (int r = 0; r < static_cast<int>(road_.rings.size()); ++r) {
+        if (!usable_[r]) continue;
+        const int n = size(r);
+        const Ring& pts = ring(r);
+        const int m =
+            static_cast<int>(std::min_element(pts.begin(), pts.end(), lexLess) - pts.begin());
+        const std::size_t begin = sorted_.size();
+        for (int k = 0; k < n; ++k) {
+          const int i = m + k < n ? m + k : m + k - n;
+          sorted_.push_back({pts[i], r, i});
         }
-        next.push_back(sorted_.size());
-        std::swap(sorted_, other);
-        std::swap(runs, next);
+        // Split [begin, end) into maximal runs, each ascending once reversed where needed.
+        const std::size_t end = sorted_.size();
+        for (std::size_t a = begin; a < end;) {
+          std::size_t b = a + 1;
+          if (b < end && less(sorted_[b], sorted_[a])) {
+            while (b + 1 < end && less(sorted_[b + 1], sorted_[b])) ++b;
+            std::reverse(sorted_.begin() + static_cast<std::ptrdiff_t>(a),
+                         sorted_.begin() + static_cast<std::ptrdiff_t>(b + 1));
+          } else {
+            while (b < end && less(sorted_[b - 1], sorted_[b])) ++b;
+            --b;
+          }
+          runs.push_back(a);
+          a = b + 1;
+        }
+      }
+      runs.push_back(sorted_.size());
+      const std::size_t runCount = runs.size() - 1;
+      if (runCount > 1 && runCount * kRunsPerSortedVertex > sorted_.size()) {
+        std::sort(sorted_.begin(), sorted_.end(), less);
+      } else if (runCount > 1) {
+        // Bottom-up pairwise merges, ping-ponging between sorted_ and a second buffer.
+        std::vector<VertexRef>& other = scratch_.merged;
+        other.resize(sorted_.size());
+        std::vector<std::size_t>& next = scratch_.nextRuns;
+        while (runs.size() > 2) {
+          next.clear();
+          for (std::size_t k = 0; k + 1 < runs.size(); k += 2) {
+            const auto a = sorted_.begin() + static_cast<std::ptrdiff_t>(runs[k]);
+            const auto b = sorted_.begin() + static_cast<std::ptrdiff_t>(runs[k + 1]);
+            const auto e = k + 2 < runs.size()
+                               ? sorted_.begin() + static_cast<std::ptrdiff_t>(runs[k + 2])
+                               : b;
+            std::merge(a, b, b, e, other.begin() + static_cast<std::ptrdiff_t>(runs[k]), less);
+            next.push_back(runs[k]);
+          }
+          next.push_back(sorted_.size());
+          std::swap(sorted_, other);
+          std::swap(runs, next);
+        }
       }
     }
     std::vector<int>& distinct = scratch_.distinct;
@@ -707,9 +765,15 @@ class Checker {
   /// allocation, about linear when few edges overlap any vertical line. Gives up, returning
   /// false, after `budget` box comparisons (many long edges side by side).
   bool pruneAndDecide(std::size_t budget) {
-    std::vector<PruneEdge>& active = scratch_.active;
+    PruneActive& active = scratch_.active;
     active.clear();
     std::size_t work = 0;
+    const auto decideOrdered = [&](const Edge& e, const Edge& f) {
+      if (e.ring < f.ring || (e.ring == f.ring && e.index < f.index))
+        decide(e, f);
+      else
+        decide(f, e);
+    };
     for (const VertexRef& vr : sorted_) {
       const glm::dvec2& v = vr.p;
       const int n = size(vr.ring);
@@ -721,25 +785,15 @@ class Checker {
         if (!lexLess(v, other)) continue;
         const Edge f{vr.ring, edgeIndex};
         const double ymin = std::min(v.y, other.y), ymax = std::max(v.y, other.y);
-        for (std::size_t k = 0; k < active.size();) {
-          const PruneEdge& a = active[k];
-          if (a.xmax < v.x) {  // left behind for good: every later edge starts at x >= v.x
-            active[k] = active.back();
-            active.pop_back();
-            continue;
-          }
-          ++k;
-          if (a.ymax < ymin || ymax < a.ymin) continue;
-          work += kDecideWork;
-          if (a.e.ring < f.ring || (a.e.ring == f.ring && a.e.index < f.index))
-            decide(a.e, f);
-          else
-            decide(f, a.e);
+        work += active.size() + 1;
+        active.scan(v.x, ymin, ymax);
+        work += kDecideWork * active.hits.size();
+        for (const std::uint32_t k : active.hits) {
+          decideOrdered(active.edge[k], f);
           if (enough_) return true;
         }
-        work += active.size() + 1;
         if (work > budget) return false;
-        active.push_back({other.x, ymin, ymax, f});
+        active.push(other.x, ymin, ymax, f);  // the next edge from v meets it there
       }
     }
     return true;
