@@ -5,6 +5,7 @@
 #include <sys/mman.h>
 
 #include <algorithm>
+#include <bit>
 #include <cerrno>
 #include <cfloat>
 #include <charconv>
@@ -104,6 +105,31 @@ constexpr long double kPowersOf10Extended[] = {
     1e12L, 1e13L, 1e14L, 1e15L, 1e16L, 1e17L, 1e18L, 1e19L, 1e20L, 1e21L, 1e22L};
 #endif
 
+/// The run of ASCII digits that begins the 8 bytes at p: how many (0 to 8), and their value
+/// in `value`. One SWAR conversion: the digits moved to the top of a word whose lower bytes
+/// (leading zeros) are 0, then pairs, quads and the eight by multiplications of packed bytes.
+inline int leadingDigits(const char* p, std::uint64_t& value) {
+  std::uint64_t v;
+  std::memcpy(&v, p, sizeof v);                    // little-endian: the first byte the lowest
+  const std::uint64_t x = v ^ 0x3030303030303030;  // a digit byte is now its value, 0..9
+  // The high bit of each byte that is no digit: x >= 10 (then x + 0x76 >= 0x80) or x >= 0x80.
+  // A carry out of a byte >= 0x8A can spoil the flags above it, never below the first one.
+  const std::uint64_t flags = ((x + 0x7676767676767676) | x) & 0x8080808080808080;
+  const int count = flags == 0 ? 8 : std::countr_zero(flags) / 8;
+  if (count == 0) return 0;
+  std::uint64_t d = x << (8 * (8 - count));  // the digits on top, zeros below
+  d = d * 10 + (d >> 8);                     // each byte pair's low byte: 10 * first + second
+  d = (((d & 0x000000FF000000FF) * (100 + (std::uint64_t{1000000} << 32))) +
+       (((d >> 16) & 0x000000FF000000FF) * (1 + (std::uint64_t{10000} << 32)))) >>
+      32;
+  value = static_cast<std::uint32_t>(d);
+  return count;
+}
+
+/// 10^0 .. 10^8 as integers.
+constexpr std::uint64_t kIntPowersOf10[] = {1,      10,      100,      1000,     10000,
+                                            100000, 1000000, 10000000, 100000000};
+
 /// The JSON number at p (RFC 8259 grammar exactly), its value in `out` as std::from_chars reads
 /// its text (so as JsonReader::number() does); the end of its text, or nullptr when p holds no
 /// JSON number or one a double cannot hold (out of range). A decimal of at most 19 significant
@@ -118,17 +144,29 @@ const char* scanJsonNumber(const char* p, const char* end, double& out) {
   const bool negative = p != end && *p == '-';
   if (negative) ++p;
   if (p == end) return nullptr;
-  std::uint64_t mantissa = 0;
-  int significant = 0;  // digits from the first non-zero one on
-  auto take = [&](char c) {
-    mantissa = mantissa * 10 + static_cast<unsigned>(c - '0');  // wraps past 19 digits: unused
-    if (significant > 0 || c != '0') ++significant;
+  std::uint64_t mantissa = 0;  // wraps past 19 digits: then unused
+  // Appends the digits at p to the mantissa, eight at a time where it can; how many.
+  const auto digits = [&] {
+    const char* const start = p;
+    if constexpr (std::endian::native == std::endian::little) {
+      while (end - p >= 8) {
+        std::uint64_t value = 0;
+        const int count = leadingDigits(p, value);
+        mantissa = mantissa * kIntPowersOf10[count] + value;
+        p += count;
+        if (count < 8) return p - start;
+      }
+    }
+    for (; p != end && isDigit(*p); ++p) mantissa = mantissa * 10 + static_cast<unsigned>(*p - '0');
+    return p - start;
   };
+  // Digits taken into the mantissa (a leading "0." adds none; the fraction's leading zeros do,
+  // which only sends a long tiny number to from_chars).
+  long long significant = 0;
   if (*p == '0') {
     ++p;
   } else if (isDigit(*p)) {
-    do take(*p++);
-    while (p != end && isDigit(*p));
+    significant = digits();
   } else {
     return nullptr;
   }
@@ -136,20 +174,9 @@ const char* scanJsonNumber(const char* p, const char* end, double& out) {
   if (p != end && *p == '.') {
     ++p;
     if (p == end || !isDigit(*p)) return nullptr;
-    do {
-      take(*p++);
-      --exponent;
-    } while (p != end && isDigit(*p));
-  }
-  if (p != end && (*p == 'e' || *p == 'E')) {
-    ++p;
-    bool negativeExponent = false;
-    if (p != end && (*p == '+' || *p == '-')) negativeExponent = *p++ == '-';
-    if (p == end || !isDigit(*p)) return nullptr;
-    long long e = 0;
-    do e = std::min(e * 10 + (*p++ - '0'), 1000000000LL);
-    while (p != end && isDigit(*p));
-    exponent += negativeExponent ? -e : e;
+    const long long fraction = digits();
+    significant += fraction;
+    exponent = -fraction;
   }
   if (significant <= 19 && exponent >= -22 && exponent <= 22) {
     if (mantissa <= (std::uint64_t{1} << 53)) {

@@ -115,6 +115,16 @@ std::string randomNumber(std::mt19937_64& rng) {
                     static_cast<unsigned long long>(rng() % 100000000000000ULL),
                     static_cast<unsigned>(rng() % 1000));
       return buf;
+    case 7: {  // 1-15 digits before the point (below the 1e15 limit) and 0-24 after: every
+               // length the reader takes eight at a time, or fewer
+      std::string text = rng() % 2 ? "-" : "";
+      const std::size_t whole = 1 + rng() % 15, fraction = rng() % 25;
+      text += static_cast<char>('1' + rng() % 9);
+      for (std::size_t k = 1; k < whole; ++k) text += static_cast<char>('0' + rng() % 10);
+      if (fraction > 0) text += '.';
+      for (std::size_t k = 0; k < fraction; ++k) text += static_cast<char>('0' + rng() % 10);
+      return text;
+    }
     default:
       return numberText(std::ldexp(unit(rng), static_cast<int>(rng() % 60) - 10));
   }
