@@ -25,6 +25,7 @@
 #include <deque>
 #include <exception>
 #include <mutex>
+#include <optional>
 #include <thread>
 #include <vector>
 
@@ -54,30 +55,50 @@ struct Slot {
   Verdict verdict = Verdict::Valid;
 };
 
-/// Reads and validates one item into its output line.
+/// Reads and validates one item into its output line: written directly for a clean road
+/// (appendCleanValidateJson), else built as JSON.
 void process(Slot& slot, scene::StreamLayout layout, const std::string& name) {
+  std::optional<scene::FeatureRead> read;
+  std::optional<scene::ValidateResult> result;
+  std::string error;
+  try {
+    read.emplace(scene::readFeature(slot.item, layout, name));
+    if (read->scene) {
+      result.emplace(scene::validateScene(*read->scene));
+      slot.verdict = result->validation.valid ? Verdict::Valid : Verdict::Invalid;
+    } else {
+      error = std::move(read->error);
+    }
+  } catch (const std::bad_alloc&) {
+    error = "out of memory";
+  } catch (const std::exception& e) {
+    error = e.what();
+  }
+  if (!error.empty()) slot.verdict = Verdict::Error;
+  const auto idText = [&] {
+    return read->id->dump(-1, ' ', false, Json::error_handler_t::replace);
+  };
+  if (error.empty() && result) {
+    std::string& line = slot.line;
+    line.assign("{\"index\":");
+    line += std::to_string(slot.item.index);
+    if (read->id) line.append(",\"id\":").append(idText());
+    line += ',';
+    if (scene::appendCleanValidateJson(line, *read->scene, *result)) {
+      line += "}\n";
+      return;
+    }
+  }
   Json line = Json::object();
   auto& members = line.get_ref<Json::object_t&>();
   members.emplace_back("index", slot.item.index);
-  try {
-    scene::FeatureRead read = scene::readFeature(slot.item, layout, name);
-    if (read.id) members.emplace_back("id", std::move(*read.id));
-    if (read.scene) {
-      const scene::ValidateResult result = scene::validateScene(*read.scene);
-      Json report = scene::validateJson(*read.scene, result);
-      for (auto& [key, value] : report.get_ref<Json::object_t&>())
-        members.emplace_back(key, std::move(value));
-      slot.verdict = result.validation.valid ? Verdict::Valid : Verdict::Invalid;
-    } else {
-      members.emplace_back("error", std::move(read.error));
-      slot.verdict = Verdict::Error;
-    }
-  } catch (const std::bad_alloc&) {
-    members.emplace_back("error", "out of memory");
-    slot.verdict = Verdict::Error;
-  } catch (const std::exception& e) {
-    members.emplace_back("error", e.what());
-    slot.verdict = Verdict::Error;
+  if (read && read->id) members.emplace_back("id", std::move(*read->id));
+  if (error.empty() && result) {
+    Json report = scene::validateJson(*read->scene, *result);
+    for (auto& [key, value] : report.get_ref<Json::object_t&>())
+      members.emplace_back(key, std::move(value));
+  } else {
+    members.emplace_back("error", std::move(error));
   }
   slot.line = line.dump(-1, ' ', false, Json::error_handler_t::replace);
   slot.line += '\n';

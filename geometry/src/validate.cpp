@@ -472,9 +472,11 @@ class Checker {
     // Each ring, read from its smallest vertex on, is a few monotone runs when it is smooth
     // (a star of 10^6 vertices: some twenty): they are reversed where descending and merged,
     // about linear. Many short runs (a jagged ring) go to std::sort instead.
-    auto less = [](const VertexRef& x, const VertexRef& y) {
-      return lexLess(x.p, y.p) ||
-             (x.p == y.p && (x.ring < y.ring || (x.ring == y.ring && x.index < y.index)));
+    // Inlined into the sort (a call per comparison was a tenth of a small road's validate).
+    auto less = [](const VertexRef& x, const VertexRef& y) __attribute__((always_inline)) {
+      if (x.p.x != y.p.x) return x.p.x < y.p.x;
+      if (x.p.y != y.p.y) return x.p.y < y.p.y;
+      return x.ring < y.ring || (x.ring == y.ring && x.index < y.index);
     };
     std::vector<std::size_t>& runs = scratch_.runs;  // run k is [runs[k], runs[k + 1])
     runs.clear();

@@ -2,6 +2,8 @@
 
 #include "roadloop/geometry/locate.hpp"
 
+#include <charconv>
+#include <cmath>
 #include <optional>
 #include <string>
 
@@ -96,6 +98,46 @@ nlohmann::ordered_json validateJson(const Scene& scene, const ValidateResult& re
   for (const Warning& w : result.warnings) j["warnings"].push_back(warningJson(w));
   j["rings"] = scene.road.rings.size();
   return j;
+}
+
+bool appendCleanValidateJson(std::string& out, const Scene& scene, const ValidateResult& result) {
+  const geometry::Validation& v = result.validation;
+  if (!v.problems.empty() || !result.warnings.empty()) return false;
+  // Numbers as nlohmann's serializer writes them: integers in decimal, doubles by its
+  // shortest round-trip to_chars, non-finite ones as null.
+  char number[64];
+  const auto integer = [&](std::size_t n) {
+    const auto [end, ec] = std::to_chars(number, number + sizeof number, n);
+    out.append(number, end);
+  };
+  const auto real = [&](double x) {
+    if (!std::isfinite(x)) {
+      out += "null";
+      return;
+    }
+    out.append(number, nlohmann::detail::to_chars(number, number + sizeof number, x));
+  };
+  out += v.valid ? "\"valid\":true" : "\"valid\":false";
+  switch (v.orientation) {
+    case geometry::Orientation::CounterClockwise:
+      out += ",\"orientation\":\"ccw\"";
+      break;
+    case geometry::Orientation::Clockwise:
+      out += ",\"orientation\":\"cw\"";
+      break;
+    case geometry::Orientation::Degenerate:
+      out += ",\"orientation\":null";
+      break;
+  }
+  out += ",\"vertices\":";
+  integer(v.vertices);
+  out += ",\"area\":";
+  real(v.area);
+  out += ",\"perimeter\":";
+  real(v.perimeter);
+  out += ",\"problems\":[],\"warnings\":[],\"rings\":";
+  integer(scene.road.rings.size());
+  return true;
 }
 
 nlohmann::ordered_json checkJson(const CheckResult& r) {

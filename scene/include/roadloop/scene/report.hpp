@@ -34,6 +34,12 @@ ValidateResult validateScene(const Scene& scene);
 /// problems, warnings, rings.
 nlohmann::ordered_json validateJson(const Scene& scene, const ValidateResult& result);
 
+/// When the road has no problems and no warnings (most roads of a batch): appends the members
+/// of validateJson(scene, result) to `out` exactly as its dump() writes them, without the
+/// braces (`"valid":true,"orientation":"ccw",...,"rings":1`), and returns true. Otherwise
+/// leaves `out` as it is and returns false. It builds no JSON value: a batch's fast path.
+bool appendCleanValidateJson(std::string& out, const Scene& scene, const ValidateResult& result);
+
 /// The JSON object of one warning (off_road intervals, speed_clamped segment and factor).
 nlohmann::ordered_json warningJson(const Warning& warning);
 
