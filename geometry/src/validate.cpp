@@ -790,8 +790,19 @@ class Checker {
         work += active.size() + 1;
         active.scan(v.x, ymin, ymax);
         work += kDecideWork * active.hits.size();
+        const glm::dvec2 &c = v, &d = other;
         for (const std::uint32_t k : active.hits) {
-          decideOrdered(active.edge[k], f);
+          const Edge& e = active.edge[k];
+          // A neighbour (most hits) shares a vertex with f and can meet it nowhere else
+          // unless all four points are collinear: decide()'s first test, without the call.
+          if (e.ring == f.ring) {
+            const int gap = e.index - f.index;
+            if ((gap == 1 || gap == -1 || gap == n - 1 || gap == 1 - n) &&
+                (orient(edgeStart(e), edgeEnd(e), c) != 0 ||
+                 orient(edgeStart(e), edgeEnd(e), d) != 0))
+              continue;
+          }
+          decideOrdered(e, f);
           if (enough_) return true;
         }
         if (work > budget) return false;
