@@ -3,9 +3,9 @@
 //
 // One reader thread cuts the input into items, N workers read and validate them, and this
 // thread writes the lines in input order. They share a ring of slots, one per item in
-// flight: item i lives in slot i mod K, so at most K items are read but not yet written (that
-// bounds both the queue and the reorder window, hence memory), and each slot's buffers are
-// reused by every K-th item. Items go from the reader to a worker in runs of up to kRunItems
+// flight: item i lives in slot i mod K, so at most K items are read but not yet written, and
+// at most kFlightBytes of them (the two bound the queue and the reorder window, hence memory);
+// each slot's buffers are reused by every K-th item. Items go from the reader to a worker in runs of up to kRunItems
 // consecutive items, and the writer takes every finished item at its turn at once: each
 // hand-off costs a lock and perhaps a wake-up, far more than validating a small road.
 
@@ -38,8 +38,12 @@ using Json = nlohmann::ordered_json;
 constexpr double kProgressSeconds = 2.0;
 /// The output is written when this much is waiting (and whenever the writer has to wait).
 constexpr std::size_t kOutputBytes = std::size_t{1} << 16;
-/// A slot's input buffer grown past this is given back after use (a rare huge feature).
-constexpr std::size_t kKeepBytes = std::size_t{8} << 20;
+/// A slot's input buffer grown past this is given back after use (a rare large feature).
+constexpr std::size_t kKeepBytes = std::size_t{256} << 10;
+/// The reader waits while the items read but not yet written hold more bytes than this (and
+/// goes on when they are down to half): with large features the slots alone would not bound
+/// memory.
+constexpr std::size_t kFlightBytes = std::size_t{64} << 20;
 /// A run handed to a worker ends after this many items or bytes, or where the input has no
 /// more bytes buffered (so that a slow pipe's features are not held back).
 constexpr std::size_t kRunItems = 32;
@@ -160,6 +164,7 @@ class Batch {
     std::size_t runFirst = 0;  // the first item not yet handed on
     std::size_t runBytes = 0;
     std::size_t freeBelow = k;  // items below this have a free slot
+    std::size_t flight = 0;     // bytes in flight, as last seen (handed on, not yet written)
     // Hands items [runFirst, index) to the workers.
     const auto handOn = [&] {
       if (index == runFirst) return;
@@ -168,6 +173,8 @@ class Batch {
         std::lock_guard lock(mutex_);
         if (runFirst == 0) layout_ = stream_.layout();
         queue_.push_back({runFirst, index - runFirst});
+        flightBytes_ += runBytes;
+        flight = flightBytes_;
         wake = workersWaiting_ > 0;
       }
       if (wake) workAvailable_.notify_one();
@@ -184,6 +191,15 @@ class Batch {
           readerNeeds_ = 0;
           if (stopping_) return;
           freeBelow = written_ + k;
+        }
+        if (flight + runBytes > kFlightBytes) {
+          handOn();
+          std::unique_lock lock(mutex_);
+          readerWaitsForBytes_ = true;
+          slotFree_.wait(lock, [&] { return stopping_ || flightBytes_ <= kFlightBytes / 2; });
+          readerWaitsForBytes_ = false;
+          if (stopping_) return;
+          flight = flightBytes_;
         }
         scene::FeatureItem& item = slot(index).item;
         if (!stream_.next(item)) break;
@@ -283,8 +299,10 @@ class Batch {
         }
         if (ready == 0) break;  // the end
       }
+      std::size_t bytes = 0;
       for (std::size_t i = next; i < next + ready; ++i) {
         Slot& done = slot(i);
+        bytes += done.item.text.size();
         out += done.line;
         switch (done.verdict) {
           case Verdict::Valid:
@@ -306,7 +324,9 @@ class Batch {
         std::lock_guard lock(mutex_);
         for (std::size_t i = next - ready; i < next; ++i) slot(i).done = false;
         written_ = next;
-        wake = readerNeeds_ > 0 && written_ + slots_.size() >= readerNeeds_;
+        flightBytes_ -= bytes;
+        wake = (readerNeeds_ > 0 && written_ + slots_.size() >= readerNeeds_) ||
+               (readerWaitsForBytes_ && flightBytes_ <= kFlightBytes / 2);
       }
       if (wake) slotFree_.notify_one();
       if (progressDue()) {
@@ -350,6 +370,8 @@ class Batch {
   static constexpr std::size_t kNobody = static_cast<std::size_t>(-1);
   std::size_t writerWaitsFor_ = kNobody;
   std::size_t readerNeeds_ = 0;  // while the reader waits: free slots up to this item
+  std::size_t flightBytes_ = 0;  // bytes of the items handed on and not yet written
+  bool readerWaitsForBytes_ = false;
   int workersWaiting_ = 0;
   bool stopping_ = false;
   bool readerDone_ = false;

@@ -435,6 +435,38 @@ TEST(Batch, ManyFeaturesOnStdinRunInBoundedMemory) {
   EXPECT_LT(b.maxRssKb, s.maxRssKb + 16 * 1024);
 }
 
+TEST(Batch, LargeFeaturesRunInBoundedMemory) {
+  smallQuarantine();
+  // 48 features of ~2.4 MB (a 60 000-vertex circle each): 117 MB of input. The batch holds
+  // at most 64 MB of read but unwritten features (then waits for the writer to halve it),
+  // whatever its slots would allow, and gives back a slot's buffer after a large feature.
+  std::size_t bytes = 0;
+  {
+    std::ofstream f(dir() + "/large.ndjson", std::ios::binary);
+    for (int i = 0; i < 48; ++i) {
+      const std::string s = featureJson(std::to_string(i), {circle(60000, 1000 + i)}) + "\n";
+      f << s;
+      bytes += s.size();
+    }
+  }
+  ASSERT_GT(bytes, 110u << 20);
+  const Outcome b = roadloop::test::run(
+      {"/bin/sh", "-c",
+       std::string("exec ") + ROADLOOP_EXE + " batch validate - --jobs 2 < large.ndjson"},
+      dir(), "", std::chrono::seconds(600));
+  ASSERT_EQ(b.code, 0) << b.err;
+  const std::vector<json> lines = parseLines(b.out);
+  ASSERT_EQ(lines.size(), 48u);
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    EXPECT_EQ(lines[i]["index"], i);
+    EXPECT_EQ(lines[i]["vertices"], 60000);
+  }
+  std::printf("peak RSS: 48 features (%zu MB) %ld KiB\n", bytes >> 20, b.maxRssKb);
+  // 64 MB in flight, and for each of the 2 workers one feature's text, parsed road and
+  // validate buffers (~10 MB): well below the 117 MB of input.
+  EXPECT_LT(b.maxRssKb, 110 * 1024);
+}
+
 // ---- GEOS (shapely) as a peer oracle ------------------------------------------------------
 
 TEST(Batch, VerdictsAgreeWithShapelyOnRandomRoads) {
