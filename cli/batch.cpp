@@ -5,9 +5,9 @@
 // thread writes the lines in input order. They share a ring of slots, one per item in
 // flight: item i lives in slot i mod K, so at most K items are read but not yet written, and
 // at most kFlightBytes of them (the two bound the queue and the reorder window, hence memory);
-// each slot's buffers are reused by every K-th item. Items go from the reader to a worker in runs of up to kRunItems
-// consecutive items, and the writer takes every finished item at its turn at once: each
-// hand-off costs a lock and perhaps a wake-up, far more than validating a small road.
+// each slot's buffers are reused by every K-th item. Items go from the reader to a worker in runs
+// of up to kRunItems consecutive items, and the writer takes every finished item at its turn at
+// once: each hand-off costs a lock and perhaps a wake-up, far more than validating a small road.
 
 #include "common.hpp"
 
@@ -203,7 +203,7 @@ class Batch {
         }
         scene::FeatureItem& item = slot(index).item;
         if (!stream_.next(item)) break;
-        runBytes += item.text.size();
+        runBytes += item.text.capacity();  // what it holds, not what it uses
         ++index;
         if (index - runFirst >= kRunItems || runBytes >= kRunBytes || !stream_.buffered()) handOn();
       }
@@ -302,7 +302,7 @@ class Batch {
       std::size_t bytes = 0;
       for (std::size_t i = next; i < next + ready; ++i) {
         Slot& done = slot(i);
-        bytes += done.item.text.size();
+        bytes += done.item.text.capacity();  // as the reader counted it
         out += done.line;
         switch (done.verdict) {
           case Verdict::Valid:

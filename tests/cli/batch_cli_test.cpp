@@ -437,34 +437,39 @@ TEST(Batch, ManyFeaturesOnStdinRunInBoundedMemory) {
 
 TEST(Batch, LargeFeaturesRunInBoundedMemory) {
   smallQuarantine();
-  // 48 features of ~2.4 MB (a 60 000-vertex circle each): 117 MB of input. The batch holds
-  // at most 64 MB of read but unwritten features (then waits for the writer to halve it),
-  // whatever its slots would allow, and gives back a slot's buffer after a large feature.
-  std::size_t bytes = 0;
-  {
-    std::ofstream f(dir() + "/large.ndjson", std::ios::binary);
-    for (int i = 0; i < 48; ++i) {
-      const std::string s = featureJson(std::to_string(i), {circle(60000, 1000 + i)}) + "\n";
-      f << s;
-      bytes += s.size();
+  // Features of ~2.4 MB (a 60 000-vertex circle each): 8 of them (19 MB) and 48 (117 MB).
+  // The batch holds at most 64 MB of read but unwritten features (then waits for the writer
+  // to halve it), whatever its slots would allow, and gives back a slot's buffer after a
+  // large feature; so the 40 more features may add less than that, not their 98 MB.
+  const auto batchOf = [](int count) {
+    const std::string name = "large" + std::to_string(count) + ".ndjson";
+    std::size_t bytes = 0;
+    {
+      std::ofstream f(dir() + "/" + name, std::ios::binary);
+      for (int i = 0; i < count; ++i) {
+        const std::string s = featureJson(std::to_string(i), {circle(60000, 1000 + i)}) + "\n";
+        f << s;
+        bytes += s.size();
+      }
     }
-  }
-  ASSERT_GT(bytes, 110u << 20);
-  const Outcome b = roadloop::test::run(
-      {"/bin/sh", "-c",
-       std::string("exec ") + ROADLOOP_EXE + " batch validate - --jobs 2 < large.ndjson"},
-      dir(), "", std::chrono::seconds(600));
-  ASSERT_EQ(b.code, 0) << b.err;
-  const std::vector<json> lines = parseLines(b.out);
-  ASSERT_EQ(lines.size(), 48u);
-  for (std::size_t i = 0; i < lines.size(); ++i) {
-    EXPECT_EQ(lines[i]["index"], i);
-    EXPECT_EQ(lines[i]["vertices"], 60000);
-  }
-  std::printf("peak RSS: 48 features (%zu MB) %ld KiB\n", bytes >> 20, b.maxRssKb);
-  // 64 MB in flight, and for each of the 2 workers one feature's text, parsed road and
-  // validate buffers (~10 MB): well below the 117 MB of input.
-  EXPECT_LT(b.maxRssKb, 110 * 1024);
+    const Outcome b = roadloop::test::run(
+        {"/bin/sh", "-c",
+         std::string("exec ") + ROADLOOP_EXE + " batch validate - --jobs 2 < " + name},
+        dir(), "", std::chrono::seconds(600));
+    EXPECT_EQ(b.code, 0) << b.err;
+    const std::vector<json> lines = parseLines(b.out);
+    EXPECT_EQ(lines.size(), static_cast<std::size_t>(count));
+    for (std::size_t i = 0; i < lines.size(); ++i) {
+      EXPECT_EQ(lines[i]["index"], i);
+      EXPECT_EQ(lines[i]["vertices"], 60000);
+    }
+    std::printf("peak RSS: %d features (%zu MB) %ld KiB\n", count, bytes >> 20, b.maxRssKb);
+    return std::pair{bytes, b.maxRssKb};
+  };
+  const auto [fewBytes, fewKb] = batchOf(8);
+  const auto [manyBytes, manyKb] = batchOf(48);
+  ASSERT_GT(manyBytes - fewBytes, 90u << 20);
+  EXPECT_LT(manyKb, fewKb + 64 * 1024);
 }
 
 // ---- GEOS (shapely) as a peer oracle ------------------------------------------------------
