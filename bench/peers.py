@@ -2,7 +2,8 @@
 """Times the peers a user would otherwise pick on the benchmark polygons written by
 bench_polygons: GEOS validity (shapely's is_valid) and Mapbox earcut (mapbox_earcut, the C++
 earcut.hpp behind a thin binding). Prints one JSON object: {"smooth_1000": {...}, ...}.
-Usage: /usr/bin/python3 bench/peers.py DIR [--max-seconds S]
+Usage: /usr/bin/python3 bench/peers.py DIR [--only geos|earcut] [--shape smooth|jittered]
+(--only and --shape time one peer or one shape, for a short quiet window).
 """
 import json
 import os
@@ -34,6 +35,9 @@ def size_of(name):
 
 def main():
     folder = sys.argv[1]
+    args = sys.argv[2:]
+    only = args[args.index("--only") + 1] if "--only" in args else None
+    shape_only = args[args.index("--shape") + 1] if "--shape" in args else None
     out = {}
     last = {}  # (shape, peer) -> ms at the previous size
     # A peer whose previous size took over 1 s would take minutes at 10x: it is skipped and
@@ -45,9 +49,13 @@ def main():
         case = name[:-4]
         poly = Polygon(pts)
         shape = case.split("_")[0]
+        if shape_only is not None and shape != shape_only:
+            continue
         result = {"n": len(pts)}
         ok = []
-        if last.get((shape, "geos"), 0) > 1000:
+        if only == "earcut":
+            pass
+        elif last.get((shape, "geos"), 0) > 1000:
             result["geos_is_valid_ms_at_least"] = 10 * last[(shape, "geos")]
         else:
             result["geos_is_valid_ms"] = timed(lambda: ok.append(poly.is_valid), 1.0)
@@ -55,7 +63,9 @@ def main():
             last[(shape, "geos")] = result["geos_is_valid_ms"]
         rings = np.array([len(pts)], dtype=np.uint32)
         tri = []
-        if last.get((shape, "earcut"), 0) > 1000:
+        if only == "geos":
+            pass
+        elif last.get((shape, "earcut"), 0) > 1000:
             result["earcut_ms_at_least"] = 10 * last[(shape, "earcut")]
         else:
             result["earcut_ms"] = timed(lambda: tri.append(mapbox_earcut.triangulate_float64(pts, rings)), 1.0)

@@ -6,6 +6,8 @@
 // points' bounds (a B-spline is a convex combination).
 #include "fuzz_util.hpp"
 
+#include "../geometry/src/validate_paths.hpp"
+
 #include "roadloop/geometry/compare.hpp"
 #include "roadloop/geometry/live.hpp"
 #include "roadloop/geometry/preview.hpp"
@@ -331,6 +333,17 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const auto v = roadloop::geometry::validate(road);
   ROADLOOP_FUZZ_CHECK(v.valid == v.problems.empty());
   ROADLOOP_FUZZ_CHECK(v.vertices == road.vertexCount());
+  // The monotone chains' fast path (validate() takes it from 256 vertices on, more than these
+  // roads have) must come to the same answer, problem for problem.
+  {
+    using roadloop::geometry::detail::PairSearch;
+    const auto chains = roadloop::geometry::detail::validateWith(road, {}, PairSearch::Chains);
+    ROADLOOP_FUZZ_CHECK(chains.valid == v.valid && chains.problems == v.problems);
+    // No contact found: nothing to report but holes outside (a touch alone is no problem).
+    if (roadloop::geometry::detail::chainsFindNoContact(road))
+      for (const auto& p : v.problems)
+        ROADLOOP_FUZZ_CHECK(p.kind == roadloop::geometry::ProblemKind::HoleOutside);
+  }
   // Every reported point is a real place (a crossing is a construction: it must not be NaN).
   for (const auto& problem : v.problems)
     if (problem.kind != roadloop::geometry::ProblemKind::NonFinite)

@@ -60,4 +60,28 @@ class CrossSum {
   double hi_ = 0.0, lo_ = 0.0, magnitude_ = 0.0;
 };
 
+/// CrossSum's magnitude alone, bit for bit the same (to pick the sum to compute in full).
+class CrossMagnitude {
+ public:
+  void add(const glm::dvec2& o, const glm::dvec2& p, const glm::dvec2& q) {
+    const double ax = p.x + -o.x, ay = p.y + -o.y, bx = q.x + -o.x, by = q.y + -o.y;
+    magnitude_ += std::abs(ax * by) + std::abs(ay * bx);
+  }
+  void add(const glm::dvec2& p, const glm::dvec2& q) {
+    magnitude_ += std::abs(p.x * q.y) + std::abs(p.y * q.x);
+  }
+  void add(const CrossMagnitude& other) { magnitude_ += other.magnitude_; }
+  double magnitude() const { return magnitude_; }
+
+ private:
+  double magnitude_ = 0.0;
+};
+
+/// Adds nothing (a sum not computed).
+struct NoSum {
+  void add(const glm::dvec2&, const glm::dvec2&, const glm::dvec2&) {}
+  void add(const glm::dvec2&, const glm::dvec2&) {}
+  void add(const NoSum&) {}
+};
+
 }  // namespace roadloop::geometry::detail

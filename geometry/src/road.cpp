@@ -59,16 +59,23 @@ double exactTwiceArea(const Ring& ring) {
 
 }  // namespace
 
-double signedArea(const Ring& ring) {
+// std::fma is a library call where the build does not assume FMA hardware (four a vertex
+// here, most of validate()'s time on a smooth road); a clone for FMA machines inlines them.
+// The same correctly rounded results either way.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define ROADLOOP_FMA_CLONES __attribute__((target_clones("fma", "default")))
+#else
+#define ROADLOOP_FMA_CLONES
+#endif
+
+/// Twice the ring's area as a fan from its first point and as the shoelace about the origin,
+/// each in two halves (even and odd terms) so that chains of dependent additions overlap.
+template <class Fan, class Shoelace>
+[[gnu::always_inline]] inline void fanAndShoelace(const Ring& ring, Fan& fan, Shoelace& shoelace) {
   const std::size_t n = ring.size();
-  if (n < 3) return 0.0;
-  // In double-double, twice: as a fan from the first point (small products for a far-off
-  // ring) and as the shoelace about the origin (small products for a sliver at the origin
-  // whose first point is far from where its area is); the one with the smaller products wins.
-  // Both in one pass, each in two halves (even and odd terms) so that four chains of
-  // dependent additions overlap instead of waiting on each other.
   const glm::dvec2 o = ring[0];
-  detail::CrossSum fan, shoelace, fan2, shoelace2;
+  Fan fan2;
+  Shoelace shoelace2;
   std::size_t i = 1;
   for (; i + 2 < n; i += 2) {
     fan.add(o, ring[i], ring[i + 1]);
@@ -84,7 +91,25 @@ double signedArea(const Ring& ring) {
   for (std::size_t j = i - 1; j < n; ++j) shoelace.add(ring[j], ring[j + 1 == n ? 0 : j + 1]);
   fan.add(fan2);
   shoelace.add(shoelace2);
-  const detail::CrossSum& best = fan.magnitude() <= shoelace.magnitude() ? fan : shoelace;
+}
+
+ROADLOOP_FMA_CLONES double signedArea(const Ring& ring) {
+  const std::size_t n = ring.size();
+  if (n < 3) return 0.0;
+  // In double-double, as a fan from the first point (small products for a far-off ring) or
+  // as the shoelace about the origin (small products for a sliver at the origin whose first
+  // point is far from where its area is): the one with the smaller products, found first by
+  // their magnitudes alone (a quarter of the work), is computed.
+  detail::CrossMagnitude fanSize, shoelaceSize;
+  fanAndShoelace(ring, fanSize, shoelaceSize);
+  detail::CrossSum best;
+  if (fanSize.magnitude() <= shoelaceSize.magnitude()) {
+    detail::NoSum none;
+    fanAndShoelace(ring, best, none);
+  } else {
+    detail::NoSum none;
+    fanAndShoelace(ring, none, best);
+  }
   // Cancelled below 2^-40 of its products (a sliver mixing far and tiny coordinates): the
   // rounded second-order terms are no longer small beside it; the exact shoelace sum then.
   if (!(std::abs(best.value()) > 0x1p-40 * best.magnitude())) {

@@ -344,6 +344,13 @@ struct Hit {
   glm::dvec2 point;
 };
 
+/// A monotone chain (GEOS's idea): edges first..last of a ring along which x and y each never
+/// reverse, so the box of any run of its edges is the box of that run's two end vertices.
+struct Chain {
+  double x0, y0, x1, y1;  // the box of the whole chain
+  int ring, first, last;  // edges first..last (edge i: vertex i to vertex i + 1 mod n)
+};
+
 /// The edges active in the sweep-and-prune pass, as columns (the scan over them compares
 /// whole columns without branches): each one's x extent's end, y extent and edge.
 struct PruneActive {
@@ -395,6 +402,8 @@ struct Scratch {
   PruneActive active;
   std::vector<std::pair<int, int>> seenAtPoint;
   std::vector<int> parent, ringsHere;
+  std::vector<Chain> chains;
+  std::vector<std::uint32_t> chainOrder, chainActive;
 
   /// Frees the buffers a large road grew (a 10^6-vertex road leaves ~50 MB), so a thread
   /// keeps only what roads up to ~2.5 * 10^5 vertices need (at most ~20 MB, about 5 MB at
@@ -407,7 +416,8 @@ struct Scratch {
     one(sorted), one(merged), one(runs), one(nextRuns), one(ringBase), one(usable);
     one(outside), one(crossing), one(distinct), one(hits), one(touches), one(active.xmax);
     one(active.ymin), one(active.ymax), one(active.edge), one(active.hits);
-    one(seenAtPoint), one(parent), one(ringsHere);
+    one(seenAtPoint), one(parent), one(ringsHere), one(chains), one(chainOrder);
+    one(chainActive);
   }
   static constexpr std::size_t kKeep = std::size_t{1} << 18;  // elements
 };
@@ -427,11 +437,26 @@ class Checker {
     touches_.clear();
   }
 
+  /// Only the chains' fast path (PairSearch::Chains): whether it proves no edges meet.
+  bool chainsOnly() {
+    const int ringCount = static_cast<int>(road_.rings.size());
+    usable_.assign(ringCount, true);
+    crossing_.assign(ringCount, false);
+    for (int r = 0; r < ringCount; ++r) checkFinite(r);
+    return tryChains();
+  }
+
   void run() {
     const int ringCount = static_cast<int>(road_.rings.size());
     usable_.assign(ringCount, true);
     crossing_.assign(ringCount, false);
     for (int r = 0; r < ringCount; ++r) checkFinite(r);
+    if (tryChains()) {
+      // No two edges meet but neighbours at their shared vertex: no repeated vertex, no
+      // crossing, no touch. Only where the holes lie is left to decide.
+      checkContainment();
+      return;
+    }
     sortVertices();
     checkEdges();
     if (enough_) return;  // maxProblems reached: the verdict is known, the rest is not needed
@@ -464,6 +489,129 @@ class Checker {
         usable_[r] = false;
       }
     }
+  }
+
+  /// The fast path for simple roads: whether monotone chains prove that no two edges meet but
+  /// neighbours at their shared vertex (then no edge check has anything to report). False
+  /// when they find any other contact, or when the road does not suit them (a non-finite or
+  /// short ring, jagged rings of short chains, many chains side by side): the pair searches
+  /// below then decide and report everything. Nothing of this is kept.
+  bool tryChains() {
+    const bool forced = search_ == detail::PairSearch::Chains;
+    if (!forced && search_ != detail::PairSearch::Auto) return false;
+    if (road_.rings.empty()) return false;
+    std::size_t vertices = 0;
+    for (int r = 0; r < static_cast<int>(road_.rings.size()); ++r) {
+      if (!usable_[r] || size(r) < 3) return false;
+      vertices += ring(r).size();
+    }
+    if (!forced && vertices < kChainMinVertices) return false;
+    const std::size_t maxChains = forced ? vertices : vertices / kChainMinLength + 4;
+    if (!buildChains(maxChains)) return false;
+    return chainsMeetNowhere(forced ? ~std::size_t{0} : kChainWorkPerEdge * vertices + 4096);
+  }
+
+  /// Cuts every ring into maximal chains monotone in x and in y. False at a zero-length edge
+  /// (a repeated vertex) or past `maxChains` chains.
+  bool buildChains(std::size_t maxChains) {
+    std::vector<Chain>& chains = scratch_.chains;
+    chains.clear();
+    for (int r = 0; r < static_cast<int>(road_.rings.size()); ++r) {
+      const Ring& pts = ring(r);
+      const int n = size(r);
+      int first = 0, sx = 0, sy = 0;  // the chain's directions so far (0: not yet known)
+      for (int i = 0; i < n; ++i) {
+        const glm::dvec2& a = pts[i];
+        const glm::dvec2& b = pts[i + 1 == n ? 0 : i + 1];
+        const int dx = (b.x > a.x) - (b.x < a.x), dy = (b.y > a.y) - (b.y < a.y);
+        if ((dx | dy) == 0) return false;
+        if ((dx != 0 && sx != 0 && dx != sx) || (dy != 0 && sy != 0 && dy != sy)) {
+          if (!pushChain(r, first, i - 1, maxChains)) return false;
+          first = i, sx = dx, sy = dy;
+        } else {
+          sx = sx != 0 ? sx : dx;
+          sy = sy != 0 ? sy : dy;
+        }
+      }
+      if (!pushChain(r, first, n - 1, maxChains)) return false;
+    }
+    return true;
+  }
+
+  bool pushChain(int r, int first, int last, std::size_t maxChains) {
+    std::vector<Chain>& chains = scratch_.chains;
+    if (chains.size() >= maxChains) return false;
+    const glm::dvec2& a = vertex(r, first);
+    const glm::dvec2& b = vertex(r, last + 1 == size(r) ? 0 : last + 1);
+    chains.push_back({std::min(a.x, b.x), std::min(a.y, b.y), std::max(a.x, b.x),
+                      std::max(a.y, b.y), r, first, last});
+    return true;
+  }
+
+  /// Whether no two edges of different chains meet, but neighbours at their shared vertex
+  /// (edges of one chain cannot: x and y only advance along it and no edge has length 0).
+  /// Chains are paired by a sweep and prune over their x extents; each pair whose boxes meet
+  /// is halved while its halves' boxes meet, down to single edges, decided exactly. False at
+  /// the first other contact, or past `budget` box comparisons.
+  bool chainsMeetNowhere(std::size_t budget) {
+    const std::vector<Chain>& chains = scratch_.chains;
+    std::vector<std::uint32_t>& order = scratch_.chainOrder;
+    std::vector<std::uint32_t>& active = scratch_.chainActive;
+    order.resize(chains.size());
+    std::iota(order.begin(), order.end(), 0u);
+    std::sort(order.begin(), order.end(),
+              [&](std::uint32_t a, std::uint32_t b) { return chains[a].x0 < chains[b].x0; });
+    active.clear();
+    work_ = 0;
+    budget_ = budget;
+    for (const std::uint32_t k : order) {
+      const Chain& c = chains[k];
+      std::size_t kept = 0;
+      for (const std::uint32_t a : active) {
+        const Chain& o = chains[a];
+        if (o.x1 < c.x0) continue;  // ends before every later chain starts
+        active[kept++] = a;
+        if (o.y1 < c.y0 || c.y1 < o.y0) continue;
+        if (!chainsApart(o, o.first, o.last, c, c.first, c.last)) return false;
+      }
+      active.resize(kept);
+      work_ += kept + 1;
+      if (work_ > budget_) return false;
+      active.push_back(k);
+    }
+    return true;
+  }
+
+  /// Edges s..e of chain c (their box is the box of their end vertices) against edges t..f
+  /// of chain d, whose whole boxes meet: false if two of them meet otherwise than as
+  /// neighbours at their shared vertex, or past the budget.
+  bool chainsApart(const Chain& c, int s, int e, const Chain& d, int t, int f) {
+    const Ring& pc = ring(c.ring);
+    const Ring& pd = ring(d.ring);
+    const int nc = size(c.ring), nd = size(d.ring);
+    const glm::dvec2 &a0 = pc[s], &a1 = pc[e + 1 == nc ? 0 : e + 1];
+    const glm::dvec2 &b0 = pd[t], &b1 = pd[f + 1 == nd ? 0 : f + 1];
+    if (std::max(a0.x, a1.x) < std::min(b0.x, b1.x) ||
+        std::max(b0.x, b1.x) < std::min(a0.x, a1.x) ||
+        std::max(a0.y, a1.y) < std::min(b0.y, b1.y) || std::max(b0.y, b1.y) < std::min(a0.y, a1.y))
+      return true;
+    if (++work_ > budget_) return false;
+    if (s == e && t == f) {
+      if (c.ring == d.ring) {
+        const int gap = s - t;
+        if (gap == 1 || gap == -1 || gap == nc - 1 || gap == 1 - nc) {
+          // Neighbours share a vertex; they meet elsewhere only when collinear and folded.
+          if (orient(a0, a1, b0) != 0 || orient(a0, a1, b1) != 0) return true;
+          return meet(a0, a1, b0, b1).contact != Contact::Overlap;
+        }
+      }
+      return meet(a0, a1, b0, b1).contact == Contact::None;
+    }
+    const int sm = s + (e - s) / 2, tm = t + (f - t) / 2;
+    if (s == e) return chainsApart(c, s, e, d, t, tm) && chainsApart(c, s, e, d, tm + 1, f);
+    if (t == f) return chainsApart(c, s, sm, d, t, f) && chainsApart(c, sm + 1, e, d, t, f);
+    return chainsApart(c, s, sm, d, t, tm) && chainsApart(c, s, sm, d, tm + 1, f) &&
+           chainsApart(c, sm + 1, e, d, t, tm) && chainsApart(c, sm + 1, e, d, tm + 1, f);
   }
 
   /// All vertices of usable rings in lexicographic order (ties by ring, then index): it finds
@@ -840,6 +988,13 @@ class Checker {
     report();
   }
 
+  /// The chains' fast path: from this many vertices (below, the sweep and prune is as fast),
+  /// with chains of this many edges on average at least, and this many box comparisons per
+  /// edge at most.
+  static constexpr std::size_t kChainMinVertices = 256;
+  static constexpr std::size_t kChainMinLength = 6;
+  static constexpr std::size_t kChainWorkPerEdge = 16;
+
   /// Above one monotone run per this many vertices, sorting beats merging the runs.
   static constexpr std::size_t kRunsPerSortedVertex = 8;
 
@@ -1035,9 +1190,10 @@ class Checker {
   const Road& road_;
   Validation& out_;
   detail::PairSearch search_;
-  std::size_t maxProblems_ = 0;  // 0: every problem
-  std::size_t nextCheck_ = 0;    // hits_.size() at which noteHit() counts again
-  bool enough_ = false;          // maxProblems reached: stop looking
+  std::size_t maxProblems_ = 0;        // 0: every problem
+  std::size_t nextCheck_ = 0;          // hits_.size() at which noteHit() counts again
+  bool enough_ = false;                // maxProblems reached: stop looking
+  std::size_t work_ = 0, budget_ = 0;  // the chains' box comparisons so far, and their limit
   Scratch& scratch_ = scratch();
   std::vector<VertexRef>& sorted_ = scratch_.sorted;
   std::vector<int>& ringBase_ = scratch_.ringBase;  // global edge id of each ring's edge 0
@@ -1092,6 +1248,13 @@ Validation validateWith(const Road& road, const ValidateOptions& options, PairSe
   if (options.maxProblems > 0 && v.problems.size() > options.maxProblems)
     v.problems.resize(options.maxProblems);
   return v;
+}
+
+bool chainsFindNoContact(const Road& road) {
+  Validation v;
+  const bool simple = Checker(road, v, PairSearch::Chains, 0).chainsOnly();
+  scratch().trim();
+  return simple;
 }
 
 }  // namespace detail

@@ -7,7 +7,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <random>
 #include <set>
 #include <string>
@@ -23,7 +25,8 @@ using detail::validateWith;
 /// Checks every search against the reference; returns the reference's problem kinds.
 std::set<ProblemKind> expectSameAsReference(const Road& road, const std::string& what) {
   const Validation ref = validateWith(road, {}, PairSearch::AllPairs);
-  for (PairSearch search : {PairSearch::Auto, PairSearch::Prune, PairSearch::Sweep}) {
+  for (PairSearch search :
+       {PairSearch::Auto, PairSearch::Prune, PairSearch::Sweep, PairSearch::Chains}) {
     const Validation v = validateWith(road, {}, search);
     EXPECT_EQ(v.valid, ref.valid) << what << " search " << static_cast<int>(search);
     EXPECT_EQ(v.orientation, ref.orientation) << what;
@@ -236,6 +239,120 @@ TEST(ValidatePaths, MaxProblemsStopsWithThatManyRealProblems) {
   // A cap above the count changes nothing.
   const Road small{{swappedPairs(50)}};
   EXPECT_EQ(validate(small, {1000}).problems, validate(small).problems);
+}
+
+/// The reference for the chains: whether any two edges of an integer road meet otherwise than
+/// as neighbours at their shared vertex, by all pairs in 64-bit integer arithmetic (coordinates
+/// below 2^20), independent of the predicates under test.
+bool bruteForceContact(const Road& road) {
+  using P = std::pair<std::int64_t, std::int64_t>;
+  auto at = [&](std::size_t r, std::size_t i) {
+    const glm::dvec2& p = road.rings[r][i % road.rings[r].size()];
+    return P{static_cast<std::int64_t>(p.x), static_cast<std::int64_t>(p.y)};
+  };
+  auto orient = [](P a, P b, P c) {
+    const std::int64_t d =
+        (b.first - a.first) * (c.second - a.second) - (b.second - a.second) * (c.first - a.first);
+    return (d > 0) - (d < 0);
+  };
+  auto within = [](P a, P b, P c) {  // c, collinear with ab, lies on the closed segment
+    return std::min(a.first, b.first) <= c.first && c.first <= std::max(a.first, b.first) &&
+           std::min(a.second, b.second) <= c.second && c.second <= std::max(a.second, b.second);
+  };
+  auto segmentsMeet = [&](P a, P b, P c, P d) {
+    const int o1 = orient(a, b, c), o2 = orient(a, b, d), o3 = orient(c, d, a),
+              o4 = orient(c, d, b);
+    if (o1 * o2 < 0 && o3 * o4 < 0) return true;
+    return (o1 == 0 && within(a, b, c)) || (o2 == 0 && within(a, b, d)) ||
+           (o3 == 0 && within(c, d, a)) || (o4 == 0 && within(c, d, b));
+  };
+  for (std::size_t r = 0; r < road.rings.size(); ++r) {
+    const std::size_t n = road.rings[r].size();
+    for (std::size_t i = 0; i < n; ++i) {
+      const P a = at(r, i), b = at(r, i + 1);
+      if (a == b) return true;
+      for (std::size_t s = r; s < road.rings.size(); ++s) {
+        const std::size_t m = road.rings[s].size();
+        for (std::size_t j = s == r ? i + 1 : 0; j < m; ++j) {
+          const P c = at(s, j), d = at(s, j + 1);
+          if (c == d) return true;
+          if (s == r && (j == i + 1 || (i == 0 && j == n - 1))) {
+            // Neighbours: the shared vertex v, the others' ends u and w; they meet elsewhere
+            // only when u, v, w are collinear with u and w on the same side of v.
+            const P v = j == i + 1 ? b : a, u = j == i + 1 ? a : b, w = j == i + 1 ? d : c;
+            if (orient(u, v, w) == 0 && (u.first - v.first) * (w.first - v.first) +
+                                                (u.second - v.second) * (w.second - v.second) >
+                                            0)
+              return true;
+            continue;
+          }
+          if (segmentsMeet(a, b, c, d)) return true;
+        }
+      }
+    }
+  }
+  return false;
+}
+
+/// A star-shaped ring about c: m random angles, radii in [rmin, rmax], rounded to integers
+/// (neighbouring angles can make it fold or cross after rounding).
+Ring integerStar(std::mt19937& rng, int m, glm::dvec2 c, double rmin, double rmax) {
+  std::uniform_real_distribution<double> angle(0.0, 2.0 * M_PI), radius(rmin, rmax);
+  std::vector<double> t(static_cast<std::size_t>(m));
+  for (double& a : t) a = angle(rng);
+  std::sort(t.begin(), t.end());
+  Ring r;
+  for (double a : t) {
+    const double rad = radius(rng);
+    r.push_back({std::round(c.x + rad * std::cos(a)), std::round(c.y + rad * std::sin(a))});
+  }
+  return r;
+}
+
+TEST(ValidatePaths, ChainsProveNoContactExactlyWhenAllPairsFindNone) {
+  // The chains' fast path against an all-pairs integer reference: on random lattice rings
+  // (every degeneracy: axis-parallel runs, collinear folds, repeated vertices, touches) and on
+  // star-shaped rings with holes, some simple, some crossing or touching after rounding.
+  std::mt19937 rng(77);
+  int proven = 0, refuted = 0;
+  auto check = [&](const Road& road, const std::string& what) {
+    const bool contact = bruteForceContact(road);
+    EXPECT_EQ(detail::chainsFindNoContact(road), !contact) << what;
+    (contact ? refuted : proven) += 1;
+    // And validate() with the chains agrees with the reference, problem for problem.
+    if ((proven + refuted) % 4 == 0) expectSameAsReference(road, what);
+  };
+  for (int grid : {3, 5, 8, 16}) {
+    for (int trial = 0; trial < 400; ++trial) {
+      std::uniform_int_distribution<int> size(3, 10), holes(0, 2);
+      Road road;
+      road.rings.push_back(randomRing(rng, grid, size(rng), {0.0, 0.0}));
+      for (int h = holes(rng); h > 0; --h)
+        road.rings.push_back(randomRing(rng, grid, size(rng), {0.0, 0.0}));
+      check(road, "grid " + std::to_string(grid) + " trial " + std::to_string(trial));
+      if (::testing::Test::HasFailure()) return;
+    }
+  }
+  for (int trial = 0; trial < 600; ++trial) {
+    std::uniform_int_distribution<int> size(3, 400), holes(0, 3);
+    const double spread = trial % 3 == 0 ? 30.0 : 1000.0;  // small: rounding folds it often
+    Road road{{integerStar(rng, size(rng), {5000, 5000}, 0.5 * spread, spread)}};
+    for (int h = holes(rng); h > 0; --h) {
+      std::uniform_real_distribution<double> off(-0.4 * spread, 0.4 * spread);
+      road.rings.push_back(integerStar(rng, size(rng) / 8 + 3, {5000 + off(rng), 5000 + off(rng)},
+                                       0.05 * spread, 0.15 * spread));
+    }
+    if (trial % 5 == 4) {  // a defect: a vertex copied, or moved onto another ring's vertex
+      Ring& loop = road.rings[0];
+      std::uniform_int_distribution<std::size_t> pick(0, loop.size() - 1);
+      loop[pick(rng)] = road.rings.back()[0];
+    }
+    check(road, "star trial " + std::to_string(trial));
+    if (::testing::Test::HasFailure()) return;
+  }
+  // Both verdicts, often.
+  EXPECT_GE(proven, 300);
+  EXPECT_GE(refuted, 300);
 }
 
 TEST(ValidatePaths, ThreadsValidatingAtOnceGetTheirOwnResults) {
