@@ -917,7 +917,8 @@ class Checker {
   bool pruneAndDecide(std::size_t budget) {
     PruneActive& active = scratch_.active;
     active.clear();
-    std::size_t work = 0;
+    std::size_t work = 0, edges = 0;
+    const bool bounded = budget != ~std::size_t{0};
     const auto decideOrdered = [&](const Edge& e, const Edge& f) {
       if (e.ring < f.ring || (e.ring == f.ring && e.index < f.index))
         decide(e, f);
@@ -953,7 +954,11 @@ class Checker {
           decideOrdered(e, f);
           if (enough_) return true;
         }
-        if (work > budget) return false;
+        ++edges;
+        // Over budget, or already spending at that rate well before the end (many long edges
+        // side by side: the sweep is faster there, and every comparison made here is lost).
+        if (work > budget || (bounded && work > kPruneWorkPerEdge * edges + kPruneSlack))
+          return false;
         active.push(other.x, ymin, ymax, f);  // the next edge from v meets it there
       }
     }
@@ -1003,6 +1008,8 @@ class Checker {
 
   /// Box comparisons per edge the sweep and prune may spend before giving up.
   static constexpr std::size_t kPruneWorkPerEdge = 64;
+  /// The box comparisons the sweep and prune may run ahead of that rate.
+  static constexpr std::size_t kPruneSlack = 16384;
 
   /// Every pair of usable edges with meeting boxes, decided: the reference for the others.
   void allPairs() {
