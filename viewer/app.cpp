@@ -165,20 +165,36 @@ double App::period() const {
   return longest;
 }
 
+render::DrawOptions App::sceneLayerOptions() const {
+  render::DrawOptions options;
+  options.defaultCarSize = pipeline_.defaultCarSize();
+  options.showPreview = showPreview_;
+  options.showVertices = roadEditor_;
+  options.selectedCar = selectedCar_;
+  options.selectedKeyframe = selectedKeyframe_;
+  options.showCurvatureComb = showComb_;
+  if (pipeline_.checks()) options.checks = &*pipeline_.checks();
+  return options;
+}
+
 const render::DrawList& App::sceneLayer() {
   const SceneLayerKey key{pipeline_.version(), showPreview_, roadEditor_,
                           showComb_,           selectedCar_, selectedKeyframe_};
   if (!sceneLayerKey_ || !(*sceneLayerKey_ == key)) {
-    render::DrawOptions options;
-    options.defaultCarSize = pipeline_.defaultCarSize();
-    options.showPreview = showPreview_;
-    options.showVertices = roadEditor_;
-    options.selectedCar = selectedCar_;
-    options.selectedKeyframe = selectedKeyframe_;
-    options.showCurvatureComb = showComb_;
-    if (pipeline_.checks()) options.checks = &*pipeline_.checks();
-    render::buildDrawList(doc_.scene(), pipeline_.derived(), options, sceneLayer_,
-                          render::Layers::Scene);
+    // One vertex moved since the layer was built, and nothing else: patched in place (a drag
+    // step on a big road), else built again.
+    const auto& patch = pipeline_.vertexPatch();
+    SceneLayerKey before = key;
+    if (patch) before.version = patch->before;
+    const bool patchable =
+        sceneLayerKey_ && patch && patch->after == key.version && *sceneLayerKey_ == before;
+    const render::DrawOptions options = sceneLayerOptions();
+    if (patchable && render::patchMovedVertex(doc_.scene(), pipeline_.derived(), options,
+                                              patch->ring, patch->index, sceneLayer_))
+      ++sceneLayerPatches_;
+    else
+      render::buildDrawList(doc_.scene(), pipeline_.derived(), options, sceneLayer_,
+                            render::Layers::Scene);
     sceneLayerKey_ = key;
     ++sceneLayerVersion_;
   }

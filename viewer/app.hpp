@@ -107,6 +107,10 @@ class App {
   /// Increases whenever sceneLayer() rebuilds its list: what a kept picture of it (the frame
   /// loop's, the renderer's uploaded shapes) compares against. Brings the layer up to date
   /// first.
+  /// The options sceneLayer() builds its list with.
+  render::DrawOptions sceneLayerOptions() const;
+  /// How many times sceneLayer() patched its list for one moved vertex instead of building it.
+  std::uint64_t sceneLayerPatches() const { return sceneLayerPatches_; }
   std::uint64_t sceneLayerVersion() {
     sceneLayer();
     return sceneLayerVersion_;
@@ -215,7 +219,7 @@ class App {
     bool operator==(const SceneLayerKey&) const = default;
   };
   std::optional<SceneLayerKey> sceneLayerKey_;
-  std::uint64_t sceneLayerVersion_ = 0;
+  std::uint64_t sceneLayerVersion_ = 0, sceneLayerPatches_ = 0;
   render::DrawList sceneLayer_, carLayer_;
   std::vector<anim::Pose> poses_;
 

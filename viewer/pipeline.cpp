@@ -88,6 +88,7 @@ void Pipeline::reset() {
   checksNote_.clear();
   checksStale_ = true;
   checksRequested_ = false;
+  vertexPatch_.reset();
   ++version_;
 }
 
@@ -174,6 +175,7 @@ void Pipeline::updateRoadAndCars(const scene::Scene& s, std::uint64_t revision,
   }
   const std::size_t shown = scene::carsShown(s);
   const bool carsChanged = !carsValid_ || s.cars != cars_ || shown != carsShown_;
+  const glm::dvec2 carSizeBefore = defaultCarSize_;
   if (carsChanged) {
     scene::deriveCars(s, derived_);
     cars_ = s.cars;
@@ -209,6 +211,10 @@ void Pipeline::updateRoadAndCars(const scene::Scene& s, std::uint64_t revision,
     warningsStale_ = true;
     checksStale_ = true;
   }
+  pendingPatch_.reset();
+  if (rings == Rings::OneVertex && !cornerChanged && !carsChanged &&
+      lastUpdate_ == geometry::LiveUpdate::Incremental && defaultCarSize_ == carSizeBefore)
+    pendingPatch_ = VertexPatch{0, 0, change.ring, change.index};
   updateMs_ =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
@@ -279,10 +285,13 @@ void Pipeline::update(const scene::Scene& s, std::uint64_t revision, const Pipel
   const bool stale = revision != revision_ || inputs.showPreview != withPreview_ ||
                      scene::previewLevel(s) != live_.options().previewLevel;
   if (stale) {
+    const std::uint64_t before = version_;
     updateRoadAndCars(s, revision, inputs);
     revision_ = revision;
     withPreview_ = inputs.showPreview;
     ++version_;
+    vertexPatch_ = pendingPatch_;
+    if (vertexPatch_) vertexPatch_->before = before, vertexPatch_->after = version_;
   }
   if (warningsStale_ && !waiting) {
     if (locatorStale_) {

@@ -90,6 +90,17 @@ class Pipeline {
   double lastUpdateMs() const { return updateMs_; }
   /// Increases whenever anything derived changes (the scene layer's cache key).
   std::uint64_t version() const { return version_; }
+
+  /// A change from version `before` to `after` that moved one vertex and nothing else the
+  /// scene layer draws: the road still valid and updated incrementally (fill and preview
+  /// near the vertex), the cars, corners and default car size as they were. A layer built at
+  /// `before` can be patched there (render::patchMovedVertex) instead of built again.
+  struct VertexPatch {
+    std::uint64_t before = 0, after = 0;
+    int ring = -1, index = -1;
+  };
+  /// The last update's, when it was such a change (none once anything else changed since).
+  const std::optional<VertexPatch>& vertexPatch() const { return vertexPatch_; }
   /// The options the road's part was derived with.
   const geometry::LiveOptions& liveOptions() const { return live_.options(); }
 
@@ -116,6 +127,8 @@ class Pipeline {
   std::uint64_t revision_ = ~std::uint64_t{0};
   bool withPreview_ = true;
   std::uint64_t version_ = 0;
+  std::optional<VertexPatch> vertexPatch_;
+  std::optional<VertexPatch> pendingPatch_;  ///< updateRoadAndCars' verdict, versions unset
   double updateMs_ = 0.0;
   glm::dvec2 defaultCarSize_{1.0, 0.5};
   geometry::Bounds roadBounds_;  ///< of the road defaultCarSize_ was computed for

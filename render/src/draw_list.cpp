@@ -494,4 +494,99 @@ void buildDrawList(const scene::Scene& scene, const Derived& derived, const Draw
   }
 }
 
+bool patchMovedVertex(const scene::Scene& scene, const Derived& derived, const DrawOptions& options,
+                      int ring, int index, DrawList& list) {
+  const geometry::Road& road = scene.road;
+  if (ring < 0 || static_cast<std::size_t>(ring) >= road.rings.size() || index < 0) return false;
+  const auto r = static_cast<std::size_t>(ring), i = static_cast<std::size_t>(index);
+  const geometry::Ring& moved = road.rings[r];
+  if (i >= moved.size() || !finite(moved[i])) return false;
+  // What buildDrawList would draw differently beyond the fill, the ring and its preview (the
+  // vertex markers are of small roads, whose layer is built again in no time).
+  if (options.showVertices && road.vertexCount() <= kMaxVertexMarkers) return false;
+  if (options.showPreview && options.showCurvatureComb) return false;
+  if (!derived.validation.problems.empty()) return false;
+
+  // Find every piece first, so that nothing changes when one of them does not match.
+  TriangleBatch* fill = nullptr;
+  for (TriangleBatch& b : list.triangles)
+    if (b.part == Part::Road) {
+      if (fill) return false;
+      fill = &b;
+    }
+  const geometry::Triangulation& tri = derived.triangulation;
+  if ((fill != nullptr) != !tri.triangles.empty()) return false;
+  std::size_t flat = i;
+  for (std::size_t k = 0; k < r; ++k) flat += road.rings[k].size();
+  if (fill && (fill->vertices.size() != tri.vertices.size() || flat >= tri.vertices.size() ||
+               tri.vertices[flat] != moved[i]))
+    return false;
+  Polyline* control = nullptr;
+  Polyline* preview = nullptr;
+  std::size_t controls = 0, previews = 0;
+  for (Polyline& line : list.polylines) {
+    if (line.part == Part::Problem) return false;
+    if (line.part == Part::Control && controls++ == r) control = &line;
+    if (line.part == Part::Preview && previews++ == r) preview = &line;
+  }
+  if (controls != road.rings.size() || !control || control->points.size() != moved.size())
+    return false;
+  const geometry::Preview& smooth = derived.preview;
+  const bool withPreview = options.showPreview && !smooth.rings.empty();
+  if (withPreview) {
+    // One preview line per ring (rings of fewer than 2 points have none, shifting the rest).
+    if (smooth.rings.size() != road.rings.size() || previews != smooth.rings.size() || !preview)
+      return false;
+    for (const geometry::Ring& p : smooth.rings)
+      if (p.size() < 2) return false;
+    if (preview->points.size() != smooth.rings[r].size() ||
+        smooth.rings[r].size() % moved.size() != 0)
+      return false;
+  } else if (previews != 0) {
+    return false;
+  }
+  // The preview points of the spans the vertex weighs on: v - 2 .. v + 1 (all of a ring of
+  // fewer than 4 vertices), as PreviewEvaluator::updateVertex re-evaluates them.
+  const std::size_t n = moved.size();
+  const std::size_t perSpan = withPreview ? smooth.rings[r].size() / n : 0;
+  const std::size_t spans = std::min<std::size_t>(4, n), firstSpan = (i + n - 2) % n;
+  const auto forEachPreviewPoint = [&](auto&& f) {
+    for (std::size_t c = 0, span = firstSpan; c < spans; ++c, span = span + 1 == n ? 0 : span + 1)
+      for (std::size_t j = span * perSpan; j < (span + 1) * perSpan; ++j) f(j);
+  };
+  bool previewFinite = true;
+  if (withPreview)
+    forEachPreviewPoint([&](std::size_t j) { previewFinite &= finite(smooth.rings[r][j]); });
+  if (!previewFinite) return false;
+
+  // The patch.
+  if (fill) {
+    fill->vertices[flat] = toFloat(tri.vertices[flat]);
+    fill->indices.resize(3 * tri.triangles.size());
+    std::uint32_t top = 0;
+    std::uint32_t* out = fill->indices.data();
+    for (const auto& t : tri.triangles) {
+      top = std::max({top, t[0], t[1], t[2]});
+      out[0] = t[0], out[1] = t[1], out[2] = t[2];
+      out += 3;
+    }
+    if (top >= tri.vertices.size()) {
+      // A triangle buildDrawList leaves out (never from LiveRoad): drop them as it does.
+      std::size_t kept = 0;
+      for (const auto& t : tri.triangles) {
+        if (t[0] >= tri.vertices.size() || t[1] >= tri.vertices.size() ||
+            t[2] >= tri.vertices.size())
+          continue;
+        std::copy(t.begin(), t.end(), fill->indices.begin() + static_cast<std::ptrdiff_t>(kept));
+        kept += 3;
+      }
+      fill->indices.resize(kept);
+    }
+  }
+  control->points[i] = toFloat(moved[i]);
+  if (withPreview)
+    forEachPreviewPoint([&](std::size_t j) { preview->points[j] = toFloat(smooth.rings[r][j]); });
+  return true;
+}
+
 }  // namespace roadloop::render

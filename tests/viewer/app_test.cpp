@@ -4,6 +4,7 @@
 #include "app.hpp"
 
 #include "roadloop/geometry/validate.hpp"
+#include "roadloop/render/draw_list.hpp"
 #include "roadloop/scene/io.hpp"
 #include "support/figures.hpp"
 
@@ -417,6 +418,117 @@ TEST_F(AppTest, AVertexDragUpdatesDerivedDataIncrementally) {
   key(GLFW_KEY_P);
   expectDerivedFresh(app_);
   EXPECT_FALSE(app_.pipeline().derived().preview.rings.empty());
+}
+
+/// The scene layer as a build from scratch gives it, from the pipeline's data as they are.
+void expectLayerFresh(App& app, const std::string& what) {
+  app.updateDerived();
+  const render::DrawList& layer = app.sceneLayer();
+  render::DrawList fresh;
+  render::buildDrawList(app.doc().scene(), app.pipeline().derived(), app.sceneLayerOptions(), fresh,
+                        render::Layers::Scene);
+  EXPECT_TRUE(layer == fresh) << what;
+}
+
+/// A smooth star of n vertices (radius about 1000) with a hole of m, and a car: a road large
+/// enough that the viewer holds its checks back during a drag.
+scene::Scene bigStar(std::size_t n, std::size_t m) {
+  scene::Scene s;
+  geometry::Ring loop, hole;
+  for (std::size_t i = 0; i < n; ++i) {
+    // From 0.3 rad on, so that vertex 0 is not on the road's bounds (moving a vertex there
+    // changes the default car size, and the keyframes' outlines with it).
+    const double t = 0.3 + 2.0 * M_PI * static_cast<double>(i) / static_cast<double>(n);
+    const double r = 1000.0 * (1.0 + 0.4 * std::cos(5.0 * t));
+    loop.push_back({r * std::cos(t), r * std::sin(t)});
+  }
+  for (std::size_t i = 0; i < m; ++i) {
+    const double t = -2.0 * M_PI * static_cast<double>(i) / static_cast<double>(m);
+    hole.push_back({250.0 * std::cos(t), 250.0 * std::sin(t)});
+  }
+  s.road.rings = {loop, hole};
+  scene::Car car;
+  for (int k = 0; k < 4; ++k) {
+    const double t = M_PI / 2.0 * k;
+    car.track.keyframes.push_back({{600.0 * std::cos(t), 600.0 * std::sin(t)},
+                                   t * 180.0 / M_PI + 90.0,
+                                   20.0,
+                                   anim::Mode::Linear,
+                                   2.0});
+  }
+  s.cars.push_back(car);
+  return s;
+}
+
+TEST_F(AppTest, DragStepsPatchTheSceneLayerToWhatABuildGives) {
+  // On a big road (checks held back while dragging) drag steps patch the layer (the fill,
+  // the control point, the preview spans) instead of building it again, and each patched
+  // layer equals a build: at the loop's first and last vertices (the preview spans wrap
+  // around) and a hole's, with the preview on and off. The comb, a crossing and a small road
+  // (its checks change the layer at every step) go to a build.
+  app_.setDocument(scene::Document(bigStar(24000, 1200)));
+  app_.setWindowSize(900, 680, 900);
+  key(GLFW_KEY_R);
+  ASSERT_TRUE(app_.roadEditor());
+  std::uint64_t expected = 0;
+  auto dragVertex = [&](std::size_t ring, std::size_t index, glm::dvec2 step, int steps,
+                        bool patched) {
+    const geometry::Ring& r = scene().road.rings[ring];
+    const glm::dvec2 v = r[index];
+    app_.zoomTo(v, glm::length(r[(index + 1) % r.size()] - v) / 6.0);  // edges ~6 px
+    app_.updateDerived();
+    (void)app_.sceneLayer();
+    expected = app_.sceneLayerPatches();
+    const glm::dvec2 at = pixel(v);
+    press(at);
+    ASSERT_EQ(app_.drag().kind, Drag::Kind::Vertex) << ring << ":" << index;
+    ASSERT_EQ(app_.drag().ring, static_cast<int>(ring));
+    ASSERT_EQ(app_.drag().index, static_cast<int>(index));
+    for (int i = 1; i <= steps; ++i) {
+      app_.onCursor(at + static_cast<double>(i) * step);
+      const std::string what =
+          std::to_string(ring) + ":" + std::to_string(index) + " step " + std::to_string(i);
+      expectLayerFresh(app_, what);
+      EXPECT_EQ(app_.pipeline().lastUpdate(), geometry::LiveUpdate::Incremental) << what;
+      if (patched) ++expected;
+      EXPECT_EQ(app_.sceneLayerPatches(), expected) << what;
+    }
+    release();
+    expectLayerFresh(app_, "after the release");
+  };
+  const std::size_t n = scene().road.rings[0].size();
+  app_.updateDerived();
+  dragVertex(0, 3000, {1.0, -1.0}, 4, true);
+  dragVertex(0, 0, {-1.0, 1.0}, 4, true);
+  dragVertex(0, n - 1, {1.0, 1.0}, 3, true);
+  dragVertex(1, 7, {1.0, 0.0}, 3, true);
+  key(GLFW_KEY_P);  // the preview off
+  ASSERT_FALSE(app_.showPreview());
+  dragVertex(0, 5000, {1.0, -1.0}, 3, true);
+  key(GLFW_KEY_P);
+  key(GLFW_KEY_K, GLFW_MOD_SHIFT);  // the comb: built again each step
+  dragVertex(0, 7000, {1.0, 1.0}, 2, false);
+  key(GLFW_KEY_K, GLFW_MOD_SHIFT);
+  // Undo goes through the same path: the document names the vertex it puts back.
+  key(GLFW_KEY_Z, GLFW_MOD_CONTROL);
+  expectLayerFresh(app_, "after an undo");
+  // Across the road: invalid, the crossing drawn, built again.
+  press(pixel(scene().road.rings[0][9000]));
+  ASSERT_EQ(app_.drag().kind, Drag::Kind::Vertex);
+  app_.onCursor(pixel({0.0, 0.0}));
+  expectLayerFresh(app_, "across the road");
+  EXPECT_FALSE(app_.pipeline().derived().validation.valid);
+  release();
+  key(GLFW_KEY_Z, GLFW_MOD_CONTROL);
+  expectLayerFresh(app_, "the crossing undone");
+  EXPECT_TRUE(app_.pipeline().derived().validation.valid);
+
+  // A small road: every step built, every step equal.
+  app_.open(std::string(ROADLOOP_SOURCE_DIR) + "/scenes/ring_road.json");
+  app_.setWindowSize(900, 680, 900);
+  app_.fitView();
+  if (!app_.roadEditor()) key(GLFW_KEY_R);
+  dragVertex(1, 2, {1.0, 1.0}, 3, false);
 }
 
 TEST_F(AppTest, LayersAreKeptUntilSomethingChanges) {

@@ -204,4 +204,14 @@ enum class Layers { All, Scene, Cars };
 void buildDrawList(const scene::Scene& scene, const Derived& derived, const DrawOptions& options,
                    DrawList& out, Layers layers = Layers::All);
 
+/// Brings `list`, a Layers::Scene list built with these options before vertex `index` of ring
+/// `ring` moved, up to date for that move alone (the road still valid, its fill and preview
+/// updated, nothing else changed): the fill's vertex and triangles, the control point and the
+/// preview points near it, in place, with no O(n) pass but the fill's triangle copy. Returns
+/// false, changing nothing, where that is not enough (vertex markers or the curvature comb
+/// shown, problems, a ring or preview with non-finite points, shapes that do not match): the
+/// caller then builds the list again. Afterwards the list equals what buildDrawList gives.
+bool patchMovedVertex(const scene::Scene& scene, const Derived& derived, const DrawOptions& options,
+                      int ring, int index, DrawList& list);
+
 }  // namespace roadloop::render
