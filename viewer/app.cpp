@@ -189,8 +189,9 @@ const render::DrawList& App::sceneLayer() {
     const bool patchable =
         sceneLayerKey_ && patch && patch->after == key.version && *sceneLayerKey_ == before;
     const render::DrawOptions options = sceneLayerOptions();
-    if (patchable && render::patchMovedVertex(doc_.scene(), pipeline_.derived(), options,
-                                              patch->ring, patch->index, sceneLayer_))
+    if (patchable &&
+        render::patchMovedVertex(doc_.scene(), pipeline_.derived(), options, patch->ring,
+                                 patch->index, sceneLayer_, pipeline_.changedTriangles()))
       ++sceneLayerPatches_;
     else
       render::buildDrawList(doc_.scene(), pipeline_.derived(), options, sceneLayer_,

@@ -101,6 +101,10 @@ class Pipeline {
   };
   /// The last update's, when it was such a change (none once anything else changed since).
   const std::optional<VertexPatch>& vertexPatch() const { return vertexPatch_; }
+  /// With a vertexPatch(): the fill's triangles that change rewrote, or null (any may have).
+  const std::vector<std::uint32_t>* changedTriangles() const {
+    return vertexPatch_ ? live_.changedTriangles() : nullptr;
+  }
   /// The options the road's part was derived with.
   const geometry::LiveOptions& liveOptions() const { return live_.options(); }
 

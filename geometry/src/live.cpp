@@ -81,7 +81,8 @@ struct LiveRoad::Impl {
   std::vector<std::uint32_t> movedList;
   std::vector<std::uint32_t> candidates;  // one query's edge ids, sorted to visit each once
   detail::LiveFill fill;
-  bool liveFill = false;  // the fill is LiveFill's (valid road), updatable in place
+  bool liveFill = false;        // the fill is LiveFill's (valid road), updatable in place
+  bool trianglesKnown = false;  // the last call was an incremental move: changedTriangles()
   std::optional<PreviewEvaluator> evaluator;
   // The figures as area() and perimeter() sum them, exactly, kept by each move's four terms:
   // per ring twice its signed area, and every edge's length (see exact_sum.hpp).
@@ -316,12 +317,14 @@ const LiveOptions& LiveRoad::options() const {
 }
 
 void LiveRoad::reset(const Road& road, const LiveOptions& options, LiveResults& out) {
+  impl_->trianglesKnown = false;
   impl_->road = road;
   impl_->options = options;
   impl_->full(out);
 }
 
 void LiveRoad::setOptions(const LiveOptions& options, LiveResults& out) {
+  impl_->trianglesKnown = false;
   Impl& m = *impl_;
   const LiveOptions old = m.options;
   m.options = options;
@@ -335,6 +338,7 @@ void LiveRoad::setOptions(const LiveOptions& options, LiveResults& out) {
 }
 
 LiveUpdate LiveRoad::moveVertex(int ring, int index, glm::dvec2 p, LiveResults& out) {
+  impl_->trianglesKnown = false;
   Impl& m = *impl_;
   if (ring < 0 || static_cast<std::size_t>(ring) >= m.road.rings.size() || index < 0 ||
       static_cast<std::size_t>(index) >= m.road.rings[static_cast<std::size_t>(ring)].size() ||
@@ -394,6 +398,7 @@ LiveUpdate LiveRoad::moveVertex(int ring, int index, glm::dvec2 p, LiveResults& 
     else
       out.triangulation.area = v.area;
   }
+  m.trianglesKnown = m.liveFill && m.fill.changedTriangles() != nullptr;
   if (!out.preview.rings.empty() && m.evaluator) {
     try {
       m.evaluator->updateVertex(m.road, ring, index, out.preview);
@@ -408,6 +413,7 @@ LiveUpdate LiveRoad::moveVertex(int ring, int index, glm::dvec2 p, LiveResults& 
 }
 
 LiveUpdate LiveRoad::setSharpness(int ring, int index, double sharpness, LiveResults& out) {
+  impl_->trianglesKnown = false;
   Impl& m = *impl_;
   if (ring < 0 || static_cast<std::size_t>(ring) >= m.road.rings.size() || index < 0 ||
       static_cast<std::size_t>(index) >= m.road.rings[static_cast<std::size_t>(ring)].size() ||
@@ -444,6 +450,10 @@ LiveUpdate LiveRoad::setSharpness(int ring, int index, double sharpness, LiveRes
     out.preview.rings.clear();  // a corner of the ring refused: no preview, as evaluate()
   }
   return LiveUpdate::Incremental;
+}
+
+const std::vector<std::uint32_t>* LiveRoad::changedTriangles() const {
+  return impl_->trianglesKnown ? impl_->fill.changedTriangles() : nullptr;
 }
 
 }  // namespace roadloop::geometry

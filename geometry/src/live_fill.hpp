@@ -7,7 +7,9 @@
 #include "roadloop/geometry/road.hpp"
 #include "roadloop/geometry/triangulate.hpp"
 
+#include <cstdint>
 #include <memory>
+#include <vector>
 
 namespace roadloop::geometry::detail {
 
@@ -29,6 +31,11 @@ class LiveFill {
   /// caller knows the road's, which a correct fill's triangles sum to).
   void moveVertex(const Road& road, int ring, int index, Orientation ringOrientation,
                   Triangulation& out);
+
+  /// The triangles (indices into out.triangles) the last moveVertex() rewrote, each inside
+  /// face keeping its place in the list otherwise; null when the last call listed them all
+  /// anew (a reset, or a move that changed too much), so any of them may have changed.
+  const std::vector<std::uint32_t>* changedTriangles() const;
 
   /// Whether reset() built a triangulation that moveVertex() can update.
   bool ready() const;

@@ -24,12 +24,41 @@ namespace roadloop::geometry {
 namespace {
 
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+constexpr std::uint32_t kNoSlot = ~0u;
+/// Inside faces one vertex move may delete before the list is patched, not re-listed.
+constexpr std::size_t kFreedSlots = 4096;
+
+/// While LiveFill updates its triangulation, where the faces CGAL deletes leave their places
+/// in the list of inside triangles (reserved beforehand: a destructor must not allocate).
+struct FreedSlots {
+  std::vector<std::uint32_t> slots;
+  bool overflow = false;
+};
+thread_local FreedSlots* freedSlots = nullptr;
+
 struct FaceInfo {
   int nesting = -1;
   // LiveFill only: the face's vertex ids when it was last marked (a face CGAL flipped or
-  // rebuilt no longer matches them), and the pass that last visited it.
+  // rebuilt no longer matches them), the pass that last visited it, and its place in the list
+  // of inside triangles (kNoSlot: outside, or not listed yet).
   std::array<std::uint32_t, 3> ids{~0u, ~0u, ~0u};
   std::uint32_t visit = 0;
+  std::uint32_t slot = kNoSlot;
+
+  FaceInfo() = default;
+  // A copy of a face is another face: it holds no place of its own yet.
+  FaceInfo(const FaceInfo& o) : nesting(o.nesting), ids(o.ids), visit(o.visit) {}
+  FaceInfo& operator=(const FaceInfo& o) {
+    nesting = o.nesting, ids = o.ids, visit = o.visit, slot = kNoSlot;
+    return *this;
+  }
+  ~FaceInfo() {
+    if (slot == kNoSlot || freedSlots == nullptr) return;
+    if (freedSlots->slots.size() < freedSlots->slots.capacity())
+      freedSlots->slots.push_back(slot);
+    else
+      freedSlots->overflow = true;
+  }
 };
 using Vb = CGAL::Triangulation_vertex_base_with_info_2<std::uint32_t, K>;
 using Fbb = CGAL::Triangulation_face_base_with_info_2<FaceInfo, K>;
@@ -212,7 +241,11 @@ struct LiveFill::Impl {
   std::vector<std::uint32_t> ringOf;        // by flat index
   std::vector<char> ccw;                    // by ring: counter-clockwise
   std::vector<char> shared;                 // by flat index: its point is another's too
-  std::vector<Cdt::Face_handle> pending, queue, touched;
+  std::vector<Cdt::Face_handle> pending, queue, touched, remarked, fresh;
+  FreedSlots freed;
+  std::vector<std::uint32_t> claim;    // by slot: the epoch that last took it
+  std::vector<std::uint32_t> changed;  // the slots the last move rewrote
+  bool allChanged = true;              // or: the last call listed every triangle anew
   std::uint32_t epoch = 0;
   bool anyShared = false;
   bool ready = false;
@@ -236,9 +269,11 @@ struct LiveFill::Impl {
       if (mark == -2) return false;
       f->info().nesting = mark;
       f->info().ids = idsOf(f);
+      f->info().slot = kNoSlot;
       if (mark < 0) {
         pending.push_back(f);
       } else if (mark == 1) {
+        f->info().slot = static_cast<std::uint32_t>(out.triangles.size());
         out.triangles.push_back(f->info().ids);
       }
     }
@@ -265,7 +300,9 @@ struct LiveFill::Impl {
     }
     for (const Cdt::Face_handle& f : pending) {
       if (f->info().nesting < 0) f->info().nesting = 0;  // unreachable: not in the road
-      if (f->info().nesting == 1) out.triangles.push_back(f->info().ids);
+      if (f->info().nesting != 1) continue;
+      f->info().slot = static_cast<std::uint32_t>(out.triangles.size());
+      out.triangles.push_back(f->info().ids);
     }
     return true;
   }
@@ -305,6 +342,7 @@ struct LiveFill::Impl {
   bool markAround(const std::array<Cdt::Vertex_handle, 3>& seeds) {
     if (++epoch == 0) {
       for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) f->info().visit = 0;
+      std::fill(claim.begin(), claim.end(), 0u);
       epoch = 1;
     }
     touched.clear();
@@ -328,6 +366,7 @@ struct LiveFill::Impl {
       }
     }
     pending.clear();
+    remarked.clear();
     for (const Cdt::Face_handle& f : touched) {
       const int mark = ruleMark(f);
       if (mark == -2) return false;
@@ -374,6 +413,7 @@ struct LiveFill::Impl {
         n->info().nesting = f->info().nesting;
         n->info().visit = epoch;
         queue.push_back(n);
+        remarked.push_back(n);
       }
     }
     return true;
@@ -383,8 +423,52 @@ struct LiveFill::Impl {
   /// caller's (LiveFill::moveVertex).
   void listInside(Triangulation& out) {
     out.triangles.clear();
-    for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f)
-      if (f->info().nesting == 1) out.triangles.push_back(f->info().ids);
+    for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
+      f->info().slot = kNoSlot;
+      if (f->info().nesting != 1) continue;
+      f->info().slot = static_cast<std::uint32_t>(out.triangles.size());
+      out.triangles.push_back(f->info().ids);
+    }
+    changed.clear();
+    allChanged = true;
+  }
+
+  /// After markAround: the list of inside triangles patched where faces changed, each keeping
+  /// its place; new inside faces take the places deleted or now outside faces left. False when
+  /// the count of inside faces changed (the caller lists them all again).
+  bool patchInside(Triangulation& out) {
+    std::vector<std::uint32_t>& free = freed.slots;
+    if (freed.overflow) return false;
+    claim.resize(out.triangles.size(), 0u);
+    // touched (changed faces) and remarked (unchanged faces whose side swapped): every face
+    // whose triangle or side may differ from the list.
+    fresh.clear();
+    changed.clear();
+    allChanged = false;
+    for (const std::vector<Cdt::Face_handle>* faces : {&touched, &remarked}) {
+      for (const Cdt::Face_handle& f : *faces) {
+        FaceInfo& info = f->info();
+        const bool inside = info.nesting == 1;
+        if (info.slot != kNoSlot && info.slot < out.triangles.size() && claim[info.slot] != epoch) {
+          claim[info.slot] = epoch;
+          if (inside) {
+            out.triangles[info.slot] = info.ids;
+            changed.push_back(info.slot);
+            continue;
+          }
+          free.push_back(info.slot);
+        }
+        info.slot = kNoSlot;
+        if (inside) fresh.push_back(f);
+      }
+    }
+    if (fresh.size() != free.size()) return false;
+    for (std::size_t k = 0; k < fresh.size(); ++k) {
+      fresh[k]->info().slot = free[k];
+      out.triangles[free[k]] = fresh[k]->info().ids;
+      changed.push_back(free[k]);
+    }
+    return true;
   }
 
   void extract(Triangulation& out) {
@@ -394,11 +478,15 @@ struct LiveFill::Impl {
       for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
         f->info().ids = idsOf(f);
         f->info().nesting %= 2;  // a mark, as markAround keeps them
+        f->info().slot = kNoSlot;
         if (f->info().nesting != 1) continue;
+        f->info().slot = static_cast<std::uint32_t>(out.triangles.size());
         out.triangles.push_back(f->info().ids);
       }
     }
     out.area = areaOf(out);
+    changed.clear();
+    allChanged = true;
   }
 };
 
@@ -413,6 +501,8 @@ bool LiveFill::ready() const {
 
 void LiveFill::reset(const Road& road, Triangulation& out) {
   Impl& m = *impl_;
+  m.allChanged = true;
+  m.changed.clear();
   m.cdt.clear();
   m.ready = false;
   m.offsets.clear();
@@ -497,18 +587,32 @@ void LiveFill::moveVertex(const Road& road, int ring, int index, Orientation rin
     reset(road, out);
     return;
   }
-  m.cdt.remove_incident_constraints(v);
-  m.cdt.remove(v);
-  if (m.cdt.dimension() < 2) {
-    // The other vertices are collinear (a triangle with its base subdivided): start over.
-    reset(road, out);
-    return;
+  // The places in the triangle list of the inside faces CGAL deletes (patchInside reuses them).
+  m.freed.slots.clear();
+  m.freed.slots.reserve(kFreedSlots);
+  m.freed.overflow = false;
+  struct Journal {
+    explicit Journal(FreedSlots& f) { freedSlots = &f; }
+    ~Journal() { freedSlots = nullptr; }
+    Journal(const Journal&) = delete;
+    Journal& operator=(const Journal&) = delete;
+  };
+  {
+    const Journal journal(m.freed);
+    m.cdt.remove_incident_constraints(v);
+    m.cdt.remove(v);
+    if (m.cdt.dimension() < 2) {
+      // The other vertices are collinear (a triangle with its base subdivided): start over.
+      freedSlots = nullptr;
+      reset(road, out);
+      return;
+    }
+    v = m.cdt.insert(K::Point_2(p.x, p.y), prev->face());
+    v->info() = flat;
+    m.handles[flat] = v;
+    m.cdt.insert_constraint(prev, v);
+    m.cdt.insert_constraint(v, next);
   }
-  v = m.cdt.insert(K::Point_2(p.x, p.y), prev->face());
-  v->info() = flat;
-  m.handles[flat] = v;
-  m.cdt.insert_constraint(prev, v);
-  m.cdt.insert_constraint(v, next);
   // A vertex move can turn its ring inside out (a triangle's apex across its base): every face
   // beside that ring changes side, so everything is marked again.
   const char ccw = ringOrientation == Orientation::CounterClockwise;
@@ -517,7 +621,11 @@ void LiveFill::moveVertex(const Road& road, int ring, int index, Orientation rin
     m.extract(out);
     return;
   }
-  m.listInside(out);
+  if (!m.patchInside(out)) m.listInside(out);
+}
+
+const std::vector<std::uint32_t>* LiveFill::changedTriangles() const {
+  return impl_->allChanged ? nullptr : &impl_->changed;
 }
 
 }  // namespace detail

@@ -495,7 +495,8 @@ void buildDrawList(const scene::Scene& scene, const Derived& derived, const Draw
 }
 
 bool patchMovedVertex(const scene::Scene& scene, const Derived& derived, const DrawOptions& options,
-                      int ring, int index, DrawList& list) {
+                      int ring, int index, DrawList& list,
+                      const std::vector<std::uint32_t>* changedTriangles) {
   const geometry::Road& road = scene.road;
   if (ring < 0 || static_cast<std::size_t>(ring) >= road.rings.size() || index < 0) return false;
   const auto r = static_cast<std::size_t>(ring), i = static_cast<std::size_t>(index);
@@ -560,7 +561,20 @@ bool patchMovedVertex(const scene::Scene& scene, const Derived& derived, const D
   if (!previewFinite) return false;
 
   // The patch.
-  if (fill) {
+  // Only the changed triangles, where the list holds every triangle at its place (none of
+  // them left out) and the changed ones have their corners in range.
+  const std::size_t vertexCount = tri.vertices.size();
+  bool onlyChanged = fill && changedTriangles && fill->indices.size() == 3 * tri.triangles.size();
+  if (onlyChanged)
+    for (const std::uint32_t t : *changedTriangles)
+      onlyChanged &= t < tri.triangles.size() && tri.triangles[t][0] < vertexCount &&
+                     tri.triangles[t][1] < vertexCount && tri.triangles[t][2] < vertexCount;
+  if (onlyChanged) {
+    fill->vertices[flat] = toFloat(tri.vertices[flat]);
+    for (const std::uint32_t t : *changedTriangles)
+      std::copy(tri.triangles[t].begin(), tri.triangles[t].end(),
+                fill->indices.begin() + 3 * static_cast<std::ptrdiff_t>(t));
+  } else if (fill) {
     fill->vertices[flat] = toFloat(tri.vertices[flat]);
     fill->indices.resize(3 * tri.triangles.size());
     std::uint32_t top = 0;

@@ -129,7 +129,7 @@ TEST(LiveRoad, RandomDragsMatchFreshFunctions) {
 
   std::uniform_int_distribution<int> pickRing(0, 3);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
-  int incremental = 0, invalidSeen = 0;
+  int incremental = 0, invalidSeen = 0, listed = 0;
   struct Undo {
     int ring, index;
     glm::dvec2 from;
@@ -156,8 +156,24 @@ TEST(LiveRoad, RandomDragsMatchFreshFunctions) {
           {ring, index,
            live.road().rings[static_cast<std::size_t>(ring)][static_cast<std::size_t>(index)]});
     }
-    if (live.moveVertex(ring, index, p, out) == LiveUpdate::Incremental) ++incremental;
+    const std::vector<std::array<std::uint32_t, 3>> before = out.triangulation.triangles;
+    const LiveUpdate update = live.moveVertex(ring, index, p, out);
+    if (update == LiveUpdate::Incremental) ++incremental;
     if (!out.validation.valid) ++invalidSeen;
+    // Where the move says which triangles it rewrote, every other one kept its place.
+    if (const auto* changed = live.changedTriangles()) {
+      ++listed;
+      ASSERT_EQ(update, LiveUpdate::Incremental);
+      ASSERT_EQ(out.triangulation.triangles.size(), before.size());
+      std::vector<char> rewritten(before.size(), 0);
+      for (const std::uint32_t t : *changed) {
+        ASSERT_LT(t, before.size());
+        rewritten[t] = 1;
+      }
+      for (std::size_t t = 0; t < before.size(); ++t)
+        if (!rewritten[t]) ASSERT_EQ(out.triangulation.triangles[t], before[t]) << t;
+      EXPECT_LE(changed->size(), 64u);  // a local change
+    }
     ASSERT_EQ(live.road().rings[static_cast<std::size_t>(ring)][static_cast<std::size_t>(index)],
               p);
     SCOPED_TRACE("step " + std::to_string(step));
@@ -165,8 +181,10 @@ TEST(LiveRoad, RandomDragsMatchFreshFunctions) {
     if (HasFatalFailure()) return;
   }
   // Both paths ran many times.
-  std::printf("incremental %d of 2000, invalid after %d\n", incremental, invalidSeen);
+  std::printf("incremental %d of 2000 (%d with the changed triangles named), invalid after %d\n",
+              incremental, listed, invalidSeen);
   EXPECT_GT(incremental, 1000);
+  EXPECT_GT(listed, incremental * 9 / 10);
   EXPECT_GT(invalidSeen, 100);
 }
 

@@ -14,7 +14,9 @@
 #include "roadloop/geometry/validate.hpp"
 
 #include <cstddef>
+#include <cstdint>
 #include <memory>
+#include <vector>
 
 namespace roadloop::geometry {
 
@@ -76,6 +78,11 @@ class LiveRoad {
   /// the preview switched on or off re-evaluates the preview alone). `out` holds what the
   /// last call wrote.
   void setOptions(const LiveOptions& options, LiveResults& out);
+
+  /// After a moveVertex() that returned Incremental: the triangles of out.triangulation it
+  /// rewrote (indices into its triangles; the others are as the call before left them). Null
+  /// after any other call, or when the move listed the fill anew (any triangle may differ).
+  const std::vector<std::uint32_t>* changedTriangles() const;
 
   /// The road as of the last call (empty before the first reset).
   const Road& road() const;

@@ -211,7 +211,11 @@ void buildDrawList(const scene::Scene& scene, const Derived& derived, const Draw
 /// false, changing nothing, where that is not enough (vertex markers or the curvature comb
 /// shown, problems, a ring or preview with non-finite points, shapes that do not match): the
 /// caller then builds the list again. Afterwards the list equals what buildDrawList gives.
+/// `changedTriangles`, when given, are the only triangles of derived.triangulation that differ
+/// from those the list was built with (geometry::LiveRoad::changedTriangles): only they are
+/// copied; null copies them all.
 bool patchMovedVertex(const scene::Scene& scene, const Derived& derived, const DrawOptions& options,
-                      int ring, int index, DrawList& list);
+                      int ring, int index, DrawList& list,
+                      const std::vector<std::uint32_t>* changedTriangles = nullptr);
 
 }  // namespace roadloop::render
