@@ -4,6 +4,8 @@
 // pairs, products split exactly by fma, and the sum is compensated. Plain double differences
 // lose everything on a sliver near 1e15 (FUZZING.md, finding 5). Private to roadloop::geometry.
 
+#include "roadloop/geometry/road.hpp"
+
 #include <glm/vec2.hpp>
 
 #include <cmath>
@@ -45,6 +47,8 @@ class CrossSum {
     lo_ += e + other.lo_;
     magnitude_ += other.magnitude_;
   }
+  /// An empty sum to add the other half of the terms to (see road.cpp's fanAndShoelace).
+  CrossSum half() const { return {}; }
   /// The sum, rounded once.
   double value() const { return hi_ + lo_; }
   /// The sum of the magnitudes of the added cross products: the error is about 2^-100 of it.
@@ -71,6 +75,7 @@ class CrossMagnitude {
     magnitude_ += std::abs(p.x * q.y) + std::abs(p.y * q.x);
   }
   void add(const CrossMagnitude& other) { magnitude_ += other.magnitude_; }
+  CrossMagnitude half() const { return {}; }
   double magnitude() const { return magnitude_; }
 
  private:
@@ -82,6 +87,14 @@ struct NoSum {
   void add(const glm::dvec2&, const glm::dvec2&, const glm::dvec2&) {}
   void add(const glm::dvec2&, const glm::dvec2&) {}
   void add(const NoSum&) {}
+  NoSum half() const { return {}; }
 };
+
+/// Twice the ring's signed area as signedArea() gives it, and its perimeter as perimeter()
+/// gives it, both bit for bit, in fewer passes over the ring.
+double signedAreaAndPerimeter(const Ring& ring, double& perimeter);
+
+/// area(road) and perimeter(road), bit for bit, in fewer passes over the rings.
+double areaAndPerimeter(const Road& road, double& perimeter);
 
 }  // namespace roadloop::geometry::detail

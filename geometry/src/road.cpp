@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace roadloop::geometry {
 
@@ -74,8 +75,8 @@ template <class Fan, class Shoelace>
 [[gnu::always_inline]] inline void fanAndShoelace(const Ring& ring, Fan& fan, Shoelace& shoelace) {
   const std::size_t n = ring.size();
   const glm::dvec2 o = ring[0];
-  Fan fan2;
-  Shoelace shoelace2;
+  Fan fan2 = fan.half();
+  Shoelace shoelace2 = shoelace.half();
   std::size_t i = 1;
   for (; i + 2 < n; i += 2) {
     fan.add(o, ring[i], ring[i + 1]);
@@ -93,17 +94,36 @@ template <class Fan, class Shoelace>
   shoelace.add(shoelace2);
 }
 
-ROADLOOP_FMA_CLONES double signedArea(const Ring& ring) {
-  const std::size_t n = ring.size();
-  if (n < 3) return 0.0;
-  // In double-double, as a fan from the first point (small products for a far-off ring) or
-  // as the shoelace about the origin (small products for a sliver at the origin whose first
-  // point is far from where its area is): the one with the smaller products, found first by
-  // their magnitudes alone (a quarter of the work), is computed.
-  detail::CrossMagnitude fanSize, shoelaceSize;
-  fanAndShoelace(ring, fanSize, shoelaceSize);
+namespace {
+
+/// The shoelace terms' magnitudes, and the edges' lengths summed in ring order into one sum
+/// (both halves share it) as perimeter() sums them: the closing edge first, then 0, 1, ...
+/// (fanAndShoelace adds the shoelace terms edge by edge in ring order, the closing one last).
+class MagnitudeAndLength {
+ public:
+  MagnitudeAndLength(double* length, std::size_t* remaining)
+      : length_(length), remaining_(remaining) {}
+  void add(const glm::dvec2& p, const glm::dvec2& q) {
+    magnitude_.add(p, q);
+    if (*remaining_ == 0) return;  // the closing edge, added first
+    --*remaining_;
+    *length_ += glm::distance(p, q);
+  }
+  void add(const MagnitudeAndLength& other) { magnitude_.add(other.magnitude_); }
+  MagnitudeAndLength half() const { return {length_, remaining_}; }
+  double magnitude() const { return magnitude_.magnitude(); }
+
+ private:
+  detail::CrossMagnitude magnitude_;
+  double* length_;
+  std::size_t* remaining_;
+};
+
+/// signedArea() once the magnitudes are known: the sum with the smaller products in full.
+ROADLOOP_FMA_CLONES double signedAreaOf(const Ring& ring, double fanMagnitude,
+                                        double shoelaceMagnitude) {
   detail::CrossSum best;
-  if (fanSize.magnitude() <= shoelaceSize.magnitude()) {
+  if (fanMagnitude <= shoelaceMagnitude) {
     detail::NoSum none;
     fanAndShoelace(ring, best, none);
   } else {
@@ -117,6 +137,40 @@ ROADLOOP_FMA_CLONES double signedArea(const Ring& ring) {
     if (std::isfinite(exact)) return 0.5 * exact;
   }
   return 0.5 * best.value();
+}
+
+}  // namespace
+
+namespace detail {
+
+double signedAreaAndPerimeter(const Ring& ring, double& length) {
+  const std::size_t n = ring.size();
+  if (n < 3) {
+    length = perimeter(ring);
+    return 0.0;
+  }
+  // The magnitudes' pass sums the lengths too (the sqrt chain overlaps the magnitudes').
+  double sum = glm::distance(ring[n - 1], ring[0]);
+  std::size_t remaining = n - 1;
+  detail::CrossMagnitude fanSize;
+  MagnitudeAndLength shoelaceSize(&sum, &remaining);
+  fanAndShoelace(ring, fanSize, shoelaceSize);
+  length = sum;
+  return signedAreaOf(ring, fanSize.magnitude(), shoelaceSize.magnitude());
+}
+
+}  // namespace detail
+
+ROADLOOP_FMA_CLONES double signedArea(const Ring& ring) {
+  const std::size_t n = ring.size();
+  if (n < 3) return 0.0;
+  // In double-double, as a fan from the first point (small products for a far-off ring) or
+  // as the shoelace about the origin (small products for a sliver at the origin whose first
+  // point is far from where its area is): the one with the smaller products, found first by
+  // their magnitudes alone (a quarter of the work), is computed.
+  detail::CrossMagnitude fanSize, shoelaceSize;
+  fanAndShoelace(ring, fanSize, shoelaceSize);
+  return signedAreaOf(ring, fanSize.magnitude(), shoelaceSize.magnitude());
 }
 
 double perimeter(const Ring& ring) {
@@ -134,12 +188,16 @@ Orientation orientation(const Ring& ring) {
   return Orientation::Degenerate;
 }
 
-double area(const Road& road) {
+namespace {
+
+/// area(road) from the rings' signed areas (signedArea(road.rings[k]) for each k).
+template <class RingArea>
+double areaFrom(const Road& road, RingArea&& signedAreaOfRing) {
   if (road.rings.empty()) return 0.0;
-  const double loop = signedArea(road.rings[0]);
+  const double loop = signedAreaOfRing(0);
   double a = std::abs(loop), scale = std::abs(loop);
   for (std::size_t k = 1; k < road.rings.size(); ++k) {
-    const double hole = std::abs(signedArea(road.rings[k]));
+    const double hole = std::abs(signedAreaOfRing(k));
     a -= hole;
     scale += hole;
   }
@@ -148,7 +206,7 @@ double area(const Road& road) {
   if (road.rings.size() > 1 && !(std::abs(a) > 0x1p-40 * scale)) {
     detail::ExactSum total;
     for (std::size_t k = 0; k < road.rings.size(); ++k) {
-      const double s = signedArea(road.rings[k]);
+      const double s = signedAreaOfRing(k);
       const double sign = (k == 0) == (s >= 0.0) ? 1.0 : -1.0;
       total.add(exactShoelace(road.rings[k], sign), 1.0);
     }
@@ -157,6 +215,29 @@ double area(const Road& road) {
   }
   return a;
 }
+
+}  // namespace
+
+double area(const Road& road) {
+  return areaFrom(road, [&](std::size_t k) { return signedArea(road.rings[k]); });
+}
+
+namespace detail {
+
+double areaAndPerimeter(const Road& road, double& length) {
+  // Each ring's area and perimeter in one pass, summed as area() and perimeter() sum them.
+  thread_local std::vector<double> areas;
+  areas.resize(road.rings.size());
+  length = 0.0;
+  for (std::size_t k = 0; k < road.rings.size(); ++k) {
+    double ringLength = 0.0;
+    areas[k] = signedAreaAndPerimeter(road.rings[k], ringLength);
+    length += ringLength;
+  }
+  return areaFrom(road, [&](std::size_t k) { return areas[k]; });
+}
+
+}  // namespace detail
 
 double perimeter(const Road& road) {
   double p = 0.0;

@@ -5,6 +5,7 @@
 // candidates. Every candidate is then decided exactly (validate_paths.hpp picks a path).
 #include "roadloop/geometry/validate.hpp"
 
+#include "area_sum.hpp"
 #include "predicates.hpp"
 #include "segment_grid.hpp"
 #include "validate_paths.hpp"
@@ -14,7 +15,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <numeric>
+#include <optional>
 #include <set>
 #include <string>
 #include <tuple>
@@ -442,21 +445,24 @@ class Checker {
     const int ringCount = static_cast<int>(road_.rings.size());
     usable_.assign(ringCount, true);
     crossing_.assign(ringCount, false);
+    if (tryChains()) return true;
     for (int r = 0; r < ringCount; ++r) checkFinite(r);
-    return tryChains();
+    return false;
   }
 
   void run() {
     const int ringCount = static_cast<int>(road_.rings.size());
     usable_.assign(ringCount, true);
     crossing_.assign(ringCount, false);
-    for (int r = 0; r < ringCount; ++r) checkFinite(r);
+    // The chains read each ring once and check it finite as they go; where they do not
+    // prove the road simple, everything is checked from the start.
     if (tryChains()) {
       // No two edges meet but neighbours at their shared vertex: no repeated vertex, no
       // crossing, no touch. Only where the holes lie is left to decide.
       checkContainment();
       return;
     }
+    for (int r = 0; r < ringCount; ++r) checkFinite(r);
     sortVertices();
     checkEdges();
     if (enough_) return;  // maxProblems reached: the verdict is known, the rest is not needed
@@ -482,6 +488,12 @@ class Checker {
   /// Non-finite coordinates of ring r make it unusable for every later check.
   void checkFinite(int r) {
     const Ring& pts = ring(r);
+    // One branch-free pass first (almost every ring is finite), then the reports.
+    bool finite = true;
+    for (const glm::dvec2& p : pts)
+      finite &= (std::abs(p.x) <= std::numeric_limits<double>::max()) &
+                (std::abs(p.y) <= std::numeric_limits<double>::max());
+    if (finite) return;
     for (int i = 0; i < size(r); ++i) {
       if (!std::isfinite(pts[i].x) || !std::isfinite(pts[i].y)) {
         add(ProblemKind::NonFinite, {r}, {i}, {0.0, 0.0},
@@ -502,13 +514,14 @@ class Checker {
     if (road_.rings.empty()) return false;
     std::size_t vertices = 0;
     for (int r = 0; r < static_cast<int>(road_.rings.size()); ++r) {
-      if (!usable_[r] || size(r) < 3) return false;
+      if (size(r) < 3) return false;
       vertices += ring(r).size();
     }
     if (!forced && vertices < kChainMinVertices) return false;
     const std::size_t maxChains = forced ? vertices : vertices / kChainMinLength + 4;
     if (!buildChains(maxChains)) return false;
-    return chainsMeetNowhere(forced ? ~std::size_t{0} : kChainWorkPerEdge * vertices + 4096);
+    proven_ = chainsMeetNowhere(forced ? ~std::size_t{0} : kChainWorkPerEdge * vertices + 4096);
+    return proven_;
   }
 
   /// Cuts every ring into maximal chains monotone in x and in y. False at a zero-length edge
@@ -516,13 +529,18 @@ class Checker {
   bool buildChains(std::size_t maxChains) {
     std::vector<Chain>& chains = scratch_.chains;
     chains.clear();
+    constexpr double kMax = std::numeric_limits<double>::max();
     for (int r = 0; r < static_cast<int>(road_.rings.size()); ++r) {
       const Ring& pts = ring(r);
       const int n = size(r);
       int first = 0, sx = 0, sy = 0;  // the chain's directions so far (0: not yet known)
+      int lowest = 0;                 // the loop's lexicographically smallest vertex
+      bool finite = true;
       for (int i = 0; i < n; ++i) {
         const glm::dvec2& a = pts[i];
         const glm::dvec2& b = pts[i + 1 == n ? 0 : i + 1];
+        finite &= (std::abs(a.x) <= kMax) & (std::abs(a.y) <= kMax);
+        if (r == 0 && lexLess(a, pts[lowest])) lowest = i;
         const int dx = (b.x > a.x) - (b.x < a.x), dy = (b.y > a.y) - (b.y < a.y);
         if ((dx | dy) == 0) return false;
         if ((dx != 0 && sx != 0 && dx != sx) || (dy != 0 && sy != 0 && dy != sy)) {
@@ -533,11 +551,25 @@ class Checker {
           sy = sy != 0 ? sy : dy;
         }
       }
-      if (!pushChain(r, first, n - 1, maxChains)) return false;
+      if (!finite || !pushChain(r, first, n - 1, maxChains)) return false;
+      if (r == 0) {
+        // A simple ring turns at its smallest vertex the way it runs (what validate() reports,
+        // simpleRingOrientation's vertex: no other vertex is equal to it here).
+        const int o = orient(pts[lowest == 0 ? n - 1 : lowest - 1], pts[lowest],
+                             pts[lowest + 1 == n ? 0 : lowest + 1]);
+        loopOrientation_ = o > 0 ? Orientation::CounterClockwise : Orientation::Clockwise;
+      }
     }
     return true;
   }
 
+ public:
+  /// The loop's orientation where the chains proved the road simple (else unset).
+  std::optional<Orientation> loopOrientation() const {
+    return proven_ ? loopOrientation_ : std::nullopt;
+  }
+
+ private:
   bool pushChain(int r, int first, int last, std::size_t maxChains) {
     std::vector<Chain>& chains = scratch_.chains;
     if (chains.size() >= maxChains) return false;
@@ -1201,6 +1233,8 @@ class Checker {
   std::size_t nextCheck_ = 0;          // hits_.size() at which noteHit() counts again
   bool enough_ = false;                // maxProblems reached: stop looking
   std::size_t work_ = 0, budget_ = 0;  // the chains' box comparisons so far, and their limit
+  bool proven_ = false;                // the chains proved the road simple
+  std::optional<Orientation> loopOrientation_;
   Scratch& scratch_ = scratch();
   std::vector<VertexRef>& sorted_ = scratch_.sorted;
   std::vector<int>& ringBase_ = scratch_.ringBase;  // global edge id of each ring's edge 0
@@ -1225,14 +1259,15 @@ namespace detail {
 Validation validateWith(const Road& road, const ValidateOptions& options, PairSearch search) {
   Validation v;
   v.vertices = road.vertexCount();
-  v.area = area(road);
-  v.perimeter = perimeter(road);
+  v.area = detail::areaAndPerimeter(road, v.perimeter);
   if (road.rings.empty()) {
     v.problems.push_back(
         {ProblemKind::TooFewVertices, {0}, {}, {0.0, 0.0}, "the road has no loop"});
     return v;
   }
-  Checker(road, v, search, options.maxProblems).run();
+  Checker checker(road, v, search, options.maxProblems);
+  checker.run();
+  const std::optional<Orientation> provenOrientation = checker.loopOrientation();
   scratch().trim();
   std::stable_sort(v.problems.begin(), v.problems.end(), [](const Problem& a, const Problem& b) {
     return std::tie(a.kind, a.rings, a.indices) < std::tie(b.kind, b.rings, b.indices);
@@ -1246,7 +1281,9 @@ Validation validateWith(const Road& road, const ValidateOptions& options, PairSe
         p.kind == ProblemKind::DuplicateVertex || p.kind == ProblemKind::SelfIntersection;
     return ringLocal && p.rings[0] == 0;
   });
-  if (loopSimple && loop.size() >= 3) {
+  if (provenOrientation) {
+    v.orientation = *provenOrientation;
+  } else if (loopSimple && loop.size() >= 3) {
     // At the lexicographically smallest vertex of a simple ring the turn is strictly convex.
     v.orientation = detail::simpleRingOrientation(loop);
   } else {
