@@ -46,6 +46,10 @@ class SegmentGrid {
     const double count = static_cast<double>(n);
     // About one cell per segment, but never more than ~5n cells: a thin box gets a strip.
     double cell = std::max(std::sqrt(w * h / count), std::max(w, h) / (2.0 * count + 2.0));
+    // Never below four times the rounding margin (64 ulps of the largest coordinate): far from
+    // the origin a small road's cells would otherwise be far smaller than the margin, and every
+    // step of a walk would cover the whole grid (seconds for a thousand edges at 1e14).
+    cell = std::max(cell, 256.0 * 2.220446049250313e-16 * scale);
     origin_ = lo;
     if (!std::isnormal(cell) || !std::isnormal(1.0 / cell) || !std::isfinite(w) ||
         !std::isfinite(h)) {

@@ -1089,6 +1089,8 @@ class Checker {
     if (!badIds.empty()) {
       detail::SegmentGrid grid;
       grid.build(badSegments);
+      std::vector<std::uint32_t> near;
+      std::vector<std::uint32_t> seenBy(badIds.size(), ~std::uint32_t{0});  // by bad edge: query
       for (int r = 0; r < ringCount; ++r) {
         if (!usable_[r]) continue;
         for (int i = 0; i < size(r); ++i) {
@@ -1096,22 +1098,30 @@ class Checker {
           if (edgeStart(f) == edgeEnd(f)) continue;
           const auto j = static_cast<std::uint32_t>(ringBase_[r] + i);
           if (enough_) return;
+          // The grid names an edge once per cell the two share: each once (edges piled on a
+          // few points share dozens of cells, and every repeat would be another hit).
+          near.clear();
           grid.forEachNear({edgeStart(f), edgeEnd(f)}, [&](std::uint32_t k) {
+            if (seenBy[k] == j) return;
+            seenBy[k] = j;
+            near.push_back(k);
+          });
+          for (const std::uint32_t k : near) {
             const std::uint32_t g = badIds[k];
             if (enough_) return;
-            if (g == j || (bad[j] && j > g)) return;
+            if (g == j || (bad[j] && j > g)) continue;
             const Edge e = edgeAt(g);
             // Bounding boxes first: exact double comparisons, cheaper than orientations.
             const glm::dvec2 &a = edgeStart(e), &b = edgeEnd(e), &c = edgeStart(f), &d = edgeEnd(f);
             if (std::max(a.x, b.x) < std::min(c.x, d.x) ||
                 std::max(c.x, d.x) < std::min(a.x, b.x) ||
                 std::max(a.y, b.y) < std::min(c.y, d.y) || std::max(c.y, d.y) < std::min(a.y, b.y))
-              return;
+              continue;
             if (e.ring < f.ring || (e.ring == f.ring && e.index < f.index))
               decide(e, f);
             else
               decide(f, e);
-          });
+          }
         }
       }
     }

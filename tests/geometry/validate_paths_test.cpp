@@ -4,12 +4,15 @@
 // (collinear overlaps, vertices on edges, repeated points, holes touching the loop and each
 // other, coordinates far from the origin).
 #include "../../geometry/src/validate_paths.hpp"
+#include "../../geometry/src/area_sum.hpp"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
+#include <limits>
 #include <random>
 #include <set>
 #include <string>
@@ -353,6 +356,73 @@ TEST(ValidatePaths, ChainsProveNoContactExactlyWhenAllPairsFindNone) {
   // Both verdicts, often.
   EXPECT_GE(proven, 300);
   EXPECT_GE(refuted, 300);
+}
+
+TEST(ValidatePaths, FiguresInFewerPassesAreAreaAndPerimeterBitForBit) {
+  // validate()'s area and perimeter come from detail::areaAndPerimeter; they must be area()'s
+  // and perimeter()'s to the bit: random rings near and far from the origin, slivers, holes
+  // that almost fill the loop, rings of 0, 1, 2 and 3 points, non-finite points.
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  int cases = 0;
+  auto check = [&](const Road& road) {
+    double length = -1.0;
+    const double a = detail::areaAndPerimeter(road, length);
+    const double ra = area(road), rl = perimeter(road);
+    EXPECT_TRUE(std::memcmp(&a, &ra, sizeof a) == 0) << a << " vs " << ra;
+    EXPECT_TRUE(std::memcmp(&length, &rl, sizeof length) == 0) << length << " vs " << rl;
+    const Validation v = validate(road);
+    EXPECT_TRUE(std::memcmp(&v.area, &ra, sizeof a) == 0);
+    EXPECT_TRUE(std::memcmp(&v.perimeter, &rl, sizeof length) == 0);
+    ++cases;
+  };
+  for (int trial = 0; trial < 400; ++trial) {
+    const double scale = std::pow(10.0, std::uniform_int_distribution<int>(-200, 200)(rng) / 10.0);
+    const glm::dvec2 offset =
+        trial % 4 == 0 ? glm::dvec2(0.0) : glm::dvec2(unit(rng), unit(rng)) * 1e15;
+    Road road;
+    const int rings = std::uniform_int_distribution<int>(1, 3)(rng);
+    for (int k = 0; k < rings; ++k) {
+      Ring r;
+      if (k == 0 && trial % 3 == 0) {
+        // A star (valid unless rounding far out folds it): the chains' path.
+        for (const glm::dvec2& p : star(rng, 3000, 0.0)) r.push_back(offset + scale * 1e-3 * p);
+      } else {
+        const int n = std::uniform_int_distribution<int>(0, trial % 2 ? 8 : 60)(rng);
+        for (int i = 0; i < n; ++i) r.push_back(offset + scale * glm::dvec2(unit(rng), unit(rng)));
+      }
+      road.rings.push_back(r);
+    }
+    check(road);
+  }
+  // A sliver far out, a hole almost the loop, non-finite points.
+  check(Road{{{{1e15, 1e15}, {1e15 + 1.0, 1e15}, {1e15 + 0.5, 1e15 + 1e-3}}}});
+  check(Road{{{{0, 0}, {10, 0}, {10, 10}, {0, 10}},
+              {{1e-9, 1e-9}, {1e-9, 10 - 1e-9}, {10 - 1e-9, 10 - 1e-9}, {10 - 1e-9, 1e-9}}}});
+  check(Road{{{{0, 0}, {std::numeric_limits<double>::quiet_NaN(), 1}, {1, 1}}}});
+  check(Road{{{{0, 0}, {std::numeric_limits<double>::infinity(), 1}, {1, 1}}}});
+  check(Road{});
+  EXPECT_EQ(cases, 405);
+}
+
+TEST(ValidatePaths, EdgesPiledOnAFewPointsFarOutMatchAllPairs) {
+  // Near 3e14 a double steps by 1/16: points within 0.13 of each other fall on some 16
+  // places, and hundreds of edges pile on the same few segments. The exact pass's grid must
+  // neither walk every cell per step (its cells smaller than the rounding margin) nor hand
+  // over each pair once per shared cell (a hit each: gigabytes); the answer is the reference's.
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (int trial = 0; trial < 3; ++trial) {
+    Road road;
+    for (int k = 0; k < 2; ++k) {
+      Ring r;
+      for (int i = 0; i < 300; ++i)
+        r.push_back(glm::dvec2(-2.9e14, 3.1e14) + 0.126 * glm::dvec2(unit(rng), unit(rng)));
+      road.rings.push_back(r);
+    }
+    const auto kinds = expectSameAsReference(road, "piled trial " + std::to_string(trial));
+    EXPECT_TRUE(kinds.count(ProblemKind::DuplicateVertex));
+  }
 }
 
 TEST(ValidatePaths, ThreadsValidatingAtOnceGetTheirOwnResults) {
