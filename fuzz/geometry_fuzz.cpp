@@ -339,6 +339,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     using roadloop::geometry::detail::PairSearch;
     const auto chains = roadloop::geometry::detail::validateWith(road, {}, PairSearch::Chains);
     ROADLOOP_FUZZ_CHECK(chains.valid == v.valid && chains.problems == v.problems);
+    // So must the Shamos-Hoey sweep with its exact pass, which validate() takes only where
+    // many long edges lie side by side.
+    const auto sweep = roadloop::geometry::detail::validateWith(road, {}, PairSearch::Sweep);
+    ROADLOOP_FUZZ_CHECK(sweep.valid == v.valid && sweep.problems == v.problems);
     // No contact found: nothing to report but holes outside (a touch alone is no problem).
     if (roadloop::geometry::detail::chainsFindNoContact(road))
       for (const auto& p : v.problems)

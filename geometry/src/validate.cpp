@@ -490,9 +490,11 @@ class Checker {
     const Ring& pts = ring(r);
     // One branch-free pass first (almost every ring is finite), then the reports.
     bool finite = true;
-    for (const glm::dvec2& p : pts)
-      finite &= (std::abs(p.x) <= std::numeric_limits<double>::max()) &
-                (std::abs(p.y) <= std::numeric_limits<double>::max());
+    constexpr double kMax = std::numeric_limits<double>::max();
+    for (const glm::dvec2& p : pts) {
+      finite &= std::abs(p.x) <= kMax;
+      finite &= std::abs(p.y) <= kMax;
+    }
     if (finite) return;
     for (int i = 0; i < size(r); ++i) {
       if (!std::isfinite(pts[i].x) || !std::isfinite(pts[i].y)) {
@@ -539,7 +541,8 @@ class Checker {
       for (int i = 0; i < n; ++i) {
         const glm::dvec2& a = pts[i];
         const glm::dvec2& b = pts[i + 1 == n ? 0 : i + 1];
-        finite &= (std::abs(a.x) <= kMax) & (std::abs(a.y) <= kMax);
+        finite &= std::abs(a.x) <= kMax;
+        finite &= std::abs(a.y) <= kMax;
         if (r == 0 && lexLess(a, pts[lowest])) lowest = i;
         const int dx = (b.x > a.x) - (b.x < a.x), dy = (b.y > a.y) - (b.y < a.y);
         if ((dx | dy) == 0) return false;
