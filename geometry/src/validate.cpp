@@ -13,8 +13,10 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <numeric>
 #include <optional>
@@ -396,6 +398,7 @@ struct PruneActive {
 /// nothing beyond its result (validate runs on several threads at once in a batch).
 struct Scratch {
   std::vector<VertexRef> sorted, merged;
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> radixKeys, radixOther;
   std::vector<std::size_t> runs, nextRuns;
   std::vector<int> ringBase;
   std::vector<char> usable, outside, crossing;
@@ -420,7 +423,7 @@ struct Scratch {
     one(outside), one(crossing), one(distinct), one(hits), one(touches), one(active.xmax);
     one(active.ymin), one(active.ymax), one(active.edge), one(active.hits);
     one(seenAtPoint), one(parent), one(ringsHere), one(chains), one(chainOrder);
-    one(chainActive);
+    one(chainActive), one(radixKeys), one(radixOther);
   }
   static constexpr std::size_t kKeep = std::size_t{1} << 18;  // elements
 };
@@ -649,6 +652,59 @@ class Checker {
            chainsApart(c, sm + 1, e, d, t, tm) && chainsApart(c, sm + 1, e, d, tm + 1, f);
   }
 
+  /// sorted_, which holds the vertices by ring and then index, into `less`'s order. Large
+  /// arrays by a stable radix sort of x (8 passes of 8 bits over the doubles' bits made
+  /// monotone), then each run of equal x by `less`: the same order, without n log n
+  /// comparisons (the jagged 10^5 star: a fifth of validate in std::sort).
+  template <class Less>
+  void sortByPoint(const Less& less) {
+    const std::size_t n = sorted_.size();
+    // Above Scratch::kKeep its buffers are fresh pages every call, which cost more than the
+    // comparisons saved (10^6: +8 %).
+    if (n < kRadixMinVertices || n > Scratch::kKeep) {
+      std::sort(sorted_.begin(), sorted_.end(), less);
+      return;
+    }
+    auto& keys = scratch_.radixKeys;
+    auto& other = scratch_.radixOther;
+    keys.resize(n);
+    other.resize(n);
+    std::array<std::array<std::uint32_t, 256>, 8> count{};
+    for (std::size_t k = 0; k < n; ++k) {
+      const double x = sorted_[k].p.x == 0.0 ? 0.0 : sorted_[k].p.x;  // -0 sorts as +0
+      std::uint64_t bits;
+      std::memcpy(&bits, &x, sizeof bits);
+      bits = (bits >> 63) != 0 ? ~bits : bits | (std::uint64_t{1} << 63);
+      keys[k] = {bits, static_cast<std::uint32_t>(k)};
+      for (int d = 0; d < 8; ++d) ++count[static_cast<std::size_t>(d)][(bits >> (8 * d)) & 0xff];
+    }
+    for (int d = 0; d < 8; ++d) {
+      auto& c = count[static_cast<std::size_t>(d)];
+      if (c[(keys[0].first >> (8 * d)) & 0xff] == n) continue;  // one digit for all: no pass
+      std::uint32_t sum = 0;
+      for (std::uint32_t& v : c) {
+        const std::uint32_t here = v;
+        v = sum;
+        sum += here;
+      }
+      for (const auto& key : keys) other[c[(key.first >> (8 * d)) & 0xff]++] = key;
+      keys.swap(other);
+    }
+    std::vector<VertexRef>& out = scratch_.merged;
+    out.resize(n);
+    for (std::size_t k = 0; k < n; ++k) out[k] = sorted_[keys[k].second];
+    // Equal x (rare): by y, then ring and index, as `less` orders them.
+    for (std::size_t k = 0; k < n;) {
+      std::size_t end = k + 1;
+      while (end < n && out[end].p.x == out[k].p.x) ++end;
+      if (end - k > 1)
+        std::sort(out.begin() + static_cast<std::ptrdiff_t>(k),
+                  out.begin() + static_cast<std::ptrdiff_t>(end), less);
+      k = end;
+    }
+    std::swap(sorted_, out);
+  }
+
   /// All vertices of usable rings in lexicographic order (ties by ring, then index): it finds
   /// repeated vertices and counts distinct ones, and is the sweep's event queue.
   void sortVertices() {
@@ -684,7 +740,7 @@ class Checker {
         const Ring& pts = ring(r);
         for (int i = 0; i < size(r); ++i) sorted_.push_back({pts[i], r, i});
       }
-      std::sort(sorted_.begin(), sorted_.end(), less);
+      sortByPoint(less);
     } else {
       for (int r = 0; r < static_cast<int>(road_.rings.size()); ++r) {
         if (!usable_[r]) continue;
@@ -716,7 +772,7 @@ class Checker {
       runs.push_back(sorted_.size());
       const std::size_t runCount = runs.size() - 1;
       if (runCount > 1 && runCount * kRunsPerSortedVertex > sorted_.size()) {
-        std::sort(sorted_.begin(), sorted_.end(), less);
+        sortByPoint(less);
       } else if (runCount > 1) {
         // Bottom-up pairwise merges, ping-ponging between sorted_ and a second buffer.
         std::vector<VertexRef>& other = scratch_.merged;
@@ -1034,6 +1090,9 @@ class Checker {
   static constexpr std::size_t kChainMinVertices = 256;
   static constexpr std::size_t kChainMinLength = 6;
   static constexpr std::size_t kChainWorkPerEdge = 16;
+
+  /// From this many vertices (up to Scratch::kKeep), sortByPoint sorts by radix.
+  static constexpr std::size_t kRadixMinVertices = 1024;
 
   /// Above one monotone run per this many vertices, sorting beats merging the runs.
   static constexpr std::size_t kRunsPerSortedVertex = 8;

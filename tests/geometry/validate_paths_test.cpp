@@ -425,6 +425,22 @@ TEST(ValidatePaths, EdgesPiledOnAFewPointsFarOutMatchAllPairs) {
   }
 }
 
+TEST(ValidatePaths, LargeJaggedRoadsWithEqualCoordinatesMatchAllPairs) {
+  // From 1 024 vertices jagged rings are sorted by radix on x, and runs of equal x by y then
+  // ring and index: integer stars whose rounding makes many vertices share an x (and some
+  // repeat or fold), and lattice rings, one with -0 beside +0.
+  std::mt19937 rng(8);
+  for (int trial = 0; trial < 4; ++trial) {
+    Road road{{integerStar(rng, 1500, {0, 0}, 40.0 + 100.0 * trial, 60.0 + 100.0 * trial)}};
+    if (trial % 2) road.rings.push_back(integerStar(rng, 600, {0, 0}, 5.0, 15.0));
+    expectSameAsReference(road, "integer star trial " + std::to_string(trial));
+  }
+  Road lattice{{randomRing(rng, 40, 1100, {0.0, 0.0})}};
+  for (glm::dvec2& p : lattice.rings[0])
+    if (p.x == 0.0 && (&p - lattice.rings[0].data()) % 2) p.x = -0.0;
+  expectSameAsReference(lattice, "lattice");
+}
+
 TEST(ValidatePaths, ThreadsValidatingAtOnceGetTheirOwnResults) {
   // validate() keeps its buffers per thread: four threads on different roads (small ones
   // reusing the buffers, a large one freeing them) must each get the single-threaded answer.
