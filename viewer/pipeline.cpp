@@ -97,8 +97,9 @@ void Pipeline::requestChecks() {
   checksStale_ = true;
 }
 
-void Pipeline::updateRoadAndCars(const scene::Scene& s, std::uint64_t revision,
-                                 const PipelineInputs& inputs) {
+std::optional<Pipeline::VertexPatch> Pipeline::updateRoadAndCars(const scene::Scene& s,
+                                                                 std::uint64_t revision,
+                                                                 const PipelineInputs& inputs) {
   const auto start = std::chrono::steady_clock::now();
   const geometry::LiveOptions options =
       scene::liveOptions(scene::previewLevel(s), inputs.showPreview);
@@ -211,12 +212,12 @@ void Pipeline::updateRoadAndCars(const scene::Scene& s, std::uint64_t revision,
     warningsStale_ = true;
     checksStale_ = true;
   }
-  pendingPatch_.reset();
-  if (rings == Rings::OneVertex && !cornerChanged && !carsChanged &&
-      lastUpdate_ == geometry::LiveUpdate::Incremental && defaultCarSize_ == carSizeBefore)
-    pendingPatch_ = VertexPatch{0, 0, change.ring, change.index};
   updateMs_ =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  if (rings == Rings::OneVertex && !cornerChanged && !carsChanged &&
+      lastUpdate_ == geometry::LiveUpdate::Incremental && defaultCarSize_ == carSizeBefore)
+    return VertexPatch{0, 0, change.ring, change.index};
+  return std::nullopt;
 }
 
 void Pipeline::updateChecks(const scene::Scene& s) {
@@ -286,11 +287,10 @@ void Pipeline::update(const scene::Scene& s, std::uint64_t revision, const Pipel
                      scene::previewLevel(s) != live_.options().previewLevel;
   if (stale) {
     const std::uint64_t before = version_;
-    updateRoadAndCars(s, revision, inputs);
+    vertexPatch_ = updateRoadAndCars(s, revision, inputs);
     revision_ = revision;
     withPreview_ = inputs.showPreview;
     ++version_;
-    vertexPatch_ = pendingPatch_;
     if (vertexPatch_) vertexPatch_->before = before, vertexPatch_->after = version_;
   }
   if (warningsStale_ && !waiting) {

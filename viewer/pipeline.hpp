@@ -109,8 +109,9 @@ class Pipeline {
   const geometry::LiveOptions& liveOptions() const { return live_.options(); }
 
  private:
-  void updateRoadAndCars(const scene::Scene& scene, std::uint64_t revision,
-                         const PipelineInputs& inputs);
+  /// Returns the change as a VertexPatch (its versions unset) when it is one.
+  std::optional<VertexPatch> updateRoadAndCars(const scene::Scene& scene, std::uint64_t revision,
+                                               const PipelineInputs& inputs);
   void updateChecks(const scene::Scene& scene);
   void collectChecks();
 
@@ -132,7 +133,6 @@ class Pipeline {
   bool withPreview_ = true;
   std::uint64_t version_ = 0;
   std::optional<VertexPatch> vertexPatch_;
-  std::optional<VertexPatch> pendingPatch_;  ///< updateRoadAndCars' verdict, versions unset
   double updateMs_ = 0.0;
   glm::dvec2 defaultCarSize_{1.0, 0.5};
   geometry::Bounds roadBounds_;  ///< of the road defaultCarSize_ was computed for

@@ -90,8 +90,8 @@ struct NoSum {
   NoSum half() const { return {}; }
 };
 
-/// Twice the ring's signed area as signedArea() gives it, and its perimeter as perimeter()
-/// gives it, both bit for bit, in fewer passes over the ring.
+/// signedArea(ring), and its perimeter into `perimeter` as perimeter(ring) gives it, both bit
+/// for bit, in fewer passes over the ring.
 double signedAreaAndPerimeter(const Ring& ring, double& perimeter);
 
 /// area(road) and perimeter(road), bit for bit, in fewer passes over the rings.

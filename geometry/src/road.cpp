@@ -105,7 +105,7 @@ class MagnitudeAndLength {
       : length_(length), remaining_(remaining) {}
   void add(const glm::dvec2& p, const glm::dvec2& q) {
     magnitude_.add(p, q);
-    if (*remaining_ == 0) return;  // the closing edge, added first
+    if (*remaining_ == 0) return;  // the closing edge: its length was added first
     --*remaining_;
     *length_ += glm::distance(p, q);
   }

@@ -243,7 +243,6 @@ struct LiveFill::Impl {
   std::vector<char> shared;                 // by flat index: its point is another's too
   std::vector<Cdt::Face_handle> pending, queue, touched, remarked, fresh;
   FreedSlots freed;
-  std::vector<std::uint32_t> claim;    // by slot: the epoch that last took it
   std::vector<std::uint32_t> changed;  // the slots the last move rewrote
   bool allChanged = true;              // or: the last call listed every triangle anew
   std::uint32_t epoch = 0;
@@ -342,7 +341,6 @@ struct LiveFill::Impl {
   bool markAround(const std::array<Cdt::Vertex_handle, 3>& seeds) {
     if (++epoch == 0) {
       for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) f->info().visit = 0;
-      std::fill(claim.begin(), claim.end(), 0u);
       epoch = 1;
     }
     touched.clear();
@@ -439,9 +437,9 @@ struct LiveFill::Impl {
   bool patchInside(Triangulation& out) {
     std::vector<std::uint32_t>& free = freed.slots;
     if (freed.overflow) return false;
-    claim.resize(out.triangles.size(), 0u);
-    // touched (changed faces) and remarked (unchanged faces whose side swapped): every face
-    // whose triangle or side may differ from the list.
+    // touched (changed faces) and remarked (unchanged faces whose side swapped, none of them
+    // touched): every face whose triangle or side may differ from the list. Each holds its own
+    // place, or none.
     fresh.clear();
     changed.clear();
     allChanged = false;
@@ -449,8 +447,7 @@ struct LiveFill::Impl {
       for (const Cdt::Face_handle& f : *faces) {
         FaceInfo& info = f->info();
         const bool inside = info.nesting == 1;
-        if (info.slot != kNoSlot && info.slot < out.triangles.size() && claim[info.slot] != epoch) {
-          claim[info.slot] = epoch;
+        if (info.slot != kNoSlot && info.slot < out.triangles.size()) {
           if (inside) {
             out.triangles[info.slot] = info.ids;
             changed.push_back(info.slot);
@@ -602,7 +599,8 @@ void LiveFill::moveVertex(const Road& road, int ring, int index, Orientation rin
     m.cdt.remove_incident_constraints(v);
     m.cdt.remove(v);
     if (m.cdt.dimension() < 2) {
-      // The other vertices are collinear (a triangle with its base subdivided): start over.
+      // The other vertices are collinear (a triangle with its base subdivided): start over
+      // (with the journal off: the reset deletes every face).
       freedSlots = nullptr;
       reset(road, out);
       return;

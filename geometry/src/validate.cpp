@@ -448,9 +448,7 @@ class Checker {
     const int ringCount = static_cast<int>(road_.rings.size());
     usable_.assign(ringCount, true);
     crossing_.assign(ringCount, false);
-    if (tryChains()) return true;
-    for (int r = 0; r < ringCount; ++r) checkFinite(r);
-    return false;
+    return tryChains();
   }
 
   void run() {
@@ -652,10 +650,9 @@ class Checker {
            chainsApart(c, sm + 1, e, d, t, tm) && chainsApart(c, sm + 1, e, d, tm + 1, f);
   }
 
-  /// sorted_, which holds the vertices by ring and then index, into `less`'s order. Large
-  /// arrays by a stable radix sort of x (8 passes of 8 bits over the doubles' bits made
-  /// monotone), then each run of equal x by `less`: the same order, without n log n
-  /// comparisons (the jagged 10^5 star: a fifth of validate in std::sort).
+  /// sorted_ into `less`'s order. Large arrays by a radix sort of x (8 passes of 8 bits over
+  /// the doubles' bits made monotone), then each run of equal x by `less`: the same order,
+  /// without n log n comparisons (the jagged 10^5 star: a fifth of validate in std::sort).
   template <class Less>
   void sortByPoint(const Less& less) {
     const std::size_t n = sorted_.size();
@@ -1151,7 +1148,6 @@ class Checker {
     if (!badIds.empty()) {
       detail::SegmentGrid grid;
       grid.build(badSegments);
-      std::vector<std::uint32_t> near;
       std::vector<std::uint32_t> seenBy(badIds.size(), ~std::uint32_t{0});  // by bad edge: query
       for (int r = 0; r < ringCount; ++r) {
         if (!usable_[r]) continue;
@@ -1162,28 +1158,24 @@ class Checker {
           if (enough_) return;
           // The grid names an edge once per cell the two share: each once (edges piled on a
           // few points share dozens of cells, and every repeat would be another hit).
-          near.clear();
           grid.forEachNear({edgeStart(f), edgeEnd(f)}, [&](std::uint32_t k) {
             if (seenBy[k] == j) return;
             seenBy[k] = j;
-            near.push_back(k);
-          });
-          for (const std::uint32_t k : near) {
             const std::uint32_t g = badIds[k];
             if (enough_) return;
-            if (g == j || (bad[j] && j > g)) continue;
+            if (g == j || (bad[j] && j > g)) return;
             const Edge e = edgeAt(g);
             // Bounding boxes first: exact double comparisons, cheaper than orientations.
             const glm::dvec2 &a = edgeStart(e), &b = edgeEnd(e), &c = edgeStart(f), &d = edgeEnd(f);
             if (std::max(a.x, b.x) < std::min(c.x, d.x) ||
                 std::max(c.x, d.x) < std::min(a.x, b.x) ||
                 std::max(a.y, b.y) < std::min(c.y, d.y) || std::max(c.y, d.y) < std::min(a.y, b.y))
-              continue;
+              return;
             if (e.ring < f.ring || (e.ring == f.ring && e.index < f.index))
               decide(e, f);
             else
               decide(f, e);
-          }
+          });
         }
       }
     }

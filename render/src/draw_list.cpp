@@ -63,6 +63,18 @@ void ringPolyline(const geometry::Ring& ring, float widthPx, Color color, bool d
   line.part = part;
 }
 
+/// The fill's indices: the triangles whose corners are all vertices (none left out from
+/// LiveRoad or triangulate(); a defensive skip).
+void fillIndices(const geometry::Triangulation& tri, TriangleBatch& fill) {
+  fill.indices.clear();
+  fill.indices.reserve(3 * tri.triangles.size());
+  for (const auto& t : tri.triangles) {
+    if (t[0] >= tri.vertices.size() || t[1] >= tri.vertices.size() || t[2] >= tri.vertices.size())
+      continue;
+    fill.indices.insert(fill.indices.end(), t.begin(), t.end());
+  }
+}
+
 /// Writes primitives into a DrawList whose vectors are reused: elements beyond those written
 /// are dropped at the end, the rest keep their storage (no allocation per frame).
 class Writer {
@@ -356,13 +368,7 @@ void buildDrawList(const scene::Scene& scene, const Derived& derived, const Draw
       // corner of its own.
       fill.vertices.resize(tri.vertices.size());
       std::transform(tri.vertices.begin(), tri.vertices.end(), fill.vertices.begin(), toFloat);
-      fill.indices.reserve(3 * tri.triangles.size());
-      for (const auto& t : tri.triangles) {
-        if (t[0] >= tri.vertices.size() || t[1] >= tri.vertices.size() ||
-            t[2] >= tri.vertices.size())
-          continue;
-        fill.indices.insert(fill.indices.end(), t.begin(), t.end());
-      }
+      fillIndices(tri, fill);
     }
 
     // Trajectories under the road's lines: thin, in the car's colour.
@@ -569,33 +575,13 @@ bool patchMovedVertex(const scene::Scene& scene, const Derived& derived, const D
     for (const std::uint32_t t : *changedTriangles)
       onlyChanged &= t < tri.triangles.size() && tri.triangles[t][0] < vertexCount &&
                      tri.triangles[t][1] < vertexCount && tri.triangles[t][2] < vertexCount;
+  if (fill) fill->vertices[flat] = toFloat(tri.vertices[flat]);
   if (onlyChanged) {
-    fill->vertices[flat] = toFloat(tri.vertices[flat]);
     for (const std::uint32_t t : *changedTriangles)
       std::copy(tri.triangles[t].begin(), tri.triangles[t].end(),
                 fill->indices.begin() + 3 * static_cast<std::ptrdiff_t>(t));
   } else if (fill) {
-    fill->vertices[flat] = toFloat(tri.vertices[flat]);
-    fill->indices.resize(3 * tri.triangles.size());
-    std::uint32_t top = 0;
-    std::uint32_t* out = fill->indices.data();
-    for (const auto& t : tri.triangles) {
-      top = std::max({top, t[0], t[1], t[2]});
-      out[0] = t[0], out[1] = t[1], out[2] = t[2];
-      out += 3;
-    }
-    if (top >= tri.vertices.size()) {
-      // A triangle buildDrawList leaves out (never from LiveRoad): drop them as it does.
-      std::size_t kept = 0;
-      for (const auto& t : tri.triangles) {
-        if (t[0] >= tri.vertices.size() || t[1] >= tri.vertices.size() ||
-            t[2] >= tri.vertices.size())
-          continue;
-        std::copy(t.begin(), t.end(), fill->indices.begin() + static_cast<std::ptrdiff_t>(kept));
-        kept += 3;
-      }
-      fill->indices.resize(kept);
-    }
+    fillIndices(tri, *fill);
   }
   control->points[i] = toFloat(moved[i]);
   if (withPreview)
