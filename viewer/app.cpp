@@ -97,6 +97,7 @@ void App::updateDerived() {
   inputs.showComparison = showComparison_;
   inputs.draggingVertex = drag_.kind == Drag::Kind::Vertex;
   inputs.movedVertex = doc_.movedVertex();
+  inputs.presenceChange = doc_.presenceChange();
   pipeline_.update(doc_.scene(), doc_.revision(), inputs);
 }
 

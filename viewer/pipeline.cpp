@@ -108,10 +108,24 @@ std::optional<Pipeline::VertexPatch> Pipeline::updateRoadAndCars(const scene::Sc
   // A sharpness change moves no vertex and changes the preview alone, near its vertex: one
   // changed corner entry is followed like a moved vertex (LiveRoad::setSharpness); more than
   // one, and anything else, redo the road whole.
-  const CornerChange corner = liveReady_ ? cornerChange(live_.road().corners, s.road.corners)
-                                         : CornerChange{CornerChange::Kind::Other};
+  // A vertex inserted or deleted, as the document says: the ring one longer or shorter there.
+  const auto& pc = inputs.presenceChange;
+  const bool presence = [&] {
+    if (!liveReady_ || !sameOptions || !pc || revision != revision_ + 1 || pc->ring < 0 ||
+        static_cast<std::size_t>(pc->ring) >= s.road.rings.size() ||
+        live_.road().rings.size() != s.road.rings.size() || pc->index < 0)
+      return false;
+    const std::size_t before = live_.road().rings[static_cast<std::size_t>(pc->ring)].size();
+    const std::size_t after = s.road.rings[static_cast<std::size_t>(pc->ring)].size();
+    const auto index = static_cast<std::size_t>(pc->index);
+    return pc->inserted ? after == before + 1 && index < after
+                        : after + 1 == before && index < before;
+  }();
+  const CornerChange corner = presence     ? CornerChange{}
+                              : liveReady_ ? cornerChange(live_.road().corners, s.road.corners)
+                                           : CornerChange{CornerChange::Kind::Other};
   RoadChange change;
-  if (liveReady_ && corner.kind != CornerChange::Kind::Other) {
+  if (!presence && liveReady_ && corner.kind != CornerChange::Kind::Other) {
     // The document says which vertex its last change moved or re-cornered: no need to
     // compare the roads.
     const auto& m = inputs.movedVertex;
@@ -136,7 +150,25 @@ std::optional<Pipeline::VertexPatch> Pipeline::updateRoadAndCars(const scene::Sc
   // or possibly all of it.
   enum class Rings { Same, OneVertex, Whole } rings = Rings::Same;
   glm::dvec2 moved0{0.0, 0.0};
-  if (sameRoad) {
+  if (presence) {
+    const auto ring = static_cast<std::size_t>(pc->ring);
+    const auto index = static_cast<std::size_t>(pc->index);
+    if (pc->inserted) {
+      double sharpness = 0.0;
+      for (const geometry::Corner& c : s.road.corners)  // O(corners)
+        if (c.ring == ring && c.vertex == index) sharpness = c.sharpness;
+      lastUpdate_ =
+          live_.insertVertex(pc->ring, pc->index, s.road.rings[ring][index], sharpness, derived_);
+    } else {
+      lastUpdate_ = live_.deleteVertex(pc->ring, pc->index, derived_);
+    }
+    // The corners after the vertex renumbered as the document did (else: the road whole).
+    if (live_.road().corners != s.road.corners) {
+      live_.reset(s.road, options, derived_);
+      lastUpdate_ = geometry::LiveUpdate::Full;
+    }
+    rings = Rings::Whole;
+  } else if (sameRoad) {
     if (!sameOptions) {
       // The preview switched or changed level on the same road: re-evaluate it alone (the
       // comparison, made from the preview, goes too).

@@ -1,7 +1,7 @@
 #pragma once
 // The viewer's derived data, in one place that knows what depends on what:
-//   road  -> validation, fill, preview (geometry::LiveRoad, incremental for one vertex moved
-//            or given a new corner sharpness)
+//   road  -> validation, fill, preview (geometry::LiveRoad, incremental for one vertex moved,
+//            inserted or deleted, or given a new corner sharpness)
 //         -> locator -> warnings, road checks;  preview -> comparison
 //   cars  -> timelines, trajectories -> warnings, road checks
 // update() recomputes only what the document's change makes stale. No GL, no ImGui: the
@@ -12,6 +12,7 @@
 #include "roadloop/geometry/locate.hpp"
 #include "roadloop/scene/checks.hpp"
 #include "roadloop/scene/derived.hpp"
+#include "roadloop/scene/document.hpp"
 #include "roadloop/scene/road_check.hpp"
 #include "roadloop/scene/scene.hpp"
 
@@ -42,6 +43,11 @@ struct PipelineInputs {
   /// (no comparison of the roads); its corners are compared (O(corners)), and one changed
   /// entry is followed incrementally with or without it.
   std::optional<std::array<int, 2>> movedVertex;
+  /// The document's presenceChange() at that revision: when it is the next after the last one
+  /// seen, the road is taken to differ by that vertex alone (inserted or deleted; the ring
+  /// sizes are checked, its corners compared), followed incrementally
+  /// (LiveRoad::insertVertex and deleteVertex).
+  std::optional<scene::Document::VertexPresenceChange> presenceChange;
 };
 
 /// Derived data of the viewer's document, kept current by update().
@@ -81,7 +87,7 @@ class Pipeline {
   /// The size of cars without their own (scene::defaultCarSize of the current road).
   glm::dvec2 defaultCarSize() const { return defaultCarSize_; }
   /// How the road's part last updated (Full, or incrementally for one moved vertex and/or one
-  /// changed corner).
+  /// changed corner, or one inserted or deleted vertex).
   geometry::LiveUpdate lastUpdate() const { return lastUpdate_; }
   /// How many updates compared the whole roads (O(n)) to find what changed, because the
   /// document named no vertex for the revision (or revisions were skipped).

@@ -235,6 +235,112 @@ struct LiveRoad::Impl {
     return swept;
   }
 
+  static constexpr std::uint32_t kNoEdge = ~0u;
+
+  /// Whether the segment (a, b), about to replace edges `skip1` and `skip2` (ids as now),
+  /// meets any current edge but those two, except for `adjacentA` touching it (at a, which they
+  /// share) and `adjacentB` (at b).
+  bool segmentMeetsOthers(glm::dvec2 a, glm::dvec2 b, std::uint32_t skip1, std::uint32_t skip2,
+                          std::uint32_t adjacentA, std::uint32_t adjacentB) {
+    if (a == b) return true;
+    bool meets = false;
+    forCandidates(
+        [&](auto&& f) {
+          grid.forEachNear({a, b}, f);
+        },
+        [&](std::uint32_t c) {
+          if (meets || c == skip1 || c == skip2) return;
+          const detail::Meeting m = meet(a, b, edgeStart(c), edgeEnd(c));
+          if (m.contact == Contact::None) return;
+          if ((c == adjacentA || c == adjacentB) && m.contact == Contact::Touch) return;
+          meets = true;
+        });
+    return meets;
+  }
+
+  /// The ring's storage and the corners after an insertion of p at vertex i of ring k (as
+  /// Document::insertVertex: the entries after it move up one; sharpness > 0 gets an entry).
+  void insertIntoRoad(std::size_t k, std::size_t i, glm::dvec2 p, double sharpness) {
+    Ring& r = road.rings[k];
+    // Grown by a sixty-fourth, not twofold (as the document's ring).
+    if (r.size() == r.capacity()) r.reserve(r.size() + r.size() / 64 + 16);
+    r.insert(r.begin() + static_cast<std::ptrdiff_t>(i), p);
+    std::vector<Corner>& corners = road.corners;
+    auto it = cornerAt(k, i);
+    for (auto j = it; j != corners.end() && j->ring == k; ++j) ++j->vertex;
+    if (sharpness > 0.0) corners.insert(it, Corner{k, i, sharpness});
+  }
+  /// The same for deleting vertex i of ring k (its entry goes, later ones move down one).
+  void eraseFromRoad(std::size_t k, std::size_t i) {
+    Ring& r = road.rings[k];
+    r.erase(r.begin() + static_cast<std::ptrdiff_t>(i));
+    std::vector<Corner>& corners = road.corners;
+    auto it = cornerAt(k, i);
+    if (it != corners.end() && it->ring == k && it->vertex == i) it = corners.erase(it);
+    for (auto j = it; j != corners.end() && j->ring == k; ++j) --j->vertex;
+  }
+  std::vector<Corner>::iterator cornerAt(std::size_t k, std::size_t i) {
+    return std::lower_bound(road.corners.begin(), road.corners.end(), std::make_pair(k, i),
+                            [](const Corner& c, const std::pair<std::size_t, std::size_t>& key) {
+                              return std::make_pair(c.ring, c.vertex) < key;
+                            });
+  }
+
+  /// Whether a preview is wanted for the road as it is (valid, level in range, not too big).
+  bool previewWanted() const {
+    return options.preview && valid && options.previewLevel >= 0 &&
+           options.previewLevel <= kMaxPreviewLevel &&
+           static_cast<double>(road.vertexCount()) * std::ldexp(1.0, options.previewLevel) <=
+               static_cast<double>(options.maxPreviewPoints);
+  }
+
+  /// After a local change of ring k that kept the road valid: the figures from their exact
+  /// sums (the caller moved the terms), the loop's orientation, the fill by `fillStep(turn)`
+  /// (LiveFill's update for the change, given the ring's orientation now) and the preview by
+  /// `previewStep(rings)` (its update near the change). After a vertex went in or out
+  /// (`resized`), a preview that starts or stops being wanted (its size) is evaluated whole.
+  template <class FillStep, class PreviewStep>
+  void finishLocal(std::size_t k, bool resized, LiveResults& out, FillStep&& fillStep,
+                   PreviewStep&& previewStep) {
+    Validation& v = out.validation;
+    if (sumsReady) sumsReady = rounded(k) && rounded(kLength);
+    v.area = sumsReady ? areaFromSums() : area(road);
+    v.perimeter = sumsReady ? lengthValue : perimeter(road);
+    // A simple ring turns the way its area's sign says (exact): the turn at its lowest-leftmost
+    // vertex that validate() reads, without finding that vertex.
+    const auto turn = [&](std::size_t ringIndex) {
+      return sumsReady && twiceArea[ringIndex].exact()
+                 ? (twiceAreaValue[ringIndex] > 0.0 ? Orientation::CounterClockwise
+                                                    : Orientation::Clockwise)
+                 : detail::simpleRingOrientation(road.rings[ringIndex]);
+    };
+    if (k == 0) v.orientation = turn(0);
+    if (liveFill) {
+      fillStep(turn(k));
+      // A valid road of n vertices and h holes fills with n + 2h - 2 triangles (no point is
+      // added); a face marked on the wrong side changes that count, and the fill is rebuilt.
+      // Their areas sum to the road's (exactly, in exact arithmetic): the figure above.
+      const std::size_t expected = offsets.back() + 2 * (road.rings.size() - 1) - 2;
+      if (out.triangulation.triangles.size() != expected) {
+        fill.reset(road, out.triangulation);
+      } else
+        out.triangulation.area = v.area;
+    }
+    const bool had = !out.preview.rings.empty() && evaluator;
+    if (had && (!resized || previewWanted())) {
+      try {
+        previewStep(out.preview.rings);
+      } catch (const std::bad_alloc&) {
+        throw;
+      } catch (const std::exception&) {
+        out.preview.rings.clear();
+      }
+    } else if (resized && (had || previewWanted())) {
+      updatePreview(out);  // a preview that starts or stops being wanted (its size)
+    }
+    if (movedList.size() > kMaxMovedEdges) buildIndex();
+  }
+
   void markMoved(std::uint32_t id) {
     if (moved[id]) return;
     moved[id] = true;
@@ -370,45 +476,150 @@ LiveUpdate LiveRoad::moveVertex(int ring, int index, glm::dvec2 p, LiveResults& 
 
   // Still valid: the figures from their exact sums, by the moved vertex's terms (O(1)); the
   // fill and preview locally.
-  Validation& v = out.validation;
   if (m.sumsReady) {
     m.sumVertex(k, a, p0, b, -1.0);
     m.sumVertex(k, a, p, b, 1.0);
-    m.sumsReady = m.rounded(k) && m.rounded(Impl::kLength);
   }
-  v.area = m.sumsReady ? m.areaFromSums() : area(m.road);
-  v.perimeter = m.sumsReady ? m.lengthValue : perimeter(m.road);
-  // A simple ring turns the way its area's sign says (exact): the turn at its lowest-leftmost
-  // vertex that validate() reads, without finding that vertex.
-  const auto turn = [&](std::size_t ringIndex) {
-    return m.sumsReady && m.twiceArea[ringIndex].exact()
-               ? (m.twiceAreaValue[ringIndex] > 0.0 ? Orientation::CounterClockwise
-                                                    : Orientation::Clockwise)
-               : detail::simpleRingOrientation(m.road.rings[ringIndex]);
-  };
-  if (ring == 0) v.orientation = turn(0);
-  if (m.liveFill) {
-    m.fill.moveVertex(m.road, ring, index, turn(k), out.triangulation);
-    // A valid road of n vertices and h holes fills with n + 2h - 2 triangles (no point is
-    // added); a face marked on the wrong side changes that count, and the fill is rebuilt.
-    // Their areas sum to the road's (exactly, in exact arithmetic): the figure above.
-    const std::size_t expected = m.offsets.back() + 2 * (m.road.rings.size() - 1) - 2;
-    if (out.triangulation.triangles.size() != expected)
-      m.fill.reset(m.road, out.triangulation);
-    else
-      out.triangulation.area = v.area;
-  }
+  m.finishLocal(
+      k, false, out,
+      [&](Orientation turn) { m.fill.moveVertex(m.road, ring, index, turn, out.triangulation); },
+      [&](std::vector<Ring>&) { m.evaluator->updateVertex(m.road, ring, index, out.preview); });
+  // Only when the list kept its places (not rebuilt after a wrong count).
   m.trianglesKnown = m.liveFill && m.fill.changedTriangles() != nullptr;
-  if (!out.preview.rings.empty() && m.evaluator) {
-    try {
-      m.evaluator->updateVertex(m.road, ring, index, out.preview);
-    } catch (const std::bad_alloc&) {
-      throw;
-    } catch (const std::exception&) {
-      out.preview.rings.clear();
-    }
+  return LiveUpdate::Incremental;
+}
+
+LiveUpdate LiveRoad::insertVertex(int ring, int index, glm::dvec2 p, double sharpness,
+                                  LiveResults& out) {
+  impl_->trianglesKnown = false;
+  Impl& m = *impl_;
+  if (ring < 0 || static_cast<std::size_t>(ring) >= m.road.rings.size() || index < 0 ||
+      static_cast<std::size_t>(index) > m.road.rings[static_cast<std::size_t>(ring)].size() ||
+      !finite(p) || !(sharpness >= 0.0 && sharpness <= 10.0))
+    return LiveUpdate::Full;
+  const auto k = static_cast<std::size_t>(ring);
+  const auto i = static_cast<std::size_t>(index);
+  const std::size_t n = m.road.rings[k].size();
+  // The road stays valid when the edges a -> p -> b that replace a -> b meet no other edge
+  // (their ring neighbours only at the vertices they share) and sweep over no other ring's
+  // vertex (the triangle a, p, b): moveVertex's argument, checked before anything changes.
+  bool local = m.valid && m.gridReady && n >= 3;
+  glm::dvec2 a{0.0}, b{0.0};
+  std::uint32_t edge = 0, first = 0;  // the edge a -> b; the new edge p -> b's id (after)
+  if (local) {
+    const Ring& r = m.road.rings[k];
+    const std::uint32_t begin = m.offsets[k];
+    a = r[(i + n - 1) % n];
+    b = r[i % n];
+    edge = begin + static_cast<std::uint32_t>((i + n - 1) % n);
+    first = begin + static_cast<std::uint32_t>(i);
+    const std::uint32_t before = begin + static_cast<std::uint32_t>((i + n - 2) % n);
+    const std::uint32_t after = begin + static_cast<std::uint32_t>(i % n);
+    local = p != a && p != b && meet(a, p, p, b).contact == Contact::Touch &&
+            !m.segmentMeetsOthers(a, p, edge, edge, before, Impl::kNoEdge) &&
+            !m.segmentMeetsOthers(p, b, edge, edge, Impl::kNoEdge, after) &&
+            !(m.road.rings.size() > 1 &&
+              m.sweptOverOtherRing(static_cast<std::uint32_t>(k), a, a, p, b));
   }
-  if (m.movedList.size() > kMaxMovedEdges) m.buildIndex();
+  m.insertIntoRoad(k, i, p, sharpness);
+  if (!local) {
+    m.full(out);
+    return LiveUpdate::Full;
+  }
+  // The edge ids from `first` on move up one (the grid's, the moved edges'); a -> p keeps the
+  // old edge's id, p -> b takes `first`; both are checked directly until the grid is rebuilt.
+  m.grid.relabel([first](std::uint32_t id) { return id >= first ? id + 1 : id; });
+  for (std::uint32_t& id : m.movedList)
+    if (id >= first) ++id;
+  m.moved.insert(m.moved.begin() + first, false);
+  for (std::size_t j = k + 1; j < m.offsets.size(); ++j) ++m.offsets[j];
+  m.markMoved(edge >= first ? edge + 1 : edge);
+  m.markMoved(first);
+  if (m.sumsReady) {
+    m.twiceArea[k].addCross(a, b, -1.0);
+    m.length.add(-detail::edgeLength(a, b));
+    m.twiceArea[k].addCross(a, p, 1.0);
+    m.twiceArea[k].addCross(p, b, 1.0);
+    m.length.add(detail::edgeLength(a, p));
+    m.length.add(detail::edgeLength(p, b));
+  }
+  ++out.validation.vertices;
+  m.finishLocal(
+      k, true, out,
+      [&](Orientation turn) { m.fill.insertVertex(m.road, ring, index, turn, out.triangulation); },
+      [&](std::vector<Ring>& rings) {
+        const std::size_t span = std::size_t{1} << out.preview.level;
+        Ring& pr = rings[k];
+        if (pr.size() == pr.capacity()) pr.reserve(pr.size() + pr.size() / 64 + span);
+        pr.insert(pr.begin() + static_cast<std::ptrdiff_t>(i * span), span, glm::dvec2{0.0});
+        m.evaluator->updateVertex(m.road, ring, index, out.preview);
+      });
+  return LiveUpdate::Incremental;
+}
+
+LiveUpdate LiveRoad::deleteVertex(int ring, int index, LiveResults& out) {
+  impl_->trianglesKnown = false;
+  Impl& m = *impl_;
+  if (ring < 0 || static_cast<std::size_t>(ring) >= m.road.rings.size() || index < 0 ||
+      static_cast<std::size_t>(index) >= m.road.rings[static_cast<std::size_t>(ring)].size() ||
+      m.road.rings[static_cast<std::size_t>(ring)].size() <= 3)
+    return LiveUpdate::Full;
+  const auto k = static_cast<std::size_t>(ring);
+  const auto i = static_cast<std::size_t>(index);
+  const std::size_t n = m.road.rings[k].size();
+  // As insertVertex: the edge a -> b that replaces a -> p -> b meets no other edge (its ring
+  // neighbours only at a and b) and sweeps over no other ring's vertex.
+  bool local = m.valid && m.gridReady;
+  const Ring& r = m.road.rings[k];
+  const glm::dvec2 a = r[(i + n - 1) % n], p = r[i], b = r[(i + 1) % n];
+  std::uint32_t into = 0, outOf = 0;  // the edges a -> p and p -> b
+  if (local) {
+    const std::uint32_t begin = m.offsets[k];
+    into = begin + static_cast<std::uint32_t>((i + n - 1) % n);
+    outOf = begin + static_cast<std::uint32_t>(i);
+    const std::uint32_t before = begin + static_cast<std::uint32_t>((i + n - 2) % n);
+    const std::uint32_t after = begin + static_cast<std::uint32_t>((i + 1) % n);
+    local = !m.segmentMeetsOthers(a, b, into, outOf, before, after) &&
+            !(m.road.rings.size() > 1 &&
+              m.sweptOverOtherRing(static_cast<std::uint32_t>(k), a, p, b, b));
+  }
+  m.eraseFromRoad(k, i);
+  if (!local) {
+    m.full(out);
+    return LiveUpdate::Full;
+  }
+  // The edge ids after p -> b's move down one; a -> b keeps a -> p's id (checked directly
+  // until the grid is rebuilt, as are the grid's stale entries of p -> b, now its id).
+  const std::uint32_t merged = into > outOf ? into - 1 : into;
+  m.grid.relabel([outOf, merged](std::uint32_t id) {
+    return id == outOf ? merged : id > outOf ? id - 1 : id;
+  });
+  m.movedList.erase(std::remove(m.movedList.begin(), m.movedList.end(), outOf), m.movedList.end());
+  for (std::uint32_t& id : m.movedList)
+    if (id > outOf) --id;
+  m.moved.erase(m.moved.begin() + outOf);
+  for (std::size_t j = k + 1; j < m.offsets.size(); ++j) --m.offsets[j];
+  m.markMoved(merged);
+  if (m.sumsReady) {
+    m.twiceArea[k].addCross(a, p, -1.0);
+    m.twiceArea[k].addCross(p, b, -1.0);
+    m.length.add(-detail::edgeLength(a, p));
+    m.length.add(-detail::edgeLength(p, b));
+    m.twiceArea[k].addCross(a, b, 1.0);
+    m.length.add(detail::edgeLength(a, b));
+  }
+  --out.validation.vertices;
+  const int at = static_cast<int>(i % (n - 1));  // the vertex after the deleted one
+  m.finishLocal(
+      k, true, out,
+      [&](Orientation turn) { m.fill.deleteVertex(m.road, ring, index, turn, out.triangulation); },
+      [&](std::vector<Ring>& rings) {
+        const std::size_t span = std::size_t{1} << out.preview.level;
+        Ring& pr = rings[k];
+        pr.erase(pr.begin() + static_cast<std::ptrdiff_t>(i * span),
+                 pr.begin() + static_cast<std::ptrdiff_t>((i + 1) * span));
+        m.evaluator->updateVertex(m.road, ring, at, out.preview);
+      });
   return LiveUpdate::Incremental;
 }
 

@@ -32,6 +32,17 @@ class LiveFill {
   void moveVertex(const Road& road, int ring, int index, Orientation ringOrientation,
                   Triangulation& out);
 
+  /// Vertex `index` of ring `ring` was inserted (the ring's later vertices moved up one) or
+  /// deleted (they moved down one); `road` is the road after the change, valid before and
+  /// after, otherwise the road of the last call;
+  /// `ringOrientation` the ring's orientation after the change. Updates out's vertices and
+  /// triangles (all later vertex indices move by one), not its area. A delete needs a ring of
+  /// four vertices or more.
+  void insertVertex(const Road& road, int ring, int index, Orientation ringOrientation,
+                    Triangulation& out);
+  void deleteVertex(const Road& road, int ring, int index, Orientation ringOrientation,
+                    Triangulation& out);
+
   /// The triangles (indices into out.triangles) the last moveVertex() rewrote, each inside
   /// face keeping its place in the list otherwise; null when the last call listed them all
   /// anew (a reset, or a move that changed too much), so any of them may have changed.

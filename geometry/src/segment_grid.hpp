@@ -140,6 +140,13 @@ class SegmentGrid {
   /// Whether build() was given any segment.
   bool empty() const { return offsets_.empty(); }
 
+  /// Every stored segment id becomes f(id) (a segment inserted or deleted before it in the
+  /// caller's numbering). O(stored entries).
+  template <class F>
+  void relabel(F&& f) {
+    for (std::uint32_t& id : ids_) id = f(id);
+  }
+
  private:
   std::int64_t clampX(double x) const {
     double c = std::floor((x - origin_.x) * inv_);

@@ -17,6 +17,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <numeric>
 
 namespace roadloop::geometry {
@@ -234,13 +235,28 @@ Triangulation triangulate(const Road& road) {
 
 namespace detail {
 
+namespace {
+/// While alive, the faces CGAL deletes note their places in the triangle list in `f`.
+struct Journal {
+  explicit Journal(FreedSlots& f) { freedSlots = &f; }
+  ~Journal() { freedSlots = nullptr; }
+  Journal(const Journal&) = delete;
+  Journal& operator=(const Journal&) = delete;
+};
+}  // namespace
+
 struct LiveFill::Impl {
   Cdt cdt;
   std::vector<Cdt::Vertex_handle> handles;  // by flat index
-  std::vector<std::uint32_t> offsets;       // ring k starts at offsets[k]
-  std::vector<std::uint32_t> ringOf;        // by flat index
-  std::vector<char> ccw;                    // by ring: counter-clockwise
-  std::vector<char> shared;                 // by flat index: its point is another's too
+  // A vertex's info is its id: its flat index when the fill was reset; a vertex inserted
+  // since takes the next id. flatOf maps ids to flat indices (kGone: deleted) unless
+  // `identity` (no vertex inserted or deleted since the reset: id == flat).
+  std::vector<std::uint32_t> flatOf;
+  bool identity = true;
+  std::vector<std::uint32_t> offsets;  // ring k starts at offsets[k]
+  std::vector<std::uint32_t> ringOf;   // by flat index
+  std::vector<char> ccw;               // by ring: counter-clockwise
+  std::vector<char> shared;            // by flat index: its point is another's too
   std::vector<Cdt::Face_handle> pending, queue, touched, remarked, fresh;
   FreedSlots freed;
   std::vector<std::uint32_t> changed;  // the slots the last move rewrote
@@ -248,6 +264,15 @@ struct LiveFill::Impl {
   std::uint32_t epoch = 0;
   bool anyShared = false;
   bool ready = false;
+
+  static constexpr std::uint32_t kGone = ~0u;
+
+  std::uint32_t flat(std::uint32_t id) const { return identity ? id : flatOf[id]; }
+  /// A face's ids as the triangle list holds them: flat indices.
+  std::array<std::uint32_t, 3> flats(const std::array<std::uint32_t, 3>& ids) const {
+    if (identity) return ids;
+    return {flatOf[ids[0]], flatOf[ids[1]], flatOf[ids[2]]};
+  }
 
   std::uint32_t next(std::uint32_t flat) const {
     const std::uint32_t k = ringOf[flat];
@@ -273,7 +298,7 @@ struct LiveFill::Impl {
         pending.push_back(f);
       } else if (mark == 1) {
         f->info().slot = static_cast<std::uint32_t>(out.triangles.size());
-        out.triangles.push_back(f->info().ids);
+        out.triangles.push_back(flats(f->info().ids));
       }
     }
     // Breadth-first from the pending faces next to a marked one (or to the infinite face).
@@ -301,7 +326,7 @@ struct LiveFill::Impl {
       if (f->info().nesting < 0) f->info().nesting = 0;  // unreachable: not in the road
       if (f->info().nesting != 1) continue;
       f->info().slot = static_cast<std::uint32_t>(out.triangles.size());
-      out.triangles.push_back(f->info().ids);
+      out.triangles.push_back(flats(f->info().ids));
     }
     return true;
   }
@@ -315,7 +340,8 @@ struct LiveFill::Impl {
   int ruleMark(const Cdt::Face_handle& f) const {
     for (int i = 0; i < 3; ++i) {
       if (!f->is_constrained(i)) continue;
-      const std::uint32_t u = f->vertex(Cdt::ccw(i))->info(), w = f->vertex(Cdt::cw(i))->info();
+      const std::uint32_t u = flat(f->vertex(Cdt::ccw(i))->info()),
+                          w = flat(f->vertex(Cdt::cw(i))->info());
       bool left;
       if (next(u) == w) {
         left = true;
@@ -425,7 +451,7 @@ struct LiveFill::Impl {
       f->info().slot = kNoSlot;
       if (f->info().nesting != 1) continue;
       f->info().slot = static_cast<std::uint32_t>(out.triangles.size());
-      out.triangles.push_back(f->info().ids);
+      out.triangles.push_back(flats(f->info().ids));
     }
     changed.clear();
     allChanged = true;
@@ -433,8 +459,10 @@ struct LiveFill::Impl {
 
   /// After markAround: the list of inside triangles patched where faces changed, each keeping
   /// its place; new inside faces take the places deleted or now outside faces left. False when
-  /// the count of inside faces changed (the caller lists them all again).
-  bool patchInside(Triangulation& out) {
+  /// the count of inside faces changed and `resized` is not set (a vertex inserted or deleted:
+  /// the list then grows or shrinks by the difference), or a place cannot be found (the caller
+  /// lists them all again).
+  bool patchInside(Triangulation& out, bool resized = false) {
     std::vector<std::uint32_t>& free = freed.slots;
     if (freed.overflow) return false;
     // touched (changed faces) and remarked (unchanged faces whose side swapped, none of them
@@ -449,7 +477,7 @@ struct LiveFill::Impl {
         const bool inside = info.nesting == 1;
         if (info.slot != kNoSlot && info.slot < out.triangles.size()) {
           if (inside) {
-            out.triangles[info.slot] = info.ids;
+            out.triangles[info.slot] = flats(info.ids);
             changed.push_back(info.slot);
             continue;
           }
@@ -459,13 +487,107 @@ struct LiveFill::Impl {
         if (inside) fresh.push_back(f);
       }
     }
-    if (fresh.size() != free.size()) return false;
-    for (std::size_t k = 0; k < fresh.size(); ++k) {
+    if (fresh.size() != free.size() && !resized) return false;
+    const std::size_t pairs = std::min(fresh.size(), free.size());
+    for (std::size_t k = 0; k < pairs; ++k) {
       fresh[k]->info().slot = free[k];
-      out.triangles[free[k]] = fresh[k]->info().ids;
+      out.triangles[free[k]] = flats(fresh[k]->info().ids);
       changed.push_back(free[k]);
     }
+    // A vertex in or out: one inside face more (appended) or fewer (the last triangle moves
+    // into the place left over; the largest places first, so that the last is never free).
+    for (std::size_t k = pairs; k < fresh.size(); ++k) {
+      fresh[k]->info().slot = static_cast<std::uint32_t>(out.triangles.size());
+      out.triangles.push_back(flats(fresh[k]->info().ids));
+    }
+    if (free.size() > pairs) {
+      std::sort(free.begin() + static_cast<std::ptrdiff_t>(pairs), free.end(), std::greater<>());
+      for (std::size_t k = pairs; k < free.size(); ++k) {
+        const std::uint32_t s = free[k];
+        const auto last = static_cast<std::uint32_t>(out.triangles.size() - 1);
+        if (s != last) {
+          const Cdt::Face_handle f = faceAtSlot(out, last);
+          if (f == Cdt::Face_handle()) return false;
+          f->info().slot = s;
+          out.triangles[s] = out.triangles[last];
+        }
+        out.triangles.pop_back();
+      }
+    }
     return true;
+  }
+
+  /// The face listed at `slot` (found among the faces of its triangle's first vertex), or null.
+  Cdt::Face_handle faceAtSlot(const Triangulation& out, std::uint32_t slot) const {
+    const std::uint32_t v = out.triangles[slot][0];
+    if (v >= handles.size()) return {};
+    auto fc = cdt.incident_faces(handles[v]);
+    const auto done = fc;
+    do {
+      if (!cdt.is_infinite(fc) && fc->info().slot == slot) return fc;
+    } while (++fc != done);
+    return {};
+  }
+
+  /// Whether only the vertex's own two ring constraints (to prev and next) end at it: a shared
+  /// point, or a constraint of another ring through it (or of its own edges through another
+  /// ring's vertex), makes the caller rebuild the fill.
+  bool ownConstraintsOnly(std::uint32_t flatIndex, const Cdt::Vertex_handle& prev,
+                          const Cdt::Vertex_handle& next) const {
+    if (shared[flatIndex]) return false;
+    const Cdt::Vertex_handle v = handles[flatIndex];
+    bool own = true;
+    for (auto e = cdt.incident_edges(v), done = e; own;) {
+      if (cdt.is_constrained(*e)) {
+        const Cdt::Face_handle f = e->first;
+        const Cdt::Vertex_handle a = f->vertex(Cdt::ccw(e->second)),
+                                 b = f->vertex(Cdt::cw(e->second));
+        const Cdt::Vertex_handle other = a == v ? b : a;
+        own = other == prev || other == next;
+      }
+      if (++e == done) break;
+    }
+    return own;
+  }
+
+  /// Before CGAL deletes faces: their places in the triangle list are noted (patchInside
+  /// reuses them) while a Journal is alive.
+  void startJournal() {
+    freed.slots.clear();
+    freed.slots.reserve(kFreedSlots);
+    freed.overflow = false;
+  }
+
+  /// Ids stop being flat indices: flatOf is set up (once after a reset).
+  void leaveIdentity() {
+    if (!identity) return;
+    flatOf.resize(handles.size());
+    std::iota(flatOf.begin(), flatOf.end(), 0u);
+    identity = false;
+  }
+
+  /// The flat indices from `from` on move by `delta` (+1: a vertex inserted at `from`; -1: the
+  /// vertex at from - 1 deleted), in the id map, the per-vertex arrays' callers and the listed
+  /// triangles (whose places of deleted faces hold stale values that patchInside overwrites).
+  void shiftFlats(std::uint32_t from, int delta, Triangulation& out) {
+    for (std::uint32_t& f : flatOf)
+      if (f != kGone && f >= from) f = static_cast<std::uint32_t>(static_cast<int>(f) + delta);
+    for (auto& tri : out.triangles)
+      for (std::uint32_t& f : tri)
+        if (f >= from) f = static_cast<std::uint32_t>(static_cast<int>(f) + delta);
+  }
+
+  /// After a vertex went in or out of ring k: the faces around `seeds` marked again and the
+  /// list patched (every index moved, so no triangle counts as unchanged).
+  void afterResize(std::size_t k, Orientation ringOrientation,
+                   const std::array<Cdt::Vertex_handle, 3>& seeds, Triangulation& out) {
+    const char turn = ringOrientation == Orientation::CounterClockwise;
+    if (turn != ccw[k] || !markAround(seeds) || !patchInside(out, /*resized=*/true)) {
+      ccw[k] = turn;
+      extract(out);
+    }
+    changed.clear();
+    allChanged = true;
   }
 
   void extract(Triangulation& out) {
@@ -478,7 +600,7 @@ struct LiveFill::Impl {
         f->info().slot = kNoSlot;
         if (f->info().nesting != 1) continue;
         f->info().slot = static_cast<std::uint32_t>(out.triangles.size());
-        out.triangles.push_back(f->info().ids);
+        out.triangles.push_back(flats(f->info().ids));
       }
     }
     out.area = areaOf(out);
@@ -502,6 +624,8 @@ void LiveFill::reset(const Road& road, Triangulation& out) {
   m.changed.clear();
   m.cdt.clear();
   m.ready = false;
+  m.identity = true;
+  m.flatOf.clear();
   m.offsets.clear();
   out.vertices.clear();
   out.triangles.clear();
@@ -567,33 +691,12 @@ void LiveFill::moveVertex(const Road& road, int ring, int index, Orientation rin
   Cdt::Vertex_handle v = m.handles[flat];
   const Cdt::Vertex_handle prev = m.handles[base + (i + n - 1) % n];
   const Cdt::Vertex_handle next = m.handles[base + (i + 1) % n];
-  // Only the vertex's own two constraints may go: a shared point, or a constraint of another
-  // ring through it (or of its own edges through another ring's vertex), rebuilds the fill.
-  bool own = !m.shared[flat];
-  for (auto e = m.cdt.incident_edges(v), done = e; own;) {
-    if (m.cdt.is_constrained(*e)) {
-      const Cdt::Face_handle f = e->first;
-      const Cdt::Vertex_handle a = f->vertex(Cdt::ccw(e->second)),
-                               b = f->vertex(Cdt::cw(e->second));
-      const Cdt::Vertex_handle other = a == v ? b : a;
-      own = other == prev || other == next;
-    }
-    if (++e == done) break;
-  }
-  if (!own) {
+  if (!m.ownConstraintsOnly(flat, prev, next)) {
     reset(road, out);
     return;
   }
-  // The places in the triangle list of the inside faces CGAL deletes (patchInside reuses them).
-  m.freed.slots.clear();
-  m.freed.slots.reserve(kFreedSlots);
-  m.freed.overflow = false;
-  struct Journal {
-    explicit Journal(FreedSlots& f) { freedSlots = &f; }
-    ~Journal() { freedSlots = nullptr; }
-    Journal(const Journal&) = delete;
-    Journal& operator=(const Journal&) = delete;
-  };
+  const std::uint32_t id = v->info();
+  m.startJournal();
   {
     const Journal journal(m.freed);
     m.cdt.remove_incident_constraints(v);
@@ -606,7 +709,7 @@ void LiveFill::moveVertex(const Road& road, int ring, int index, Orientation rin
       return;
     }
     v = m.cdt.insert(K::Point_2(p.x, p.y), prev->face());
-    v->info() = flat;
+    v->info() = id;
     m.handles[flat] = v;
     m.cdt.insert_constraint(prev, v);
     m.cdt.insert_constraint(v, next);
@@ -620,6 +723,93 @@ void LiveFill::moveVertex(const Road& road, int ring, int index, Orientation rin
     return;
   }
   if (!m.patchInside(out)) m.listInside(out);
+}
+
+void LiveFill::insertVertex(const Road& road, int ring, int index, Orientation ringOrientation,
+                            Triangulation& out) {
+  Impl& m = *impl_;
+  const auto k = static_cast<std::size_t>(ring);
+  const Ring& r = road.rings[k];
+  const auto n = static_cast<std::uint32_t>(r.size());  // with the new vertex
+  const auto i = static_cast<std::uint32_t>(index);
+  const std::uint32_t base = m.offsets[k];
+  const std::uint32_t flat = base + i;
+  const glm::dvec2 p = r[i];
+  // The new vertex's neighbours, by their flat indices before the insertion.
+  const std::uint32_t oldN = n - 1;
+  const Cdt::Vertex_handle prev = m.handles[base + (i + oldN - 1) % oldN];
+  const Cdt::Vertex_handle next = m.handles[base + i % oldN];
+  Cdt::Face_handle f;
+  int e = 0;
+  if (m.anyShared || !m.cdt.is_edge(prev, next, f, e) || !f->is_constrained(e)) {
+    reset(road, out);
+    return;
+  }
+  m.startJournal();
+  Cdt::Vertex_handle v;
+  {
+    const Journal journal(m.freed);
+    const std::size_t before = m.cdt.number_of_vertices();
+    m.cdt.remove_constrained_edge(f, e);
+    v = m.cdt.insert(K::Point_2(p.x, p.y), prev->face());
+    if (m.cdt.number_of_vertices() != before + 1) {  // p was a vertex already
+      freedSlots = nullptr;
+      reset(road, out);
+      return;
+    }
+    m.leaveIdentity();
+    v->info() = static_cast<std::uint32_t>(m.flatOf.size());
+    m.cdt.insert_constraint(prev, v);
+    m.cdt.insert_constraint(v, next);
+  }
+  m.shiftFlats(flat, +1, out);
+  m.flatOf.push_back(flat);
+  const auto at = [&](auto& vec) { return vec.begin() + static_cast<std::ptrdiff_t>(flat); };
+  m.handles.insert(at(m.handles), v);
+  m.ringOf.insert(at(m.ringOf), static_cast<std::uint32_t>(k));
+  m.shared.insert(at(m.shared), 0);
+  for (std::size_t j = k + 1; j < m.offsets.size(); ++j) ++m.offsets[j];
+  out.vertices.insert(at(out.vertices), p);
+  m.afterResize(k, ringOrientation, {v, prev, next}, out);
+}
+
+void LiveFill::deleteVertex(const Road& road, int ring, int index, Orientation ringOrientation,
+                            Triangulation& out) {
+  Impl& m = *impl_;
+  const auto k = static_cast<std::size_t>(ring);
+  const std::uint32_t base = m.offsets[k];
+  const std::uint32_t oldN = m.offsets[k + 1] - base;  // with the deleted vertex
+  const auto i = static_cast<std::uint32_t>(index);
+  const std::uint32_t flat = base + i;
+  const Cdt::Vertex_handle v = m.handles[flat];
+  const Cdt::Vertex_handle prev = m.handles[base + (i + oldN - 1) % oldN];
+  const Cdt::Vertex_handle next = m.handles[base + (i + 1) % oldN];
+  if (m.anyShared || oldN < 4 || !m.ownConstraintsOnly(flat, prev, next)) {
+    reset(road, out);
+    return;
+  }
+  m.startJournal();
+  {
+    const Journal journal(m.freed);
+    m.leaveIdentity();
+    m.flatOf[v->info()] = Impl::kGone;
+    m.cdt.remove_incident_constraints(v);
+    m.cdt.remove(v);
+    if (m.cdt.dimension() < 2) {
+      freedSlots = nullptr;
+      reset(road, out);
+      return;
+    }
+    m.cdt.insert_constraint(prev, next);
+  }
+  m.shiftFlats(flat + 1, -1, out);
+  const auto at = [&](auto& vec) { return vec.begin() + static_cast<std::ptrdiff_t>(flat); };
+  m.handles.erase(at(m.handles));
+  m.ringOf.erase(at(m.ringOf));
+  m.shared.erase(at(m.shared));
+  for (std::size_t j = k + 1; j < m.offsets.size(); ++j) --m.offsets[j];
+  out.vertices.erase(at(out.vertices));
+  m.afterResize(k, ringOrientation, {prev, next, next}, out);
 }
 
 const std::vector<std::uint32_t>* LiveFill::changedTriangles() const {

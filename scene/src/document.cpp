@@ -497,6 +497,18 @@ void Document::changed() {
 void Document::noteVertex(const Step& step) {
   // The road's exchanges of a step made of moveVertex and setSharpness of one vertex: Vertex
   // and Sharpness of that vertex only (cars and settings are not the road's).
+  const Exchange* presence = nullptr;
+  std::size_t roadExchanges = 0;
+  for (const Exchange& e : step.exchanges) {
+    if (e.kind == Exchange::Kind::Cars || e.kind == Exchange::Kind::Settings) continue;
+    ++roadExchanges;
+    if (e.kind == Exchange::Kind::VertexPresence) presence = &e;
+  }
+  if (presence != nullptr && roadExchanges == 1) {
+    // Applied: `present` says whether the vertex is in the ring now.
+    presence_ = {revision_, {presence->ring, presence->index, presence->present}};
+    return;
+  }
   std::optional<std::array<int, 2>> vertex;
   for (const Exchange& e : step.exchanges) {
     if (e.kind == Exchange::Kind::Cars || e.kind == Exchange::Kind::Settings) continue;
@@ -544,6 +556,7 @@ bool Document::insertVertex(int ring, int edge, glm::dvec2 p) {
   recordPresence(willChange(), ring, edge + 1, /*presentAfter=*/true);
   insertVertexAt(ring, edge + 1, p, std::nullopt);
   changed();
+  presence_ = {revision_, {ring, edge + 1, true}};
   return true;
 }
 
@@ -554,6 +567,7 @@ bool Document::deleteVertex(int ring, int i) {
   recordPresence(willChange(), ring, i, /*presentAfter=*/false);
   eraseVertexAt(ring, i);
   changed();
+  presence_ = {revision_, {ring, i, false}};
   return true;
 }
 

@@ -611,3 +611,241 @@ TEST(LiveRoad, APreviewRefusedForItsCornersReturnsWhenTheCornerIsMended) {
 }
 
 }  // namespace
+
+/// The road after inserting p as vertex i of ring k with a corner `sharpness` (0: none), as
+/// Document::insertVertex and its undo renumber the corners; kept apart from LiveRoad's code.
+void insertInto(Road& road, std::size_t k, std::size_t i, glm::dvec2 p, double sharpness) {
+  Ring& r = road.rings[k];
+  r.insert(r.begin() + static_cast<std::ptrdiff_t>(i), p);
+  for (Corner& c : road.corners)
+    if (c.ring == k && c.vertex >= i) ++c.vertex;
+  if (sharpness > 0.0) road.corners.push_back({k, i, sharpness});
+  std::sort(road.corners.begin(), road.corners.end(), [](const Corner& a, const Corner& b) {
+    return std::make_pair(a.ring, a.vertex) < std::make_pair(b.ring, b.vertex);
+  });
+}
+
+/// The same for deleting vertex i of ring k; returns its corner sharpness (0: none).
+double eraseFrom(Road& road, std::size_t k, std::size_t i) {
+  Ring& r = road.rings[k];
+  r.erase(r.begin() + static_cast<std::ptrdiff_t>(i));
+  double sharpness = 0.0;
+  std::vector<Corner> kept;
+  for (Corner c : road.corners) {
+    if (c.ring == k && c.vertex == i) {
+      sharpness = c.sharpness;
+      continue;
+    }
+    if (c.ring == k && c.vertex > i) --c.vertex;
+    kept.push_back(c);
+  }
+  road.corners = kept;
+  return sharpness;
+}
+
+TEST(LiveRoad, RandomInsertsDeletesAndMovesMatchFreshFunctions) {
+  // Vertices inserted near an edge (now and then far off, which breaks the road), deleted and
+  // moved at random on a road with holes and corners, and the breaking edits mostly taken back
+  // (an insert by deleting it, a delete by inserting the vertex again with its corner, as the
+  // viewer's undo does): after each edit LiveRoad's road equals the one kept here, its results
+  // equal the fresh functions' (the fill's triangles, the preview bit for bit), and an insert
+  // or delete that keeps the road valid is incremental.
+  std::mt19937 rng(99);
+  Road road{{circle({0, 0}, 100, 90, true, rng), circle({-45, 0}, 18, 12, false, rng),
+             circle({45, 10}, 14, 5, true, rng), circle({0, -50}, 10, 4, false, rng)}};
+  road.corners = {{0, 3, 10.0}, {0, 40, 2.5}, {1, 0, 10.0}, {1, 11, 4.0}, {3, 2, 1.0}};
+  LiveOptions options;
+  options.previewLevel = 2;
+  LiveRoad live;
+  LiveResults out;
+  live.reset(road, options, out);
+  ASSERT_TRUE(out.validation.valid);
+
+  struct Edit {
+    enum Kind { Insert, Delete, Move } kind;
+    int ring, index;
+    glm::dvec2 p, from;
+    double sharpness;
+  };
+  std::vector<Edit> sinceValid;  // the edits since the road was last valid
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::uniform_int_distribution<int> pickRing(0, 3);
+  int inserts = 0, deletes = 0, localInserts = 0, localDeletes = 0, invalidSeen = 0;
+  // The first flat index of each ring, before an edit.
+  const auto flatIndex = [&](int ring, int index) {
+    std::uint32_t f = 0;
+    for (int k = 0; k < ring; ++k) f += static_cast<std::uint32_t>(road.rings[k].size());
+    return f + static_cast<std::uint32_t>(index);
+  };
+  const auto turnsLeft = [&](int ring) {
+    return roadloop::geometry::orientation(road.rings[static_cast<std::size_t>(ring)]) ==
+           Orientation::CounterClockwise;
+  };
+  // A valid road's list of triangles keeps its places under a local insert or delete: all
+  // but a few slots hold what they held, their indices from `from` on moved by `delta` (a
+  // rebuilt fill lists the triangles in another order). Not when the edit turned its ring
+  // inside out: every face beside it changes side, and the list is made anew.
+  const auto expectPlacesKept = [&](const std::vector<std::array<std::uint32_t, 3>>& before,
+                                    std::uint32_t from, int delta, bool turned) {
+    if (turned) return;
+    std::size_t kept = 0;
+    for (std::size_t t = 0; t < std::min(before.size(), out.triangulation.triangles.size()); ++t) {
+      std::array<std::uint32_t, 3> moved = before[t];
+      for (std::uint32_t& i : moved)
+        if (i >= from) i = static_cast<std::uint32_t>(static_cast<int>(i) + delta);
+      kept += moved == out.triangulation.triangles[t];
+    }
+    EXPECT_GE(kept + 40, before.size());
+  };
+  const auto insert = [&](int ring, int index, glm::dvec2 p, double sharpness) {
+    const bool valid = out.validation.valid;
+    const auto before = out.triangulation.triangles;
+    const std::uint32_t from = flatIndex(ring, index);
+    const bool left = turnsLeft(ring);
+    insertInto(road, static_cast<std::size_t>(ring), static_cast<std::size_t>(index), p, sharpness);
+    const LiveUpdate how = live.insertVertex(ring, index, p, sharpness, out);
+    ++inserts;
+    if (how == LiveUpdate::Incremental) {
+      ++localInserts;
+      expectPlacesKept(before, from, +1, left != turnsLeft(ring));
+    }
+    // Valid before and after: never a rebuild.
+    if (valid && out.validation.valid) {
+      EXPECT_EQ(how, LiveUpdate::Incremental);
+    }
+  };
+  const auto erase = [&](int ring, int index) {
+    const bool valid = out.validation.valid;
+    const bool left = turnsLeft(ring);
+    const double sharpness =
+        eraseFrom(road, static_cast<std::size_t>(ring), static_cast<std::size_t>(index));
+    const glm::dvec2 p =
+        live.road().rings[static_cast<std::size_t>(ring)][static_cast<std::size_t>(index)];
+    const auto before = out.triangulation.triangles;
+    const std::uint32_t from = flatIndex(ring, index);
+    const LiveUpdate how = live.deleteVertex(ring, index, out);
+    ++deletes;
+    if (how == LiveUpdate::Incremental) {
+      ++localDeletes;
+      expectPlacesKept(before, from, -1, left != turnsLeft(ring));
+    }
+    if (valid && out.validation.valid) {
+      EXPECT_EQ(how, LiveUpdate::Incremental);
+    }
+    return std::make_pair(p, sharpness);
+  };
+
+  for (int step = 0; step < 2500; ++step) {
+    SCOPED_TRACE("step " + std::to_string(step));
+    if (out.validation.valid) sinceValid.clear();
+    if (!sinceValid.empty() && unit(rng) < 0.8) {
+      const Edit e = sinceValid.back();
+      sinceValid.pop_back();
+      if (e.kind == Edit::Insert) {
+        erase(e.ring, e.index);
+      } else if (e.kind == Edit::Delete) {
+        insert(e.ring, e.index, e.p, e.sharpness);
+      } else {
+        road.rings[static_cast<std::size_t>(e.ring)][static_cast<std::size_t>(e.index)] = e.from;
+        live.moveVertex(e.ring, e.index, e.from, out);
+      }
+    } else {
+      const int ring = pickRing(rng);
+      const Ring& r = road.rings[static_cast<std::size_t>(ring)];
+      const int n = static_cast<int>(r.size());
+      const double what = unit(rng);
+      if (what < 0.45 || n <= 3) {
+        // A click near edge e (a point on it, pushed sideways a little, or far off).
+        const int e = std::uniform_int_distribution<int>(0, n - 1)(rng);
+        const glm::dvec2 a = r[static_cast<std::size_t>(e)],
+                         b = r[static_cast<std::size_t>((e + 1) % n)];
+        const glm::dvec2 d = b - a;
+        glm::dvec2 p = a + unit(rng) * d + (unit(rng) - 0.5) * 0.6 * glm::dvec2(-d.y, d.x);
+        if (unit(rng) < 0.08) p += 80.0 * glm::dvec2(unit(rng) - 0.5, unit(rng) - 0.5);
+        // Most inserts go after vertex e; some at the ring's start (an undone delete of 0).
+        const int index = unit(rng) < 0.1 ? 0 : e + 1;
+        const double sharpness = unit(rng) < 0.2 ? 10.0 * unit(rng) : 0.0;
+        insert(ring, index, p, sharpness);
+        sinceValid.push_back({Edit::Insert, ring, index, p, {}, sharpness});
+      } else if (what < 0.8) {
+        const int index = std::uniform_int_distribution<int>(0, n - 1)(rng);
+        const auto [p, sharpness] = erase(ring, index);
+        sinceValid.push_back({Edit::Delete, ring, index, p, {}, sharpness});
+      } else {
+        const int index = std::uniform_int_distribution<int>(0, n - 1)(rng);
+        const glm::dvec2 from = r[static_cast<std::size_t>(index)];
+        const double angle = 2.0 * std::numbers::pi * unit(rng);
+        const glm::dvec2 p = from + 3.0 * unit(rng) * glm::dvec2(std::cos(angle), std::sin(angle));
+        road.rings[static_cast<std::size_t>(ring)][static_cast<std::size_t>(index)] = p;
+        live.moveVertex(ring, index, p, out);
+        sinceValid.push_back({Edit::Move, ring, index, p, from, 0.0});
+      }
+    }
+    if (HasFatalFailure()) return;
+    if (!out.validation.valid) ++invalidSeen;
+    ASSERT_EQ(live.road(), road);
+    expectSameAsFresh(live, out, true);
+    if (out.validation.valid) {
+      ASSERT_EQ(out.preview, roadloop::geometry::preview(road, {options.previewLevel}));
+      // The fill's vertices are the road's, ring by ring.
+      std::vector<glm::dvec2> flat;
+      for (const Ring& ring : road.rings) flat.insert(flat.end(), ring.begin(), ring.end());
+      ASSERT_EQ(out.triangulation.vertices, flat);
+    }
+    if (HasFatalFailure()) return;
+  }
+  std::printf("inserts %d (%d incremental), deletes %d (%d incremental), invalid after %d\n",
+              inserts, localInserts, deletes, localDeletes, invalidSeen);
+  EXPECT_GT(localInserts, inserts / 2);
+  EXPECT_GT(localDeletes, deletes / 2);
+  EXPECT_GT(invalidSeen, 50);
+}
+
+TEST(LiveRoad, InsertAndDeleteOutOfRangeChangeNothing) {
+  std::mt19937 rng(5);
+  Road road{{circle({0, 0}, 10, 3, true, rng)}};
+  LiveRoad live;
+  LiveResults out;
+  live.reset(road, {}, out);
+  const double nan = std::nan("");
+  EXPECT_EQ(live.insertVertex(1, 0, {1, 1}, 0.0, out), LiveUpdate::Full);
+  EXPECT_EQ(live.insertVertex(0, 4, {1, 1}, 0.0, out), LiveUpdate::Full);
+  EXPECT_EQ(live.insertVertex(0, -1, {1, 1}, 0.0, out), LiveUpdate::Full);
+  EXPECT_EQ(live.insertVertex(0, 1, {nan, 1}, 0.0, out), LiveUpdate::Full);
+  EXPECT_EQ(live.insertVertex(0, 1, {1, 1}, 11.0, out), LiveUpdate::Full);
+  EXPECT_EQ(live.deleteVertex(0, 1, out), LiveUpdate::Full);  // three vertices stay three
+  EXPECT_EQ(live.deleteVertex(0, 3, out), LiveUpdate::Full);
+  EXPECT_EQ(live.road(), road);
+  expectSameAsFresh(live, out, true);
+}
+
+TEST(LiveRoad, InsertingAcrossOrAroundAnotherRingFallsBackToValidate) {
+  // A square loop with a square hole; vertices inserted on the loop's top edge: through the
+  // hole's corner and across it, across its middle, just below the edge (valid), and one whose
+  // triangle swallows the hole whole without crossing it (the hole is then outside the loop).
+  // Each is reported as validate() reports it, and deleting it makes the road valid again.
+  Road road{{{{0, 0}, {10, 0}, {10, 10}, {0, 10}}, {{4, 4}, {4, 6}, {6, 6}, {6, 4}}}};
+  LiveRoad live;
+  LiveResults out;
+  live.reset(road, {}, out);
+  ASSERT_TRUE(out.validation.valid);
+  for (const glm::dvec2 p :
+       {glm::dvec2{4, 4}, glm::dvec2{5, 5}, glm::dvec2{5, 9.5}, glm::dvec2{5, 1}}) {
+    SCOPED_TRACE(std::to_string(p.x) + "," + std::to_string(p.y));
+    // Between (10, 10) and (0, 10): the triangle (10, 10), p, (0, 10).
+    EXPECT_EQ(live.insertVertex(0, 3, p, 0.0, out),
+              p.y > 9 ? LiveUpdate::Incremental : LiveUpdate::Full);
+    expectSameAsFresh(live, out, true);
+    EXPECT_EQ(out.validation.valid, p.y > 9);
+    if (p.y == 1) {
+      EXPECT_EQ(out.validation.problems.size(), 1u);
+      if (!out.validation.problems.empty()) {
+        EXPECT_EQ(out.validation.problems[0].kind, ProblemKind::HoleOutside);
+      }
+    }
+    live.deleteVertex(0, 3, out);
+    EXPECT_TRUE(out.validation.valid);
+    EXPECT_EQ(live.road(), road);
+    expectSameAsFresh(live, out, true);
+  }
+}

@@ -776,7 +776,7 @@ TEST(Document, RandomEditsUndoAndRedoNameTheOneVertexTheyChange) {
   Touched gesture;
   Scene gestureStart;
   bool inGesture = false;
-  int named = 0, namedUndoRedo = 0;
+  int named = 0, namedUndoRedo = 0, presenceNamed = 0;
   const auto endGesture = [&]() {
     if (!inGesture) return;
     doc.endGesture();
@@ -797,6 +797,7 @@ TEST(Document, RandomEditsUndoAndRedoNameTheOneVertexTheyChange) {
     bool changed = false;
     Touched touched;
     std::optional<std::array<int, 2>> expected;  // what movedVertex() must name
+    std::optional<bool> presence;  // presenceChange() must name an insert (true) or delete
     switch (pick(10)) {
       case 0:
       case 1:
@@ -807,10 +808,12 @@ TEST(Document, RandomEditsUndoAndRedoNameTheOneVertexTheyChange) {
       case 2:
         changed = doc.insertVertex(ring, i, p);
         touched.other = true;
+        if (changed) presence = true;
         break;
       case 3:
         changed = doc.deleteVertex(ring, i);
         touched.other = true;
+        if (changed) presence = false;
         break;
       case 4:
       case 5:
@@ -870,9 +873,36 @@ TEST(Document, RandomEditsUndoAndRedoNameTheOneVertexTheyChange) {
     if (expected) {
       ASSERT_EQ(doc.movedVertex(), expected);
     }
+    // presenceChange(): the road with that vertex taken out of the one that has it is the
+    // other one; and every insert and delete names its vertex.
+    if (const auto c = doc.presenceChange()) {
+      ASSERT_FALSE(doc.movedVertex());
+      ++presenceNamed;
+      const geometry::Road& with = c->inserted ? doc.scene().road : before;
+      const geometry::Road& without = c->inserted ? before : doc.scene().road;
+      ASSERT_TRUE(c->ring >= 0 && static_cast<std::size_t>(c->ring) < with.rings.size());
+      geometry::Road taken = with;
+      const auto k = static_cast<std::size_t>(c->ring), at = static_cast<std::size_t>(c->index);
+      ASSERT_LT(at, taken.rings[k].size());
+      taken.rings[k].erase(taken.rings[k].begin() + static_cast<std::ptrdiff_t>(at));
+      std::vector<geometry::Corner> corners;
+      for (geometry::Corner corner : taken.corners) {
+        if (corner.ring == k && corner.vertex == at) continue;
+        if (corner.ring == k && corner.vertex > at) --corner.vertex;
+        corners.push_back(corner);
+      }
+      taken.corners = corners;
+      ASSERT_EQ(taken, without);
+    }
+    if (presence) {
+      ASSERT_TRUE(doc.presenceChange());
+      EXPECT_EQ(doc.presenceChange()->inserted, *presence);
+    }
   }
-  std::printf("named %d, of undos and redos %d\n", named, namedUndoRedo);
+  std::printf("named %d, of undos and redos %d; inserts and deletes named %d\n", named,
+              namedUndoRedo, presenceNamed);
   EXPECT_GT(namedUndoRedo, 100);
+  EXPECT_GT(presenceNamed, 300);
 }
 
 TEST_F(DocumentFile, SaveReloadAndReset) {

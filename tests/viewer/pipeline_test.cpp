@@ -380,6 +380,75 @@ TEST(Pipeline, UndoRedoOfADragAndCornerEditsAreIncremental) {
   EXPECT_EQ(doc.sharpness(0, 40), 10.0);
 }
 
+TEST(Pipeline, InsertsDeletesAndTheirUndoAreIncremental) {
+  // Vertices inserted and deleted through the document, with corners after them (renumbered)
+  // and on the deleted vertex (back on undo), and undone and redone: each followed
+  // incrementally (no comparison of the roads) and equal to a fresh derive(). A change the
+  // pipeline did not see the revision before of is found by comparing, and redone whole.
+  scene::Scene s;
+  s.road.rings = {jitteredRing(60, 150, true, 4), jitteredRing(10, 30, false, 5)};
+  s.road.corners = {{0, 20, 10.0}, {0, 41, 3.5}, {1, 7, 2.0}};
+  s.cars = {
+      car({key({60, 0}, 90, 5), key({0, 60}, 180, 5), key({-60, 0}, 270, 5), key({0, -60}, 0, 5)})};
+  scene::Document doc(s);
+  Pipeline pipeline;
+  const auto update = [&] {
+    PipelineInputs in;
+    in.movedVertex = doc.movedVertex();
+    in.presenceChange = doc.presenceChange();
+    pipeline.update(doc.scene(), doc.revision(), in);
+  };
+  update();
+  ASSERT_TRUE(pipeline.derived().validation.valid);
+  const auto incremental = [&](const char* what) {
+    SCOPED_TRACE(what);
+    const std::uint64_t compared = pipeline.roadComparisons();
+    update();
+    EXPECT_EQ(pipeline.lastUpdate(), geometry::LiveUpdate::Incremental);
+    EXPECT_EQ(pipeline.roadComparisons(), compared) << "the document named the vertex";
+    expectFresh(pipeline, doc.scene());
+  };
+  const auto& ring0 = [&] { return doc.scene().road.rings[0]; };
+  // A click on edge 10 of the loop, a little outside it.
+  ASSERT_TRUE(doc.insertVertex(0, 10, 0.5 * (ring0()[10] + ring0()[11]) * 1.02));
+  incremental("insert");
+  EXPECT_EQ(doc.sharpness(0, 21), 10.0);  // the corner after it moved up one
+  ASSERT_TRUE(
+      doc.insertVertex(1, 9, 0.5 * (doc.scene().road.rings[1][9] + doc.scene().road.rings[1][0])));
+  incremental("insert at a hole's end");
+  ASSERT_TRUE(doc.deleteVertex(0, 21));  // the cornered vertex
+  incremental("delete of a corner");
+  EXPECT_EQ(doc.scene().road.corners.size(), 2u);
+  ASSERT_TRUE(doc.deleteVertex(0, 0));
+  incremental("delete of vertex 0");
+  for (int undo = 0; undo < 4; ++undo) {
+    ASSERT_TRUE(doc.undo());
+    incremental("undo");
+  }
+  EXPECT_EQ(doc.scene(), s);
+  for (int redo = 0; redo < 4; ++redo) {
+    ASSERT_TRUE(doc.redo());
+    incremental("redo");
+  }
+  // Two changes, one update: compared and redone whole, to the same result.
+  ASSERT_TRUE(doc.insertVertex(0, 30, 0.5 * (ring0()[30] + ring0()[31])));
+  ASSERT_TRUE(doc.deleteVertex(0, 5));
+  const std::uint64_t compared = pipeline.roadComparisons();
+  update();
+  EXPECT_EQ(pipeline.lastUpdate(), geometry::LiveUpdate::Full);
+  EXPECT_EQ(pipeline.roadComparisons(), compared + 1);
+  expectFresh(pipeline, doc.scene());
+  // An insert that makes the road cross: followed by validate(), and its undo too.
+  ASSERT_TRUE(doc.insertVertex(0, 3, {0.0, 0.0}));  // the loop's centre: inside the hole
+  update();
+  EXPECT_FALSE(pipeline.derived().validation.valid);
+  expectFresh(pipeline, doc.scene());
+  ASSERT_TRUE(doc.undo());
+  update();
+  EXPECT_TRUE(pipeline.derived().validation.valid);
+  expectFresh(pipeline, doc.scene());
+}
+
 TEST(Pipeline, ACornerChangeWithoutTheDocumentsWordIsFoundAndStillIncremental) {
   // Revisions that skip one (the pipeline missed a change) or no movedVertex: the roads are
   // compared, and one changed corner is still followed incrementally; two changed corners,

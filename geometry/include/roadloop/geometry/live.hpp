@@ -1,12 +1,13 @@
 #pragma once
 // A road under edit and what is derived from it (validation, fill, smooth preview), kept
-// current as single vertices move or change their corner sharpness. While the road stays
-// valid a move costs about the size of the neighbourhood it touches: the two moved edges are
-// checked exactly against the edges a spatial index finds near them, the fill is
+// current as single vertices move, go in or out, or change their corner sharpness. While the
+// road stays valid a move costs about the size of the neighbourhood it touches: the two moved
+// edges are checked exactly against the edges a spatial index finds near them, the fill is
 // re-triangulated around the vertex, and the preview re-applies the stencils of the
-// 4 * 2^level points the vertex influences (a new sharpness: those points alone). Everything
-// else (the road becomes or was invalid, another edit) recomputes from scratch, exactly as
-// validate(), triangulate() and preview() do.
+// 4 * 2^level points the vertex influences (a new sharpness: those points alone). An insert
+// or delete does the same around its vertex, plus a few O(n) moves of plain arrays (later
+// indices shift by one). Everything else (the road becomes or was invalid, another edit)
+// recomputes from scratch, exactly as validate(), triangulate() and preview() do.
 
 #include "roadloop/geometry/preview.hpp"
 #include "roadloop/geometry/road.hpp"
@@ -63,6 +64,21 @@ class LiveRoad {
   /// order may differ from triangulate()'s). Indices out of range or a non-finite p change
   /// nothing and return Full. O(1) but for the fill's list of inside triangles.
   LiveUpdate moveVertex(int ring, int index, glm::dvec2 p, LiveResults& out);
+
+  /// Inserts p as vertex `index` of ring `ring` (0..its size; the vertices from index on move
+  /// up one), with corner sharpness `sharpness` (0: none); the ring's corner entries from index
+  /// on move up one, as Document::insertVertex renumbers them. `out` holds what the last call
+  /// wrote. The results equal a reset() of the new road (the fill as a set of triangles).
+  /// While the road stays valid this is local but for O(n) moves of plain arrays (the fill's
+  /// vertex indices after the new vertex, the grid's edge ids, the rings' storage); an index
+  /// out of range, a non-finite p or a sharpness outside 0..10 changes nothing and returns
+  /// Full.
+  LiveUpdate insertVertex(int ring, int index, glm::dvec2 p, double sharpness, LiveResults& out);
+
+  /// Deletes vertex `index` of ring `ring` (its corner entry goes, later ones move down one).
+  /// As insertVertex; refused (nothing changed, Full) for an index out of range or a ring that
+  /// would keep fewer than 3 vertices.
+  LiveUpdate deleteVertex(int ring, int index, LiveResults& out);
 
   /// Vertex `index` of ring `ring` gets corner sharpness `sharpness` (SPEC section 7: 0..10;
   /// 0 removes its entry from road().corners, which stay sorted); `out` holds what the last

@@ -51,6 +51,22 @@ class Document {
     if (moved_.revision != revision_ || revision_ == 0) return std::nullopt;
     return std::array<int, 2>{moved_.ring, moved_.index};
   }
+  /// A vertex that went into or out of a ring.
+  struct VertexPresenceChange {
+    int ring = -1;
+    int index = -1;         ///< inserted: its index now; deleted: its index before
+    bool inserted = false;  ///< inserted, or deleted
+  };
+  /// The vertex that the change to this revision inserted or deleted, when the road differs
+  /// from the previous revision's in that alone: the ring's later vertices and corner entries
+  /// moved by one as insertVertex and deleteVertex describe (the vertex's own entry gone with
+  /// it, or back with it), everything else of the road as it was. That is an insertVertex, a
+  /// deleteVertex, and the undo or redo of one (its cars and settings may have changed too);
+  /// none after any other change.
+  std::optional<VertexPresenceChange> presenceChange() const {
+    if (presence_.revision != revision_ || revision_ == 0) return std::nullopt;
+    return presence_.change;
+  }
   /// The scene differs from what was last loaded or saved (undoing back to it makes it clean).
   bool dirty() const { return stateId_ != savedStateId_; }
 
@@ -177,7 +193,8 @@ class Document {
   // Call after mutating scene_: a new revision and a new state.
   void changed();
   // Call after a new revision that applied `step`: movedVertex() names its vertex when the
-  // step changed the road in one vertex only.
+  // step changed the road in one vertex only, presenceChange() when it inserted or deleted
+  // one vertex and changed nothing else of the road.
   void noteVertex(const Step& step);
 
   Scene scene_;
@@ -188,6 +205,10 @@ class Document {
     std::uint64_t revision = 0;  // the revision that changed this vertex alone (0: none)
     int ring = -1, index = -1;
   } moved_;
+  struct Presence {
+    std::uint64_t revision = 0;  // the revision that inserted or deleted this vertex alone
+    VertexPresenceChange change;
+  } presence_;
   std::uint64_t stateId_ = 0;
   std::uint64_t savedStateId_ = 0;
   std::uint64_t loadedStateId_ = 0;
