@@ -179,20 +179,27 @@ render::DrawOptions App::sceneLayerOptions() const {
 }
 
 const render::DrawList& App::sceneLayer() {
-  const SceneLayerKey key{pipeline_.version(), showPreview_, roadEditor_,
-                          showComb_,           selectedCar_, selectedKeyframe_};
+  const SceneLayerKey key{
+      pipeline_.sceneVersion(), showPreview_, roadEditor_, showComb_, selectedCar_,
+      selectedKeyframe_};
   if (!sceneLayerKey_ || !(*sceneLayerKey_ == key)) {
-    // One vertex moved since the layer was built, and nothing else: patched in place (a drag
-    // step on a big road), else built again.
+    // One vertex moved, inserted or deleted since the layer was built, and nothing else:
+    // patched in place (a drag step or a click on a big road), else built again.
     const auto& patch = pipeline_.vertexPatch();
     SceneLayerKey before = key;
     if (patch) before.version = patch->before;
     const bool patchable =
         sceneLayerKey_ && patch && patch->after == key.version && *sceneLayerKey_ == before;
     const render::DrawOptions options = sceneLayerOptions();
-    if (patchable &&
-        render::patchMovedVertex(doc_.scene(), pipeline_.derived(), options, patch->ring,
-                                 patch->index, sceneLayer_, pipeline_.changedTriangles()))
+    using Kind = Pipeline::VertexPatch::Kind;
+    const auto patched = [&] {
+      if (patch->kind == Kind::Moved)
+        return render::patchMovedVertex(doc_.scene(), pipeline_.derived(), options, patch->ring,
+                                        patch->index, sceneLayer_, pipeline_.changedTriangles());
+      return render::patchVertexPresence(doc_.scene(), pipeline_.derived(), options, patch->ring,
+                                         patch->index, patch->kind == Kind::Inserted, sceneLayer_);
+    };
+    if (patchable && patched())
       ++sceneLayerPatches_;
     else
       render::buildDrawList(doc_.scene(), pipeline_.derived(), options, sceneLayer_,

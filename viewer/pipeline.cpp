@@ -81,6 +81,8 @@ CornerChange cornerChange(const std::vector<geometry::Corner>& a,
 void Pipeline::reset() {
   if (job_.valid()) job_.wait();  // its result is of the old document
   job_ = {};
+  if (locatorJob_.valid()) locatorJob_.wait();
+  locatorJob_ = {};
   revision_ = ~std::uint64_t{0};
   liveReady_ = false;
   carsValid_ = false;
@@ -89,7 +91,7 @@ void Pipeline::reset() {
   checksStale_ = true;
   checksRequested_ = false;
   vertexPatch_.reset();
-  ++version_;
+  ++version_, ++sceneVersion_;
 }
 
 void Pipeline::requestChecks() {
@@ -248,7 +250,11 @@ std::optional<Pipeline::VertexPatch> Pipeline::updateRoadAndCars(const scene::Sc
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   if (rings == Rings::OneVertex && !cornerChanged && !carsChanged &&
       lastUpdate_ == geometry::LiveUpdate::Incremental && defaultCarSize_ == carSizeBefore)
-    return VertexPatch{0, 0, change.ring, change.index};
+    return VertexPatch{0, 0, change.ring, change.index, VertexPatch::Kind::Moved};
+  if (presence && !carsChanged && lastUpdate_ == geometry::LiveUpdate::Incremental &&
+      defaultCarSize_ == carSizeBefore)
+    return VertexPatch{0, 0, pc->ring, pc->index,
+                       pc->inserted ? VertexPatch::Kind::Inserted : VertexPatch::Kind::Deleted};
   return std::nullopt;
 }
 
@@ -312,37 +318,71 @@ void Pipeline::collectChecks() {
   ++version_;
 }
 
+void Pipeline::updateWarnings(const scene::Scene& s) {
+  // Only cars ask where the road is (their warnings, body flags and outlines): a road without
+  // cars keeps no locator (about 130 bytes a vertex) and gets one when a car comes, whose
+  // change makes the warnings stale.
+  const bool wanted = derived_.validation.valid && !s.cars.empty();
+  if (locatorStale_ && wanted && background_ && s.road.vertexCount() > kLargeRoadVertices) {
+    // Built on a worker from a copy of the road and cars into storage kept from the last one.
+    scene::Scene& copy = *locatorScene_;
+    copy.cars = s.cars;
+    copy.settings = s.settings;
+    copy.road.corners = s.road.corners;
+    copy.road.rings.resize(s.road.rings.size());
+    for (std::size_t k = 0; k < s.road.rings.size(); ++k)
+      copy.road.rings[k].assign(s.road.rings[k].begin(), s.road.rings[k].end());
+    warningsStale_ = false;
+    locatorJob_ = std::async(std::launch::async, [snapshot = locatorScene_] {
+      LocatorOutcome out;
+      out.locator.emplace(snapshot->road);
+      out.warnings = scene::checkScene(*snapshot, &*out.locator);
+      return out;
+    });
+    return;
+  }
+  if (locatorStale_) {
+    locator_.reset();
+    if (wanted) locator_.emplace(s.road);
+    locatorStale_ = derived_.validation.valid && !wanted;
+  }
+  warnings_ = scene::checkScene(s, locator());
+  warningsStale_ = false;
+  ++version_;
+}
+
+void Pipeline::collectLocator() {
+  if (!locatorJob_.valid()) return;
+  if (locatorJob_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return;
+  LocatorOutcome out = locatorJob_.get();
+  if (warningsStale_) return;  // the document changed meanwhile: of an older road (again)
+  locator_ = std::move(out.locator);
+  warnings_ = std::move(out.warnings);
+  locatorStale_ = false;
+  ++version_, ++sceneVersion_;
+}
+
 void Pipeline::update(const scene::Scene& s, std::uint64_t revision, const PipelineInputs& inputs) {
   const bool big = s.road.vertexCount() > kLargeRoadVertices;
   const bool waiting = big && inputs.draggingVertex;
   const bool stale = revision != revision_ || inputs.showPreview != withPreview_ ||
                      scene::previewLevel(s) != live_.options().previewLevel;
   if (stale) {
-    const std::uint64_t before = version_;
+    const std::uint64_t before = sceneVersion_;
     vertexPatch_ = updateRoadAndCars(s, revision, inputs);
     revision_ = revision;
     withPreview_ = inputs.showPreview;
-    ++version_;
-    if (vertexPatch_) vertexPatch_->before = before, vertexPatch_->after = version_;
+    ++version_, ++sceneVersion_;
+    if (vertexPatch_) vertexPatch_->before = before, vertexPatch_->after = sceneVersion_;
   }
-  if (warningsStale_ && !waiting) {
-    if (locatorStale_) {
-      // Only cars ask where the road is (their warnings, body flags and outlines): a road
-      // without cars keeps no locator (about 130 bytes a vertex) and gets one when a car
-      // comes, whose change makes the warnings stale.
-      locator_.reset();
-      const bool wanted = derived_.validation.valid && !s.cars.empty();
-      if (wanted) locator_.emplace(s.road);
-      locatorStale_ = derived_.validation.valid && !wanted;
-    }
-    warnings_ = scene::checkScene(s, locator());
-    warningsStale_ = false;
-    ++version_;
-  }
+  collectLocator();
+  if (warningsStale_ && !waiting && !locatorJob_.valid()) updateWarnings(s);
   collectChecks();
   if (checksStale_ && !waiting && !job_.valid()) {
+    const bool hadChecks = checks_.has_value();
     updateChecks(s);
     ++version_;
+    if (hadChecks || checks_) ++sceneVersion_;  // the scene layer draws the checks, not a note
   }
   if (inputs.showComparison && !comparison_ && comparisonError_.empty() && !waiting) {
     const geometry::Preview& preview = derived_.preview;

@@ -19,6 +19,7 @@
 #include <array>
 #include <cstdint>
 #include <future>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -65,10 +66,16 @@ class Pipeline {
 
   /// Whether update() runs the road checks on a worker thread (the viewer: checks never hold
   /// up a frame; the last results stay shown until the new ones arrive) or in the call itself
-  /// (the default: tests and headless renders see them at once).
+  /// (the default: tests and headless renders see them at once). With it, on a road above
+  /// kLargeRoadVertices the point locator and the cars' warnings are rebuilt on a worker too
+  /// (an O(n) build: about half a second at 10^6 vertices); until they arrive, locator() and
+  /// warnings() are those of the road before the change.
   void setBackgroundChecks(bool on) { background_ = on; }
-  /// Whether checks are running on the worker: keep calling update() to collect them.
-  bool checksRunning() const { return job_.valid(); }
+  /// Whether checks, or a large road's locator and warnings, are being computed on a worker:
+  /// keep calling update() to collect them.
+  bool checksRunning() const { return job_.valid() || locatorJob_.valid(); }
+  /// Whether locator() and warnings() are of an older road (their worker is running).
+  bool warningsPending() const { return warningsStale_ || locatorJob_.valid(); }
 
   /// Validation, fill, preview, timelines and trajectories.
   const scene::Derived& derived() const { return derived_; }
@@ -94,20 +101,29 @@ class Pipeline {
   std::uint64_t roadComparisons() const { return roadComparisons_; }
   /// Milliseconds the last recomputation of the road and cars took.
   double lastUpdateMs() const { return updateMs_; }
-  /// Increases whenever anything derived changes (the scene layer's cache key).
+  /// Increases whenever anything derived changes.
   std::uint64_t version() const { return version_; }
+  /// Increases whenever what the scene layer draws may change (the road's derived data, the
+  /// cars' trajectories, the checks, the default car size), not for the warnings or the
+  /// locator alone: the scene layer's cache key.
+  std::uint64_t sceneVersion() const { return sceneVersion_; }
 
-  /// A change from version `before` to `after` that moved one vertex and nothing else the
-  /// scene layer draws: the road still valid and updated incrementally (fill and preview
-  /// near the vertex), the cars, corners and default car size as they were. A layer built at
-  /// `before` can be patched there (render::patchMovedVertex) instead of built again.
+  /// A change from scene version `before` to `after` that moved, inserted or deleted one
+  /// vertex and changed nothing else the scene layer draws: the road still valid and updated
+  /// incrementally (fill and preview near the vertex), the cars and default car size as they
+  /// were, the corners as they were (a move) or renumbered with the vertex. A layer built at
+  /// `before` can be patched there (render::patchMovedVertex, render::patchVertexPresence)
+  /// instead of built again.
   struct VertexPatch {
     std::uint64_t before = 0, after = 0;
-    int ring = -1, index = -1;
+    int ring = -1;
+    int index = -1;  ///< a deleted vertex's index before the change
+    enum class Kind { Moved, Inserted, Deleted } kind = Kind::Moved;
   };
   /// The last update's, when it was such a change (none once anything else changed since).
   const std::optional<VertexPatch>& vertexPatch() const { return vertexPatch_; }
-  /// With a vertexPatch(): the fill's triangles that change rewrote, or null (any may have).
+  /// With a vertexPatch() of a move: the fill's triangles that change rewrote, or null (any
+  /// may have).
   const std::vector<std::uint32_t>* changedTriangles() const {
     return vertexPatch_ ? live_.changedTriangles() : nullptr;
   }
@@ -120,6 +136,8 @@ class Pipeline {
                                                const PipelineInputs& inputs);
   void updateChecks(const scene::Scene& scene);
   void collectChecks();
+  void updateWarnings(const scene::Scene& scene);
+  void collectLocator();
 
   /// What one run of the checks gives: the result, or why there is none.
   struct ChecksOutcome {
@@ -138,6 +156,7 @@ class Pipeline {
   std::uint64_t revision_ = ~std::uint64_t{0};
   bool withPreview_ = true;
   std::uint64_t version_ = 0;
+  std::uint64_t sceneVersion_ = 0;
   std::optional<VertexPatch> vertexPatch_;
   double updateMs_ = 0.0;
   glm::dvec2 defaultCarSize_{1.0, 0.5};
@@ -155,6 +174,15 @@ class Pipeline {
   bool checksRequested_ = false;
   bool background_ = false;
   std::future<ChecksOutcome> job_;  ///< checks running on the worker, if any
+  /// A large road's locator and warnings built on a worker, from locatorScene_ (reused: its
+  /// rings keep their storage, so the copy costs no fresh pages; written only while no job
+  /// runs; shared with the job, so that it outlives a moved or destroyed pipeline's worker).
+  struct LocatorOutcome {
+    std::optional<geometry::RoadLocator> locator;
+    std::vector<scene::Warning> warnings;
+  };
+  std::shared_ptr<scene::Scene> locatorScene_ = std::make_shared<scene::Scene>();
+  std::future<LocatorOutcome> locatorJob_;
 };
 
 using scene::BodyFlags;

@@ -68,6 +68,19 @@ bool inClosedTriangle(glm::dvec2 a, glm::dvec2 b, glm::dvec2 c, glm::dvec2 q) {
 
 }  // namespace
 
+namespace detail {
+
+/// Capacity for n elements and room to grow by a sixty-fourth: the arrays an insert grows
+/// then move their elements instead of copying them to fresh pages (about 10 us a 4 KiB page
+/// here: 40 ms for a 10^6-vertex ring, 320 ms for its level-3 preview). The room is address
+/// space only until inserts use it.
+template <class V>
+void reserveWithSlack(V& v, std::size_t n) {
+  v.reserve(n + n / 64 + 16);
+}
+
+}  // namespace detail
+
 struct LiveRoad::Impl {
   Road road;
   LiveOptions options;
@@ -262,8 +275,7 @@ struct LiveRoad::Impl {
   /// Document::insertVertex: the entries after it move up one; sharpness > 0 gets an entry).
   void insertIntoRoad(std::size_t k, std::size_t i, glm::dvec2 p, double sharpness) {
     Ring& r = road.rings[k];
-    // Grown by a sixty-fourth, not twofold (as the document's ring).
-    if (r.size() == r.capacity()) r.reserve(r.size() + r.size() / 64 + 16);
+    if (r.size() == r.capacity()) detail::reserveWithSlack(r, r.size());
     r.insert(r.begin() + static_cast<std::ptrdiff_t>(i), p);
     std::vector<Corner>& corners = road.corners;
     auto it = cornerAt(k, i);
@@ -362,8 +374,8 @@ struct LiveRoad::Impl {
         // Exactly what a valid road fills with (n vertices, n + 2h - 2 triangles), so that the
         // ring-by-ring appends and the triangle list do not grow the vectors to twice that.
         const std::size_t n = road.vertexCount(), h = road.rings.size() - 1;
-        out.triangulation.vertices.reserve(n);
-        if (n + 2 * h >= 2) out.triangulation.triangles.reserve(n + 2 * h - 2);
+        detail::reserveWithSlack(out.triangulation.vertices, n);
+        if (n + 2 * h >= 2) detail::reserveWithSlack(out.triangulation.triangles, n + 2 * h - 2);
         fill.reset(road, out.triangulation);
         liveFill = fill.ready();
       } else {
@@ -400,6 +412,11 @@ struct LiveRoad::Impl {
           po.level = options.previewLevel;
           evaluator.emplace(po);
         }
+        // Each ring's storage with room for inserts (evaluate() resizes within it).
+        const std::size_t span = std::size_t{1} << options.previewLevel;
+        out.preview.rings.resize(road.rings.size());
+        for (std::size_t k = 0; k < road.rings.size(); ++k)
+          detail::reserveWithSlack(out.preview.rings[k], road.rings[k].size() * span);
         evaluator->evaluate(road, out.preview);
       } catch (const std::bad_alloc&) {
         throw;
@@ -424,7 +441,19 @@ const LiveOptions& LiveRoad::options() const {
 
 void LiveRoad::reset(const Road& road, const LiveOptions& options, LiveResults& out) {
   impl_->trianglesKnown = false;
-  impl_->road = road;
+  // The rings copied into storage with room for inserts (the road may be this one's own).
+  Road& own = impl_->road;
+  if (&road != &own) {
+    own.corners = road.corners;
+    own.rings.resize(road.rings.size());
+    for (std::size_t k = 0; k < road.rings.size(); ++k) {
+      own.rings[k].clear();
+      detail::reserveWithSlack(own.rings[k], road.rings[k].size());
+      own.rings[k].assign(road.rings[k].begin(), road.rings[k].end());
+    }
+  } else {
+    for (Ring& r : own.rings) detail::reserveWithSlack(r, r.size());
+  }
   impl_->options = options;
   impl_->full(out);
 }
@@ -550,7 +579,7 @@ LiveUpdate LiveRoad::insertVertex(int ring, int index, glm::dvec2 p, double shar
       [&](std::vector<Ring>& rings) {
         const std::size_t span = std::size_t{1} << out.preview.level;
         Ring& pr = rings[k];
-        if (pr.size() == pr.capacity()) pr.reserve(pr.size() + pr.size() / 64 + span);
+        if (pr.size() + span > pr.capacity()) detail::reserveWithSlack(pr, pr.size() + span);
         pr.insert(pr.begin() + static_cast<std::ptrdiff_t>(i * span), span, glm::dvec2{0.0});
         m.evaluator->updateVertex(m.road, ring, index, out.preview);
       });

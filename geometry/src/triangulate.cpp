@@ -561,6 +561,7 @@ struct LiveFill::Impl {
   /// Ids stop being flat indices: flatOf is set up (once after a reset).
   void leaveIdentity() {
     if (!identity) return;
+    flatOf.reserve(handles.capacity());
     flatOf.resize(handles.size());
     std::iota(flatOf.begin(), flatOf.end(), 0u);
     identity = false;
@@ -635,6 +636,12 @@ void LiveFill::reset(const Road& road, Triangulation& out) {
     out.vertices.insert(out.vertices.end(), ring.begin(), ring.end());
   }
   m.offsets.push_back(static_cast<std::uint32_t>(out.vertices.size()));
+  // The per-vertex arrays with room for inserts (as LiveRoad's: moved, not copied to fresh
+  // pages, until a sixty-fourth more vertices came).
+  const std::size_t room = out.vertices.size() + out.vertices.size() / 64 + 16;
+  m.ringOf.reserve(room);
+  m.handles.reserve(room);
+  m.shared.reserve(room);
   m.ringOf.resize(out.vertices.size());
   m.ccw.assign(road.rings.size(), 1);
   for (std::size_t k = 0; k < road.rings.size(); ++k) {

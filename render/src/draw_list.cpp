@@ -10,6 +10,7 @@
 #include <cmath>
 #include <exception>
 #include <numbers>
+#include <optional>
 
 namespace roadloop::render {
 
@@ -500,92 +501,194 @@ void buildDrawList(const scene::Scene& scene, const Derived& derived, const Draw
   }
 }
 
+namespace {
+
+/// The pieces of a Layers::Scene list that a one-vertex change rewrites: found and checked
+/// against the new road and derived data before anything is written. The list was built for
+/// the road before the change, whose ring `r` had `delta` fewer vertices (1: one was
+/// inserted; -1: deleted; 0: moved).
+struct PatchTargets {
+  TriangleBatch* fill = nullptr;
+  Polyline* control = nullptr;
+  Polyline* preview = nullptr;
+  bool withPreview = false;
+  std::size_t flat = 0;     // the vertex's index in the fill's vertices
+  std::size_t perSpan = 0;  // preview points per span (0: no preview)
+};
+
+std::optional<PatchTargets> patchTargets(const scene::Scene& scene, const Derived& derived,
+                                         const DrawOptions& options, std::size_t r, std::size_t i,
+                                         std::ptrdiff_t delta, DrawList& list) {
+  const geometry::Road& road = scene.road;
+  if (r >= road.rings.size()) return std::nullopt;
+  const geometry::Ring& ring = road.rings[r];
+  const std::size_t n = ring.size();
+  // A moved or inserted vertex is vertex i now; a deleted one was vertex i (0..n).
+  if (delta >= 0 ? i >= n || !finite(ring[i]) : i > n || n < 3) return std::nullopt;
+  // What buildDrawList would draw differently beyond the fill, the ring and its preview (the
+  // vertex markers are of small roads, whose layer is built again in no time).
+  if (options.showVertices && road.vertexCount() <= kMaxVertexMarkers) return std::nullopt;
+  if (options.showPreview && options.showCurvatureComb) return std::nullopt;
+  if (!derived.validation.problems.empty()) return std::nullopt;
+  const auto before = [delta](std::size_t size) {
+    return static_cast<std::size_t>(static_cast<std::ptrdiff_t>(size) - delta);
+  };
+
+  PatchTargets t;
+  for (TriangleBatch& b : list.triangles)
+    if (b.part == Part::Road) {
+      if (t.fill) return std::nullopt;
+      t.fill = &b;
+    }
+  const geometry::Triangulation& tri = derived.triangulation;
+  if ((t.fill != nullptr) != !tri.triangles.empty()) return std::nullopt;
+  t.flat = i;
+  for (std::size_t k = 0; k < r; ++k) t.flat += road.rings[k].size();
+  if (t.fill && (t.fill->vertices.size() != before(tri.vertices.size()) ||
+                 tri.vertices.size() != road.vertexCount() ||
+                 (delta >= 0 && tri.vertices[t.flat] != ring[i])))
+    return std::nullopt;
+  std::size_t controls = 0, previews = 0;
+  for (Polyline& line : list.polylines) {
+    if (line.part == Part::Problem) return std::nullopt;
+    if (line.part == Part::Control && controls++ == r) t.control = &line;
+    if (line.part == Part::Preview && previews++ == r) t.preview = &line;
+  }
+  if (controls != road.rings.size() || !t.control || t.control->points.size() != before(n))
+    return std::nullopt;
+  const geometry::Preview& smooth = derived.preview;
+  t.withPreview = options.showPreview && !smooth.rings.empty();
+  if (t.withPreview) {
+    // One preview line per ring (rings of fewer than 2 points have none, shifting the rest).
+    if (smooth.rings.size() != road.rings.size() || previews != smooth.rings.size() || !t.preview)
+      return std::nullopt;
+    for (const geometry::Ring& p : smooth.rings)
+      if (p.size() < 2) return std::nullopt;
+    if (smooth.rings[r].size() % n != 0) return std::nullopt;
+    t.perSpan = smooth.rings[r].size() / n;
+    if (t.preview->points.size() != before(n) * t.perSpan) return std::nullopt;
+  } else if (previews != 0) {
+    return std::nullopt;
+  }
+  return t;
+}
+
+/// Calls f(j) for the preview points of the spans vertex v of an n-vertex ring weighs on:
+/// v - 2 .. v + 1 (all of a ring of fewer than 4 vertices), as PreviewEvaluator::updateVertex
+/// re-evaluates them.
+template <class F>
+void forEachSpanPoint(std::size_t v, std::size_t n, std::size_t perSpan, F&& f) {
+  const std::size_t spans = std::min<std::size_t>(4, n);
+  for (std::size_t c = 0, span = (v + n - 2) % n; c < spans;
+       ++c, span = span + 1 == n ? 0 : span + 1)
+    for (std::size_t j = span * perSpan; j < (span + 1) * perSpan; ++j) f(j);
+}
+
+/// Room for `extra` more elements, growing by a sixty-fourth (not twofold: fresh pages cost
+/// about 10 us each here).
+template <class V>
+void roomFor(V& v, std::size_t extra) {
+  if (v.size() + extra > v.capacity()) v.reserve(v.size() + v.size() / 64 + extra + 16);
+}
+
+}  // namespace
+
 bool patchMovedVertex(const scene::Scene& scene, const Derived& derived, const DrawOptions& options,
                       int ring, int index, DrawList& list,
                       const std::vector<std::uint32_t>* changedTriangles) {
-  const geometry::Road& road = scene.road;
-  if (ring < 0 || static_cast<std::size_t>(ring) >= road.rings.size() || index < 0) return false;
+  if (ring < 0 || index < 0) return false;
   const auto r = static_cast<std::size_t>(ring), i = static_cast<std::size_t>(index);
-  const geometry::Ring& moved = road.rings[r];
-  if (i >= moved.size() || !finite(moved[i])) return false;
-  // What buildDrawList would draw differently beyond the fill, the ring and its preview (the
-  // vertex markers are of small roads, whose layer is built again in no time).
-  if (options.showVertices && road.vertexCount() <= kMaxVertexMarkers) return false;
-  if (options.showPreview && options.showCurvatureComb) return false;
-  if (!derived.validation.problems.empty()) return false;
-
-  // Find every piece first, so that nothing changes when one of them does not match.
-  TriangleBatch* fill = nullptr;
-  for (TriangleBatch& b : list.triangles)
-    if (b.part == Part::Road) {
-      if (fill) return false;
-      fill = &b;
-    }
-  const geometry::Triangulation& tri = derived.triangulation;
-  if ((fill != nullptr) != !tri.triangles.empty()) return false;
-  std::size_t flat = i;
-  for (std::size_t k = 0; k < r; ++k) flat += road.rings[k].size();
-  if (fill && (fill->vertices.size() != tri.vertices.size() || flat >= tri.vertices.size() ||
-               tri.vertices[flat] != moved[i]))
-    return false;
-  Polyline* control = nullptr;
-  Polyline* preview = nullptr;
-  std::size_t controls = 0, previews = 0;
-  for (Polyline& line : list.polylines) {
-    if (line.part == Part::Problem) return false;
-    if (line.part == Part::Control && controls++ == r) control = &line;
-    if (line.part == Part::Preview && previews++ == r) preview = &line;
-  }
-  if (controls != road.rings.size() || !control || control->points.size() != moved.size())
-    return false;
+  const std::optional<PatchTargets> t = patchTargets(scene, derived, options, r, i, 0, list);
+  if (!t) return false;
+  const geometry::Ring& moved = scene.road.rings[r];
   const geometry::Preview& smooth = derived.preview;
-  const bool withPreview = options.showPreview && !smooth.rings.empty();
-  if (withPreview) {
-    // One preview line per ring (rings of fewer than 2 points have none, shifting the rest).
-    if (smooth.rings.size() != road.rings.size() || previews != smooth.rings.size() || !preview)
-      return false;
-    for (const geometry::Ring& p : smooth.rings)
-      if (p.size() < 2) return false;
-    if (preview->points.size() != smooth.rings[r].size() ||
-        smooth.rings[r].size() % moved.size() != 0)
-      return false;
-  } else if (previews != 0) {
-    return false;
-  }
-  // The preview points of the spans the vertex weighs on: v - 2 .. v + 1 (all of a ring of
-  // fewer than 4 vertices), as PreviewEvaluator::updateVertex re-evaluates them.
   const std::size_t n = moved.size();
-  const std::size_t perSpan = withPreview ? smooth.rings[r].size() / n : 0;
-  const std::size_t spans = std::min<std::size_t>(4, n), firstSpan = (i + n - 2) % n;
-  const auto forEachPreviewPoint = [&](auto&& f) {
-    for (std::size_t c = 0, span = firstSpan; c < spans; ++c, span = span + 1 == n ? 0 : span + 1)
-      for (std::size_t j = span * perSpan; j < (span + 1) * perSpan; ++j) f(j);
-  };
   bool previewFinite = true;
-  if (withPreview)
-    forEachPreviewPoint([&](std::size_t j) { previewFinite &= finite(smooth.rings[r][j]); });
+  if (t->withPreview)
+    forEachSpanPoint(i, n, t->perSpan,
+                     [&](std::size_t j) { previewFinite &= finite(smooth.rings[r][j]); });
   if (!previewFinite) return false;
 
   // The patch.
   // Only the changed triangles, where the list holds every triangle at its place (none of
   // them left out) and the changed ones have their corners in range.
+  const geometry::Triangulation& tri = derived.triangulation;
   const std::size_t vertexCount = tri.vertices.size();
+  TriangleBatch* fill = t->fill;
   bool onlyChanged = fill && changedTriangles && fill->indices.size() == 3 * tri.triangles.size();
   if (onlyChanged)
-    for (const std::uint32_t t : *changedTriangles)
-      onlyChanged &= t < tri.triangles.size() && tri.triangles[t][0] < vertexCount &&
-                     tri.triangles[t][1] < vertexCount && tri.triangles[t][2] < vertexCount;
-  if (fill) fill->vertices[flat] = toFloat(tri.vertices[flat]);
+    for (const std::uint32_t c : *changedTriangles)
+      onlyChanged &= c < tri.triangles.size() && tri.triangles[c][0] < vertexCount &&
+                     tri.triangles[c][1] < vertexCount && tri.triangles[c][2] < vertexCount;
+  if (fill) fill->vertices[t->flat] = toFloat(tri.vertices[t->flat]);
   if (onlyChanged) {
-    for (const std::uint32_t t : *changedTriangles)
-      std::copy(tri.triangles[t].begin(), tri.triangles[t].end(),
-                fill->indices.begin() + 3 * static_cast<std::ptrdiff_t>(t));
+    for (const std::uint32_t c : *changedTriangles)
+      std::copy(tri.triangles[c].begin(), tri.triangles[c].end(),
+                fill->indices.begin() + 3 * static_cast<std::ptrdiff_t>(c));
   } else if (fill) {
     fillIndices(tri, *fill);
   }
-  control->points[i] = toFloat(moved[i]);
-  if (withPreview)
-    forEachPreviewPoint([&](std::size_t j) { preview->points[j] = toFloat(smooth.rings[r][j]); });
+  t->control->points[i] = toFloat(moved[i]);
+  if (t->withPreview)
+    forEachSpanPoint(i, n, t->perSpan,
+                     [&](std::size_t j) { t->preview->points[j] = toFloat(smooth.rings[r][j]); });
+  return true;
+}
+
+bool patchVertexPresence(const scene::Scene& scene, const Derived& derived,
+                         const DrawOptions& options, int ring, int index, bool inserted,
+                         DrawList& list) {
+  if (ring < 0 || index < 0) return false;
+  const auto r = static_cast<std::size_t>(ring), i = static_cast<std::size_t>(index);
+  const std::optional<PatchTargets> t =
+      patchTargets(scene, derived, options, r, i, inserted ? 1 : -1, list);
+  if (!t) return false;
+  const geometry::Ring& now = scene.road.rings[r];
+  const geometry::Preview& smooth = derived.preview;
+  const std::size_t n = now.size();
+  const std::size_t v = inserted ? i : i % n;  // the vertex whose spans changed
+  bool previewFinite = true;
+  if (t->withPreview)
+    forEachSpanPoint(v, n, t->perSpan,
+                     [&](std::size_t j) { previewFinite &= finite(smooth.rings[r][j]); });
+  if (!previewFinite) return false;
+
+  // The patch: the vertex in or out of the fill, the control line and the preview (its span's
+  // points), then the fill's indices (every one after the vertex moved) and the preview's
+  // spans around the vertex.
+  const auto at = [](auto& vec, std::size_t k) {
+    return vec.begin() + static_cast<std::ptrdiff_t>(k);
+  };
+  if (TriangleBatch* fill = t->fill) {
+    if (inserted) {
+      roomFor(fill->vertices, 1);
+      fill->vertices.insert(at(fill->vertices, t->flat),
+                            toFloat(derived.triangulation.vertices[t->flat]));
+    } else {
+      fill->vertices.erase(at(fill->vertices, t->flat));
+    }
+    const std::size_t indices = 3 * derived.triangulation.triangles.size();
+    if (indices > fill->indices.capacity()) fill->indices.reserve(indices + indices / 64 + 48);
+    fillIndices(derived.triangulation, *fill);
+  }
+  std::vector<glm::vec2>& control = t->control->points;
+  if (inserted) {
+    roomFor(control, 1);
+    control.insert(at(control, i), toFloat(now[i]));
+  } else {
+    control.erase(at(control, i));
+  }
+  if (t->withPreview) {
+    std::vector<glm::vec2>& points = t->preview->points;
+    const std::size_t span = t->perSpan;
+    if (inserted) {
+      roomFor(points, span);
+      points.insert(at(points, i * span), span, glm::vec2{0.0f});
+    } else {
+      points.erase(at(points, i * span), at(points, (i + 1) * span));
+    }
+    forEachSpanPoint(v, n, span, [&](std::size_t j) { points[j] = toFloat(smooth.rings[r][j]); });
+  }
   return true;
 }
 

@@ -531,6 +531,75 @@ TEST_F(AppTest, DragStepsPatchTheSceneLayerToWhatABuildGives) {
   dragVertex(1, 2, {1.0, 1.0}, 3, false);
 }
 
+TEST_F(AppTest, InsertsAndDeletesPatchTheSceneLayerToWhatABuildGives) {
+  // On a big road an inserted or deleted vertex patches the layer (the vertex in or out of the
+  // fill, the control line and the preview, the fill's indices, the preview's spans around it)
+  // and each patched layer equals a build: inside a ring, at the loop's ends (the preview
+  // spans wrap around), in a hole, with the preview on and off, and for undo and redo. A small
+  // road (vertex markers) and a crossing go to a build.
+  app_.setDocument(scene::Document(bigStar(24000, 1200)));
+  app_.setWindowSize(900, 680, 900);
+  key(GLFW_KEY_R);
+  ASSERT_TRUE(app_.roadEditor());
+  app_.updateDerived();
+  (void)app_.sceneLayer();
+  const auto expectPatched = [&](const std::string& what, bool patched) {
+    const std::uint64_t before = app_.sceneLayerPatches();
+    expectLayerFresh(app_, what);
+    EXPECT_EQ(app_.pipeline().lastUpdate(), geometry::LiveUpdate::Incremental) << what;
+    EXPECT_EQ(app_.sceneLayerPatches(), before + (patched ? 1 : 0)) << what;
+  };
+  const auto insertOn = [&](int ring, int edge, double outwards) {
+    const geometry::Ring& r = scene().road.rings[static_cast<std::size_t>(ring)];
+    const glm::dvec2 a = r[static_cast<std::size_t>(edge)],
+                     b = r[(static_cast<std::size_t>(edge) + 1) % r.size()];
+    return app_.edit().insertVertex(ring, edge, 0.5 * (a + b) * outwards);
+  };
+  const int n = static_cast<int>(scene().road.rings[0].size());
+  ASSERT_TRUE(insertOn(0, 3000, 1.0005));
+  expectPatched("insert in the loop", true);
+  ASSERT_TRUE(insertOn(0, n, 1.0));  // the closing edge: the new vertex is the last one
+  expectPatched("insert at the loop's end", true);
+  ASSERT_TRUE(app_.edit().deleteVertex(0, 0));
+  expectPatched("delete of vertex 0", true);
+  ASSERT_TRUE(app_.edit().deleteVertex(1, 7));
+  expectPatched("delete in the hole", true);
+  ASSERT_TRUE(insertOn(1, 1198, 0.999));
+  expectPatched("insert at the hole's end", true);
+  key(GLFW_KEY_Z, GLFW_MOD_CONTROL);
+  expectPatched("undo of the insert", true);
+  key(GLFW_KEY_Z, GLFW_MOD_CONTROL);
+  expectPatched("undo of the delete", true);
+  key(GLFW_KEY_Y, GLFW_MOD_CONTROL);
+  expectPatched("redo of the delete", true);
+  key(GLFW_KEY_P);  // the preview off (a frame, then the insert)
+  ASSERT_FALSE(app_.showPreview());
+  app_.updateDerived();
+  (void)app_.sceneLayer();
+  ASSERT_TRUE(insertOn(0, 9000, 1.0005));
+  expectPatched("insert without the preview", true);
+  key(GLFW_KEY_P);
+  // Across the road: invalid, the crossing drawn, built again; and its undo.
+  ASSERT_TRUE(app_.edit().insertVertex(0, 12000, {0.0, 0.0}));
+  expectLayerFresh(app_, "an insert across the hole");
+  EXPECT_FALSE(app_.pipeline().derived().validation.valid);
+  key(GLFW_KEY_Z, GLFW_MOD_CONTROL);
+  expectLayerFresh(app_, "its undo");
+  EXPECT_TRUE(app_.pipeline().derived().validation.valid);
+
+  // A small road: built (its vertex markers), equal all the same.
+  app_.open(std::string(ROADLOOP_SOURCE_DIR) + "/scenes/ring_road.json");
+  app_.setWindowSize(900, 680, 900);
+  app_.fitView();
+  if (!app_.roadEditor()) key(GLFW_KEY_R);
+  app_.updateDerived();
+  (void)app_.sceneLayer();
+  ASSERT_TRUE(insertOn(0, 1, 1.0));
+  expectPatched("insert on a small road", false);
+  ASSERT_TRUE(app_.edit().deleteVertex(0, 2));
+  expectPatched("delete on a small road", false);
+}
+
 TEST_F(AppTest, LayersAreKeptUntilSomethingChanges) {
   // Nothing changed: the same picture. A vertex moved: the kept layer shows it.
   const render::DrawList before = app_.sceneLayer();

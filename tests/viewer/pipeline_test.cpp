@@ -449,6 +449,71 @@ TEST(Pipeline, InsertsDeletesAndTheirUndoAreIncremental) {
   expectFresh(pipeline, doc.scene());
 }
 
+TEST(Pipeline, ALargeRoadsWarningsFollowOnAWorkerAndStaleOnesAreDropped) {
+  // In the background mode, a road above kLargeRoadVertices gets its locator and the cars'
+  // warnings from a worker: update() returns with the old ones (pending), and what arrives
+  // equals a synchronous pipeline's, also after changes made while the worker ran.
+  scene::Scene s;
+  s.road.rings = {jitteredRing(150, 30000, true, 6), jitteredRing(30, 40, false, 7)};
+  // Two cars: one always on the road, one crossing the hole (off road for part of its lap).
+  s.cars = {car({key({100, 0}, 90, 5), key({0, 100}, 180, 5), key({-100, 0}, 270, 5),
+                 key({0, -100}, 0, 5)}),
+            car({key({-60, 0}, 0, 5), key({60, 0}, 0, 5), key({0, 80}, 180, 5)})};
+  scene::Document doc(s);
+  Pipeline pipeline;
+  pipeline.setBackgroundChecks(true);
+  const auto update = [&] {
+    PipelineInputs in;
+    in.movedVertex = doc.movedVertex();
+    in.presenceChange = doc.presenceChange();
+    pipeline.update(doc.scene(), doc.revision(), in);
+  };
+  const auto settle = [&] {
+    const auto start = std::chrono::steady_clock::now();
+    do {
+      update();
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    } while (pipeline.warningsPending() &&
+             std::chrono::steady_clock::now() - start < std::chrono::seconds(60));
+    ASSERT_FALSE(pipeline.warningsPending());
+  };
+  const auto expectSync = [&](const char* what) {
+    SCOPED_TRACE(what);
+    Pipeline sync;
+    sync.update(doc.scene(), 1, {});
+    EXPECT_EQ(pipeline.warnings(), sync.warnings());
+    ASSERT_TRUE(pipeline.locator());
+    for (const glm::dvec2 p : {glm::dvec2{0, 0}, glm::dvec2{100, 0}, glm::dvec2{149.5, 0}})
+      EXPECT_EQ(pipeline.locator()->onRoad(p), sync.locator()->onRoad(p));
+  };
+  update();
+  EXPECT_TRUE(pipeline.warningsPending());  // launched, not built in the call
+  settle();
+  expectSync("the first");
+  ASSERT_FALSE(pipeline.warnings().empty());  // the second car leaves the road
+  const std::vector<scene::Warning> first = pipeline.warnings();
+
+  // An insert and a delete in quick succession; then the hole grown so that the first car's
+  // path crosses it.
+  ASSERT_TRUE(doc.insertVertex(
+      0, 100, 0.5 * (doc.scene().road.rings[0][100] + doc.scene().road.rings[0][101])));
+  update();
+  EXPECT_EQ(pipeline.lastUpdate(), geometry::LiveUpdate::Incremental);
+  EXPECT_TRUE(pipeline.warningsPending());
+  EXPECT_EQ(pipeline.warnings(), first);  // the old ones, until the new arrive
+  ASSERT_TRUE(doc.deleteVertex(0, 101));
+  update();
+  settle();
+  expectSync("after two edits");
+  scene::Scene grown = doc.scene();
+  for (glm::dvec2& p : grown.road.rings[1]) p *= 3.5;  // radius ~105: over the first car
+  ASSERT_TRUE(doc.replaceScene(grown));
+  update();
+  settle();
+  expectSync("the hole grown");
+  EXPECT_NE(pipeline.warnings(), first);
+}
+
 TEST(Pipeline, ACornerChangeWithoutTheDocumentsWordIsFoundAndStillIncremental) {
   // Revisions that skip one (the pipeline missed a change) or no movedVertex: the roads are
   // compared, and one changed corner is still followed incrementally; two changed corners,

@@ -218,4 +218,14 @@ bool patchMovedVertex(const scene::Scene& scene, const Derived& derived, const D
                       int ring, int index, DrawList& list,
                       const std::vector<std::uint32_t>* changedTriangles = nullptr);
 
+/// The same for vertex `index` of ring `ring` inserted (it is that vertex now) or deleted (it
+/// was), the road still valid and its fill and preview updated incrementally, nothing else
+/// changed but the corners renumbered with it: the vertex in or out of the fill's vertices and
+/// the control line, its span's points in or out of the preview line, the fill's indices
+/// copied again (every index after the vertex moved) and the preview's spans around it
+/// rewritten. Declines (false, nothing changed) as patchMovedVertex does.
+bool patchVertexPresence(const scene::Scene& scene, const Derived& derived,
+                         const DrawOptions& options, int ring, int index, bool inserted,
+                         DrawList& list);
+
 }  // namespace roadloop::render
