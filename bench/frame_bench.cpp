@@ -101,7 +101,8 @@ BENCHMARK(BM_DragStepFromScratch)->Arg(100000)->Unit(benchmark::kMillisecond)->I
 
 /// Insert a vertex at the middle of an edge, then delete it again, one frame after each (what
 /// a click on an edge and a drag off the window cost): an iteration is two edits. Issue 10 item 4's
-/// target is 16 ms at 10^5 and 30 ms at 10^6; these edits still rebuild the road's part whole.
+/// target is 16 ms at 10^5 and 30 ms at 10^6 an edit; the road's part follows each incrementally
+/// (LiveRoad::insertVertex, deleteVertex), the scene layer is built again.
 void BM_InsertDeleteVertex(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(state.range(0));
   viewer::App app;
@@ -119,11 +120,7 @@ void BM_InsertDeleteVertex(benchmark::State& state) {
   if (!app.pipeline().derived().validation.valid) state.SkipWithError("the road became invalid");
   state.SetLabel("one iteration = insert + frame + delete + frame: two edits");
 }
-BENCHMARK(BM_InsertDeleteVertex)
-    ->Arg(100000)
-    ->Arg(1000000)
-    ->Unit(benchmark::kMillisecond)
-    ->Iterations(3);
+BENCHMARK(BM_InsertDeleteVertex)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
 
 /// n cars of 6 keyframes over the star's disc, every mode mixed, on a 10^5-vertex road.
 scene::Scene carScene(std::size_t n) {

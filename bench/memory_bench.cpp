@@ -81,6 +81,7 @@ struct Viewer {
     in.showPreview = showPreview;
     in.draggingVertex = dragging;
     in.movedVertex = doc.movedVertex();
+    in.presenceChange = doc.presenceChange();
     pipeline.update(doc.scene(), doc.revision(), in);
   }
   /// App::sceneLayer with the road editor on (its cache left out: every call rebuilds).
@@ -393,8 +394,9 @@ int main(int argc, char** argv) {
   };
   step(true);
   step(false);
-  // A vertex inserted mid-edge: the road's part is rebuilt whole (LiveRoad::reset) while the
-  // old one and both layers are alive, the viewer's worst peak short of loading a file.
+  // A vertex inserted mid-edge: the road's part follows it incrementally
+  // (LiveRoad::insertVertex), the locator is rebuilt on a worker; the layers are built again
+  // (this Viewer keeps no layer cache to patch; frame_bench times the viewer's own path).
   const PartRow insert = measurePart("", [&] {
     const std::size_t i = n / 3;
     a.doc.insertVertex(0, static_cast<int>(i), 0.5 * (loop[i] + loop[i + 1]));
@@ -403,7 +405,7 @@ int main(int argc, char** argv) {
     a.carLayer();
   });
   std::printf(
-      "| an insertVertex as the viewer does it (rebuilds the road's part whole) | %.0f ms | "
+      "| an insertVertex as the viewer does it (the road's part incremental) | %.0f ms | "
       "%+.2f MiB kept, resident set %+.1f MiB at its peak | |\n",
       1e3 * insert.sec, insert.kept / kMiB, insert.peak / kMiB);
   std::printf("\nprocess peak resident during the insertVertex (everything alive): %.1f MiB\n",

@@ -152,9 +152,11 @@ std::optional<Pipeline::VertexPatch> Pipeline::updateRoadAndCars(const scene::Sc
   // or possibly all of it.
   enum class Rings { Same, OneVertex, Whole } rings = Rings::Same;
   glm::dvec2 moved0{0.0, 0.0};
+  glm::dvec2 presencePoint{0.0, 0.0};  // the inserted or deleted vertex
   if (presence) {
     const auto ring = static_cast<std::size_t>(pc->ring);
     const auto index = static_cast<std::size_t>(pc->index);
+    presencePoint = pc->inserted ? s.road.rings[ring][index] : live_.road().rings[ring][index];
     if (pc->inserted) {
       double sharpness = 0.0;
       for (const geometry::Corner& c : s.road.corners)  // O(corners)
@@ -218,15 +220,18 @@ std::optional<Pipeline::VertexPatch> Pipeline::updateRoadAndCars(const scene::Sc
     carsValid_ = true;
   }
   if (rings != Rings::Same) {
-    // The bounds stay unless the moved vertex was on them (then they are found again) or
-    // went beyond them.
+    // The bounds stay unless the moved or deleted vertex was on them (then they are found
+    // again) or the moved or inserted one went beyond them.
     const geometry::Bounds& b = roadBounds_;
-    const bool inside = rings == Rings::OneVertex && !b.empty() && moved0.x > b.min.x &&
-                        moved0.x < b.max.x && moved0.y > b.min.y && moved0.y < b.max.y;
+    const auto within = [&](glm::dvec2 p) {
+      return !b.empty() && p.x > b.min.x && p.x < b.max.x && p.y > b.min.y && p.y < b.max.y;
+    };
+    const bool inside = (rings == Rings::OneVertex && within(moved0)) ||
+                        (presence && !b.empty() && (pc->inserted || within(presencePoint)));
     if (inside) {
-      const glm::dvec2 p =
-          s.road
-              .rings[static_cast<std::size_t>(change.ring)][static_cast<std::size_t>(change.index)];
+      const glm::dvec2 p = presence ? presencePoint
+                                    : s.road.rings[static_cast<std::size_t>(change.ring)]
+                                                  [static_cast<std::size_t>(change.index)];
       roadBounds_.min = glm::min(b.min, p);
       roadBounds_.max = glm::max(b.max, p);
     } else {

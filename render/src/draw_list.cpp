@@ -51,10 +51,18 @@ Color carColor(const scene::Car& car, std::size_t index) {
   return car.color ? parseColor(*car.color, fallback) : fallback;
 }
 
+/// Room for n elements and a sixty-fourth more: a vertex inserted later (patchVertexPresence)
+/// moves the elements instead of copying them to fresh pages (about 10 us a 4 KiB page here:
+/// 0.24 s for a 10^6-vertex road's layer). Address space only until used.
+template <class V>
+void reserveWithRoom(V& v, std::size_t n) {
+  v.reserve(n + n / 64 + 16);
+}
+
 void ringPolyline(const geometry::Ring& ring, float widthPx, Color color, bool dashed, Part part,
                   Polyline& line) {
   line.points.clear();
-  line.points.reserve(ring.size());
+  reserveWithRoom(line.points, ring.size());
   for (const glm::dvec2& p : ring)
     if (finite(p)) line.points.push_back(toFloat(p));
   line.closed = true;
@@ -68,7 +76,7 @@ void ringPolyline(const geometry::Ring& ring, float widthPx, Color color, bool d
 /// LiveRoad or triangulate(); a defensive skip).
 void fillIndices(const geometry::Triangulation& tri, TriangleBatch& fill) {
   fill.indices.clear();
-  fill.indices.reserve(3 * tri.triangles.size());
+  reserveWithRoom(fill.indices, 3 * tri.triangles.size());
   for (const auto& t : tri.triangles) {
     if (t[0] >= tri.vertices.size() || t[1] >= tri.vertices.size() || t[2] >= tri.vertices.size())
       continue;
@@ -367,6 +375,7 @@ void buildDrawList(const scene::Scene& scene, const Derived& derived, const Draw
       // Indexed: each vertex once, shared by its triangles (about 20 bytes a road vertex, not
       // 24), and the GL backend uploads these arrays as they are, with no 32-byte vertex per
       // corner of its own.
+      reserveWithRoom(fill.vertices, tri.vertices.size());
       fill.vertices.resize(tri.vertices.size());
       std::transform(tri.vertices.begin(), tri.vertices.end(), fill.vertices.begin(), toFloat);
       fillIndices(tri, fill);
@@ -588,7 +597,7 @@ void forEachSpanPoint(std::size_t v, std::size_t n, std::size_t perSpan, F&& f) 
 /// about 10 us each here).
 template <class V>
 void roomFor(V& v, std::size_t extra) {
-  if (v.size() + extra > v.capacity()) v.reserve(v.size() + v.size() / 64 + extra + 16);
+  if (v.size() + extra > v.capacity()) reserveWithRoom(v, v.size() + extra);
 }
 
 }  // namespace
@@ -667,8 +676,6 @@ bool patchVertexPresence(const scene::Scene& scene, const Derived& derived,
     } else {
       fill->vertices.erase(at(fill->vertices, t->flat));
     }
-    const std::size_t indices = 3 * derived.triangulation.triangles.size();
-    if (indices > fill->indices.capacity()) fill->indices.reserve(indices + indices / 64 + 48);
     fillIndices(derived.triangulation, *fill);
   }
   std::vector<glm::vec2>& control = t->control->points;

@@ -407,8 +407,10 @@ TEST(Pipeline, InsertsDeletesAndTheirUndoAreIncremental) {
     EXPECT_EQ(pipeline.lastUpdate(), geometry::LiveUpdate::Incremental);
     EXPECT_EQ(pipeline.roadComparisons(), compared) << "the document named the vertex";
     expectFresh(pipeline, doc.scene());
+    // The bounds followed the vertex (the default car size is made from them).
+    EXPECT_EQ(pipeline.defaultCarSize(), scene::defaultCarSize(doc.scene()));
   };
-  const auto& ring0 = [&] { return doc.scene().road.rings[0]; };
+  const auto ring0 = [&]() -> const geometry::Ring& { return doc.scene().road.rings[0]; };
   // A click on edge 10 of the loop, a little outside it.
   ASSERT_TRUE(doc.insertVertex(0, 10, 0.5 * (ring0()[10] + ring0()[11]) * 1.02));
   incremental("insert");
@@ -421,6 +423,20 @@ TEST(Pipeline, InsertsDeletesAndTheirUndoAreIncremental) {
   EXPECT_EQ(doc.scene().road.corners.size(), 2u);
   ASSERT_TRUE(doc.deleteVertex(0, 0));
   incremental("delete of vertex 0");
+  // The vertex farthest right deleted, and one inserted beyond the bounds: they change.
+  const auto right = std::max_element(ring0().begin(), ring0().end(),
+                                      [](glm::dvec2 a, glm::dvec2 b) { return a.x < b.x; });
+  const int extreme = static_cast<int>(right - ring0().begin());
+  const double widthBefore = pipeline.defaultCarSize().x;
+  ASSERT_TRUE(doc.deleteVertex(0, extreme));
+  incremental("delete of the rightmost vertex");
+  ASSERT_TRUE(doc.insertVertex(0, 30, 0.5 * (ring0()[30] + ring0()[31]) * 1.1));
+  incremental("insert beyond the bounds");
+  EXPECT_NE(pipeline.defaultCarSize().x, widthBefore);
+  ASSERT_TRUE(doc.undo());
+  incremental("undo");
+  ASSERT_TRUE(doc.undo());
+  incremental("undo");
   for (int undo = 0; undo < 4; ++undo) {
     ASSERT_TRUE(doc.undo());
     incremental("undo");
