@@ -231,8 +231,9 @@ void checkPreview(const Road& road, int level) {
   ROADLOOP_FUZZ_CHECK(c.meanDistance <= c.hausdorff * (1 + 1e-12));
 }
 
-/// LiveRoad from a valid road, then up to 4 vertex moves read from the input: after each, its
-/// results must be those of validate() / triangulate() / preview() on the moved road.
+/// LiveRoad from a valid road, then up to 4 edits read from the input (vertex moves, inserts
+/// and deletes): after each, its road must be the edited one and its results those of
+/// validate() / triangulate() / preview() on it.
 void checkLive(const Road& road, int level, Bytes& in) {
   roadloop::geometry::LiveRoad live;
   roadloop::geometry::LiveResults out;
@@ -242,21 +243,54 @@ void checkLive(const Road& road, int level, Bytes& in) {
   const auto same = [](double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)); };
   for (int move = 0; move < 4 && !in.empty(); ++move) {
     const Road& now = live.road();
-    const int ring = in.byte() % static_cast<int>(now.rings.size());
-    const Ring& r = now.rings[static_cast<std::size_t>(ring)];
+    const int choice = in.byte();
+    const int ring = choice % static_cast<int>(now.rings.size());
+    const auto rk = static_cast<std::size_t>(ring);
+    const Ring& r = now.rings[rk];
     if (r.empty()) continue;
-    const int index = in.byte() % static_cast<int>(r.size());
-    const glm::dvec2 p = point(in, r, now, 0.0, false);
-    live.moveVertex(ring, index, p, out);
-    ROADLOOP_FUZZ_CHECK(
-        live.road().rings[static_cast<std::size_t>(ring)][static_cast<std::size_t>(index)] == p);
+    // The ring byte's top bits: 0 and 1 a move, 2 an insert, 3 a delete.
+    const int kind = (choice >> 6) & 3;
+    Road expected = now;
+    if (kind <= 1) {
+      const int index = in.byte() % static_cast<int>(r.size());
+      const glm::dvec2 p = point(in, r, now, 0.0, false);
+      live.moveVertex(ring, index, p, out);
+      expected.rings[rk][static_cast<std::size_t>(index)] = p;
+    } else if (kind == 2) {
+      const int index = in.byte() % static_cast<int>(r.size() + 1);
+      const glm::dvec2 p = point(in, r, now, 0.0, false);
+      const auto at = static_cast<std::size_t>(index);
+      live.insertVertex(ring, index, p, 0.0, out);
+      if (std::isfinite(p.x) && std::isfinite(p.y)) {
+        expected.rings[rk].insert(expected.rings[rk].begin() + static_cast<std::ptrdiff_t>(at), p);
+        for (auto& c : expected.corners)
+          if (c.ring == rk && c.vertex >= at) ++c.vertex;
+      }
+    } else {
+      const int index = in.byte() % static_cast<int>(r.size());
+      const auto at = static_cast<std::size_t>(index);
+      live.deleteVertex(ring, index, out);
+      if (expected.rings[rk].size() > 3) {
+        expected.rings[rk].erase(expected.rings[rk].begin() + static_cast<std::ptrdiff_t>(at));
+        std::vector<roadloop::geometry::Corner> kept;
+        for (auto c : expected.corners) {
+          if (c.ring == rk && c.vertex == at) continue;
+          if (c.ring == rk && c.vertex > at) --c.vertex;
+          kept.push_back(c);
+        }
+        expected.corners = kept;
+      }
+    }
+    ROADLOOP_FUZZ_CHECK(live.road() == expected);
     const Road& moved = live.road();
     const auto v = roadloop::geometry::validate(moved);
     if (const char* print = std::getenv("ROADLOOP_FUZZ_PRINT"); print && print[0] == '1') {
-      std::fprintf(
-          stderr, "move ring %d vertex %d to (%.17g, %.17g): live %s %zu problems, fresh %s %zu\n",
-          ring, index, p.x, p.y, out.validation.valid ? "valid" : "invalid",
-          out.validation.problems.size(), v.valid ? "valid" : "invalid", v.problems.size());
+      std::fprintf(stderr, "%s in ring %d: live %s %zu problems, fresh %s %zu\n",
+                   kind <= 1   ? "move"
+                   : kind == 2 ? "insert"
+                               : "delete",
+                   ring, out.validation.valid ? "valid" : "invalid", out.validation.problems.size(),
+                   v.valid ? "valid" : "invalid", v.problems.size());
       for (const auto& q : out.validation.problems)
         std::fprintf(stderr, "  live: %s\n", q.message.c_str());
       for (const auto& q : v.problems) std::fprintf(stderr, "  fresh: %s\n", q.message.c_str());
