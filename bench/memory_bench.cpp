@@ -34,6 +34,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -75,7 +76,8 @@ struct Viewer {
     camera = render::Camera::fit(render::sceneBounds(doc.scene()), 1280, 800);
   }
   /// App::updateDerived; `dragging`: a vertex drag is under way (large roads then keep their
-  /// locator and warnings for its release).
+  /// locator and warnings for its release). Then waits for what the pipeline builds on a
+  /// worker (a large road's locator and warnings), so that each stage holds what it made.
   void updateDerived(bool dragging = false) {
     viewer::PipelineInputs in;
     in.showPreview = showPreview;
@@ -83,6 +85,10 @@ struct Viewer {
     in.movedVertex = doc.movedVertex();
     in.presenceChange = doc.presenceChange();
     pipeline.update(doc.scene(), doc.revision(), in);
+    while (pipeline.checksRunning()) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      pipeline.update(doc.scene(), doc.revision(), in);
+    }
   }
   /// App::sceneLayer with the road editor on (its cache left out: every call rebuilds).
   const render::DrawList& sceneLayer() {
