@@ -166,8 +166,13 @@ std::optional<Pipeline::VertexPatch> Pipeline::updateRoadAndCars(const scene::Sc
     } else {
       lastUpdate_ = live_.deleteVertex(pc->ring, pc->index, derived_);
     }
-    // The corners after the vertex renumbered as the document did (else: the road whole).
-    if (live_.road().corners != s.road.corners) {
+    // The ring as the document has it there (LiveRoad refuses a non-finite point, as an undone
+    // delete of a NaN vertex would insert) and the corners after the vertex renumbered as the
+    // document did; else the road whole.
+    const geometry::Ring& mine = live_.road().rings[ring];
+    const bool same = mine.size() == s.road.rings[ring].size() &&
+                      (!pc->inserted || mine[index] == s.road.rings[ring][index]);
+    if (!same || live_.road().corners != s.road.corners) {
       live_.reset(s.road, options, derived_);
       lastUpdate_ = geometry::LiveUpdate::Full;
     }

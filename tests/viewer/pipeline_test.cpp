@@ -465,6 +465,38 @@ TEST(Pipeline, InsertsDeletesAndTheirUndoAreIncremental) {
   expectFresh(pipeline, doc.scene());
 }
 
+TEST(Pipeline, AnUndoneDeleteOfANonFiniteVertexIsFollowed) {
+  // A file's NaN vertex deleted (the road becomes valid) and the delete undone: the document
+  // inserts the NaN again, which LiveRoad refuses to take incrementally; the pipeline must
+  // notice and redo the road, not go on with a road that lacks the vertex.
+  scene::Scene s;
+  s.road.rings = {jitteredRing(100, 40, true, 8)};
+  s.road.rings[0][5] = {std::nan(""), 0.0};
+  scene::Document doc(s);
+  Pipeline pipeline;
+  const auto update = [&] {
+    PipelineInputs in;
+    in.movedVertex = doc.movedVertex();
+    in.presenceChange = doc.presenceChange();
+    pipeline.update(doc.scene(), doc.revision(), in);
+    const scene::Derived fresh = scene::derive(doc.scene(), scene::previewLevel(doc.scene()));
+    EXPECT_EQ(pipeline.derived().validation.valid, fresh.validation.valid);
+    EXPECT_EQ(pipeline.derived().validation.problems, fresh.validation.problems);
+    EXPECT_EQ(pipeline.derived().validation.vertices, fresh.validation.vertices);
+  };
+  update();
+  EXPECT_FALSE(pipeline.derived().validation.valid);
+  ASSERT_TRUE(doc.deleteVertex(0, 5));
+  update();
+  EXPECT_TRUE(pipeline.derived().validation.valid);
+  ASSERT_TRUE(doc.undo());
+  update();
+  EXPECT_FALSE(pipeline.derived().validation.valid);
+  ASSERT_TRUE(doc.redo());
+  update();
+  EXPECT_TRUE(pipeline.derived().validation.valid);
+}
+
 TEST(Pipeline, ALargeRoadsWarningsFollowOnAWorkerAndStaleOnesAreDropped) {
   // In the background mode, a road above kLargeRoadVertices gets its locator and the cars'
   // warnings from a worker: update() returns with the old ones (pending), and what arrives
