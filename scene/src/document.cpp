@@ -201,7 +201,7 @@ bool Document::undo() {
   for (auto it = step.exchanges.rbegin(); it != step.exchanges.rend(); ++it) apply(*it);
   std::swap(stateId_, step.stateId);
   ++revision_;
-  noteVertex(step);
+  noteVertex(step, /*forwards=*/false);
   redo_.push_back(std::move(step));
   return true;
 }
@@ -214,7 +214,7 @@ bool Document::redo() {
   for (Exchange& exchange : step.exchanges) apply(exchange);
   std::swap(stateId_, step.stateId);
   ++revision_;
-  noteVertex(step);
+  noteVertex(step, /*forwards=*/true);
   undo_.push_back(std::move(step));
   return true;
 }
@@ -330,7 +330,7 @@ void Document::endGesture() {
     // Dragged back to where it started: no step, and the state is the old one again.
     stateId_ = gesture_.stateId;
     ++revision_;
-    noteVertex(gesture_);  // nothing changed at all: the road differs in no vertex
+    noteVertex(gesture_, true);  // nothing changed at all: the road differs in no vertex
   } else {
     undo_.push_back(std::move(gesture_));
     if (undo_.size() > kMaxUndoSteps) undo_.erase(undo_.begin());
@@ -494,21 +494,37 @@ void Document::changed() {
   stateId_ = nextStateId_++;
 }
 
-void Document::noteVertex(const Step& step) {
-  // The road's exchanges of a step made of moveVertex and setSharpness of one vertex: Vertex
-  // and Sharpness of that vertex only (cars and settings are not the road's).
+void Document::noteVertex(const Step& step, bool forwards) {
+  // A step whose road exchanges are one VertexPresence and, of that vertex while it is in the
+  // ring, Vertex and Sharpness exchanges: after an insert (a click on an edge and the drag of
+  // the new vertex), before a delete (a vertex dragged off the window). The road then differs
+  // by that vertex alone, where it ended up (cars and settings are not the road's).
   const Exchange* presence = nullptr;
-  std::size_t roadExchanges = 0;
-  for (const Exchange& e : step.exchanges) {
-    if (e.kind == Exchange::Kind::Cars || e.kind == Exchange::Kind::Settings) continue;
-    ++roadExchanges;
-    if (e.kind == Exchange::Kind::VertexPresence) presence = &e;
-  }
-  if (presence != nullptr && roadExchanges == 1) {
-    // Applied: `present` says whether the vertex is in the ring now.
+  std::size_t presences = 0;
+  for (const Exchange& e : step.exchanges)
+    if (e.kind == Exchange::Kind::VertexPresence) presence = &e, ++presences;
+  if (presences == 1) {
+    // Applied: `present` says whether the vertex is in the ring now; in the step's own order
+    // the presence inserted it when it is present after a redo or absent after an undo.
+    const bool insertsForwards = forwards == presence->present;
+    bool after = false;  // past the presence in the list
+    for (const Exchange& e : step.exchanges) {
+      if (&e == presence) {
+        after = true;
+        continue;
+      }
+      if (e.kind == Exchange::Kind::Cars || e.kind == Exchange::Kind::Settings) continue;
+      const bool sameVertex =
+          (e.kind == Exchange::Kind::Vertex || e.kind == Exchange::Kind::Sharpness) &&
+          e.ring == presence->ring && e.index == presence->index;
+      if (!sameVertex || after != insertsForwards) return;
+    }
     presence_ = {revision_, {presence->ring, presence->index, presence->present}};
     return;
   }
+  if (presences > 1) return;
+  // The road's exchanges of a step made of moveVertex and setSharpness of one vertex: Vertex
+  // and Sharpness of that vertex only.
   std::optional<std::array<int, 2>> vertex;
   for (const Exchange& e : step.exchanges) {
     if (e.kind == Exchange::Kind::Cars || e.kind == Exchange::Kind::Settings) continue;

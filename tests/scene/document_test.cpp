@@ -147,6 +147,58 @@ TEST(Document, MovedVertexNamesOnlyAMoveThatMadeTheCurrentRevision) {
   EXPECT_EQ(d.scene().road, before);
 }
 
+TEST(Document, PresenceChangeNamesAnInsertOrDeleteGestureAndItsUndo) {
+  using Change = Document::VertexPresenceChange;
+  const auto is = [](const std::optional<Change>& c, int ring, int index, bool inserted) {
+    return c && c->ring == ring && c->index == index && c->inserted == inserted;
+  };
+  Document d(square());
+  ASSERT_TRUE(d.insertVertex(0, 1, {10, 5}));
+  EXPECT_TRUE(is(d.presenceChange(), 0, 2, true));
+  EXPECT_FALSE(d.movedVertex());
+  ASSERT_TRUE(d.moveVertex(0, 2, {11, 5}));  // any other change: none
+  EXPECT_FALSE(d.presenceChange());
+  // A click on an edge and a drag of the new vertex (with a corner): one vertex in or out.
+  d.beginGesture();
+  ASSERT_TRUE(d.insertVertex(0, 0, {5, 0}));
+  ASSERT_TRUE(d.moveVertex(0, 1, {5, -1}));
+  ASSERT_TRUE(d.setSharpness(0, 1, 4.0));
+  ASSERT_TRUE(d.moveVertex(0, 1, {5, -2}));
+  d.endGesture();
+  ASSERT_TRUE(d.undo());
+  EXPECT_TRUE(is(d.presenceChange(), 0, 1, false));
+  ASSERT_TRUE(d.redo());
+  EXPECT_TRUE(is(d.presenceChange(), 0, 1, true));
+  EXPECT_EQ(d.scene().road.rings[0][1], glm::dvec2(5, -2));
+  EXPECT_EQ(d.sharpness(0, 1), 4.0);
+  // A vertex dragged, then off the window: deleted.
+  d.beginGesture();
+  ASSERT_TRUE(d.moveVertex(0, 3, {12, 6}));
+  ASSERT_TRUE(d.deleteVertex(0, 3));
+  d.endGesture();
+  ASSERT_TRUE(d.undo());
+  EXPECT_TRUE(is(d.presenceChange(), 0, 3, true));
+  ASSERT_TRUE(d.redo());
+  EXPECT_TRUE(is(d.presenceChange(), 0, 3, false));
+  // A vertex moved and then another one inserted in its place: two vertices, none named.
+  d.beginGesture();
+  ASSERT_TRUE(d.moveVertex(0, 2, {10, 9}));
+  ASSERT_TRUE(d.insertVertex(0, 1, {10, 8}));  // the new vertex 2, the moved one now 3
+  d.endGesture();
+  ASSERT_TRUE(d.undo());
+  EXPECT_FALSE(d.presenceChange());
+  EXPECT_FALSE(d.movedVertex());
+  ASSERT_TRUE(d.redo());
+  EXPECT_FALSE(d.presenceChange());
+  // Two vertices inserted in one gesture: none.
+  d.beginGesture();
+  ASSERT_TRUE(d.insertVertex(0, 0, {3, 0}));
+  ASSERT_TRUE(d.insertVertex(0, 0, {2, 0}));
+  d.endGesture();
+  ASSERT_TRUE(d.undo());
+  EXPECT_FALSE(d.presenceChange());
+}
+
 TEST(Document, RefusedEditsChangeNothing) {
   Document doc(square());
   const auto r0 = doc.revision();

@@ -446,6 +446,30 @@ TEST(Pipeline, InsertsDeletesAndTheirUndoAreIncremental) {
     ASSERT_TRUE(doc.redo());
     incremental("redo");
   }
+  // A click on an edge and a drag of the new vertex (one gesture), and a vertex dragged off
+  // the window (moves, then its delete): their undo and redo are one vertex in or out too.
+  doc.beginGesture();
+  ASSERT_TRUE(doc.insertVertex(0, 44, 0.5 * (ring0()[44] + ring0()[45])));
+  incremental("the click");
+  for (int step = 1; step <= 3; ++step) {
+    ASSERT_TRUE(doc.moveVertex(0, 45, ring0()[45] * 1.01));
+    incremental("its drag");
+  }
+  doc.endGesture();
+  ASSERT_TRUE(doc.undo());
+  incremental("undo of the click and drag");
+  ASSERT_TRUE(doc.redo());
+  incremental("redo of the click and drag");
+  doc.beginGesture();
+  ASSERT_TRUE(doc.moveVertex(0, 12, ring0()[12] * 1.01));
+  incremental("a drag");
+  ASSERT_TRUE(doc.deleteVertex(0, 12));
+  incremental("off the window");
+  doc.endGesture();
+  ASSERT_TRUE(doc.undo());
+  incremental("undo of the drag off the window");
+  ASSERT_TRUE(doc.redo());
+  incremental("redo of the drag off the window");
   // Two changes, one update: compared and redone whole, to the same result.
   ASSERT_TRUE(doc.insertVertex(0, 30, 0.5 * (ring0()[30] + ring0()[31])));
   ASSERT_TRUE(doc.deleteVertex(0, 5));

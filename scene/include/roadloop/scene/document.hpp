@@ -61,8 +61,10 @@ class Document {
   /// from the previous revision's in that alone: the ring's later vertices and corner entries
   /// moved by one as insertVertex and deleteVertex describe (the vertex's own entry gone with
   /// it, or back with it), everything else of the road as it was. That is an insertVertex, a
-  /// deleteVertex, and the undo or redo of one (its cars and settings may have changed too);
-  /// none after any other change.
+  /// deleteVertex, and the undo or redo of one, also of a gesture that inserted a vertex and
+  /// then moved it or gave it a corner (a click on an edge and a drag), or did those to a
+  /// vertex and then deleted it (a drag off the window); its cars and settings may have
+  /// changed too. None after any other change.
   std::optional<VertexPresenceChange> presenceChange() const {
     if (presence_.revision != revision_ || revision_ == 0) return std::nullopt;
     return presence_.change;
@@ -192,10 +194,11 @@ class Document {
   void recordScene(Step& step);
   // Call after mutating scene_: a new revision and a new state.
   void changed();
-  // Call after a new revision that applied `step`: movedVertex() names its vertex when the
-  // step changed the road in one vertex only, presenceChange() when it inserted or deleted
-  // one vertex and changed nothing else of the road.
-  void noteVertex(const Step& step);
+  // Call after a new revision that applied `step` (forwards: a redo; else an undo):
+  // movedVertex() names its vertex when the step changed the road in one vertex only,
+  // presenceChange() when it inserted or deleted one vertex and changed nothing else of the
+  // road.
+  void noteVertex(const Step& step, bool forwards);
 
   Scene scene_;
   Scene asLoaded_;
