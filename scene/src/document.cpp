@@ -187,7 +187,21 @@ Car withKeyframeCount(const Car& car, int n) {
 }
 
 Document::Document(Scene scene, std::string path)
-    : scene_(std::move(scene)), asLoaded_(scene_), path_(std::move(path)) {}
+    : asLoaded_(std::move(scene)), path_(std::move(path)) {
+  // The copy that is edited keeps room in each ring for a sixty-fourth more vertices: the
+  // first insert then moves the ring's tail instead of copying it to fresh pages (40 ms for
+  // a 10^6-vertex ring here). The as-loaded copy stays at its size.
+  std::vector<geometry::Ring> rings = std::move(asLoaded_.road.rings);
+  scene_ = asLoaded_;  // all but the rings
+  asLoaded_.road.rings = std::move(rings);
+  scene_.road.rings.resize(asLoaded_.road.rings.size());
+  for (std::size_t k = 0; k < asLoaded_.road.rings.size(); ++k) {
+    const geometry::Ring& from = asLoaded_.road.rings[k];
+    geometry::Ring& r = scene_.road.rings[k];
+    r.reserve(from.size() + from.size() / 64 + 16);
+    r.assign(from.begin(), from.end());
+  }
+}
 
 Document Document::load(const std::string& path) {
   return Document(loadScene(path), path);
