@@ -44,6 +44,10 @@ void problemsSection(App& app) {
                        v.problems.size(), v.problems.size() == 1 ? "" : "s");
   }
   ImGui::Text("%zu vertices, area %.6g, perimeter %.6g", v.vertices, v.area, v.perimeter);
+  // A large road's warnings are worked out on a worker (or wait for a drag's end): until
+  // then the ones shown are of the road before the change.
+  if (!app.doc().scene().cars.empty() && app.pipeline().warningsPending())
+    ImGui::TextDisabled("cars' warnings: updating...");
   for (const scene::Warning& w : app.pipeline().warnings()) {
     const std::string name = std::string(scene::kindName(w.kind));
     if (w.kind == scene::WarningKind::SpeedClamped) {

@@ -22,7 +22,9 @@ class LiveFill {
 
   /// Triangulates a valid road (finite, distinct points, simple rings that do not cross) into
   /// `out`, whose vertices are the road's vertices ring by ring (vertex i of ring k at
-  /// offset(k) + i). On any other road the result is undefined (but memory-safe).
+  /// offset(k) + i). Any other road is a precondition violation: crossing constraints give
+  /// CGAL Steiner vertices whose ids are indeterminate, and the marking then reads out of
+  /// bounds (LiveRoad calls this for valid roads only; triangulate() fills invalid ones).
   void reset(const Road& road, Triangulation& out);
 
   /// Vertex `index` of ring `ring` moved; `road` is the road after the move, still valid, and
