@@ -550,6 +550,14 @@ struct LiveFill::Impl {
     return own;
   }
 
+  /// Removes v with its constraints. False when the other vertices are collinear (a triangle
+  /// with its base subdivided): the caller starts over, with the journal off.
+  bool removeVertex(const Cdt::Vertex_handle& v) {
+    cdt.remove_incident_constraints(v);
+    cdt.remove(v);
+    return cdt.dimension() >= 2;
+  }
+
   /// Before CGAL deletes faces: their places in the triangle list are noted (patchInside
   /// reuses them) while a Journal is alive.
   void startJournal() {
@@ -706,12 +714,8 @@ void LiveFill::moveVertex(const Road& road, int ring, int index, Orientation rin
   m.startJournal();
   {
     const Journal journal(m.freed);
-    m.cdt.remove_incident_constraints(v);
-    m.cdt.remove(v);
-    if (m.cdt.dimension() < 2) {
-      // The other vertices are collinear (a triangle with its base subdivided): start over
-      // (with the journal off: the reset deletes every face).
-      freedSlots = nullptr;
+    if (!m.removeVertex(v)) {
+      freedSlots = nullptr;  // the reset deletes every face
       reset(road, out);
       return;
     }
@@ -800,10 +804,8 @@ void LiveFill::deleteVertex(const Road& road, int ring, int index, Orientation r
     const Journal journal(m.freed);
     m.leaveIdentity();
     m.flatOf[v->info()] = Impl::kGone;
-    m.cdt.remove_incident_constraints(v);
-    m.cdt.remove(v);
-    if (m.cdt.dimension() < 2) {
-      freedSlots = nullptr;
+    if (!m.removeVertex(v)) {
+      freedSlots = nullptr;  // the reset deletes every face
       reset(road, out);
       return;
     }

@@ -287,6 +287,14 @@ geometry::Ring jitteredRing(double radius, int n, bool ccw, unsigned seed) {
   return r;
 }
 
+/// update() as the viewer calls it after an edit: with what the document says it changed.
+void updateFromDocument(Pipeline& pipeline, const scene::Document& doc) {
+  PipelineInputs in;
+  in.movedVertex = doc.movedVertex();
+  in.presenceChange = doc.presenceChange();
+  pipeline.update(doc.scene(), doc.revision(), in);
+}
+
 /// The pipeline's road part and checks equal a fresh derive() and checkRoad() of the scene
 /// (the preview bit for bit: the same stencils applied to the same points).
 void expectFresh(const Pipeline& pipeline, const scene::Scene& s) {
@@ -302,6 +310,18 @@ void expectFresh(const Pipeline& pipeline, const scene::Scene& s) {
   EXPECT_EQ(pipeline.checks()->rings, scene::checkRoad(s).rings);
 }
 
+/// After an edit the document names: update() follows it incrementally, without comparing
+/// the roads, to what a fresh derive() gives; the default car size follows the bounds.
+void expectIncremental(Pipeline& pipeline, const scene::Document& doc, const char* what) {
+  SCOPED_TRACE(what);
+  const std::uint64_t compared = pipeline.roadComparisons();
+  updateFromDocument(pipeline, doc);
+  EXPECT_EQ(pipeline.lastUpdate(), geometry::LiveUpdate::Incremental);
+  EXPECT_EQ(pipeline.roadComparisons(), compared) << "the document named the vertex";
+  expectFresh(pipeline, doc.scene());
+  EXPECT_EQ(pipeline.defaultCarSize(), scene::defaultCarSize(doc.scene()));
+}
+
 TEST(Pipeline, UndoRedoOfADragAndCornerEditsAreIncremental) {
   // The viewer's loop without App: an edit, then update() with the document's movedVertex().
   // Every one-vertex change below (a drag step, a corner, the undo and redo of each) must be
@@ -313,22 +333,11 @@ TEST(Pipeline, UndoRedoOfADragAndCornerEditsAreIncremental) {
       car({key({30, 0}, 90, 5), key({0, 30}, 180, 5), key({-30, 0}, 270, 5), key({0, -30}, 0, 5)})};
   scene::Document doc(s);
   Pipeline pipeline;
-  const auto update = [&] {
-    PipelineInputs in;
-    in.movedVertex = doc.movedVertex();
-    pipeline.update(doc.scene(), doc.revision(), in);
-  };
+  const auto update = [&] { updateFromDocument(pipeline, doc); };
   update();
   ASSERT_TRUE(pipeline.derived().validation.valid);
   expectFresh(pipeline, doc.scene());
-  const auto incremental = [&](const char* what) {
-    SCOPED_TRACE(what);
-    const std::uint64_t compared = pipeline.roadComparisons();
-    update();
-    EXPECT_EQ(pipeline.lastUpdate(), geometry::LiveUpdate::Incremental);
-    EXPECT_EQ(pipeline.roadComparisons(), compared) << "the document named the vertex";
-    expectFresh(pipeline, doc.scene());
-  };
+  const auto incremental = [&](const char* what) { expectIncremental(pipeline, doc, what); };
 
   // A drag of vertex 17 outwards, one step of the gesture per update, then undo and redo.
   const glm::dvec2 v = doc.scene().road.rings[0][17];
@@ -392,24 +401,10 @@ TEST(Pipeline, InsertsDeletesAndTheirUndoAreIncremental) {
       car({key({60, 0}, 90, 5), key({0, 60}, 180, 5), key({-60, 0}, 270, 5), key({0, -60}, 0, 5)})};
   scene::Document doc(s);
   Pipeline pipeline;
-  const auto update = [&] {
-    PipelineInputs in;
-    in.movedVertex = doc.movedVertex();
-    in.presenceChange = doc.presenceChange();
-    pipeline.update(doc.scene(), doc.revision(), in);
-  };
+  const auto update = [&] { updateFromDocument(pipeline, doc); };
   update();
   ASSERT_TRUE(pipeline.derived().validation.valid);
-  const auto incremental = [&](const char* what) {
-    SCOPED_TRACE(what);
-    const std::uint64_t compared = pipeline.roadComparisons();
-    update();
-    EXPECT_EQ(pipeline.lastUpdate(), geometry::LiveUpdate::Incremental);
-    EXPECT_EQ(pipeline.roadComparisons(), compared) << "the document named the vertex";
-    expectFresh(pipeline, doc.scene());
-    // The bounds followed the vertex (the default car size is made from them).
-    EXPECT_EQ(pipeline.defaultCarSize(), scene::defaultCarSize(doc.scene()));
-  };
+  const auto incremental = [&](const char* what) { expectIncremental(pipeline, doc, what); };
   const auto ring0 = [&]() -> const geometry::Ring& { return doc.scene().road.rings[0]; };
   // A click on edge 10 of the loop, a little outside it.
   ASSERT_TRUE(doc.insertVertex(0, 10, 0.5 * (ring0()[10] + ring0()[11]) * 1.02));
@@ -499,10 +494,7 @@ TEST(Pipeline, AnUndoneDeleteOfANonFiniteVertexIsFollowed) {
   scene::Document doc(s);
   Pipeline pipeline;
   const auto update = [&] {
-    PipelineInputs in;
-    in.movedVertex = doc.movedVertex();
-    in.presenceChange = doc.presenceChange();
-    pipeline.update(doc.scene(), doc.revision(), in);
+    updateFromDocument(pipeline, doc);
     const scene::Derived fresh = scene::derive(doc.scene(), scene::previewLevel(doc.scene()));
     EXPECT_EQ(pipeline.derived().validation.valid, fresh.validation.valid);
     EXPECT_EQ(pipeline.derived().validation.problems, fresh.validation.problems);
@@ -534,12 +526,7 @@ TEST(Pipeline, ALargeRoadsWarningsFollowOnAWorkerAndStaleOnesAreDropped) {
   scene::Document doc(s);
   Pipeline pipeline;
   pipeline.setBackgroundChecks(true);
-  const auto update = [&] {
-    PipelineInputs in;
-    in.movedVertex = doc.movedVertex();
-    in.presenceChange = doc.presenceChange();
-    pipeline.update(doc.scene(), doc.revision(), in);
-  };
+  const auto update = [&] { updateFromDocument(pipeline, doc); };
   const auto settle = [&] {
     const auto start = std::chrono::steady_clock::now();
     do {
