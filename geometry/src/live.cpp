@@ -335,8 +335,11 @@ struct LiveRoad::Impl {
       const std::size_t expected = offsets.back() + 2 * (road.rings.size() - 1) - 2;
       if (out.triangulation.triangles.size() != expected) {
         fill.reset(road, out.triangulation);
-      } else
+        liveFill = fill.ready();
+      } else {
         out.triangulation.area = v.area;
+      }
+      liveFill = liveFill && fill.ready();
     }
     const bool had = !out.preview.rings.empty() && evaluator;
     if (had && (!resized || previewWanted())) {

@@ -22,9 +22,8 @@ class LiveFill {
 
   /// Triangulates a valid road (finite, distinct points, simple rings that do not cross) into
   /// `out`, whose vertices are the road's vertices ring by ring (vertex i of ring k at
-  /// offset(k) + i). Any other road is a precondition violation: crossing constraints give
-  /// CGAL Steiner vertices whose ids are indeterminate, and the marking then reads out of
-  /// bounds (LiveRoad calls this for valid roads only; triangulate() fills invalid ones).
+  /// offset(k) + i). Of a road whose edges cross it lists nothing and is not ready()
+  /// (triangulate() fills such roads); other invalid roads are the caller's to avoid.
   void reset(const Road& road, Triangulation& out);
 
   /// Vertex `index` of ring `ring` moved; `road` is the road after the move, still valid, and
@@ -39,7 +38,8 @@ class LiveFill {
   /// after, otherwise the road of the last call;
   /// `ringOrientation` the ring's orientation after the change. Updates out's vertices and
   /// triangles (all later vertex indices move by one), not its area. A delete needs a ring of
-  /// four vertices or more.
+  /// four vertices or more. An edit whose new edges cross another edge resets the fill from
+  /// `road` (which then lists nothing and is not ready()), as moveVertex does.
   void insertVertex(const Road& road, int ring, int index, Orientation ringOrientation,
                     Triangulation& out);
   void deleteVertex(const Road& road, int ring, int index, Orientation ringOrientation,

@@ -682,10 +682,17 @@ void LiveFill::reset(const Road& road, Triangulation& out) {
       m.shared[m.handles[i]->info()] = 1;
     }
   }
+  const std::size_t points = m.cdt.number_of_vertices();
   for (std::size_t k = 0; k + 1 < m.offsets.size(); ++k) {
     const std::uint32_t begin = m.offsets[k], end = m.offsets[k + 1];
     for (std::uint32_t i = begin; i < end; ++i)
       m.cdt.insert_constraint(m.handles[i], m.handles[i + 1 == end ? begin : i + 1]);
+  }
+  if (m.cdt.number_of_vertices() != points) {
+    // Edges that cross (not a valid road): CGAL added a point where they meet, which has no
+    // id. Nothing is listed; the caller triangulates such a road another way.
+    out.triangles.clear();
+    return;
   }
   m.extract(out);
   m.ready = true;
@@ -719,11 +726,17 @@ void LiveFill::moveVertex(const Road& road, int ring, int index, Orientation rin
       reset(road, out);
       return;
     }
+    const std::size_t points = m.cdt.number_of_vertices() + 1;
     v = m.cdt.insert(K::Point_2(p.x, p.y), prev->face());
     v->info() = id;
     m.handles[flat] = v;
     m.cdt.insert_constraint(prev, v);
     m.cdt.insert_constraint(v, next);
+    if (m.cdt.number_of_vertices() != points) {  // p was a vertex, or the new edges cross one
+      freedSlots = nullptr;
+      reset(road, out);
+      return;
+    }
   }
   // A vertex move can turn its ring inside out (a triangle's apex across its base): every face
   // beside that ring changes side, so everything is marked again.
@@ -772,6 +785,11 @@ void LiveFill::insertVertex(const Road& road, int ring, int index, Orientation r
     v->info() = static_cast<std::uint32_t>(m.flatOf.size());
     m.cdt.insert_constraint(prev, v);
     m.cdt.insert_constraint(v, next);
+    if (m.cdt.number_of_vertices() != before + 1) {  // the new edges cross another one
+      freedSlots = nullptr;
+      reset(road, out);
+      return;
+    }
   }
   m.shiftFlats(flat, +1, out);
   m.flatOf.push_back(flat);
@@ -804,12 +822,18 @@ void LiveFill::deleteVertex(const Road& road, int ring, int index, Orientation r
     const Journal journal(m.freed);
     m.leaveIdentity();
     m.flatOf[v->info()] = Impl::kGone;
+    const std::size_t points = m.cdt.number_of_vertices() - 1;
     if (!m.removeVertex(v)) {
       freedSlots = nullptr;  // the reset deletes every face
       reset(road, out);
       return;
     }
     m.cdt.insert_constraint(prev, next);
+    if (m.cdt.number_of_vertices() != points) {  // the new edge crosses another one
+      freedSlots = nullptr;
+      reset(road, out);
+      return;
+    }
   }
   m.shiftFlats(flat + 1, -1, out);
   const auto at = [&](auto& vec) { return vec.begin() + static_cast<std::ptrdiff_t>(flat); };

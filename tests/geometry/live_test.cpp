@@ -6,6 +6,7 @@
 // Random corner edits, moves and their undo and redo check setSharpness the same way, against a
 // road of corners kept apart from LiveRoad's.
 #include "roadloop/geometry/live.hpp"
+#include "../../geometry/src/live_fill.hpp"
 #include "support/figures.hpp"
 
 #include <gtest/gtest.h>
@@ -171,7 +172,9 @@ TEST(LiveRoad, RandomDragsMatchFreshFunctions) {
         rewritten[t] = 1;
       }
       for (std::size_t t = 0; t < before.size(); ++t)
-        if (!rewritten[t]) ASSERT_EQ(out.triangulation.triangles[t], before[t]) << t;
+        if (!rewritten[t]) {
+          ASSERT_EQ(out.triangulation.triangles[t], before[t]) << t;
+        }
       EXPECT_LE(changed->size(), 64u);  // a local change
     }
     ASSERT_EQ(live.road().rings[static_cast<std::size_t>(ring)][static_cast<std::size_t>(index)],
@@ -848,4 +851,45 @@ TEST(LiveRoad, InsertingAcrossOrAroundAnotherRingFallsBackToValidate) {
     EXPECT_EQ(live.road(), road);
     expectSameAsFresh(live, out, true);
   }
+}
+
+TEST(LiveFill, EdgesThatCrossAreRefusedWithoutReadingOutOfBounds) {
+  // LiveFill's own precondition is a valid road (LiveRoad checks it first). Given one whose
+  // edges cross anyway, CGAL adds a point where they meet, which has no id: the fill lists
+  // nothing and says it is not ready, by a reset, an edit or a move (run under ASan in CI).
+  using roadloop::geometry::detail::LiveFill;
+  const Road square{{{{0, 0}, {10, 0}, {10, 10}, {0, 10}}, {{3, 4}, {3, 6}, {7, 6}, {7, 4}}}};
+  LiveFill fill;
+  Triangulation out;
+  fill.reset(Road{{{{0, 0}, {10, 10}, {10, 0}, {0, 10}}}}, out);  // a bow tie
+  EXPECT_FALSE(fill.ready());
+  EXPECT_TRUE(out.triangles.empty());
+
+  // The loop's corner (10, 10) moved into the hole: its edges cross the hole's (at no vertex,
+  // where CGAL would split the constraint instead).
+  fill.reset(square, out);
+  ASSERT_TRUE(fill.ready());
+  ASSERT_EQ(out.triangles.size(), 8u + 2u - 2u);
+  Road moved = square;
+  moved.rings[0][2] = {5, 4.5};
+  fill.moveVertex(moved, 0, 2, Orientation::CounterClockwise, out);
+  EXPECT_FALSE(fill.ready());
+  EXPECT_TRUE(out.triangles.empty());
+
+  // A vertex inserted into the hole, and a delete whose new edge cuts across the hole.
+  fill.reset(square, out);
+  ASSERT_TRUE(fill.ready());
+  Road inserted = square;
+  inserted.rings[0].insert(inserted.rings[0].begin() + 3, {5, 4.5});
+  fill.insertVertex(inserted, 0, 3, Orientation::CounterClockwise, out);
+  EXPECT_FALSE(fill.ready());
+  EXPECT_TRUE(out.triangles.empty());
+  fill.reset(square, out);
+  ASSERT_TRUE(fill.ready());
+  // Deleting (10, 0) joins (0, 0) to (10, 10): the diagonal crosses the hole.
+  Road cut = square;
+  cut.rings[0].erase(cut.rings[0].begin() + 1);
+  fill.deleteVertex(cut, 0, 1, Orientation::CounterClockwise, out);
+  EXPECT_FALSE(fill.ready());
+  EXPECT_TRUE(out.triangles.empty());
 }
