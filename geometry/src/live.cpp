@@ -13,6 +13,8 @@
 // few edges moved since are kept aside and checked directly until the grid is rebuilt.
 #include "roadloop/geometry/live.hpp"
 
+#include "roadloop/geometry/grow.hpp"
+
 #include "exact_sum.hpp"
 #include "live_fill.hpp"
 #include "predicates.hpp"
@@ -67,19 +69,6 @@ bool inClosedTriangle(glm::dvec2 a, glm::dvec2 b, glm::dvec2 c, glm::dvec2 q) {
 }
 
 }  // namespace
-
-namespace detail {
-
-/// Capacity for n elements and room to grow by a sixty-fourth: the arrays an insert grows
-/// then move their elements instead of copying them to fresh pages (about 10 us a 4 KiB page
-/// here: 40 ms for a 10^6-vertex ring, 320 ms for its level-3 preview). The room is address
-/// space only until inserts use it.
-template <class V>
-void reserveWithSlack(V& v, std::size_t n) {
-  v.reserve(n + n / 64 + 16);
-}
-
-}  // namespace detail
 
 struct LiveRoad::Impl {
   Road road;
@@ -275,7 +264,7 @@ struct LiveRoad::Impl {
   /// Document::insertVertex: the entries after it move up one; sharpness > 0 gets an entry).
   void insertIntoRoad(std::size_t k, std::size_t i, glm::dvec2 p, double sharpness) {
     Ring& r = road.rings[k];
-    if (r.size() == r.capacity()) detail::reserveWithSlack(r, r.size());
+    roomFor(r, 1);
     r.insert(r.begin() + static_cast<std::ptrdiff_t>(i), p);
     std::vector<Corner>& corners = road.corners;
     auto it = cornerAt(k, i);
@@ -335,11 +324,10 @@ struct LiveRoad::Impl {
       const std::size_t expected = offsets.back() + 2 * (road.rings.size() - 1) - 2;
       if (out.triangulation.triangles.size() != expected) {
         fill.reset(road, out.triangulation);
-        liveFill = fill.ready();
       } else {
         out.triangulation.area = v.area;
       }
-      liveFill = liveFill && fill.ready();
+      liveFill = fill.ready();  // false once an edit found crossing edges
     }
     const bool had = !out.preview.rings.empty() && evaluator;
     if (had && (!resized || previewWanted())) {
@@ -377,8 +365,8 @@ struct LiveRoad::Impl {
         // Exactly what a valid road fills with (n vertices, n + 2h - 2 triangles), so that the
         // ring-by-ring appends and the triangle list do not grow the vectors to twice that.
         const std::size_t n = road.vertexCount(), h = road.rings.size() - 1;
-        detail::reserveWithSlack(out.triangulation.vertices, n);
-        if (n + 2 * h >= 2) detail::reserveWithSlack(out.triangulation.triangles, n + 2 * h - 2);
+        reserveWithRoom(out.triangulation.vertices, n);
+        if (n + 2 * h >= 2) reserveWithRoom(out.triangulation.triangles, n + 2 * h - 2);
         fill.reset(road, out.triangulation);
         liveFill = fill.ready();
       } else {
@@ -419,7 +407,7 @@ struct LiveRoad::Impl {
         const std::size_t span = std::size_t{1} << options.previewLevel;
         out.preview.rings.resize(road.rings.size());
         for (std::size_t k = 0; k < road.rings.size(); ++k)
-          detail::reserveWithSlack(out.preview.rings[k], road.rings[k].size() * span);
+          reserveWithRoom(out.preview.rings[k], road.rings[k].size() * span);
         evaluator->evaluate(road, out.preview);
       } catch (const std::bad_alloc&) {
         throw;
@@ -451,11 +439,11 @@ void LiveRoad::reset(const Road& road, const LiveOptions& options, LiveResults& 
     own.rings.resize(road.rings.size());
     for (std::size_t k = 0; k < road.rings.size(); ++k) {
       own.rings[k].clear();
-      detail::reserveWithSlack(own.rings[k], road.rings[k].size());
+      reserveWithRoom(own.rings[k], road.rings[k].size());
       own.rings[k].assign(road.rings[k].begin(), road.rings[k].end());
     }
   } else {
-    for (Ring& r : own.rings) detail::reserveWithSlack(r, r.size());
+    for (Ring& r : own.rings) reserveWithRoom(r, r.size());
   }
   impl_->options = options;
   impl_->full(out);
@@ -582,7 +570,7 @@ LiveUpdate LiveRoad::insertVertex(int ring, int index, glm::dvec2 p, double shar
       [&](std::vector<Ring>& rings) {
         const std::size_t span = std::size_t{1} << out.preview.level;
         Ring& pr = rings[k];
-        if (pr.size() + span > pr.capacity()) detail::reserveWithSlack(pr, pr.size() + span);
+        roomFor(pr, span);
         pr.insert(pr.begin() + static_cast<std::ptrdiff_t>(i * span), span, glm::dvec2{0.0});
         m.evaluator->updateVertex(m.road, ring, index, out.preview);
       });

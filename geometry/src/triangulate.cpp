@@ -5,6 +5,8 @@
 // mark_domain_in_triangulation).
 #include "roadloop/geometry/triangulate.hpp"
 
+#include "roadloop/geometry/grow.hpp"
+
 #include "area_sum.hpp"
 #include "exact_sum.hpp"
 #include "live_fill.hpp"
@@ -249,10 +251,9 @@ struct LiveFill::Impl {
   Cdt cdt;
   std::vector<Cdt::Vertex_handle> handles;  // by flat index
   // A vertex's info is its id: its flat index when the fill was reset; a vertex inserted
-  // since takes the next id. flatOf maps ids to flat indices (kGone: deleted) unless
-  // `identity` (no vertex inserted or deleted since the reset: id == flat).
+  // since takes the next id. flatOf maps ids to flat indices (kGone: deleted); it is empty
+  // while no vertex was inserted or deleted since the reset (id == flat).
   std::vector<std::uint32_t> flatOf;
-  bool identity = true;
   std::vector<std::uint32_t> offsets;  // ring k starts at offsets[k]
   std::vector<std::uint32_t> ringOf;   // by flat index
   std::vector<char> ccw;               // by ring: counter-clockwise
@@ -267,10 +268,11 @@ struct LiveFill::Impl {
 
   static constexpr std::uint32_t kGone = ~0u;
 
-  std::uint32_t flat(std::uint32_t id) const { return identity ? id : flatOf[id]; }
+  bool identity() const { return flatOf.empty(); }
+  std::uint32_t flat(std::uint32_t id) const { return identity() ? id : flatOf[id]; }
   /// A face's ids as the triangle list holds them: flat indices.
   std::array<std::uint32_t, 3> flats(const std::array<std::uint32_t, 3>& ids) const {
-    if (identity) return ids;
+    if (identity()) return ids;
     return {flatOf[ids[0]], flatOf[ids[1]], flatOf[ids[2]]};
   }
 
@@ -568,16 +570,15 @@ struct LiveFill::Impl {
 
   /// Ids stop being flat indices: flatOf is set up (once after a reset).
   void leaveIdentity() {
-    if (!identity) return;
+    if (!identity()) return;
     flatOf.reserve(handles.capacity());
     flatOf.resize(handles.size());
     std::iota(flatOf.begin(), flatOf.end(), 0u);
-    identity = false;
   }
 
   /// The flat indices from `from` on move by `delta` (+1: a vertex inserted at `from`; -1: the
-  /// vertex at from - 1 deleted), in the id map, the per-vertex arrays' callers and the listed
-  /// triangles (whose places of deleted faces hold stale values that patchInside overwrites).
+  /// vertex at from - 1 deleted), in the id map and the listed triangles (whose places of
+  /// deleted faces hold stale values that patchInside overwrites).
   void shiftFlats(std::uint32_t from, int delta, Triangulation& out) {
     for (std::uint32_t& f : flatOf)
       if (f != kGone && f >= from) f = static_cast<std::uint32_t>(static_cast<int>(f) + delta);
@@ -633,7 +634,6 @@ void LiveFill::reset(const Road& road, Triangulation& out) {
   m.changed.clear();
   m.cdt.clear();
   m.ready = false;
-  m.identity = true;
   m.flatOf.clear();
   m.offsets.clear();
   out.vertices.clear();
@@ -646,10 +646,9 @@ void LiveFill::reset(const Road& road, Triangulation& out) {
   m.offsets.push_back(static_cast<std::uint32_t>(out.vertices.size()));
   // The per-vertex arrays with room for inserts (as LiveRoad's: moved, not copied to fresh
   // pages, until a sixty-fourth more vertices came).
-  const std::size_t room = out.vertices.size() + out.vertices.size() / 64 + 16;
-  m.ringOf.reserve(room);
-  m.handles.reserve(room);
-  m.shared.reserve(room);
+  reserveWithRoom(m.ringOf, out.vertices.size());
+  reserveWithRoom(m.handles, out.vertices.size());
+  reserveWithRoom(m.shared, out.vertices.size());
   m.ringOf.resize(out.vertices.size());
   m.ccw.assign(road.rings.size(), 1);
   for (std::size_t k = 0; k < road.rings.size(); ++k) {

@@ -1,5 +1,6 @@
 #include "roadloop/render/draw_list.hpp"
 
+#include "roadloop/geometry/grow.hpp"
 #include "roadloop/geometry/live.hpp"
 
 #include <glm/common.hpp>
@@ -51,18 +52,10 @@ Color carColor(const scene::Car& car, std::size_t index) {
   return car.color ? parseColor(*car.color, fallback) : fallback;
 }
 
-/// Room for n elements and a sixty-fourth more: a vertex inserted later (patchVertexPresence)
-/// moves the elements instead of copying them to fresh pages (about 10 us a 4 KiB page here:
-/// 0.24 s for a 10^6-vertex road's layer). Address space only until used.
-template <class V>
-void reserveWithRoom(V& v, std::size_t n) {
-  v.reserve(n + n / 64 + 16);
-}
-
 void ringPolyline(const geometry::Ring& ring, float widthPx, Color color, bool dashed, Part part,
                   Polyline& line) {
   line.points.clear();
-  reserveWithRoom(line.points, ring.size());
+  geometry::reserveWithRoom(line.points, ring.size());
   for (const glm::dvec2& p : ring)
     if (finite(p)) line.points.push_back(toFloat(p));
   line.closed = true;
@@ -76,7 +69,7 @@ void ringPolyline(const geometry::Ring& ring, float widthPx, Color color, bool d
 /// LiveRoad or triangulate(); a defensive skip).
 void fillIndices(const geometry::Triangulation& tri, TriangleBatch& fill) {
   fill.indices.clear();
-  reserveWithRoom(fill.indices, 3 * tri.triangles.size());
+  geometry::reserveWithRoom(fill.indices, 3 * tri.triangles.size());
   for (const auto& t : tri.triangles) {
     if (t[0] >= tri.vertices.size() || t[1] >= tri.vertices.size() || t[2] >= tri.vertices.size())
       continue;
@@ -375,7 +368,7 @@ void buildDrawList(const scene::Scene& scene, const Derived& derived, const Draw
       // Indexed: each vertex once, shared by its triangles (about 20 bytes a road vertex, not
       // 24), and the GL backend uploads these arrays as they are, with no 32-byte vertex per
       // corner of its own.
-      reserveWithRoom(fill.vertices, tri.vertices.size());
+      geometry::reserveWithRoom(fill.vertices, tri.vertices.size());
       fill.vertices.resize(tri.vertices.size());
       std::transform(tri.vertices.begin(), tri.vertices.end(), fill.vertices.begin(), toFloat);
       fillIndices(tri, fill);
@@ -521,9 +514,21 @@ struct PatchTargets {
   Polyline* control = nullptr;
   Polyline* preview = nullptr;
   bool withPreview = false;
-  std::size_t flat = 0;     // the vertex's index in the fill's vertices
-  std::size_t perSpan = 0;  // preview points per span (0: no preview)
+  std::size_t flat = 0;        // the vertex's index in the fill's vertices
+  std::size_t perSpan = 0;     // preview points per span (0: no preview)
+  std::size_t spanVertex = 0;  // the vertex whose four spans of the preview changed
 };
+
+/// Calls f(j) for the preview points of the spans vertex v of an n-vertex ring weighs on:
+/// v - 2 .. v + 1 (all of a ring of fewer than 4 vertices), as PreviewEvaluator::updateVertex
+/// re-evaluates them.
+template <class F>
+void forEachSpanPoint(std::size_t v, std::size_t n, std::size_t perSpan, F&& f) {
+  const std::size_t spans = std::min<std::size_t>(4, n);
+  for (std::size_t c = 0, span = (v + n - 2) % n; c < spans;
+       ++c, span = span + 1 == n ? 0 : span + 1)
+    for (std::size_t j = span * perSpan; j < (span + 1) * perSpan; ++j) f(j);
+}
 
 std::optional<PatchTargets> patchTargets(const scene::Scene& scene, const Derived& derived,
                                          const DrawOptions& options, std::size_t r, std::size_t i,
@@ -579,25 +584,14 @@ std::optional<PatchTargets> patchTargets(const scene::Scene& scene, const Derive
   } else if (previews != 0) {
     return std::nullopt;
   }
+  // A moved or inserted vertex's spans, or those of the vertex after a deleted one: finite.
+  t.spanVertex = delta >= 0 ? i : i % n;
+  bool finitePreview = true;
+  if (t.withPreview)
+    forEachSpanPoint(t.spanVertex, n, t.perSpan,
+                     [&](std::size_t j) { finitePreview &= finite(smooth.rings[r][j]); });
+  if (!finitePreview) return std::nullopt;
   return t;
-}
-
-/// Calls f(j) for the preview points of the spans vertex v of an n-vertex ring weighs on:
-/// v - 2 .. v + 1 (all of a ring of fewer than 4 vertices), as PreviewEvaluator::updateVertex
-/// re-evaluates them.
-template <class F>
-void forEachSpanPoint(std::size_t v, std::size_t n, std::size_t perSpan, F&& f) {
-  const std::size_t spans = std::min<std::size_t>(4, n);
-  for (std::size_t c = 0, span = (v + n - 2) % n; c < spans;
-       ++c, span = span + 1 == n ? 0 : span + 1)
-    for (std::size_t j = span * perSpan; j < (span + 1) * perSpan; ++j) f(j);
-}
-
-/// Room for `extra` more elements, growing by a sixty-fourth (not twofold: fresh pages cost
-/// about 10 us each here).
-template <class V>
-void roomFor(V& v, std::size_t extra) {
-  if (v.size() + extra > v.capacity()) reserveWithRoom(v, v.size() + extra);
 }
 
 }  // namespace
@@ -612,11 +606,6 @@ bool patchMovedVertex(const scene::Scene& scene, const Derived& derived, const D
   const geometry::Ring& moved = scene.road.rings[r];
   const geometry::Preview& smooth = derived.preview;
   const std::size_t n = moved.size();
-  bool previewFinite = true;
-  if (t->withPreview)
-    forEachSpanPoint(i, n, t->perSpan,
-                     [&](std::size_t j) { previewFinite &= finite(smooth.rings[r][j]); });
-  if (!previewFinite) return false;
 
   // The patch.
   // Only the changed triangles, where the list holds every triangle at its place (none of
@@ -639,7 +628,7 @@ bool patchMovedVertex(const scene::Scene& scene, const Derived& derived, const D
   }
   t->control->points[i] = toFloat(moved[i]);
   if (t->withPreview)
-    forEachSpanPoint(i, n, t->perSpan,
+    forEachSpanPoint(t->spanVertex, n, t->perSpan,
                      [&](std::size_t j) { t->preview->points[j] = toFloat(smooth.rings[r][j]); });
   return true;
 }
@@ -655,12 +644,6 @@ bool patchVertexPresence(const scene::Scene& scene, const Derived& derived,
   const geometry::Ring& now = scene.road.rings[r];
   const geometry::Preview& smooth = derived.preview;
   const std::size_t n = now.size();
-  const std::size_t v = inserted ? i : i % n;  // the vertex whose spans changed
-  bool previewFinite = true;
-  if (t->withPreview)
-    forEachSpanPoint(v, n, t->perSpan,
-                     [&](std::size_t j) { previewFinite &= finite(smooth.rings[r][j]); });
-  if (!previewFinite) return false;
 
   // The patch: the vertex in or out of the fill, the control line and the preview (its span's
   // points), then the fill's indices (every one after the vertex moved) and the preview's
@@ -670,7 +653,7 @@ bool patchVertexPresence(const scene::Scene& scene, const Derived& derived,
   };
   if (TriangleBatch* fill = t->fill) {
     if (inserted) {
-      roomFor(fill->vertices, 1);
+      geometry::roomFor(fill->vertices, 1);
       fill->vertices.insert(at(fill->vertices, t->flat),
                             toFloat(derived.triangulation.vertices[t->flat]));
     } else {
@@ -680,7 +663,7 @@ bool patchVertexPresence(const scene::Scene& scene, const Derived& derived,
   }
   std::vector<glm::vec2>& control = t->control->points;
   if (inserted) {
-    roomFor(control, 1);
+    geometry::roomFor(control, 1);
     control.insert(at(control, i), toFloat(now[i]));
   } else {
     control.erase(at(control, i));
@@ -689,12 +672,13 @@ bool patchVertexPresence(const scene::Scene& scene, const Derived& derived,
     std::vector<glm::vec2>& points = t->preview->points;
     const std::size_t span = t->perSpan;
     if (inserted) {
-      roomFor(points, span);
+      geometry::roomFor(points, span);
       points.insert(at(points, i * span), span, glm::vec2{0.0f});
     } else {
       points.erase(at(points, i * span), at(points, (i + 1) * span));
     }
-    forEachSpanPoint(v, n, span, [&](std::size_t j) { points[j] = toFloat(smooth.rings[r][j]); });
+    forEachSpanPoint(t->spanVertex, n, span,
+                     [&](std::size_t j) { points[j] = toFloat(smooth.rings[r][j]); });
   }
   return true;
 }

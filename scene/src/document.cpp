@@ -2,6 +2,7 @@
 
 #include "roadloop/anim/interpolate.hpp"
 #include "roadloop/anim/timeline.hpp"
+#include "roadloop/geometry/grow.hpp"
 #include "roadloop/geometry/preview.hpp"
 #include "roadloop/scene/io.hpp"
 
@@ -198,7 +199,7 @@ Document::Document(Scene scene, std::string path)
   for (std::size_t k = 0; k < asLoaded_.road.rings.size(); ++k) {
     const geometry::Ring& from = asLoaded_.road.rings[k];
     geometry::Ring& r = scene_.road.rings[k];
-    r.reserve(from.size() + from.size() / 64 + 16);
+    geometry::reserveWithRoom(r, from.size());
     r.assign(from.begin(), from.end());
   }
 }
@@ -448,7 +449,7 @@ void Document::insertVertexAt(int ring, int i, glm::dvec2 p, std::optional<doubl
   geometry::Ring& r = scene_.road.rings[static_cast<std::size_t>(ring)];
   // A full ring grows by a sixty-fourth, not twofold (16 MB unused at 10^6 vertices): the copy
   // every n/64 inserts adds about 64 element moves an insert to the n/2 the insertion makes.
-  if (r.size() == r.capacity()) r.reserve(r.size() + r.size() / 64 + 16);
+  geometry::roomFor(r, 1);
   r.insert(r.begin() + i, p);
   std::vector<geometry::Corner>& corners = scene_.road.corners;
   for (auto it = cornerFrom(corners, static_cast<std::size_t>(ring), static_cast<std::size_t>(i));

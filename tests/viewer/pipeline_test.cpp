@@ -513,7 +513,7 @@ TEST(Pipeline, AnUndoneDeleteOfANonFiniteVertexIsFollowed) {
   EXPECT_TRUE(pipeline.derived().validation.valid);
 }
 
-TEST(Pipeline, ALargeRoadsWarningsFollowOnAWorkerAndStaleOnesAreDropped) {
+TEST(Pipeline, ALargeRoadsWarningsFollowOnAWorkerAndCatchUpWithEdits) {
   // In the background mode, a road above kLargeRoadVertices gets its locator and the cars'
   // warnings from a worker: update() returns with the old ones (pending), and what arrives
   // equals a synchronous pipeline's, also after changes made while the worker ran.
