@@ -45,3 +45,10 @@ if(TARGET roadloop_render)
   target_link_libraries(render_bench PRIVATE roadloop::render benchmark::benchmark)
   target_compile_definitions(render_bench PRIVATE ROADLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+
+# Issue 10 item 4's GL side: the viewer's drag step with the kept picture drawn again (EGL).
+if(TARGET roadloop_render AND TARGET roadloop_viewer_core)
+  add_executable(gl_frame_bench gl_frame_bench.cpp)
+  target_link_libraries(gl_frame_bench PRIVATE roadloop_viewer_core roadloop::render
+                        benchmark::benchmark)
+endif()

@@ -275,6 +275,9 @@ GLuint link(const char* vertexBody, const char* fragmentBody, const char* name) 
   return program;
 }
 
+/// CPU staging kept between uploads up to this size (a big road seen close up lets go of it).
+constexpr std::size_t kKeepStagingBytes = std::size_t{16} << 20;
+
 /// A GL buffer that keeps its storage: it grows (glBufferData) only when the data outgrows it,
 /// and shrinks to fit when a large one is used under a quarter.
 struct Buffer {
@@ -341,6 +344,8 @@ struct ShapeSlot {
   GLsizei lineIndexCount = 0;
   std::uint64_t stamp = 0;  ///< DrawParts::shapesStamp of the upload, 0: none
   double unitsPerPixel = std::numeric_limits<double>::quiet_NaN();  ///< of the polylines
+  /// The world the upload holds the triangles and polylines of (the rest were culled).
+  detail::WorldRect region;
 
   void create() {
     GLuint buffers[5];
@@ -529,9 +534,10 @@ struct Renderer::Impl {
     glUseProgram(0);
   }
 
-  /// The list's triangle batches into the slot's fill buffers, straight from the batches'
-  /// arrays (detail::fillMesh copies only the indices of batches that lose triangles).
-  void uploadFill(const DrawList& list, ShapeSlot& slot) {
+  /// The list's triangle batches that meet the slot's region into its fill buffers, straight
+  /// from the batches' arrays (detail::fillMesh copies only the indices of batches that lose
+  /// triangles).
+  void uploadFill(const DrawList& list, double unitsPerPixel, ShapeSlot& slot) {
     slot.fills.clear();
     fillConstants.clear();
     fillMeshes.clear();
@@ -539,7 +545,8 @@ struct Renderer::Impl {
     std::size_t vertexCount = 0, indexCount = 0;
     for (std::size_t k = 0; k < list.triangles.size(); ++k) {
       const TriangleBatch& batch = list.triangles[k];
-      const detail::FillMesh mesh = detail::fillMesh(batch, fillScratch[k]);
+      const detail::FillMesh mesh =
+          detail::fillMesh(batch, fillScratch[k], &slot.region, unitsPerPixel);
       if (mesh.triangles == 0) continue;
       FillDraw d;
       d.baseVertex = static_cast<GLint>(vertexCount);
@@ -570,20 +577,23 @@ struct Renderer::Impl {
     }
     slot.fillConstants.upload(fillConstants.data(), fillConstants.size() * sizeof(ShapeVertex));
     fillMeshes.clear();
-    fillScratch.clear();  // only batches that lost triangles used theirs
+    // Only batches that lost triangles used theirs; kept for the next upload unless large.
+    std::size_t kept = 0;
+    for (const std::vector<std::uint32_t>& v : fillScratch) kept += v.capacity();
+    if (kept * sizeof(std::uint32_t) > kKeepStagingBytes) fillScratch.clear();
   }
 
-  /// The list's polylines as quads at `unitsPerPixel` into the slot's line buffers.
+  /// The list's polylines as quads at `unitsPerPixel` into the slot's line buffers, those parts
+  /// of them that can reach into the slot's region.
   void uploadLines(const DrawList& list, double unitsPerPixel, ShapeSlot& slot) {
     shapes.clear();
     indices.clear();
     for (const Polyline& line : list.polylines)
-      detail::tessellatePolyline(line, unitsPerPixel, shapes, indices, scratch);
+      detail::tessellatePolyline(line, unitsPerPixel, shapes, indices, scratch, &slot.region);
     glBindVertexArray(slot.lineVao);
     slot.lineVertices.upload(shapes.data(), shapes.size() * sizeof(ShapeVertex));
     slot.lineIndices.upload(indices.data(), indices.size() * sizeof(std::uint32_t));
     slot.lineIndexCount = static_cast<GLsizei>(indices.size());
-    constexpr std::size_t kKeepStagingBytes = std::size_t{16} << 20;
     if (shapes.capacity() * sizeof(ShapeVertex) + indices.capacity() * sizeof(std::uint32_t) >
         kKeepStagingBytes) {
       shapes = {};
@@ -594,8 +604,18 @@ struct Renderer::Impl {
   void drawShapes(const DrawList& list, const Camera& camera, int width, int height, float scale,
                   std::uint64_t stamp) {
     ShapeSlot& slot = stamp != 0 ? stamped : unstamped;
-    const bool same = stamp != 0 && slot.stamp == stamp;
-    if (!same) uploadFill(list, slot);
+    // What the viewport shows. The upload holds a quarter of a view more on each side, so a
+    // stamped list panned a little is drawn from the buffers it has.
+    const double halfW = 0.5 * width / scale * camera.unitsPerPixel;
+    const double halfH = 0.5 * height / scale * camera.unitsPerPixel;
+    const detail::WorldRect view{camera.centre - glm::dvec2(halfW, halfH),
+                                 camera.centre + glm::dvec2(halfW, halfH)};
+    const bool same = stamp != 0 && slot.stamp == stamp && slot.region.contains(view);
+    if (!same) {
+      slot.region = {view.lo - 0.5 * glm::dvec2(halfW, halfH),
+                     view.hi + 0.5 * glm::dvec2(halfW, halfH)};
+      uploadFill(list, camera.unitsPerPixel, slot);
+    }
     if (!same || slot.unitsPerPixel != camera.unitsPerPixel)
       uploadLines(list, camera.unitsPerPixel, slot);
     slot.stamp = stamp;

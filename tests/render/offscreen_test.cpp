@@ -448,6 +448,57 @@ TEST(Offscreen, StampedDrawsReuseTheirShapes) {
       differingBytes(context->renderOver(render::DrawList{}), context->render(b, camera, all)), 0u);
 }
 
+// A long road seen close up: the renderer uploads only what can reach the view (and a quarter
+// of a view round it), and what it draws does not depend on where that upload was made. A
+// stamped draw panned within the upload, from the buffers it has, equals a fresh unstamped
+// draw of the view; panned beyond them, the list is read again.
+TEST(Offscreen, CulledDrawsDoNotDependOnWhereTheUploadWasMade) {
+  constexpr int kW = 320, kH = 240;
+  ROADLOOP_CONTEXT(context, kW, kH);
+  geometry::Ring star;
+  constexpr int kN = 20000;
+  for (int i = 0; i < kN; ++i) {
+    const double t = 2.0 * M_PI * i / kN;
+    const double r = 1000.0 + 40.0 * std::sin(300.0 * t);
+    star.push_back({r * std::cos(t), r * std::sin(t)});
+  }
+  const scene::Scene road = roadloop::test::scene(geometry::Road{{star}}, {});
+  render::DrawList list;
+  render::buildDrawList(road, scene::derive(road, 3), {}, list, render::Layers::Scene);
+  render::Camera camera;
+  camera.centre = {1000.0, 0.0};
+  camera.unitsPerPixel = 0.25;  // the view is 80 x 60 units of a ring 6 300 long
+  render::DrawParts shapes;     // the markers (the vertices) are drawn every time from the list
+  shapes.cars = shapes.markers = false;
+  render::DrawParts stamped = shapes;
+  stamped.shapesStamp = 7;
+  const render::Image first = context->render(list, camera, stamped);
+  EXPECT_EQ(differingBytes(first, context->render(list, camera, shapes)), 0u);
+  EXPECT_GT(differingBytes(first, context->render(render::DrawList{}, camera, shapes)), 1000u);
+  const render::DrawList empty;
+  for (const glm::dvec2 pan : {glm::dvec2(15.0, 10.0), glm::dvec2(-19.0, -7.0)}) {
+    render::Camera moved = camera;
+    moved.centre += pan;
+    // Within the upload: drawn from the buffers (the empty list is not read).
+    EXPECT_EQ(differingBytes(context->render(empty, moved, stamped),
+                             context->render(list, moved, shapes)),
+              0u)
+        << pan.x;
+  }
+  // Beyond it (half a view): the list is read again, and drawn as a fresh draw is.
+  render::Camera far = camera;
+  far.centre += glm::dvec2(40.0, 0.0);
+  EXPECT_EQ(differingBytes(context->render(list, far, stamped), context->render(list, far, shapes)),
+            0u);
+  EXPECT_EQ(
+      differingBytes(context->render(empty, far, stamped), context->render(list, far, shapes)), 0u);
+  // Seen from far off, the whole ring is there.
+  render::Camera whole = render::Camera::fit(render::sceneBounds(road), kW, kH);
+  EXPECT_EQ(
+      differingBytes(context->render(list, whole, stamped), context->render(list, whole, shapes)),
+      0u);
+}
+
 /// The PNG file's pixels (an empty image when it cannot be read).
 render::Image decodePng(const std::string& path) {
   render::Image image;

@@ -9,6 +9,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <numbers>
 #include <random>
@@ -339,3 +340,117 @@ TEST(FillMesh, TrianglesThatCannotBeDrawnAreLeftOut) {
 }
 
 }  // namespace
+
+/// A quad of a tessellation: the four vertices its two triangles use, in index order.
+using Quad = std::array<ShapeVertex, 6>;
+
+std::vector<Quad> quads(const Mesh& mesh) {
+  std::vector<Quad> out;
+  for (std::size_t i = 0; i + 6 <= mesh.indices.size(); i += 6) {
+    Quad q;
+    for (std::size_t k = 0; k < 6; ++k) q[k] = mesh.vertices.at(mesh.indices[i + k]);
+    out.push_back(q);
+  }
+  return out;
+}
+
+bool sameVertex(const ShapeVertex& a, const ShapeVertex& b) {
+  return std::memcmp(&a, &b, sizeof(ShapeVertex)) == 0;
+}
+bool sameQuad(const Quad& a, const Quad& b) {
+  for (std::size_t k = 0; k < 6; ++k)
+    if (!sameVertex(a[k], b[k])) return false;
+  return true;
+}
+
+/// Whether the quad's corners, placed as the shader places them (world + offset pixels), have
+/// a box that meets the rectangle.
+bool reaches(const Quad& q, const detail::WorldRect& r, double unitsPerPixel) {
+  glm::dvec2 lo(std::numeric_limits<double>::infinity()), hi(-lo);
+  for (const ShapeVertex& v : q) {
+    const glm::dvec2 p = glm::dvec2(world(v)) + glm::dvec2(offset(v)) * unitsPerPixel;
+    lo = glm::min(lo, p);
+    hi = glm::max(hi, p);
+  }
+  return hi.x >= r.lo.x && lo.x <= r.hi.x && hi.y >= r.lo.y && lo.y <= r.hi.y;
+}
+
+// Culled to a rectangle, a line keeps, in order and bit for bit, the quads of the whole line
+// that can cover a pixel in it, and perhaps a few more next to them: random wiggly lines, open
+// and closed, solid and dashed, against random rectangles.
+TEST(Tessellate, CulledLinesKeepExactlyTheQuadsThatReachTheRectangle) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  int dropped = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    std::vector<glm::vec2> points;
+    const int n = 2 + static_cast<int>(unit(rng) * 400);
+    glm::vec2 p{0.0f};
+    for (int i = 0; i < n; ++i) {
+      p += glm::vec2(static_cast<float>(unit(rng) * 2.0 - 0.7),
+                     static_cast<float>(unit(rng) * 2.0 - 1.0));
+      points.push_back(p);
+    }
+    const Polyline line =
+        polyline(points, static_cast<float>(0.5 + unit(rng) * 6.0), trial % 2 == 0, trial % 3 == 0);
+    const double upp = 0.01 + unit(rng) * 0.3;
+    detail::WorldRect rect;
+    rect.lo =
+        glm::dvec2(p) * unit(rng) + glm::dvec2(unit(rng) * 10.0 - 5.0, unit(rng) * 10.0 - 5.0);
+    rect.hi = rect.lo + glm::dvec2(unit(rng) * 20.0, unit(rng) * 20.0);
+    const Mesh whole = tessellate(line, upp);
+    Mesh culled;
+    detail::PolylineScratch scratch;
+    detail::tessellatePolyline(line, upp, culled.vertices, culled.indices, scratch, &rect);
+    const std::vector<Quad> all = quads(whole), kept = quads(culled);
+    // `kept` is a subsequence of `all` that holds every quad reaching the rectangle.
+    std::size_t k = 0;
+    for (const Quad& q : all) {
+      if (k < kept.size() && sameQuad(q, kept[k])) {
+        ++k;
+        continue;
+      }
+      EXPECT_FALSE(reaches(q, rect, upp)) << "trial " << trial << ": a quad in view was culled";
+      ++dropped;
+    }
+    EXPECT_EQ(k, kept.size()) << "trial " << trial << ": a culled quad is not one of the line's";
+  }
+  EXPECT_GT(dropped, 1000);  // the rectangles do cut the lines
+}
+
+// Culled to a rectangle, a fill keeps, in order, the triangles whose box meets it grown by the
+// margin; the rest go, and a batch left whole is still viewed, not copied.
+TEST(FillMesh, CulledTrianglesAreThoseWhoseBoxMeetsTheRectangle) {
+  render::TriangleBatch indexed;
+  for (int i = 0; i < 20; ++i) {
+    indexed.vertices.push_back({static_cast<float>(i), 0.0f});
+    indexed.vertices.push_back({static_cast<float>(i), 1.0f});
+  }
+  for (std::uint32_t i = 0; i + 3 < 40; i += 2)
+    indexed.indices.insert(indexed.indices.end(), {i, i + 2, i + 1});
+  std::vector<std::uint32_t> scratch;
+  const detail::WorldRect rect{{4.5, 0.2}, {7.2, 0.4}};
+  detail::FillMesh mesh = detail::fillMesh(indexed, scratch, &rect, 0.25);
+  // Triangle t spans x in [t, t + 1]: those meeting [4.25, 7.45] are 4..7.
+  std::vector<std::uint32_t> expected;
+  for (std::uint32_t t = 4; t <= 7; ++t)
+    expected.insert(expected.end(), {2 * t, 2 * t + 2, 2 * t + 1});
+  EXPECT_EQ(std::vector<std::uint32_t>(mesh.indices.begin(), mesh.indices.end()), expected);
+  EXPECT_EQ(mesh.triangles, 4u);
+
+  const detail::WorldRect everything{{-1.0, -1.0}, {30.0, 2.0}};
+  mesh = detail::fillMesh(indexed, scratch, &everything, 0.0);
+  EXPECT_EQ(mesh.indices.data(), indexed.indices.data());
+  EXPECT_EQ(mesh.triangles, 19u);
+
+  render::TriangleBatch arrays;
+  arrays.vertices = {{0, 0}, {1, 0}, {0, 1}, {10, 10}, {11, 10}, {10, 11}};
+  mesh = detail::fillMesh(arrays, scratch, &rect, 0.0);
+  EXPECT_FALSE(mesh.arrays);
+  EXPECT_EQ(std::vector<std::uint32_t>(mesh.indices.begin(), mesh.indices.end()),
+            (std::vector<std::uint32_t>{}));
+  const detail::WorldRect nearTheSecond{{9.0, 9.0}, {9.9, 9.9}};
+  mesh = detail::fillMesh(arrays, scratch, &nearTheSecond, 0.2);
+  EXPECT_EQ(std::vector<std::uint32_t>(mesh.indices.begin(), mesh.indices.end()),
+            (std::vector<std::uint32_t>{3, 4, 5}));
+}

@@ -2,11 +2,12 @@
 // The OpenGL 3.3 core backend: draws a DrawList with a Camera into the current GL context
 // (a GLFW window's, or the headless EGL one of offscreen.hpp). GL is loaded by libepoxy.
 // Keeps its buffers between frames; uploading reuses them (no allocation per frame at steady
-// state). Triangle batches are uploaded from the list's own arrays (no CPU copy); polylines
-// become mitred quads on the CPU (tessellate.hpp: points under half a pixel apart merged
-// first); cars and markers are instanced quads shaped in the fragment shader (shapes.hpp has
-// the numbers, which the SVG backend shares). A picture can be kept and shown again (keep,
-// drawKept), so a scene that does not change is drawn once, not every frame.
+// state). Triangle batches are uploaded from the list's own arrays (no CPU copy) and
+// polylines become mitred quads on the CPU (tessellate.hpp: points under half a pixel apart
+// merged first), both culled to what the viewport can show; cars and markers are instanced quads
+// shaped in the fragment shader (shapes.hpp has the numbers, which the SVG backend shares). A
+// picture can be kept and shown again (keep, drawKept), so a scene that does not change is drawn
+// once, not every frame.
 
 #include "roadloop/render/draw_list.hpp"
 
@@ -24,10 +25,13 @@ struct DrawParts {
   bool markers = true;  ///< markers (default on)
   /// Names the list's triangles and polylines: a caller that changes it whenever they change
   /// (the scene layer's version, say) lets later draws skip uploading them. 0 (default): they
-  /// are uploaded at every draw. A draw whose stamp is not 0 and equals the last stamped
-  /// draw's draws the triangles uploaded then, and its polylines too when the camera's
-  /// unitsPerPixel is also the same, without reading the list's. Stamped and unstamped draws
-  /// keep separate buffers: drawing other lists unstamped in between changes nothing.
+  /// are uploaded at every draw. An upload holds only what can reach into the viewport and a
+  /// quarter of a viewport round it (a long line seen close up costs its part in view). A draw
+  /// whose stamp is not 0 and equals the last stamped draw's, and whose viewport lies within
+  /// what that upload held, draws the triangles uploaded then, and its polylines too when the
+  /// camera's unitsPerPixel is also the same, without reading the list's. Stamped and
+  /// unstamped draws keep separate buffers: drawing other lists unstamped in between changes
+  /// nothing.
   std::uint64_t shapesStamp = 0;
 };
 

@@ -6,6 +6,7 @@
 
 #include "roadloop/render/draw_list.hpp"
 
+#include <glm/ext/vector_double2.hpp>
 #include <glm/vec2.hpp>
 
 #include <cstddef>
@@ -48,15 +49,29 @@ struct PolylineScratch {
   std::vector<float> arcs;
 };
 
+/// A world rectangle, lo <= hi on both axes: the part of the world a draw can show.
+struct WorldRect {
+  glm::dvec2 lo{0.0}, hi{0.0};
+  bool contains(const WorldRect& r) const {
+    return lo.x <= r.lo.x && lo.y <= r.lo.y && r.hi.x <= hi.x && r.hi.y <= hi.y;
+  }
+};
+
 /// Appends `line` as a strip of quads: two vertices per point (a closed line repeats its first
 /// point at the end), on the mitre through the point at half the width plus kFeatherPx on each
 /// side (the mitre at most kMaxMiter times that; a hairpin or a zero-length segment gets the
 /// incoming normal), and two triangles per segment into `indices`, which count from the start
 /// of `vertices`. Appends nothing when fewer than 2 points remain (simplifyPolyline) or the
 /// width is not finite.
+///
+/// With `cull`, only the segments whose quads can reach into it are appended, each run of them
+/// as a strip of its own whose vertices are those the whole line would have (the joins still
+/// see the segments left out, and the dashes' arc lengths count them): drawn, they cover
+/// exactly the pixels inside `cull` that the whole line covers, so a view of a small part of
+/// a long line costs in proportion to that part.
 void tessellatePolyline(const Polyline& line, double unitsPerPixel,
                         std::vector<ShapeVertex>& vertices, std::vector<std::uint32_t>& indices,
-                        PolylineScratch& scratch);
+                        PolylineScratch& scratch, const WorldRect* cull = nullptr);
 
 /// What the GL backend draws of a triangle batch, viewing the batch's own arrays (uploaded as
 /// they are, no copy) unless some triangle must be left out.
@@ -71,7 +86,9 @@ struct FillMesh {
 /// The triangles of `batch` whose three corners are finite and whose indices are in range, in
 /// order; a trailing incomplete triangle is ignored. When every triangle qualifies, the mesh
 /// views the batch's arrays; otherwise `scratch` receives the indices of those that do (into
-/// the batch's vertices) and the mesh's indices view it.
-FillMesh fillMesh(const TriangleBatch& batch, std::vector<std::uint32_t>& scratch);
+/// the batch's vertices) and the mesh's indices view it. With `cull`, a triangle also
+/// qualifies only when its box meets `cull` grown by `margin` world units.
+FillMesh fillMesh(const TriangleBatch& batch, std::vector<std::uint32_t>& scratch,
+                  const WorldRect* cull = nullptr, double margin = 0.0);
 
 }  // namespace roadloop::render::detail
