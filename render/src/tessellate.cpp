@@ -6,6 +6,8 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <iterator>
+#include <utility>
 
 namespace roadloop::render::detail {
 
@@ -20,22 +22,147 @@ void packColor(const Color& c, std::uint8_t out[4]) {
   std::copy(rgba.begin(), rgba.end(), out);
 }
 
+/// The line's finite points: its own array when all are, else a copy of them in `copy`.
+std::span<const glm::vec2> finitePoints(const Polyline& line, std::vector<glm::vec2>& copy) {
+  const std::vector<glm::vec2>& p = line.points;
+  if (std::all_of(p.begin(), p.end(), [](glm::vec2 q) { return finite(q); })) return p;
+  copy.clear();
+  std::copy_if(p.begin(), p.end(), std::back_inserter(copy), [](glm::vec2 q) { return finite(q); });
+  return copy;
+}
+
+/// Whether the box [loX, hiX] x [loY, hiY] meets `r`.
+bool meets(const WorldRect& r, float loX, float loY, float hiX, float hiY) {
+  return hiX >= r.lo.x && loX <= r.hi.x && hiY >= r.lo.y && loY <= r.hi.y;
+}
+
+/// The points of `line` drawn at `unitsPerPixel` (simplifyPolyline's rule) into
+/// scratch.points, with their block numbers in scratch.blocks and, for a dashed line, their
+/// arc lengths in scratch.arcs (scratch.closeArc: the closing point's, a closed line's). With
+/// `cull` (already grown by the quads' reach), only the blocks that can show a segment in it,
+/// the blocks next to those (their joins) and the first and last two blocks are worked out:
+/// what is listed of each such block is what the whole line lists. Returns whether the line is
+/// drawn closed.
+bool keptPoints(const Polyline& line, double unitsPerPixel, const WorldRect* cull,
+                PolylineScratch& scratch) {
+  std::vector<glm::vec2>& out = scratch.points;
+  std::vector<float>& arcs = scratch.arcs;
+  std::vector<std::uint32_t>& blocks = scratch.blocks;
+  out.clear();
+  arcs.clear();
+  blocks.clear();
+  const std::span<const glm::vec2> q = finitePoints(line, scratch.finite);
+  const std::size_t n = q.size();
+  if (n == 0) return false;
+  const std::size_t blockCount = (n + kSimplifyBlock - 1) / kSimplifyBlock;
+  const bool skipping = cull != nullptr && blockCount >= 4;
+  const bool dashed = line.dashed;
+
+  // One pass over the blocks: each one's length (its segments, up to the next block's first
+  // point) for the dashes' arc lengths, and, when culling, whether those segments (the last
+  // block of a closed line also closes it) can reach into the rectangle.
+  std::vector<float>& blockArcs = scratch.blockArcs;
+  std::vector<std::uint8_t>& needed = scratch.needed;
+  if (dashed) blockArcs.assign(blockCount, 0.0f);
+  needed.assign(blockCount, skipping ? 0 : 1);
+  for (std::size_t b = 0; b < blockCount; ++b) {
+    const std::size_t first = b * kSimplifyBlock;
+    const std::size_t last = std::min(first + kSimplifyBlock, n - 1);  // the next block's first
+    if (dashed) {
+      float length = 0.0f;
+      for (std::size_t i = first; i < last; ++i) length += glm::length(q[i + 1] - q[i]);
+      blockArcs[b] = length;
+    }
+    if (!skipping) continue;
+    float loX = q[first].x, hiX = loX, loY = q[first].y, hiY = loY;
+    for (std::size_t i = first + 1; i <= last; ++i) {
+      loX = std::min(loX, q[i].x);
+      hiX = std::max(hiX, q[i].x);
+      loY = std::min(loY, q[i].y);
+      hiY = std::max(hiY, q[i].y);
+    }
+    if (line.closed && b + 1 == blockCount) {
+      loX = std::min(loX, q[0].x);
+      hiX = std::max(hiX, q[0].x);
+      loY = std::min(loY, q[0].y);
+      hiY = std::max(hiY, q[0].y);
+    }
+    if (!meets(*cull, loX, loY, hiX, hiY)) continue;
+    // The block, the one before (the join at its first point) and the two after (the join at
+    // the next block's first point, whose next point may be the one after's first).
+    for (std::ptrdiff_t d = -1; d <= 2; ++d) {
+      std::ptrdiff_t c = static_cast<std::ptrdiff_t>(b) + d;
+      const auto blocksIn = static_cast<std::ptrdiff_t>(blockCount);
+      if (line.closed) {
+        c = (c + blocksIn) % blocksIn;
+      } else if (c < 0 || c >= blocksIn) {
+        continue;
+      }
+      needed[static_cast<std::size_t>(c)] = 1;
+    }
+  }
+  if (skipping) {
+    needed[0] = needed[1] = 1;
+    needed[blockCount - 2] = needed[blockCount - 1] = 1;
+  }
+  // Where each block's arc length starts: the sum of the lengths before it.
+  if (dashed) {
+    float start = 0.0f;
+    for (float& a : blockArcs) start += std::exchange(a, start);
+  }
+
+  // Each block keeps its first point, then every point at least half a pixel from the last
+  // one kept.
+  const double minStep = 0.5 * unitsPerPixel;
+  const double minStep2 = minStep * minStep;
+  float lastArc = 0.0f;  // the line's last point's
+  for (std::size_t b = 0; b < blockCount; ++b) {
+    if (!needed[b]) continue;
+    const std::size_t first = b * kSimplifyBlock;
+    const std::size_t end = std::min(first + kSimplifyBlock, n);
+    const float start = dashed ? blockArcs[b] : 0.0f;
+    float local = 0.0f;
+    glm::dvec2 kept = q[first];
+    out.push_back(q[first]);
+    blocks.push_back(static_cast<std::uint32_t>(b));
+    if (dashed) arcs.push_back(start);
+    for (std::size_t i = first + 1; i < end; ++i) {
+      if (dashed) local += glm::length(q[i] - q[i - 1]);
+      const glm::dvec2 p = q[i];
+      const glm::dvec2 d = p - kept;
+      if (d.x * d.x + d.y * d.y < minStep2) continue;
+      kept = p;
+      out.push_back(q[i]);
+      blocks.push_back(static_cast<std::uint32_t>(b));
+      if (dashed) arcs.push_back(start + local);
+    }
+    if (b + 1 == blockCount) lastArc = start + local;
+  }
+  scratch.closeArc = lastArc + glm::length(q[0] - q[n - 1]);
+  // The line's own last point ends it, in place of the last one kept (when it is finite).
+  const glm::vec2 lastPoint = q[n - 1];
+  if (!line.points.empty() && finite(line.points.back()) && out.back() != lastPoint &&
+      out.size() >= 2) {
+    out.back() = lastPoint;
+    if (dashed) arcs.back() = lastArc;
+  }
+  const bool closed = line.closed && out.size() >= 3;
+  if (closed && out.front() == out.back()) {
+    out.pop_back();
+    blocks.pop_back();
+    if (dashed) arcs.pop_back();
+  }
+  return closed;
+}
+
 }  // namespace
 
 bool simplifyPolyline(const Polyline& line, double unitsPerPixel, std::vector<glm::vec2>& out) {
   // A ring of 10^6 vertices becomes what the screen can show.
-  out.clear();
-  const double minStep = 0.5 * unitsPerPixel;
-  for (const glm::vec2& p : line.points) {
-    if (!finite(p)) continue;
-    if (!out.empty() && glm::distance(glm::dvec2(out.back()), glm::dvec2(p)) < minStep) continue;
-    out.push_back(p);
-  }
-  if (!line.points.empty() && finite(line.points.back()) && !out.empty() &&
-      out.back() != line.points.back() && out.size() >= 2)
-    out.back() = line.points.back();
-  const bool closed = line.closed && out.size() >= 3;
-  if (closed && out.front() == out.back()) out.pop_back();
+  PolylineScratch scratch;
+  scratch.points.swap(out);
+  const bool closed = keptPoints(line, unitsPerPixel, nullptr, scratch);
+  scratch.points.swap(out);
   return closed;
 }
 
@@ -43,40 +170,43 @@ void tessellatePolyline(const Polyline& line, double unitsPerPixel,
                         std::vector<ShapeVertex>& vertices, std::vector<std::uint32_t>& indices,
                         PolylineScratch& scratch, const WorldRect* cull) {
   if (!std::isfinite(line.widthPx)) return;
-  std::vector<glm::vec2>& points = scratch.points;
-  const bool closed = simplifyPolyline(line, unitsPerPixel, points);
-  if (points.size() < 2) return;
-  const std::size_t n = points.size();
   const float half = std::max(0.5f * line.widthPx, 0.5f * kMinLineWidthPx);
   const float reach = half + kFeatherPx;
+  // A quad reaches at most kMaxMiter * reach pixels from its segment; one more for the
+  // rasteriser's rounding.
+  WorldRect grown;
+  if (cull != nullptr) {
+    const double margin = (static_cast<double>(kMaxMiter * reach) + 1.0) * unitsPerPixel;
+    grown = {cull->lo - glm::dvec2(margin), cull->hi + glm::dvec2(margin)};
+  }
+  const bool closed = keptPoints(line, unitsPerPixel, cull ? &grown : nullptr, scratch);
+  const std::vector<glm::vec2>& points = scratch.points;
+  const std::vector<std::uint32_t>& blocks = scratch.blocks;
+  if (points.size() < 2) return;
+  const std::size_t n = points.size();
 
   ShapeVertex v{};
   packColor(line.color, v.color);
   v.line[1] = half;
   const auto direction = [&](std::size_t from, std::size_t to) {
-    const glm::vec2 d = points[to % n] - points[from % n];
+    const glm::vec2 d = points[to] - points[from];
     const float length = glm::length(d);
     return length > 0.0f ? d / length : glm::vec2(1.0f, 0.0f);
   };
-  // Arc length along the line, in world units, for the dash pattern.
-  std::vector<float>& arcs = scratch.arcs;
-  if (line.dashed) {
-    arcs.assign(n + 1, 0.0f);
-    for (std::size_t i = 1; i <= n; ++i)
-      arcs[i] = arcs[i - 1] + glm::length(points[i % n] - points[i - 1]);
-  }
+  // Whether points k and k + 1 < n are neighbours on the line (no block left out between).
+  const auto joined = [&](std::size_t k) { return blocks[k + 1] - blocks[k] <= 1; };
 
   const std::size_t count = closed ? n + 1 : n;  // a closed line repeats point 0 at its end
-  // The two vertices of point i < count.
+  // The two vertices of slot i < count (point i % n).
   const auto emit = [&](std::size_t i) {
     const std::size_t at = i % n;
     glm::vec2 in, out;
     if (closed) {
-      in = direction(at + n - 1, at);
-      out = direction(at, at + 1);
+      in = direction(at == 0 ? n - 1 : at - 1, at);
+      out = direction(at, at + 1 == n ? 0 : at + 1);
     } else {
-      in = i == 0 ? direction(0, 1) : direction(i - 1, i);
-      out = i + 1 == n ? in : direction(i, i + 1);
+      in = at == 0 ? direction(0, 1) : direction(at - 1, at);
+      out = at + 1 == n ? in : direction(at, at + 1);
     }
     const glm::vec2 nIn{-in.y, in.x}, nOut{-out.y, out.x};
     glm::vec2 miter = nIn + nOut;
@@ -90,7 +220,7 @@ void tessellatePolyline(const Polyline& line, double unitsPerPixel,
     }
     v.world[0] = points[at].x;
     v.world[1] = points[at].y;
-    v.line[2] = line.dashed ? arcs[i] : -1.0f;
+    v.line[2] = !line.dashed ? -1.0f : i < n ? scratch.arcs[i] : scratch.closeArc;
     for (const float side : {1.0f, -1.0f}) {
       v.offset[0] = side * miter.x * scale * reach;
       v.offset[1] = side * miter.y * scale * reach;
@@ -98,7 +228,7 @@ void tessellatePolyline(const Polyline& line, double unitsPerPixel,
       vertices.push_back(v);
     }
   };
-  // Points first..last as one strip: their vertices, then two triangles per segment.
+  // Slots first..last as one strip: their vertices, then two triangles per segment.
   const auto strip = [&](std::size_t first, std::size_t last) {
     const auto base = static_cast<std::uint32_t>(vertices.size());
     for (std::size_t i = first; i <= last; ++i) emit(i);
@@ -107,19 +237,14 @@ void tessellatePolyline(const Polyline& line, double unitsPerPixel,
       for (std::uint32_t k : {a, a + 1, a + 2, a + 1, a + 3, a + 2}) indices.push_back(k);
     }
   };
-  if (cull == nullptr) {
-    strip(0, count - 1);
-    return;
-  }
-  // A quad reaches at most kMaxMiter * reach pixels from its segment; one more for the
-  // rasteriser's rounding.
-  const double margin = (static_cast<double>(kMaxMiter * reach) + 1.0) * unitsPerPixel;
-  const double loX = cull->lo.x - margin, loY = cull->lo.y - margin;
-  const double hiX = cull->hi.x + margin, hiY = cull->hi.y + margin;
+  // Segment s (slot s to slot s + 1): drawn when its ends are neighbours and, when culling,
+  // its box meets the grown rectangle.
   const auto shown = [&](std::size_t s) {
-    const glm::vec2 a = points[s % n], b = points[(s + 1) % n];
-    return std::max<double>(a.x, b.x) >= loX && std::min<double>(a.x, b.x) <= hiX &&
-           std::max<double>(a.y, b.y) >= loY && std::min<double>(a.y, b.y) <= hiY;
+    if (s + 1 < n && !joined(s)) return false;
+    if (cull == nullptr) return true;
+    const glm::vec2 a = points[s], b = points[(s + 1) % n];
+    return meets(grown, std::min(a.x, b.x), std::min(a.y, b.y), std::max(a.x, b.x),
+                 std::max(a.y, b.y));
   };
   std::size_t s = 0;
   while (s + 1 < count) {

@@ -13,6 +13,7 @@
 #include <limits>
 #include <numbers>
 #include <random>
+#include <string>
 #include <vector>
 
 namespace {
@@ -261,17 +262,30 @@ TEST(Tessellate, IndicesCountFromTheStartOfTheVertices) {
 }
 
 TEST(Simplify, MergesPointsUnderHalfAPixelAndKeepsTheLastOne) {
+  // Three blocks of kSimplifyBlock points, 0.001 apart.
   Polyline line;
-  for (int i = 0; i <= 1000; ++i) line.points.push_back({0.001f * static_cast<float>(i), 0.0f});
+  const int n = 2 * static_cast<int>(detail::kSimplifyBlock) + 1000;
+  for (int i = 0; i <= n; ++i) line.points.push_back({0.001f * static_cast<float>(i), 0.0f});
   std::vector<glm::vec2> out;
   EXPECT_FALSE(detail::simplifyPolyline(line, 0.1, out));
-  // 1 unit at 0.1 units per pixel is 10 px: a point at least every half pixel, about 20.
-  EXPECT_GE(out.size(), 19u);
-  EXPECT_LE(out.size(), 21u);
+  // Each unit at 0.1 units per pixel is 10 px: a point at least every half pixel, about 20 a
+  // unit, and each block starts with one of its own.
+  const double units = 0.001 * n;
+  EXPECT_GE(out.size(), static_cast<std::size_t>(20.0 * units) - 1);
+  EXPECT_LE(out.size(), static_cast<std::size_t>(20.0 * units) + 1 + 2);
   EXPECT_EQ(out.front(), line.points.front());
   EXPECT_EQ(out.back(), line.points.back());
-  for (std::size_t i = 1; i + 1 < out.size(); ++i)
-    EXPECT_GE(glm::distance(out[i - 1], out[i]), 0.05f - 1e-6f);
+  std::size_t starts = 0;
+  for (std::size_t i = 1; i + 1 < out.size(); ++i) {
+    const std::size_t at = static_cast<std::size_t>(
+        std::find(line.points.begin(), line.points.end(), out[i]) - line.points.begin());
+    if (at % detail::kSimplifyBlock == 0) {
+      ++starts;
+      continue;
+    }
+    EXPECT_GE(glm::distance(out[i - 1], out[i]), 0.05f - 1e-6f) << i;
+  }
+  EXPECT_EQ(starts, 2u);
   // Closed needs three points left.
   line.points = {{0, 0}, {1, 0}};
   line.closed = true;
@@ -378,19 +392,44 @@ bool reaches(const Quad& q, const detail::WorldRect& r, double unitsPerPixel) {
 // Culled to a rectangle, a line keeps, in order and bit for bit, the quads of the whole line
 // that can cover a pixel in it, and perhaps a few more next to them: random wiggly lines, open
 // and closed, solid and dashed, against random rectangles.
+/// Checks that `line` culled to `rect` keeps, in order and bit for bit, a subsequence of the
+/// whole line's quads holding every quad that reaches the rectangle; returns how many went.
+int checkCulled(const Polyline& line, double upp, const detail::WorldRect& rect,
+                const std::string& what) {
+  const Mesh whole = tessellate(line, upp);
+  Mesh culled;
+  detail::PolylineScratch scratch;
+  detail::tessellatePolyline(line, upp, culled.vertices, culled.indices, scratch, &rect);
+  const std::vector<Quad> all = quads(whole), kept = quads(culled);
+  int dropped = 0;
+  std::size_t k = 0;
+  for (const Quad& q : all) {
+    if (k < kept.size() && sameQuad(q, kept[k])) {
+      ++k;
+      continue;
+    }
+    EXPECT_FALSE(reaches(q, rect, upp)) << what << ": a quad in view was culled";
+    ++dropped;
+  }
+  EXPECT_EQ(k, kept.size()) << what << ": a culled quad is not one of the line's";
+  return dropped;
+}
+
 TEST(Tessellate, CulledLinesKeepExactlyTheQuadsThatReachTheRectangle) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   int dropped = 0;
   for (int trial = 0; trial < 300; ++trial) {
     std::vector<glm::vec2> points;
-    const int n = 2 + static_cast<int>(unit(rng) * 400);
+    // Short lines and lines of many blocks (kSimplifyBlock), whose far blocks are skipped.
+    const int n = 2 + static_cast<int>(unit(rng) * (trial % 4 == 0 ? 400 : 12000));
     glm::vec2 p{0.0f};
     for (int i = 0; i < n; ++i) {
       p += glm::vec2(static_cast<float>(unit(rng) * 2.0 - 0.7),
                      static_cast<float>(unit(rng) * 2.0 - 1.0));
       points.push_back(p);
     }
+    if (trial % 7 == 0) points.push_back(points[points.size() / 2]);  // a hairpin
     const Polyline line =
         polyline(points, static_cast<float>(0.5 + unit(rng) * 6.0), trial % 2 == 0, trial % 3 == 0);
     const double upp = 0.01 + unit(rng) * 0.3;
@@ -398,24 +437,65 @@ TEST(Tessellate, CulledLinesKeepExactlyTheQuadsThatReachTheRectangle) {
     rect.lo =
         glm::dvec2(p) * unit(rng) + glm::dvec2(unit(rng) * 10.0 - 5.0, unit(rng) * 10.0 - 5.0);
     rect.hi = rect.lo + glm::dvec2(unit(rng) * 20.0, unit(rng) * 20.0);
-    const Mesh whole = tessellate(line, upp);
-    Mesh culled;
-    detail::PolylineScratch scratch;
-    detail::tessellatePolyline(line, upp, culled.vertices, culled.indices, scratch, &rect);
-    const std::vector<Quad> all = quads(whole), kept = quads(culled);
-    // `kept` is a subsequence of `all` that holds every quad reaching the rectangle.
-    std::size_t k = 0;
-    for (const Quad& q : all) {
-      if (k < kept.size() && sameQuad(q, kept[k])) {
-        ++k;
-        continue;
-      }
-      EXPECT_FALSE(reaches(q, rect, upp)) << "trial " << trial << ": a quad in view was culled";
-      ++dropped;
-    }
-    EXPECT_EQ(k, kept.size()) << "trial " << trial << ": a culled quad is not one of the line's";
+    dropped += checkCulled(line, upp, rect, "trial " + std::to_string(trial));
   }
-  EXPECT_GT(dropped, 1000);  // the rectangles do cut the lines
+  EXPECT_GT(dropped, 10000);  // the rectangles do cut the lines
+
+  // Small rectangles next to where a block of kSimplifyBlock points starts, on lines of long
+  // segments: the joins there see the block before, which is worked out though it shows
+  // nothing; closed lines whose last block is a last point equal to the first.
+  for (int trial = 0; trial < 400; ++trial) {
+    const std::size_t blocks = 4 + static_cast<std::size_t>(unit(rng) * 4);
+    const bool closed = trial % 2 == 0;
+    std::vector<glm::vec2> points;
+    glm::vec2 p{0.0f};
+    for (std::size_t i = 0; i < blocks * detail::kSimplifyBlock; ++i) {
+      p += glm::vec2(static_cast<float>(unit(rng) * 8.0 - 2.0),
+                     static_cast<float>(unit(rng) * 8.0 - 4.0));
+      points.push_back(p);
+    }
+    if (closed && trial % 4 == 0) points.push_back(points.front());
+    const Polyline line = polyline(points, 3.0f, closed, trial % 3 != 0);
+    const std::size_t start =
+        (1 + static_cast<std::size_t>(unit(rng) * static_cast<double>(blocks - 1))) *
+        detail::kSimplifyBlock;
+    const glm::dvec2 at = glm::dvec2(points[std::min(start, points.size() - 1)]) +
+                          glm::dvec2(unit(rng) * 16.0 - 8.0, unit(rng) * 16.0 - 8.0);
+    const double size = 0.05 + unit(rng) * 2.0;
+    const detail::WorldRect rect{at, at + glm::dvec2(size)};
+    dropped += checkCulled(line, 0.05, rect, "block start trial " + std::to_string(trial));
+  }
+}
+
+// What a block of kSimplifyBlock points keeps depends on it alone: moving a point changes the
+// points kept of its own block only (the line's ends aside), so a view redraws its part of a
+// long line without simplifying the rest.
+TEST(Simplify, ABlockKeepsWhatItKeepsWhateverTheOthersHold) {
+  std::mt19937 rng(5);
+  std::normal_distribution<float> step(0.0f, 0.03f);
+  Polyline line;
+  glm::vec2 p{0.0f};
+  for (std::size_t i = 0; i < 10 * detail::kSimplifyBlock; ++i) {
+    p += glm::vec2(0.02f + step(rng), step(rng));
+    line.points.push_back(p);
+  }
+  std::vector<glm::vec2> before, after;
+  detail::simplifyPolyline(line, 0.1, before);
+  const std::vector<glm::vec2> original = line.points;
+  const std::size_t moved = 4 * detail::kSimplifyBlock + 17;
+  line.points[moved] += glm::vec2(0.3f, -0.2f);
+  detail::simplifyPolyline(line, 0.1, after);
+  const auto blockOf = [](const std::vector<glm::vec2>& points, glm::vec2 q) {
+    const auto at = std::find(points.begin(), points.end(), q) - points.begin();
+    return static_cast<std::size_t>(at) / detail::kSimplifyBlock;
+  };
+  std::vector<glm::vec2> keptBefore, keptAfter;
+  for (const glm::vec2& q : before)
+    if (blockOf(original, q) != 4) keptBefore.push_back(q);
+  for (const glm::vec2& q : after)
+    if (blockOf(line.points, q) != 4) keptAfter.push_back(q);
+  EXPECT_EQ(keptBefore, keptAfter);
+  EXPECT_NE(before, after);
 }
 
 // Culled to a rectangle, a fill keeps, in order, the triangles whose box meets it grown by the

@@ -36,17 +36,28 @@ struct ShapeVertex {
   std::uint8_t color[4];
 };
 
-/// The points a polyline is drawn through at `unitsPerPixel`: its finite points, less those
-/// closer than half a pixel to the last one kept (its own last point is kept, replacing the
-/// last one kept); a closed line of 3 or more points loses a last point equal to its first.
-/// Returns whether it is drawn closed; `out` holds fewer than 2 points when nothing is drawn.
+/// Points a block of simplifyPolyline: the first finite point of each block of this many is
+/// always kept, so what a block keeps depends on it alone (a view of part of a long line works
+/// out the blocks it can show, not the whole line).
+inline constexpr std::size_t kSimplifyBlock = 1024;
+
+/// The points a polyline is drawn through at `unitsPerPixel`: its finite points, in blocks of
+/// kSimplifyBlock; each block keeps its first one, then those at least half a pixel from the
+/// last one kept. The line's own last point is kept, replacing the last one kept; a closed
+/// line of 3 or more points loses a last point equal to its first. Returns whether it is drawn
+/// closed; `out` holds fewer than 2 points when nothing is drawn.
 bool simplifyPolyline(const Polyline& line, double unitsPerPixel, std::vector<glm::vec2>& out);
 
 /// Scratch storage of tessellatePolyline: a caller that keeps it allocates nothing at steady
 /// state.
 struct PolylineScratch {
-  std::vector<glm::vec2> points;
-  std::vector<float> arcs;
+  std::vector<glm::vec2> points;      ///< the points drawn through
+  std::vector<float> arcs;            ///< their arc lengths (dashed lines)
+  std::vector<std::uint32_t> blocks;  ///< their blocks
+  std::vector<float> blockArcs;       ///< each block's first point's arc length
+  std::vector<std::uint8_t> needed;   ///< per block, whether it is worked out
+  std::vector<glm::vec2> finite;      ///< a line's finite points, when some are not
+  float closeArc = 0.0f;              ///< a closed line's arc length back at its start
 };
 
 /// A world rectangle, lo <= hi on both axes: the part of the world a draw can show.
@@ -64,11 +75,14 @@ struct WorldRect {
 /// of `vertices`. Appends nothing when fewer than 2 points remain (simplifyPolyline) or the
 /// width is not finite.
 ///
+/// The dashes' arc lengths are measured along the line's finite points, all of them.
+///
 /// With `cull`, only the segments whose quads can reach into it are appended, each run of them
 /// as a strip of its own whose vertices are those the whole line would have (the joins still
 /// see the segments left out, and the dashes' arc lengths count them): drawn, they cover
-/// exactly the pixels inside `cull` that the whole line covers, so a view of a small part of
-/// a long line costs in proportion to that part.
+/// exactly the pixels inside `cull` that the whole line covers. Only the blocks that can reach
+/// into it are simplified, so a view of a small part of a long line costs a pass over its
+/// points' boxes and lengths plus that part.
 void tessellatePolyline(const Polyline& line, double unitsPerPixel,
                         std::vector<ShapeVertex>& vertices, std::vector<std::uint32_t>& indices,
                         PolylineScratch& scratch, const WorldRect* cull = nullptr);
