@@ -23,6 +23,11 @@ target_sources(roadloop_render PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/src/png.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/renderer.cpp)
 
+# The tessellation's square roots are of sums of squares: no errno to set, so they inline and
+# vectorise (the results are the same, correctly rounded).
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/tessellate.cpp PROPERTIES
+  COMPILE_OPTIONS -fno-math-errno)
+
 # 4. dependencies
 target_link_libraries(roadloop_render_core PUBLIC roadloop::scene)
 roadloop_target_defaults(roadloop_render_core)

@@ -424,6 +424,7 @@ struct Renderer::Impl {
   std::vector<ShapeVertex> fillConstants;
   std::vector<detail::FillMesh> fillMeshes;
   std::vector<std::vector<std::uint32_t>> fillScratch;
+  std::vector<std::uint8_t> fillCodes;
   std::vector<CarVertex> cars;
   std::vector<MarkerVertex> markers;
   detail::PolylineScratch scratch;
@@ -546,7 +547,7 @@ struct Renderer::Impl {
     for (std::size_t k = 0; k < list.triangles.size(); ++k) {
       const TriangleBatch& batch = list.triangles[k];
       const detail::FillMesh mesh =
-          detail::fillMesh(batch, fillScratch[k], &slot.region, unitsPerPixel);
+          detail::fillMesh(batch, fillScratch[k], &slot.region, unitsPerPixel, &fillCodes);
       if (mesh.triangles == 0) continue;
       FillDraw d;
       d.baseVertex = static_cast<GLint>(vertexCount);

@@ -4,8 +4,10 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <iterator>
 #include <utility>
 
@@ -22,13 +24,69 @@ void packColor(const Color& c, std::uint8_t out[4]) {
   std::copy(rgba.begin(), rgba.end(), out);
 }
 
+/// Whether a coordinate is not finite: its exponent bits are all set (integer ops, which the
+/// compiler vectorises).
+std::uint32_t notFinite(float x) {
+  constexpr std::uint32_t kExponent = 0x7f800000u;
+  return static_cast<std::uint32_t>((std::bit_cast<std::uint32_t>(x) & kExponent) == kExponent);
+}
+
 /// The line's finite points: its own array when all are, else a copy of them in `copy`.
 std::span<const glm::vec2> finitePoints(const Polyline& line, std::vector<glm::vec2>& copy) {
   const std::vector<glm::vec2>& p = line.points;
-  if (std::all_of(p.begin(), p.end(), [](glm::vec2 q) { return finite(q); })) return p;
+  std::uint32_t bad = 0;
+  for (const glm::vec2& q : p) bad |= notFinite(q.x) | notFinite(q.y);
+  if (bad == 0) return p;
   copy.clear();
   std::copy_if(p.begin(), p.end(), std::back_inserter(copy), [](glm::vec2 q) { return finite(q); });
   return copy;
+}
+
+/// The length of q[first] .. q[last] (finite points), summed in eight interleaved sums: a
+/// fixed order, so every call gives the same bits, and one the compiler can vectorise.
+float pathLength(std::span<const glm::vec2> q, std::size_t first, std::size_t last) {
+  std::array<float, 8> sums{};
+  std::size_t i = first;
+  for (; i + 8 <= last; i += 8)
+    for (std::size_t k = 0; k < 8; ++k) {
+      const glm::vec2 d = q[i + k + 1] - q[i + k];
+      sums[k] += std::sqrt(d.x * d.x + d.y * d.y);
+    }
+  float tail = 0.0f;
+  for (; i < last; ++i) tail += glm::length(q[i + 1] - q[i]);
+  return ((sums[0] + sums[1]) + (sums[2] + sums[3])) + ((sums[4] + sums[5]) + (sums[6] + sums[7])) +
+         tail;
+}
+
+/// The box of q[first] .. q[last] as {loX, loY, hiX, hiY}, in four interleaved minima and
+/// maxima; `bad` gains 1 when one of the points is not finite (the box then means nothing):
+/// p - p is 0 for a finite p and NaN otherwise. Float operations only, which vectorise.
+std::array<float, 4> box(std::span<const glm::vec2> q, std::size_t first, std::size_t last,
+                         std::uint32_t& bad) {
+  std::array<glm::vec2, 4> lo, hi, zero;
+  lo.fill(q[first]);
+  hi.fill(q[first]);
+  zero.fill(glm::vec2(0.0f));
+  std::size_t i = first;
+  for (; i + 4 <= last + 1; i += 4)
+    for (std::size_t k = 0; k < 4; ++k) {
+      const glm::vec2 p = q[i + k];
+      zero[k] += p - p;
+      lo[k].x = p.x < lo[k].x ? p.x : lo[k].x;
+      lo[k].y = p.y < lo[k].y ? p.y : lo[k].y;
+      hi[k].x = p.x > hi[k].x ? p.x : hi[k].x;
+      hi[k].y = p.y > hi[k].y ? p.y : hi[k].y;
+    }
+  for (; i <= last; ++i) {
+    zero[0] += q[i] - q[i];
+    lo[0] = glm::min(lo[0], q[i]);
+    hi[0] = glm::max(hi[0], q[i]);
+  }
+  const glm::vec2 z = (zero[0] + zero[1]) + (zero[2] + zero[3]);
+  if (!(z.x == 0.0f && z.y == 0.0f)) bad |= 1;
+  const glm::vec2 l = glm::min(glm::min(lo[0], lo[1]), glm::min(lo[2], lo[3]));
+  const glm::vec2 h = glm::max(glm::max(hi[0], hi[1]), glm::max(hi[2], hi[3]));
+  return {l.x, l.y, h.x, h.y};
 }
 
 /// Whether the box [loX, hiX] x [loY, hiY] meets `r`.
@@ -36,31 +94,16 @@ bool meets(const WorldRect& r, float loX, float loY, float hiX, float hiY) {
   return hiX >= r.lo.x && loX <= r.hi.x && hiY >= r.lo.y && loY <= r.hi.y;
 }
 
-/// The points of `line` drawn at `unitsPerPixel` (simplifyPolyline's rule) into
-/// scratch.points, with their block numbers in scratch.blocks and, for a dashed line, their
-/// arc lengths in scratch.arcs (scratch.closeArc: the closing point's, a closed line's). With
-/// `cull` (already grown by the quads' reach), only the blocks that can show a segment in it,
-/// the blocks next to those (their joins) and the first and last two blocks are worked out:
-/// what is listed of each such block is what the whole line lists. Returns whether the line is
-/// drawn closed.
-bool keptPoints(const Polyline& line, double unitsPerPixel, const WorldRect* cull,
-                PolylineScratch& scratch) {
-  std::vector<glm::vec2>& out = scratch.points;
-  std::vector<float>& arcs = scratch.arcs;
-  std::vector<std::uint32_t>& blocks = scratch.blocks;
-  out.clear();
-  arcs.clear();
-  blocks.clear();
-  const std::span<const glm::vec2> q = finitePoints(line, scratch.finite);
+/// keptPoints' pass over the blocks of the line's points q: each one's length (its segments,
+/// up to the next block's first point) for the dashes' arc lengths into scratch.blockArcs, and,
+/// when `skipping`, whether its segments (the last block of a closed line also closes it) can
+/// reach into `cull`, for which blocks are worked out (scratch.needed). Returns false, when
+/// skipping, if one of the points is not finite.
+bool blocksPassOne(const Polyline& line, std::span<const glm::vec2> q, std::size_t blockCount,
+                   bool skipping, const WorldRect* cull, PolylineScratch& scratch) {
   const std::size_t n = q.size();
-  if (n == 0) return false;
-  const std::size_t blockCount = (n + kSimplifyBlock - 1) / kSimplifyBlock;
-  const bool skipping = cull != nullptr && blockCount >= 4;
   const bool dashed = line.dashed;
-
-  // One pass over the blocks: each one's length (its segments, up to the next block's first
-  // point) for the dashes' arc lengths, and, when culling, whether those segments (the last
-  // block of a closed line also closes it) can reach into the rectangle.
+  std::uint32_t bad = 0;
   std::vector<float>& blockArcs = scratch.blockArcs;
   std::vector<std::uint8_t>& needed = scratch.needed;
   if (dashed) blockArcs.assign(blockCount, 0.0f);
@@ -68,19 +111,9 @@ bool keptPoints(const Polyline& line, double unitsPerPixel, const WorldRect* cul
   for (std::size_t b = 0; b < blockCount; ++b) {
     const std::size_t first = b * kSimplifyBlock;
     const std::size_t last = std::min(first + kSimplifyBlock, n - 1);  // the next block's first
-    if (dashed) {
-      float length = 0.0f;
-      for (std::size_t i = first; i < last; ++i) length += glm::length(q[i + 1] - q[i]);
-      blockArcs[b] = length;
-    }
+    if (dashed) blockArcs[b] = pathLength(q, first, last);
     if (!skipping) continue;
-    float loX = q[first].x, hiX = loX, loY = q[first].y, hiY = loY;
-    for (std::size_t i = first + 1; i <= last; ++i) {
-      loX = std::min(loX, q[i].x);
-      hiX = std::max(hiX, q[i].x);
-      loY = std::min(loY, q[i].y);
-      hiY = std::max(hiY, q[i].y);
-    }
+    auto [loX, loY, hiX, hiY] = box(q, first, last, bad);
     if (line.closed && b + 1 == blockCount) {
       loX = std::min(loX, q[0].x);
       hiX = std::max(hiX, q[0].x);
@@ -105,6 +138,43 @@ bool keptPoints(const Polyline& line, double unitsPerPixel, const WorldRect* cul
     needed[0] = needed[1] = 1;
     needed[blockCount - 2] = needed[blockCount - 1] = 1;
   }
+  return bad == 0;
+}
+
+/// The points of `line` drawn at `unitsPerPixel` (simplifyPolyline's rule) into
+/// scratch.points, with their block numbers in scratch.blocks and, for a dashed line, their
+/// arc lengths in scratch.arcs (scratch.closeArc: the closing point's, a closed line's). With
+/// `cull` (already grown by the quads' reach), only the blocks that can show a segment in it,
+/// the blocks next to those (their joins) and the first and last two blocks are worked out:
+/// what is listed of each such block is what the whole line lists. Returns whether the line is
+/// drawn closed.
+bool keptPoints(const Polyline& line, double unitsPerPixel, const WorldRect* cull,
+                PolylineScratch& scratch) {
+  std::vector<glm::vec2>& out = scratch.points;
+  std::vector<float>& arcs = scratch.arcs;
+  std::vector<std::uint32_t>& blocks = scratch.blocks;
+  out.clear();
+  arcs.clear();
+  blocks.clear();
+  // A long line seen in part is checked finite by the pass over its blocks' boxes (which reads
+  // every point anyway); others first, in a pass of their own. Either way, a line with points
+  // that are not finite is worked out on a copy of its finite ones.
+  const bool mayCull = cull != nullptr && line.points.size() >= 4 * kSimplifyBlock;
+  std::span<const glm::vec2> q =
+      mayCull ? std::span<const glm::vec2>(line.points) : finitePoints(line, scratch.finite);
+  const bool dashed = line.dashed;
+  std::size_t n = 0, blockCount = 0;
+  for (;;) {
+    n = q.size();
+    if (n == 0) return false;
+    blockCount = (n + kSimplifyBlock - 1) / kSimplifyBlock;
+    const bool skipping = cull != nullptr && blockCount >= 4;
+    if (blocksPassOne(line, q, blockCount, skipping, cull, scratch)) break;
+    q = finitePoints(line, scratch.finite);  // met a point that is not finite: start again
+  }
+
+  std::vector<float>& blockArcs = scratch.blockArcs;
+  const std::vector<std::uint8_t>& needed = scratch.needed;
   // Where each block's arc length starts: the sum of the lengths before it.
   if (dashed) {
     float start = 0.0f;
@@ -259,7 +329,7 @@ void tessellatePolyline(const Polyline& line, double unitsPerPixel,
 }
 
 FillMesh fillMesh(const TriangleBatch& batch, std::vector<std::uint32_t>& scratch,
-                  const WorldRect* cull, double margin) {
+                  const WorldRect* cull, double margin, std::vector<std::uint8_t>* codes) {
   const std::vector<glm::vec2>& v = batch.vertices;
   FillMesh mesh;
   mesh.vertices = v;
@@ -289,10 +359,36 @@ FillMesh fillMesh(const TriangleBatch& batch, std::vector<std::uint32_t>& scratc
       if (drawn(i)) scratch.insert(scratch.end(), {i, i + 1, i + 2});
   } else {
     const std::vector<std::uint32_t>& index = batch.indices;
+    // Each vertex's side of the grown rectangle (Cohen and Sutherland's out codes: left,
+    // right, below, above) and whether it is finite, in one pass: a triangle's box misses the
+    // rectangle exactly when its three corners share a side, and the triangles then read a
+    // byte a corner, not a point.
+    constexpr std::uint8_t kNotFinite = 16;
+    std::vector<std::uint8_t> ownCodes;
+    std::vector<std::uint8_t>& code = codes != nullptr ? *codes : ownCodes;
+    const bool coded = cull != nullptr || !allFinite;
+    if (coded) {
+      code.resize(v.size());
+      const double loX = cull ? cull->lo.x - margin : 0.0, hiX = cull ? cull->hi.x + margin : 0.0;
+      const double loY = cull ? cull->lo.y - margin : 0.0, hiY = cull ? cull->hi.y + margin : 0.0;
+      for (std::size_t i = 0; i < v.size(); ++i) {
+        const glm::dvec2 p = v[i];
+        if (!finite(v[i])) {
+          code[i] = kNotFinite;
+        } else if (cull == nullptr) {
+          code[i] = 0;
+        } else {
+          code[i] = static_cast<std::uint8_t>((p.x < loX ? 1 : 0) | (p.x > hiX ? 2 : 0) |
+                                              (p.y < loY ? 4 : 0) | (p.y > hiY ? 8 : 0));
+        }
+      }
+    }
     const auto drawn = [&](std::size_t t) {
-      for (std::size_t k = 3 * t; k < 3 * t + 3; ++k)
-        if (index[k] >= v.size() || (!allFinite && !finite(v[index[k]]))) return false;
-      return meetsCull(v[index[3 * t]], v[index[3 * t + 1]], v[index[3 * t + 2]]);
+      const std::uint32_t a = index[3 * t], b = index[3 * t + 1], c = index[3 * t + 2];
+      if (a >= v.size() || b >= v.size() || c >= v.size()) return false;
+      if (!coded) return true;
+      return ((code[a] | code[b] | code[c]) & kNotFinite) == 0 &&
+             (code[a] & code[b] & code[c]) == 0;
     };
     std::size_t t = 0;
     while (t < n && drawn(t)) ++t;

@@ -455,6 +455,11 @@ TEST(Tessellate, CulledLinesKeepExactlyTheQuadsThatReachTheRectangle) {
       points.push_back(p);
     }
     if (closed && trial % 4 == 0) points.push_back(points.front());
+    if (trial % 5 == 0) {  // points that are not finite: the line is drawn through the others
+      const float nan = std::numeric_limits<float>::quiet_NaN();
+      points[points.size() / 3] = glm::vec2(nan, 1.0f);
+      points[points.size() / 2].y = std::numeric_limits<float>::infinity();
+    }
     const Polyline line = polyline(points, 3.0f, closed, trial % 3 != 0);
     const std::size_t start =
         (1 + static_cast<std::size_t>(unit(rng) * static_cast<double>(blocks - 1))) *
@@ -529,6 +534,16 @@ TEST(FillMesh, CulledTrianglesAreThoseWhoseBoxMeetsTheRectangle) {
   EXPECT_FALSE(mesh.arrays);
   EXPECT_EQ(std::vector<std::uint32_t>(mesh.indices.begin(), mesh.indices.end()),
             (std::vector<std::uint32_t>{}));
+  // Not finite, out of range and out of view all go together.
+  render::TriangleBatch mixed = indexed;
+  mixed.vertices[11].x = std::numeric_limits<float>::quiet_NaN();  // triangle 5
+  mixed.indices[3 * 7 + 1] = 99;                                   // triangle 7
+  std::vector<std::uint8_t> codes;
+  mesh = detail::fillMesh(mixed, scratch, &rect, 0.25, &codes);
+  EXPECT_EQ(std::vector<std::uint32_t>(mesh.indices.begin(), mesh.indices.end()),
+            (std::vector<std::uint32_t>{8, 10, 9, 12, 14, 13}));
+  EXPECT_EQ(codes.size(), mixed.vertices.size());
+
   const detail::WorldRect nearTheSecond{{9.0, 9.0}, {9.9, 9.9}};
   mesh = detail::fillMesh(arrays, scratch, &nearTheSecond, 0.2);
   EXPECT_EQ(std::vector<std::uint32_t>(mesh.indices.begin(), mesh.indices.end()),

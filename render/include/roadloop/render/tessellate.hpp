@@ -101,8 +101,10 @@ struct FillMesh {
 /// order; a trailing incomplete triangle is ignored. When every triangle qualifies, the mesh
 /// views the batch's arrays; otherwise `scratch` receives the indices of those that do (into
 /// the batch's vertices) and the mesh's indices view it. With `cull`, a triangle also
-/// qualifies only when its box meets `cull` grown by `margin` world units.
+/// qualifies only when its box meets `cull` grown by `margin` world units. `codes`, when given,
+/// is scratch storage for a byte a vertex (kept by a caller that calls again).
 FillMesh fillMesh(const TriangleBatch& batch, std::vector<std::uint32_t>& scratch,
-                  const WorldRect* cull = nullptr, double margin = 0.0);
+                  const WorldRect* cull = nullptr, double margin = 0.0,
+                  std::vector<std::uint8_t>* codes = nullptr);
 
 }  // namespace roadloop::render::detail
