@@ -1,9 +1,10 @@
 // The viewer's frame loop with its GL side: frame_bench's drag steps, each followed by what
 // viewer/main.cpp does after the scene layer changed (the kept picture drawn again, then the
-// cars over it), in the EGL surfaceless context of roadloop render (llvmpipe here), read back
-// so the GL work is finished before the clock stops. Issue 10 item 4: a drag step <= 16 ms.
-// "Time" is wall clock (UseRealTime; llvmpipe rasterises on its own threads); the counters
-// split it: `app_ms` the App's update and layers (frame_bench's row), `gl_ms` the rest.
+// cars over it, the layer's version as the shapes' stamp), in the EGL surfaceless context of
+// roadloop render (llvmpipe here), read back so the GL work is finished before the clock stops.
+// Issue 10 item 4: a drag step <= 16 ms. "Time" is wall clock (UseRealTime; llvmpipe rasterises on
+// its own threads); the counters split it: `app_ms` the App's update and layers (frame_bench's
+// row), `gl_ms` the rest.
 #include "support.hpp"
 
 #include "app.hpp"
@@ -58,7 +59,7 @@ void dragWithGl(benchmark::State& state, double edgePx) {
     state.SkipWithError("the vertex was not picked");
     return;
   }
-  int step = 0;
+  int step = 0, incremental = 0;
   double appMs = 0.0, glMs = 0.0;
   for (auto _ : state) {
     step = (step + 1) % 40;
@@ -69,8 +70,9 @@ void dragWithGl(benchmark::State& state, double edgePx) {
     const render::DrawList& sceneLayer = app.sceneLayer();
     const render::DrawList& carLayer = app.carLayer();
     appMs += since(t0);
+    if (app.pipeline().lastUpdate() == geometry::LiveUpdate::Incremental) ++incremental;
     const auto t1 = std::chrono::steady_clock::now();
-    context().keepScene(sceneLayer, app.view().camera);
+    context().keepScene(sceneLayer, app.view().camera, app.sceneLayerVersion());
     benchmark::DoNotOptimize(context().renderOver(carLayer));
     glMs += since(t1);
   }
@@ -79,6 +81,7 @@ void dragWithGl(benchmark::State& state, double edgePx) {
   const double steps = static_cast<double>(state.iterations());
   state.counters["app_ms"] = appMs / steps;
   state.counters["gl_ms"] = glMs / steps;
+  state.counters["incremental"] = incremental / steps;
   state.SetLabel(edgePx > 0.0 ? "zoomed in: edges ~6 px" : "the whole road in view");
 }
 
@@ -95,6 +98,67 @@ void BM_DragStepWithGlWholeRoad(benchmark::State& state) {
   dragWithGl(state, 0.0);
 }
 BENCHMARK(BM_DragStepWithGlWholeRoad)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+/// Insert a vertex at the middle of an edge, frame, delete it, frame (frame_bench's
+/// BM_InsertDeleteVertex), each frame with its GL side, zoomed in as the drag: two edits.
+void BM_InsertDeleteWithGl(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  viewer::App app;
+  app.setBackgroundChecks(true);
+  app.setDocument(scene::Document(roadScene(n, false)));
+  app.setWindowSize(kWidth, kHeight, kWidth);
+  if (!app.roadEditor()) app.run(viewer::Command::ToggleRoadEditor);
+  app.fitView();
+  const int edge = static_cast<int>(n / 7);
+  const geometry::Ring& loop = app.doc().scene().road.rings[0];
+  const glm::dvec2 a = loop[static_cast<std::size_t>(edge)];
+  const glm::dvec2 mid = 0.5 * (a + loop[static_cast<std::size_t>(edge) + 1]);
+  app.zoomTo(mid, glm::length(loop[static_cast<std::size_t>(edge) + 1] - a) / 6.0);
+  const auto frameWithGl = [&]() {
+    app.updateDerived();
+    context().keepScene(app.sceneLayer(), app.view().camera, app.sceneLayerVersion());
+    benchmark::DoNotOptimize(context().renderOver(app.carLayer()));
+  };
+  frameWithGl();
+  for (auto _ : state) {
+    if (!app.edit().insertVertex(0, edge, mid)) state.SkipWithError("insert refused");
+    frameWithGl();
+    if (!app.edit().deleteVertex(0, edge + 1)) state.SkipWithError("delete refused");
+    frameWithGl();
+  }
+  state.SetLabel("one iteration = two edits, each with its frame and GL side");
+}
+BENCHMARK(BM_InsertDeleteWithGl)
+    ->Arg(100000)
+    ->Arg(1000000)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+/// Panning a zoomed-in view of the road by 2 px a frame, the scene unchanged: the kept
+/// picture is drawn again for each new camera (main.cpp's KeptScene), from the shapes already
+/// uploaded while the view stays within them.
+void BM_PanWithGl(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  viewer::App app;
+  app.setBackgroundChecks(true);
+  app.setDocument(scene::Document(roadScene(n, false)));
+  app.setWindowSize(kWidth, kHeight, kWidth);
+  app.fitView();
+  const glm::dvec2 v = app.doc().scene().road.rings[0][n / 7];
+  const double upp = glm::length(app.doc().scene().road.rings[0][n / 7 + 1] - v) / 6.0;
+  app.zoomTo(v, upp);
+  app.updateDerived();
+  int step = 0;
+  for (auto _ : state) {
+    step = (step + 1) % 400;
+    render::Camera camera = app.view().camera;
+    camera.centre.x += 2.0 * upp * (step < 200 ? step : 400 - step);
+    context().keepScene(app.sceneLayer(), camera, app.sceneLayerVersion());
+    benchmark::DoNotOptimize(context().renderOver(app.carLayer()));
+  }
+  state.SetLabel("zoomed in, 2 px a frame, out and back 400 px");
+}
+BENCHMARK(BM_PanWithGl)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace roadloop::bench

@@ -168,12 +168,13 @@ struct OffscreenContext::Impl {
     return readBack();
   }
 
-  void keepScene(const DrawList& scene, const Camera& camera) {
+  void keepScene(const DrawList& scene, const Camera& camera, std::uint64_t shapesStamp) {
     makeCurrent();
     glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
     sceneKept = false;
     DrawParts parts;
     parts.markers = false;
+    parts.shapesStamp = shapesStamp;
     renderer->keep(scene, camera, width, height, 1.0f, parts);
     checkGl();
     sceneMarkers.markers = scene.markers;
@@ -241,8 +242,9 @@ Image OffscreenContext::render(const DrawList& list, const Camera& camera, DrawP
   return impl_->render(list, camera, parts);
 }
 
-void OffscreenContext::keepScene(const DrawList& scene, const Camera& camera) {
-  impl_->keepScene(scene, camera);
+void OffscreenContext::keepScene(const DrawList& scene, const Camera& camera,
+                                 std::uint64_t shapesStamp) {
+  impl_->keepScene(scene, camera, shapesStamp);
 }
 
 Image OffscreenContext::renderOver(const DrawList& overlay) {

@@ -40,8 +40,9 @@ class OffscreenContext {
   /// Draws `scene`'s triangles, polylines and cars over its background into a kept picture
   /// and keeps a copy of its markers and the camera, for renderOver: a frame sequence whose
   /// scene layer (buildDrawList with Layers::Scene) does not change draws it once. Replaces
-  /// what was kept. Throws as render().
-  void keepScene(const DrawList& scene, const Camera& camera);
+  /// what was kept. `shapesStamp` as DrawParts::shapesStamp (the viewer's scene layer version):
+  /// a scene kept again with the same stamp reuses the shapes uploaded then. Throws as render().
+  void keepScene(const DrawList& scene, const Camera& camera, std::uint64_t shapesStamp = 0);
 
   /// One frame over the kept scene, read back as by render(): the kept picture, then
   /// `overlay`'s triangles, polylines and cars, then the kept markers, then `overlay`'s,
