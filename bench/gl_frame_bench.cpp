@@ -49,7 +49,7 @@ void dragWithGl(benchmark::State& state, double edgePx) {
     app.zoomTo(v, edge / edgePx);
   }
   app.updateDerived();
-  context().keepScene(app.sceneLayer(), app.view().camera);
+  context().keepScene(app.sceneLayer(), app.view().camera, app.sceneLayerVersion());
   benchmark::DoNotOptimize(context().renderOver(app.carLayer()));
   const glm::dvec2 start = app.view().toPixel(v);
   const glm::dvec2 out = glm::normalize(glm::dvec2(v.x, -v.y));
@@ -72,7 +72,9 @@ void dragWithGl(benchmark::State& state, double edgePx) {
     appMs += since(t0);
     if (app.pipeline().lastUpdate() == geometry::LiveUpdate::Incremental) ++incremental;
     const auto t1 = std::chrono::steady_clock::now();
-    context().keepScene(sceneLayer, app.view().camera, app.sceneLayerVersion());
+    const viewer::App::SceneLayerChange change = app.sceneLayerChange();
+    context().keepScene(sceneLayer, app.view().camera, app.sceneLayerVersion(), change.since,
+                        change.lines);
     benchmark::DoNotOptimize(context().renderOver(carLayer));
     glMs += since(t1);
   }
@@ -116,7 +118,9 @@ void BM_InsertDeleteWithGl(benchmark::State& state) {
   app.zoomTo(mid, glm::length(loop[static_cast<std::size_t>(edge) + 1] - a) / 6.0);
   const auto frameWithGl = [&]() {
     app.updateDerived();
-    context().keepScene(app.sceneLayer(), app.view().camera, app.sceneLayerVersion());
+    const viewer::App::SceneLayerChange change = app.sceneLayerChange();
+    context().keepScene(app.sceneLayer(), app.view().camera, app.sceneLayerVersion(), change.since,
+                        change.lines);
     benchmark::DoNotOptimize(context().renderOver(app.carLayer()));
   };
   frameWithGl();

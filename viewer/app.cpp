@@ -195,15 +195,22 @@ const render::DrawList& App::sceneLayer() {
     const auto patched = [&] {
       if (patch->kind == Kind::Moved)
         return render::patchMovedVertex(doc_.scene(), pipeline_.derived(), options, patch->ring,
-                                        patch->index, sceneLayer_, pipeline_.changedTriangles());
+                                        patch->index, sceneLayer_, pipeline_.changedTriangles(),
+                                        &sceneLayerLines_);
       return render::patchVertexPresence(doc_.scene(), pipeline_.derived(), options, patch->ring,
                                          patch->index, patch->kind == Kind::Inserted, sceneLayer_);
     };
-    if (patchable && patched())
+    sceneLayerLines_.clear();
+    const std::uint64_t previous = sceneLayerVersion_;
+    sceneLayerChangedSince_ = 0;
+    if (patchable && patched()) {
       ++sceneLayerPatches_;
-    else
+      if (patch->kind == Kind::Moved) sceneLayerChangedSince_ = previous;
+    } else {
+      sceneLayerLines_.clear();
       render::buildDrawList(doc_.scene(), pipeline_.derived(), options, sceneLayer_,
                             render::Layers::Scene);
+    }
     sceneLayerKey_ = key;
     ++sceneLayerVersion_;
   }

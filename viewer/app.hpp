@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -104,16 +105,27 @@ class App {
   /// The picture without the posed cars: rebuilt only when derived data or what it shows
   /// changed (kept between frames, so a still scene costs nothing to rebuild).
   const render::DrawList& sceneLayer();
-  /// Increases whenever sceneLayer() rebuilds its list: what a kept picture of it (the frame
-  /// loop's, the renderer's uploaded shapes) compares against. Brings the layer up to date
-  /// first.
   /// The options sceneLayer() builds its list with.
   render::DrawOptions sceneLayerOptions() const;
   /// How many times sceneLayer() patched its list for one moved vertex instead of building it.
   std::uint64_t sceneLayerPatches() const { return sceneLayerPatches_; }
+  /// Increases whenever sceneLayer() rebuilds or patches its list: what a kept picture of it
+  /// (the frame loop's, the renderer's uploaded shapes) compares against. Brings the layer up
+  /// to date first.
   std::uint64_t sceneLayerVersion() {
     sceneLayer();
     return sceneLayerVersion_;
+  }
+  /// The layer's last change, for the renderer (render::DrawParts::changedSince, changedLines):
+  /// when sceneLayer() last patched a moved vertex, the version it patched and the polylines'
+  /// points it rewrote; otherwise since = 0. Brings the layer up to date first.
+  struct SceneLayerChange {
+    std::uint64_t since = 0;
+    std::span<const render::LineChange> lines;
+  };
+  SceneLayerChange sceneLayerChange() {
+    sceneLayer();
+    return {sceneLayerChangedSince_, sceneLayerLines_};
   }
   /// The posed cars at `time` and the viewer's overlays (hover, edit marks), drawn over the
   /// scene layer; rebuilt every frame into reused storage.
@@ -220,6 +232,8 @@ class App {
   };
   std::optional<SceneLayerKey> sceneLayerKey_;
   std::uint64_t sceneLayerVersion_ = 0, sceneLayerPatches_ = 0;
+  std::uint64_t sceneLayerChangedSince_ = 0;         // see sceneLayerChange
+  std::vector<render::LineChange> sceneLayerLines_;  // see sceneLayerChange
   render::DrawList sceneLayer_, carLayer_;
   std::vector<anim::Pose> poses_;
 

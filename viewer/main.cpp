@@ -167,6 +167,10 @@ struct KeptScene {
     scale = app.pixelScale();
     roadloop::render::DrawParts parts;
     parts.shapesStamp = version;
+    // A patched layer names what it changed, so the renderer measures only that again.
+    const App::SceneLayerChange change = app.sceneLayerChange();
+    parts.changedSince = change.since;
+    parts.changedLines = change.lines;
     renderer.keep(app.sceneLayer(), camera, width, height, static_cast<float>(scale), parts);
     drawn = true;
   }

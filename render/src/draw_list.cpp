@@ -598,7 +598,9 @@ std::optional<PatchTargets> patchTargets(const scene::Scene& scene, const Derive
 
 bool patchMovedVertex(const scene::Scene& scene, const Derived& derived, const DrawOptions& options,
                       int ring, int index, DrawList& list,
-                      const std::vector<std::uint32_t>* changedTriangles) {
+                      const std::vector<std::uint32_t>* changedTriangles,
+                      std::vector<LineChange>* changedLines) {
+  if (changedLines) changedLines->clear();
   if (ring < 0 || index < 0) return false;
   const auto r = static_cast<std::size_t>(ring), i = static_cast<std::size_t>(index);
   const std::optional<PatchTargets> t = patchTargets(scene, derived, options, r, i, 0, list);
@@ -630,6 +632,24 @@ bool patchMovedVertex(const scene::Scene& scene, const Derived& derived, const D
   if (t->withPreview)
     forEachSpanPoint(t->spanVertex, n, t->perSpan,
                      [&](std::size_t j) { t->preview->points[j] = toFloat(smooth.rings[r][j]); });
+  if (changedLines) {
+    const auto lineOf = [&](const Polyline* line) {
+      return static_cast<std::uint32_t>(line - list.polylines.data());
+    };
+    const auto i32 = static_cast<std::uint32_t>(i);
+    changedLines->push_back({lineOf(t->control), i32, i32});
+    // The spans' points, in runs of consecutive ones (they wrap round the ring's end).
+    if (t->withPreview)
+      forEachSpanPoint(t->spanVertex, n, t->perSpan, [&](std::size_t j) {
+        const auto j32 = static_cast<std::uint32_t>(j);
+        LineChange* back = changedLines->size() > 1 ? &changedLines->back() : nullptr;
+        if (back && back->last + 1 == j32) {
+          back->last = j32;
+        } else {
+          changedLines->push_back({lineOf(t->preview), j32, j32});
+        }
+      });
+  }
   return true;
 }
 

@@ -168,13 +168,16 @@ struct OffscreenContext::Impl {
     return readBack();
   }
 
-  void keepScene(const DrawList& scene, const Camera& camera, std::uint64_t shapesStamp) {
+  void keepScene(const DrawList& scene, const Camera& camera, std::uint64_t shapesStamp,
+                 std::uint64_t changedSince, std::span<const LineChange> changedLines) {
     makeCurrent();
     glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
     sceneKept = false;
     DrawParts parts;
     parts.markers = false;
     parts.shapesStamp = shapesStamp;
+    parts.changedSince = changedSince;
+    parts.changedLines = changedLines;
     renderer->keep(scene, camera, width, height, 1.0f, parts);
     checkGl();
     sceneMarkers.markers = scene.markers;
@@ -243,8 +246,9 @@ Image OffscreenContext::render(const DrawList& list, const Camera& camera, DrawP
 }
 
 void OffscreenContext::keepScene(const DrawList& scene, const Camera& camera,
-                                 std::uint64_t shapesStamp) {
-  impl_->keepScene(scene, camera, shapesStamp);
+                                 std::uint64_t shapesStamp, std::uint64_t changedSince,
+                                 std::span<const LineChange> changedLines) {
+  impl_->keepScene(scene, camera, shapesStamp, changedSince, changedLines);
 }
 
 Image OffscreenContext::renderOver(const DrawList& overlay) {

@@ -346,6 +346,8 @@ struct ShapeSlot {
   double unitsPerPixel = std::numeric_limits<double>::quiet_NaN();  ///< of the polylines
   /// The world the upload holds the triangles and polylines of (the rest were culled).
   detail::WorldRect region;
+  /// Per polyline of the stamped list, its blocks' measures (kept while its points are).
+  std::vector<detail::LineBlocks> lineBlocks;
 
   void create() {
     GLuint buffers[5];
@@ -528,7 +530,7 @@ struct Renderer::Impl {
     glEnable(GL_BLEND);
     glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
 
-    if (parts.shapes) drawShapes(list, camera, width, height, scale, parts.shapesStamp);
+    if (parts.shapes) drawShapes(list, camera, width, height, scale, parts);
     if (parts.cars) drawCars(list, camera, width, height, scale);
     if (parts.markers) drawMarkers(list, camera, width, height, scale);
     glBindVertexArray(0);
@@ -589,8 +591,10 @@ struct Renderer::Impl {
   void uploadLines(const DrawList& list, double unitsPerPixel, ShapeSlot& slot) {
     shapes.clear();
     indices.clear();
-    for (const Polyline& line : list.polylines)
-      detail::tessellatePolyline(line, unitsPerPixel, shapes, indices, scratch, &slot.region);
+    const bool measured = slot.lineBlocks.size() == list.polylines.size();
+    for (std::size_t k = 0; k < list.polylines.size(); ++k)
+      detail::tessellatePolyline(list.polylines[k], unitsPerPixel, shapes, indices, scratch,
+                                 &slot.region, measured ? &slot.lineBlocks[k] : nullptr);
     glBindVertexArray(slot.lineVao);
     slot.lineVertices.upload(shapes.data(), shapes.size() * sizeof(ShapeVertex));
     slot.lineIndices.upload(indices.data(), indices.size() * sizeof(std::uint32_t));
@@ -602,8 +606,25 @@ struct Renderer::Impl {
     }
   }
 
+  /// The lines' measures for a draw of `list` stamped `stamp` (the slot's stamped one): kept
+  /// for the same list, brought up to date for a list named as a change of it, else forgotten.
+  void keepMeasures(const DrawList& list, std::uint64_t stamp, const DrawParts& parts,
+                    ShapeSlot& slot) {
+    if (slot.stamp == stamp) return;
+    const bool changeOfIt = parts.changedSince != 0 && parts.changedSince == slot.stamp &&
+                            slot.lineBlocks.size() == list.polylines.size();
+    if (changeOfIt) {
+      for (const LineChange& c : parts.changedLines)
+        if (c.line < slot.lineBlocks.size()) slot.lineBlocks[c.line].markChanged(c.first, c.last);
+      return;
+    }
+    slot.lineBlocks.resize(list.polylines.size());
+    for (detail::LineBlocks& b : slot.lineBlocks) b.forget();
+  }
+
   void drawShapes(const DrawList& list, const Camera& camera, int width, int height, float scale,
-                  std::uint64_t stamp) {
+                  const DrawParts& parts) {
+    const std::uint64_t stamp = parts.shapesStamp;
     ShapeSlot& slot = stamp != 0 ? stamped : unstamped;
     // What the viewport shows. The upload holds a quarter of a view more on each side, so a
     // stamped list panned a little is drawn from the buffers it has.
@@ -612,6 +633,11 @@ struct Renderer::Impl {
     const detail::WorldRect view{camera.centre - glm::dvec2(halfW, halfH),
                                  camera.centre + glm::dvec2(halfW, halfH)};
     const bool same = stamp != 0 && slot.stamp == stamp && slot.region.contains(view);
+    if (stamp == 0) {
+      slot.lineBlocks.clear();  // unstamped lists are not measured for later draws
+    } else {
+      keepMeasures(list, stamp, parts, slot);
+    }
     if (!same) {
       slot.region = {view.lo - 0.5 * glm::dvec2(halfW, halfH),
                      view.hi + 0.5 * glm::dvec2(halfW, halfH)};

@@ -100,7 +100,8 @@ bool meets(const WorldRect& r, float loX, float loY, float hiX, float hiY) {
 /// reach into `cull`, for which blocks are worked out (scratch.needed). Returns false, when
 /// skipping, if one of the points is not finite.
 bool blocksPassOne(const Polyline& line, std::span<const glm::vec2> q, std::size_t blockCount,
-                   bool skipping, const WorldRect* cull, PolylineScratch& scratch) {
+                   bool skipping, const WorldRect* cull, PolylineScratch& scratch,
+                   LineBlocks* cache) {
   const std::size_t n = q.size();
   const bool dashed = line.dashed;
   std::uint32_t bad = 0;
@@ -108,12 +109,38 @@ bool blocksPassOne(const Polyline& line, std::span<const glm::vec2> q, std::size
   std::vector<std::uint8_t>& needed = scratch.needed;
   if (dashed) blockArcs.assign(blockCount, 0.0f);
   needed.assign(blockCount, skipping ? 0 : 1);
+  // The kept measures, when they are of this line (all its points finite) and skipping.
+  const bool kept =
+      skipping && cache != nullptr && cache->points == n && q.data() == line.points.data();
+  if (skipping && cache != nullptr && !kept) {
+    cache->points = 0;
+    cache->boxes.resize(blockCount);
+    cache->lengths.resize(blockCount);
+    cache->stale.assign(blockCount, 1);
+    cache->anyStale = true;
+  }
   for (std::size_t b = 0; b < blockCount; ++b) {
     const std::size_t first = b * kSimplifyBlock;
     const std::size_t last = std::min(first + kSimplifyBlock, n - 1);  // the next block's first
-    if (dashed) blockArcs[b] = pathLength(q, first, last);
-    if (!skipping) continue;
-    auto [loX, loY, hiX, hiY] = box(q, first, last, bad);
+    if (!skipping) {
+      if (dashed) blockArcs[b] = pathLength(q, first, last);
+      continue;
+    }
+    std::array<float, 4> measured;
+    if (cache != nullptr && !cache->stale[b]) {
+      measured = cache->boxes[b];
+      if (dashed) blockArcs[b] = cache->lengths[b];
+    } else {
+      measured = box(q, first, last, bad);
+      const float length = dashed ? pathLength(q, first, last) : 0.0f;
+      if (dashed) blockArcs[b] = length;
+      if (cache != nullptr) {
+        cache->boxes[b] = measured;
+        cache->lengths[b] = length;
+        cache->stale[b] = 0;
+      }
+    }
+    auto [loX, loY, hiX, hiY] = measured;
     if (line.closed && b + 1 == blockCount) {
       loX = std::min(loX, q[0].x);
       hiX = std::max(hiX, q[0].x);
@@ -138,6 +165,12 @@ bool blocksPassOne(const Polyline& line, std::span<const glm::vec2> q, std::size
     needed[0] = needed[1] = 1;
     needed[blockCount - 2] = needed[blockCount - 1] = 1;
   }
+  if (cache != nullptr && skipping) {
+    cache->anyStale = false;
+    // Measures of a line with points that are not finite, or of the copy of its finite ones,
+    // are not kept.
+    cache->points = bad == 0 && q.data() == line.points.data() ? n : 0;
+  }
   return bad == 0;
 }
 
@@ -149,7 +182,7 @@ bool blocksPassOne(const Polyline& line, std::span<const glm::vec2> q, std::size
 /// what is listed of each such block is what the whole line lists. Returns whether the line is
 /// drawn closed.
 bool keptPoints(const Polyline& line, double unitsPerPixel, const WorldRect* cull,
-                PolylineScratch& scratch) {
+                PolylineScratch& scratch, LineBlocks* cache) {
   std::vector<glm::vec2>& out = scratch.points;
   std::vector<float>& arcs = scratch.arcs;
   std::vector<std::uint32_t>& blocks = scratch.blocks;
@@ -169,7 +202,7 @@ bool keptPoints(const Polyline& line, double unitsPerPixel, const WorldRect* cul
     if (n == 0) return false;
     blockCount = (n + kSimplifyBlock - 1) / kSimplifyBlock;
     const bool skipping = cull != nullptr && blockCount >= 4;
-    if (blocksPassOne(line, q, blockCount, skipping, cull, scratch)) break;
+    if (blocksPassOne(line, q, blockCount, skipping, cull, scratch, cache)) break;
     q = finitePoints(line, scratch.finite);  // met a point that is not finite: start again
   }
 
@@ -227,18 +260,32 @@ bool keptPoints(const Polyline& line, double unitsPerPixel, const WorldRect* cul
 
 }  // namespace
 
+void LineBlocks::markChanged(std::size_t first, std::size_t last) {
+  if (points == 0) return;
+  if (last >= points) last = points - 1;
+  if (first > last) return;
+  // Point p enters the box of its block and, as the next block's first point, the one before;
+  // the segments p - 1 -> p and p -> p + 1 enter the lengths of the blocks of p - 1 and p. The
+  // last block also closes a closed line at point 0.
+  const std::size_t from = (first == 0 ? 0 : first - 1) / kSimplifyBlock;
+  const std::size_t to = std::min(last / kSimplifyBlock, stale.size() - 1);
+  for (std::size_t b = from; b <= to; ++b) stale[b] = 1;
+  if (first == 0) stale.back() = 1;
+  anyStale = true;
+}
+
 bool simplifyPolyline(const Polyline& line, double unitsPerPixel, std::vector<glm::vec2>& out) {
   // A ring of 10^6 vertices becomes what the screen can show.
   PolylineScratch scratch;
   scratch.points.swap(out);
-  const bool closed = keptPoints(line, unitsPerPixel, nullptr, scratch);
+  const bool closed = keptPoints(line, unitsPerPixel, nullptr, scratch, nullptr);
   scratch.points.swap(out);
   return closed;
 }
 
 void tessellatePolyline(const Polyline& line, double unitsPerPixel,
                         std::vector<ShapeVertex>& vertices, std::vector<std::uint32_t>& indices,
-                        PolylineScratch& scratch, const WorldRect* cull) {
+                        PolylineScratch& scratch, const WorldRect* cull, LineBlocks* measures) {
   if (!std::isfinite(line.widthPx)) return;
   const float half = std::max(0.5f * line.widthPx, 0.5f * kMinLineWidthPx);
   const float reach = half + kFeatherPx;
@@ -249,7 +296,7 @@ void tessellatePolyline(const Polyline& line, double unitsPerPixel,
     const double margin = (static_cast<double>(kMaxMiter * reach) + 1.0) * unitsPerPixel;
     grown = {cull->lo - glm::dvec2(margin), cull->hi + glm::dvec2(margin)};
   }
-  const bool closed = keptPoints(line, unitsPerPixel, cull ? &grown : nullptr, scratch);
+  const bool closed = keptPoints(line, unitsPerPixel, cull ? &grown : nullptr, scratch, measures);
   const std::vector<glm::vec2>& points = scratch.points;
   const std::vector<std::uint32_t>& blocks = scratch.blocks;
   if (points.size() < 2) return;

@@ -499,6 +499,47 @@ TEST(Offscreen, CulledDrawsDoNotDependOnWhereTheUploadWasMade) {
       0u);
 }
 
+// A stamped list patched and drawn with the change named (DrawParts::changedSince and
+// changedLines, as the viewer's drag step) draws what a fresh draw of it draws: the renderer
+// measures again only the blocks of the points named. A change named against another stamp
+// than the last one drawn is not trusted: everything is measured again.
+TEST(Offscreen, NamedChangesDrawWhatAFreshDrawDraws) {
+  constexpr int kW = 320, kH = 240;
+  ROADLOOP_CONTEXT(context, kW, kH);
+  render::DrawList list;
+  render::Polyline line;
+  line.widthPx = 3.0f;
+  line.dashed = true;
+  for (int i = 0; i < 20000; ++i)  // a zigzag along x, 0.5 units a point
+    line.points.push_back({0.5f * static_cast<float>(i), (i % 2 == 0) ? 0.0f : 3.0f});
+  list.polylines.push_back(line);
+  render::Camera camera;
+  camera.centre = {5000.0, 0.0};
+  camera.unitsPerPixel = 0.1;
+  render::DrawParts shapes;
+  shapes.cars = shapes.markers = false;
+  const auto stamped = [&](std::uint64_t stamp, std::uint64_t since,
+                           std::vector<render::LineChange> lines) {
+    render::DrawParts p = shapes;
+    p.shapesStamp = stamp;
+    p.changedSince = since;
+    p.changedLines = lines;
+    return context->render(list, camera, p);
+  };
+  EXPECT_EQ(differingBytes(stamped(1, 0, {}), context->render(list, camera, shapes)), 0u);
+  // Points of a block far off brought into view, named.
+  std::vector<glm::vec2>& points = list.polylines[0].points;
+  for (std::uint32_t j = 3000; j <= 3002; ++j) points[j] = {5000.0f + 2.0f * (j - 3000), 5.0f};
+  const render::Image named = stamped(2, 1, {{0, 3000, 3002}});
+  EXPECT_EQ(differingBytes(named, context->render(list, camera, shapes)), 0u);
+  // Brought into view again elsewhere, but named against stamp 1 (2 was drawn last) and
+  // for other points: not trusted.
+  for (std::uint32_t j = 15000; j <= 15001; ++j) points[j] = {4990.0f, -4.0f + 3.0f * (j - 15000)};
+  const render::Image stale = stamped(3, 1, {{0, 100, 101}});
+  EXPECT_EQ(differingBytes(stale, context->render(list, camera, shapes)), 0u);
+  EXPECT_GT(differingBytes(stale, named), 0u);
+}
+
 /// The PNG file's pixels (an empty image when it cannot be read).
 render::Image decodePng(const std::string& path) {
   render::Image image;

@@ -503,6 +503,74 @@ TEST(Simplify, ABlockKeepsWhatItKeepsWhateverTheOthersHold) {
   EXPECT_NE(before, after);
 }
 
+// Measures kept between calls (LineBlocks) give what measuring afresh gives, once the points
+// changed are named: random changes of runs of points, at block starts and ends, at the ends of
+// open and closed lines, solid and dashed; then a change of size, and points that are not
+// finite, which are measured afresh.
+TEST(Tessellate, KeptMeasuresGiveWhatFreshOnesGive) {
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const auto same = [](const Mesh& a, const Mesh& b) {
+    return a.indices == b.indices && a.vertices.size() == b.vertices.size() &&
+           std::equal(a.vertices.begin(), a.vertices.end(), b.vertices.begin(), sameVertex);
+  };
+  int cut = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    std::vector<glm::vec2> points;
+    glm::vec2 p{0.0f};
+    const std::size_t n = (4 + static_cast<std::size_t>(unit(rng) * 6)) * detail::kSimplifyBlock +
+                          static_cast<std::size_t>(unit(rng) * 50);
+    for (std::size_t i = 0; i < n; ++i) {
+      p += glm::vec2(static_cast<float>(unit(rng) * 2.0 - 0.5),
+                     static_cast<float>(unit(rng) * 2.0 - 1.0));
+      points.push_back(p);
+    }
+    Polyline line = polyline(points, 2.0f, trial % 2 == 0, trial % 3 != 0);
+    const double upp = 0.05;
+    detail::LineBlocks measures;
+    detail::PolylineScratch scratch;
+    const auto culled = [&](const detail::WorldRect& rect, detail::LineBlocks* m) {
+      Mesh mesh;
+      detail::tessellatePolyline(line, upp, mesh.vertices, mesh.indices, scratch, &rect, m);
+      return mesh;
+    };
+    for (int step = 0; step < 12; ++step) {
+      // A run of points moved: near a block's start or end, the line's ends, or anywhere.
+      const std::size_t block = static_cast<std::size_t>(unit(rng) * (n / detail::kSimplifyBlock));
+      std::size_t first = step % 4 == 0 ? block * detail::kSimplifyBlock
+                          : step % 4 == 1
+                              ? block * detail::kSimplifyBlock + detail::kSimplifyBlock - 1
+                          : step % 4 == 2 ? (step % 8 == 2 ? 0 : n - 1)
+                                          : static_cast<std::size_t>(unit(rng) * n);
+      first = std::min(first, n - 1);
+      const std::size_t last = std::min(n - 1, first + static_cast<std::size_t>(unit(rng) * 3));
+      for (std::size_t j = first; j <= last; ++j)
+        line.points[j] += glm::vec2(static_cast<float>(unit(rng) * 6.0 - 3.0),
+                                    static_cast<float>(unit(rng) * 6.0 - 3.0));
+      measures.markChanged(first, last);
+      // A view round the moved points (or elsewhere), so what is drawn depends on them.
+      const glm::dvec2 at = glm::dvec2(line.points[step % 3 == 0 ? first : (first * 7) % n]);
+      const detail::WorldRect rect{at - glm::dvec2(5.0), at + glm::dvec2(5.0)};
+      const Mesh kept = culled(rect, &measures);
+      const Mesh fresh = culled(rect, nullptr);
+      EXPECT_TRUE(same(kept, fresh)) << "trial " << trial << " step " << step;
+      if (fresh.indices.size() < 6 * n / 2) ++cut;
+    }
+    // Another size, then a point that is not finite: measured afresh, still equal.
+    line.points.push_back(line.points.back() + glm::vec2(1.0f));
+    const detail::WorldRect rect{glm::dvec2(line.points[n / 2]) - glm::dvec2(5.0),
+                                 glm::dvec2(line.points[n / 2]) + glm::dvec2(5.0)};
+    EXPECT_TRUE(same(culled(rect, &measures), culled(rect, nullptr))) << trial;
+    line.points[n / 3].x = std::numeric_limits<float>::quiet_NaN();
+    measures.markChanged(n / 3, n / 3);
+    EXPECT_TRUE(same(culled(rect, &measures), culled(rect, nullptr))) << trial;
+    line.points[n / 3].x = 0.0f;
+    measures.markChanged(n / 3, n / 3);
+    EXPECT_TRUE(same(culled(rect, &measures), culled(rect, nullptr))) << trial;
+  }
+  EXPECT_GT(cut, 300);  // the views do leave most of each line out
+}
+
 // Culled to a rectangle, a fill keeps, in order, the triangles whose box meets it grown by the
 // margin; the rest go, and a batch left whole is still viewed, not copied.
 TEST(FillMesh, CulledTrianglesAreThoseWhoseBoxMeetsTheRectangle) {

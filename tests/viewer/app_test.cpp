@@ -485,9 +485,36 @@ TEST_F(AppTest, DragStepsPatchTheSceneLayerToWhatABuildGives) {
     ASSERT_EQ(app_.drag().ring, static_cast<int>(ring));
     ASSERT_EQ(app_.drag().index, static_cast<int>(index));
     for (int i = 1; i <= steps; ++i) {
+      const std::vector<render::Polyline> linesBefore = app_.sceneLayer().polylines;
+      const std::uint64_t versionBefore = app_.sceneLayerVersion();
       app_.onCursor(at + static_cast<double>(i) * step);
+      app_.updateDerived();
       const std::string what =
           std::to_string(ring) + ":" + std::to_string(index) + " step " + std::to_string(i);
+      // A patch names the lines' points it rewrote (the renderer measures only those again):
+      // every point that differs from the layer before is named.
+      const App::SceneLayerChange change = app_.sceneLayerChange();
+      if (patched) {
+        EXPECT_EQ(change.since, versionBefore) << what;
+        const std::vector<render::Polyline>& lines = app_.sceneLayer().polylines;
+        ASSERT_EQ(lines.size(), linesBefore.size()) << what;
+        std::size_t differing = 0;
+        for (std::size_t k = 0; k < lines.size(); ++k) {
+          ASSERT_EQ(lines[k].points.size(), linesBefore[k].points.size()) << what;
+          for (std::size_t j = 0; j < lines[k].points.size(); ++j) {
+            if (lines[k].points[j] == linesBefore[k].points[j]) continue;
+            ++differing;
+            EXPECT_TRUE(std::any_of(change.lines.begin(), change.lines.end(),
+                                    [&](const render::LineChange& c) {
+                                      return c.line == k && c.first <= j && j <= c.last;
+                                    }))
+                << what << ": point " << j << " of line " << k << " changed unnamed";
+          }
+        }
+        EXPECT_GT(differing, 0u) << what;
+      } else {
+        EXPECT_EQ(change.since, 0u) << what;
+      }
       expectLayerFresh(app_, what);
       EXPECT_EQ(app_.pipeline().lastUpdate(), geometry::LiveUpdate::Incremental) << what;
       if (patched) ++expected;

@@ -204,6 +204,14 @@ enum class Layers { All, Scene, Cars };
 void buildDrawList(const scene::Scene& scene, const Derived& derived, const DrawOptions& options,
                    DrawList& out, Layers layers = Layers::All);
 
+/// Points first..last (inclusive) of polyline `line` of a list: what a patch changed, so the
+/// GL backend measures only their blocks again (DrawParts::changedLines).
+struct LineChange {
+  std::uint32_t line = 0;
+  std::uint32_t first = 0, last = 0;
+  bool operator==(const LineChange&) const = default;
+};
+
 /// Brings `list`, a Layers::Scene list built with these options before vertex `index` of ring
 /// `ring` moved, up to date for that move alone (the road still valid, its fill and preview
 /// updated, nothing else changed): the fill's vertex and triangles, the control point and the
@@ -213,10 +221,12 @@ void buildDrawList(const scene::Scene& scene, const Derived& derived, const Draw
 /// caller then builds the list again. Afterwards the list equals what buildDrawList gives.
 /// `changedTriangles`, when given, are the only triangles of derived.triangulation that differ
 /// from those the list was built with (geometry::LiveRoad::changedTriangles): only they are
-/// copied; null copies them all.
+/// copied; null copies them all. `changedLines`, when given, receives the polylines' points
+/// the patch rewrote (when it returns true; cleared first).
 bool patchMovedVertex(const scene::Scene& scene, const Derived& derived, const DrawOptions& options,
                       int ring, int index, DrawList& list,
-                      const std::vector<std::uint32_t>* changedTriangles = nullptr);
+                      const std::vector<std::uint32_t>* changedTriangles = nullptr,
+                      std::vector<LineChange>* changedLines = nullptr);
 
 /// The same for vertex `index` of ring `ring` inserted (it is that vertex now) or deleted (it
 /// was), the road still valid and its fill and preview updated incrementally, nothing else

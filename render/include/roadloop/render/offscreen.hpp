@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -40,9 +41,11 @@ class OffscreenContext {
   /// Draws `scene`'s triangles, polylines and cars over its background into a kept picture
   /// and keeps a copy of its markers and the camera, for renderOver: a frame sequence whose
   /// scene layer (buildDrawList with Layers::Scene) does not change draws it once. Replaces
-  /// what was kept. `shapesStamp` as DrawParts::shapesStamp (the viewer's scene layer version):
-  /// a scene kept again with the same stamp reuses the shapes uploaded then. Throws as render().
-  void keepScene(const DrawList& scene, const Camera& camera, std::uint64_t shapesStamp = 0);
+  /// what was kept. `shapesStamp`, `changedSince` and `changedLines` as DrawParts' (the
+  /// viewer's scene layer version and its last patch): a scene kept again with the same stamp
+  /// reuses the shapes uploaded then. Throws as render().
+  void keepScene(const DrawList& scene, const Camera& camera, std::uint64_t shapesStamp = 0,
+                 std::uint64_t changedSince = 0, std::span<const LineChange> changedLines = {});
 
   /// One frame over the kept scene, read back as by render(): the kept picture, then
   /// `overlay`'s triangles, polylines and cars, then the kept markers, then `overlay`'s,

@@ -13,6 +13,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <span>
 
 namespace roadloop::render {
 
@@ -33,6 +34,12 @@ struct DrawParts {
   /// unstamped draws keep separate buffers: drawing other lists unstamped in between changes
   /// nothing.
   std::uint64_t shapesStamp = 0;
+  /// With a shapesStamp: the list is the one of the draw stamped `changedSince` but for the
+  /// polylines' points named in `changedLines` (a patch's, render::patchMovedVertex), so only
+  /// their blocks are measured again (a long line's boxes and lengths, which the cull reads).
+  /// 0 (default), or another stamp than the last stamped draw's: everything is measured.
+  std::uint64_t changedSince = 0;
+  std::span<const LineChange> changedLines;
 };
 
 /// Draws draw lists. Create and use it only while a GL 3.3+ core context is current.

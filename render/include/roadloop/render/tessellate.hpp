@@ -9,6 +9,7 @@
 #include <glm/ext/vector_double2.hpp>
 #include <glm/vec2.hpp>
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -60,6 +61,23 @@ struct PolylineScratch {
   float closeArc = 0.0f;              ///< a closed line's arc length back at its start
 };
 
+/// What tessellatePolyline keeps of a long line between calls, when given one: each block's
+/// box and length (functions of its points alone), so a caller that names the points changed
+/// since (markChanged) has only their blocks measured again. Valid for a line of the size it
+/// was measured at; any other size measures all.
+struct LineBlocks {
+  std::size_t points = 0;  ///< the line's size when measured; 0: nothing measured
+  std::vector<std::array<float, 4>> boxes;
+  std::vector<float> lengths;
+  std::vector<std::uint8_t> stale;  ///< per block, to be measured again
+  bool anyStale = false;
+  /// Points first..last (inclusive) of the line changed: the blocks whose box or length they
+  /// enter are measured again at the next call.
+  void markChanged(std::size_t first, std::size_t last);
+  /// Everything is measured again at the next call.
+  void forget() { points = 0; }
+};
+
 /// A world rectangle, lo <= hi on both axes: the part of the world a draw can show.
 struct WorldRect {
   glm::dvec2 lo{0.0}, hi{0.0};
@@ -83,9 +101,13 @@ struct WorldRect {
 /// exactly the pixels inside `cull` that the whole line covers. Only the blocks that can reach
 /// into it are simplified, so a view of a small part of a long line costs a pass over its
 /// points' boxes and lengths plus that part.
+///
+/// `measures`, with `cull`, keeps the blocks' measures for the next call on this line (see
+/// LineBlocks); the result is the same with or without it.
 void tessellatePolyline(const Polyline& line, double unitsPerPixel,
                         std::vector<ShapeVertex>& vertices, std::vector<std::uint32_t>& indices,
-                        PolylineScratch& scratch, const WorldRect* cull = nullptr);
+                        PolylineScratch& scratch, const WorldRect* cull = nullptr,
+                        LineBlocks* measures = nullptr);
 
 /// What the GL backend draws of a triangle batch, viewing the batch's own arrays (uploaded as
 /// they are, no copy) unless some triangle must be left out.
