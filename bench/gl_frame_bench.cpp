@@ -31,17 +31,33 @@ double since(std::chrono::steady_clock::time_point start) {
       .count();
 }
 
+/// An app on frame_bench's road of n vertices in a kWidth x kHeight window, road editor on
+/// when `editing`, the whole road in view.
+void openApp(viewer::App& app, std::size_t n, bool editing) {
+  app.setBackgroundChecks(true);
+  app.setDocument(scene::Document(roadScene(n, false)));
+  app.setWindowSize(kWidth, kHeight, kWidth);
+  if (editing && !app.roadEditor()) app.run(viewer::Command::ToggleRoadEditor);
+  app.fitView();
+}
+
+/// The GL side of a frame whose layers are up to date, as main.cpp draws it: the kept picture
+/// of the scene layer (stamped with its version, its last change named) and the cars over it,
+/// read back. `cars` is the app's car layer of the frame (built once a frame).
+void drawWithGl(viewer::App& app, const render::Camera& camera, const render::DrawList& cars) {
+  const viewer::App::SceneLayerChange change = app.sceneLayerChange();
+  context().keepScene(app.sceneLayer(), camera, app.sceneLayerVersion(), change.since,
+                      change.lines);
+  benchmark::DoNotOptimize(context().renderOver(cars));
+}
+
 /// Drags vertex n / 7 of the loop out and back, 1 px per step, one frame per step with its GL
 /// side. `edgePx`: the view zoomed so the vertex's edges are that many pixels long; 0: the
 /// whole road in view (the view the file opens in).
 void dragWithGl(benchmark::State& state, double edgePx) {
   const auto n = static_cast<std::size_t>(state.range(0));
   viewer::App app;
-  app.setBackgroundChecks(true);
-  app.setDocument(scene::Document(roadScene(n, false)));
-  app.setWindowSize(kWidth, kHeight, kWidth);
-  if (!app.roadEditor()) app.run(viewer::Command::ToggleRoadEditor);
-  app.fitView();
+  openApp(app, n, true);
   const std::size_t index = n / 7;
   const glm::dvec2 v = app.doc().scene().road.rings[0][index];
   if (edgePx > 0.0) {
@@ -49,8 +65,7 @@ void dragWithGl(benchmark::State& state, double edgePx) {
     app.zoomTo(v, edge / edgePx);
   }
   app.updateDerived();
-  context().keepScene(app.sceneLayer(), app.view().camera, app.sceneLayerVersion());
-  benchmark::DoNotOptimize(context().renderOver(app.carLayer()));
+  drawWithGl(app, app.view().camera, app.carLayer());
   const glm::dvec2 start = app.view().toPixel(v);
   const glm::dvec2 out = glm::normalize(glm::dvec2(v.x, -v.y));
   app.onCursor(start);
@@ -67,15 +82,12 @@ void dragWithGl(benchmark::State& state, double edgePx) {
     const auto t0 = std::chrono::steady_clock::now();
     app.onCursor(start + reach * out);
     app.updateDerived();
-    const render::DrawList& sceneLayer = app.sceneLayer();
-    const render::DrawList& carLayer = app.carLayer();
+    benchmark::DoNotOptimize(&app.sceneLayer());
+    const render::DrawList& cars = app.carLayer();
     appMs += since(t0);
     if (app.pipeline().lastUpdate() == geometry::LiveUpdate::Incremental) ++incremental;
     const auto t1 = std::chrono::steady_clock::now();
-    const viewer::App::SceneLayerChange change = app.sceneLayerChange();
-    context().keepScene(sceneLayer, app.view().camera, app.sceneLayerVersion(), change.since,
-                        change.lines);
-    benchmark::DoNotOptimize(context().renderOver(carLayer));
+    drawWithGl(app, app.view().camera, cars);
     glMs += since(t1);
   }
   if (!app.pipeline().derived().validation.valid)
@@ -106,11 +118,7 @@ BENCHMARK(BM_DragStepWithGlWholeRoad)->Arg(100000)->Unit(benchmark::kMillisecond
 void BM_InsertDeleteWithGl(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(state.range(0));
   viewer::App app;
-  app.setBackgroundChecks(true);
-  app.setDocument(scene::Document(roadScene(n, false)));
-  app.setWindowSize(kWidth, kHeight, kWidth);
-  if (!app.roadEditor()) app.run(viewer::Command::ToggleRoadEditor);
-  app.fitView();
+  openApp(app, n, true);
   const int edge = static_cast<int>(n / 7);
   const geometry::Ring& loop = app.doc().scene().road.rings[0];
   const glm::dvec2 a = loop[static_cast<std::size_t>(edge)];
@@ -118,10 +126,7 @@ void BM_InsertDeleteWithGl(benchmark::State& state) {
   app.zoomTo(mid, glm::length(loop[static_cast<std::size_t>(edge) + 1] - a) / 6.0);
   const auto frameWithGl = [&]() {
     app.updateDerived();
-    const viewer::App::SceneLayerChange change = app.sceneLayerChange();
-    context().keepScene(app.sceneLayer(), app.view().camera, app.sceneLayerVersion(), change.since,
-                        change.lines);
-    benchmark::DoNotOptimize(context().renderOver(app.carLayer()));
+    drawWithGl(app, app.view().camera, app.carLayer());
   };
   frameWithGl();
   for (auto _ : state) {
@@ -144,10 +149,7 @@ BENCHMARK(BM_InsertDeleteWithGl)
 void BM_PanWithGl(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(state.range(0));
   viewer::App app;
-  app.setBackgroundChecks(true);
-  app.setDocument(scene::Document(roadScene(n, false)));
-  app.setWindowSize(kWidth, kHeight, kWidth);
-  app.fitView();
+  openApp(app, n, false);
   const glm::dvec2 v = app.doc().scene().road.rings[0][n / 7];
   const double upp = glm::length(app.doc().scene().road.rings[0][n / 7 + 1] - v) / 6.0;
   app.zoomTo(v, upp);
@@ -157,8 +159,7 @@ void BM_PanWithGl(benchmark::State& state) {
     step = (step + 1) % 400;
     render::Camera camera = app.view().camera;
     camera.centre.x += 2.0 * upp * (step < 200 ? step : 400 - step);
-    context().keepScene(app.sceneLayer(), camera, app.sceneLayerVersion());
-    benchmark::DoNotOptimize(context().renderOver(app.carLayer()));
+    drawWithGl(app, camera, app.carLayer());
   }
   state.SetLabel("zoomed in, 2 px a frame, out and back 400 px");
 }
