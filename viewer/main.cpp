@@ -165,14 +165,18 @@ struct KeptScene {
     width = app.view().width;
     height = app.view().height;
     scale = app.pixelScale();
-    roadloop::render::DrawParts parts;
-    parts.shapesStamp = version;
-    // A patched layer names what it changed, so the renderer measures only that again.
-    const App::SceneLayerChange change = app.sceneLayerChange();
-    parts.changedSince = change.since;
-    parts.changedLines = change.lines;
-    renderer.keep(app.sceneLayer(), camera, width, height, static_cast<float>(scale), parts);
+    renderer.keep(app.sceneLayer(), camera, width, height, static_cast<float>(scale), parts(app));
     drawn = true;
+  }
+  /// How the scene layer is drawn: stamped with its version and, when it was patched, naming
+  /// what changed, so the renderer uploads and measures only that again.
+  roadloop::render::DrawParts parts(App& app) const {
+    roadloop::render::DrawParts p;
+    p.shapesStamp = version;
+    const App::SceneLayerChange change = app.sceneLayerChange();
+    p.changedSince = change.since;
+    p.changedLines = change.lines;
+    return p;
   }
 };
 
@@ -326,10 +330,8 @@ int run(const std::string& path) {
 
       if (kept.stale(app) && keepScene) kept.keep(renderer, app);
       if (!keepScene || !renderer.drawKept(app.view().width, app.view().height)) {
-        roadloop::render::DrawParts parts;
-        parts.shapesStamp = kept.version;
         renderer.draw(app.sceneLayer(), app.view().camera, app.view().width, app.view().height,
-                      static_cast<float>(app.pixelScale()), /*clear=*/true, parts);
+                      static_cast<float>(app.pixelScale()), /*clear=*/true, kept.parts(app));
       }
       renderer.draw(app.carLayer(), app.view().camera, app.view().width, app.view().height,
                     static_cast<float>(app.pixelScale()), /*clear=*/false);
