@@ -46,8 +46,8 @@ void openApp(viewer::App& app, std::size_t n, bool editing) {
 /// read back. `cars` is the app's car layer of the frame (built once a frame).
 void drawWithGl(viewer::App& app, const render::Camera& camera, const render::DrawList& cars) {
   const viewer::App::SceneLayerChange change = app.sceneLayerChange();
-  context().keepScene(app.sceneLayer(), camera, app.sceneLayerVersion(), change.since,
-                      change.lines);
+  context().keepScene(app.sceneLayer(), camera, app.sceneLayerVersion(), change.since, change.lines,
+                      change.fill);
   benchmark::DoNotOptimize(context().renderOver(cars));
 }
 

@@ -196,11 +196,12 @@ const render::DrawList& App::sceneLayer() {
       if (patch->kind == Kind::Moved)
         return render::patchMovedVertex(doc_.scene(), pipeline_.derived(), options, patch->ring,
                                         patch->index, sceneLayer_, pipeline_.changedTriangles(),
-                                        &sceneLayerLines_);
+                                        &sceneLayerLines_, &sceneLayerFill_);
       return render::patchVertexPresence(doc_.scene(), pipeline_.derived(), options, patch->ring,
                                          patch->index, patch->kind == Kind::Inserted, sceneLayer_);
     };
     sceneLayerLines_.clear();
+    sceneLayerFill_.named = false;
     const std::uint64_t previous = sceneLayerVersion_;
     sceneLayerChangedSince_ = 0;
     if (patchable && patched()) {
@@ -208,6 +209,7 @@ const render::DrawList& App::sceneLayer() {
       if (patch->kind == Kind::Moved) sceneLayerChangedSince_ = previous;
     } else {
       sceneLayerLines_.clear();
+      sceneLayerFill_.named = false;
       render::buildDrawList(doc_.scene(), pipeline_.derived(), options, sceneLayer_,
                             render::Layers::Scene);
     }

@@ -116,16 +116,18 @@ class App {
     sceneLayer();
     return sceneLayerVersion_;
   }
-  /// The layer's last change, for the renderer (render::DrawParts::changedSince, changedLines):
-  /// when sceneLayer() last patched a moved vertex, the version it patched and the polylines'
-  /// points it rewrote; otherwise since = 0. Brings the layer up to date first.
+  /// The layer's last change, for the renderer (render::DrawParts::changedSince, changedLines,
+  /// changedFill): when sceneLayer() last patched a moved vertex, the version it patched, the
+  /// polylines' points and the fill's vertices and triangles it rewrote; otherwise since = 0.
+  /// Brings the layer up to date first.
   struct SceneLayerChange {
     std::uint64_t since = 0;
     std::span<const render::LineChange> lines;
+    const render::FillChange* fill = nullptr;
   };
   SceneLayerChange sceneLayerChange() {
     sceneLayer();
-    return {sceneLayerChangedSince_, sceneLayerLines_};
+    return {sceneLayerChangedSince_, sceneLayerLines_, &sceneLayerFill_};
   }
   /// The posed cars at `time` and the viewer's overlays (hover, edit marks), drawn over the
   /// scene layer; rebuilt every frame into reused storage.
@@ -234,6 +236,7 @@ class App {
   std::uint64_t sceneLayerVersion_ = 0, sceneLayerPatches_ = 0;
   std::uint64_t sceneLayerChangedSince_ = 0;         // see sceneLayerChange
   std::vector<render::LineChange> sceneLayerLines_;  // see sceneLayerChange
+  render::FillChange sceneLayerFill_;                // see sceneLayerChange
   render::DrawList sceneLayer_, carLayer_;
   std::vector<anim::Pose> poses_;
 

@@ -176,6 +176,7 @@ struct KeptScene {
     const App::SceneLayerChange change = app.sceneLayerChange();
     p.changedSince = change.since;
     p.changedLines = change.lines;
+    p.changedFill = change.fill;
     return p;
   }
 };

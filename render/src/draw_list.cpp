@@ -599,8 +599,13 @@ std::optional<PatchTargets> patchTargets(const scene::Scene& scene, const Derive
 bool patchMovedVertex(const scene::Scene& scene, const Derived& derived, const DrawOptions& options,
                       int ring, int index, DrawList& list,
                       const std::vector<std::uint32_t>* changedTriangles,
-                      std::vector<LineChange>* changedLines) {
+                      std::vector<LineChange>* changedLines, FillChange* changedFill) {
   if (changedLines) changedLines->clear();
+  if (changedFill) {
+    changedFill->named = false;
+    changedFill->vertices.clear();
+    changedFill->triangles.clear();
+  }
   if (ring < 0 || index < 0) return false;
   const auto r = static_cast<std::size_t>(ring), i = static_cast<std::size_t>(index);
   const std::optional<PatchTargets> t = patchTargets(scene, derived, options, r, i, 0, list);
@@ -625,6 +630,11 @@ bool patchMovedVertex(const scene::Scene& scene, const Derived& derived, const D
     for (const std::uint32_t c : *changedTriangles)
       std::copy(tri.triangles[c].begin(), tri.triangles[c].end(),
                 fill->indices.begin() + 3 * static_cast<std::ptrdiff_t>(c));
+    if (changedFill && list.triangles.size() == 1) {
+      changedFill->named = true;
+      changedFill->vertices.push_back(static_cast<std::uint32_t>(t->flat));
+      changedFill->triangles = *changedTriangles;
+    }
   } else if (fill) {
     fillIndices(tri, *fill);
   }

@@ -169,7 +169,8 @@ struct OffscreenContext::Impl {
   }
 
   void keepScene(const DrawList& scene, const Camera& camera, std::uint64_t shapesStamp,
-                 std::uint64_t changedSince, std::span<const LineChange> changedLines) {
+                 std::uint64_t changedSince, std::span<const LineChange> changedLines,
+                 const FillChange* changedFill) {
     makeCurrent();
     glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
     sceneKept = false;
@@ -178,6 +179,7 @@ struct OffscreenContext::Impl {
     parts.shapesStamp = shapesStamp;
     parts.changedSince = changedSince;
     parts.changedLines = changedLines;
+    parts.changedFill = changedFill;
     renderer->keep(scene, camera, width, height, 1.0f, parts);
     checkGl();
     sceneMarkers.markers = scene.markers;
@@ -247,8 +249,9 @@ Image OffscreenContext::render(const DrawList& list, const Camera& camera, DrawP
 
 void OffscreenContext::keepScene(const DrawList& scene, const Camera& camera,
                                  std::uint64_t shapesStamp, std::uint64_t changedSince,
-                                 std::span<const LineChange> changedLines) {
-  impl_->keepScene(scene, camera, shapesStamp, changedSince, changedLines);
+                                 std::span<const LineChange> changedLines,
+                                 const FillChange* changedFill) {
+  impl_->keepScene(scene, camera, shapesStamp, changedSince, changedLines, changedFill);
 }
 
 Image OffscreenContext::renderOver(const DrawList& overlay) {

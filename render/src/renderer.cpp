@@ -348,6 +348,14 @@ struct ShapeSlot {
   detail::WorldRect region;
   /// Per polyline of the stamped list, its blocks' measures (kept while its points are).
   std::vector<detail::LineBlocks> lineBlocks;
+  /// The stamped list's fill as uploaded, when it is one indexed batch, for a named change:
+  /// its vertices' codes against the region, each triangle's place in the upload (-1: culled,
+  /// empty: every triangle at its own place), its sizes.
+  bool fillPatchable = false;
+  std::vector<std::uint8_t> fillCodes;
+  std::vector<std::int32_t> fillPlace;
+  std::size_t fillVertexCount = 0, fillTriangleCount = 0;
+  double fillUnitsPerPixel = 0.0;  ///< the margin the codes were worked out with
 
   void create() {
     GLuint buffers[5];
@@ -427,6 +435,7 @@ struct Renderer::Impl {
   std::vector<detail::FillMesh> fillMeshes;
   std::vector<std::vector<std::uint32_t>> fillScratch;
   std::vector<std::uint8_t> fillCodes;
+  std::vector<std::uint32_t> fillKept;
   std::vector<CarVertex> cars;
   std::vector<MarkerVertex> markers;
   detail::PolylineScratch scratch;
@@ -541,6 +550,10 @@ struct Renderer::Impl {
   /// from the batches' arrays (detail::fillMesh copies only the indices of batches that lose
   /// triangles).
   void uploadFill(const DrawList& list, double unitsPerPixel, ShapeSlot& slot) {
+    // The stamped slot keeps what a named change needs to patch its one indexed batch.
+    const bool keepForPatches =
+        &slot == &stamped && list.triangles.size() == 1 && !list.triangles[0].indices.empty();
+    slot.fillPatchable = false;
     slot.fills.clear();
     fillConstants.clear();
     fillMeshes.clear();
@@ -548,8 +561,21 @@ struct Renderer::Impl {
     std::size_t vertexCount = 0, indexCount = 0;
     for (std::size_t k = 0; k < list.triangles.size(); ++k) {
       const TriangleBatch& batch = list.triangles[k];
-      const detail::FillMesh mesh =
-          detail::fillMesh(batch, fillScratch[k], &slot.region, unitsPerPixel, &fillCodes);
+      const detail::FillMesh mesh = detail::fillMesh(
+          batch, fillScratch[k], &slot.region, unitsPerPixel,
+          keepForPatches ? &slot.fillCodes : &fillCodes, keepForPatches ? &fillKept : nullptr);
+      if (keepForPatches) {
+        slot.fillVertexCount = batch.vertices.size();
+        slot.fillUnitsPerPixel = unitsPerPixel;
+        slot.fillTriangleCount = batch.triangleCount();
+        slot.fillPlace.clear();
+        if (mesh.indices.data() != batch.indices.data()) {
+          slot.fillPlace.assign(slot.fillTriangleCount, -1);
+          for (std::size_t p = 0; p < fillKept.size(); ++p)
+            slot.fillPlace[fillKept[p]] = static_cast<std::int32_t>(p);
+        }
+        slot.fillPatchable = slot.fillCodes.size() == slot.fillVertexCount;
+      }
       if (mesh.triangles == 0) continue;
       FillDraw d;
       d.baseVertex = static_cast<GLint>(vertexCount);
@@ -568,7 +594,9 @@ struct Renderer::Impl {
     }
     glBindVertexArray(slot.fillVao);  // the index buffer's binding is the VAO's
     slot.fillVertices.reserve(vertexCount * sizeof(glm::vec2));
-    slot.fillIndices.reserve(indexCount * sizeof(std::uint32_t));
+    // Room for triangles a named change brings into view (patchFill appends them).
+    const std::size_t room = keepForPatches ? indexCount / 64 + 96 : 0;
+    slot.fillIndices.reserve((indexCount + room) * sizeof(std::uint32_t));
     for (std::size_t k = 0; k < fillMeshes.size(); ++k) {
       const detail::FillMesh& mesh = fillMeshes[k];
       const FillDraw& d = slot.fills[k];
@@ -606,6 +634,66 @@ struct Renderer::Impl {
     }
   }
 
+  /// Writes a named change of the stamped list's fill into the buffers uploaded for the draw it
+  /// changes (the moved vertices, the rewritten triangles: in their places, as degenerate ones
+  /// when culled now, appended when newly in view), with no pass over the rest. Declines
+  /// (false, nothing written) where that cannot be exact: not one indexed batch, other sizes,
+  /// a moved vertex on another side of the region than before, no room to append.
+  bool patchFill(const DrawList& list, const FillChange& change, ShapeSlot& slot) {
+    if (!change.named || !slot.fillPatchable || list.triangles.size() != 1 || slot.fills.size() > 1)
+      return false;
+    const TriangleBatch& batch = list.triangles[0];
+    const std::size_t vertexCount = batch.vertices.size();
+    if (batch.indices.empty() || vertexCount != slot.fillVertexCount ||
+        batch.triangleCount() != slot.fillTriangleCount)
+      return false;
+    for (const std::uint32_t v : change.vertices)
+      if (v >= vertexCount || detail::fillCode(batch.vertices[v], slot.region,
+                                               slot.fillUnitsPerPixel) != slot.fillCodes[v])
+        return false;
+    const std::vector<std::uint32_t>& index = batch.indices;
+    const std::vector<std::uint8_t>& code = slot.fillCodes;
+    const auto drawn = [&](std::size_t t) {
+      const std::uint32_t a = index[3 * t], b = index[3 * t + 1], c = index[3 * t + 2];
+      if (a >= vertexCount || b >= vertexCount || c >= vertexCount) return false;
+      return ((code[a] | code[b] | code[c]) & detail::kFillNotFinite) == 0 &&
+             (code[a] & code[b] & code[c]) == 0;
+    };
+    const auto placeOf = [&](std::size_t t) -> std::int64_t {
+      return slot.fillPlace.empty() ? static_cast<std::int64_t>(t) : slot.fillPlace[t];
+    };
+    if (slot.fills.empty()) return false;  // nothing was in view: upload again
+    FillDraw& d = slot.fills[0];
+    if (d.arrays) return false;
+    std::size_t appended = 0;
+    for (const std::uint32_t t : change.triangles) {
+      if (t >= slot.fillTriangleCount) return false;
+      if (placeOf(t) < 0 && drawn(t)) ++appended;
+    }
+    if (d.indexOffset + (static_cast<std::size_t>(d.count) + 3 * appended) * sizeof(std::uint32_t) >
+        slot.fillIndices.capacity)
+      return false;
+    glBindVertexArray(slot.fillVao);
+    for (const std::uint32_t v : change.vertices)
+      slot.fillVertices.write((static_cast<std::size_t>(d.baseVertex) + v) * sizeof(glm::vec2),
+                              &batch.vertices[v], sizeof(glm::vec2));
+    for (const std::uint32_t t : change.triangles) {
+      const bool in = drawn(t);
+      std::array<std::uint32_t, 3> corners{0, 0, 0};  // degenerate: draws nothing
+      if (in) corners = {index[3 * t], index[3 * t + 1], index[3 * t + 2]};
+      std::int64_t place = placeOf(t);
+      if (place < 0) {
+        if (!in) continue;
+        place = d.count / 3;
+        slot.fillPlace[t] = static_cast<std::int32_t>(place);
+        d.count += 3;
+      }
+      slot.fillIndices.write(d.indexOffset + static_cast<std::size_t>(place) * sizeof(corners),
+                             corners.data(), sizeof(corners));
+    }
+    return true;
+  }
+
   /// The lines' measures for a draw of `list` stamped `stamp` (the slot's stamped one): kept
   /// for the same list, brought up to date for a list named as a change of it, else forgotten.
   void keepMeasures(const DrawList& list, std::uint64_t stamp, const DrawParts& parts,
@@ -639,9 +727,15 @@ struct Renderer::Impl {
       keepMeasures(list, stamp, parts, slot);
     }
     if (!same) {
-      slot.region = {view.lo - 0.5 * glm::dvec2(halfW, halfH),
-                     view.hi + 0.5 * glm::dvec2(halfW, halfH)};
-      uploadFill(list, camera.unitsPerPixel, slot);
+      // A named change of the list drawn last, seen within its upload, is written in place.
+      const bool patched = stamp != 0 && parts.changedFill != nullptr && parts.changedSince != 0 &&
+                           parts.changedSince == slot.stamp && slot.region.contains(view) &&
+                           patchFill(list, *parts.changedFill, slot);
+      if (!patched) {
+        slot.region = {view.lo - 0.5 * glm::dvec2(halfW, halfH),
+                       view.hi + 0.5 * glm::dvec2(halfW, halfH)};
+        uploadFill(list, camera.unitsPerPixel, slot);
+      }
     }
     if (!same || slot.unitsPerPixel != camera.unitsPerPixel)
       uploadLines(list, camera.unitsPerPixel, slot);

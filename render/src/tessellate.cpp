@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <iterator>
+#include <limits>
 #include <utility>
 
 namespace roadloop::render::detail {
@@ -375,8 +376,18 @@ void tessellatePolyline(const Polyline& line, double unitsPerPixel,
   }
 }
 
+std::uint8_t fillCode(glm::vec2 v, const WorldRect& cull, double margin) {
+  if (!finite(v)) return kFillNotFinite;
+  const glm::dvec2 p = v;
+  return static_cast<std::uint8_t>(
+      (p.x < cull.lo.x - margin ? 1 : 0) | (p.x > cull.hi.x + margin ? 2 : 0) |
+      (p.y < cull.lo.y - margin ? 4 : 0) | (p.y > cull.hi.y + margin ? 8 : 0));
+}
+
 FillMesh fillMesh(const TriangleBatch& batch, std::vector<std::uint32_t>& scratch,
-                  const WorldRect* cull, double margin, std::vector<std::uint8_t>* codes) {
+                  const WorldRect* cull, double margin, std::vector<std::uint8_t>* codes,
+                  std::vector<std::uint32_t>* keptTriangles) {
+  if (keptTriangles) keptTriangles->clear();
   const std::vector<glm::vec2>& v = batch.vertices;
   FillMesh mesh;
   mesh.vertices = v;
@@ -410,31 +421,21 @@ FillMesh fillMesh(const TriangleBatch& batch, std::vector<std::uint32_t>& scratc
     // right, below, above) and whether it is finite, in one pass: a triangle's box misses the
     // rectangle exactly when its three corners share a side, and the triangles then read a
     // byte a corner, not a point.
-    constexpr std::uint8_t kNotFinite = 16;
     std::vector<std::uint8_t> ownCodes;
     std::vector<std::uint8_t>& code = codes != nullptr ? *codes : ownCodes;
     const bool coded = cull != nullptr || !allFinite;
     if (coded) {
       code.resize(v.size());
-      const double loX = cull ? cull->lo.x - margin : 0.0, hiX = cull ? cull->hi.x + margin : 0.0;
-      const double loY = cull ? cull->lo.y - margin : 0.0, hiY = cull ? cull->hi.y + margin : 0.0;
-      for (std::size_t i = 0; i < v.size(); ++i) {
-        const glm::dvec2 p = v[i];
-        if (!finite(v[i])) {
-          code[i] = kNotFinite;
-        } else if (cull == nullptr) {
-          code[i] = 0;
-        } else {
-          code[i] = static_cast<std::uint8_t>((p.x < loX ? 1 : 0) | (p.x > hiX ? 2 : 0) |
-                                              (p.y < loY ? 4 : 0) | (p.y > hiY ? 8 : 0));
-        }
-      }
+      const double inf = std::numeric_limits<double>::infinity();
+      const WorldRect everywhere{glm::dvec2(-inf), glm::dvec2(inf)};
+      const WorldRect& r = cull ? *cull : everywhere;
+      for (std::size_t i = 0; i < v.size(); ++i) code[i] = fillCode(v[i], r, margin);
     }
     const auto drawn = [&](std::size_t t) {
       const std::uint32_t a = index[3 * t], b = index[3 * t + 1], c = index[3 * t + 2];
       if (a >= v.size() || b >= v.size() || c >= v.size()) return false;
       if (!coded) return true;
-      return ((code[a] | code[b] | code[c]) & kNotFinite) == 0 &&
+      return ((code[a] | code[b] | code[c]) & kFillNotFinite) == 0 &&
              (code[a] & code[b] & code[c]) == 0;
     };
     std::size_t t = 0;
@@ -445,10 +446,14 @@ FillMesh fillMesh(const TriangleBatch& batch, std::vector<std::uint32_t>& scratc
       return mesh;
     }
     scratch.assign(index.begin(), index.begin() + static_cast<std::ptrdiff_t>(3 * t));
+    if (keptTriangles)
+      for (std::uint32_t k = 0; k < t; ++k) keptTriangles->push_back(k);
     for (++t; t < n; ++t)
-      if (drawn(t))
+      if (drawn(t)) {
         scratch.insert(scratch.end(), index.begin() + static_cast<std::ptrdiff_t>(3 * t),
                        index.begin() + static_cast<std::ptrdiff_t>(3 * t + 3));
+        if (keptTriangles) keptTriangles->push_back(static_cast<std::uint32_t>(t));
+      }
   }
   mesh.indices = scratch;
   mesh.triangles = scratch.size() / 3;

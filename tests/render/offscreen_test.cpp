@@ -540,6 +540,98 @@ TEST(Offscreen, NamedChangesDrawWhatAFreshDrawDraws) {
   EXPECT_GT(differingBytes(stale, named), 0u);
 }
 
+// A named change of the fill (DrawParts::changedFill, as a drag step's patch) is written into
+// the buffers in place and draws what a fresh draw draws: a moved vertex, a flipped pair of
+// triangles, a culled triangle brought into view (appended), one taken out of it (made
+// degenerate), with the view culling the fill and with the whole fill in view. A moved vertex
+// on another side of the upload than before uploads the fill again.
+TEST(Offscreen, NamedFillChangesDrawWhatAFreshDrawDraws) {
+  constexpr int kW = 320, kH = 240;
+  ROADLOOP_CONTEXT(context, kW, kH);
+  constexpr int kCols = 200, kRows = 100;  // a grid of 10 x 10 cells, two triangles a cell
+  for (const bool culling : {true, false}) {
+    render::DrawList list;
+    render::TriangleBatch fill;
+    fill.part = render::Part::Road;
+    fill.color = render::Color{0.6f, 0.6f, 0.6f, 1.0f};
+    for (int y = 0; y <= kRows; ++y)
+      for (int x = 0; x <= kCols; ++x)
+        fill.vertices.push_back({10.0f * static_cast<float>(x), 10.0f * static_cast<float>(y)});
+    const auto at = [](int x, int y) { return static_cast<std::uint32_t>(y * (kCols + 1) + x); };
+    for (int y = 0; y < kRows; ++y)
+      for (int x = 0; x < kCols; ++x)
+        if ((x + y) % 3 != 0)  // holes, so the background shows
+          fill.indices.insert(fill.indices.end(), {at(x, y), at(x + 1, y), at(x, y + 1),
+                                                   at(x + 1, y), at(x + 1, y + 1), at(x, y + 1)});
+    // Triangle 0 a big one over the middle, so taking it out shows at either zoom.
+    std::copy_n(std::array<std::uint32_t, 3>{at(95, 45), at(105, 45), at(100, 55)}.begin(), 3,
+                fill.indices.begin());
+    list.triangles.push_back(fill);
+    render::Camera camera;
+    camera.centre = {1000.0, 500.0};
+    camera.unitsPerPixel = culling ? 0.5 : 8.0;  // 160 x 120 units of 2000 x 1000, or all
+    render::DrawParts shapes;
+    shapes.cars = shapes.markers = false;
+    std::uint64_t stamp = 1;
+    render::DrawParts first = shapes;
+    first.shapesStamp = stamp;
+    EXPECT_EQ(
+        differingBytes(context->render(list, camera, first), context->render(list, camera, shapes)),
+        0u);
+    const auto drawChange = [&](const render::FillChange& change) {
+      render::DrawParts p = shapes;
+      p.changedSince = stamp;
+      p.shapesStamp = ++stamp;
+      p.changedFill = &change;
+      return context->render(list, camera, p);
+    };
+    render::TriangleBatch& batch = list.triangles[0];
+    const std::size_t triangles = batch.triangleCount();
+    const auto triangleAt = [&](glm::vec2 p) {  // a triangle with a corner at p
+      for (std::uint32_t t = 0; t < triangles; ++t)
+        if (batch.vertices[batch.indices[3 * t]] == p) return t;
+      ADD_FAILURE() << "no triangle at " << p.x << "," << p.y;
+      return 0u;
+    };
+    // A vertex in view moved, a pair flipped, a far triangle stretched into view and the big
+    // one made to point past the vertices (not drawn).
+    render::FillChange change;
+    change.named = true;
+    const std::uint32_t moved = at(101, 51);
+    batch.vertices[moved] += glm::vec2(3.0f, -2.0f);
+    change.vertices = {moved};
+    const std::uint32_t pair = triangleAt({990.0f, 490.0f});
+    const std::uint32_t a = at(99, 49), b = at(100, 49), c = at(99, 50), d = at(100, 50);
+    std::copy_n(std::array<std::uint32_t, 6>{a, b, d, a, d, c}.begin(), 6,
+                batch.indices.begin() + 3 * pair);
+    const std::uint32_t far = triangleAt({100.0f, 100.0f});
+    batch.indices[3 * far + 1] = at(103, 50);
+    batch.indices[3 * far + 2] = at(102, 53);
+    const std::uint32_t gone = 0;
+    batch.indices[3 * gone + 1] = 99999999;
+    change.triangles = {pair, pair + 1, far, gone};
+    EXPECT_EQ(differingBytes(drawChange(change), context->render(list, camera, shapes)), 0u)
+        << culling;
+    // Moved again, then out of the upload's region (another side): uploaded again.
+    batch.vertices[moved] += glm::vec2(-1.0f, 1.0f);
+    EXPECT_EQ(differingBytes(drawChange(change), context->render(list, camera, shapes)), 0u)
+        << culling;
+    batch.vertices[moved] = {1010.0f, -400.0f};
+    EXPECT_EQ(differingBytes(drawChange(change), context->render(list, camera, shapes)), 0u)
+        << culling;
+    // A far triangle's vertices brought into view, its triangles culled and not named (their
+    // indices are the same): uploaded again.
+    render::FillChange far2;
+    far2.named = true;
+    far2.vertices = {at(30, 31), at(31, 31), at(30, 32)};
+    batch.vertices[at(30, 31)] = {990.0f, 470.0f};
+    batch.vertices[at(31, 31)] = {1030.0f, 470.0f};
+    batch.vertices[at(30, 32)] = {990.0f, 510.0f};
+    EXPECT_EQ(differingBytes(drawChange(far2), context->render(list, camera, shapes)), 0u)
+        << culling;
+  }
+}
+
 /// The PNG file's pixels (an empty image when it cannot be read).
 render::Image decodePng(const std::string& path) {
   render::Image image;

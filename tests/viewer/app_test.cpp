@@ -486,6 +486,7 @@ TEST_F(AppTest, DragStepsPatchTheSceneLayerToWhatABuildGives) {
     ASSERT_EQ(app_.drag().index, static_cast<int>(index));
     for (int i = 1; i <= steps; ++i) {
       const std::vector<render::Polyline> linesBefore = app_.sceneLayer().polylines;
+      const std::vector<render::TriangleBatch> fillBefore = app_.sceneLayer().triangles;
       const std::uint64_t versionBefore = app_.sceneLayerVersion();
       app_.onCursor(at + static_cast<double>(i) * step);
       app_.updateDerived();
@@ -512,6 +513,25 @@ TEST_F(AppTest, DragStepsPatchTheSceneLayerToWhatABuildGives) {
           }
         }
         EXPECT_GT(differing, 0u) << what;
+        // And the fill's vertices and triangles, when the patch names them.
+        const std::vector<render::TriangleBatch>& fill = app_.sceneLayer().triangles;
+        ASSERT_TRUE(change.fill != nullptr);
+        EXPECT_TRUE(change.fill->named) << what;
+        if (change.fill->named) {
+          ASSERT_EQ(fill.size(), 1u);
+          ASSERT_EQ(fillBefore.size(), 1u);
+          const auto named = [](const std::vector<std::uint32_t>& list, std::size_t k) {
+            return std::find(list.begin(), list.end(), k) != list.end();
+          };
+          ASSERT_EQ(fill[0].vertices.size(), fillBefore[0].vertices.size());
+          for (std::size_t v = 0; v < fill[0].vertices.size(); ++v)
+            if (fill[0].vertices[v] != fillBefore[0].vertices[v])
+              EXPECT_TRUE(named(change.fill->vertices, v)) << what << ": fill vertex " << v;
+          ASSERT_EQ(fill[0].indices.size(), fillBefore[0].indices.size());
+          for (std::size_t k = 0; k < fill[0].indices.size(); ++k)
+            if (fill[0].indices[k] != fillBefore[0].indices[k])
+              EXPECT_TRUE(named(change.fill->triangles, k / 3)) << what << ": fill index " << k;
+        }
       } else {
         EXPECT_EQ(change.since, 0u) << what;
       }

@@ -212,6 +212,14 @@ struct LineChange {
   bool operator==(const LineChange&) const = default;
 };
 
+/// What a patch changed of the road's fill (its TriangleBatch of Part::Road, the list's only
+/// triangle batch): the vertices moved and the triangles whose indices were rewritten, so the
+/// GL backend writes only those (DrawParts::changedFill). `named` false: not known.
+struct FillChange {
+  bool named = false;
+  std::vector<std::uint32_t> vertices, triangles;
+};
+
 /// Brings `list`, a Layers::Scene list built with these options before vertex `index` of ring
 /// `ring` moved, up to date for that move alone (the road still valid, its fill and preview
 /// updated, nothing else changed): the fill's vertex and triangles, the control point and the
@@ -222,11 +230,13 @@ struct LineChange {
 /// `changedTriangles`, when given, are the only triangles of derived.triangulation that differ
 /// from those the list was built with (geometry::LiveRoad::changedTriangles): only they are
 /// copied; null copies them all. `changedLines`, when given, receives the polylines' points
-/// the patch rewrote (when it returns true; cleared first).
+/// the patch rewrote, and `changedFill` the fill's (named when only the changed triangles were
+/// copied and the list holds the one triangle batch); both are cleared first.
 bool patchMovedVertex(const scene::Scene& scene, const Derived& derived, const DrawOptions& options,
                       int ring, int index, DrawList& list,
                       const std::vector<std::uint32_t>* changedTriangles = nullptr,
-                      std::vector<LineChange>* changedLines = nullptr);
+                      std::vector<LineChange>* changedLines = nullptr,
+                      FillChange* changedFill = nullptr);
 
 /// The same for vertex `index` of ring `ring` inserted (it is that vertex now) or deleted (it
 /// was), the road still valid and its fill and preview updated incrementally, nothing else

@@ -41,11 +41,12 @@ class OffscreenContext {
   /// Draws `scene`'s triangles, polylines and cars over its background into a kept picture
   /// and keeps a copy of its markers and the camera, for renderOver: a frame sequence whose
   /// scene layer (buildDrawList with Layers::Scene) does not change draws it once. Replaces
-  /// what was kept. `shapesStamp`, `changedSince` and `changedLines` as DrawParts' (the
+  /// what was kept. `shapesStamp`, `changedSince`, `changedLines`, `changedFill` as DrawParts' (the
   /// viewer's scene layer version and its last patch): a scene kept again with the same stamp
   /// reuses the shapes uploaded then. Throws as render().
   void keepScene(const DrawList& scene, const Camera& camera, std::uint64_t shapesStamp = 0,
-                 std::uint64_t changedSince = 0, std::span<const LineChange> changedLines = {});
+                 std::uint64_t changedSince = 0, std::span<const LineChange> changedLines = {},
+                 const FillChange* changedFill = nullptr);
 
   /// One frame over the kept scene, read back as by render(): the kept picture, then
   /// `overlay`'s triangles, polylines and cars, then the kept markers, then `overlay`'s,

@@ -40,6 +40,11 @@ struct DrawParts {
   /// 0 (default), or another stamp than the last stamped draw's: everything is measured.
   std::uint64_t changedSince = 0;
   std::span<const LineChange> changedLines;
+  /// With changedSince: what changed of the list's one triangle batch (null or not named:
+  /// unknown), so only those vertices and triangles are written into the uploaded buffers
+  /// (glBufferSubData), while the view stays within the upload and the moved vertices stay on
+  /// the same sides of it; else the fill is culled and uploaded again.
+  const FillChange* changedFill = nullptr;
 };
 
 /// Draws draw lists. Create and use it only while a GL 3.3+ core context is current.

@@ -125,8 +125,18 @@ struct FillMesh {
 /// the batch's vertices) and the mesh's indices view it. With `cull`, a triangle also
 /// qualifies only when its box meets `cull` grown by `margin` world units. `codes`, when given,
 /// is scratch storage for a byte a vertex (kept by a caller that calls again).
+/// `keptTriangles`, when given, receives the numbers of the triangles the mesh lists when it
+/// does not view the batch's own indices (empty when it does: every triangle at its place).
 FillMesh fillMesh(const TriangleBatch& batch, std::vector<std::uint32_t>& scratch,
                   const WorldRect* cull = nullptr, double margin = 0.0,
-                  std::vector<std::uint8_t>* codes = nullptr);
+                  std::vector<std::uint8_t>* codes = nullptr,
+                  std::vector<std::uint32_t>* keptTriangles = nullptr);
+
+/// A fill vertex's code as fillMesh works it out for an indexed batch culled to `cull` grown
+/// by `margin`: kFillNotFinite, or its sides of the rectangle (1 left, 2 right, 4 below, 8
+/// above). A triangle is drawn when its indices are in range, none of its corners has
+/// kFillNotFinite and its three codes share no side.
+inline constexpr std::uint8_t kFillNotFinite = 16;
+std::uint8_t fillCode(glm::vec2 p, const WorldRect& cull, double margin);
 
 }  // namespace roadloop::render::detail
