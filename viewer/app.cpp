@@ -200,16 +200,14 @@ const render::DrawList& App::sceneLayer() {
       return render::patchVertexPresence(doc_.scene(), pipeline_.derived(), options, patch->ring,
                                          patch->index, patch->kind == Kind::Inserted, sceneLayer_);
     };
+    // What the renderer is told changed (sceneLayerChange): only a moved vertex's patch names it.
     sceneLayerLines_.clear();
     sceneLayerFill_.named = false;
-    const std::uint64_t previous = sceneLayerVersion_;
     sceneLayerChangedSince_ = 0;
     if (patchable && patched()) {
       ++sceneLayerPatches_;
-      if (patch->kind == Kind::Moved) sceneLayerChangedSince_ = previous;
+      if (patch->kind == Kind::Moved) sceneLayerChangedSince_ = sceneLayerVersion_;
     } else {
-      sceneLayerLines_.clear();
-      sceneLayerFill_.named = false;
       render::buildDrawList(doc_.scene(), pipeline_.derived(), options, sceneLayer_,
                             render::Layers::Scene);
     }

@@ -652,12 +652,8 @@ struct Renderer::Impl {
                                                slot.fillUnitsPerPixel) != slot.fillCodes[v])
         return false;
     const std::vector<std::uint32_t>& index = batch.indices;
-    const std::vector<std::uint8_t>& code = slot.fillCodes;
     const auto drawn = [&](std::size_t t) {
-      const std::uint32_t a = index[3 * t], b = index[3 * t + 1], c = index[3 * t + 2];
-      if (a >= vertexCount || b >= vertexCount || c >= vertexCount) return false;
-      return ((code[a] | code[b] | code[c]) & detail::kFillNotFinite) == 0 &&
-             (code[a] & code[b] & code[c]) == 0;
+      return detail::fillDrawn(slot.fillCodes, index[3 * t], index[3 * t + 1], index[3 * t + 2]);
     };
     const auto placeOf = [&](std::size_t t) -> std::int64_t {
       return slot.fillPlace.empty() ? static_cast<std::int64_t>(t) : slot.fillPlace[t];
@@ -720,7 +716,8 @@ struct Renderer::Impl {
     const double halfH = 0.5 * height / scale * camera.unitsPerPixel;
     const detail::WorldRect view{camera.centre - glm::dvec2(halfW, halfH),
                                  camera.centre + glm::dvec2(halfW, halfH)};
-    const bool same = stamp != 0 && slot.stamp == stamp && slot.region.contains(view);
+    const bool inRegion = slot.region.contains(view);
+    const bool same = stamp != 0 && slot.stamp == stamp && inRegion;
     if (stamp == 0) {
       slot.lineBlocks.clear();  // unstamped lists are not measured for later draws
     } else {
@@ -729,7 +726,7 @@ struct Renderer::Impl {
     if (!same) {
       // A named change of the list drawn last, seen within its upload, is written in place.
       const bool patched = stamp != 0 && parts.changedFill != nullptr && parts.changedSince != 0 &&
-                           parts.changedSince == slot.stamp && slot.region.contains(view) &&
+                           parts.changedSince == slot.stamp && inRegion &&
                            patchFill(list, *parts.changedFill, slot);
       if (!patched) {
         slot.region = {view.lo - 0.5 * glm::dvec2(halfW, halfH),

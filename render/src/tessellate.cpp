@@ -118,7 +118,6 @@ bool blocksPassOne(const Polyline& line, std::span<const glm::vec2> q, std::size
     cache->boxes.resize(blockCount);
     cache->lengths.resize(blockCount);
     cache->stale.assign(blockCount, 1);
-    cache->anyStale = true;
   }
   for (std::size_t b = 0; b < blockCount; ++b) {
     const std::size_t first = b * kSimplifyBlock;
@@ -167,7 +166,6 @@ bool blocksPassOne(const Polyline& line, std::span<const glm::vec2> q, std::size
     needed[blockCount - 2] = needed[blockCount - 1] = 1;
   }
   if (cache != nullptr && skipping) {
-    cache->anyStale = false;
     // Measures of a line with points that are not finite, or of the copy of its finite ones,
     // are not kept.
     cache->points = bad == 0 && q.data() == line.points.data() ? n : 0;
@@ -266,13 +264,11 @@ void LineBlocks::markChanged(std::size_t first, std::size_t last) {
   if (last >= points) last = points - 1;
   if (first > last) return;
   // Point p enters the box of its block and, as the next block's first point, the one before;
-  // the segments p - 1 -> p and p -> p + 1 enter the lengths of the blocks of p - 1 and p. The
-  // last block also closes a closed line at point 0.
+  // the segments p - 1 -> p and p -> p + 1 enter the lengths of the blocks of p - 1 and p. (A
+  // closed line's closing segment is measured at each call, not kept.)
   const std::size_t from = (first == 0 ? 0 : first - 1) / kSimplifyBlock;
   const std::size_t to = std::min(last / kSimplifyBlock, stale.size() - 1);
   for (std::size_t b = from; b <= to; ++b) stale[b] = 1;
-  if (first == 0) stale.back() = 1;
-  anyStale = true;
 }
 
 bool simplifyPolyline(const Polyline& line, double unitsPerPixel, std::vector<glm::vec2>& out) {
@@ -384,6 +380,13 @@ std::uint8_t fillCode(glm::vec2 v, const WorldRect& cull, double margin) {
       (p.y < cull.lo.y - margin ? 4 : 0) | (p.y > cull.hi.y + margin ? 8 : 0));
 }
 
+bool fillDrawn(std::span<const std::uint8_t> codes, std::uint32_t a, std::uint32_t b,
+               std::uint32_t c) {
+  if (a >= codes.size() || b >= codes.size() || c >= codes.size()) return false;
+  return ((codes[a] | codes[b] | codes[c]) & kFillNotFinite) == 0 &&
+         (codes[a] & codes[b] & codes[c]) == 0;
+}
+
 FillMesh fillMesh(const TriangleBatch& batch, std::vector<std::uint32_t>& scratch,
                   const WorldRect* cull, double margin, std::vector<std::uint8_t>* codes,
                   std::vector<std::uint32_t>* keptTriangles) {
@@ -391,24 +394,24 @@ FillMesh fillMesh(const TriangleBatch& batch, std::vector<std::uint32_t>& scratc
   const std::vector<glm::vec2>& v = batch.vertices;
   FillMesh mesh;
   mesh.vertices = v;
-  const bool allFinite = std::all_of(v.begin(), v.end(), [](glm::vec2 p) { return finite(p); });
   const std::size_t n = batch.triangleCount();
-  const auto meetsCull = [&](glm::vec2 a, glm::vec2 b, glm::vec2 c) {
-    if (cull == nullptr) return true;
-    return std::max({a.x, b.x, c.x}) >= cull->lo.x - margin &&
-           std::min({a.x, b.x, c.x}) <= cull->hi.x + margin &&
-           std::max({a.y, b.y, c.y}) >= cull->lo.y - margin &&
-           std::min({a.y, b.y, c.y}) <= cull->hi.y + margin;
-  };
+  const double inf = std::numeric_limits<double>::infinity();
+  const WorldRect everywhere{glm::dvec2(-inf), glm::dvec2(inf)};
+  const WorldRect& r = cull ? *cull : everywhere;
+  // Without a rectangle, a batch whose vertices are all finite draws every triangle it can
+  // index; otherwise each vertex gets its code (fillCode) first.
+  const bool coded =
+      cull != nullptr || !std::all_of(v.begin(), v.end(), [](glm::vec2 p) { return finite(p); });
   if (batch.indices.empty()) {
-    const auto drawn = [&](std::size_t i) {
-      return finite(v[i]) && finite(v[i + 1]) && finite(v[i + 2]) &&
-             meetsCull(v[i], v[i + 1], v[i + 2]);
+    const auto drawn = [&](std::uint32_t i) {
+      const std::array<std::uint8_t, 3> corners{
+          fillCode(v[i], r, margin), fillCode(v[i + 1], r, margin), fillCode(v[i + 2], r, margin)};
+      return fillDrawn(corners, 0, 1, 2);
     };
     mesh.arrays = true;
     mesh.triangles = n;
-    if (allFinite && cull == nullptr) return mesh;
-    std::size_t t = 0;
+    if (!coded) return mesh;
+    std::uint32_t t = 0;
     while (t < n && drawn(3 * t)) ++t;
     if (t == n) return mesh;
     mesh.arrays = false;
@@ -417,26 +420,17 @@ FillMesh fillMesh(const TriangleBatch& batch, std::vector<std::uint32_t>& scratc
       if (drawn(i)) scratch.insert(scratch.end(), {i, i + 1, i + 2});
   } else {
     const std::vector<std::uint32_t>& index = batch.indices;
-    // Each vertex's side of the grown rectangle (Cohen and Sutherland's out codes: left,
-    // right, below, above) and whether it is finite, in one pass: a triangle's box misses the
-    // rectangle exactly when its three corners share a side, and the triangles then read a
-    // byte a corner, not a point.
+    // Each vertex's side of the grown rectangle (Cohen and Sutherland's out codes) and whether
+    // it is finite, in one pass: the triangles then read a byte a corner, not a point.
     std::vector<std::uint8_t> ownCodes;
     std::vector<std::uint8_t>& code = codes != nullptr ? *codes : ownCodes;
-    const bool coded = cull != nullptr || !allFinite;
-    if (coded) {
-      code.resize(v.size());
-      const double inf = std::numeric_limits<double>::infinity();
-      const WorldRect everywhere{glm::dvec2(-inf), glm::dvec2(inf)};
-      const WorldRect& r = cull ? *cull : everywhere;
+    code.resize(coded ? v.size() : 0);
+    if (coded)
       for (std::size_t i = 0; i < v.size(); ++i) code[i] = fillCode(v[i], r, margin);
-    }
     const auto drawn = [&](std::size_t t) {
       const std::uint32_t a = index[3 * t], b = index[3 * t + 1], c = index[3 * t + 2];
-      if (a >= v.size() || b >= v.size() || c >= v.size()) return false;
-      if (!coded) return true;
-      return ((code[a] | code[b] | code[c]) & kFillNotFinite) == 0 &&
-             (code[a] & code[b] & code[c]) == 0;
+      if (!coded) return a < v.size() && b < v.size() && c < v.size();
+      return fillDrawn(code, a, b, c);
     };
     std::size_t t = 0;
     while (t < n && drawn(t)) ++t;

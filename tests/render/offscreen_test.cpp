@@ -529,12 +529,14 @@ TEST(Offscreen, NamedChangesDrawWhatAFreshDrawDraws) {
   EXPECT_EQ(differingBytes(stamped(1, 0, {}), context->render(list, camera, shapes)), 0u);
   // Points of a block far off brought into view, named.
   std::vector<glm::vec2>& points = list.polylines[0].points;
-  for (std::uint32_t j = 3000; j <= 3002; ++j) points[j] = {5000.0f + 2.0f * (j - 3000), 5.0f};
+  for (std::uint32_t j = 3000; j <= 3002; ++j)
+    points[j] = {5000.0f + 2.0f * static_cast<float>(j - 3000), 5.0f};
   const render::Image named = stamped(2, 1, {{0, 3000, 3002}});
   EXPECT_EQ(differingBytes(named, context->render(list, camera, shapes)), 0u);
   // Brought into view again elsewhere, but named against stamp 1 (2 was drawn last) and
   // for other points: not trusted.
-  for (std::uint32_t j = 15000; j <= 15001; ++j) points[j] = {4990.0f, -4.0f + 3.0f * (j - 15000)};
+  for (std::uint32_t j = 15000; j <= 15001; ++j)
+    points[j] = {4990.0f, -4.0f + 3.0f * static_cast<float>(j - 15000)};
   const render::Image stale = stamped(3, 1, {{0, 100, 101}});
   EXPECT_EQ(differingBytes(stale, context->render(list, camera, shapes)), 0u);
   EXPECT_GT(differingBytes(stale, named), 0u);

@@ -536,12 +536,13 @@ TEST(Tessellate, KeptMeasuresGiveWhatFreshOnesGive) {
     };
     for (int step = 0; step < 12; ++step) {
       // A run of points moved: near a block's start or end, the line's ends, or anywhere.
-      const std::size_t block = static_cast<std::size_t>(unit(rng) * (n / detail::kSimplifyBlock));
-      std::size_t first = step % 4 == 0 ? block * detail::kSimplifyBlock
-                          : step % 4 == 1
-                              ? block * detail::kSimplifyBlock + detail::kSimplifyBlock - 1
-                          : step % 4 == 2 ? (step % 8 == 2 ? 0 : n - 1)
-                                          : static_cast<std::size_t>(unit(rng) * n);
+      const std::size_t block =
+          static_cast<std::size_t>(unit(rng) * static_cast<double>(n / detail::kSimplifyBlock));
+      std::size_t first =
+          step % 4 == 0   ? block * detail::kSimplifyBlock
+          : step % 4 == 1 ? block * detail::kSimplifyBlock + detail::kSimplifyBlock - 1
+          : step % 4 == 2 ? (step % 8 == 2 ? 0 : n - 1)
+                          : static_cast<std::size_t>(unit(rng) * static_cast<double>(n));
       first = std::min(first, n - 1);
       const std::size_t last = std::min(n - 1, first + static_cast<std::size_t>(unit(rng) * 3));
       for (std::size_t j = first; j <= last; ++j)

@@ -524,13 +524,17 @@ TEST_F(AppTest, DragStepsPatchTheSceneLayerToWhatABuildGives) {
             return std::find(list.begin(), list.end(), k) != list.end();
           };
           ASSERT_EQ(fill[0].vertices.size(), fillBefore[0].vertices.size());
-          for (std::size_t v = 0; v < fill[0].vertices.size(); ++v)
-            if (fill[0].vertices[v] != fillBefore[0].vertices[v])
-              EXPECT_TRUE(named(change.fill->vertices, v)) << what << ": fill vertex " << v;
+          for (std::size_t f = 0; f < fill[0].vertices.size(); ++f) {
+            if (fill[0].vertices[f] != fillBefore[0].vertices[f]) {
+              EXPECT_TRUE(named(change.fill->vertices, f)) << what << ": fill vertex " << f;
+            }
+          }
           ASSERT_EQ(fill[0].indices.size(), fillBefore[0].indices.size());
-          for (std::size_t k = 0; k < fill[0].indices.size(); ++k)
-            if (fill[0].indices[k] != fillBefore[0].indices[k])
+          for (std::size_t k = 0; k < fill[0].indices.size(); ++k) {
+            if (fill[0].indices[k] != fillBefore[0].indices[k]) {
               EXPECT_TRUE(named(change.fill->triangles, k / 3)) << what << ": fill index " << k;
+            }
+          }
         }
       } else {
         EXPECT_EQ(change.since, 0u) << what;

@@ -70,7 +70,6 @@ struct LineBlocks {
   std::vector<std::array<float, 4>> boxes;
   std::vector<float> lengths;
   std::vector<std::uint8_t> stale;  ///< per block, to be measured again
-  bool anyStale = false;
   /// Points first..last (inclusive) of the line changed: the blocks whose box or length they
   /// enter are measured again at the next call.
   void markChanged(std::size_t first, std::size_t last);
@@ -138,5 +137,9 @@ FillMesh fillMesh(const TriangleBatch& batch, std::vector<std::uint32_t>& scratc
 /// kFillNotFinite and its three codes share no side.
 inline constexpr std::uint8_t kFillNotFinite = 16;
 std::uint8_t fillCode(glm::vec2 p, const WorldRect& cull, double margin);
+/// Whether the triangle of corners a, b, c is drawn, by its corners' codes (fillCode):
+/// its indices in range of `codes`, its corners finite and not all on one side.
+bool fillDrawn(std::span<const std::uint8_t> codes, std::uint32_t a, std::uint32_t b,
+               std::uint32_t c);
 
 }  // namespace roadloop::render::detail
