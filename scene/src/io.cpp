@@ -4,10 +4,14 @@
 //
 // A text is read in one pass first (scene_read.hpp): the values in file order, each checked as
 // it is read, ring points straight into the Road through the JSON reader's fast path for
-// [x, y] arrays, no tree built (memory: the text plus the result). Only when that pass meets a
-// defect is the text read again in two passes, JsonReader::validate() checking all of it as
-// JSON first (so a syntax error anywhere wins over a value error) and the readers then
-// pulling the values in their order: that reading's error is the one reported.
+// [x, y] arrays, no tree built. Only when that pass meets a defect is the text read again in
+// two passes, JsonReader::validate() checking all of it as JSON first (so a syntax error
+// anywhere wins over a value error) and the readers then pulling the values in their order:
+// that reading's error is the one reported.
+//
+// A regular file is streamed through that one pass (loadStreamed: memory is the result and a
+// few chunks of the file, not its whole text); whatever the stream does not read, a defect
+// first of all, has the whole file read again from its start and parsed as a text in memory.
 
 #include "roadloop/scene/io.hpp"
 
@@ -286,7 +290,118 @@ class FileBytes {
   std::size_t size_ = 0;
 };
 
+/// A regular file streamed for JsonReader: the reservation for the whole file (address space;
+/// in transparent huge pages where the kernel gives them), read a chunk at a time, each chunk
+/// prefaulted in one go, the chunks the reader has left behind given back.
+class StreamedFile final : public detail::JsonSource {
+ public:
+  StreamedFile(int fd, std::size_t size, const std::string& name,
+               const detail::StreamOptions& options, detail::StreamStats* stats)
+      : fd_(fd), name_(name), options_(options), stats_(stats) {
+    constexpr std::size_t kHuge = std::size_t{2} << 20;
+    capacity_ = size + 1;  // one byte more: a file that grew is seen without a probe read
+    mapSize_ = capacity_ + kHuge;
+    map_ = ::mmap(nullptr, mapSize_, PROT_READ | PROT_WRITE,
+                  MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
+    if (map_ == MAP_FAILED) failRead(name_, errno);
+    const auto at = reinterpret_cast<std::uintptr_t>(map_);
+    base_ = reinterpret_cast<char*>((at + kHuge - 1) & ~(kHuge - 1));
+    if (capacity_ >= 2 * kHuge) ::madvise(base_, capacity_, MADV_HUGEPAGE);  // advice only
+  }
+  StreamedFile(const StreamedFile&) = delete;
+  StreamedFile& operator=(const StreamedFile&) = delete;
+  ~StreamedFile() override { ::munmap(map_, mapSize_); }
+
+  std::string_view more(std::size_t keepFrom) override {
+    giveBack(keepFrom);
+    if (done_) return {base_, filled_};
+    if (filled_ == capacity_) throw detail::StreamLost{};  // the file grew: read it all again
+    const std::size_t want = std::min(options_.chunk, capacity_ - filled_);
+#ifdef MADV_POPULATE_WRITE
+    // One fault for the chunk instead of one a page as read() fills it (advice only).
+    constexpr std::uintptr_t kPage = 4096;
+    const auto from = reinterpret_cast<std::uintptr_t>(base_ + filled_) & ~(kPage - 1);
+    const auto to = reinterpret_cast<std::uintptr_t>(base_ + filled_ + want);
+    ::madvise(reinterpret_cast<void*>(from), to - from, MADV_POPULATE_WRITE);
+#endif
+    std::size_t got = 0;
+    while (got < want) {
+      const ssize_t n = ::read(fd_, base_ + filled_ + got, want - got);
+      if (n < 0) {
+        if (errno == EINTR) continue;
+        failRead(name_, errno);
+      }
+      if (n == 0) {
+        done_ = true;
+        break;
+      }
+      got += static_cast<std::size_t>(n);
+    }
+    filled_ += got;
+    if (stats_) {
+      ++stats_->reads;
+      stats_->maxHeld = std::max(stats_->maxHeld, filled_ - released_);
+    }
+    return {base_, filled_};
+  }
+  bool done() const override { return done_; }
+  std::size_t keptFrom() const override { return released_; }
+  std::size_t expectedSize() const override { return capacity_ - 1; }
+  std::size_t slack() const override { return options_.slack; }
+
+ private:
+  /// Gives back the whole pages before `keepFrom` (they read as zeros afterwards).
+  void giveBack(std::size_t keepFrom) {
+    const std::size_t upto = std::min(keepFrom, filled_) / options_.page * options_.page;
+    if (upto <= released_) return;
+    ::madvise(base_ + released_, upto - released_, MADV_DONTNEED);
+    released_ = upto;
+  }
+
+  int fd_;
+  const std::string& name_;
+  detail::StreamOptions options_;
+  detail::StreamStats* stats_;
+  void* map_ = nullptr;
+  std::size_t mapSize_ = 0;
+  char* base_ = nullptr;
+  std::size_t capacity_ = 0;
+  std::size_t filled_ = 0;
+  std::size_t released_ = 0;
+  bool done_ = false;
+};
+
 }  // namespace
+
+namespace detail {
+
+Scene loadStreamed(int fd, std::size_t size, const std::string& name, InputFormat format,
+                   const StreamOptions& options, StreamStats* stats) {
+  try {
+    StreamedFile file(fd, size, name, options, stats);
+    JsonReader json(file, name);
+    Scene scene;
+    if (format == InputFormat::Detect) {
+      scene = firstKeyIsType(json) ? readGeoJsonOnePass(json, /*detect=*/true)
+                                   : readSceneV1OnePass(json);
+    } else if (format == InputFormat::GeoJson) {
+      scene = readGeoJsonOnePass(json, false);
+    } else {
+      scene = readSceneV1OnePass(json);
+    }
+    if (stats) stats->streamed = true;
+    return scene;
+  } catch (const StreamLost&) {
+  } catch (const NeedsTwoPasses&) {
+  }
+  // Read it all again from the start, as a text that is not a regular file is read.
+  if (::lseek(fd, 0, SEEK_SET) != 0) failRead(name, errno);
+  FileBytes text;
+  text.readAll(fd, name, size);
+  return parseScene(text.view(), name, format);
+}
+
+}  // namespace detail
 
 bool isGeoJsonPath(std::string_view path) {
   constexpr std::string_view kSuffix = ".geojson";
@@ -331,17 +446,18 @@ Scene loadScene(const std::string& path, InputFormat format) {
   }
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) failRead(path, errno);
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) failRead(path, errno);
+  if (S_ISDIR(st.st_mode)) failRead(path, EISDIR);
+  // A regular file is streamed (memory: the result and a few chunks, not the whole text);
+  // anything else (a pipe, a device) is read whole first.
+  if (S_ISREG(st.st_mode)) return detail::loadStreamed(fd, static_cast<std::size_t>(st.st_size), path, format);
   FileBytes text;
-  try {
-    struct stat st {};
-    if (::fstat(fd, &st) != 0) failRead(path, errno);
-    if (S_ISDIR(st.st_mode)) failRead(path, EISDIR);
-    text.readAll(fd, path, S_ISREG(st.st_mode) ? static_cast<std::size_t>(st.st_size) : 0);
-  } catch (...) {
-    ::close(fd);
-    throw;
-  }
-  ::close(fd);
+  text.readAll(fd, path, 0);
   return parseScene(text.view(), path, format);
 }
 

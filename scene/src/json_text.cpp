@@ -266,7 +266,39 @@ JsonReader::JsonReader(std::string_view text, std::string file)
   if (text_.substr(0, 3) == "\xEF\xBB\xBF") text_.remove_prefix(3);
 }
 
+JsonReader::JsonReader(JsonSource& source, std::string file)
+    : file_(std::move(file)), source_(&source) {
+  // Enough of the text to know whether it starts with a byte order mark.
+  text_ = source_->more(0);
+  while (text_.size() < 3 && !source_->done()) text_ = source_->more(0);
+  if (text_.substr(0, 3) == "\xEF\xBB\xBF") {
+    bom_ = 3;
+    text_.remove_prefix(3);
+  }
+  readOnAt();
+}
+
+void JsonReader::readOnAt() {
+  const std::size_t slack = source_->slack();
+  refillAt_ = source_->done()           ? static_cast<std::size_t>(-1)
+              : text_.size() > slack ? text_.size() - slack
+                                     : 0;
+}
+
+void JsonReader::refill() {
+  // Keep the slack behind too: a value's text (a number's, for its message) stays readable
+  // while it is read.
+  const std::size_t slack = source_->slack();
+  const std::size_t keep = pos_ > slack ? pos_ - slack : 0;
+  do {
+    text_ = source_->more(keep + bom_).substr(bom_);
+  } while (!source_->done() && text_.size() - pos_ <= slack);
+  readOnAt();
+}
+
 void JsonReader::fail(std::size_t offset, const JsonPath& path, std::string_view message) const {
+  // A streamed text's message would need the bytes given back: the whole text is read again.
+  if (source_) throw StreamLost{};
   offset = std::min(offset, text_.size());
   std::size_t line = 1;
   std::size_t lineStart = 0;
@@ -291,6 +323,7 @@ void JsonReader::fail(std::size_t offset, const JsonPath& path, std::string_view
 }
 
 void JsonReader::seek(std::size_t offset, int depth) {
+  if (source_ && offset + bom_ < source_->keptFrom()) throw StreamLost{};
   pos_ = std::min(offset, text_.size());
   depth_ = depth;
 }
@@ -748,8 +781,8 @@ void growPoints(std::vector<glm::dvec2>& out, std::size_t bytesSoFar, std::size_
 void JsonReader::appendPoints(JsonContainer& array, std::vector<glm::dvec2>& out,
                               double maxMagnitude, bool extraNumbers) {
   if (depth_ >= kMaxDepth) return;  // a point would nest too deep: the general path says so
-  const char* const begin = text_.data();
-  const char* const end = begin + text_.size();
+  const char* const begin = text_.data();  // a streamed text grows but does not move
+  const char* end = begin + text_.size();
   const char* p = begin + pos_;
   bool first = array.first;
   std::size_t index = array.index;
@@ -758,6 +791,13 @@ void JsonReader::appendPoints(JsonContainer& array, std::vector<glm::dvec2>& out
     return q && std::abs(x) <= maxMagnitude ? q : nullptr;
   };
   for (;;) {
+    // A streamed text: read on here, so that points stay on the fast path (one cut by the end
+    // of what has been read would go to the general path, which reads on too).
+    if (static_cast<std::size_t>(p - begin) >= refillAt_) {
+      pos_ = static_cast<std::size_t>(p - begin);
+      refill();
+      end = begin + text_.size();
+    }
     const char* q = skipSpaces(p, end);
     if (!first) {
       if (q == end || *q != ',') break;
@@ -780,8 +820,8 @@ void JsonReader::appendPoints(JsonContainer& array, std::vector<glm::dvec2>& out
     }
     if (!q || q == end || *q != ']') break;
     if (out.size() == out.capacity()) {
-      growPoints(out, static_cast<std::size_t>(p - (begin + array.offset)),
-                 static_cast<std::size_t>(end - q));
+      const auto at = static_cast<std::size_t>(q - begin);
+      growPoints(out, at - array.offset, std::max(expectedSize(), at) - at);
     }
     out.push_back(v);
     index = first ? 0 : index + 1;
@@ -794,8 +834,12 @@ void JsonReader::appendPoints(JsonContainer& array, std::vector<glm::dvec2>& out
 }
 
 void JsonReader::expectEnd() {
-  skipWhitespace();
-  if (pos_ < text_.size()) fail(pos_, JsonPath(), "unexpected text after the JSON document");
+  for (;;) {
+    skipWhitespace();
+    if (pos_ < text_.size()) fail(pos_, JsonPath(), "unexpected text after the JSON document");
+    if (!source_ || source_->done()) return;
+    refill();  // whitespace up to what has been read: read on to the end
+  }
 }
 
 void JsonReader::skipValue(const JsonPath& path, std::vector<JsonMember>* members) {

@@ -99,7 +99,34 @@ struct JsonContainer {
   bool first = true;
 };
 
-/// Strict pull reader over JSON text held in memory. It reads either in two passes (validate()
+/// Where a streamed text comes from (JsonReader's second constructor): a file read a chunk at a
+/// time into memory that does not move, the part read long ago given back.
+class JsonSource {
+ public:
+  virtual ~JsonSource() = default;
+  /// Reads on (at least one more byte, or to the end) and returns all the text read so far: the
+  /// same start each time, longer; the bytes before `keepFrom` may be given back (they read as
+  /// anything afterwards: the reader does not look at them again).
+  virtual std::string_view more(std::size_t keepFrom) = 0;
+  /// Whether the whole text has been read.
+  virtual bool done() const = 0;
+  /// The bytes before this offset may have been given back.
+  virtual std::size_t keptFrom() const = 0;
+  /// The text's whole size as expected (a regular file's size): a capacity hint.
+  virtual std::size_t expectedSize() const = 0;
+  /// How close to the end of what has been read the reader reads on: a token at most this long
+  /// is never cut by the end of a read.
+  virtual std::size_t slack() const = 0;
+};
+
+/// Thrown by a reader over a JsonSource for whatever it cannot read as it streams: any defect
+/// (its message would need the text before, which may be gone), a seek back to bytes given
+/// back, a token longer than the slack cut by the end of what was read. The caller reads the
+/// whole text again instead, which gives the same scene or the error to report.
+struct StreamLost {};
+
+/// Strict pull reader over JSON text held in memory, or streamed from a JsonSource (one pass
+/// only). It reads either in two passes (validate()
 /// first, then seek() to the values wanted: a syntax error anywhere is found before any value
 /// error) or in one (the values read in order from the start, each checked as it is read, then
 /// expectEnd()). Every failure throws FileError(Parse)
@@ -115,6 +142,8 @@ class JsonReader {
  public:
   /// `file` is the name errors give; the text must outlive the reader.
   JsonReader(std::string_view text, std::string file);
+  /// One pass over a streamed text: every failure throws StreamLost instead of FileError.
+  JsonReader(JsonSource& source, std::string file);
 
   /// Pass 1: checks that the whole text is exactly one valid JSON value (everything listed
   /// above, without recursing deeper than kMaxDepth) and records the root object's members and
@@ -177,6 +206,7 @@ class JsonReader {
 
  private:
   void skipWhitespace() {
+    if (pos_ >= refillAt_) refill();
     const std::size_t n = text_.size();
     while (pos_ < n) {
       const char c = text_[pos_];
@@ -184,6 +214,12 @@ class JsonReader {
       ++pos_;
     }
   }
+  /// Reads on from the source (streamed texts only).
+  void refill();
+  /// Sets where to read on: `slack` before the end of what has been read.
+  void readOnAt();
+  /// The text's whole size as expected: a capacity hint.
+  std::size_t expectedSize() const { return source_ ? source_->expectedSize() : text_.size(); }
   void enter(const JsonPath& path);
   bool advance(JsonContainer& container, char close, const JsonPath& path);
   void skipValue(const JsonPath& path, std::vector<JsonMember>* members);
@@ -201,6 +237,11 @@ class JsonReader {
   int depth_ = 0;
   bool validated_ = false;  // validate() passed: the whole text is known to be valid JSON
   std::unordered_map<std::size_t, std::size_t> arraySizes_;
+  // Streamed: where the text comes from, the offset at which to read on (never without one),
+  // and the byte order mark's length (the source's offsets count it, the reader's do not).
+  JsonSource* source_ = nullptr;
+  std::size_t refillAt_ = static_cast<std::size_t>(-1);
+  std::size_t bom_ = 0;
 };
 
 /// Appends `s` as a JSON string literal (quotes, escapes; UTF-8 kept as is).

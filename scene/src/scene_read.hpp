@@ -116,4 +116,28 @@ Scene readGeoJsonOnePass(JsonReader& json, bool detect);
 Scene parseSceneOnePass(std::string_view text, std::string_view name, InputFormat format);
 Scene parseSceneTwoPasses(std::string_view text, std::string_view name, InputFormat format);
 
+/// How loadScene streams a regular file: it reads `chunk` bytes at a time into memory that
+/// does not move and gives back, `page` bytes at a time, what lies more than `slack` bytes
+/// behind the reader, so that reading holds the result and a few chunks, not the whole text.
+/// The defaults suit large files; the tests make them small.
+struct StreamOptions {
+  std::size_t chunk = std::size_t{2} << 20;
+  std::size_t slack = std::size_t{64} << 10;
+  std::size_t page = std::size_t{2} << 20;  ///< a multiple of 4096
+};
+
+/// What a streamed read did (for the tests and benchmarks).
+struct StreamStats {
+  bool streamed = false;    ///< the scene came from the stream, not from reading it all again
+  std::size_t reads = 0;    ///< chunks read
+  std::size_t maxHeld = 0;  ///< the most bytes of text held at once
+};
+
+/// loadScene of the regular file open as `fd` (at its start, `size` bytes by fstat): one pass
+/// over the file streamed, and on anything that pass does not read (a defect, a layout for two
+/// passes, a token longer than the slack, a file that grew) the whole file read again from its
+/// start and parsed by parseScene, whose scene or error is the one given.
+Scene loadStreamed(int fd, std::size_t size, const std::string& name, InputFormat format,
+                   const StreamOptions& options = {}, StreamStats* stats = nullptr);
+
 }  // namespace roadloop::scene::detail

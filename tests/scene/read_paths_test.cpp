@@ -5,8 +5,13 @@
 
 #include "../../scene/src/scene_read.hpp"
 #include "roadloop/scene/io.hpp"
+#include "support/files.hpp"
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <malloc.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <charconv>
 #include <cmath>
@@ -50,8 +55,32 @@ std::optional<Scene> onePass(std::string_view text, InputFormat format) {
   return std::nullopt;
 }
 
-/// The invariant: what the one pass accepts, the two passes accept too, as an equal scene; and
-/// parseScene gives the two passes' outcome in every case.
+/// What loadScene's stream gives for `text` in a file, read with `options`.
+Outcome streamed(std::string_view text, InputFormat format, const detail::StreamOptions& options,
+                 detail::StreamStats* stats = nullptr, std::size_t statSize = SIZE_MAX) {
+  static test::TempDir dir("stream");
+  const std::string path = dir.path("t.json");
+  test::writeFile(path, text);
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  EXPECT_GE(fd, 0);
+  Outcome out;
+  try {
+    out.scene = detail::loadStreamed(fd, statSize == SIZE_MAX ? text.size() : statSize, "t.json",
+                                     format, options, stats);
+  } catch (const FileError& e) {
+    out.error = e.what();
+  }
+  ::close(fd);
+  return out;
+}
+
+/// Streamed reads cut the text everywhere: a byte at a time with no slack (nearly every token
+/// cut, so nearly every read falls back), a few bytes, and enough for most tokens.
+constexpr detail::StreamOptions kCuts[] = {{1, 0, 4096}, {7, 5, 4096}, {64, 32, 4096}};
+
+/// The invariant: what the one pass accepts, the two passes accept too, as an equal scene;
+/// parseScene gives the two passes' outcome in every case; and so does a file streamed
+/// however its reads are cut.
 void expectAgree(std::string_view text, InputFormat format, const std::string& label) {
   const Outcome two = twoPasses(text, format);
   const std::optional<Scene> one = onePass(text, format);
@@ -65,6 +94,16 @@ void expectAgree(std::string_view text, InputFormat format, const std::string& l
     EXPECT_TRUE(s == *two.scene) << label;
   } catch (const FileError& e) {
     EXPECT_EQ(std::string(e.what()), two.error) << label;
+  }
+  for (const detail::StreamOptions& cut : kCuts) {
+    const Outcome stream = streamed(text, format, cut);
+    const std::string how = label + ", streamed " + std::to_string(cut.chunk) + " bytes a read";
+    if (two.scene) {
+      ASSERT_TRUE(stream.scene) << how << ": " << stream.error;
+      EXPECT_TRUE(*stream.scene == *two.scene) << how;
+    } else {
+      EXPECT_EQ(stream.error, two.error) << how;
+    }
   }
 }
 
@@ -515,6 +554,216 @@ TEST(ReadPaths, SyntaxErrorLaterWinsOverValueErrorEarlier) {
   EXPECT_EQ(errorOf(text, InputFormat::Scene),
             "t.json:" + lineColumn(text, text.find("01")) +
                 ": cars[0]: invalid number: leading zeros are not allowed");
+}
+
+
+/// A valid file streams in one pass to the scene written, not read again, whatever its format
+/// and however small the reads, once the slack holds its longest token.
+TEST(Streamed, ValidFilesStreamToTheSceneWithoutReadingAgain) {
+  std::mt19937_64 rng(11);
+  for (int round = 0; round < 200; ++round) {
+    const Scene scene = randomScene(rng);
+    for (const bool geojson : {false, true}) {
+      const std::string text = geojson ? serializeGeoJson(scene) : serializeScene(scene);
+      const InputFormat format = geojson ? InputFormat::GeoJson : InputFormat::Scene;
+      for (const InputFormat as : {format, InputFormat::Detect}) {
+        detail::StreamStats stats;
+        const Outcome out = streamed(text, as, {3 + rng() % 64, 64, 4096}, &stats);
+        ASSERT_TRUE(out.scene) << out.error;
+        EXPECT_TRUE(stats.streamed) << text;
+        EXPECT_TRUE(*out.scene == parseScene(text, "t.json", format)) << text;
+      }
+    }
+  }
+}
+
+/// A large file is read a chunk at a time and what the reader has left behind is given back:
+/// it never holds more than a chunk, the slack twice and a page of text (at the defaults,
+/// about 6 MiB whatever the file's size), and reads the scene parseScene reads.
+TEST(Streamed, ALargeFileHoldsAFewChunksAtATime) {
+  Scene scene;
+  geometry::Ring ring(200000);
+  for (std::size_t i = 0; i < ring.size(); ++i) {
+    const double t = 2.0 * M_PI * static_cast<double>(i) / static_cast<double>(ring.size());
+    ring[i] = {std::cos(t) * (100.0 + 0.001 * static_cast<double>(i % 7)), std::sin(t) * 100.0};
+  }
+  scene.road.rings.push_back(std::move(ring));
+  const detail::StreamOptions options{65536, 4096, 8192};
+  for (const bool geojson : {false, true}) {
+    const std::string text = geojson ? serializeGeoJson(scene) : serializeScene(scene);
+    ASSERT_GT(text.size(), 100 * options.chunk);
+    detail::StreamStats stats;
+    const Outcome out = streamed(text, geojson ? InputFormat::GeoJson : InputFormat::Scene,
+                                 options, &stats);
+    ASSERT_TRUE(out.scene) << out.error;
+    EXPECT_TRUE(stats.streamed);
+    EXPECT_TRUE(out.scene->road == scene.road);
+    EXPECT_GE(stats.reads, text.size() / options.chunk);
+    EXPECT_LE(stats.maxHeld, options.chunk + 2 * options.slack + options.page);
+  }
+}
+
+/// A token longer than the slack may be cut by the end of a read: the file is read again whole
+/// and gives the same scene.
+TEST(Streamed, ATokenLongerThanTheSlackIsReadAgainWhole) {
+  std::mt19937_64 rng(2);
+  Scene scene = randomScene(rng);
+  Car car;
+  car.name = std::string(5000, 'n');
+  car.track.keyframes.resize(2);
+  car.track.keyframes[1].position = {1, 1};
+  scene.cars.push_back(car);
+  const std::string text = serializeScene(scene);
+  detail::StreamStats stats;
+  const Outcome out = streamed(text, InputFormat::Scene, {256, 64, 4096}, &stats);
+  ASSERT_TRUE(out.scene) << out.error;
+  EXPECT_FALSE(stats.streamed);
+  EXPECT_TRUE(*out.scene == scene);
+}
+
+/// A file longer than fstat said when it was opened (written to meanwhile) is read again whole:
+/// what it holds then is what is read, a scene or an error. A shorter one streams to its end.
+TEST(Streamed, AFileThatGrewIsReadAgainWholeAndOneThatShrankToItsEnd) {
+  std::mt19937_64 rng(4);
+  const Scene scene = randomScene(rng);
+  const std::string text = serializeScene(scene);
+  for (const std::string& tail : {std::string(40, ' '), std::string("  x")}) {
+    const std::string grown = text + tail;
+    detail::StreamStats stats;
+    const Outcome out =
+        streamed(grown, InputFormat::Scene, {64, 32, 4096}, &stats, text.size());
+    EXPECT_FALSE(stats.streamed);
+    const Outcome whole = twoPasses(grown, InputFormat::Scene);
+    if (whole.scene) {
+      ASSERT_TRUE(out.scene) << out.error;
+      EXPECT_TRUE(*out.scene == scene);
+    } else {
+      EXPECT_EQ(out.error, whole.error);
+      EXPECT_NE(out.error.find("unexpected text after the JSON document"), std::string::npos);
+    }
+  }
+  detail::StreamStats stats;
+  const Outcome out = streamed(text, InputFormat::Scene, {64, 32, 4096}, &stats, text.size() + 500);
+  ASSERT_TRUE(out.scene) << out.error;
+  EXPECT_TRUE(stats.streamed);
+  EXPECT_TRUE(*out.scene == scene);
+}
+
+/// A byte order mark, then a scene or a defect: streamed as parseScene reads it (offsets,
+/// lines and columns after the mark), however the first reads cut the mark itself.
+TEST(Streamed, AByteOrderMarkIsSkippedHoweverTheReadsCutIt) {
+  std::mt19937_64 rng(6);
+  const Scene scene = randomScene(rng);
+  const std::string bom = "\xEF\xBB\xBF";
+  const std::string good = bom + serializeScene(scene);
+  std::string bad = good;
+  bad.insert(bad.size() / 2, "]");
+  for (const std::string& text : {good, bad, bom, bom + " ", std::string("\xEF\xBB")}) {
+    expectAgree(text, InputFormat::Scene, "with a byte order mark");
+    expectAgree(text, InputFormat::Detect, "detected, with a byte order mark");
+    for (std::size_t chunk = 1; chunk <= 5; ++chunk) {
+      const Outcome out = streamed(text, InputFormat::Scene, {chunk, 64, 4096});
+      const Outcome whole = twoPasses(text, InputFormat::Scene);
+      if (whole.scene) {
+        ASSERT_TRUE(out.scene) << out.error;
+        EXPECT_TRUE(*out.scene == *whole.scene);
+      } else {
+        EXPECT_EQ(out.error, whole.error);
+      }
+    }
+  }
+}
+
+/// Whitespace longer than the reads, anywhere: the same outcome as reading the text whole.
+TEST(Streamed, LongWhitespaceAnywhere) {
+  std::mt19937_64 rng(8);
+  const Scene scene = randomScene(rng);
+  const std::string text = serializeScene(scene);
+  for (int round = 0; round < 40; ++round) {
+    std::string spaced = text;
+    const std::size_t at = round == 0 ? 0 : round == 1 ? spaced.size() : rng() % spaced.size();
+    spaced.insert(at, std::string(1 + rng() % 9000, rng() % 2 ? ' ' : '\n'));
+    expectAgree(spaced, InputFormat::Scene, "spaces at " + std::to_string(at));
+    expectAgree(spaced, InputFormat::Detect, "detected, spaces at " + std::to_string(at));
+  }
+  // Text after the document, past more whitespace than any read holds: still refused.
+  for (const std::size_t spaces : {1u, 100u, 9000u}) {
+    const std::string tail = text + std::string(spaces, ' ') + "x";
+    expectAgree(tail, InputFormat::Scene, "text after " + std::to_string(spaces) + " spaces");
+    EXPECT_NE(streamed(tail, InputFormat::Scene, {64, 32, 4096}).error.find("unexpected text"),
+              std::string::npos);
+  }
+}
+
+
+/// A field of /proc/self/status in KiB (-1 when absent).
+long statusKb(const char* field) {
+  std::ifstream in("/proc/self/status");
+  std::string line;
+  const std::string prefix = std::string(field) + ":";
+  while (std::getline(in, line)) {
+    if (line.rfind(prefix, 0) == 0) return std::atol(line.c_str() + prefix.size());
+  }
+  return -1;
+}
+
+/// Issue 10's bound on reading: loading a 10^6-vertex file (47 MB of text for 16 MB of
+/// points) raises the resident set by at most twice the points, in a forked child whose peak
+/// is reset first (reading the whole text first, as before, rose by 4×).
+TEST(Streamed, LoadingALargeFileHoldsAtMostTwiceItsPoints) {
+  test::TempDir dir("stream-memory");
+  const std::string path = dir.path("large.json");
+  constexpr std::size_t kPoints = 1000000;
+  {
+    Scene scene;
+    geometry::Ring ring(kPoints);
+    for (std::size_t i = 0; i < kPoints; ++i) {
+      const double t = 2.0 * M_PI * static_cast<double>(i) / static_cast<double>(kPoints);
+      const double r = 1000.0 + (i % 2 ? 0.5 : 0.0) + 1e-7 * static_cast<double>(i);
+      ring[i] = {r * std::cos(t), r * std::sin(t)};
+    }
+    scene.road.rings.push_back(std::move(ring));
+    test::writeFile(path, serializeScene(scene));
+  }
+  ASSERT_GT(std::filesystem::file_size(path), 2 * kPoints * sizeof(glm::dvec2));
+  int fds[2];
+  ASSERT_EQ(::pipe(fds), 0);
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::close(fds[0]);
+    ::malloc_trim(0);
+    std::ofstream("/proc/self/clear_refs") << "5";
+    const long before = statusKb("VmRSS");
+    long result[2] = {-1, 0};
+    try {
+      const Scene scene = loadScene(path);
+      result[1] = static_cast<long>(scene.road.rings.at(0).size());
+      result[0] = statusKb("VmHWM") - before;
+    } catch (...) {
+    }
+    [[maybe_unused]] const auto n = ::write(fds[1], result, sizeof result);
+    ::_exit(0);
+  }
+  ::close(fds[1]);
+  long result[2] = {-1, 0};
+  const bool got = ::read(fds[0], result, sizeof result) == sizeof result;
+  ::close(fds[0]);
+  ::waitpid(pid, nullptr, 0);
+  ASSERT_TRUE(got);
+  ASSERT_EQ(result[1], static_cast<long>(kPoints));
+  const double arraysKb = static_cast<double>(kPoints * sizeof(glm::dvec2)) / 1024.0;
+  std::printf("reading %zu points rose the resident set by %.1f MiB (%.2f times the points)\n",
+              kPoints, static_cast<double>(result[0]) / 1024.0,
+              static_cast<double>(result[0]) / arraysKb);
+  // ASan's shadow memory and allocator add about half the points again (1.84x measured, 1.27x
+  // without); the whole text read first gives 4x with or without.
+#if defined(__SANITIZE_ADDRESS__)
+  constexpr double kBound = 2.75;
+#else
+  constexpr double kBound = 2.0;
+#endif
+  EXPECT_GT(result[0], 0);
+  EXPECT_LE(static_cast<double>(result[0]), kBound * arraysKb);
 }
 
 }  // namespace
