@@ -1,13 +1,45 @@
 // Scene reader harness: byte 0 picks the format (scene v1, GeoJSON, detect), the rest is the
 // text. Any input either loads or throws one FileError(Parse) with a one-line message; a loaded
 // scene serializes in its own format (scene v1 or GeoJSON), re-parses to an equal scene, and
-// serializes again to the same text; a GeoJSON scene also converts to an equal scene v1.
+// serializes again to the same text; a GeoJSON scene also converts to an equal scene v1. The
+// text streamed from a file (loadScene's way, in reads as short as a byte) gives the same scene
+// or the same message.
 #include "fuzz_util.hpp"
 
+#include "../scene/src/scene_read.hpp"
 #include "roadloop/scene/io.hpp"
 
+#include <sys/mman.h>
+#include <unistd.h>
+
+#include <optional>
 #include <string>
 #include <string_view>
+
+namespace {
+
+/// The text streamed from a file in memory with reads of `chunk` bytes and `slack` bytes of
+/// slack: the scene, or the message.
+std::optional<roadloop::scene::Scene> streamed(std::string_view text,
+                                               roadloop::scene::InputFormat format,
+                                               std::size_t chunk, std::size_t slack,
+                                               std::string& error) {
+  const int fd = ::memfd_create("fuzz", MFD_CLOEXEC);
+  ROADLOOP_FUZZ_CHECK(fd >= 0);
+  ROADLOOP_FUZZ_CHECK(::write(fd, text.data(), text.size()) == static_cast<ssize_t>(text.size()));
+  ROADLOOP_FUZZ_CHECK(::lseek(fd, 0, SEEK_SET) == 0);
+  std::optional<roadloop::scene::Scene> scene;
+  try {
+    scene = roadloop::scene::detail::loadStreamed(fd, text.size(), "fuzz.json", format,
+                                                  {chunk, slack, 4096});
+  } catch (const roadloop::scene::FileError& e) {
+    error = e.what();
+  }
+  ::close(fd);
+  return scene;
+}
+
+}  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using roadloop::scene::FileError;
@@ -18,6 +50,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const InputFormat format = kFormats[data[0] % 3];
   const std::string_view text(reinterpret_cast<const char*>(data) + 1, size - 1);
 
+  std::string streamError;
+  const std::optional<roadloop::scene::Scene> stream =
+      streamed(text, format, 1 + data[0] / 3 % 16, data[0] / 48 * 8, streamError);
   roadloop::scene::Scene scene;
   try {
     scene = roadloop::scene::parseScene(text, "fuzz.json", format);
@@ -27,8 +62,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     ROADLOOP_FUZZ_CHECK(what.rfind("fuzz.json", 0) == 0);
     ROADLOOP_FUZZ_CHECK(what.find('\n') == std::string_view::npos);
     ROADLOOP_FUZZ_CHECK(what.find('\r') == std::string_view::npos);
+    ROADLOOP_FUZZ_CHECK(!stream && streamError == what);
     return 0;
   }
+  ROADLOOP_FUZZ_CHECK(stream && *stream == scene);
 
   // A loaded scene holds only finite numbers and UTF-8 strings: serializing cannot fail. It is
   // written in its own format (GeoJSON read saves as GeoJSON) and reads back equal.
