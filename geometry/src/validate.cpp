@@ -231,14 +231,21 @@ inline bool sweepBelow(const SweepKey& a, const SweepKey& b, bool& clash) {
 }
 
 /// The sweep's status: active segments bottom to top, in blocks of at most kBlock keys so a
-/// search touches a few cache lines (a std::set of 10^5 nodes was memory-bound).
+/// search touches a few cache lines (a std::set of 10^5 nodes was memory-bound). Each active
+/// id knows its block (by a tag that stays with the block while blocks come and go), so an
+/// erase finds its key without a search by the order.
 class SweepOrder {
  public:
+  /// For edge ids below `ids`.
+  explicit SweepOrder(std::size_t ids) : tagOf_(ids, kNone) {}
+
   /// Inserts k; lo and hi get its neighbours below and above (~0 for none). Returns false,
   /// inserting nothing, when k touches an active segment (its id in `clash`).
   bool insert(const SweepKey& k, SweepKey& lo, SweepKey& hi, std::uint32_t& clash) {
     if (blocks_.empty()) {
-      blocks_.emplace_back().push_back(k);
+      insertBlock(0);
+      blocks_[0].push_back(k);
+      tagOf_[k.id] = tags_[0];
       return true;
     }
     bool touched = false;
@@ -263,47 +270,44 @@ class SweepOrder {
     }
     if (touched) return false;
     blk.insert(blk.begin() + static_cast<std::ptrdiff_t>(pos), k);
+    tagOf_[k.id] = tags_[b];
     neighbours(b, pos, lo, hi);
     if (blk.size() > kBlock) split(b);
     return true;
   }
 
-  /// Removes k (found by the order); lo and hi get the keys that were below and above it.
-  /// Returns false when k is not found.
+  /// Removes the active key with k's id; lo and hi get the keys that were below and above it.
+  /// Returns false when no active key has that id.
   bool erase(const SweepKey& k, SweepKey& lo, SweepKey& hi) {
-    if (blocks_.empty()) return false;
-    bool touched = false;
-    const std::size_t b = blockOf(k, touched, nullptr);
-    for (std::size_t bb : {b, b > 0 ? b - 1 : b, b + 1 < blocks_.size() ? b + 1 : b})
-      if (eraseIn(bb, k.id, lo, hi)) return true;
-    // Not where the order says: search everything (never expected).
-    for (std::size_t bb = 0; bb < blocks_.size(); ++bb)
-      if (eraseIn(bb, k.id, lo, hi)) return true;
-    return false;
+    if (k.id >= tagOf_.size() || tagOf_[k.id] == kNone) return false;
+    const std::size_t b = posOf_[tagOf_[k.id]];
+    std::vector<SweepKey>& blk = blocks_[b];
+    for (std::size_t pos = 0; pos < blk.size(); ++pos) {
+      if (blk[pos].id != k.id) continue;
+      neighbours(b, pos, lo, hi);
+      blk.erase(blk.begin() + static_cast<std::ptrdiff_t>(pos));
+      tagOf_[k.id] = kNone;
+      if (blk.empty()) eraseBlock(b);
+      return true;
+    }
+    return false;  // never: an id's tag is its block's
   }
 
   static constexpr std::size_t kBlock = 64;
 
-  /// The active key with this id (found by scanning: only after a clash, which is rare).
+  /// Whether a key with this id is active.
+  bool has(std::uint32_t id) const { return id < tagOf_.size() && tagOf_[id] != kNone; }
+
+  /// The active key with this id.
   SweepKey keyOf(std::uint32_t id) const {
-    for (const auto& blk : blocks_)
-      for (const SweepKey& k : blk)
-        if (k.id == id) return k;
+    if (id >= tagOf_.size() || tagOf_[id] == kNone) return {};
+    for (const SweepKey& k : blocks_[posOf_[tagOf_[id]]])
+      if (k.id == id) return k;
     return {};
   }
 
  private:
-  bool eraseIn(std::size_t b, std::uint32_t id, SweepKey& lo, SweepKey& hi) {
-    std::vector<SweepKey>& blk = blocks_[b];
-    for (std::size_t pos = 0; pos < blk.size(); ++pos) {
-      if (blk[pos].id != id) continue;
-      neighbours(b, pos, lo, hi);
-      blk.erase(blk.begin() + static_cast<std::ptrdiff_t>(pos));
-      if (blk.empty()) blocks_.erase(blocks_.begin() + static_cast<std::ptrdiff_t>(b));
-      return true;
-    }
-    return false;
-  }
+  static constexpr std::uint32_t kNone = ~std::uint32_t{0};
 
   /// The block whose first key is the last one not above k.
   std::size_t blockOf(const SweepKey& k, bool& touched, std::uint32_t* clash) const {
@@ -335,12 +339,46 @@ class SweepOrder {
   }
 
   void split(std::size_t b) {
-    std::vector<SweepKey> upper(blocks_[b].begin() + kBlock / 2, blocks_[b].end());
-    blocks_[b].resize(kBlock / 2);
-    blocks_.insert(blocks_.begin() + static_cast<std::ptrdiff_t>(b) + 1, std::move(upper));
+    insertBlock(b + 1);
+    std::vector<SweepKey>& lower = blocks_[b];
+    std::vector<SweepKey>& upper = blocks_[b + 1];
+    upper.assign(lower.begin() + kBlock / 2, lower.end());
+    lower.resize(kBlock / 2);
+    for (const SweepKey& k : upper) tagOf_[k.id] = tags_[b + 1];
+  }
+
+  /// A new empty block at position b, with a free tag.
+  void insertBlock(std::size_t b) {
+    std::uint32_t tag;
+    if (!freeTags_.empty()) {
+      tag = freeTags_.back();
+      freeTags_.pop_back();
+    } else {
+      tag = static_cast<std::uint32_t>(posOf_.size());
+      posOf_.push_back(0);
+    }
+    blocks_.emplace(blocks_.begin() + static_cast<std::ptrdiff_t>(b));
+    tags_.insert(tags_.begin() + static_cast<std::ptrdiff_t>(b), tag);
+    renumber(b);
+  }
+
+  void eraseBlock(std::size_t b) {
+    freeTags_.push_back(tags_[b]);
+    blocks_.erase(blocks_.begin() + static_cast<std::ptrdiff_t>(b));
+    tags_.erase(tags_.begin() + static_cast<std::ptrdiff_t>(b));
+    renumber(b);
+  }
+
+  /// The positions of the blocks from b on, by their tags.
+  void renumber(std::size_t b) {
+    for (std::size_t j = b; j < tags_.size(); ++j) posOf_[tags_[j]] = static_cast<std::uint32_t>(j);
   }
 
   std::vector<std::vector<SweepKey>> blocks_;
+  std::vector<std::uint32_t> tags_;      // by position: the block's tag
+  std::vector<std::uint32_t> posOf_;     // by tag: the block's position
+  std::vector<std::uint32_t> freeTags_;  // tags of blocks erased
+  std::vector<std::uint32_t> tagOf_;     // by edge id: its block's tag while active, else kNone
 };
 
 struct Hit {
@@ -918,8 +956,7 @@ class Checker {
   /// of the input, and the status holds the endpoints, so the sweep stays in cache.
   void sweep(std::vector<char>& bad) {
     constexpr std::uint32_t none = ~std::uint32_t{0};
-    SweepOrder active;
-    std::vector<char> in(bad.size(), 0);
+    SweepOrder active(bad.size());
     std::vector<std::pair<SweepKey, SweepKey>> pending;
 
     auto meets = [&](const SweepKey& a, const SweepKey& b) {
@@ -933,20 +970,15 @@ class Checker {
       return true;
     };
     auto erase = [&](const SweepKey& k) {
-      if (!in[k.id]) return;
-      in[k.id] = 0;
       SweepKey lo, hi;
-      if (!active.erase(k, lo, hi)) {
-        bad[k.id] = 1;  // cannot happen while the order is exact; the exact pass decides
-        return;
-      }
+      if (!active.erase(k, lo, hi)) return;  // not active
       if (lo.id != none && hi.id != none) pending.emplace_back(lo, hi);
     };
     auto settle = [&]() {
       while (!pending.empty()) {
         const auto [a, b] = pending.back();
         pending.pop_back();
-        if (!in[a.id] || !in[b.id] || !meets(a, b)) continue;
+        if (!active.has(a.id) || !active.has(b.id) || !meets(a, b)) continue;
         bad[a.id] = bad[b.id] = 1;
         erase(a);
         erase(b);
@@ -987,9 +1019,8 @@ class Checker {
         std::uint32_t clash = none;
         if (!active.insert(k, lo, hi, clash)) {
           bad[k.id] = bad[clash] = 1;
-          if (in[clash]) erase(active.keyOf(clash));
+          if (active.has(clash)) erase(active.keyOf(clash));
         } else {
-          in[k.id] = 1;
           if (lo.id != none) pending.emplace_back(lo, k);
           if (hi.id != none) pending.emplace_back(k, hi);
         }
