@@ -321,12 +321,13 @@ TEST(HostileInput, MissingAndUnreadableFilesExitTwo) {
 /// The 10^7-vertex road: a convex 10^7-gon on integer coordinates (about 240 MB of JSON).
 /// ROADLOOP_HEAVY_TESTS=1 enables it (scripts/test.sh sets it for the dev build, not for ASan,
 /// whose shadow memory inflates RSS); ROADLOOP_HEAVY_RSS_MB bounds the child's peak RSS
-/// (default 1536: the dev build measured 918 MiB).
+/// (default 320: the dev build measured 163 MiB with the file streamed, the points alone being
+/// 153 MiB; reading the whole text first, as before 2026-12-17, holds its 240 MB beside them).
 TEST(HostileInput, TenMillionVertexRoadInBoundedMemory) {
   const char* heavy = std::getenv("ROADLOOP_HEAVY_TESTS");
   if (!heavy || std::string(heavy) != "1") GTEST_SKIP() << "set ROADLOOP_HEAVY_TESTS=1 to run";
   const char* rssEnv = std::getenv("ROADLOOP_HEAVY_RSS_MB");
-  const long rssLimitMb = rssEnv ? std::atol(rssEnv) : 1536;
+  const long rssLimitMb = rssEnv ? std::atol(rssEnv) : 320;
   const std::string dir = freshDir("heavy");
   {
     constexpr long kVertices = 10000000;
