@@ -78,6 +78,17 @@ Outcome streamed(std::string_view text, InputFormat format, const detail::Stream
 /// cut, so nearly every read falls back), a few bytes, and enough for most tokens.
 constexpr detail::StreamOptions kCuts[] = {{1, 0, 4096}, {7, 5, 4096}, {64, 32, 4096}};
 
+/// `got` is `want`: the same scene, or the same message.
+void expectSameOutcome(const Outcome& got, const Outcome& want, const std::string& label) {
+  if (want.scene) {
+    ASSERT_TRUE(got.scene) << label << ": " << got.error;
+    EXPECT_TRUE(*got.scene == *want.scene) << label;
+  } else {
+    EXPECT_FALSE(got.scene) << label;
+    EXPECT_EQ(got.error, want.error) << label;
+  }
+}
+
 /// The invariant: what the one pass accepts, the two passes accept too, as an equal scene;
 /// parseScene gives the two passes' outcome in every case; and so does a file streamed
 /// however its reads are cut.
@@ -96,14 +107,8 @@ void expectAgree(std::string_view text, InputFormat format, const std::string& l
     EXPECT_EQ(std::string(e.what()), two.error) << label;
   }
   for (const detail::StreamOptions& cut : kCuts) {
-    const Outcome stream = streamed(text, format, cut);
-    const std::string how = label + ", streamed " + std::to_string(cut.chunk) + " bytes a read";
-    if (two.scene) {
-      ASSERT_TRUE(stream.scene) << how << ": " << stream.error;
-      EXPECT_TRUE(*stream.scene == *two.scene) << how;
-    } else {
-      EXPECT_EQ(stream.error, two.error) << how;
-    }
+    expectSameOutcome(streamed(text, format, cut), two,
+                      label + ", streamed " + std::to_string(cut.chunk) + " bytes a read");
   }
 }
 
@@ -633,13 +638,11 @@ TEST(Streamed, AFileThatGrewIsReadAgainWholeAndOneThatShrankToItsEnd) {
     const Outcome out =
         streamed(grown, InputFormat::Scene, {64, 32, 4096}, &stats, text.size());
     EXPECT_FALSE(stats.streamed);
-    const Outcome whole = twoPasses(grown, InputFormat::Scene);
-    if (whole.scene) {
-      ASSERT_TRUE(out.scene) << out.error;
-      EXPECT_TRUE(*out.scene == scene);
-    } else {
-      EXPECT_EQ(out.error, whole.error);
+    expectSameOutcome(out, twoPasses(grown, InputFormat::Scene), "grown by " + tail);
+    if (tail.back() == 'x') {
       EXPECT_NE(out.error.find("unexpected text after the JSON document"), std::string::npos);
+    } else if (out.scene) {
+      EXPECT_TRUE(*out.scene == scene);
     }
   }
   detail::StreamStats stats;
@@ -662,14 +665,9 @@ TEST(Streamed, AByteOrderMarkIsSkippedHoweverTheReadsCutIt) {
     expectAgree(text, InputFormat::Scene, "with a byte order mark");
     expectAgree(text, InputFormat::Detect, "detected, with a byte order mark");
     for (std::size_t chunk = 1; chunk <= 5; ++chunk) {
-      const Outcome out = streamed(text, InputFormat::Scene, {chunk, 64, 4096});
-      const Outcome whole = twoPasses(text, InputFormat::Scene);
-      if (whole.scene) {
-        ASSERT_TRUE(out.scene) << out.error;
-        EXPECT_TRUE(*out.scene == *whole.scene);
-      } else {
-        EXPECT_EQ(out.error, whole.error);
-      }
+      expectSameOutcome(streamed(text, InputFormat::Scene, {chunk, 64, 4096}),
+                        twoPasses(text, InputFormat::Scene),
+                        "byte order mark, reads of " + std::to_string(chunk));
     }
   }
 }
