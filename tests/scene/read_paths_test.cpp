@@ -9,11 +9,10 @@
 
 #include <fcntl.h>
 #include <gtest/gtest.h>
-#include <malloc.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <charconv>
+#include <cstdlib>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -706,9 +705,25 @@ long statusKb(const char* field) {
 }
 
 /// Issue 10's bound on reading: loading a 10^6-vertex file (47 MB of text for 16 MB of
-/// points) raises the resident set by at most twice the points, in a forked child whose peak
-/// is reset first (reading the whole text first, as before, rose by 4×).
+/// points) raises the resident set by at most twice the points (reading the whole text first,
+/// as before, rose by 4x). The loading runs in a fresh process, this test's binary run again
+/// for this test alone with ROADLOOP_STREAM_CHILD naming the file, so that no peak of this
+/// process counts (a forked child inherits its parent's high-water mark, and resetting it by
+/// /proc/self/clear_refs is not a given).
 TEST(Streamed, LoadingALargeFileHoldsAtMostTwiceItsPoints) {
+  if (const char* child = std::getenv("ROADLOOP_STREAM_CHILD")) {
+    std::ofstream("/proc/self/clear_refs") << "5";  // where it works: the peak from here on
+    const long before = statusKb("VmRSS");
+    long points = 0, rise = -1;
+    try {
+      const Scene scene = loadScene(child);
+      points = static_cast<long>(scene.road.rings.at(0).size());
+      rise = statusKb("VmHWM") - before;
+    } catch (...) {
+    }
+    std::printf("stream-child: %ld %ld\n", rise, points);
+    return;
+  }
   test::TempDir dir("stream-memory");
   const std::string path = dir.path("large.json");
   constexpr std::size_t kPoints = 1000000;
@@ -724,30 +739,19 @@ TEST(Streamed, LoadingALargeFileHoldsAtMostTwiceItsPoints) {
     test::writeFile(path, serializeScene(scene));
   }
   ASSERT_GT(std::filesystem::file_size(path), 2 * kPoints * sizeof(glm::dvec2));
-  int fds[2];
-  ASSERT_EQ(::pipe(fds), 0);
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    ::close(fds[0]);
-    ::malloc_trim(0);
-    std::ofstream("/proc/self/clear_refs") << "5";
-    const long before = statusKb("VmRSS");
-    long result[2] = {-1, 0};
-    try {
-      const Scene scene = loadScene(path);
-      result[1] = static_cast<long>(scene.road.rings.at(0).size());
-      result[0] = statusKb("VmHWM") - before;
-    } catch (...) {
-    }
-    [[maybe_unused]] const auto n = ::write(fds[1], result, sizeof result);
-    ::_exit(0);
-  }
-  ::close(fds[1]);
+  const std::string self = std::filesystem::read_symlink("/proc/self/exe").string();
+  const std::string command = "ROADLOOP_STREAM_CHILD='" + path + "' '" + self +
+                              "' --gtest_filter=Streamed.LoadingALargeFileHoldsAtMostTwiceItsPoints";
+  std::FILE* out = ::popen(command.c_str(), "r");
+  ASSERT_NE(out, nullptr);
   long result[2] = {-1, 0};
-  const bool got = ::read(fds[0], result, sizeof result) == sizeof result;
-  ::close(fds[0]);
-  ::waitpid(pid, nullptr, 0);
-  ASSERT_TRUE(got);
+  bool got = false;
+  char line[512];
+  while (std::fgets(line, sizeof line, out)) {
+    got = got || std::sscanf(line, "stream-child: %ld %ld", &result[0], &result[1]) == 2;
+  }
+  EXPECT_EQ(::pclose(out), 0);
+  ASSERT_TRUE(got) << command;
   ASSERT_EQ(result[1], static_cast<long>(kPoints));
   const double arraysKb = static_cast<double>(kPoints * sizeof(glm::dvec2)) / 1024.0;
   std::printf("reading %zu points rose the resident set by %.1f MiB (%.2f times the points)\n",
