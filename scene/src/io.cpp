@@ -188,14 +188,23 @@ Scene readSceneV1OnePass(JsonReader& json) {
   return SceneReader(json).readOnePass();
 }
 
-Scene parseSceneOnePass(std::string_view text, std::string_view name, InputFormat format) {
-  JsonReader json(text, std::string(name));
+namespace {
+
+/// One pass over the text `json` reads, as `format` says.
+Scene readOnePass(JsonReader& json, InputFormat format) {
   if (format == InputFormat::Detect) {
     if (firstKeyIsType(json)) return readGeoJsonOnePass(json, /*detect=*/true);
     return readSceneV1OnePass(json);
   }
   if (format == InputFormat::GeoJson) return readGeoJsonOnePass(json, false);
   return readSceneV1OnePass(json);
+}
+
+}  // namespace
+
+Scene parseSceneOnePass(std::string_view text, std::string_view name, InputFormat format) {
+  JsonReader json(text, std::string(name));
+  return readOnePass(json, format);
 }
 
 Scene parseSceneTwoPasses(std::string_view text, std::string_view name, InputFormat format) {
@@ -344,10 +353,18 @@ class StreamedFile final : public detail::JsonSource {
     }
     return {base_, filled_};
   }
-  bool done() const override { return done_; }
-  std::size_t keptFrom() const override { return released_; }
-  std::size_t expectedSize() const override { return capacity_ - 1; }
-  std::size_t slack() const override { return options_.slack; }
+  bool done() const override {
+    return done_;
+  }
+  std::size_t keptFrom() const override {
+    return released_;
+  }
+  std::size_t expectedSize() const override {
+    return capacity_ - 1;
+  }
+  std::size_t slack() const override {
+    return options_.slack;
+  }
 
  private:
   /// Gives back the whole pages before `keepFrom` (they read as zeros afterwards).
@@ -380,15 +397,7 @@ Scene loadStreamed(int fd, std::size_t size, const std::string& name, InputForma
   try {
     StreamedFile file(fd, size, name, options, stats);
     JsonReader json(file, name);
-    Scene scene;
-    if (format == InputFormat::Detect) {
-      scene = firstKeyIsType(json) ? readGeoJsonOnePass(json, /*detect=*/true)
-                                   : readSceneV1OnePass(json);
-    } else if (format == InputFormat::GeoJson) {
-      scene = readGeoJsonOnePass(json, false);
-    } else {
-      scene = readSceneV1OnePass(json);
-    }
+    Scene scene = readOnePass(json, format);
     if (stats) stats->streamed = true;
     return scene;
   } catch (const StreamLost&) {
@@ -455,7 +464,8 @@ Scene loadScene(const std::string& path, InputFormat format) {
   if (S_ISDIR(st.st_mode)) failRead(path, EISDIR);
   // A regular file is streamed (memory: the result and a few chunks, not the whole text);
   // anything else (a pipe, a device) is read whole first.
-  if (S_ISREG(st.st_mode)) return detail::loadStreamed(fd, static_cast<std::size_t>(st.st_size), path, format);
+  if (S_ISREG(st.st_mode))
+    return detail::loadStreamed(fd, static_cast<std::size_t>(st.st_size), path, format);
   FileBytes text;
   text.readAll(fd, path, 0);
   return parseScene(text.view(), path, format);

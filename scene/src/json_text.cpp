@@ -280,7 +280,7 @@ JsonReader::JsonReader(JsonSource& source, std::string file)
 
 void JsonReader::readOnAt() {
   const std::size_t slack = source_->slack();
-  refillAt_ = source_->done()           ? static_cast<std::size_t>(-1)
+  refillAt_ = source_->done()        ? static_cast<std::size_t>(-1)
               : text_.size() > slack ? text_.size() - slack
                                      : 0;
 }
@@ -781,7 +781,8 @@ void growPoints(std::vector<glm::dvec2>& out, std::size_t bytesSoFar, std::size_
 void JsonReader::appendPoints(JsonContainer& array, std::vector<glm::dvec2>& out,
                               double maxMagnitude, bool extraNumbers) {
   if (depth_ >= kMaxDepth) return;  // a point would nest too deep: the general path says so
-  const char* const begin = text_.data();  // a streamed text grows but does not move
+  // A streamed text grows as the loop reads on, but does not move: `begin` stays, `end` moves.
+  const char* const begin = text_.data();
   const char* end = begin + text_.size();
   const char* p = begin + pos_;
   bool first = array.first;

@@ -125,11 +125,11 @@ class JsonSource {
 /// whole text again instead, which gives the same scene or the error to report.
 struct StreamLost {};
 
-/// Strict pull reader over JSON text held in memory, or streamed from a JsonSource (one pass
-/// only). It reads either in two passes (validate()
-/// first, then seek() to the values wanted: a syntax error anywhere is found before any value
-/// error) or in one (the values read in order from the start, each checked as it is read, then
-/// expectEnd()). Every failure throws FileError(Parse)
+/// Strict pull reader over JSON text held in memory, or streamed from a JsonSource. It reads
+/// either in two passes (validate() first, then seek() to the values wanted: a syntax error
+/// anywhere is found before any value error) or in one (the values read in order from the
+/// start, each checked as it is read, then expectEnd()); a streamed text in one pass only.
+/// Every failure throws FileError(Parse)
 /// with the file name, LINE:COL of the offending byte or value, the JSON path and a message.
 /// Lines count '\n'; columns are 1-based and count Unicode code points (not bytes), so they
 /// match what an editor shows. A leading UTF-8 byte order mark is accepted and skipped (it

@@ -12,9 +12,9 @@
 #include <unistd.h>
 
 #include <charconv>
-#include <cstdlib>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <optional>
@@ -560,6 +560,17 @@ TEST(ReadPaths, SyntaxErrorLaterWinsOverValueErrorEarlier) {
                 ": cars[0]: invalid number: leading zeros are not allowed");
 }
 
+/// The file streams to `scene`, read in one pass as it streams (`inOnePass`) or read again
+/// whole.
+void expectStreamsTo(std::string_view text, InputFormat format,
+                     const detail::StreamOptions& options, bool inOnePass, const Scene& scene,
+                     std::size_t statSize = SIZE_MAX) {
+  detail::StreamStats stats;
+  const Outcome out = streamed(text, format, options, &stats, statSize);
+  ASSERT_TRUE(out.scene) << out.error;
+  EXPECT_EQ(stats.streamed, inOnePass) << text;
+  EXPECT_TRUE(*out.scene == scene) << text;
+}
 
 /// A valid file streams in one pass to the scene written, not read again, whatever its format
 /// and however small the reads, once the slack holds its longest token.
@@ -571,11 +582,8 @@ TEST(Streamed, ValidFilesStreamToTheSceneWithoutReadingAgain) {
       const std::string text = geojson ? serializeGeoJson(scene) : serializeScene(scene);
       const InputFormat format = geojson ? InputFormat::GeoJson : InputFormat::Scene;
       for (const InputFormat as : {format, InputFormat::Detect}) {
-        detail::StreamStats stats;
-        const Outcome out = streamed(text, as, {3 + rng() % 64, 64, 4096}, &stats);
-        ASSERT_TRUE(out.scene) << out.error;
-        EXPECT_TRUE(stats.streamed) << text;
-        EXPECT_TRUE(*out.scene == parseScene(text, "t.json", format)) << text;
+        expectStreamsTo(text, as, {3 + rng() % 64, 64, 4096}, true,
+                        parseScene(text, "t.json", format));
       }
     }
   }
@@ -597,8 +605,8 @@ TEST(Streamed, ALargeFileHoldsAFewChunksAtATime) {
     const std::string text = geojson ? serializeGeoJson(scene) : serializeScene(scene);
     ASSERT_GT(text.size(), 100 * options.chunk);
     detail::StreamStats stats;
-    const Outcome out = streamed(text, geojson ? InputFormat::GeoJson : InputFormat::Scene,
-                                 options, &stats);
+    const Outcome out =
+        streamed(text, geojson ? InputFormat::GeoJson : InputFormat::Scene, options, &stats);
     ASSERT_TRUE(out.scene) << out.error;
     EXPECT_TRUE(stats.streamed);
     EXPECT_TRUE(out.scene->road == scene.road);
@@ -618,11 +626,7 @@ TEST(Streamed, ATokenLongerThanTheSlackIsReadAgainWhole) {
   car.track.keyframes[1].position = {1, 1};
   scene.cars.push_back(car);
   const std::string text = serializeScene(scene);
-  detail::StreamStats stats;
-  const Outcome out = streamed(text, InputFormat::Scene, {256, 64, 4096}, &stats);
-  ASSERT_TRUE(out.scene) << out.error;
-  EXPECT_FALSE(stats.streamed);
-  EXPECT_TRUE(*out.scene == scene);
+  expectStreamsTo(text, InputFormat::Scene, {256, 64, 4096}, false, scene);
 }
 
 /// A file longer than fstat said when it was opened (written to meanwhile) is read again whole:
@@ -634,8 +638,7 @@ TEST(Streamed, AFileThatGrewIsReadAgainWholeAndOneThatShrankToItsEnd) {
   for (const std::string& tail : {std::string(40, ' '), std::string("  x")}) {
     const std::string grown = text + tail;
     detail::StreamStats stats;
-    const Outcome out =
-        streamed(grown, InputFormat::Scene, {64, 32, 4096}, &stats, text.size());
+    const Outcome out = streamed(grown, InputFormat::Scene, {64, 32, 4096}, &stats, text.size());
     EXPECT_FALSE(stats.streamed);
     expectSameOutcome(out, twoPasses(grown, InputFormat::Scene), "grown by " + tail);
     if (tail.back() == 'x') {
@@ -644,11 +647,7 @@ TEST(Streamed, AFileThatGrewIsReadAgainWholeAndOneThatShrankToItsEnd) {
       EXPECT_TRUE(*out.scene == scene);
     }
   }
-  detail::StreamStats stats;
-  const Outcome out = streamed(text, InputFormat::Scene, {64, 32, 4096}, &stats, text.size() + 500);
-  ASSERT_TRUE(out.scene) << out.error;
-  EXPECT_TRUE(stats.streamed);
-  EXPECT_TRUE(*out.scene == scene);
+  expectStreamsTo(text, InputFormat::Scene, {64, 32, 4096}, true, scene, text.size() + 500);
 }
 
 /// A byte order mark, then a scene or a defect: streamed as parseScene reads it (offsets,
@@ -691,7 +690,6 @@ TEST(Streamed, LongWhitespaceAnywhere) {
               std::string::npos);
   }
 }
-
 
 /// A field of /proc/self/status in KiB (-1 when absent).
 long statusKb(const char* field) {
@@ -740,8 +738,9 @@ TEST(Streamed, LoadingALargeFileHoldsAtMostTwiceItsPoints) {
   }
   ASSERT_GT(std::filesystem::file_size(path), 2 * kPoints * sizeof(glm::dvec2));
   const std::string self = std::filesystem::read_symlink("/proc/self/exe").string();
-  const std::string command = "ROADLOOP_STREAM_CHILD='" + path + "' '" + self +
-                              "' --gtest_filter=Streamed.LoadingALargeFileHoldsAtMostTwiceItsPoints";
+  const std::string command =
+      "ROADLOOP_STREAM_CHILD='" + path + "' '" + self +
+      "' --gtest_filter=Streamed.LoadingALargeFileHoldsAtMostTwiceItsPoints";
   std::FILE* out = ::popen(command.c_str(), "r");
   ASSERT_NE(out, nullptr);
   long result[2] = {-1, 0};
