@@ -149,6 +149,13 @@ void forEachEdge(const Road& road, F&& f) {
   }
 }
 
+/// The number of nodes RoadLocator::buildTree makes over `count` edges (halved until at most
+/// kLeafEdges), so the tree is reserved exactly. O(nodes), a small part of the build.
+std::size_t treeNodes(std::uint32_t count) {
+  if (count <= kLeafEdges) return 1;
+  return 1 + treeNodes(count / 2) + treeNodes(count - count / 2);
+}
+
 /// Whether the ring turns counter-clockwise: the exact turn at its lowest-leftmost vertex
 /// (between the nearest distinct neighbours), or the sign of its area where that turn is
 /// straight (a degenerate ring).
@@ -177,6 +184,7 @@ bool counterClockwise(const Ring& ring) {
 
 RoadLocator::RoadLocator(const Road& road) {
   if (!finiteRoad(road)) return;
+  edges_.reserve(road.vertexCount());  // exactly: one edge per vertex (no doubling's slack)
   forEachEdge(road, [&](const glm::dvec2& a, const glm::dvec2& b) { edges_.push_back({a, b}); });
   if (edges_.empty()) return;
   // The side the road lies on, per edge in forEachEdge's order: left of each ring's own
@@ -208,7 +216,7 @@ RoadLocator::RoadLocator(const Road& road) {
   const double far = std::max({std::abs(lo_.x), std::abs(lo_.y), std::abs(hi_.x), std::abs(hi_.y)});
   squares_ = extent > 1e-100 && far < 1e100;
   far_ = far;
-  tree_.reserve(2 * (edges_.size() / kLeafEdges + 1));
+  tree_.reserve(treeNodes(static_cast<std::uint32_t>(edges_.size())));
   buildTree(0, static_cast<std::uint32_t>(edges_.size()));
 }
 

@@ -39,20 +39,29 @@ struct FreedSlots {
 };
 thread_local FreedSlots* freedSlots = nullptr;
 
+/// The passes a face's `visit` counts before it wraps (it shares 32 bits with `nesting`).
+constexpr std::uint32_t kVisitWrap = std::uint32_t{1} << 24;
+
 struct FaceInfo {
-  int nesting = -1;
   // LiveFill only: the face's vertex ids when it was last marked (a face CGAL flipped or
-  // rebuilt no longer matches them), the pass that last visited it, and its place in the list
-  // of inside triangles (kNoSlot: outside, or not listed yet).
+  // rebuilt no longer matches them), its place in the list of inside triangles (kNoSlot:
+  // outside, or not listed yet) and the pass that last visited it (below kVisitWrap).
   std::array<std::uint32_t, 3> ids{~0u, ~0u, ~0u};
-  std::uint32_t visit = 0;
   std::uint32_t slot = kNoSlot;
+  std::uint32_t visit : 24 = 0;
+  // The nesting depth (triangulate(), saturated: see nestingLevel) or LiveFill's mark (-1 not
+  // known, 0 outside, 1 inside). Four bytes less per face than an int of its own: at 10^6
+  // vertices, 2.1 M faces of 72 bytes, not 80.
+  std::int32_t nesting : 8 = -1;
+
+  void setNesting(int n) { nesting = static_cast<std::int8_t>(n); }
+  void setVisit(std::uint32_t pass) { visit = pass & (kVisitWrap - 1); }
 
   FaceInfo() = default;
   // A copy of a face is another face: it holds no place of its own yet.
-  FaceInfo(const FaceInfo& o) : nesting(o.nesting), ids(o.ids), visit(o.visit) {}
+  FaceInfo(const FaceInfo& o) : ids(o.ids), visit(o.visit), nesting(o.nesting) {}
   FaceInfo& operator=(const FaceInfo& o) {
-    nesting = o.nesting, ids = o.ids, visit = o.visit, slot = kNoSlot;
+    ids = o.ids, slot = kNoSlot, visit = o.visit, nesting = o.nesting;
     return *this;
   }
   ~FaceInfo() {
@@ -63,13 +72,25 @@ struct FaceInfo {
       freedSlots->overflow = true;
   }
 };
+static_assert(sizeof(FaceInfo) == 20, "ids, slot, and visit with nesting in one word");
+
+/// A nesting depth as FaceInfo::nesting holds it: itself up to 126, beyond that 126 or 127 by
+/// its parity (only the parity and -1 are ever read).
+int nestingLevel(int level) {
+  return level <= 126 ? level : 126 + (level & 1);
+}
+
 using Vb = CGAL::Triangulation_vertex_base_with_info_2<std::uint32_t, K>;
-using Fbb = CGAL::Triangulation_face_base_with_info_2<FaceInfo, K>;
-using Fb = CGAL::Constrained_triangulation_face_base_2<K, Fbb>;
+using Fb =
+    CGAL::Triangulation_face_base_with_info_2<FaceInfo, K,
+                                              CGAL::Constrained_triangulation_face_base_2<K>>;
 using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
 // Exact_predicates_tag: crossing constraints (an invalid road) get an approximate Steiner
 // point instead of an exception, so the viewer can still fill a road being dragged.
 using Cdt = CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::Exact_predicates_tag>;
+// Three vertex and three neighbour handles, the TDS's byte, the three constraint flags, then
+// the info (the info outermost: inside the constraint flags it would leave 8 bytes of padding).
+static_assert(sizeof(Cdt::Face) == 72, "a face of CGAL 5.5's layout with FaceInfo");
 
 bool lexLess(const glm::dvec2& a, const glm::dvec2& b) {
   return a.x < b.x || (a.x == b.x && a.y < b.y);
@@ -111,9 +132,9 @@ double areaOf(const Triangulation& t) {
 
 /// Flood fill from the infinite face: crossing a constrained edge goes one level deeper.
 void markNesting(Cdt& cdt) {
-  for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) f->info().nesting = -1;
+  for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) f->info().setNesting(-1);
   std::vector<Cdt::Face_handle> frontier{cdt.infinite_face()}, border, next;
-  cdt.infinite_face()->info().nesting = 0;
+  cdt.infinite_face()->info().setNesting(0);
   int level = 0;
   while (!frontier.empty()) {
     // Breadth-first within one level; faces across a constraint wait for the next level.
@@ -126,7 +147,7 @@ void markNesting(Cdt& cdt) {
         if (cdt.is_constrained(Cdt::Edge(f, i))) {
           border.push_back(n);
         } else {
-          n->info().nesting = level;
+          n->info().setNesting(nestingLevel(level));
           frontier.push_back(n);
         }
       }
@@ -134,7 +155,7 @@ void markNesting(Cdt& cdt) {
     ++level;
     for (const Cdt::Face_handle& f : border) {
       if (f->info().nesting != -1) continue;
-      f->info().nesting = level;
+      f->info().setNesting(nestingLevel(level));
       frontier.push_back(f);
     }
     border.clear();
@@ -293,7 +314,7 @@ struct LiveFill::Impl {
     for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
       const int mark = ruleMark(f);
       if (mark == -2) return false;
-      f->info().nesting = mark;
+      f->info().setNesting(mark);
       f->info().ids = idsOf(f);
       f->info().slot = kNoSlot;
       if (mark < 0) {
@@ -310,7 +331,7 @@ struct LiveFill::Impl {
         const Cdt::Face_handle n = f->neighbor(i);
         const int mark = cdt.is_infinite(n) ? 0 : n->info().nesting;
         if (mark < 0) continue;
-        f->info().nesting = mark;
+        f->info().setNesting(mark);
         queue.push_back(f);
         break;
       }
@@ -320,12 +341,12 @@ struct LiveFill::Impl {
       for (int i = 0; i < 3; ++i) {
         const Cdt::Face_handle n = f->neighbor(i);
         if (cdt.is_infinite(n) || n->info().nesting >= 0) continue;
-        n->info().nesting = f->info().nesting;
+        n->info().setNesting(f->info().nesting);
         queue.push_back(n);
       }
     }
     for (const Cdt::Face_handle& f : pending) {
-      if (f->info().nesting < 0) f->info().nesting = 0;  // unreachable: not in the road
+      if (f->info().nesting < 0) f->info().setNesting(0);  // unreachable: not in the road
       if (f->info().nesting != 1) continue;
       f->info().slot = static_cast<std::uint32_t>(out.triangles.size());
       out.triangles.push_back(flats(f->info().ids));
@@ -367,14 +388,14 @@ struct LiveFill::Impl {
   /// before, so a wrong region borders a changed face. False when this cannot decide (a touch,
   /// a changed face cut off from every ring edge): the caller marks everything.
   bool markAround(const std::array<Cdt::Vertex_handle, 3>& seeds) {
-    if (++epoch == 0) {
-      for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) f->info().visit = 0;
+    if (++epoch == kVisitWrap) {
+      for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) f->info().setVisit(0);
       epoch = 1;
     }
     touched.clear();
     auto take = [&](const Cdt::Face_handle& f) {
       if (cdt.is_infinite(f) || f->info().visit == epoch) return;
-      f->info().visit = epoch;
+      f->info().setVisit(epoch);
       touched.push_back(f);
     };
     for (const Cdt::Vertex_handle& s : seeds) {
@@ -396,7 +417,7 @@ struct LiveFill::Impl {
     for (const Cdt::Face_handle& f : touched) {
       const int mark = ruleMark(f);
       if (mark == -2) return false;
-      f->info().nesting = mark;
+      f->info().setNesting(mark);
       f->info().ids = idsOf(f);
       if (mark < 0) pending.push_back(f);
     }
@@ -409,7 +430,7 @@ struct LiveFill::Impl {
         const Cdt::Face_handle n = f->neighbor(i);
         const bool infinite = cdt.is_infinite(n);
         if (!infinite && (n->info().visit != epoch || n->info().nesting < 0)) continue;
-        f->info().nesting = infinite ? 0 : n->info().nesting;
+        f->info().setNesting(infinite ? 0 : n->info().nesting);
         queue.push_back(f);
         break;
       }
@@ -420,7 +441,7 @@ struct LiveFill::Impl {
         if (f->is_constrained(i)) continue;
         const Cdt::Face_handle n = f->neighbor(i);
         if (cdt.is_infinite(n) || n->info().visit != epoch || n->info().nesting >= 0) continue;
-        n->info().nesting = f->info().nesting;
+        n->info().setNesting(f->info().nesting);
         queue.push_back(n);
       }
     }
@@ -436,8 +457,8 @@ struct LiveFill::Impl {
         const Cdt::Face_handle n = f->neighbor(i);
         if (cdt.is_infinite(n) || n->info().visit == epoch) continue;
         if (n->info().nesting == f->info().nesting) continue;
-        n->info().nesting = f->info().nesting;
-        n->info().visit = epoch;
+        n->info().setNesting(f->info().nesting);
+        n->info().setVisit(epoch);
         queue.push_back(n);
         remarked.push_back(n);
       }

@@ -85,6 +85,30 @@ TEST(Triangulate, FigureEightDoesNotThrow) {
   EXPECT_NEAR(t.area, 50.0, 1e-9);
 }
 
+// 200 nested squares (an invalid road: holes in holes) fill by the even-odd rule, the
+// innermost faces 200 constrained edges deep: a face keeps its nesting depth in 8 bits, so
+// depths past 126 keep their parity alone (a depth of 129 that wrapped to -127 would be
+// unfilled).
+TEST(Triangulate, DeeplyNestedRingsFillByParity) {
+  Road road;
+  constexpr int kRings = 200;
+  for (int k = 0; k < kRings; ++k) {
+    const double h = kRings - k;  // half the side, the outermost first
+    road.rings.push_back({{-h, -h}, {h, -h}, {h, h}, {-h, h}});
+  }
+  // Level L (1 outermost) lies between half sides 201 - L and 200 - L; filled when L is odd.
+  double expected = 0.0;
+  for (int level = 1; level <= kRings; ++level) {
+    const double a = kRings + 1 - level, b = kRings - level;
+    if (level % 2 == 1) expected += 4.0 * (a * a - b * b);
+  }
+  const Triangulation t = triangulate(road);
+  double sum = 0.0;
+  for (const auto& f : t.triangles) sum += triangleArea(t, f);
+  EXPECT_DOUBLE_EQ(sum, expected);
+  EXPECT_DOUBLE_EQ(t.area, expected);
+}
+
 }  // namespace
 }  // namespace roadloop::geometry
 
