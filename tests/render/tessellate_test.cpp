@@ -216,6 +216,59 @@ TEST(Tessellate, DashesCover8Of13PixelsAlongTheWholeLine) {
   EXPECT_NEAR(static_cast<double>(on) / samples, 8.0 / 13.0, 2e-3);
 }
 
+// The arc lengths of a long dashed line (blocks of kSimplifyBlock points, whose lengths are
+// summed in float lanes) against lengths summed in double: each point's arc within a float's
+// rounding of the whole line's, seen whole and seen culled (the measures per block).
+TEST(Tessellate, LongDashedLinesCarryTheirArcLengths) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int trial = 0; trial < 6; ++trial) {
+    const std::size_t n = 5 * detail::kSimplifyBlock + static_cast<std::size_t>(unit(rng) * 3000);
+    std::vector<glm::vec2> points;
+    glm::vec2 p{0.0f};
+    for (std::size_t i = 0; i < n; ++i) {
+      p += glm::vec2(static_cast<float>(unit(rng) * 2.0 - 0.5),
+                     static_cast<float>(unit(rng) * 3.0 - 1.5));
+      points.push_back(p);
+    }
+    std::vector<double> arc(n, 0.0);
+    for (std::size_t i = 1; i < n; ++i)
+      arc[i] = arc[i - 1] + glm::length(glm::dvec2(points[i]) - glm::dvec2(points[i - 1]));
+    const Polyline line = polyline(points, 2.0f, false, true);
+    const double upp = 1e-4;  // every point kept
+    const double tolerance = 1e-5 * arc.back();
+    // Whole.
+    const Mesh mesh = tessellate(line, upp);
+    ASSERT_EQ(mesh.vertices.size(), 2 * n);
+    for (std::size_t i = 0; i < n; i += 7)
+      ASSERT_NEAR(mesh.vertices[2 * i].line[2], arc[i], tolerance) << "point " << i;
+    // Culled to a rectangle around a point of the fourth block, measured twice (the second
+    // time from the kept measures).
+    const glm::dvec2 at = glm::dvec2(points[3 * detail::kSimplifyBlock + 100]);
+    const detail::WorldRect rect{at - glm::dvec2(3.0), at + glm::dvec2(3.0)};
+    detail::LineBlocks measures;
+    for (int pass = 0; pass < 2; ++pass) {
+      std::vector<ShapeVertex> vertices;
+      std::vector<std::uint32_t> indices;
+      detail::PolylineScratch scratch;
+      detail::tessellatePolyline(line, upp, vertices, indices, scratch, &rect, &measures);
+      ASSERT_FALSE(vertices.empty());
+      std::size_t matched = 0;
+      for (const ShapeVertex& v : vertices) {
+        // The point this vertex lies on: its world position is the point's.
+        const glm::vec2 w{v.world[0], v.world[1]};
+        for (std::size_t i = 0; i < n; ++i) {
+          if (points[i] != w) continue;
+          EXPECT_NEAR(v.line[2], arc[i], tolerance) << "point " << i << " pass " << pass;
+          ++matched;
+          break;
+        }
+      }
+      EXPECT_GT(matched, 10u);
+    }
+  }
+}
+
 TEST(Tessellate, DegenerateInputDrawsNothingOrStaysFinite) {
   const double upp = 0.1;
   EXPECT_TRUE(tessellate(polyline({}, 2.0f), upp).vertices.empty());
@@ -469,6 +522,27 @@ TEST(Tessellate, CulledLinesKeepExactlyTheQuadsThatReachTheRectangle) {
     const double size = 0.05 + unit(rng) * 2.0;
     const detail::WorldRect rect{at, at + glm::dvec2(size)};
     dropped += checkCulled(line, 0.05, rect, "block start trial " + std::to_string(trial));
+  }
+}
+
+// A straight line of six blocks with one spike, seen only where the spike's tip is: the
+// tip's block is found by its box, whatever the tip's place among the four lanes the box is
+// measured in and whichever way it points.
+TEST(Tessellate, ASpikeIsFoundByItsBlocksBox) {
+  const std::size_t n = 6 * detail::kSimplifyBlock;
+  const std::array<glm::vec2, 4> ways{{{-50, 0}, {50, 0}, {0, -50}, {0, 50}}};
+  for (std::size_t lane = 0; lane < 8; ++lane) {
+    for (const glm::vec2 way : ways) {
+      std::vector<glm::vec2> points;
+      for (std::size_t i = 0; i < n; ++i) points.emplace_back(static_cast<float>(i), 0.0f);
+      const std::size_t tip = 2 * detail::kSimplifyBlock + 300 + lane;
+      points[tip] += way;
+      const glm::dvec2 at{points[tip]};
+      const detail::WorldRect rect{at - glm::dvec2(0.5), at + glm::dvec2(0.5)};
+      const int dropped = checkCulled(polyline(points, 1.0f, false, false), 0.01, rect,
+                                      "lane " + std::to_string(lane));
+      EXPECT_GT(dropped, 0);
+    }
   }
 }
 
