@@ -52,55 +52,79 @@ std::span<const glm::vec2> finitePoints(const Polyline& line, std::vector<glm::v
 // bits are the same either way (each sum in the same lanes and order, the square roots and
 // minima exact or correctly rounded); the scalar loops are left for other machines. Measured
 // on 8.4 M points (a 10^6-vertex road's preview) in blocks of kSimplifyBlock: box 11.4 -> 2.9 ms,
-// pathLength 6.6 -> 3.2 ms (GCC 12 -O3 kept the scalar box's lanes on the stack).
+// pathLength 6.6 -> 3.2 ms (GCC 12 -O3 had kept the scalar box's lanes on the stack); a dashed
+// line's box and length then in one pass over its points (which come from memory), so an
+// insert + delete at 10^6 with GL went 119 -> 85 -> 78 ms (gl_frame_bench).
+#if defined(__SSE2__)
+/// pathLength's step: adds the lengths of the eight segments from the point whose floats start
+/// at p, segment k into lane k of `low` (k < 4) or k - 4 of `high`.
+inline void addLengths(const float* p, __m128& low, __m128& high) {
+  // Segments k and k + 1 as {dx, dy, dx, dy}, squared.
+  __m128 d01 = _mm_sub_ps(_mm_loadu_ps(p + 2), _mm_loadu_ps(p));
+  __m128 d23 = _mm_sub_ps(_mm_loadu_ps(p + 6), _mm_loadu_ps(p + 4));
+  __m128 d45 = _mm_sub_ps(_mm_loadu_ps(p + 10), _mm_loadu_ps(p + 8));
+  __m128 d67 = _mm_sub_ps(_mm_loadu_ps(p + 14), _mm_loadu_ps(p + 12));
+  d01 = _mm_mul_ps(d01, d01), d23 = _mm_mul_ps(d23, d23);
+  d45 = _mm_mul_ps(d45, d45), d67 = _mm_mul_ps(d67, d67);
+  // dx * dx + dy * dy of four segments at once.
+  const __m128 s0 = _mm_add_ps(_mm_shuffle_ps(d01, d23, _MM_SHUFFLE(2, 0, 2, 0)),
+                               _mm_shuffle_ps(d01, d23, _MM_SHUFFLE(3, 1, 3, 1)));
+  const __m128 s1 = _mm_add_ps(_mm_shuffle_ps(d45, d67, _MM_SHUFFLE(2, 0, 2, 0)),
+                               _mm_shuffle_ps(d45, d67, _MM_SHUFFLE(3, 1, 3, 1)));
+  low = _mm_add_ps(low, _mm_sqrt_ps(s0));
+  high = _mm_add_ps(high, _mm_sqrt_ps(s1));
+}
+#endif
 
 /// The length of q[first] .. q[last] (finite points), summed in eight interleaved sums (segment
 /// first + 8m + k into sums[k]): a fixed order, so every call gives the same bits.
 static_assert(sizeof(glm::vec2) == 2 * sizeof(float), "points read as x, y, x, y floats");
 
-float pathLength(std::span<const glm::vec2> q, std::size_t first, std::size_t last) {
-  std::array<float, 8> sums{};
-  std::size_t i = first;
-#if defined(__SSE2__)
-  const float* f = reinterpret_cast<const float*>(q.data());
-  __m128 low = _mm_setzero_ps(), high = _mm_setzero_ps();  // sums[0..3], sums[4..7]
-  for (; i + 8 <= last; i += 8) {
-    const float* p = f + 2 * i;
-    // Segments k and k + 1 as {dx, dy, dx, dy}, squared.
-    __m128 d01 = _mm_sub_ps(_mm_loadu_ps(p + 2), _mm_loadu_ps(p));
-    __m128 d23 = _mm_sub_ps(_mm_loadu_ps(p + 6), _mm_loadu_ps(p + 4));
-    __m128 d45 = _mm_sub_ps(_mm_loadu_ps(p + 10), _mm_loadu_ps(p + 8));
-    __m128 d67 = _mm_sub_ps(_mm_loadu_ps(p + 14), _mm_loadu_ps(p + 12));
-    d01 = _mm_mul_ps(d01, d01), d23 = _mm_mul_ps(d23, d23);
-    d45 = _mm_mul_ps(d45, d45), d67 = _mm_mul_ps(d67, d67);
-    // dx * dx + dy * dy of four segments at once.
-    const __m128 s0 = _mm_add_ps(_mm_shuffle_ps(d01, d23, _MM_SHUFFLE(2, 0, 2, 0)),
-                                 _mm_shuffle_ps(d01, d23, _MM_SHUFFLE(3, 1, 3, 1)));
-    const __m128 s1 = _mm_add_ps(_mm_shuffle_ps(d45, d67, _MM_SHUFFLE(2, 0, 2, 0)),
-                                 _mm_shuffle_ps(d45, d67, _MM_SHUFFLE(3, 1, 3, 1)));
-    low = _mm_add_ps(low, _mm_sqrt_ps(s0));
-    high = _mm_add_ps(high, _mm_sqrt_ps(s1));
-  }
-  _mm_storeu_ps(sums.data(), low);
-  _mm_storeu_ps(sums.data() + 4, high);
-#else
-  for (; i + 8 <= last; i += 8)
-    for (std::size_t k = 0; k < 8; ++k) {
-      const glm::vec2 d = q[i + k + 1] - q[i + k];
-      sums[k] += std::sqrt(d.x * d.x + d.y * d.y);
-    }
-#endif
+/// The eight sums' total and the tail's: segments i .. last - 1 after the lanes' loop.
+float lengthTotal(const std::array<float, 8>& sums, std::span<const glm::vec2> q, std::size_t i,
+                  std::size_t last) {
   float tail = 0.0f;
   for (; i < last; ++i) tail += glm::length(q[i + 1] - q[i]);
   return ((sums[0] + sums[1]) + (sums[2] + sums[3])) + ((sums[4] + sums[5]) + (sums[6] + sums[7])) +
          tail;
 }
 
+#if defined(__SSE2__)
+/// lengthTotal of the sums in two lanes of four.
+float lengthFrom(std::span<const glm::vec2> q, std::size_t i, std::size_t last, __m128 low,
+                 __m128 high) {
+  std::array<float, 8> sums;
+  _mm_storeu_ps(sums.data(), low);
+  _mm_storeu_ps(sums.data() + 4, high);
+  return lengthTotal(sums, q, i, last);
+}
+#endif
+
+float pathLength(std::span<const glm::vec2> q, std::size_t first, std::size_t last) {
+  std::size_t i = first;
+#if defined(__SSE2__)
+  const float* f = reinterpret_cast<const float*>(q.data());
+  __m128 low = _mm_setzero_ps(), high = _mm_setzero_ps();  // sums[0..3], sums[4..7]
+  for (; i + 8 <= last; i += 8) addLengths(f + 2 * i, low, high);
+  return lengthFrom(q, i, last, low, high);
+#else
+  std::array<float, 8> sums{};
+  for (; i + 8 <= last; i += 8)
+    for (std::size_t k = 0; k < 8; ++k) {
+      const glm::vec2 d = q[i + k + 1] - q[i + k];
+      sums[k] += std::sqrt(d.x * d.x + d.y * d.y);
+    }
+  return lengthTotal(sums, q, i, last);
+#endif
+}
+
 /// The box of q[first] .. q[last] as {loX, loY, hiX, hiY}, in four interleaved minima and
 /// maxima (point first + 4m + k in lane k); `bad` gains 1 when one of the points is not finite
-/// (the box then means nothing): p - p is 0 for a finite p and NaN otherwise.
+/// (the box then means nothing): p - p is 0 for a finite p and NaN otherwise. With `length`,
+/// also pathLength(q, first, last) into it, in the same pass over the points (the same bits):
+/// a long line's points are read from memory once, not twice.
 std::array<float, 4> box(std::span<const glm::vec2> q, std::size_t first, std::size_t last,
-                         std::uint32_t& bad) {
+                         std::uint32_t& bad, float* length = nullptr) {
   std::array<glm::vec2, 4> lo, hi, zero;
   lo.fill(q[first]);
   hi.fill(q[first]);
@@ -112,6 +136,23 @@ std::array<float, 4> box(std::span<const glm::vec2> q, std::size_t first, std::s
     const __m128 start = _mm_setr_ps(q[first].x, q[first].y, q[first].x, q[first].y);
     __m128 lo01 = start, lo23 = start, hi01 = start, hi23 = start;  // lanes 0, 1 and 2, 3
     __m128 zero01 = _mm_setzero_ps(), zero23 = _mm_setzero_ps();
+    if (length != nullptr) {
+      // Eight points and the eight segments from them at a time, while pathLength's loop
+      // would run; the box's own loop and the length's tail then finish each.
+      __m128 low = _mm_setzero_ps(), high = _mm_setzero_ps();
+      for (; i + 8 <= last; i += 8) {
+        const float* p = f + 2 * i;
+        addLengths(p, low, high);
+        for (int k = 0; k < 16; k += 8) {
+          const __m128 a = _mm_loadu_ps(p + k), b = _mm_loadu_ps(p + k + 4);
+          zero01 = _mm_add_ps(zero01, _mm_sub_ps(a, a));
+          zero23 = _mm_add_ps(zero23, _mm_sub_ps(b, b));
+          lo01 = _mm_min_ps(a, lo01), lo23 = _mm_min_ps(b, lo23);
+          hi01 = _mm_max_ps(a, hi01), hi23 = _mm_max_ps(b, hi23);
+        }
+      }
+      *length = lengthFrom(q, i, last, low, high);
+    }
     for (; i + 4 <= last + 1; i += 4) {
       const __m128 a = _mm_loadu_ps(f + 2 * i), b = _mm_loadu_ps(f + 2 * i + 4);
       zero01 = _mm_add_ps(zero01, _mm_sub_ps(a, a));
@@ -125,6 +166,7 @@ std::array<float, 4> box(std::span<const glm::vec2> q, std::size_t first, std::s
     _mm_storeu_ps(&zero[0].x, zero01), _mm_storeu_ps(&zero[2].x, zero23);
   }
 #else
+  if (length != nullptr) *length = pathLength(q, first, last);
   for (; i + 4 <= last + 1; i += 4)
     for (std::size_t k = 0; k < 4; ++k) {
       const glm::vec2 p = q[i + k];
@@ -188,8 +230,8 @@ bool blocksPassOne(const Polyline& line, std::span<const glm::vec2> q, std::size
       measured = cache->boxes[b];
       if (dashed) blockArcs[b] = cache->lengths[b];
     } else {
-      measured = box(q, first, last, bad);
-      const float length = dashed ? pathLength(q, first, last) : 0.0f;
+      float length = 0.0f;
+      measured = box(q, first, last, bad, dashed ? &length : nullptr);
       if (dashed) blockArcs[b] = length;
       if (cache != nullptr) {
         cache->boxes[b] = measured;

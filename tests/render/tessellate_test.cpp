@@ -526,22 +526,25 @@ TEST(Tessellate, CulledLinesKeepExactlyTheQuadsThatReachTheRectangle) {
 }
 
 // A straight line of six blocks with one spike, seen only where the spike's tip is: the
-// tip's block is found by its box, whatever the tip's place among the four lanes the box is
-// measured in and whichever way it points.
+// tip's block is found by its box, whatever the tip's place among the lanes the box is
+// measured in, whichever way it points, and dashed or not (a dashed line's boxes are measured
+// with its lengths).
 TEST(Tessellate, ASpikeIsFoundByItsBlocksBox) {
   const std::size_t n = 6 * detail::kSimplifyBlock;
   const std::array<glm::vec2, 4> ways{{{-50, 0}, {50, 0}, {0, -50}, {0, 50}}};
   for (std::size_t lane = 0; lane < 8; ++lane) {
     for (const glm::vec2 way : ways) {
-      std::vector<glm::vec2> points;
-      for (std::size_t i = 0; i < n; ++i) points.emplace_back(static_cast<float>(i), 0.0f);
-      const std::size_t tip = 2 * detail::kSimplifyBlock + 300 + lane;
-      points[tip] += way;
-      const glm::dvec2 at{points[tip]};
-      const detail::WorldRect rect{at - glm::dvec2(0.5), at + glm::dvec2(0.5)};
-      const int dropped = checkCulled(polyline(points, 1.0f, false, false), 0.01, rect,
-                                      "lane " + std::to_string(lane));
-      EXPECT_GT(dropped, 0);
+      for (const bool dashed : {false, true}) {
+        std::vector<glm::vec2> points;
+        for (std::size_t i = 0; i < n; ++i) points.emplace_back(static_cast<float>(i), 0.0f);
+        const std::size_t tip = 2 * detail::kSimplifyBlock + 300 + lane;
+        points[tip] += way;
+        const glm::dvec2 at{points[tip]};
+        const detail::WorldRect rect{at - glm::dvec2(0.5), at + glm::dvec2(0.5)};
+        const int dropped = checkCulled(polyline(points, 1.0f, false, dashed), 0.01, rect,
+                                        "lane " + std::to_string(lane));
+        EXPECT_GT(dropped, 0);
+      }
     }
   }
 }
