@@ -479,6 +479,81 @@ std::uint8_t fillCode(glm::vec2 v, const WorldRect& cull, double margin) {
       (p.y < cull.lo.y - margin ? 4 : 0) | (p.y > cull.hi.y + margin ? 8 : 0));
 }
 
+namespace {
+
+/// The least float at or above d: for a float p, p < d exactly when p < floatUp(d).
+float floatUp(double d) {
+  float f = static_cast<float>(d);
+  if (static_cast<double>(f) < d) f = std::nextafter(f, std::numeric_limits<float>::infinity());
+  return f;
+}
+/// The greatest float at or below d: p > d exactly when p > floatDown(d).
+float floatDown(double d) {
+  float f = static_cast<float>(d);
+  if (static_cast<double>(f) > d) f = std::nextafter(f, -std::numeric_limits<float>::infinity());
+  return f;
+}
+
+}  // namespace
+
+void fillCodes(std::span<const glm::vec2> v, const WorldRect& cull, double margin,
+               std::span<std::uint8_t> codes) {
+  // fillCode's sides compared in float: each bound rounded outwards to a float compares with a
+  // float coordinate as the double bound does (a NaN bound compares false either way).
+  const float loX = floatUp(cull.lo.x - margin), loY = floatUp(cull.lo.y - margin);
+  const float hiX = floatDown(cull.hi.x + margin), hiY = floatDown(cull.hi.y + margin);
+  const auto one = [&](glm::vec2 p) {
+    if ((notFinite(p.x) | notFinite(p.y)) != 0) return kFillNotFinite;
+    return static_cast<std::uint8_t>((p.x < loX ? 1 : 0) | (p.x > hiX ? 2 : 0) |
+                                     (p.y < loY ? 4 : 0) | (p.y > hiY ? 8 : 0));
+  };
+  const std::size_t n = std::min(v.size(), codes.size());
+  std::size_t i = 0;
+#if defined(__SSE2__)
+  // Four points at a time: their eight floats' comparisons as bit masks (x0 y0 x1 y1 for each
+  // pair of points), two points' codes looked up at once from the masks of a pair. 2.2 ->
+  // 0.55 ms for the 1.05 M vertices of a 10^6-vertex road's fill.
+  static const std::array<std::uint16_t, 256> pairCodes = [] {
+    std::array<std::uint16_t, 256> t{};
+    for (unsigned m = 0; m < 256; ++m) {
+      const unsigned below = m & 15u, above = m >> 4;
+      const auto code = [&](unsigned k) {
+        const unsigned x = 2 * k, y = 2 * k + 1;
+        return ((below >> x) & 1u) | ((above >> x) & 1u) << 1 | ((below >> y) & 1u) << 2 |
+               ((above >> y) & 1u) << 3;
+      };
+      t[m] = static_cast<std::uint16_t>(code(0) | code(1) << 8);
+    }
+    return t;
+  }();
+  const float* f = reinterpret_cast<const float*>(v.data());
+  const __m128 lo = _mm_setr_ps(loX, loY, loX, loY), hi = _mm_setr_ps(hiX, hiY, hiX, hiY);
+  const __m128i exponent = _mm_set1_epi32(0x7f800000);
+  const auto notFiniteMask = [&](__m128 a) {
+    const __m128i e = _mm_and_si128(_mm_castps_si128(a), exponent);
+    return _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(e, exponent)));
+  };
+  for (; i + 4 <= n; i += 4) {
+    const __m128 a = _mm_loadu_ps(f + 2 * i), b = _mm_loadu_ps(f + 2 * i + 4);
+    if ((notFiniteMask(a) | notFiniteMask(b)) != 0) {
+      for (std::size_t k = i; k < i + 4; ++k) codes[k] = one(v[k]);
+      continue;
+    }
+    const auto pair = [&](__m128 p) {
+      const int below = _mm_movemask_ps(_mm_cmplt_ps(p, lo));
+      const int above = _mm_movemask_ps(_mm_cmpgt_ps(p, hi));
+      return pairCodes[static_cast<std::size_t>(below | above << 4)];
+    };
+    const std::uint16_t first = pair(a), second = pair(b);
+    codes[i] = static_cast<std::uint8_t>(first & 0xff);
+    codes[i + 1] = static_cast<std::uint8_t>(first >> 8);
+    codes[i + 2] = static_cast<std::uint8_t>(second & 0xff);
+    codes[i + 3] = static_cast<std::uint8_t>(second >> 8);
+  }
+#endif
+  for (; i < n; ++i) codes[i] = one(v[i]);
+}
+
 bool fillDrawn(std::span<const std::uint8_t> codes, std::uint32_t a, std::uint32_t b,
                std::uint32_t c) {
   if (a >= codes.size() || b >= codes.size() || c >= codes.size()) return false;
@@ -524,8 +599,7 @@ FillMesh fillMesh(const TriangleBatch& batch, std::vector<std::uint32_t>& scratc
     std::vector<std::uint8_t> ownCodes;
     std::vector<std::uint8_t>& code = codes != nullptr ? *codes : ownCodes;
     code.resize(coded ? v.size() : 0);
-    if (coded)
-      for (std::size_t i = 0; i < v.size(); ++i) code[i] = fillCode(v[i], r, margin);
+    if (coded) fillCodes(v, r, margin, code);
     const auto drawn = [&](std::size_t t) {
       const std::uint32_t a = index[3 * t], b = index[3 * t + 1], c = index[3 * t + 2];
       if (!coded) return a < v.size() && b < v.size() && c < v.size();

@@ -651,6 +651,49 @@ TEST(Tessellate, KeptMeasuresGiveWhatFreshOnesGive) {
 
 // Culled to a rectangle, a fill keeps, in order, the triangles whose box meets it grown by the
 // margin; the rest go, and a batch left whole is still viewed, not copied.
+// fillCodes (four points at a time) gives fillCode's code for every point: points on a
+// rectangle's sides, a float's step inside and outside them, bounds between two floats, bounds
+// beyond float's range, points that are not finite, every length of the tail.
+TEST(FillMesh, FillCodesAreFillCodesCodes) {
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const float inf = std::numeric_limits<float>::infinity();
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  int checked = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    detail::WorldRect rect;
+    rect.lo = glm::dvec2(unit(rng) * 20.0 - 10.0, unit(rng) * 20.0 - 10.0);
+    rect.hi = rect.lo + glm::dvec2(unit(rng) * 10.0, unit(rng) * 10.0);
+    if (trial % 5 == 1)
+      rect.lo.x = std::nextafter(static_cast<double>(static_cast<float>(rect.lo.x)), 1e9);
+    if (trial % 7 == 2) rect = {glm::dvec2(-1e300), glm::dvec2(1e300)};
+    if (trial % 11 == 3) rect = {glm::dvec2(1e300), glm::dvec2(-1e300)};
+    const double margin = trial % 3 == 0 ? 0.0 : unit(rng) * 0.1;
+    const float sides[4] = {
+        static_cast<float>(rect.lo.x - margin), static_cast<float>(rect.lo.y - margin),
+        static_cast<float>(rect.hi.x + margin), static_cast<float>(rect.hi.y + margin)};
+    std::vector<glm::vec2> points(static_cast<std::size_t>(trial % 13 + unit(rng) * 60));
+    for (glm::vec2& p : points) {
+      for (int axis = 0; axis < 2; ++axis) {
+        float c = static_cast<float>(unit(rng) * 30.0 - 15.0);
+        const int pick = static_cast<int>(unit(rng) * 10);
+        if (pick < 4) c = sides[2 * static_cast<int>(unit(rng) * 2) + axis];  // on a side
+        if (pick == 4) c = std::nextafter(c, inf);
+        if (pick == 5) c = std::nextafter(c, -inf);
+        if (pick == 6 && unit(rng) < 0.2) c = unit(rng) < 0.5 ? nan : -inf;
+        p[axis] = c;
+      }
+    }
+    std::vector<std::uint8_t> codes(points.size(), 0xee);
+    detail::fillCodes(points, rect, margin, codes);
+    for (std::size_t i = 0; i < points.size(); ++i, ++checked)
+      ASSERT_EQ(codes[i], detail::fillCode(points[i], rect, margin))
+          << "trial " << trial << " point " << i << " (" << points[i].x << ", " << points[i].y
+          << ")";
+  }
+  EXPECT_GT(checked, 10000);
+}
+
 TEST(FillMesh, CulledTrianglesAreThoseWhoseBoxMeetsTheRectangle) {
   render::TriangleBatch indexed;
   for (int i = 0; i < 20; ++i) {

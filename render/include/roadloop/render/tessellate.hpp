@@ -137,6 +137,10 @@ FillMesh fillMesh(const TriangleBatch& batch, std::vector<std::uint32_t>& scratc
 /// kFillNotFinite and its three codes share no side.
 inline constexpr std::uint8_t kFillNotFinite = 16;
 std::uint8_t fillCode(glm::vec2 p, const WorldRect& cull, double margin);
+/// fillCode of each of the points into `codes` (as many as both hold), the same codes, four
+/// points at a time where the machine has SSE2.
+void fillCodes(std::span<const glm::vec2> points, const WorldRect& cull, double margin,
+               std::span<std::uint8_t> codes);
 /// Whether the triangle of corners a, b, c is drawn, by its corners' codes (fillCode):
 /// its indices in range of `codes`, its corners finite and not all on one side.
 bool fillDrawn(std::span<const std::uint8_t> codes, std::uint32_t a, std::uint32_t b,
