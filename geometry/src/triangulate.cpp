@@ -600,12 +600,14 @@ struct LiveFill::Impl {
   /// The flat indices from `from` on move by `delta` (+1: a vertex inserted at `from`; -1: the
   /// vertex at from - 1 deleted), in the id map and the listed triangles (whose places of
   /// deleted faces hold stale values that patchInside overwrites).
+  /// Flat indices from `from` on move by delta (+1 or -1): flatOf's (kGone stays) and the
+  /// listed triangles'. Branch-free selects, which the compiler vectorises
+  /// (2 M of the 10^6-vertex road's 3.2 M indices move on an average edit).
   void shiftFlats(std::uint32_t from, int delta, Triangulation& out) {
-    for (std::uint32_t& f : flatOf)
-      if (f != kGone && f >= from) f = static_cast<std::uint32_t>(static_cast<int>(f) + delta);
+    const auto step = static_cast<std::uint32_t>(delta);  // modulo 2^32: -1 subtracts one
+    for (std::uint32_t& f : flatOf) f += (f >= from) & (f != kGone) ? step : 0u;
     for (auto& tri : out.triangles)
-      for (std::uint32_t& f : tri)
-        if (f >= from) f = static_cast<std::uint32_t>(static_cast<int>(f) + delta);
+      for (std::uint32_t& f : tri) f += f >= from ? step : 0u;
   }
 
   /// After a vertex went in or out of ring k: the faces around `seeds` marked again and the
