@@ -198,15 +198,17 @@ const render::DrawList& App::sceneLayer() {
                                         patch->index, sceneLayer_, pipeline_.changedTriangles(),
                                         &sceneLayerLines_, &sceneLayerFill_);
       return render::patchVertexPresence(doc_.scene(), pipeline_.derived(), options, patch->ring,
-                                         patch->index, patch->kind == Kind::Inserted, sceneLayer_);
+                                         patch->index, patch->kind == Kind::Inserted, sceneLayer_,
+                                         &sceneLayerLines_);
     };
-    // What the renderer is told changed (sceneLayerChange): only a moved vertex's patch names it.
+    // What the renderer is told changed (sceneLayerChange): a patch's lines, and a moved
+    // vertex's fill (an inserted or deleted one moves every later index: not named).
     sceneLayerLines_.clear();
     sceneLayerFill_.named = false;
     sceneLayerChangedSince_ = 0;
     if (patchable && patched()) {
       ++sceneLayerPatches_;
-      if (patch->kind == Kind::Moved) sceneLayerChangedSince_ = sceneLayerVersion_;
+      sceneLayerChangedSince_ = sceneLayerVersion_;
     } else {
       render::buildDrawList(doc_.scene(), pipeline_.derived(), options, sceneLayer_,
                             render::Layers::Scene);

@@ -117,8 +117,9 @@ class App {
     return sceneLayerVersion_;
   }
   /// The layer's last change, for the renderer (render::DrawParts::changedSince, changedLines,
-  /// changedFill): when sceneLayer() last patched a moved vertex, the version it patched, the
-  /// polylines' points and the fill's vertices and triangles it rewrote; otherwise since = 0.
+  /// changedFill): when sceneLayer() last patched a moved, inserted or deleted vertex, the
+  /// version it patched, the polylines' points it rewrote and, of a moved vertex, the fill's
+  /// vertices and triangles; otherwise since = 0.
   /// Brings the layer up to date first.
   struct SceneLayerChange {
     std::uint64_t since = 0;

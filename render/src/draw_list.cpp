@@ -665,7 +665,8 @@ bool patchMovedVertex(const scene::Scene& scene, const Derived& derived, const D
 
 bool patchVertexPresence(const scene::Scene& scene, const Derived& derived,
                          const DrawOptions& options, int ring, int index, bool inserted,
-                         DrawList& list) {
+                         DrawList& list, std::vector<LineChange>* changedLines) {
+  if (changedLines) changedLines->clear();
   if (ring < 0 || index < 0) return false;
   const auto r = static_cast<std::size_t>(ring), i = static_cast<std::size_t>(index);
   const std::optional<PatchTargets> t =
@@ -709,6 +710,21 @@ bool patchVertexPresence(const scene::Scene& scene, const Derived& derived,
     }
     forEachSpanPoint(t->spanVertex, n, span,
                      [&](std::size_t j) { points[j] = toFloat(smooth.rings[r][j]); });
+  }
+  if (changedLines) {
+    // Each line from its first point that differs to its end (every later point moved).
+    const auto resized = [&](const Polyline& line, std::size_t first) {
+      const auto size = static_cast<std::uint32_t>(line.points.size());
+      changedLines->push_back({static_cast<std::uint32_t>(&line - list.polylines.data()),
+                               static_cast<std::uint32_t>(first), size - 1, size});
+    };
+    resized(*t->control, i);
+    if (t->withPreview) {
+      std::size_t first = i * t->perSpan;  // the span's points in or out
+      forEachSpanPoint(t->spanVertex, n, t->perSpan,
+                       [&](std::size_t j) { first = std::min(first, j); });
+      resized(*t->preview, first);
+    }
   }
   return true;
 }

@@ -698,8 +698,14 @@ struct Renderer::Impl {
     const bool changeOfIt = parts.changedSince != 0 && parts.changedSince == slot.stamp &&
                             slot.lineBlocks.size() == list.polylines.size();
     if (changeOfIt) {
-      for (const LineChange& c : parts.changedLines)
-        if (c.line < slot.lineBlocks.size()) slot.lineBlocks[c.line].markChanged(c.first, c.last);
+      for (const LineChange& c : parts.changedLines) {
+        if (c.line >= slot.lineBlocks.size()) continue;
+        if (c.points != 0) {
+          slot.lineBlocks[c.line].markResized(c.first, c.points);
+        } else {
+          slot.lineBlocks[c.line].markChanged(c.first, c.last);
+        }
+      }
       return;
     }
     slot.lineBlocks.resize(list.polylines.size());

@@ -370,6 +370,23 @@ void LineBlocks::markChanged(std::size_t first, std::size_t last) {
   for (std::size_t b = from; b <= to; ++b) stale[b] = 1;
 }
 
+void LineBlocks::markResized(std::size_t first, std::size_t newPoints) {
+  if (points == 0) return;
+  if (newPoints == 0) {
+    points = 0;
+    return;
+  }
+  // Block b's measures are of points b * kSimplifyBlock .. (b + 1) * kSimplifyBlock: those of a
+  // block before `from` all lie before `first`, at the same places in the line as before.
+  const std::size_t blocks = (newPoints + kSimplifyBlock - 1) / kSimplifyBlock;
+  const std::size_t from = std::min((first == 0 ? 0 : first - 1) / kSimplifyBlock, blocks);
+  boxes.resize(blocks);
+  lengths.resize(blocks);
+  stale.resize(blocks);
+  std::fill(stale.begin() + static_cast<std::ptrdiff_t>(from), stale.end(), std::uint8_t{1});
+  points = newPoints;
+}
+
 bool simplifyPolyline(const Polyline& line, double unitsPerPixel, std::vector<glm::vec2>& out) {
   // A ring of 10^6 vertices becomes what the screen can show.
   PolylineScratch scratch;

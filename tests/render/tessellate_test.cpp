@@ -649,8 +649,6 @@ TEST(Tessellate, KeptMeasuresGiveWhatFreshOnesGive) {
   EXPECT_GT(cut, 300);  // the views do leave most of each line out
 }
 
-// Culled to a rectangle, a fill keeps, in order, the triangles whose box meets it grown by the
-// margin; the rest go, and a batch left whole is still viewed, not copied.
 // fillCodes (four points at a time) gives fillCode's code for every point: points on a
 // rectangle's sides, a float's step inside and outside them, bounds between two floats, bounds
 // beyond float's range, points that are not finite, every length of the tail.
@@ -694,6 +692,69 @@ TEST(FillMesh, FillCodesAreFillCodesCodes) {
   EXPECT_GT(checked, 10000);
 }
 
+// Points inserted or erased (a vertex in or out of a ring, its span of the preview): the
+// blocks wholly before the change keep their measures (LineBlocks::markResized), and what is
+// drawn is what fresh measures give, at a block's start or end, the line's ends or anywhere.
+TEST(Tessellate, KeptMeasuresSurviveInsertsAndErases) {
+  std::mt19937 rng(29);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const auto same = [](const Mesh& a, const Mesh& b) {
+    return a.indices == b.indices && a.vertices.size() == b.vertices.size() &&
+           std::equal(a.vertices.begin(), a.vertices.end(), b.vertices.begin(), sameVertex);
+  };
+  const auto step = [&] {
+    return glm::vec2(static_cast<float>(unit(rng) * 2.0 - 0.5),
+                     static_cast<float>(unit(rng) * 2.0 - 1.0));
+  };
+  for (int trial = 0; trial < 30; ++trial) {
+    std::vector<glm::vec2> points;
+    glm::vec2 p{0.0f};
+    const std::size_t n0 = (4 + static_cast<std::size_t>(unit(rng) * 5)) * detail::kSimplifyBlock;
+    for (std::size_t i = 0; i < n0; ++i) points.push_back(p += step());
+    Polyline line = polyline(points, 2.0f, trial % 2 == 0, trial % 3 != 0);
+    detail::LineBlocks measures;
+    detail::PolylineScratch scratch;
+    const auto culled = [&](const detail::WorldRect& rect, detail::LineBlocks* m) {
+      Mesh mesh;
+      detail::tessellatePolyline(line, 0.05, mesh.vertices, mesh.indices, scratch, &rect, m);
+      return mesh;
+    };
+    for (int edit = 0; edit < 16; ++edit) {
+      std::vector<glm::vec2>& q = line.points;
+      const std::size_t n = q.size();
+      const std::size_t block =
+          static_cast<std::size_t>(unit(rng) * static_cast<double>(n / detail::kSimplifyBlock));
+      std::size_t at = edit % 4 == 0   ? block * detail::kSimplifyBlock
+                       : edit % 4 == 1 ? block * detail::kSimplifyBlock + detail::kSimplifyBlock - 1
+                       : edit % 4 == 2
+                           ? (edit % 8 == 2 ? 0 : n - 1)
+                           : static_cast<std::size_t>(unit(rng) * static_cast<double>(n));
+      at = std::min(at, n - 1);
+      const std::size_t count = 1 + static_cast<std::size_t>(unit(rng) * 9);
+      if (edit % 2 == 0) {
+        std::vector<glm::vec2> added(count);
+        for (glm::vec2& a : added) a = q[at] + step();
+        q.insert(q.begin() + static_cast<std::ptrdiff_t>(at), added.begin(), added.end());
+      } else {
+        q.erase(q.begin() + static_cast<std::ptrdiff_t>(at),
+                q.begin() + static_cast<std::ptrdiff_t>(std::min(n, at + count)));
+      }
+      measures.markResized(at, q.size());
+      const glm::dvec2 c = glm::dvec2(q[std::min(at, q.size() - 1)]);
+      const detail::WorldRect rect{c - glm::dvec2(5.0), c + glm::dvec2(5.0)};
+      const Mesh kept = culled(rect, &measures);
+      EXPECT_TRUE(same(kept, culled(rect, nullptr))) << "trial " << trial << " edit " << edit;
+      // And a view elsewhere, beyond the change.
+      const glm::dvec2 far = glm::dvec2(q[(at + q.size() / 2) % q.size()]);
+      const detail::WorldRect there{far - glm::dvec2(5.0), far + glm::dvec2(5.0)};
+      EXPECT_TRUE(same(culled(there, &measures), culled(there, nullptr)))
+          << "trial " << trial << " edit " << edit << " elsewhere";
+    }
+  }
+}
+
+// Culled to a rectangle, a fill keeps, in order, the triangles whose box meets it grown by the
+// margin; the rest go, and a batch left whole is still viewed, not copied.
 TEST(FillMesh, CulledTrianglesAreThoseWhoseBoxMeetsTheRectangle) {
   render::TriangleBatch indexed;
   for (int i = 0; i < 20; ++i) {

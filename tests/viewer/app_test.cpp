@@ -594,11 +594,45 @@ TEST_F(AppTest, InsertsAndDeletesPatchTheSceneLayerToWhatABuildGives) {
   ASSERT_TRUE(app_.roadEditor());
   app_.updateDerived();
   (void)app_.sceneLayer();
+  // The layer's lines and version before each edit: a patch names, for the renderer, each
+  // line it changed from the first point that differs (its new size beside it), and leaves
+  // the others as they were.
+  std::vector<render::Polyline> linesBefore = app_.sceneLayer().polylines;
+  std::uint64_t versionBefore = app_.sceneLayerVersion();
+  const auto expectNamed = [&](const std::string& what) {
+    const App::SceneLayerChange change = app_.sceneLayerChange();
+    EXPECT_EQ(change.since, versionBefore) << what;
+    ASSERT_TRUE(change.fill != nullptr);
+    EXPECT_FALSE(change.fill->named) << what << ": every index after the vertex moved";
+    const std::vector<render::Polyline>& lines = app_.sceneLayer().polylines;
+    ASSERT_EQ(lines.size(), linesBefore.size()) << what;
+    std::size_t named = 0;
+    for (std::size_t k = 0; k < lines.size(); ++k) {
+      const std::vector<glm::vec2>&now = lines[k].points, &was = linesBefore[k].points;
+      const auto c = std::find_if(change.lines.begin(), change.lines.end(),
+                                  [&](const render::LineChange& l) { return l.line == k; });
+      if (c == change.lines.end()) {
+        EXPECT_EQ(now, was) << what << ": line " << k << " changed unnamed";
+        continue;
+      }
+      ++named;
+      EXPECT_EQ(c->points, now.size()) << what << ": line " << k;
+      EXPECT_EQ(c->last + 1, now.size()) << what << ": line " << k;
+      ASSERT_LE(c->first, std::min(now.size(), was.size())) << what << ": line " << k;
+      for (std::size_t j = 0; j < c->first; ++j)
+        ASSERT_EQ(now[j], was[j]) << what << ": point " << j << " of line " << k
+                                  << " changed before the named change";
+    }
+    EXPECT_EQ(named, app_.showPreview() ? 2u : 1u) << what << ": the control line, the preview";
+  };
   const auto expectPatched = [&](const std::string& what, bool patched) {
     const std::uint64_t before = app_.sceneLayerPatches();
     expectLayerFresh(app_, what);
     EXPECT_EQ(app_.pipeline().lastUpdate(), geometry::LiveUpdate::Incremental) << what;
     EXPECT_EQ(app_.sceneLayerPatches(), before + (patched ? 1 : 0)) << what;
+    if (patched) expectNamed(what);
+    linesBefore = app_.sceneLayer().polylines;
+    versionBefore = app_.sceneLayerVersion();
   };
   const auto insertOn = [&](int ring, int edge, double outwards) {
     const geometry::Ring& r = scene().road.rings[static_cast<std::size_t>(ring)];
@@ -627,6 +661,8 @@ TEST_F(AppTest, InsertsAndDeletesPatchTheSceneLayerToWhatABuildGives) {
   ASSERT_FALSE(app_.showPreview());
   app_.updateDerived();
   (void)app_.sceneLayer();
+  linesBefore = app_.sceneLayer().polylines;
+  versionBefore = app_.sceneLayerVersion();
   ASSERT_TRUE(insertOn(0, 9000, 1.0005));
   expectPatched("insert without the preview", true);
   key(GLFW_KEY_P);

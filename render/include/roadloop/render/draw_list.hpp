@@ -209,6 +209,9 @@ void buildDrawList(const scene::Scene& scene, const Derived& derived, const Draw
 struct LineChange {
   std::uint32_t line = 0;
   std::uint32_t first = 0, last = 0;
+  /// Nonzero: points were inserted or erased from `first` on (every later point moved, `last`
+  /// is the line's last point) and the line is now this long.
+  std::uint32_t points = 0;
   bool operator==(const LineChange&) const = default;
 };
 
@@ -244,8 +247,10 @@ bool patchMovedVertex(const scene::Scene& scene, const Derived& derived, const D
 /// the control line, its span's points in or out of the preview line, the fill's indices
 /// copied again (every index after the vertex moved) and the preview's spans around it
 /// rewritten. Declines (false, nothing changed) as patchMovedVertex does.
+/// `changedLines`, when given, receives the control and preview lines' changes (cleared
+/// first): from the first point that differs, with their new sizes (LineChange::points).
 bool patchVertexPresence(const scene::Scene& scene, const Derived& derived,
                          const DrawOptions& options, int ring, int index, bool inserted,
-                         DrawList& list);
+                         DrawList& list, std::vector<LineChange>* changedLines = nullptr);
 
 }  // namespace roadloop::render

@@ -73,6 +73,10 @@ struct LineBlocks {
   /// Points first..last (inclusive) of the line changed: the blocks whose box or length they
   /// enter are measured again at the next call.
   void markChanged(std::size_t first, std::size_t last);
+  /// Points were inserted or erased from `first` on and the line is now `points` long (every
+  /// later point moved: a vertex inserted or deleted): the blocks wholly before `first` keep
+  /// their measures, the others are measured again at the next call.
+  void markResized(std::size_t first, std::size_t points);
   /// Everything is measured again at the next call.
   void forget() { points = 0; }
 };
