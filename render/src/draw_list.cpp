@@ -68,8 +68,21 @@ void ringPolyline(const geometry::Ring& ring, float widthPx, Color color, bool d
 /// The fill's indices: the triangles whose corners are all vertices (none left out from
 /// LiveRoad or triangulate(); a defensive skip).
 void fillIndices(const geometry::Triangulation& tri, TriangleBatch& fill) {
-  fill.indices.clear();
   geometry::reserveWithRoom(fill.indices, 3 * tri.triangles.size());
+  // Copied whole with the largest index found on the way (a loop the compiler vectorises),
+  // and again leaving out the triangles with an index out of range when there are any.
+  fill.indices.resize(3 * tri.triangles.size());
+  std::uint32_t* out = fill.indices.data();
+  std::uint32_t largest = 0;
+  for (const auto& t : tri.triangles) {
+    for (std::size_t c = 0; c < 3; ++c) {
+      out[c] = t[c];
+      largest = std::max(largest, t[c]);
+    }
+    out += 3;
+  }
+  if (tri.triangles.empty() || largest < tri.vertices.size()) return;
+  fill.indices.clear();
   for (const auto& t : tri.triangles) {
     if (t[0] >= tri.vertices.size() || t[1] >= tri.vertices.size() || t[2] >= tri.vertices.size())
       continue;

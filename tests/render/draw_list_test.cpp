@@ -98,6 +98,28 @@ TEST(DrawList, FillHasTheTriangulationsTriangles) {
   EXPECT_GT(list.primitiveCount(), fill.triangleCount());
 }
 
+// A triangulation naming a vertex it does not have (a mismatched Derived): those triangles
+// are left out of the fill, the others kept in order, wherever the bad index is.
+TEST(DrawList, FillLeavesOutTrianglesOfMissingVertices) {
+  const scene::Scene s = loadExample("oval.json");
+  const scene::Derived good = scene::derive(s, 3);
+  ASSERT_GT(good.triangulation.triangles.size(), 6u);
+  const auto n = static_cast<std::uint32_t>(good.triangulation.vertices.size());
+  for (const std::size_t corner : {0u, 1u, 2u}) {
+    scene::Derived d = good;
+    auto& triangles = d.triangulation.triangles;
+    triangles[1][corner] = n;  // one past the end
+    triangles[4][corner] = ~0u;
+    const DrawList list = render::buildDrawList(s, d);
+    ASSERT_EQ(list.triangles.size(), 1u);
+    std::vector<std::uint32_t> expected;
+    for (std::size_t t = 0; t < triangles.size(); ++t)
+      if (t != 1 && t != 4)
+        expected.insert(expected.end(), triangles[t].begin(), triangles[t].end());
+    EXPECT_EQ(list.triangles[0].indices, expected) << "corner " << corner;
+  }
+}
+
 TEST(DrawList, FigureEightShowsCrossingEdgesAndPoint) {
   const scene::Scene s = loadExample("figure_eight.json");
   const scene::Derived d = scene::derive(s, 3);
