@@ -79,7 +79,10 @@ struct LiveRoad::Impl {
   // per-edge array: issue 10 item 5, memory).
   std::vector<std::uint32_t> offsets;
   detail::SegmentGrid grid;
-  std::vector<bool> moved;  // edge id -> its grid entry is stale (a bit an edge)
+  // Edge id -> its grid entry is stale. A byte an edge, not std::vector<bool>'s bit: an
+  // insert or delete shifts it, which libstdc++ does bit by bit for vector<bool> (1.7 ms at
+  // 10^6 edges, against 0.03 ms for bytes).
+  std::vector<std::uint8_t> moved;
   std::vector<std::uint32_t> movedList;
   std::vector<std::uint32_t> candidates;  // one query's edge ids, sorted to visit each once
   detail::LiveFill fill;
@@ -177,7 +180,7 @@ struct LiveRoad::Impl {
     }
     offsets.push_back(static_cast<std::uint32_t>(segments.size()));
     grid.build(segments);
-    moved.assign(segments.size(), false);
+    moved.assign(segments.size(), 0);
     movedList.clear();
     gridReady = true;
   }
@@ -346,7 +349,7 @@ struct LiveRoad::Impl {
 
   void markMoved(std::uint32_t id) {
     if (moved[id]) return;
-    moved[id] = true;
+    moved[id] = 1;
     movedList.push_back(id);
   }
 
@@ -551,7 +554,7 @@ LiveUpdate LiveRoad::insertVertex(int ring, int index, glm::dvec2 p, double shar
   m.grid.relabel([first](std::uint32_t id) { return id >= first ? id + 1 : id; });
   for (std::uint32_t& id : m.movedList)
     if (id >= first) ++id;
-  m.moved.insert(m.moved.begin() + first, false);
+  m.moved.insert(m.moved.begin() + first, std::uint8_t{0});
   for (std::size_t j = k + 1; j < m.offsets.size(); ++j) ++m.offsets[j];
   m.markMoved(edge >= first ? edge + 1 : edge);
   m.markMoved(first);
