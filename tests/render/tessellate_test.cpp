@@ -424,6 +424,11 @@ std::vector<Quad> quads(const Mesh& mesh) {
 bool sameVertex(const ShapeVertex& a, const ShapeVertex& b) {
   return std::memcmp(&a, &b, sizeof(ShapeVertex)) == 0;
 }
+/// The same indices and the same vertices, bit for bit.
+bool same(const Mesh& a, const Mesh& b) {
+  return a.indices == b.indices && a.vertices.size() == b.vertices.size() &&
+         std::equal(a.vertices.begin(), a.vertices.end(), b.vertices.begin(), sameVertex);
+}
 bool sameQuad(const Quad& a, const Quad& b) {
   for (std::size_t k = 0; k < 6; ++k)
     if (!sameVertex(a[k], b[k])) return false;
@@ -587,10 +592,6 @@ TEST(Simplify, ABlockKeepsWhatItKeepsWhateverTheOthersHold) {
 TEST(Tessellate, KeptMeasuresGiveWhatFreshOnesGive) {
   std::mt19937 rng(23);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
-  const auto same = [](const Mesh& a, const Mesh& b) {
-    return a.indices == b.indices && a.vertices.size() == b.vertices.size() &&
-           std::equal(a.vertices.begin(), a.vertices.end(), b.vertices.begin(), sameVertex);
-  };
   int cut = 0;
   for (int trial = 0; trial < 60; ++trial) {
     std::vector<glm::vec2> points;
@@ -698,10 +699,6 @@ TEST(FillMesh, FillCodesAreFillCodesCodes) {
 TEST(Tessellate, KeptMeasuresSurviveInsertsAndErases) {
   std::mt19937 rng(29);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
-  const auto same = [](const Mesh& a, const Mesh& b) {
-    return a.indices == b.indices && a.vertices.size() == b.vertices.size() &&
-           std::equal(a.vertices.begin(), a.vertices.end(), b.vertices.begin(), sameVertex);
-  };
   const auto step = [&] {
     return glm::vec2(static_cast<float>(unit(rng) * 2.0 - 0.5),
                      static_cast<float>(unit(rng) * 2.0 - 1.0));
