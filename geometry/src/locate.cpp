@@ -336,6 +336,7 @@ void RoadLocator::build() {
       forEachCell(edges_[id], [&](std::size_t c) { ids[fill[c]++] = id; });
   }
   cells_.assign(cellCount + 1, Cell{});
+  base_.assign(cellCount + 1, 0);
   for (std::size_t c = 0; c <= cellCount; ++c)
     cells_[c].first = static_cast<std::uint32_t>(offsets[c]);
 
@@ -368,7 +369,7 @@ void RoadLocator::build() {
     std::uint8_t parity = 0;
     for (std::size_t j = 0; j < nx_; ++j) {
       parity ^= diff[j];
-      cells_[i * nx_ + j].base = parity != 0;
+      base_[i * nx_ + j] = parity;
     }
   }
 
@@ -390,7 +391,7 @@ void RoadLocator::finishCell(std::size_t i, std::size_t j, std::vector<std::uint
   right.clear();
   for (std::uint32_t k = cell.first; k < end; ++k) {
     const Edge& e = edges_[ids[k]];
-    if (crosses(e.a, e.b, r)) cell.base = !cell.base;
+    if (crosses(e.a, e.b, r)) base_[i * nx_ + j] ^= 1;
     if (e.a.x > r.x) right.push_back(e.a.y);
     if (e.b.x > r.x) right.push_back(e.b.y);
   }
@@ -419,7 +420,11 @@ void RoadLocator::finishCell(std::size_t i, std::size_t j, std::vector<std::uint
     lowY_[k] = e.a.y;
     if (k >= cell.shortFirst) height = std::max(height, e.b.y - e.a.y);
   }
-  cell.shortHeight = height + margin_;
+  // As a float rounded up: still at least every short edge's height (infinite past float's range).
+  const double bound = height + margin_;
+  cell.shortHeight = static_cast<float>(bound);
+  if (static_cast<double>(cell.shortHeight) < bound)
+    cell.shortHeight = std::nextafter(cell.shortHeight, std::numeric_limits<float>::infinity());
 }
 
 bool RoadLocator::onRoad(glm::dvec2 p) const {
@@ -432,7 +437,7 @@ RoadLocator::Where RoadLocator::where(glm::dvec2 p) const {
   const Cell& cell = cells_[i * nx_ + j];
   const Cell& next = cells_[i * nx_ + j + 1];
   const double bandLo = std::min(p.y, ymid_[i]), bandHi = std::max(p.y, ymid_[i]);
-  bool inside = cell.base;
+  bool inside = base_[i * nx_ + j] != 0;
   for (std::uint32_t k = cell.oddFirst; k < next.oddFirst; ++k)
     inside ^= oddY_[k] > bandLo && oddY_[k] <= bandHi;
   for (std::uint32_t k = cell.first; k < cell.shortFirst; ++k)
@@ -440,7 +445,7 @@ RoadLocator::Where RoadLocator::where(glm::dvec2 p) const {
   // Short edges with lower y <= p.y, down to those too low to reach p.y.
   const double* begin = lowY_.data() + cell.shortFirst;
   const double* it = std::upper_bound(begin, lowY_.data() + next.first, p.y);
-  const double stop = p.y - cell.shortHeight;
+  const double stop = p.y - static_cast<double>(cell.shortHeight);
   while (it != begin && *--it >= stop) {
     const Edge& e = edges_[ids_[static_cast<std::size_t>(it - lowY_.data())]];
     if (visit(e.a, e.b, p, inside)) return Where::Boundary;

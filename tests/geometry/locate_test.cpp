@@ -276,6 +276,41 @@ TEST(Locate, LargeStarMatchesBruteForce) {
   expectAgreement(road, queries);
 }
 
+// A histogram road (teeth of random heights, so short vertical edges whose heights no float
+// holds): points on a vertical edge a few ulps below its top are on the road. A cell scans
+// its short edges down to its tallest one's height, kept as a float rounded up; rounded to
+// nearest it would stop short of some of them.
+TEST(Locate, PointsJustBelowAShortEdgesTopAreOnTheRoad) {
+  std::mt19937 rng(41);
+  std::uniform_real_distribution<double> height(1.0, 1.2);
+  constexpr int kTeeth = 2000;
+  std::vector<double> h(kTeeth);
+  for (double& t : h) t = height(rng);
+  Ring ring;
+  for (int k = 0; k < kTeeth; ++k) {
+    ring.push_back({k, h[static_cast<std::size_t>(k)]});
+    ring.push_back({k + 1, h[static_cast<std::size_t>(k)]});
+  }
+  ring.push_back({kTeeth, 0.0});
+  ring.push_back({0.0, 0.0});
+  std::reverse(ring.begin(), ring.end());  // counter-clockwise
+  const Road road{{ring}};
+  const RoadLocator locator(road);
+  int checked = 0;
+  for (int k = 0; k + 1 < kTeeth; ++k) {
+    const double top = std::max(h[static_cast<std::size_t>(k)], h[static_cast<std::size_t>(k) + 1]);
+    double y = top;
+    for (int step = 0; step < 6; ++step) {
+      y = std::nextafter(y, 0.0);
+      const glm::dvec2 p{k + 1, y};
+      ASSERT_TRUE(onRoad(road, p));
+      ASSERT_TRUE(locator.onRoad(p)) << "tooth " << k << ", " << step + 1 << " ulps below";
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 10000);
+}
+
 TEST(Locate, ExactCopiesScaledByPowersOfTwoKeepEveryVerdict) {
   // x -> s x + o with s a power of two and o representable so that every coordinate stays exact:
   // the transformed road and query must give the untransformed verdict (far from unit scale,

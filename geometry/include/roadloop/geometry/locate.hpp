@@ -73,12 +73,12 @@ class RoadLocator {
   // Cell c owns entries [first, cells_[c + 1].first): first its tall edges, then from
   // shortFirst on its short ones sorted by lower y; and the odd endpoints
   // [oddFirst, cells_[c + 1].oddFirst). cells_ ends with a sentinel.
+  // 16 bytes a cell (about one a vertex); each cell's parity is in base_.
   struct Cell {
     std::uint32_t first = 0;
     std::uint32_t shortFirst = 0;
     std::uint32_t oddFirst = 0;
-    bool base = false;         // crossing parity at the reference point, less the cell's edges'
-    double shortHeight = 0.0;  // at least the height of every short edge
+    float shortHeight = 0.0f;  // at least the height of every short edge (rounded up)
   };
 
   enum class Where { Off, Boundary, Inside };
@@ -141,6 +141,8 @@ class RoadLocator {
   std::vector<double> ys_;    // ny_ + 1 row borders
   std::vector<double> ymid_;  // ny_ row midpoints: the reference points' y
   std::vector<Cell> cells_;
+  std::vector<std::uint8_t> base_;  // per cell: crossing parity at the reference point, less
+                                    // the cell's edges'
   std::vector<std::uint32_t> ids_;  // edge index per entry
   std::vector<double> lowY_;        // lower y of the edge per entry
   std::vector<double> oddY_;        // y of the endpoints right of the cell that count (see .cpp)
