@@ -330,7 +330,7 @@ void Pipeline::collectChecks() {
 
 void Pipeline::updateWarnings(const scene::Scene& s) {
   // Only cars ask where the road is (their warnings, body flags and outlines): a road without
-  // cars keeps no locator (about 130 bytes a vertex) and gets one when a car comes, whose
+  // cars keeps no locator (about 76 bytes a vertex) and gets one when a car comes, whose
   // change makes the warnings stale.
   const bool wanted = derived_.validation.valid && !s.cars.empty();
   if (locatorStale_ && wanted && background_ && s.road.vertexCount() > kLargeRoadVertices) {
