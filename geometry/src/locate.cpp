@@ -14,6 +14,8 @@
 // visits a cell's tall edges and, by binary search, the short edges that may reach p.y.
 #include "roadloop/geometry/locate.hpp"
 
+#include "roadloop/geometry/float_bounds.hpp"
+
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <glm/common.hpp>
 
@@ -420,11 +422,7 @@ void RoadLocator::finishCell(std::size_t i, std::size_t j, std::vector<std::uint
     lowY_[k] = e.a.y;
     if (k >= cell.shortFirst) height = std::max(height, e.b.y - e.a.y);
   }
-  // As a float rounded up: still at least every short edge's height (infinite past float's range).
-  const double bound = height + margin_;
-  cell.shortHeight = static_cast<float>(bound);
-  if (static_cast<double>(cell.shortHeight) < bound)
-    cell.shortHeight = std::nextafter(cell.shortHeight, std::numeric_limits<float>::infinity());
+  cell.shortHeight = floatAtLeast(height + margin_);  // rounded up: still a bound
 }
 
 bool RoadLocator::onRoad(glm::dvec2 p) const {

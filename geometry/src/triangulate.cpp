@@ -598,11 +598,9 @@ struct LiveFill::Impl {
   }
 
   /// The flat indices from `from` on move by `delta` (+1: a vertex inserted at `from`; -1: the
-  /// vertex at from - 1 deleted), in the id map and the listed triangles (whose places of
-  /// deleted faces hold stale values that patchInside overwrites).
-  /// Flat indices from `from` on move by delta (+1 or -1): flatOf's (kGone stays) and the
-  /// listed triangles'. Branch-free selects, which the compiler vectorises
-  /// (2 M of the 10^6-vertex road's 3.2 M indices move on an average edit).
+  /// vertex at from - 1 deleted), in the id map (kGone stays) and the listed triangles (whose
+  /// places of deleted faces hold stale values that patchInside overwrites). Branch-free
+  /// selects, which the compiler vectorises.
   void shiftFlats(std::uint32_t from, int delta, Triangulation& out) {
     const auto step = static_cast<std::uint32_t>(delta);  // modulo 2^32: -1 subtracts one
     for (std::uint32_t& f : flatOf) f += (f >= from) & (f != kGone) ? step : 0u;

@@ -1,5 +1,7 @@
 #include "roadloop/render/tessellate.hpp"
 
+#include "roadloop/geometry/float_bounds.hpp"
+
 #include <glm/geometric.hpp>
 
 #include <algorithm>
@@ -76,8 +78,6 @@ inline void addLengths(const float* p, __m128& low, __m128& high) {
 }
 #endif
 
-/// The length of q[first] .. q[last] (finite points), summed in eight interleaved sums (segment
-/// first + 8m + k into sums[k]): a fixed order, so every call gives the same bits.
 static_assert(sizeof(glm::vec2) == 2 * sizeof(float), "points read as x, y, x, y floats");
 
 /// The eight sums' total and the tail's: segments i .. last - 1 after the lanes' loop.
@@ -100,6 +100,8 @@ float lengthFrom(std::span<const glm::vec2> q, std::size_t i, std::size_t last, 
 }
 #endif
 
+/// The length of q[first] .. q[last] (finite points), summed in eight interleaved sums (segment
+/// first + 8m + k into sums[k]): a fixed order, so every call gives the same bits.
 float pathLength(std::span<const glm::vec2> q, std::size_t first, std::size_t last) {
   std::size_t i = first;
 #if defined(__SSE2__)
@@ -119,10 +121,10 @@ float pathLength(std::span<const glm::vec2> q, std::size_t first, std::size_t la
 }
 
 /// The box of q[first] .. q[last] as {loX, loY, hiX, hiY}, in four interleaved minima and
-/// maxima (point first + 4m + k in lane k); `bad` gains 1 when one of the points is not finite
-/// (the box then means nothing): p - p is 0 for a finite p and NaN otherwise. With `length`,
-/// also pathLength(q, first, last) into it, in the same pass over the points (the same bits):
-/// a long line's points are read from memory once, not twice.
+/// maxima (which point goes to which lane changes no minimum); `bad` gains 1 when one of the points
+/// is not finite (the box then means nothing): p - p is 0 for a finite p and NaN otherwise. With
+/// `length`, also pathLength(q, first, last) into it, in the same pass over the points (the same
+/// bits): a long line's points are read from memory once, not twice.
 std::array<float, 4> box(std::span<const glm::vec2> q, std::size_t first, std::size_t last,
                          std::uint32_t& bad, float* length = nullptr) {
   std::array<glm::vec2, 4> lo, hi, zero;
@@ -136,6 +138,14 @@ std::array<float, 4> box(std::span<const glm::vec2> q, std::size_t first, std::s
     const __m128 start = _mm_setr_ps(q[first].x, q[first].y, q[first].x, q[first].y);
     __m128 lo01 = start, lo23 = start, hi01 = start, hi23 = start;  // lanes 0, 1 and 2, 3
     __m128 zero01 = _mm_setzero_ps(), zero23 = _mm_setzero_ps();
+    // Four points, as two pairs; minps(p, lo) is p < lo ? p : lo, as the scalar loop's.
+    const auto take = [&](const float* p) {
+      const __m128 a = _mm_loadu_ps(p), b = _mm_loadu_ps(p + 4);
+      zero01 = _mm_add_ps(zero01, _mm_sub_ps(a, a));
+      zero23 = _mm_add_ps(zero23, _mm_sub_ps(b, b));
+      lo01 = _mm_min_ps(a, lo01), lo23 = _mm_min_ps(b, lo23);
+      hi01 = _mm_max_ps(a, hi01), hi23 = _mm_max_ps(b, hi23);
+    };
     if (length != nullptr) {
       // Eight points and the eight segments from them at a time, while pathLength's loop
       // would run; the box's own loop and the length's tail then finish each.
@@ -143,24 +153,12 @@ std::array<float, 4> box(std::span<const glm::vec2> q, std::size_t first, std::s
       for (; i + 8 <= last; i += 8) {
         const float* p = f + 2 * i;
         addLengths(p, low, high);
-        for (int k = 0; k < 16; k += 8) {
-          const __m128 a = _mm_loadu_ps(p + k), b = _mm_loadu_ps(p + k + 4);
-          zero01 = _mm_add_ps(zero01, _mm_sub_ps(a, a));
-          zero23 = _mm_add_ps(zero23, _mm_sub_ps(b, b));
-          lo01 = _mm_min_ps(a, lo01), lo23 = _mm_min_ps(b, lo23);
-          hi01 = _mm_max_ps(a, hi01), hi23 = _mm_max_ps(b, hi23);
-        }
+        take(p);
+        take(p + 8);
       }
       *length = lengthFrom(q, i, last, low, high);
     }
-    for (; i + 4 <= last + 1; i += 4) {
-      const __m128 a = _mm_loadu_ps(f + 2 * i), b = _mm_loadu_ps(f + 2 * i + 4);
-      zero01 = _mm_add_ps(zero01, _mm_sub_ps(a, a));
-      zero23 = _mm_add_ps(zero23, _mm_sub_ps(b, b));
-      // minps(p, lo) is p < lo ? p : lo, as the scalar loop's.
-      lo01 = _mm_min_ps(a, lo01), lo23 = _mm_min_ps(b, lo23);
-      hi01 = _mm_max_ps(a, hi01), hi23 = _mm_max_ps(b, hi23);
-    }
+    for (; i + 4 <= last + 1; i += 4) take(f + 2 * i);
     _mm_storeu_ps(&lo[0].x, lo01), _mm_storeu_ps(&lo[2].x, lo23);
     _mm_storeu_ps(&hi[0].x, hi01), _mm_storeu_ps(&hi[2].x, hi23);
     _mm_storeu_ps(&zero[0].x, zero01), _mm_storeu_ps(&zero[2].x, zero23);
@@ -496,37 +494,17 @@ std::uint8_t fillCode(glm::vec2 v, const WorldRect& cull, double margin) {
       (p.y < cull.lo.y - margin ? 4 : 0) | (p.y > cull.hi.y + margin ? 8 : 0));
 }
 
-namespace {
-
-/// The least float at or above d: for a float p, p < d exactly when p < floatUp(d).
-float floatUp(double d) {
-  float f = static_cast<float>(d);
-  if (static_cast<double>(f) < d) f = std::nextafter(f, std::numeric_limits<float>::infinity());
-  return f;
-}
-/// The greatest float at or below d: p > d exactly when p > floatDown(d).
-float floatDown(double d) {
-  float f = static_cast<float>(d);
-  if (static_cast<double>(f) > d) f = std::nextafter(f, -std::numeric_limits<float>::infinity());
-  return f;
-}
-
-}  // namespace
-
 void fillCodes(std::span<const glm::vec2> v, const WorldRect& cull, double margin,
                std::span<std::uint8_t> codes) {
-  // fillCode's sides compared in float: each bound rounded outwards to a float compares with a
-  // float coordinate as the double bound does (a NaN bound compares false either way).
-  const float loX = floatUp(cull.lo.x - margin), loY = floatUp(cull.lo.y - margin);
-  const float hiX = floatDown(cull.hi.x + margin), hiY = floatDown(cull.hi.y + margin);
-  const auto one = [&](glm::vec2 p) {
-    if ((notFinite(p.x) | notFinite(p.y)) != 0) return kFillNotFinite;
-    return static_cast<std::uint8_t>((p.x < loX ? 1 : 0) | (p.x > hiX ? 2 : 0) |
-                                     (p.y < loY ? 4 : 0) | (p.y > hiY ? 8 : 0));
-  };
   const std::size_t n = std::min(v.size(), codes.size());
   std::size_t i = 0;
 #if defined(__SSE2__)
+  // fillCode's sides compared in float: each bound rounded outwards to a float compares with a
+  // float coordinate as the double bound does (a NaN bound compares false either way).
+  const float loX = geometry::floatAtLeast(cull.lo.x - margin);
+  const float loY = geometry::floatAtLeast(cull.lo.y - margin);
+  const float hiX = geometry::floatAtMost(cull.hi.x + margin);
+  const float hiY = geometry::floatAtMost(cull.hi.y + margin);
   // Four points at a time: their eight floats' comparisons as bit masks (x0 y0 x1 y1 for each
   // pair of points), two points' codes looked up at once from the masks of a pair. 2.2 ->
   // 0.55 ms for the 1.05 M vertices of a 10^6-vertex road's fill.
@@ -553,7 +531,7 @@ void fillCodes(std::span<const glm::vec2> v, const WorldRect& cull, double margi
   for (; i + 4 <= n; i += 4) {
     const __m128 a = _mm_loadu_ps(f + 2 * i), b = _mm_loadu_ps(f + 2 * i + 4);
     if ((notFiniteMask(a) | notFiniteMask(b)) != 0) {
-      for (std::size_t k = i; k < i + 4; ++k) codes[k] = one(v[k]);
+      for (std::size_t k = i; k < i + 4; ++k) codes[k] = fillCode(v[k], cull, margin);
       continue;
     }
     const auto pair = [&](__m128 p) {
@@ -568,7 +546,7 @@ void fillCodes(std::span<const glm::vec2> v, const WorldRect& cull, double margi
     codes[i + 3] = static_cast<std::uint8_t>(second >> 8);
   }
 #endif
-  for (; i < n; ++i) codes[i] = one(v[i]);
+  for (; i < n; ++i) codes[i] = fillCode(v[i], cull, margin);
 }
 
 bool fillDrawn(std::span<const std::uint8_t> codes, std::uint32_t a, std::uint32_t b,
