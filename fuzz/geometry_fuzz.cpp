@@ -157,7 +157,6 @@ void checkTriangulation(const Road& road, const roadloop::geometry::Validation& 
   const auto t = roadloop::geometry::triangulate(road);
   const QuadArea exact = quadArea(road);
   ExactSum total;
-  double magnitude = 0.0;
   for (const auto& tri : t.triangles) {
     for (const auto i : tri) ROADLOOP_FUZZ_CHECK(i < t.vertices.size());
     const glm::dvec2 a = t.vertices[tri[0]], b = t.vertices[tri[1]], c = t.vertices[tri[2]];
@@ -180,7 +179,6 @@ void checkTriangulation(const Road& road, const roadloop::geometry::Validation& 
                       absq(Quad(c.x) * Quad(a.y)) + absq(Quad(a.x) * Quad(c.y));
     ROADLOOP_FUZZ_CHECK(cross >= -1e-25 * Quad(products) - Quad(1e-30) * form);
     total.add(twice);
-    magnitude += products;
   }
   const Quad sum = total.value() / 2;
   // Below ~1e-290 the products are subnormal or zero and carry no relative precision; above

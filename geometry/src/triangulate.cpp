@@ -603,7 +603,7 @@ struct LiveFill::Impl {
   /// selects, which the compiler vectorises.
   void shiftFlats(std::uint32_t from, int delta, Triangulation& out) {
     const auto step = static_cast<std::uint32_t>(delta);  // modulo 2^32: -1 subtracts one
-    for (std::uint32_t& f : flatOf) f += (f >= from) & (f != kGone) ? step : 0u;
+    for (std::uint32_t& f : flatOf) f += ((f >= from) & (f != kGone)) ? step : 0u;
     for (auto& tri : out.triangles)
       for (std::uint32_t& f : tri) f += f >= from ? step : 0u;
   }

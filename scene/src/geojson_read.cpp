@@ -9,6 +9,7 @@
 
 #include "scene_read.hpp"
 
+#include <algorithm>
 #include <utility>
 
 namespace roadloop::scene::detail {
@@ -48,6 +49,7 @@ class GeoJsonReader : public ValueReader {
     Scene scene;
     GeoJsonSource source;
     readObject(doc.members, doc.offset, root, Level::Top, scene, source);
+    forgetBoxOfNoPoints(scene.road, source);
     scene.geojson = std::move(source);
     return scene;
   }
@@ -59,11 +61,25 @@ class GeoJsonReader : public ValueReader {
     GeoJsonSource source;
     readObjectOnePass(root, Level::Top, detect, scene, source);
     json_.expectEnd();
+    forgetBoxOfNoPoints(scene.road, source);
     scene.geojson = std::move(source);
     return scene;
   }
 
  private:
+  /// A road with no points has no box, so the writer writes no `bbox`: keeping a `bbox`'s
+  /// place for one would make its saved file read back to a different scene. The place is
+  /// dropped on reading instead (a box comes back only once the file is read with points).
+  static void forgetBoxOfNoPoints(const geometry::Road& road, GeoJsonSource& source) {
+    if (!std::all_of(road.rings.begin(), road.rings.end(),
+                     [](const geometry::Ring& ring) { return ring.empty(); })) {
+      return;
+    }
+    for (Extra* kept : {&source.collection, &source.feature, &source.polygon}) {
+      if (kept->is_object()) kept->erase("bbox");
+    }
+  }
+
   // ---- after validate() -------------------------------------------------------------------
 
   void readObject(const std::vector<JsonMember>& members, std::size_t offset, const JsonPath& path,

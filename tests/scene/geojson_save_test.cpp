@@ -164,6 +164,43 @@ TEST(GeoJsonSave, OneFeatureCollectionStaysACollection) {
   EXPECT_EQ(geo(serializeGeoJson(s)), s);
 }
 
+// A road with no points has no box to write, so a bbox read with one is not kept: its saved
+// file reads back to the same scene (the scene reader fuzzer found a Feature with a bbox and
+// "coordinates": [] that did not). Both readers: "type" first (one pass) and last (two).
+TEST(GeoJsonSave, ARoadWithNoPointsKeepsNoBox) {
+  for (const std::string coordinates : {"[]", "[[]]", "[[], []]"}) {
+    for (const bool typeFirst : {true, false}) {
+      const std::string polygon =
+          typeFirst
+              ? R"({"type": "Polygon", "bbox": [0, 0, 1, 1], "coordinates": )" + coordinates + "}"
+              : R"({"bbox": [0, 0, 1, 1], "coordinates": )" + coordinates +
+                    R"(, "type": "Polygon"})";
+      const std::string feature = R"({"type": "Feature", "properties": {"a": [0]},
+        "bbox": [0, 0, 1, 1], "geometry": )" +
+                                  polygon + "}";
+      const std::string collection = R"({"type": "FeatureCollection", "bbox": [2, 2, 3, 3],
+        "features": [)" + feature + "]}";
+      for (const std::string* text : {&polygon, &feature, &collection}) {
+        SCOPED_TRACE(*text);
+        const Scene s = geo(*text);
+        const std::string saved = serializeGeoJson(s);
+        EXPECT_EQ(saved.find("bbox"), std::string::npos) << saved;
+        const Scene again = geo(saved);
+        EXPECT_EQ(again, s);
+        EXPECT_EQ(serializeGeoJson(again), saved);
+        // The members around the box are kept, in order.
+        const Json out = Json::parse(saved);
+        if (text == &feature) {
+          EXPECT_EQ(out["properties"].dump(), R"({"a":[0]})");
+        }
+        if (text == &collection) {
+          EXPECT_EQ(out["features"][0]["properties"].dump(), R"({"a":[0]})");
+        }
+      }
+    }
+  }
+}
+
 TEST(GeoJsonSave, ErrorsInTheRoadloopMemberNameTheirPath) {
   const auto error = [](const std::string& text) {
     try {
