@@ -32,6 +32,11 @@ find_package(CGAL REQUIRED)
 add_executable(index_bench index_bench.cpp)
 target_link_libraries(index_bench PRIVATE roadloop::geometry CGAL::CGAL benchmark::benchmark)
 
+# Issue 10 item 3's floor: CGAL's Delaunay and constrained Delaunay triangulations of the
+# stars alone, beside geometry_bench's BM_Triangulate (CGAL's headers stay in this one file).
+add_executable(cdt_floor_bench cdt_floor_bench.cpp)
+target_link_libraries(cdt_floor_bench PRIVATE roadloop::geometry CGAL::CGAL benchmark::benchmark)
+
 # Issue 10 items 5 and 6: the viewer's state at 10^6 vertices in memory, part by part, and what
 # 1 000 single-vertex edits add to the undo history (a plain program printing tables).
 if(TARGET roadloop_viewer_core)

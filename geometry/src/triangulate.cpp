@@ -13,9 +13,13 @@
 #include "predicates.hpp"
 
 #include <CGAL/Constrained_Delaunay_triangulation_2.h>
+#include <CGAL/Delaunay_triangulation_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Spatial_sort_traits_adapter_2.h>
 #include <CGAL/Triangulation_face_base_with_info_2.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
+#include <CGAL/property_map.h>
+#include <CGAL/spatial_sort.h>
 
 #include <algorithm>
 #include <cmath>
@@ -90,7 +94,32 @@ using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
 using Cdt = CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::Exact_predicates_tag>;
 // Three vertex and three neighbour handles, the TDS's byte, the three constraint flags, then
 // the info (the info outermost: inside the constraint flags it would leave 8 bytes of padding).
+using Dt = CGAL::Delaunay_triangulation_2<K, Tds>;
 static_assert(sizeof(Cdt::Face) == 72, "a face of CGAL 5.5's layout with FaceInfo");
+
+using Keyed = std::pair<K::Point_2, std::uint32_t>;
+
+/// Inserts the points into the empty `cdt` as CGAL's `insert(first, last)` of (point, info)
+/// pairs does: spatially sorted (CGAL's spatial_sort: shuffled, then a multiscale Hilbert
+/// order), each located from the face of the one before, a point already present getting the
+/// later info. The points go into a plain Delaunay triangulation of the same data structure,
+/// which is then swapped in: with no constraints yet, the constrained triangulation's insert
+/// only adds checks of constraints to the same flips (both break cocircular ties by CGAL's
+/// symbolic perturbation, so the triangulation is the same). And the pairs themselves are
+/// sorted, not an index array into copies of them as CGAL's insert does.
+void insertSorted(Cdt& cdt, std::vector<Keyed>& batch) {
+  using Traits = CGAL::Spatial_sort_traits_adapter_2<K, CGAL::First_of_pair_property_map<Keyed>>;
+  CGAL::spatial_sort(batch.begin(), batch.end(), Traits());
+  Dt dt;
+  Dt::Face_handle hint;
+  for (const Keyed& p : batch) {
+    const Dt::Vertex_handle v = dt.insert(p.first, hint);
+    if (v == Dt::Vertex_handle()) continue;
+    v->info() = p.second;
+    hint = v->face();
+  }
+  static_cast<CGAL::Triangulation_2<K, Tds>&>(cdt).swap(dt);
+}
 
 bool lexLess(const glm::dvec2& a, const glm::dvec2& b) {
   return a.x < b.x || (a.x == b.x && a.y < b.y);
@@ -167,7 +196,7 @@ struct Scratch {
   std::vector<std::pair<glm::dvec2, std::uint32_t>> keyed;  // (point, flat index)
   std::vector<std::uint32_t> rankOf;                        // flat index -> distinct point
   std::vector<Cdt::Vertex_handle> byRank;
-  std::vector<std::pair<K::Point_2, std::uint32_t>> batch;
+  std::vector<Keyed> batch;
 
   /// Frees the buffers a large road grew, so a thread keeps only what small roads need.
   void trim() {
@@ -221,7 +250,7 @@ Triangulation triangulate(const Road& road) {
   m.batch.reserve(points.size());
   for (std::uint32_t i = 0; i < points.size(); ++i)
     m.batch.emplace_back(K::Point_2(points[i].x, points[i].y), i);
-  cdt.insert(m.batch.begin(), m.batch.end());
+  insertSorted(cdt, m.batch);
   for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v)
     m.byRank[v->info()] = v;
   if (cdt.dimension() < 2) return out;  // all points collinear: nothing to fill
@@ -678,11 +707,11 @@ void LiveFill::reset(const Road& road, Triangulation& out) {
     if (road.rings[k].size() >= 3)
       m.ccw[k] = simpleRingOrientation(road.rings[k]) == Orientation::CounterClockwise;
   }
-  std::vector<std::pair<K::Point_2, std::uint32_t>> batch;
+  std::vector<Keyed> batch;
   batch.reserve(out.vertices.size());
   for (std::uint32_t i = 0; i < out.vertices.size(); ++i)
     batch.emplace_back(K::Point_2(out.vertices[i].x, out.vertices[i].y), i);
-  m.cdt.insert(batch.begin(), batch.end());
+  insertSorted(m.cdt, batch);
   if (m.cdt.dimension() < 2) {
     out.vertices.clear();
     return;  // collinear: nothing to fill
