@@ -5,8 +5,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <map>
 #include <random>
+#include <set>
+#include <utility>
 #include <vector>
 
 namespace roadloop::geometry {
@@ -107,6 +111,107 @@ TEST(Triangulate, DeeplyNestedRingsFillByParity) {
   for (const auto& f : t.triangles) sum += triangleArea(t, f);
   EXPECT_DOUBLE_EQ(sum, expected);
   EXPECT_DOUBLE_EQ(t.area, expected);
+}
+
+/// Whether d lies strictly inside the circle through the counter-clockwise a, b, c: the
+/// in-circle determinant, exact in 128-bit integers for integer coordinates below 2^20.
+bool strictlyInCircle(glm::dvec2 a, glm::dvec2 b, glm::dvec2 c, glm::dvec2 d) {
+  __extension__ typedef __int128 I;
+  const I ax = static_cast<I>(a.x - d.x), ay = static_cast<I>(a.y - d.y);
+  const I bx = static_cast<I>(b.x - d.x), by = static_cast<I>(b.y - d.y);
+  const I cx = static_cast<I>(c.x - d.x), cy = static_cast<I>(c.y - d.y);
+  const I det = (ax * ax + ay * ay) * (bx * cy - by * cx) -
+                (bx * bx + by * by) * (ax * cy - ay * cx) +
+                (cx * cx + cy * cy) * (ax * by - ay * bx);
+  return det > 0;
+}
+
+/// The road's ring edges as pairs of the triangulation's vertex indices, smaller first.
+std::set<std::pair<std::uint32_t, std::uint32_t>> ringEdges(const Road& road,
+                                                            const Triangulation& t) {
+  std::map<std::pair<double, double>, std::uint32_t> index;
+  for (std::uint32_t i = 0; i < t.vertices.size(); ++i)
+    index[{t.vertices[i].x, t.vertices[i].y}] = i;
+  std::set<std::pair<std::uint32_t, std::uint32_t>> edges;
+  for (const Ring& ring : road.rings) {
+    for (std::size_t i = 0; i < ring.size(); ++i) {
+      const glm::dvec2 p = ring[i], q = ring[(i + 1) % ring.size()];
+      const std::uint32_t a = index.at({p.x, p.y}), b = index.at({q.x, q.y});
+      edges.insert({std::min(a, b), std::max(a, b)});
+    }
+  }
+  return edges;
+}
+
+/// The fill is the road's constrained Delaunay triangulation: every ring edge is the side of
+/// exactly one filled triangle, every other side is shared by two, and across each shared side
+/// neither triangle's far corner lies strictly inside the other's circumcircle (an exact
+/// test, so cocircular fours pass either way). A triangulation that covers the road with the
+/// right area but is not Delaunay (points inserted without flips, say) fails.
+void expectConstrainedDelaunay(const Road& road) {
+  ASSERT_TRUE(validate(road).valid);
+  const Triangulation t = triangulate(road);
+  ASSERT_EQ(t.triangles.size(), road.vertexCount() - 2 + 2 * (road.rings.size() - 1));
+  const auto constrained = ringEdges(road, t);
+  // side (smaller index, larger) -> the filled triangles beside it
+  std::map<std::pair<std::uint32_t, std::uint32_t>, std::vector<std::size_t>> beside;
+  for (std::size_t f = 0; f < t.triangles.size(); ++f) {
+    for (int i = 0; i < 3; ++i) {
+      const std::uint32_t a = t.triangles[f][i], b = t.triangles[f][(i + 1) % 3];
+      beside[{std::min(a, b), std::max(a, b)}].push_back(f);
+    }
+  }
+  std::size_t shared = 0;
+  for (const auto& [side, faces] : beside) {
+    if (constrained.count(side)) {
+      EXPECT_EQ(faces.size(), 1u) << "ring edge " << side.first << "-" << side.second;
+      continue;
+    }
+    ASSERT_EQ(faces.size(), 2u) << "side " << side.first << "-" << side.second;
+    ++shared;
+    for (int k = 0; k < 2; ++k) {
+      const auto& tri = t.triangles[faces[k]];
+      const auto& other = t.triangles[faces[1 - k]];
+      std::uint32_t far = other[0];
+      for (const std::uint32_t v : other)
+        if (v != side.first && v != side.second) far = v;
+      EXPECT_FALSE(strictlyInCircle(t.vertices[tri[0]], t.vertices[tri[1]], t.vertices[tri[2]],
+                                    t.vertices[far]))
+          << "side " << side.first << "-" << side.second << " is not Delaunay";
+    }
+  }
+  EXPECT_EQ(constrained.size(), road.vertexCount());
+  EXPECT_EQ(shared, (3 * t.triangles.size() - road.vertexCount()) / 2);
+}
+
+Ring rounded(Ring ring) {
+  for (glm::dvec2& p : ring) p = glm::round(p);
+  return ring;
+}
+
+TEST(Triangulate, TheFillIsConstrainedDelaunay) {
+  for (unsigned seed = 0; seed < 8; ++seed) {
+    SCOPED_TRACE(seed);
+    const int n = 40 + static_cast<int>(seed) * 230;
+    // Jittered stars and ring roads on integer points, radius 10^4.
+    expectConstrainedDelaunay(Road{{rounded(star(n, 1e4, 0.3, {0, 0}, seed))}});
+    expectConstrainedDelaunay(Road{{rounded(star(n, 1e4, 0.1, {0, 0}, seed)),
+                                    rounded(star(n / 2 + 3, 4e3, 0.2, {0, 0}, seed + 1, false))}});
+    // Evenly spaced on a circle, rounded: many near-cocircular fours.
+    expectConstrainedDelaunay(Road{{rounded(star(n, 1e4, 0.0, {0, 0}, seed))}});
+  }
+  // A square ring of unit steps around a square hole: cocircular rectangles everywhere.
+  Ring outer, hole;
+  for (int i = 0; i < 40; ++i) outer.push_back({i, 0});
+  for (int i = 0; i < 40; ++i) outer.push_back({40, i});
+  for (int i = 40; i > 0; --i) outer.push_back({i, 40});
+  for (int i = 40; i > 0; --i) outer.push_back({0, i});
+  for (int i = 10; i < 30; ++i) hole.push_back({i, 10});
+  for (int i = 10; i < 30; ++i) hole.push_back({30, i});
+  for (int i = 30; i > 10; --i) hole.push_back({i, 30});
+  for (int i = 30; i > 10; --i) hole.push_back({10, i});
+  std::reverse(hole.begin(), hole.end());
+  expectConstrainedDelaunay(Road{{outer, hole}});
 }
 
 }  // namespace
