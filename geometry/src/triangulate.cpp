@@ -113,8 +113,7 @@ void insertSorted(Cdt& cdt, std::vector<Keyed>& batch) {
   Dt dt;
   Dt::Face_handle hint;
   for (const Keyed& p : batch) {
-    const Dt::Vertex_handle v = dt.insert(p.first, hint);
-    if (v == Dt::Vertex_handle()) continue;
+    const Dt::Vertex_handle v = dt.insert(p.first, hint);  // a point present: its vertex
     v->info() = p.second;
     hint = v->face();
   }

@@ -9,7 +9,6 @@
 
 #include "scene_read.hpp"
 
-#include <algorithm>
 #include <utility>
 
 namespace roadloop::scene::detail {
@@ -71,10 +70,7 @@ class GeoJsonReader : public ValueReader {
   /// place for one would make its saved file read back to a different scene. The place is
   /// dropped on reading instead (a box comes back only once the file is read with points).
   static void forgetBoxOfNoPoints(const geometry::Road& road, GeoJsonSource& source) {
-    if (!std::all_of(road.rings.begin(), road.rings.end(),
-                     [](const geometry::Ring& ring) { return ring.empty(); })) {
-      return;
-    }
+    if (road.vertexCount() != 0) return;
     for (Extra* kept : {&source.collection, &source.feature, &source.polygon}) {
       if (kept->is_object()) kept->erase("bbox");
     }
