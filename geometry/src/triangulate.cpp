@@ -47,15 +47,14 @@ thread_local FreedSlots* freedSlots = nullptr;
 constexpr std::uint32_t kVisitWrap = std::uint32_t{1} << 24;
 
 struct FaceInfo {
-  // LiveFill only: the face's vertex ids when it was last marked (a face CGAL flipped or
-  // rebuilt no longer matches them), its place in the list of inside triangles (kNoSlot:
-  // outside, or not listed yet) and the pass that last visited it (below kVisitWrap).
-  std::array<std::uint32_t, 3> ids{~0u, ~0u, ~0u};
+  // LiveFill only: the face's place in the list of inside triangles (kNoSlot: outside, or not
+  // listed yet) and the pass that last visited it (below kVisitWrap).
   std::uint32_t slot = kNoSlot;
   std::uint32_t visit : 24 = 0;
   // The nesting depth (triangulate(), saturated: see nestingLevel) or LiveFill's mark (-1 not
-  // known, 0 outside, 1 inside). Four bytes less per face than an int of its own: at 10^6
-  // vertices, 2.1 M faces of 72 bytes, not 80.
+  // known, 0 outside, 1 inside). A face whose vertices CGAL sets (a flip, a new face) is -1
+  // again (MarkedFaceBase), which is how LiveFill finds the faces an edit changed. Sharing a
+  // word with `visit`: at 10^6 vertices, 2.1 M faces of 64 bytes.
   std::int32_t nesting : 8 = -1;
 
   void setNesting(int n) { nesting = static_cast<std::int8_t>(n); }
@@ -63,9 +62,9 @@ struct FaceInfo {
 
   FaceInfo() = default;
   // A copy of a face is another face: it holds no place of its own yet.
-  FaceInfo(const FaceInfo& o) : ids(o.ids), visit(o.visit), nesting(o.nesting) {}
+  FaceInfo(const FaceInfo& o) : visit(o.visit), nesting(o.nesting) {}
   FaceInfo& operator=(const FaceInfo& o) {
-    ids = o.ids, slot = kNoSlot, visit = o.visit, nesting = o.nesting;
+    slot = kNoSlot, visit = o.visit, nesting = o.nesting;
     return *this;
   }
   ~FaceInfo() {
@@ -76,7 +75,7 @@ struct FaceInfo {
       freedSlots->overflow = true;
   }
 };
-static_assert(sizeof(FaceInfo) == 20, "ids, slot, and visit with nesting in one word");
+static_assert(sizeof(FaceInfo) == 8, "slot, and visit with nesting in one word");
 
 /// A nesting depth as FaceInfo::nesting holds it: itself up to 126, beyond that 126 or 127 by
 /// its parity (only the parity and -1 are ever read).
@@ -85,9 +84,49 @@ int nestingLevel(int level) {
 }
 
 using Vb = CGAL::Triangulation_vertex_base_with_info_2<std::uint32_t, K>;
-using Fb =
-    CGAL::Triangulation_face_base_with_info_2<FaceInfo, K,
-                                              CGAL::Constrained_triangulation_face_base_2<K>>;
+/// CGAL's face with FaceInfo, whose mark is forgotten (-1) whenever CGAL sets or permutes the
+/// face's vertices: the triangle it listed is then no longer this face's. (The TDS calls these
+/// through the face type it was rebound to, this one.)
+template <class Fb0 = CGAL::Triangulation_face_base_with_info_2<
+              FaceInfo, K, CGAL::Constrained_triangulation_face_base_2<K>>>
+class MarkedFaceBase : public Fb0 {
+ public:
+  using Vertex_handle = typename Fb0::Vertex_handle;
+  template <typename Tds2>
+  struct Rebind_TDS {
+    using Other = MarkedFaceBase<typename Fb0::template Rebind_TDS<Tds2>::Other>;
+  };
+  using Fb0::Fb0;
+
+  void set_vertex(int i, const Vertex_handle& v) {
+    Fb0::set_vertex(i, v);
+    forget();
+  }
+  void set_vertices() {
+    Fb0::set_vertices();
+    forget();
+  }
+  void set_vertices(const Vertex_handle& v0, const Vertex_handle& v1, const Vertex_handle& v2) {
+    Fb0::set_vertices(v0, v1, v2);
+    forget();
+  }
+  void reorient() {
+    Fb0::reorient();
+    forget();
+  }
+  void ccw_permute() {
+    Fb0::ccw_permute();
+    forget();
+  }
+  void cw_permute() {
+    Fb0::cw_permute();
+    forget();
+  }
+
+ private:
+  void forget() { this->info().setNesting(-1); }
+};
+using Fb = MarkedFaceBase<>;
 using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
 // Exact_predicates_tag: crossing constraints (an invalid road) get an approximate Steiner
 // point instead of an exception, so the viewer can still fill a road being dragged.
@@ -95,7 +134,7 @@ using Cdt = CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::Exact_predi
 // Three vertex and three neighbour handles, the TDS's byte, the three constraint flags, then
 // the info (the info outermost: inside the constraint flags it would leave 8 bytes of padding).
 using Dt = CGAL::Delaunay_triangulation_2<K, Tds>;
-static_assert(sizeof(Cdt::Face) == 72, "a face of CGAL 5.5's layout with FaceInfo");
+static_assert(sizeof(Cdt::Face) == 64, "a face of CGAL 5.5's layout with FaceInfo");
 
 using Keyed = std::pair<K::Point_2, std::uint32_t>;
 
@@ -343,13 +382,12 @@ struct LiveFill::Impl {
       const int mark = ruleMark(f);
       if (mark == -2) return false;
       f->info().setNesting(mark);
-      f->info().ids = idsOf(f);
       f->info().slot = kNoSlot;
       if (mark < 0) {
         pending.push_back(f);
       } else if (mark == 1) {
         f->info().slot = static_cast<std::uint32_t>(out.triangles.size());
-        out.triangles.push_back(flats(f->info().ids));
+        out.triangles.push_back(flats(idsOf(f)));
       }
     }
     // Breadth-first from the pending faces next to a marked one (or to the infinite face).
@@ -377,7 +415,7 @@ struct LiveFill::Impl {
       if (f->info().nesting < 0) f->info().setNesting(0);  // unreachable: not in the road
       if (f->info().nesting != 1) continue;
       f->info().slot = static_cast<std::uint32_t>(out.triangles.size());
-      out.triangles.push_back(flats(f->info().ids));
+      out.triangles.push_back(flats(idsOf(f)));
     }
     return true;
   }
@@ -409,7 +447,7 @@ struct LiveFill::Impl {
   }
 
   /// After a vertex move (the moved vertex and its ring neighbours given), re-marks only the
-  /// faces CGAL created or changed (their ids no longer match; found breadth-first from the
+  /// faces CGAL created or changed (their mark is -1 again; found breadth-first from the
   /// three vertices' faces), then the unchanged faces whose side the move swapped (they border
   /// a re-marked face across an unconstrained edge with the other mark). Every wrong face is
   /// reached: two unchanged faces keep the edge between them, across which they had one mark
@@ -437,7 +475,7 @@ struct LiveFill::Impl {
       for (int i = 0; i < 3; ++i) {
         const Cdt::Face_handle n = f->neighbor(i);
         if (cdt.is_infinite(n) || n->info().visit == epoch) continue;
-        if (n->info().nesting < 0 || n->info().ids != idsOf(n)) take(n);
+        if (n->info().nesting < 0) take(n);
       }
     }
     pending.clear();
@@ -446,7 +484,6 @@ struct LiveFill::Impl {
       const int mark = ruleMark(f);
       if (mark == -2) return false;
       f->info().setNesting(mark);
-      f->info().ids = idsOf(f);
       if (mark < 0) pending.push_back(f);
     }
     // Changed faces without a ring edge take a marked changed neighbour's mark (or outside,
@@ -494,15 +531,15 @@ struct LiveFill::Impl {
     return true;
   }
 
-  /// The inside faces' ids, read from the faces alone (no vertex is read); the area is the
-  /// caller's (LiveFill::moveVertex).
+  /// The inside faces listed anew, from their marks; the area is the caller's
+  /// (LiveFill::moveVertex).
   void listInside(Triangulation& out) {
     out.triangles.clear();
     for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
       f->info().slot = kNoSlot;
       if (f->info().nesting != 1) continue;
       f->info().slot = static_cast<std::uint32_t>(out.triangles.size());
-      out.triangles.push_back(flats(f->info().ids));
+      out.triangles.push_back(flats(idsOf(f)));
     }
     changed.clear();
     allChanged = true;
@@ -528,7 +565,7 @@ struct LiveFill::Impl {
         const bool inside = info.nesting == 1;
         if (info.slot != kNoSlot && info.slot < out.triangles.size()) {
           if (inside) {
-            out.triangles[info.slot] = flats(info.ids);
+            out.triangles[info.slot] = flats(idsOf(f));
             changed.push_back(info.slot);
             continue;
           }
@@ -542,14 +579,14 @@ struct LiveFill::Impl {
     const std::size_t pairs = std::min(fresh.size(), free.size());
     for (std::size_t k = 0; k < pairs; ++k) {
       fresh[k]->info().slot = free[k];
-      out.triangles[free[k]] = flats(fresh[k]->info().ids);
+      out.triangles[free[k]] = flats(idsOf(fresh[k]));
       changed.push_back(free[k]);
     }
     // A vertex in or out: one inside face more (appended) or fewer (the last triangle moves
     // into the place left over; the largest places first, so that the last is never free).
     for (std::size_t k = pairs; k < fresh.size(); ++k) {
       fresh[k]->info().slot = static_cast<std::uint32_t>(out.triangles.size());
-      out.triangles.push_back(flats(fresh[k]->info().ids));
+      out.triangles.push_back(flats(idsOf(fresh[k])));
     }
     if (free.size() > pairs) {
       std::sort(free.begin() + static_cast<std::ptrdiff_t>(pairs), free.end(), std::greater<>());
@@ -654,12 +691,11 @@ struct LiveFill::Impl {
       markNesting(cdt);
       out.triangles.clear();
       for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
-        f->info().ids = idsOf(f);
         f->info().nesting %= 2;  // a mark, as markAround keeps them
         f->info().slot = kNoSlot;
         if (f->info().nesting != 1) continue;
         f->info().slot = static_cast<std::uint32_t>(out.triangles.size());
-        out.triangles.push_back(flats(f->info().ids));
+        out.triangles.push_back(flats(idsOf(f)));
       }
     }
     out.area = areaOf(out);
