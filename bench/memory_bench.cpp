@@ -107,6 +107,7 @@ struct Viewer {
     o.defaultCarSize = pipeline.defaultCarSize();
     o.showPreview = showPreview;
     o.showVertices = true;
+    o.sharePreview = true;  // as App::sceneLayerOptions: the pipeline's preview, held once
     if (pipeline.checks()) o.checks = &*pipeline.checks();
     return o;
   }
@@ -255,9 +256,10 @@ int main(int argc, char** argv) {
     geometry::LiveResults out;
     parts.push_back(measurePart(
         "LiveRoad: + fill + preview (the viewer's)", [&] { live.reset(doc.road, options, out); },
-        "+ the preview rings and the evaluator"));
+        "+ the preview rings (in floats, as the viewer keeps them) and the evaluator"));
     const double before = heapBytes();
     out.preview = {};
+    out.floatPreview = {};  // the viewer's (LiveOptions::previewInFloat)
     previewBytes = before - heapBytes();
   }
   {

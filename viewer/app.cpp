@@ -95,6 +95,7 @@ void App::updateDerived() {
   PipelineInputs inputs;
   inputs.showPreview = showPreview_;
   inputs.showComparison = showComparison_;
+  inputs.showCurvatureComb = showComb_ && showPreview_;
   inputs.draggingVertex = drag_.kind == Drag::Kind::Vertex;
   inputs.movedVertex = doc_.movedVertex();
   inputs.presenceChange = doc_.presenceChange();
@@ -174,6 +175,7 @@ render::DrawOptions App::sceneLayerOptions() const {
   options.selectedCar = selectedCar_;
   options.selectedKeyframe = selectedKeyframe_;
   options.showCurvatureComb = showComb_;
+  options.sharePreview = true;  // the preview held once: the pipeline's, in floats
   if (pipeline_.checks()) options.checks = &*pipeline_.checks();
   return options;
 }
@@ -285,6 +287,7 @@ const render::DrawList& App::carLayer() {
 
 render::DrawList App::drawList() {
   render::DrawList list = sceneLayer();
+  render::ownPoints(list);  // a copy that outlives the pipeline's preview
   const render::DrawList& cars = carLayer();
   list.polylines.insert(list.polylines.end(), cars.polylines.begin(), cars.polylines.end());
   list.cars.insert(list.cars.end(), cars.cars.begin(), cars.cars.end());

@@ -103,7 +103,9 @@ class App {
   /// The longest period of the shown cars (the timeline's length), seconds; 0 without cars.
   double period() const;
   /// The picture without the posed cars: rebuilt only when derived data or what it shows
-  /// changed (kept between frames, so a still scene costs nothing to rebuild).
+  /// changed (kept between frames, so a still scene costs nothing to rebuild). Its preview lines
+  /// show the pipeline's preview rings themselves (DrawOptions::sharePreview): valid until the
+  /// next updateDerived().
   const render::DrawList& sceneLayer();
   /// The options sceneLayer() builds its list with.
   render::DrawOptions sceneLayerOptions() const;
@@ -133,7 +135,7 @@ class App {
   /// The posed cars at `time` and the viewer's overlays (hover, edit marks), drawn over the
   /// scene layer; rebuilt every frame into reused storage.
   const render::DrawList& carLayer();
-  /// Both layers as one list (for tests and screenshots).
+  /// Both layers as one list, owning all its points (for tests and screenshots).
   render::DrawList drawList();
   /// The point of segment a-b nearest to the cursor, world units.
   glm::dvec2 cursorWorldOn(glm::dvec2 a, glm::dvec2 b) const;

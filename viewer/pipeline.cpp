@@ -103,10 +103,11 @@ std::optional<Pipeline::VertexPatch> Pipeline::updateRoadAndCars(const scene::Sc
                                                                  std::uint64_t revision,
                                                                  const PipelineInputs& inputs) {
   const auto start = std::chrono::steady_clock::now();
-  const geometry::LiveOptions options =
-      scene::liveOptions(scene::previewLevel(s), inputs.showPreview);
+  geometry::LiveOptions options = scene::liveOptions(scene::previewLevel(s), inputs.showPreview);
+  options.previewInFloat = !inputs.showCurvatureComb;
   const bool sameOptions = liveReady_ && live_.options().preview == options.preview &&
-                           live_.options().previewLevel == options.previewLevel;
+                           live_.options().previewLevel == options.previewLevel &&
+                           live_.options().previewInFloat == options.previewInFloat;
   // A sharpness change moves no vertex and changes the preview alone, near its vertex: one
   // changed corner entry is followed like a moved vertex (LiveRoad::setSharpness); more than
   // one, and anything else, redo the road whole.
@@ -179,8 +180,9 @@ std::optional<Pipeline::VertexPatch> Pipeline::updateRoadAndCars(const scene::Sc
     rings = Rings::Whole;
   } else if (sameRoad) {
     if (!sameOptions) {
-      // The preview switched or changed level on the same road: re-evaluate it alone (the
-      // comparison, made from the preview, goes too).
+      // The preview switched, changed level or went to doubles for the comb (or back to
+      // floats) on the same road: re-evaluate it alone (the comparison, made from the
+      // preview, goes too).
       live_.setOptions(options, derived_);
       lastUpdate_ = geometry::LiveUpdate::Full;
       comparison_.reset();
@@ -376,12 +378,14 @@ void Pipeline::update(const scene::Scene& s, std::uint64_t revision, const Pipel
   const bool big = s.road.vertexCount() > kLargeRoadVertices;
   const bool waiting = big && inputs.draggingVertex;
   const bool stale = revision != revision_ || inputs.showPreview != withPreview_ ||
+                     inputs.showCurvatureComb != withComb_ ||
                      scene::previewLevel(s) != live_.options().previewLevel;
   if (stale) {
     const std::uint64_t before = sceneVersion_;
     vertexPatch_ = updateRoadAndCars(s, revision, inputs);
     revision_ = revision;
     withPreview_ = inputs.showPreview;
+    withComb_ = inputs.showCurvatureComb;
     ++version_, ++sceneVersion_;
     if (vertexPatch_) vertexPatch_->before = before, vertexPatch_->after = sceneVersion_;
   }
@@ -395,16 +399,24 @@ void Pipeline::update(const scene::Scene& s, std::uint64_t revision, const Pipel
     if (hadChecks || checks_) ++sceneVersion_;  // the scene layer draws the checks, not a note
   }
   if (inputs.showComparison && !comparison_ && comparisonError_.empty() && !waiting) {
-    const geometry::Preview& preview = derived_.preview;
-    const bool ready = !preview.rings.empty() && preview.rings.size() == s.road.rings.size() &&
-                       std::all_of(preview.rings.begin(), preview.rings.end(),
-                                   [](const geometry::Ring& r) { return !r.empty(); });
-    if (!ready) {
+    // Of the preview shown; in doubles, evaluated here when the shown one is in floats.
+    const auto ready = [&](const auto& preview) {
+      return !preview.rings.empty() && preview.rings.size() == s.road.rings.size() &&
+             std::all_of(preview.rings.begin(), preview.rings.end(),
+                         [](const auto& r) { return !r.empty(); });
+    };
+    if (!ready(derived_.preview) && !ready(derived_.floatPreview)) {
       comparisonError_ = derived_.validation.valid ? "no preview (press p to show it)"
                                                    : "the road is invalid: no preview to compare";
     } else {
       try {
-        comparison_ = geometry::compare(s.road, preview);
+        if (ready(derived_.preview)) {
+          comparison_ = geometry::compare(s.road, derived_.preview);
+        } else {
+          geometry::PreviewOptions po;
+          po.level = derived_.floatPreview.level;
+          comparison_ = geometry::compare(s.road, geometry::preview(s.road, po));
+        }
       } catch (const std::exception& e) {
         comparisonError_ = e.what();
       }

@@ -38,6 +38,10 @@ inline constexpr std::uint64_t kAutoCheckBodySamples = 200000;
 struct PipelineInputs {
   bool showPreview = true;      ///< evaluate the preview (default on)
   bool showComparison = false;  ///< compare the preview with the control rings (default off)
+  /// The curvature comb is drawn (default off): the preview is then kept in doubles, from
+  /// which its teeth are measured; else in floats (LiveOptions::previewInFloat), which is all
+  /// drawing needs and half the memory. The comparison evaluates its own, in doubles.
+  bool showCurvatureComb = false;
   bool draggingVertex = false;  ///< a vertex drag is under way (large roads wait for its end)
   /// The document's movedVertex() at the revision given to update(): when the revision is the
   /// next after the last one seen, the road's rings are taken to differ in that vertex alone
@@ -155,6 +159,7 @@ class Pipeline {
   bool carsValid_ = false;
   std::uint64_t revision_ = ~std::uint64_t{0};
   bool withPreview_ = true;
+  bool withComb_ = false;  ///< the preview is in doubles for the curvature comb
   std::uint64_t version_ = 0;
   std::uint64_t sceneVersion_ = 0;
   std::optional<VertexPatch> vertexPatch_;

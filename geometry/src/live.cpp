@@ -26,6 +26,7 @@
 #include <exception>
 #include <new>
 #include <optional>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -332,14 +333,14 @@ struct LiveRoad::Impl {
       }
       liveFill = fill.ready();  // false once an edit found crossing edges
     }
-    const bool had = !out.preview.rings.empty() && evaluator;
+    const bool had = hasPreview(out) && evaluator;
     if (had && (!resized || previewWanted())) {
       try {
-        previewStep(out.preview.rings);
+        withPreview(out, previewStep);
       } catch (const std::bad_alloc&) {
         throw;
       } catch (const std::exception&) {
-        out.preview.rings.clear();
+        clearPreview(out);
       }
     } else if (resized && (had || previewWanted())) {
       updatePreview(out);  // a preview that starts or stops being wanted (its size)
@@ -393,9 +394,25 @@ struct LiveRoad::Impl {
     }
   }
 
-  void updatePreview(LiveResults& out) {
+  /// Calls f with the preview the options keep: in doubles, or in floats (previewInFloat).
+  template <class F>
+  void withPreview(LiveResults& out, F&& f) const {
+    if (options.previewInFloat)
+      f(out.floatPreview);
+    else
+      f(out.preview);
+  }
+  bool hasPreview(const LiveResults& out) const {
+    return options.previewInFloat ? !out.floatPreview.rings.empty() : !out.preview.rings.empty();
+  }
+  static void clearPreview(LiveResults& out) {
     out.preview.rings.clear();
-    out.preview.level = options.previewLevel;
+    out.floatPreview.rings.clear();
+  }
+
+  void updatePreview(LiveResults& out) {
+    clearPreview(out);
+    out.preview.level = out.floatPreview.level = options.previewLevel;
     const bool levelOk = options.previewLevel >= 0 && options.previewLevel <= kMaxPreviewLevel;
     if (options.preview && valid && levelOk &&
         static_cast<double>(road.vertexCount()) * std::ldexp(1.0, options.previewLevel) <=
@@ -408,14 +425,16 @@ struct LiveRoad::Impl {
         }
         // Each ring's storage with room for inserts (evaluate() resizes within it).
         const std::size_t span = std::size_t{1} << options.previewLevel;
-        out.preview.rings.resize(road.rings.size());
-        for (std::size_t k = 0; k < road.rings.size(); ++k)
-          reserveWithRoom(out.preview.rings[k], road.rings[k].size() * span);
-        evaluator->evaluate(road, out.preview);
+        withPreview(out, [&](auto& preview) {
+          preview.rings.resize(road.rings.size());
+          for (std::size_t k = 0; k < road.rings.size(); ++k)
+            reserveWithRoom(preview.rings[k], road.rings[k].size() * span);
+          evaluator->evaluate(road, preview);
+        });
       } catch (const std::bad_alloc&) {
         throw;
       } catch (const std::exception&) {
-        out.preview.rings.clear();
+        clearPreview(out);
       }
     }
   }
@@ -462,7 +481,8 @@ void LiveRoad::setOptions(const LiveOptions& options, LiveResults& out) {
     return;
   }
   if (old.preview != options.preview || old.previewLevel != options.previewLevel ||
-      old.maxPreviewPoints != options.maxPreviewPoints)
+      old.maxPreviewPoints != options.maxPreviewPoints ||
+      old.previewInFloat != options.previewInFloat)
     m.updatePreview(out);
 }
 
@@ -506,7 +526,7 @@ LiveUpdate LiveRoad::moveVertex(int ring, int index, glm::dvec2 p, LiveResults& 
   m.finishLocal(
       k, false, out,
       [&](Orientation turn) { m.fill.moveVertex(m.road, ring, index, turn, out.triangulation); },
-      [&](std::vector<Ring>&) { m.evaluator->updateVertex(m.road, ring, index, out.preview); });
+      [&](auto& preview) { m.evaluator->updateVertex(m.road, ring, index, preview); });
   // Only when the list kept its places (not rebuilt after a wrong count).
   m.trianglesKnown = m.liveFill && m.fill.changedTriangles() != nullptr;
   return LiveUpdate::Incremental;
@@ -570,12 +590,13 @@ LiveUpdate LiveRoad::insertVertex(int ring, int index, glm::dvec2 p, double shar
   m.finishLocal(
       k, true, out,
       [&](Orientation turn) { m.fill.insertVertex(m.road, ring, index, turn, out.triangulation); },
-      [&](std::vector<Ring>& rings) {
-        const std::size_t span = std::size_t{1} << out.preview.level;
-        Ring& pr = rings[k];
+      [&](auto& preview) {
+        const std::size_t span = std::size_t{1} << preview.level;
+        auto& pr = preview.rings[k];
         roomFor(pr, span);
-        pr.insert(pr.begin() + static_cast<std::ptrdiff_t>(i * span), span, glm::dvec2{0.0});
-        m.evaluator->updateVertex(m.road, ring, index, out.preview);
+        pr.insert(pr.begin() + static_cast<std::ptrdiff_t>(i * span), span,
+                  typename std::decay_t<decltype(pr)>::value_type{0.0});
+        m.evaluator->updateVertex(m.road, ring, index, preview);
       });
   return LiveUpdate::Incremental;
 }
@@ -636,12 +657,12 @@ LiveUpdate LiveRoad::deleteVertex(int ring, int index, LiveResults& out) {
   m.finishLocal(
       k, true, out,
       [&](Orientation turn) { m.fill.deleteVertex(m.road, ring, index, turn, out.triangulation); },
-      [&](std::vector<Ring>& rings) {
-        const std::size_t span = std::size_t{1} << out.preview.level;
-        Ring& pr = rings[k];
+      [&](auto& preview) {
+        const std::size_t span = std::size_t{1} << preview.level;
+        auto& pr = preview.rings[k];
         pr.erase(pr.begin() + static_cast<std::ptrdiff_t>(i * span),
                  pr.begin() + static_cast<std::ptrdiff_t>((i + 1) * span));
-        m.evaluator->updateVertex(m.road, ring, at, out.preview);
+        m.evaluator->updateVertex(m.road, ring, at, preview);
       });
   return LiveUpdate::Incremental;
 }
@@ -672,16 +693,17 @@ LiveUpdate LiveRoad::setSharpness(int ring, int index, double sharpness, LiveRes
 
   // Validation, fill and figures know nothing of corners; the preview is there only for a
   // valid road (else it stays empty, as a reset would leave it).
-  if (out.preview.rings.empty() || !m.evaluator) {
+  if (!m.hasPreview(out) || !m.evaluator) {
     m.updatePreview(out);
-    return out.preview.rings.empty() ? LiveUpdate::Incremental : LiveUpdate::Full;
+    return m.hasPreview(out) ? LiveUpdate::Full : LiveUpdate::Incremental;
   }
   try {
-    m.evaluator->updateVertex(m.road, ring, index, out.preview);
+    m.withPreview(out,
+                  [&](auto& preview) { m.evaluator->updateVertex(m.road, ring, index, preview); });
   } catch (const std::bad_alloc&) {
     throw;
   } catch (const std::exception&) {
-    out.preview.rings.clear();  // a corner of the ring refused: no preview, as evaluate()
+    Impl::clearPreview(out);  // a corner of the ring refused: no preview, as evaluate()
   }
   return LiveUpdate::Incremental;
 }

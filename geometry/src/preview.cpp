@@ -472,21 +472,23 @@ std::vector<detail::SpanPiece> buildSpanPieces(float a, float b) {
 /// Writes the points of span i of `ring` with `stencil` into `out`, which holds ring.size() *
 /// weights.size() points. The one code path for evaluate() and updateVertex(), so both give
 /// bit-identical points.
-void evaluateSpan(const Ring& ring, const SpanStencil& stencil, std::size_t i, glm::dvec2* out) {
+template <class Point>
+void evaluateSpan(const Ring& ring, const SpanStencil& stencil, std::size_t i, Point* out) {
   const std::size_t n = ring.size(), perSpan = stencil.weights.size();
   const Weights* w = stencil.weights.data();
   const std::size_t prev = i == 0 ? n - 1 : i - 1;
   const std::size_t next = i + 1 == n ? 0 : i + 1;
   const std::size_t next2 = next + 1 == n ? 0 : next + 1;
   const glm::dvec2 p0 = ring[prev], p1 = ring[i], p2 = ring[next], p3 = ring[next2];
-  glm::dvec2* o = out + i * perSpan;
+  Point* o = out + i * perSpan;
   for (std::size_t j = 0; j < perSpan; ++j)
-    o[j] = w[j][0] * p0 + w[j][1] * p1 + w[j][2] * p2 + w[j][3] * p3;
+    o[j] = Point(w[j][0] * p0 + w[j][1] * p1 + w[j][2] * p2 + w[j][3] * p3);
 }
 
 /// Span i with the stencil its two vertices' sharpness selects.
+template <class Point>
 void evaluateSpan(const Ring& ring, const RingSharpness& sharp, int level,
-                  const SpanStencil& smooth, std::size_t i, glm::dvec2* out) {
+                  const SpanStencil& smooth, std::size_t i, Point* out) {
   const std::size_t next = i + 1 == ring.size() ? 0 : i + 1;
   const float a = sharp.at(i), b = sharp.at(next);
   if (a == 0.0f && b == 0.0f)
@@ -513,7 +515,8 @@ int PreviewEvaluator::level() const {
   return impl_->level;
 }
 
-void PreviewEvaluator::evaluate(const Road& road, Preview& out) const {
+template <class Point>
+void PreviewEvaluator::evaluateInto(const Road& road, BasicPreview<Point>& out) const {
   checkRings(road);
   if (const std::string problem = cornersProblem(road); !problem.empty())
     throw std::invalid_argument("preview: " + problem);
@@ -525,7 +528,7 @@ void PreviewEvaluator::evaluate(const Road& road, Preview& out) const {
     const Ring& ring = road.rings[k];
     const std::size_t n = ring.size();
     out.rings[k].resize(n * perSpan);
-    glm::dvec2* o = out.rings[k].data();
+    Point* o = out.rings[k].data();
     for (std::size_t i = 0; i < n; ++i) evaluateSpan(ring, smooth, i, o);
     // Then the spans on either side of each sharp vertex, with their own stencils (a span
     // between two corners is written twice, the same way).
@@ -538,7 +541,9 @@ void PreviewEvaluator::evaluate(const Road& road, Preview& out) const {
   }
 }
 
-void PreviewEvaluator::updateVertex(const Road& road, int ring, int vertex, Preview& out) const {
+template <class Point>
+void PreviewEvaluator::updateInto(const Road& road, int ring, int vertex,
+                                  BasicPreview<Point>& out) const {
   if (ring < 0 || static_cast<std::size_t>(ring) >= road.rings.size())
     throw std::invalid_argument("updateVertex: ring " + std::to_string(ring) + " out of range");
   const Ring& r = road.rings[static_cast<std::size_t>(ring)];
@@ -558,12 +563,26 @@ void PreviewEvaluator::updateVertex(const Road& road, int ring, int vertex, Prev
   // corner's rule reaches less far than that); fewer spans when n < 4. A sharpness changed at v
   // reaches spans v-1 and v only, so this also updates the preview after that.
   const std::size_t v = static_cast<std::size_t>(vertex);
-  glm::dvec2* o = out.rings[static_cast<std::size_t>(ring)].data();
+  Point* o = out.rings[static_cast<std::size_t>(ring)].data();
   std::size_t i = (v + n - 2) % n;
   for (std::size_t c = 0; c < std::min<std::size_t>(4, n); ++c) {
     evaluateSpan(r, sharp, impl_->level, *impl_->stencil, i, o);
     i = i + 1 == n ? 0 : i + 1;
   }
+}
+
+void PreviewEvaluator::evaluate(const Road& road, Preview& out) const {
+  evaluateInto(road, out);
+}
+void PreviewEvaluator::evaluate(const Road& road, FloatPreview& out) const {
+  evaluateInto(road, out);
+}
+void PreviewEvaluator::updateVertex(const Road& road, int ring, int vertex, Preview& out) const {
+  updateInto(road, ring, vertex, out);
+}
+void PreviewEvaluator::updateVertex(const Road& road, int ring, int vertex,
+                                    FloatPreview& out) const {
+  updateInto(road, ring, vertex, out);
 }
 
 Preview preview(const Road& road, const PreviewOptions& options) {

@@ -12,6 +12,7 @@
 #include <exception>
 #include <numbers>
 #include <optional>
+#include <type_traits>
 
 namespace roadloop::render {
 
@@ -26,9 +27,23 @@ constexpr float kTrajectoryAlpha = 0.45f;
 glm::vec2 toFloat(glm::dvec2 p) {
   return {static_cast<float>(p.x), static_cast<float>(p.y)};
 }
+glm::vec2 toFloat(glm::vec2 p) {
+  return p;
+}
 
 bool finite(glm::dvec2 p) {
   return std::isfinite(p.x) && std::isfinite(p.y);
+}
+bool finite(glm::vec2 p) {
+  return std::isfinite(p.x) && std::isfinite(p.y);
+}
+
+/// Calls f with the preview `derived` holds: in floats when it has one (the viewer's,
+/// LiveOptions::previewInFloat; the points the list draws, as toFloat rounds the doubles),
+/// else in doubles (possibly no rings).
+template <class F>
+decltype(auto) withPreview(const Derived& derived, F&& f) {
+  return derived.floatPreview.rings.empty() ? f(derived.preview) : f(derived.floatPreview);
 }
 
 Color withAlpha(Color c, float alpha) {
@@ -52,11 +67,12 @@ Color carColor(const scene::Car& car, std::size_t index) {
   return car.color ? parseColor(*car.color, fallback) : fallback;
 }
 
-void ringPolyline(const geometry::Ring& ring, float widthPx, Color color, bool dashed, Part part,
+template <class Points>
+void ringPolyline(const Points& ring, float widthPx, Color color, bool dashed, Part part,
                   Polyline& line) {
   line.points.clear();
   geometry::reserveWithRoom(line.points, ring.size());
-  for (const glm::dvec2& p : ring)
+  for (const auto& p : ring)
     if (finite(p)) line.points.push_back(toFloat(p));
   line.closed = true;
   line.widthPx = widthPx;
@@ -118,6 +134,7 @@ class Writer {
     if (lines_ == out_.polylines.size()) out_.polylines.emplace_back();
     Polyline& l = out_.polylines[lines_++];
     l.points.clear();
+    l.shared = nullptr;
     l.closed = false;
     l.widthPx = 1.0f;
     l.color = Color{1.0f};
@@ -187,19 +204,22 @@ double curvatureThrough(glm::dvec2 a, glm::dvec2 b, glm::dvec2 c) {
 // picked) a tooth pointing away from the centre of curvature, its length the curvature times
 // one scale for the whole road (the 95th percentile of |curvature| reaches 6 % of the road's
 // diagonal), and the line through the teeth's tips.
-void addCurvatureComb(const geometry::Preview& preview, const geometry::Bounds& bounds, Writer& w) {
+template <class Point>
+void addCurvatureComb(const geometry::BasicPreview<Point>& preview, const geometry::Bounds& bounds,
+                      Writer& w) {
   constexpr std::size_t kMaxCombTeeth = 4000;
   const double diagonal = bounds.empty() ? 0.0 : glm::length(bounds.max - bounds.min);
   if (!(diagonal > 0.0) || !std::isfinite(diagonal)) return;
   // Each tooth's curvature, computed once: for the percentile, then for the teeth, which
   // walk the rings in the same order.
   std::vector<double> curvatures;
-  for (const geometry::Ring& ring : preview.rings) {
+  for (const auto& ring : preview.rings) {
     const std::size_t n = ring.size();
     if (n < 3) continue;
     const std::size_t step = (n + kMaxCombTeeth - 1) / kMaxCombTeeth;
     for (std::size_t i = 0; i < n; i += step)
-      curvatures.push_back(curvatureThrough(ring[(i + n - 1) % n], ring[i], ring[(i + 1) % n]));
+      curvatures.push_back(curvatureThrough(glm::dvec2(ring[(i + n - 1) % n]), glm::dvec2(ring[i]),
+                                            glm::dvec2(ring[(i + 1) % n])));
   }
   if (curvatures.empty()) return;
   std::vector<double> magnitudes(curvatures.size());
@@ -210,7 +230,7 @@ void addCurvatureComb(const geometry::Preview& preview, const geometry::Bounds& 
   if (!(*p95 > 0.0)) return;
   const double scale = 0.06 * diagonal / *p95;
   auto curvature = curvatures.begin();
-  for (const geometry::Ring& ring : preview.rings) {
+  for (const auto& ring : preview.rings) {
     const std::size_t n = ring.size();
     if (n < 3) continue;
     const std::size_t step = (n + kMaxCombTeeth - 1) / kMaxCombTeeth;
@@ -219,7 +239,7 @@ void addCurvatureComb(const geometry::Preview& preview, const geometry::Bounds& 
     tips.reserve(n / step + 1);
     for (std::size_t i = 0; i < n; i += step) {
       const double through = *curvature++;
-      const glm::dvec2 a = ring[(i + n - 1) % n], b = ring[i], c = ring[(i + 1) % n];
+      const glm::dvec2 a(ring[(i + n - 1) % n]), b(ring[i]), c(ring[(i + 1) % n]);
       const glm::dvec2 chord = c - a;
       const double length = glm::length(chord);
       if (!(length > 0.0) || !finite(b)) continue;
@@ -295,8 +315,16 @@ std::optional<std::array<glm::vec2, 3>> TriangleBatch::triangle(std::size_t t) c
 std::size_t DrawList::primitiveCount() const {
   std::size_t n = cars.size() + markers.size();
   for (const TriangleBatch& b : triangles) n += b.triangleCount();
-  for (const Polyline& l : polylines) n += l.points.size();
+  for (const Polyline& l : polylines) n += l.pointList().size();
   return n;
+}
+
+void ownPoints(DrawList& list) {
+  for (Polyline& l : list.polylines) {
+    if (!l.shared) continue;
+    l.points = *l.shared;
+    l.shared = nullptr;
+  }
 }
 
 Camera Camera::fit(const geometry::Bounds& bounds, int width, int height, double margin) {
@@ -383,7 +411,8 @@ void buildDrawList(const scene::Scene& scene, const Derived& derived, const Draw
       // corner of its own.
       geometry::reserveWithRoom(fill.vertices, tri.vertices.size());
       fill.vertices.resize(tri.vertices.size());
-      std::transform(tri.vertices.begin(), tri.vertices.end(), fill.vertices.begin(), toFloat);
+      std::transform(tri.vertices.begin(), tri.vertices.end(), fill.vertices.begin(),
+                     [](glm::dvec2 p) { return toFloat(p); });
       fillIndices(tri, fill);
     }
 
@@ -406,11 +435,26 @@ void buildDrawList(const scene::Scene& scene, const Derived& derived, const Draw
     for (const geometry::Ring& ring : road.rings)
       ringPolyline(ring, 1.5f, kControlColor, false, Part::Control, w.line());
     if (options.showPreview)
-      for (const geometry::Ring& ring : derived.preview.rings)
-        if (ring.size() >= 2)
-          ringPolyline(ring, 2.0f, kPreviewColor, true, Part::Preview, w.line());
-    if (options.showPreview && options.showCurvatureComb)
-      addCurvatureComb(derived.preview, geometry::bounds(road), w);
+      withPreview(derived, [&](const auto& smooth) {
+        for (const auto& ring : smooth.rings) {
+          if (ring.size() < 2) continue;
+          Polyline& line = w.line();
+          // Shown from the ring itself where the line would be a copy of it (all finite), its
+          // own storage let go.
+          if constexpr (std::is_same_v<std::decay_t<decltype(ring)>, std::vector<glm::vec2>>) {
+            if (options.sharePreview &&
+                std::all_of(ring.begin(), ring.end(), [](glm::vec2 p) { return finite(p); })) {
+              ringPolyline(std::vector<glm::vec2>{}, 2.0f, kPreviewColor, true, Part::Preview,
+                           line);
+              std::vector<glm::vec2>().swap(line.points);
+              line.shared = &ring;
+              continue;
+            }
+          }
+          ringPolyline(ring, 2.0f, kPreviewColor, true, Part::Preview, line);
+        }
+        if (options.showCurvatureComb) addCurvatureComb(smooth, geometry::bounds(road), w);
+      });
 
     if (options.showVertices && road.vertexCount() <= kMaxVertexMarkers) {
       list.markers.reserve(road.vertexCount());
@@ -583,27 +627,35 @@ std::optional<PatchTargets> patchTargets(const scene::Scene& scene, const Derive
   }
   if (controls != road.rings.size() || !t.control || t.control->points.size() != before(n))
     return std::nullopt;
-  const geometry::Preview& smooth = derived.preview;
-  t.withPreview = options.showPreview && !smooth.rings.empty();
-  if (t.withPreview) {
-    // One preview line per ring (rings of fewer than 2 points have none, shifting the rest).
-    if (smooth.rings.size() != road.rings.size() || previews != smooth.rings.size() || !t.preview)
-      return std::nullopt;
-    for (const geometry::Ring& p : smooth.rings)
-      if (p.size() < 2) return std::nullopt;
-    if (smooth.rings[r].size() % n != 0) return std::nullopt;
-    t.perSpan = smooth.rings[r].size() / n;
-    if (t.preview->points.size() != before(n) * t.perSpan) return std::nullopt;
-  } else if (previews != 0) {
-    return std::nullopt;
-  }
   // A moved or inserted vertex's spans, or those of the vertex after a deleted one: finite.
   t.spanVertex = delta >= 0 ? i : i % n;
-  bool finitePreview = true;
-  if (t.withPreview)
+  const bool previewFits = withPreview(derived, [&](const auto& smooth) {
+    t.withPreview = options.showPreview && !smooth.rings.empty();
+    if (!t.withPreview) return previews == 0;
+    // One preview line per ring (rings of fewer than 2 points have none, shifting the rest).
+    if (smooth.rings.size() != road.rings.size() || previews != smooth.rings.size() || !t.preview)
+      return false;
+    for (const auto& p : smooth.rings)
+      if (p.size() < 2) return false;
+    if (smooth.rings[r].size() % n != 0) return false;
+    t.perSpan = smooth.rings[r].size() / n;
+    // A line sharing its ring (DrawOptions::sharePreview) shows it as it is now, changed in
+    // place; a line of its own holds the ring as it was.
+    if (t.preview->shared) {
+      if constexpr (std::is_same_v<std::decay_t<decltype(smooth)>, geometry::FloatPreview>) {
+        if (t.preview->shared != &smooth.rings[r]) return false;
+      } else {
+        return false;
+      }
+    } else if (t.preview->points.size() != before(n) * t.perSpan) {
+      return false;
+    }
+    bool finitePreview = true;
     forEachSpanPoint(t.spanVertex, n, t.perSpan,
                      [&](std::size_t j) { finitePreview &= finite(smooth.rings[r][j]); });
-  if (!finitePreview) return std::nullopt;
+    return finitePreview;
+  });
+  if (!previewFits) return std::nullopt;
   return t;
 }
 
@@ -624,7 +676,6 @@ bool patchMovedVertex(const scene::Scene& scene, const Derived& derived, const D
   const std::optional<PatchTargets> t = patchTargets(scene, derived, options, r, i, 0, list);
   if (!t) return false;
   const geometry::Ring& moved = scene.road.rings[r];
-  const geometry::Preview& smooth = derived.preview;
   const std::size_t n = moved.size();
 
   // The patch.
@@ -652,9 +703,11 @@ bool patchMovedVertex(const scene::Scene& scene, const Derived& derived, const D
     fillIndices(tri, *fill);
   }
   t->control->points[i] = toFloat(moved[i]);
-  if (t->withPreview)
-    forEachSpanPoint(t->spanVertex, n, t->perSpan,
-                     [&](std::size_t j) { t->preview->points[j] = toFloat(smooth.rings[r][j]); });
+  if (t->withPreview && !t->preview->shared)
+    withPreview(derived, [&](const auto& smooth) {
+      forEachSpanPoint(t->spanVertex, n, t->perSpan,
+                       [&](std::size_t j) { t->preview->points[j] = toFloat(smooth.rings[r][j]); });
+    });
   if (changedLines) {
     const auto lineOf = [&](const Polyline* line) {
       return static_cast<std::uint32_t>(line - list.polylines.data());
@@ -686,7 +739,6 @@ bool patchVertexPresence(const scene::Scene& scene, const Derived& derived,
       patchTargets(scene, derived, options, r, i, inserted ? 1 : -1, list);
   if (!t) return false;
   const geometry::Ring& now = scene.road.rings[r];
-  const geometry::Preview& smooth = derived.preview;
   const std::size_t n = now.size();
 
   // The patch: the vertex in or out of the fill, the control line and the preview (its span's
@@ -712,7 +764,7 @@ bool patchVertexPresence(const scene::Scene& scene, const Derived& derived,
   } else {
     control.erase(at(control, i));
   }
-  if (t->withPreview) {
+  if (t->withPreview && !t->preview->shared) {  // a shared ring is changed already
     std::vector<glm::vec2>& points = t->preview->points;
     const std::size_t span = t->perSpan;
     if (inserted) {
@@ -721,13 +773,15 @@ bool patchVertexPresence(const scene::Scene& scene, const Derived& derived,
     } else {
       points.erase(at(points, i * span), at(points, (i + 1) * span));
     }
-    forEachSpanPoint(t->spanVertex, n, span,
-                     [&](std::size_t j) { points[j] = toFloat(smooth.rings[r][j]); });
+    withPreview(derived, [&](const auto& smooth) {
+      forEachSpanPoint(t->spanVertex, n, span,
+                       [&](std::size_t j) { points[j] = toFloat(smooth.rings[r][j]); });
+    });
   }
   if (changedLines) {
     // Each line from its first point that differs to its end (every later point moved).
     const auto resized = [&](const Polyline& line, std::size_t first) {
-      const auto size = static_cast<std::uint32_t>(line.points.size());
+      const auto size = static_cast<std::uint32_t>(line.pointList().size());
       changedLines->push_back({static_cast<std::uint32_t>(&line - list.polylines.data()),
                                static_cast<std::uint32_t>(first), size - 1, size});
     };

@@ -40,7 +40,7 @@ std::uint32_t notFinite(float x) {
 
 /// The line's finite points: its own array when all are, else a copy of them in `copy`.
 std::span<const glm::vec2> finitePoints(const Polyline& line, std::vector<glm::vec2>& copy) {
-  const std::vector<glm::vec2>& p = line.points;
+  const std::vector<glm::vec2>& p = line.pointList();
   std::uint32_t bad = 0;
   for (const glm::vec2& q : p) bad |= notFinite(q.x) | notFinite(q.y);
   if (bad == 0) return p;
@@ -209,7 +209,7 @@ bool blocksPassOne(const Polyline& line, std::span<const glm::vec2> q, std::size
   needed.assign(blockCount, skipping ? 0 : 1);
   // The kept measures, when they are of this line (all its points finite) and skipping.
   const bool kept =
-      skipping && cache != nullptr && cache->points == n && q.data() == line.points.data();
+      skipping && cache != nullptr && cache->points == n && q.data() == line.pointList().data();
   if (skipping && cache != nullptr && !kept) {
     cache->points = 0;
     cache->boxes.resize(blockCount);
@@ -265,7 +265,7 @@ bool blocksPassOne(const Polyline& line, std::span<const glm::vec2> q, std::size
   if (cache != nullptr && skipping) {
     // Measures of a line with points that are not finite, or of the copy of its finite ones,
     // are not kept.
-    cache->points = bad == 0 && q.data() == line.points.data() ? n : 0;
+    cache->points = bad == 0 && q.data() == line.pointList().data() ? n : 0;
   }
   return bad == 0;
 }
@@ -288,9 +288,9 @@ bool keptPoints(const Polyline& line, double unitsPerPixel, const WorldRect* cul
   // A long line seen in part is checked finite by the pass over its blocks' boxes (which reads
   // every point anyway); others first, in a pass of their own. Either way, a line with points
   // that are not finite is worked out on a copy of its finite ones.
-  const bool mayCull = cull != nullptr && line.points.size() >= 4 * kSimplifyBlock;
+  const bool mayCull = cull != nullptr && line.pointList().size() >= 4 * kSimplifyBlock;
   std::span<const glm::vec2> q =
-      mayCull ? std::span<const glm::vec2>(line.points) : finitePoints(line, scratch.finite);
+      mayCull ? std::span<const glm::vec2>(line.pointList()) : finitePoints(line, scratch.finite);
   const bool dashed = line.dashed;
   std::size_t n = 0, blockCount = 0;
   for (;;) {
@@ -340,7 +340,7 @@ bool keptPoints(const Polyline& line, double unitsPerPixel, const WorldRect* cul
   scratch.closeArc = lastArc + glm::length(q[0] - q[n - 1]);
   // The line's own last point ends it, in place of the last one kept (when it is finite).
   const glm::vec2 lastPoint = q[n - 1];
-  if (!line.points.empty() && finite(line.points.back()) && out.back() != lastPoint &&
+  if (!line.pointList().empty() && finite(line.pointList().back()) && out.back() != lastPoint &&
       out.size() >= 2) {
     out.back() = lastPoint;
     if (dashed) arcs.back() = lastArc;

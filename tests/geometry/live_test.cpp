@@ -8,6 +8,7 @@
 #include "roadloop/geometry/live.hpp"
 #include "../../geometry/src/live_fill.hpp"
 #include "support/figures.hpp"
+#include "support/previews.hpp"
 
 #include <gtest/gtest.h>
 
@@ -67,6 +68,22 @@ Ring circle(glm::dvec2 centre, double radius, int n, bool ccw, std::mt19937& rng
   return r;
 }
 
+/// The preview `out` keeps, in doubles: its float preview widened (exactly) with
+/// LiveOptions::previewInFloat, else its preview.
+Preview keptPreview(const LiveResults& out, bool inFloat) {
+  if (!inFloat) return out.preview;
+  Preview p;
+  p.level = out.floatPreview.level;
+  for (const auto& ring : out.floatPreview.rings) p.rings.emplace_back(ring.begin(), ring.end());
+  return p;
+}
+
+/// What a LiveRoad keeps of the fresh preview `p`: itself, or (previewInFloat) its points
+/// rounded to float, widened back.
+Preview asKept(const Preview& p, bool inFloat) {
+  return inFloat ? keptPreview({.floatPreview = roadloop::test::inFloat(p)}, true) : p;
+}
+
 /// Checks the live results against the from-scratch functions on the live road.
 /// `exactFill`: compare the triangles themselves (no four cocircular points), else the area.
 void expectSameAsFresh(const LiveRoad& live, const LiveResults& out, bool exactFill) {
@@ -86,11 +103,20 @@ void expectSameAsFresh(const LiveRoad& live, const LiveResults& out, bool exactF
       EXPECT_EQ(out.triangulation.triangles.size(), fresh.triangles.size());
     }
     EXPECT_NEAR(out.triangulation.area, v.area, 1e-9 * std::abs(v.area));
+    // The preview in doubles or in floats, never both.
+    const bool inFloat = live.options().previewInFloat;
+    EXPECT_TRUE(inFloat ? out.preview.rings.empty() : out.floatPreview.rings.empty());
     if (!live.options().preview) {
       EXPECT_TRUE(out.preview.rings.empty());
+      EXPECT_TRUE(out.floatPreview.rings.empty());
       return;
     }
     const auto p = roadloop::geometry::preview(road, {live.options().previewLevel});
+    if (inFloat) {
+      // The same stencils on the same points, rounded once: bit for bit.
+      EXPECT_EQ(out.floatPreview, roadloop::test::inFloat(p));
+      return;
+    }
     ASSERT_EQ(out.preview.rings.size(), p.rings.size());
     for (std::size_t k = 0; k < p.rings.size(); ++k) {
       ASSERT_EQ(out.preview.rings[k].size(), p.rings[k].size());
@@ -101,6 +127,7 @@ void expectSameAsFresh(const LiveRoad& live, const LiveResults& out, bool exactF
     }
   } else {
     EXPECT_TRUE(out.preview.rings.empty());
+    EXPECT_TRUE(out.floatPreview.rings.empty());
     EXPECT_EQ(out.triangulation.triangles.size(), fresh.triangles.size());
   }
 }
@@ -117,7 +144,12 @@ TEST(LiveRoad, ResetEqualsFreshFunctions) {
   expectSameAsFresh(live, out, true);
 }
 
-TEST(LiveRoad, RandomDragsMatchFreshFunctions) {
+/// The random edit tests run with the preview kept in doubles and in floats (the viewer's).
+class LiveRoadEdits : public ::testing::TestWithParam<bool> {};
+INSTANTIATE_TEST_SUITE_P(PreviewInDoublesOrFloats, LiveRoadEdits, ::testing::Bool(),
+                         [](const auto& info) { return info.param ? "Floats" : "Doubles"; });
+
+TEST_P(LiveRoadEdits, RandomDragsMatchFreshFunctions) {
   std::mt19937 rng(42);
   Road road{{circle({0, 0}, 100, 80, true, rng), circle({-45, 0}, 18, 10, false, rng),
              circle({45, 10}, 14, 9, true, rng), circle({0, -50}, 10, 7, false, rng)}};
@@ -125,6 +157,7 @@ TEST(LiveRoad, RandomDragsMatchFreshFunctions) {
   LiveResults out;
   LiveOptions options;
   options.previewLevel = 2;
+  options.previewInFloat = GetParam();
   live.reset(road, options, out);
   ASSERT_TRUE(out.validation.valid);
 
@@ -375,6 +408,16 @@ TEST(LiveRoad, NewPreviewOptionsReevaluateThePreviewAlone) {
   live.setOptions(options, out);
   EXPECT_EQ(out.triangulation, fill);
   EXPECT_EQ(out.preview, roadloop::geometry::preview(road, {5}));
+  // Into floats and back: the preview alone, held once.
+  options.previewInFloat = true;
+  live.setOptions(options, out);
+  EXPECT_EQ(out.triangulation, fill);
+  EXPECT_TRUE(out.preview.rings.empty());
+  EXPECT_EQ(out.floatPreview, roadloop::test::inFloat(roadloop::geometry::preview(road, {5})));
+  options.previewInFloat = false;
+  live.setOptions(options, out);
+  EXPECT_TRUE(out.floatPreview.rings.empty());
+  EXPECT_EQ(out.preview, roadloop::geometry::preview(road, {5}));
   options.preview = false;
   live.setOptions(options, out);
   EXPECT_TRUE(out.preview.rings.empty());
@@ -424,7 +467,7 @@ struct Edit {
   double before = 0.0, after = 0.0;  // a corner
 };
 
-TEST(LiveRoad, RandomCornerEditsUndoAndRedoMatchFreshFunctions) {
+TEST_P(LiveRoadEdits, RandomCornerEditsUndoAndRedoMatchFreshFunctions) {
   // Corners set, changed and removed at random vertices of a road with holes, between small
   // moves (now and then one that breaks the road), and undone and redone at random as the
   // viewer's undo does: after each, LiveRoad's road equals the road kept here and its results
@@ -435,6 +478,7 @@ TEST(LiveRoad, RandomCornerEditsUndoAndRedoMatchFreshFunctions) {
              circle({45, 10}, 14, 4, false, rng), circle({0, -50}, 10, 3, false, rng)}};
   LiveOptions options;
   options.previewLevel = 3;
+  options.previewInFloat = GetParam();
   LiveRoad live;
   LiveResults out;
   live.reset(road, options, out);
@@ -458,7 +502,7 @@ TEST(LiveRoad, RandomCornerEditsUndoAndRedoMatchFreshFunctions) {
 
   const auto apply = [&](const Edit& e, bool forwards) {
     const auto ring = static_cast<std::size_t>(e.ring), index = static_cast<std::size_t>(e.index);
-    const Preview before = out.preview;
+    const Preview before = keptPreview(out, options.previewInFloat);
     const bool valid = out.validation.valid;
     if (!e.corner) {
       road.rings[ring][index] = forwards ? e.to : e.from;
@@ -476,13 +520,14 @@ TEST(LiveRoad, RandomCornerEditsUndoAndRedoMatchFreshFunctions) {
     // On a valid road: incremental, and only spans index-1 and index changed.
     if (!valid) return;
     EXPECT_EQ(how, LiveUpdate::Incremental);
-    ASSERT_EQ(out.preview.rings.size(), before.rings.size());
+    const Preview after = keptPreview(out, options.previewInFloat);
+    ASSERT_EQ(after.rings.size(), before.rings.size());
     const std::size_t n = road.rings[ring].size(), per = std::size_t{1} << options.previewLevel;
     for (std::size_t k = 0; k < before.rings.size(); ++k) {
       for (std::size_t j = 0; j < before.rings[k].size(); ++j) {
         const std::size_t span = j / per;
         if (k == ring && (span == index || span == (index + n - 1) % n)) continue;
-        ASSERT_EQ(out.preview.rings[k][j], before.rings[k][j])
+        ASSERT_EQ(after.rings[k][j], before.rings[k][j])
             << "ring " << k << " point " << j << " (corner at " << index << ")";
       }
     }
@@ -524,7 +569,9 @@ TEST(LiveRoad, RandomCornerEditsUndoAndRedoMatchFreshFunctions) {
     ASSERT_EQ(live.road(), expected());
     expectSameAsFresh(live, out, true);
     if (out.validation.valid) {
-      ASSERT_EQ(out.preview, roadloop::geometry::preview(live.road(), {options.previewLevel}));
+      ASSERT_EQ(keptPreview(out, options.previewInFloat),
+                asKept(roadloop::geometry::preview(live.road(), {options.previewLevel}),
+                       options.previewInFloat));
     }
     if (HasFatalFailure()) return;
   }
@@ -646,7 +693,7 @@ double eraseFrom(Road& road, std::size_t k, std::size_t i) {
   return sharpness;
 }
 
-TEST(LiveRoad, RandomInsertsDeletesAndMovesMatchFreshFunctions) {
+TEST_P(LiveRoadEdits, RandomInsertsDeletesAndMovesMatchFreshFunctions) {
   // Vertices inserted near an edge (now and then far off, which breaks the road), deleted and
   // moved at random on a road with holes and corners, and the breaking edits mostly taken back
   // (an insert by deleting it, a delete by inserting the vertex again with its corner, as the
@@ -659,6 +706,7 @@ TEST(LiveRoad, RandomInsertsDeletesAndMovesMatchFreshFunctions) {
   road.corners = {{0, 3, 10.0}, {0, 40, 2.5}, {1, 0, 10.0}, {1, 11, 4.0}, {3, 2, 1.0}};
   LiveOptions options;
   options.previewLevel = 2;
+  options.previewInFloat = GetParam();
   LiveRoad live;
   LiveResults out;
   live.reset(road, options, out);
@@ -789,7 +837,9 @@ TEST(LiveRoad, RandomInsertsDeletesAndMovesMatchFreshFunctions) {
     ASSERT_EQ(live.road(), road);
     expectSameAsFresh(live, out, true);
     if (out.validation.valid) {
-      ASSERT_EQ(out.preview, roadloop::geometry::preview(road, {options.previewLevel}));
+      ASSERT_EQ(keptPreview(out, options.previewInFloat),
+                asKept(roadloop::geometry::preview(road, {options.previewLevel}),
+                       options.previewInFloat));
       // The fill's vertices are the road's, ring by ring.
       std::vector<glm::dvec2> flat;
       for (const Ring& ring : road.rings) flat.insert(flat.end(), ring.begin(), ring.end());

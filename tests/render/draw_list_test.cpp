@@ -472,3 +472,56 @@ TEST(DrawList, CombTeethAreTheCurvatureTimesOneScale) {
 }
 
 }  // namespace
+
+// The viewer keeps its preview in floats (LiveOptions::previewInFloat): a list built or patched
+// from that preview is the list the preview in doubles gives, bit for bit (each float is the
+// double rounded, as the list rounds it).
+TEST(DrawList, APreviewInFloatsDrawsAsTheOneInDoubles) {
+  for (const char* name : {"oval.json", "ring_road.json", "plaza_corners.json"}) {
+    SCOPED_TRACE(name);
+    scene::Scene s = loadExample(name);
+    const int level = scene::previewLevel(s);
+    geometry::LiveOptions inDoubles = scene::liveOptions(level, true), inFloats = inDoubles;
+    inFloats.previewInFloat = true;
+    scene::Derived d, f;
+    geometry::LiveRoad liveD, liveF;
+    liveD.reset(s.road, inDoubles, d);
+    liveF.reset(s.road, inFloats, f);
+    scene::deriveCars(s, d);
+    scene::deriveCars(s, f);
+    ASSERT_FALSE(d.preview.rings.empty());
+    ASSERT_TRUE(d.floatPreview.rings.empty());
+    ASSERT_TRUE(f.preview.rings.empty());
+    ASSERT_EQ(f.floatPreview.rings.size(), d.preview.rings.size());
+    render::DrawOptions o;
+    o.showVertices = false;  // markers would make the patch below refuse
+    EXPECT_EQ(render::buildDrawList(s, f, o), render::buildDrawList(s, d, o));
+    // A vertex moved: both lists patched, both equal to a build.
+    DrawList listD, listF;
+    render::buildDrawList(s, d, o, listD, render::Layers::Scene);
+    render::buildDrawList(s, f, o, listF, render::Layers::Scene);
+    const glm::dvec2 p = s.road.rings[0][2];
+    const glm::dvec2 q = p + 0.02 * (s.road.rings[0][3] - p);
+    s.road.rings[0][2] = q;
+    ASSERT_EQ(liveD.moveVertex(0, 2, q, d), geometry::LiveUpdate::Incremental);
+    ASSERT_EQ(liveF.moveVertex(0, 2, q, f), geometry::LiveUpdate::Incremental);
+    ASSERT_TRUE(render::patchMovedVertex(s, d, o, 0, 2, listD));
+    ASSERT_TRUE(render::patchMovedVertex(s, f, o, 0, 2, listF));
+    EXPECT_EQ(listF, listD);
+    DrawList built;
+    render::buildDrawList(s, f, o, built, render::Layers::Scene);
+    EXPECT_EQ(listF, built);
+    // And a vertex inserted mid-edge.
+    const glm::dvec2 mid = 0.5 * (s.road.rings[0][4] + s.road.rings[0][5]);
+    s.road.rings[0].insert(s.road.rings[0].begin() + 5, mid);
+    for (geometry::Corner& c : s.road.corners)
+      if (c.ring == 0 && c.vertex >= 5) ++c.vertex;
+    ASSERT_EQ(liveD.insertVertex(0, 5, mid, 0.0, d), geometry::LiveUpdate::Incremental);
+    ASSERT_EQ(liveF.insertVertex(0, 5, mid, 0.0, f), geometry::LiveUpdate::Incremental);
+    ASSERT_TRUE(render::patchVertexPresence(s, d, o, 0, 5, true, listD));
+    ASSERT_TRUE(render::patchVertexPresence(s, f, o, 0, 5, true, listF));
+    EXPECT_EQ(listF, listD);
+    render::buildDrawList(s, f, o, built, render::Layers::Scene);
+    EXPECT_EQ(listF, built);
+  }
+}

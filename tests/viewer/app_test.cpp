@@ -7,6 +7,7 @@
 #include "roadloop/render/draw_list.hpp"
 #include "roadloop/scene/io.hpp"
 #include "support/figures.hpp"
+#include "support/previews.hpp"
 
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
@@ -362,13 +363,14 @@ void expectDerivedFresh(App& app) {
             fresh.triangulation.triangles.size());
   EXPECT_NEAR(app.pipeline().derived().triangulation.area, fresh.triangulation.area,
               1e-9 * std::abs(fresh.triangulation.area) + 1e-12);
-  ASSERT_EQ(app.pipeline().derived().preview.rings.size(), fresh.preview.rings.size());
-  for (std::size_t k = 0; k < fresh.preview.rings.size(); ++k) {
-    ASSERT_EQ(app.pipeline().derived().preview.rings[k].size(), fresh.preview.rings[k].size());
-    for (std::size_t j = 0; j < fresh.preview.rings[k].size(); ++j)
-      EXPECT_NEAR(
-          glm::distance(app.pipeline().derived().preview.rings[k][j], fresh.preview.rings[k][j]),
-          0.0, 1e-9);
+  // The preview once: in doubles while the curvature comb is drawn, else in floats (the
+  // fresh one's points rounded: the same stencils applied to the same points).
+  if (app.showComb() && app.showPreview()) {
+    EXPECT_TRUE(app.pipeline().derived().floatPreview.rings.empty());
+    EXPECT_EQ(app.pipeline().derived().preview, fresh.preview);
+  } else {
+    EXPECT_TRUE(app.pipeline().derived().preview.rings.empty());
+    EXPECT_EQ(app.pipeline().derived().floatPreview, roadloop::test::inFloat(fresh.preview));
   }
   EXPECT_EQ(app.pipeline().derived().trajectories, fresh.trajectories);
 }
@@ -411,16 +413,34 @@ TEST_F(AppTest, AVertexDragUpdatesDerivedDataIncrementally) {
   key(GLFW_KEY_RIGHT_BRACKET);
   EXPECT_EQ(scene::previewLevel(scene()), level + 1);
   expectDerivedFresh(app_);
-  EXPECT_EQ(app_.pipeline().derived().preview.level, level + 1);
+  EXPECT_EQ(app_.pipeline().derived().floatPreview.level, level + 1);
   key(GLFW_KEY_P);
   expectDerivedFresh(app_);
-  EXPECT_TRUE(app_.pipeline().derived().preview.rings.empty());
+  EXPECT_TRUE(app_.pipeline().derived().floatPreview.rings.empty());
   key(GLFW_KEY_P);
+  expectDerivedFresh(app_);
+  EXPECT_FALSE(app_.pipeline().derived().floatPreview.rings.empty());
+  // The curvature comb on: the preview in doubles (its teeth measured from them); off: in
+  // floats again. Each time the preview alone is evaluated again.
+  key(GLFW_KEY_K);
+  ASSERT_TRUE(app_.showComb());
   expectDerivedFresh(app_);
   EXPECT_FALSE(app_.pipeline().derived().preview.rings.empty());
+  key(GLFW_KEY_K);
+  expectDerivedFresh(app_);
+  EXPECT_FALSE(app_.pipeline().derived().floatPreview.rings.empty());
 }
 
 /// The scene layer as a build from scratch gives it, from the pipeline's data as they are.
+/// The layer's lines as they are now, each with its own copy of its points (the preview's lines
+/// share the pipeline's rings, which later edits change in place).
+std::vector<render::Polyline> ownedLines(const render::DrawList& layer) {
+  render::DrawList copy;
+  copy.polylines = layer.polylines;
+  render::ownPoints(copy);
+  return copy.polylines;
+}
+
 void expectLayerFresh(App& app, const std::string& what) {
   app.updateDerived();
   const render::DrawList& layer = app.sceneLayer();
@@ -485,7 +505,7 @@ TEST_F(AppTest, DragStepsPatchTheSceneLayerToWhatABuildGives) {
     ASSERT_EQ(app_.drag().ring, static_cast<int>(ring));
     ASSERT_EQ(app_.drag().index, static_cast<int>(index));
     for (int i = 1; i <= steps; ++i) {
-      const std::vector<render::Polyline> linesBefore = app_.sceneLayer().polylines;
+      const std::vector<render::Polyline> linesBefore = ownedLines(app_.sceneLayer());
       const std::vector<render::TriangleBatch> fillBefore = app_.sceneLayer().triangles;
       const std::uint64_t versionBefore = app_.sceneLayerVersion();
       app_.onCursor(at + static_cast<double>(i) * step);
@@ -501,9 +521,10 @@ TEST_F(AppTest, DragStepsPatchTheSceneLayerToWhatABuildGives) {
         ASSERT_EQ(lines.size(), linesBefore.size()) << what;
         std::size_t differing = 0;
         for (std::size_t k = 0; k < lines.size(); ++k) {
-          ASSERT_EQ(lines[k].points.size(), linesBefore[k].points.size()) << what;
-          for (std::size_t j = 0; j < lines[k].points.size(); ++j) {
-            if (lines[k].points[j] == linesBefore[k].points[j]) continue;
+          const std::vector<glm::vec2>&now = lines[k].pointList(), &was = linesBefore[k].points;
+          ASSERT_EQ(now.size(), was.size()) << what;
+          for (std::size_t j = 0; j < now.size(); ++j) {
+            if (now[j] == was[j]) continue;
             ++differing;
             EXPECT_TRUE(std::any_of(change.lines.begin(), change.lines.end(),
                                     [&](const render::LineChange& c) {
@@ -597,7 +618,7 @@ TEST_F(AppTest, InsertsAndDeletesPatchTheSceneLayerToWhatABuildGives) {
   // The layer's lines and version before each edit: a patch names, for the renderer, each
   // line it changed from the first point that differs (its new size beside it), and leaves
   // the others as they were.
-  std::vector<render::Polyline> linesBefore = app_.sceneLayer().polylines;
+  std::vector<render::Polyline> linesBefore = ownedLines(app_.sceneLayer());
   std::uint64_t versionBefore = app_.sceneLayerVersion();
   const auto expectNamed = [&](const std::string& what) {
     const App::SceneLayerChange change = app_.sceneLayerChange();
@@ -608,7 +629,7 @@ TEST_F(AppTest, InsertsAndDeletesPatchTheSceneLayerToWhatABuildGives) {
     ASSERT_EQ(lines.size(), linesBefore.size()) << what;
     std::size_t named = 0;
     for (std::size_t k = 0; k < lines.size(); ++k) {
-      const std::vector<glm::vec2>&now = lines[k].points, &was = linesBefore[k].points;
+      const std::vector<glm::vec2>&now = lines[k].pointList(), &was = linesBefore[k].points;
       const auto c = std::find_if(change.lines.begin(), change.lines.end(),
                                   [&](const render::LineChange& l) { return l.line == k; });
       if (c == change.lines.end()) {
@@ -631,7 +652,7 @@ TEST_F(AppTest, InsertsAndDeletesPatchTheSceneLayerToWhatABuildGives) {
     EXPECT_EQ(app_.pipeline().lastUpdate(), geometry::LiveUpdate::Incremental) << what;
     EXPECT_EQ(app_.sceneLayerPatches(), before + (patched ? 1 : 0)) << what;
     if (patched) expectNamed(what);
-    linesBefore = app_.sceneLayer().polylines;
+    linesBefore = ownedLines(app_.sceneLayer());
     versionBefore = app_.sceneLayerVersion();
   };
   const auto insertOn = [&](int ring, int edge, double outwards) {
@@ -661,7 +682,7 @@ TEST_F(AppTest, InsertsAndDeletesPatchTheSceneLayerToWhatABuildGives) {
   ASSERT_FALSE(app_.showPreview());
   app_.updateDerived();
   (void)app_.sceneLayer();
-  linesBefore = app_.sceneLayer().polylines;
+  linesBefore = ownedLines(app_.sceneLayer());
   versionBefore = app_.sceneLayerVersion();
   ASSERT_TRUE(insertOn(0, 9000, 1.0005));
   expectPatched("insert without the preview", true);

@@ -10,6 +10,7 @@
 #include "roadloop/render/draw_list.hpp"
 #include "roadloop/scene/document.hpp"
 #include "support/figures.hpp"
+#include "support/previews.hpp"
 #include "support/scenes.hpp"
 
 #define GLFW_INCLUDE_NONE
@@ -239,9 +240,10 @@ TEST(Pipeline, TheKeyXMakesTheVertexUnderTheCursorACorner) {
   app.setWindowSize(800, 600, 800);
   app.fitView();
   app.updateDerived();
-  const int level = app.pipeline().derived().preview.level;
+  const int level = app.pipeline().derived().floatPreview.level;
   const std::size_t at = 2u << level;  // the preview point at vertex 2's parameter
-  EXPECT_GT(glm::distance(app.pipeline().derived().preview.rings[0][at], glm::dvec2(40, 30)), 1.0);
+  EXPECT_GT(glm::distance(app.pipeline().derived().floatPreview.rings[0][at], glm::vec2(40, 30)),
+            1.0f);
   app.onKey(GLFW_KEY_X, 0, false, false);  // road editor off: nothing but a hint
   EXPECT_EQ(app.doc().sharpness(0, 2), 0.0);
   app.onKey(GLFW_KEY_R, 0, false, false);
@@ -249,7 +251,7 @@ TEST(Pipeline, TheKeyXMakesTheVertexUnderTheCursorACorner) {
   app.onKey(GLFW_KEY_X, 0, false, false);
   EXPECT_EQ(app.doc().sharpness(0, 2), 10.0);
   app.updateDerived();
-  EXPECT_EQ(app.pipeline().derived().preview.rings[0][at], glm::dvec2(40, 30));
+  EXPECT_EQ(app.pipeline().derived().floatPreview.rings[0][at], glm::vec2(40, 30));
   // Drawn as a square among the vertex discs.
   std::size_t squares = 0;
   for (const render::Marker& m : app.sceneLayer().markers)
@@ -296,7 +298,8 @@ void updateFromDocument(Pipeline& pipeline, const scene::Document& doc) {
 }
 
 /// The pipeline's road part and checks equal a fresh derive() and checkRoad() of the scene
-/// (the preview bit for bit: the same stencils applied to the same points).
+/// (the preview bit for bit: the same stencils applied to the same points, kept in floats
+/// alone, as the viewer without its curvature comb keeps it).
 void expectFresh(const Pipeline& pipeline, const scene::Scene& s) {
   const scene::Derived fresh = scene::derive(s, scene::previewLevel(s));
   const scene::Derived& d = pipeline.derived();
@@ -305,7 +308,8 @@ void expectFresh(const Pipeline& pipeline, const scene::Scene& s) {
   EXPECT_TRUE(roadloop::test::figuresAgree(s.road, d.validation, fresh.validation));
   EXPECT_EQ(d.triangulation.triangles.size(), fresh.triangulation.triangles.size());
   EXPECT_NEAR(d.triangulation.area, fresh.triangulation.area, 1e-9 * fresh.triangulation.area);
-  EXPECT_EQ(d.preview, fresh.preview);
+  EXPECT_TRUE(d.preview.rings.empty());
+  EXPECT_EQ(d.floatPreview, roadloop::test::inFloat(fresh.preview));
   ASSERT_TRUE(pipeline.checks()) << pipeline.checksNote();
   EXPECT_EQ(pipeline.checks()->rings, scene::checkRoad(s).rings);
 }
@@ -354,10 +358,11 @@ TEST(Pipeline, UndoRedoOfADragAndCornerEditsAreIncremental) {
   incremental("redo of the drag");
 
   // A corner at vertex 40: the preview passes through it and the least radius is 0 there.
-  const std::size_t per = std::size_t{1} << pipeline.derived().preview.level;
+  const std::size_t per = std::size_t{1} << pipeline.derived().floatPreview.level;
   ASSERT_TRUE(doc.setSharpness(0, 40, 10.0));
   incremental("corner");
-  EXPECT_EQ(pipeline.derived().preview.rings[0][40 * per], doc.scene().road.rings[0][40]);
+  EXPECT_EQ(pipeline.derived().floatPreview.rings[0][40 * per],
+            glm::vec2(doc.scene().road.rings[0][40]));
   EXPECT_EQ(pipeline.checks()->rings.at(0).radius, 0.0);
   ASSERT_TRUE(doc.undo());
   incremental("undo of the corner");
@@ -604,6 +609,7 @@ TEST(Pipeline, ACornerChangeWithoutTheDocumentsWordIsFoundAndStillIncremental) {
   pipeline.update(s, revision += 1, {});
   EXPECT_EQ(pipeline.lastUpdate(), geometry::LiveUpdate::Full);
   EXPECT_TRUE(pipeline.derived().preview.rings.empty());
+  EXPECT_TRUE(pipeline.derived().floatPreview.rings.empty());
   s.road.corners = {{0, 6, 1.0}, {0, 9, 3.0}};
   pipeline.update(s, revision += 1, {});
   expectFresh(pipeline, s);

@@ -30,8 +30,12 @@ struct LiveResults {
   /// The filled road; empty when not wanted or the loop cannot be filled. Invalid roads are
   /// filled too (as triangulate() does), so the fill follows a drag that makes the road cross.
   Triangulation triangulation;
-  /// Empty rings when not wanted, the road is invalid, or it would exceed maxPreviewPoints.
+  /// Empty rings when not wanted, the road is invalid, or it would exceed maxPreviewPoints;
+  /// also when LiveOptions::previewInFloat (then floatPreview holds it).
   Preview preview;
+  /// The preview in floats, with LiveOptions::previewInFloat (else empty rings): the same
+  /// points rounded to float, for drawing.
+  FloatPreview floatPreview;
 };
 
 /// What a LiveRoad computes.
@@ -40,6 +44,10 @@ struct LiveOptions {
   bool preview = true;                        ///< evaluate the preview (default on)
   int previewLevel = 3;                       ///< 0..kMaxPreviewLevel; others: no preview
   std::size_t maxPreviewPoints = 10'000'000;  ///< larger previews are left empty
+  /// Keep the preview in floats (LiveResults::floatPreview), not in doubles (preview): half
+  /// its memory, for a caller that only draws it (the viewer: 64 MiB, not 128, at 10^6
+  /// vertices and level 3). Default off.
+  bool previewInFloat = false;
 };
 
 /// How an update was done.

@@ -8,6 +8,8 @@
 
 #include "roadloop/geometry/road.hpp"
 
+#include <glm/vec2.hpp>
+
 #include <memory>
 #include <vector>
 
@@ -21,13 +23,22 @@ struct PreviewOptions {
   int level = 3;  ///< subdivision level, 0..kMaxPreviewLevel (default 3)
 };
 
-/// Preview rings paired with the road's rings by index.
-struct Preview {
-  int level = 3;            ///< the level the rings were evaluated at (default 3)
-  std::vector<Ring> rings;  ///< ring k has road.rings[k].size() * 2^level points
+/// Preview rings paired with the road's rings by index, of points of type `Point`.
+template <class Point>
+struct BasicPreview {
+  int level = 3;                          ///< the level the rings were evaluated at (default 3)
+  std::vector<std::vector<Point>> rings;  ///< ring k has road.rings[k].size() * 2^level points
 
-  bool operator==(const Preview&) const = default;
+  bool operator==(const BasicPreview&) const = default;
 };
+
+/// The preview in doubles (rings of type Ring): what preview(), compare() and the file formats
+/// read.
+using Preview = BasicPreview<glm::dvec2>;
+
+/// The preview in floats, for drawing only: half the memory (the viewer's, LiveOptions::
+/// previewInFloat). Each point is the double one (as Preview holds it) rounded to float.
+using FloatPreview = BasicPreview<glm::vec2>;
 
 /// Computes the preview: point m of ring k is the limit curve at parameter m / 2^level counted
 /// from vertex 0 in the ring's own order (so point m * 2^level is the limit position of vertex
@@ -59,6 +70,8 @@ class PreviewEvaluator {
   /// by OpenSubdiv on first use (process-wide cache). Throws std::invalid_argument for a ring with
   /// fewer than 3 vertices or bad corners, leaving `out` unchanged.
   void evaluate(const Road& road, Preview& out) const;
+  /// The same in floats: each point evaluated in doubles, then rounded.
+  void evaluate(const Road& road, FloatPreview& out) const;
 
   /// Re-evaluates only the 4 * 2^level preview points of ring `ring` whose parameter is within
   /// 2 of vertex `vertex`, after that vertex moved or its sharpness changed (the road's corners
@@ -67,8 +80,15 @@ class PreviewEvaluator {
   /// since. Throws std::invalid_argument (leaving `out` unchanged) for an index out of range, an
   /// `out` of the wrong shape or a corner of that ring outside it or 0..10.
   void updateVertex(const Road& road, int ring, int vertex, Preview& out) const;
+  /// The same in floats.
+  void updateVertex(const Road& road, int ring, int vertex, FloatPreview& out) const;
 
  private:
+  template <class Point>
+  void evaluateInto(const Road& road, BasicPreview<Point>& out) const;
+  template <class Point>
+  void updateInto(const Road& road, int ring, int vertex, BasicPreview<Point>& out) const;
+
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

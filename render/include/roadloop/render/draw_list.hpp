@@ -90,14 +90,26 @@ struct TriangleBatch {
 
 /// A polyline of constant width in pixels (the control loop, the preview, trajectories).
 struct Polyline {
-  std::vector<glm::vec2> points;  ///< world coordinates
+  std::vector<glm::vec2> points;  ///< world coordinates (empty when `shared` is set)
   bool closed = false;            ///< the last point joins the first (default false)
   float widthPx = 1.0f;           ///< width in pixels (default 1)
   Color color{1.0f};              ///< default white
   bool dashed = false;            ///< kDashPx dashes, kDashGapPx gaps (default solid)
   Part part = Part::Other;        ///< default Other
+  /// Points the line shows without owning them, in place of `points` (default null: its own):
+  /// a ring of the viewer's preview in floats, held once by its pipeline
+  /// (DrawOptions::sharePreview). Valid while that ring is; its owner changes it in place, and
+  /// the list is built or patched after each change. ownPoints() makes a list self-contained.
+  const std::vector<glm::vec2>* shared = nullptr;
 
-  bool operator==(const Polyline&) const = default;
+  /// The points the line shows: its own, or the shared ones.
+  const std::vector<glm::vec2>& pointList() const { return shared ? *shared : points; }
+
+  /// Equal lines show the same points the same way, owned or shared.
+  bool operator==(const Polyline& o) const {
+    return pointList() == o.pointList() && closed == o.closed && widthPx == o.widthPx &&
+           color == o.color && dashed == o.dashed && part == o.part;
+  }
 };
 
 /// A screen-sized marker at a world point (vertices, problem points, handles).
@@ -168,9 +180,13 @@ struct DrawOptions {
   bool showTrajectories = true;  ///< each car's path (default on)
   bool showKeyframes = true;     ///< keyframes as paler copies of their car (default on)
   bool showVertices = true;      ///< control vertices as markers (default on; skipped above 20 000)
-  int selectedCar = -1;          ///< highlighted car, -1 for none
-  int selectedKeyframe = -1;     ///< highlighted keyframe of the selected car, -1 for none
-  std::vector<bool> offRoad;     ///< per car, drawn with a warning outline (empty: none)
+  /// The preview's lines show derived.floatPreview's rings themselves (Polyline::shared), not
+  /// copies (default off; the viewer: its preview held once). The list is then valid only while
+  /// those rings are, and must be built or patched after each change of the derived data.
+  bool sharePreview = false;
+  int selectedCar = -1;            ///< highlighted car, -1 for none
+  int selectedKeyframe = -1;       ///< highlighted keyframe of the selected car, -1 for none
+  std::vector<bool> offRoad;       ///< per car, drawn with a warning outline (empty: none)
   bool showCurvatureComb = false;  ///< teeth along the preview, curvature times a scale
   /// The road checks (SPEC section 7) whose marks to draw: each ring's least radius of
   /// curvature (a cross) and the least clearance of the shown cars (a ring on the boundary
@@ -203,6 +219,10 @@ enum class Layers { All, Scene, Cars };
 /// under the posed cars.
 void buildDrawList(const scene::Scene& scene, const Derived& derived, const DrawOptions& options,
                    DrawList& out, Layers layers = Layers::All);
+
+/// Gives every line of `list` that shares its points (Polyline::shared) a copy of its own:
+/// the list then outlives the data it was built from.
+void ownPoints(DrawList& list);
 
 /// Points first..last (inclusive) of polyline `line` of a list: what a patch changed, so the
 /// GL backend measures only their blocks again (DrawParts::changedLines).
