@@ -107,7 +107,7 @@ struct Viewer {
     o.defaultCarSize = pipeline.defaultCarSize();
     o.showPreview = showPreview;
     o.showVertices = true;
-    o.sharePreview = true;  // as App::sceneLayerOptions: the pipeline's preview, held once
+    o.shareDerived = true;  // as App::sceneLayerOptions: the pipeline's preview, held once
     if (pipeline.checks()) o.checks = &*pipeline.checks();
     return o;
   }

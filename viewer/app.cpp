@@ -175,7 +175,7 @@ render::DrawOptions App::sceneLayerOptions() const {
   options.selectedCar = selectedCar_;
   options.selectedKeyframe = selectedKeyframe_;
   options.showCurvatureComb = showComb_;
-  options.sharePreview = true;  // the preview held once: the pipeline's, in floats
+  options.shareDerived = true;  // the preview held once: the pipeline's, in floats
   if (pipeline_.checks()) options.checks = &*pipeline_.checks();
   return options;
 }
@@ -287,7 +287,7 @@ const render::DrawList& App::carLayer() {
 
 render::DrawList App::drawList() {
   render::DrawList list = sceneLayer();
-  render::ownPoints(list);  // a copy that outlives the pipeline's preview
+  render::ownArrays(list);  // a copy that outlives the pipeline's preview and fill
   const render::DrawList& cars = carLayer();
   list.polylines.insert(list.polylines.end(), cars.polylines.begin(), cars.polylines.end());
   list.cars.insert(list.cars.end(), cars.cars.begin(), cars.cars.end());

@@ -104,7 +104,7 @@ class App {
   double period() const;
   /// The picture without the posed cars: rebuilt only when derived data or what it shows
   /// changed (kept between frames, so a still scene costs nothing to rebuild). Its preview lines
-  /// show the pipeline's preview rings themselves (DrawOptions::sharePreview): valid until the
+  /// show the pipeline's preview rings themselves (DrawOptions::shareDerived): valid until the
   /// next updateDerived().
   const render::DrawList& sceneLayer();
   /// The options sceneLayer() builds its list with.

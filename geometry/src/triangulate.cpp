@@ -343,7 +343,6 @@ struct LiveFill::Impl {
   // while no vertex was inserted or deleted since the reset (id == flat).
   std::vector<std::uint32_t> flatOf;
   std::vector<std::uint32_t> offsets;  // ring k starts at offsets[k]
-  std::vector<std::uint32_t> ringOf;   // by flat index
   std::vector<char> ccw;               // by ring: counter-clockwise
   std::vector<char> shared;            // by flat index: its point is another's too
   std::vector<Cdt::Face_handle> pending, queue, touched, remarked, fresh;
@@ -364,8 +363,15 @@ struct LiveFill::Impl {
     return {flatOf[ids[0]], flatOf[ids[1]], flatOf[ids[2]]};
   }
 
+  /// The ring holding a flat index: the last to start at or before it (a ring of no vertex
+  /// starts where the next one does). A search of the few ring starts, not 4 bytes a vertex.
+  std::uint32_t ringOf(std::uint32_t flat) const {
+    return static_cast<std::uint32_t>(std::upper_bound(offsets.begin(), offsets.end(), flat) -
+                                      offsets.begin() - 1);
+  }
+
   std::uint32_t next(std::uint32_t flat) const {
-    const std::uint32_t k = ringOf[flat];
+    const std::uint32_t k = ringOf(flat);
     return flat + 1 == offsets[k + 1] ? offsets[k] : flat + 1;
   }
 
@@ -439,7 +445,7 @@ struct LiveFill::Impl {
       } else {
         return -2;
       }
-      const std::uint32_t k = ringOf[u];
+      const std::uint32_t k = ringOf(u);
       const bool interior = left == (ccw[k] != 0);
       return (k == 0) == interior ? 1 : 0;
     }
@@ -731,14 +737,10 @@ void LiveFill::reset(const Road& road, Triangulation& out) {
   m.offsets.push_back(static_cast<std::uint32_t>(out.vertices.size()));
   // The per-vertex arrays with room for inserts (as LiveRoad's: moved, not copied to fresh
   // pages, until a sixty-fourth more vertices came).
-  reserveWithRoom(m.ringOf, out.vertices.size());
   reserveWithRoom(m.handles, out.vertices.size());
   reserveWithRoom(m.shared, out.vertices.size());
-  m.ringOf.resize(out.vertices.size());
   m.ccw.assign(road.rings.size(), 1);
   for (std::size_t k = 0; k < road.rings.size(); ++k) {
-    std::fill(m.ringOf.begin() + m.offsets[k], m.ringOf.begin() + m.offsets[k + 1],
-              static_cast<std::uint32_t>(k));
     if (road.rings[k].size() >= 3)
       m.ccw[k] = simpleRingOrientation(road.rings[k]) == Orientation::CounterClockwise;
   }
@@ -879,7 +881,6 @@ void LiveFill::insertVertex(const Road& road, int ring, int index, Orientation r
   m.flatOf.push_back(flat);
   const auto at = [&](auto& vec) { return vec.begin() + static_cast<std::ptrdiff_t>(flat); };
   m.handles.insert(at(m.handles), v);
-  m.ringOf.insert(at(m.ringOf), static_cast<std::uint32_t>(k));
   m.shared.insert(at(m.shared), 0);
   for (std::size_t j = k + 1; j < m.offsets.size(); ++j) ++m.offsets[j];
   out.vertices.insert(at(out.vertices), p);
@@ -922,7 +923,6 @@ void LiveFill::deleteVertex(const Road& road, int ring, int index, Orientation r
   m.shiftFlats(flat + 1, -1, out);
   const auto at = [&](auto& vec) { return vec.begin() + static_cast<std::ptrdiff_t>(flat); };
   m.handles.erase(at(m.handles));
-  m.ringOf.erase(at(m.ringOf));
   m.shared.erase(at(m.shared));
   for (std::size_t j = k + 1; j < m.offsets.size(); ++j) --m.offsets[j];
   out.vertices.erase(at(out.vertices));

@@ -82,8 +82,19 @@ void ringPolyline(const Points& ring, float widthPx, Color color, bool dashed, P
 }
 
 /// The fill's indices: the triangles whose corners are all vertices (none left out from
-/// LiveRoad or triangulate(); a defensive skip).
-void fillIndices(const geometry::Triangulation& tri, TriangleBatch& fill) {
+/// LiveRoad or triangulate(); a defensive skip). With `share`, when none is left out, the
+/// triangles themselves (TriangleBatch::shared), the batch's own storage let go.
+void fillIndices(const geometry::Triangulation& tri, TriangleBatch& fill, bool share) {
+  if (share && !tri.triangles.empty()) {
+    std::uint32_t largest = 0;
+    for (const auto& t : tri.triangles) largest = std::max({largest, t[0], t[1], t[2]});
+    if (largest < tri.vertices.size()) {
+      std::vector<std::uint32_t>().swap(fill.indices);
+      fill.shared = &tri.triangles;
+      return;
+    }
+  }
+  fill.shared = nullptr;
   geometry::reserveWithRoom(fill.indices, 3 * tri.triangles.size());
   // Copied whole with the largest index found on the way (a loop the compiler vectorises),
   // and again leaving out the triangles with an index out of range when there are any.
@@ -126,6 +137,7 @@ class Writer {
     TriangleBatch& b = out_.triangles[batches_++];
     b.vertices.clear();
     b.indices.clear();
+    b.shared = nullptr;
     b.part = Part::Other;
     return b;
   }
@@ -305,7 +317,8 @@ std::array<std::uint8_t, 4> toRgba8(const Color& color) {
 std::optional<std::array<glm::vec2, 3>> TriangleBatch::triangle(std::size_t t) const {
   std::array<glm::vec2, 3> corners;
   for (std::size_t k = 0; k < 3; ++k) {
-    const std::size_t i = indices.empty() ? 3 * t + k : indices[3 * t + k];
+    const std::span<const std::uint32_t> listed = indexList();
+    const std::size_t i = !shared && indices.empty() ? 3 * t + k : listed[3 * t + k];
     if (i >= vertices.size()) return std::nullopt;
     corners[k] = vertices[i];
   }
@@ -319,11 +332,17 @@ std::size_t DrawList::primitiveCount() const {
   return n;
 }
 
-void ownPoints(DrawList& list) {
+void ownArrays(DrawList& list) {
   for (Polyline& l : list.polylines) {
     if (!l.shared) continue;
     l.points = *l.shared;
     l.shared = nullptr;
+  }
+  for (TriangleBatch& b : list.triangles) {
+    if (!b.shared) continue;
+    const std::span<const std::uint32_t> listed = b.indexList();
+    b.indices.assign(listed.begin(), listed.end());
+    b.shared = nullptr;
   }
 }
 
@@ -413,7 +432,7 @@ void buildDrawList(const scene::Scene& scene, const Derived& derived, const Draw
       fill.vertices.resize(tri.vertices.size());
       std::transform(tri.vertices.begin(), tri.vertices.end(), fill.vertices.begin(),
                      [](glm::dvec2 p) { return toFloat(p); });
-      fillIndices(tri, fill);
+      fillIndices(tri, fill, options.shareDerived);
     }
 
     // Trajectories under the road's lines: thin, in the car's colour.
@@ -442,7 +461,7 @@ void buildDrawList(const scene::Scene& scene, const Derived& derived, const Draw
           // Shown from the ring itself where the line would be a copy of it (all finite), its
           // own storage let go.
           if constexpr (std::is_same_v<std::decay_t<decltype(ring)>, std::vector<glm::vec2>>) {
-            if (options.sharePreview &&
+            if (options.shareDerived &&
                 std::all_of(ring.begin(), ring.end(), [](glm::vec2 p) { return finite(p); })) {
               ringPolyline(std::vector<glm::vec2>{}, 2.0f, kPreviewColor, true, Part::Preview,
                            line);
@@ -613,6 +632,8 @@ std::optional<PatchTargets> patchTargets(const scene::Scene& scene, const Derive
     }
   const geometry::Triangulation& tri = derived.triangulation;
   if ((t.fill != nullptr) != !tri.triangles.empty()) return std::nullopt;
+  // A fill sharing its triangles (DrawOptions::shareDerived) shows them as they are now.
+  if (t.fill && t.fill->shared && t.fill->shared != &tri.triangles) return std::nullopt;
   t.flat = i;
   for (std::size_t k = 0; k < r; ++k) t.flat += road.rings[k].size();
   if (t.fill && (t.fill->vertices.size() != before(tri.vertices.size()) ||
@@ -639,7 +660,7 @@ std::optional<PatchTargets> patchTargets(const scene::Scene& scene, const Derive
       if (p.size() < 2) return false;
     if (smooth.rings[r].size() % n != 0) return false;
     t.perSpan = smooth.rings[r].size() / n;
-    // A line sharing its ring (DrawOptions::sharePreview) shows it as it is now, changed in
+    // A line sharing its ring (DrawOptions::shareDerived) shows it as it is now, changed in
     // place; a line of its own holds the ring as it was.
     if (t.preview->shared) {
       if constexpr (std::is_same_v<std::decay_t<decltype(smooth)>, geometry::FloatPreview>) {
@@ -684,23 +705,25 @@ bool patchMovedVertex(const scene::Scene& scene, const Derived& derived, const D
   const geometry::Triangulation& tri = derived.triangulation;
   const std::size_t vertexCount = tri.vertices.size();
   TriangleBatch* fill = t->fill;
-  bool onlyChanged = fill && changedTriangles && fill->indices.size() == 3 * tri.triangles.size();
+  bool onlyChanged =
+      fill && changedTriangles && fill->indexList().size() == 3 * tri.triangles.size();
   if (onlyChanged)
     for (const std::uint32_t c : *changedTriangles)
       onlyChanged &= c < tri.triangles.size() && tri.triangles[c][0] < vertexCount &&
                      tri.triangles[c][1] < vertexCount && tri.triangles[c][2] < vertexCount;
   if (fill) fill->vertices[t->flat] = toFloat(tri.vertices[t->flat]);
   if (onlyChanged) {
-    for (const std::uint32_t c : *changedTriangles)
-      std::copy(tri.triangles[c].begin(), tri.triangles[c].end(),
-                fill->indices.begin() + 3 * static_cast<std::ptrdiff_t>(c));
+    if (!fill->shared)  // shared ones are changed already
+      for (const std::uint32_t c : *changedTriangles)
+        std::copy(tri.triangles[c].begin(), tri.triangles[c].end(),
+                  fill->indices.begin() + 3 * static_cast<std::ptrdiff_t>(c));
     if (changedFill && list.triangles.size() == 1) {
       changedFill->named = true;
       changedFill->vertices.push_back(static_cast<std::uint32_t>(t->flat));
       changedFill->triangles = *changedTriangles;
     }
   } else if (fill) {
-    fillIndices(tri, *fill);
+    fillIndices(tri, *fill, options.shareDerived);
   }
   t->control->points[i] = toFloat(moved[i]);
   if (t->withPreview && !t->preview->shared)
@@ -755,7 +778,7 @@ bool patchVertexPresence(const scene::Scene& scene, const Derived& derived,
     } else {
       fill->vertices.erase(at(fill->vertices, t->flat));
     }
-    fillIndices(derived.triangulation, *fill);
+    fillIndices(derived.triangulation, *fill, options.shareDerived);
   }
   std::vector<glm::vec2>& control = t->control->points;
   if (inserted) {

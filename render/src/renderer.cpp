@@ -552,7 +552,7 @@ struct Renderer::Impl {
   void uploadFill(const DrawList& list, double unitsPerPixel, ShapeSlot& slot) {
     // The stamped slot keeps what a named change needs to patch its one indexed batch.
     const bool keepForPatches =
-        &slot == &stamped && list.triangles.size() == 1 && !list.triangles[0].indices.empty();
+        &slot == &stamped && list.triangles.size() == 1 && !list.triangles[0].indexList().empty();
     slot.fillPatchable = false;
     slot.fills.clear();
     fillConstants.clear();
@@ -569,7 +569,7 @@ struct Renderer::Impl {
         slot.fillUnitsPerPixel = unitsPerPixel;
         slot.fillTriangleCount = batch.triangleCount();
         slot.fillPlace.clear();
-        if (mesh.indices.data() != batch.indices.data()) {
+        if (mesh.indices.data() != batch.indexList().data()) {
           slot.fillPlace.assign(slot.fillTriangleCount, -1);
           for (std::size_t p = 0; p < fillKept.size(); ++p)
             slot.fillPlace[fillKept[p]] = static_cast<std::int32_t>(p);
@@ -644,14 +644,14 @@ struct Renderer::Impl {
       return false;
     const TriangleBatch& batch = list.triangles[0];
     const std::size_t vertexCount = batch.vertices.size();
-    if (batch.indices.empty() || vertexCount != slot.fillVertexCount ||
+    if (batch.indexList().empty() || vertexCount != slot.fillVertexCount ||
         batch.triangleCount() != slot.fillTriangleCount)
       return false;
     for (const std::uint32_t v : change.vertices)
       if (v >= vertexCount || detail::fillCode(batch.vertices[v], slot.region,
                                                slot.fillUnitsPerPixel) != slot.fillCodes[v])
         return false;
-    const std::vector<std::uint32_t>& index = batch.indices;
+    const std::span<const std::uint32_t> index = batch.indexList();
     const auto drawn = [&](std::size_t t) {
       return detail::fillDrawn(slot.fillCodes, index[3 * t], index[3 * t + 1], index[3 * t + 2]);
     };

@@ -222,7 +222,7 @@ std::vector<std::vector<glm::vec2>> outline(const TriangleBatch& batch) {
     ++edges[edgeKey(a, b)];
   };
   const std::size_t n = batch.triangleCount();
-  ids.reserve(batch.indices.empty() ? 3 * n / 2 : batch.vertices.size());
+  ids.reserve(!batch.shared && batch.indices.empty() ? 3 * n / 2 : batch.vertices.size());
   edges.reserve(3 * n);
   for (std::size_t i = 0; i < n; ++i) {
     const std::optional<std::array<glm::vec2, 3>> corners = batch.triangle(i);

@@ -571,7 +571,7 @@ FillMesh fillMesh(const TriangleBatch& batch, std::vector<std::uint32_t>& scratc
   // index; otherwise each vertex gets its code (fillCode) first.
   const bool coded =
       cull != nullptr || !std::all_of(v.begin(), v.end(), [](glm::vec2 p) { return finite(p); });
-  if (batch.indices.empty()) {
+  if (!batch.shared && batch.indices.empty()) {
     const auto drawn = [&](std::uint32_t i) {
       const std::array<std::uint8_t, 3> corners{
           fillCode(v[i], r, margin), fillCode(v[i + 1], r, margin), fillCode(v[i + 2], r, margin)};
@@ -588,7 +588,7 @@ FillMesh fillMesh(const TriangleBatch& batch, std::vector<std::uint32_t>& scratc
     for (std::uint32_t i = 0; i < 3 * n; i += 3)
       if (drawn(i)) scratch.insert(scratch.end(), {i, i + 1, i + 2});
   } else {
-    const std::vector<std::uint32_t>& index = batch.indices;
+    const std::span<const std::uint32_t> index = batch.indexList();
     // Each vertex's side of the grown rectangle (Cohen and Sutherland's out codes) and whether
     // it is finite, in one pass: the triangles then read a byte a corner, not a point.
     std::vector<std::uint8_t> ownCodes;

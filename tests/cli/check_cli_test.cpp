@@ -57,7 +57,9 @@ TEST(CheckCli, TheCrossingSceneHasACollisionEverySixSecondsAndABodyOffTheRoad) {
     const double t0 = hit["intervals"][i][0], t1 = hit["intervals"][i][1];
     EXPECT_LT(t0, 1.5 + 6.0 * static_cast<double>(i));
     EXPECT_GT(t1, 1.5 + 6.0 * static_cast<double>(i));
-    if (i > 0) EXPECT_NEAR(t0 - hit["intervals"][i - 1][0].get<double>(), 6.0, 1.0 / 60.0);
+    if (i > 0) {
+      EXPECT_NEAR(t0 - hit["intervals"][i - 1][0].get<double>(), 6.0, 1.0 / 60.0);
+    }
   }
 }
 

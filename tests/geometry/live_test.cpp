@@ -81,7 +81,10 @@ Preview keptPreview(const LiveResults& out, bool inFloat) {
 /// What a LiveRoad keeps of the fresh preview `p`: itself, or (previewInFloat) its points
 /// rounded to float, widened back.
 Preview asKept(const Preview& p, bool inFloat) {
-  return inFloat ? keptPreview({.floatPreview = roadloop::test::inFloat(p)}, true) : p;
+  if (!inFloat) return p;
+  LiveResults rounded;
+  rounded.floatPreview = roadloop::test::inFloat(p);
+  return keptPreview(rounded, true);
 }
 
 /// Checks the live results against the from-scratch functions on the live road.
@@ -144,10 +147,16 @@ TEST(LiveRoad, ResetEqualsFreshFunctions) {
   expectSameAsFresh(live, out, true);
 }
 
+}  // namespace
+
 /// The random edit tests run with the preview kept in doubles and in floats (the viewer's).
+/// (Outside the anonymous namespace: the tests deriving from it are not all inside it.)
 class LiveRoadEdits : public ::testing::TestWithParam<bool> {};
+
+namespace {
+
 INSTANTIATE_TEST_SUITE_P(PreviewInDoublesOrFloats, LiveRoadEdits, ::testing::Bool(),
-                         [](const auto& info) { return info.param ? "Floats" : "Doubles"; });
+                         [](const auto& test) { return test.param ? "Floats" : "Doubles"; });
 
 TEST_P(LiveRoadEdits, RandomDragsMatchFreshFunctions) {
   std::mt19937 rng(42);

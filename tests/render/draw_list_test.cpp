@@ -473,9 +473,10 @@ TEST(DrawList, CombTeethAreTheCurvatureTimesOneScale) {
 
 }  // namespace
 
-// The viewer keeps its preview in floats (LiveOptions::previewInFloat): a list built or patched
-// from that preview is the list the preview in doubles gives, bit for bit (each float is the
-// double rounded, as the list rounds it).
+// The viewer keeps its preview in floats (LiveOptions::previewInFloat) and its layer shows that
+// preview and the fill's triangles themselves (DrawOptions::shareDerived): a list built or
+// patched from that preview, sharing or not, is the list the preview in doubles gives, bit for
+// bit (each float is the double rounded, as the list rounds it).
 TEST(DrawList, APreviewInFloatsDrawsAsTheOneInDoubles) {
   for (const char* name : {"oval.json", "ring_road.json", "plaza_corners.json"}) {
     SCOPED_TRACE(name);
@@ -495,11 +496,29 @@ TEST(DrawList, APreviewInFloatsDrawsAsTheOneInDoubles) {
     ASSERT_EQ(f.floatPreview.rings.size(), d.preview.rings.size());
     render::DrawOptions o;
     o.showVertices = false;  // markers would make the patch below refuse
+    render::DrawOptions shared = o;
+    shared.shareDerived = true;
     EXPECT_EQ(render::buildDrawList(s, f, o), render::buildDrawList(s, d, o));
-    // A vertex moved: both lists patched, both equal to a build.
-    DrawList listD, listF;
+    // A vertex moved: the lists patched, each equal to a build.
+    DrawList listD, listF, listS;
     render::buildDrawList(s, d, o, listD, render::Layers::Scene);
     render::buildDrawList(s, f, o, listF, render::Layers::Scene);
+    render::buildDrawList(s, f, shared, listS, render::Layers::Scene);
+    EXPECT_EQ(listS, listD);
+    // Sharing: the fill's triangles and each preview ring are the derived data's own.
+    ASSERT_EQ(listS.triangles.size(), 1u);
+    EXPECT_EQ(listS.triangles[0].shared, &f.triangulation.triangles);
+    EXPECT_TRUE(listS.triangles[0].indices.empty());
+    std::size_t sharedLines = 0;
+    for (const Polyline& line : listS.polylines)
+      if (line.part == render::Part::Preview) {
+        EXPECT_EQ(line.shared, &f.floatPreview.rings.at(sharedLines++));
+        EXPECT_TRUE(line.points.empty());
+      }
+    EXPECT_EQ(sharedLines, f.floatPreview.rings.size());
+    const DrawList sharedCopy = listS;  // an alias of f's arrays
+    DrawList ownedCopy = listS;
+    render::ownArrays(ownedCopy);
     const glm::dvec2 p = s.road.rings[0][2];
     const glm::dvec2 q = p + 0.02 * (s.road.rings[0][3] - p);
     s.road.rings[0][2] = q;
@@ -507,10 +526,21 @@ TEST(DrawList, APreviewInFloatsDrawsAsTheOneInDoubles) {
     ASSERT_EQ(liveF.moveVertex(0, 2, q, f), geometry::LiveUpdate::Incremental);
     ASSERT_TRUE(render::patchMovedVertex(s, d, o, 0, 2, listD));
     ASSERT_TRUE(render::patchMovedVertex(s, f, o, 0, 2, listF));
+    ASSERT_TRUE(render::patchMovedVertex(s, f, shared, 0, 2, listS, liveF.changedTriangles()));
     EXPECT_EQ(listF, listD);
+    EXPECT_EQ(listS, listD);
     DrawList built;
     render::buildDrawList(s, f, o, built, render::Layers::Scene);
     EXPECT_EQ(listF, built);
+    // A copy made with ownArrays kept the list as it was; a plain copy's preview lines and fill
+    // show the change.
+    EXPECT_NE(ownedCopy, listS);
+    EXPECT_EQ(sharedCopy.triangles[0].indexList().data(), listS.triangles[0].indexList().data());
+    for (std::size_t k = 0; k < listS.polylines.size(); ++k) {
+      if (listS.polylines[k].part == render::Part::Preview) {
+        EXPECT_EQ(sharedCopy.polylines[k], listS.polylines[k]);
+      }
+    }
     // And a vertex inserted mid-edge.
     const glm::dvec2 mid = 0.5 * (s.road.rings[0][4] + s.road.rings[0][5]);
     s.road.rings[0].insert(s.road.rings[0].begin() + 5, mid);
@@ -520,8 +550,21 @@ TEST(DrawList, APreviewInFloatsDrawsAsTheOneInDoubles) {
     ASSERT_EQ(liveF.insertVertex(0, 5, mid, 0.0, f), geometry::LiveUpdate::Incremental);
     ASSERT_TRUE(render::patchVertexPresence(s, d, o, 0, 5, true, listD));
     ASSERT_TRUE(render::patchVertexPresence(s, f, o, 0, 5, true, listF));
+    ASSERT_TRUE(render::patchVertexPresence(s, f, shared, 0, 5, true, listS));
     EXPECT_EQ(listF, listD);
+    EXPECT_EQ(listS, listD);
     render::buildDrawList(s, f, o, built, render::Layers::Scene);
     EXPECT_EQ(listF, built);
+    // And deleted again.
+    s.road.rings[0].erase(s.road.rings[0].begin() + 5);
+    for (geometry::Corner& c : s.road.corners)
+      if (c.ring == 0 && c.vertex > 5) --c.vertex;
+    ASSERT_EQ(liveD.deleteVertex(0, 5, d), geometry::LiveUpdate::Incremental);
+    ASSERT_EQ(liveF.deleteVertex(0, 5, f), geometry::LiveUpdate::Incremental);
+    ASSERT_TRUE(render::patchVertexPresence(s, d, o, 0, 5, false, listD));
+    ASSERT_TRUE(render::patchVertexPresence(s, f, shared, 0, 5, false, listS));
+    EXPECT_EQ(listS, listD);
+    render::buildDrawList(s, d, o, built, render::Layers::Scene);
+    EXPECT_EQ(listS, built);
   }
 }

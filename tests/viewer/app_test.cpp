@@ -432,13 +432,15 @@ TEST_F(AppTest, AVertexDragUpdatesDerivedDataIncrementally) {
 }
 
 /// The scene layer as a build from scratch gives it, from the pipeline's data as they are.
-/// The layer's lines as they are now, each with its own copy of its points (the preview's lines
-/// share the pipeline's rings, which later edits change in place).
+/// The layer as it is now, with its own copy of every array (the preview's lines and the fill
+/// share the pipeline's rings and triangles, which later edits change in place).
+render::DrawList owned(const render::DrawList& layer) {
+  render::DrawList copy = layer;
+  render::ownArrays(copy);
+  return copy;
+}
 std::vector<render::Polyline> ownedLines(const render::DrawList& layer) {
-  render::DrawList copy;
-  copy.polylines = layer.polylines;
-  render::ownPoints(copy);
-  return copy.polylines;
+  return owned(layer).polylines;
 }
 
 void expectLayerFresh(App& app, const std::string& what) {
@@ -506,7 +508,7 @@ TEST_F(AppTest, DragStepsPatchTheSceneLayerToWhatABuildGives) {
     ASSERT_EQ(app_.drag().index, static_cast<int>(index));
     for (int i = 1; i <= steps; ++i) {
       const std::vector<render::Polyline> linesBefore = ownedLines(app_.sceneLayer());
-      const std::vector<render::TriangleBatch> fillBefore = app_.sceneLayer().triangles;
+      const std::vector<render::TriangleBatch> fillBefore = owned(app_.sceneLayer()).triangles;
       const std::uint64_t versionBefore = app_.sceneLayerVersion();
       app_.onCursor(at + static_cast<double>(i) * step);
       app_.updateDerived();
@@ -550,9 +552,10 @@ TEST_F(AppTest, DragStepsPatchTheSceneLayerToWhatABuildGives) {
               EXPECT_TRUE(named(change.fill->vertices, f)) << what << ": fill vertex " << f;
             }
           }
-          ASSERT_EQ(fill[0].indices.size(), fillBefore[0].indices.size());
-          for (std::size_t k = 0; k < fill[0].indices.size(); ++k) {
-            if (fill[0].indices[k] != fillBefore[0].indices[k]) {
+          const std::span<const std::uint32_t> now = fill[0].indexList();
+          ASSERT_EQ(now.size(), fillBefore[0].indices.size());
+          for (std::size_t k = 0; k < now.size(); ++k) {
+            if (now[k] != fillBefore[0].indices[k]) {
               EXPECT_TRUE(named(change.fill->triangles, k / 3)) << what << ": fill index " << k;
             }
           }

@@ -16,10 +16,12 @@
 #include <glm/vec2.hpp>
 #include <glm/vec4.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -72,20 +74,39 @@ enum class Part : std::uint8_t {
 /// taken three at a time, or, when `indices` is not empty, the triangles it lists (the road's
 /// fill: one vertex per road vertex, not three per triangle).
 struct TriangleBatch {
-  std::vector<glm::vec2> vertices;     ///< world coordinates
-  std::vector<std::uint32_t> indices;  ///< 3 per triangle into `vertices`; empty: not indexed
+  std::vector<glm::vec2> vertices;  ///< world coordinates
+  /// 3 per triangle into `vertices`; empty: not indexed (unless `shared` lists them)
+  std::vector<std::uint32_t> indices;
   Color color{1.0f};
   Part part = Part::Other;  ///< default Other
+  /// Triangles the batch indexes without owning them, in place of `indices` (which stays
+  /// empty; default null; never an empty list): the viewer's fill, held once by its pipeline
+  /// (derived.triangulation.triangles, DrawOptions::shareDerived). Valid while those are; their
+  /// owner changes them in place, and the list is built or patched after each change.
+  const std::vector<std::array<std::uint32_t, 3>>* shared = nullptr;
 
+  /// The batch's indices, 3 per triangle: its own, or the shared triangles' (empty: not
+  /// indexed).
+  std::span<const std::uint32_t> indexList() const {
+    if (!shared) return indices;
+    if (shared->empty()) return {};
+    static_assert(sizeof(std::array<std::uint32_t, 3>) == 3 * sizeof(std::uint32_t));
+    return {shared->front().data(), 3 * shared->size()};
+  }
   /// Triangles listed, a trailing incomplete one left out (whether or not they are finite).
   std::size_t triangleCount() const {
-    return (indices.empty() ? vertices.size() : indices.size()) / 3;
+    return (shared || !indices.empty() ? indexList().size() : vertices.size()) / 3;
   }
   /// The corners of triangle t < triangleCount(); nullopt when one of its indices is out of
   /// range.
   std::optional<std::array<glm::vec2, 3>> triangle(std::size_t t) const;
 
-  bool operator==(const TriangleBatch&) const = default;
+  /// Equal batches draw the same triangles the same way, their indices owned or shared.
+  bool operator==(const TriangleBatch& o) const {
+    const std::span<const std::uint32_t> a = indexList(), b = o.indexList();
+    return vertices == o.vertices && std::equal(a.begin(), a.end(), b.begin(), b.end()) &&
+           color == o.color && part == o.part;
+  }
 };
 
 /// A polyline of constant width in pixels (the control loop, the preview, trajectories).
@@ -98,8 +119,8 @@ struct Polyline {
   Part part = Part::Other;        ///< default Other
   /// Points the line shows without owning them, in place of `points` (default null: its own):
   /// a ring of the viewer's preview in floats, held once by its pipeline
-  /// (DrawOptions::sharePreview). Valid while that ring is; its owner changes it in place, and
-  /// the list is built or patched after each change. ownPoints() makes a list self-contained.
+  /// (DrawOptions::shareDerived). Valid while that ring is; its owner changes it in place, and
+  /// the list is built or patched after each change. ownArrays() makes a list self-contained.
   const std::vector<glm::vec2>* shared = nullptr;
 
   /// The points the line shows: its own, or the shared ones.
@@ -180,10 +201,11 @@ struct DrawOptions {
   bool showTrajectories = true;  ///< each car's path (default on)
   bool showKeyframes = true;     ///< keyframes as paler copies of their car (default on)
   bool showVertices = true;      ///< control vertices as markers (default on; skipped above 20 000)
-  /// The preview's lines show derived.floatPreview's rings themselves (Polyline::shared), not
-  /// copies (default off; the viewer: its preview held once). The list is then valid only while
-  /// those rings are, and must be built or patched after each change of the derived data.
-  bool sharePreview = false;
+  /// The preview's lines show derived.floatPreview's rings themselves (Polyline::shared) and the
+  /// fill indexes derived.triangulation's triangles themselves (TriangleBatch::shared), not
+  /// copies (default off; the viewer: each held once). The list is then valid only while the
+  /// derived data are, and must be built or patched after each change of them.
+  bool shareDerived = false;
   int selectedCar = -1;            ///< highlighted car, -1 for none
   int selectedKeyframe = -1;       ///< highlighted keyframe of the selected car, -1 for none
   std::vector<bool> offRoad;       ///< per car, drawn with a warning outline (empty: none)
@@ -220,9 +242,10 @@ enum class Layers { All, Scene, Cars };
 void buildDrawList(const scene::Scene& scene, const Derived& derived, const DrawOptions& options,
                    DrawList& out, Layers layers = Layers::All);
 
-/// Gives every line of `list` that shares its points (Polyline::shared) a copy of its own:
-/// the list then outlives the data it was built from.
-void ownPoints(DrawList& list);
+/// Gives every line and triangle batch of `list` that shares its points or indices
+/// (Polyline::shared, TriangleBatch::shared) a copy of its own: the list then outlives the
+/// data it was built from.
+void ownArrays(DrawList& list);
 
 /// Points first..last (inclusive) of polyline `line` of a list: what a patch changed, so the
 /// GL backend measures only their blocks again (DrawParts::changedLines).
