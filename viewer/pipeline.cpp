@@ -105,6 +105,7 @@ std::optional<Pipeline::VertexPatch> Pipeline::updateRoadAndCars(const scene::Sc
   const auto start = std::chrono::steady_clock::now();
   geometry::LiveOptions options = scene::liveOptions(scene::previewLevel(s), inputs.showPreview);
   options.previewInFloat = !inputs.showCurvatureComb;
+  options.fillVertices = false;  // the scene layer draws the fill's vertices from the road
   const bool sameOptions = liveReady_ && live_.options().preview == options.preview &&
                            live_.options().previewLevel == options.previewLevel &&
                            live_.options().previewInFloat == options.previewInFloat;

@@ -327,7 +327,7 @@ struct LiveRoad::Impl {
       // Their areas sum to the road's (exactly, in exact arithmetic): the figure above.
       const std::size_t expected = offsets.back() + 2 * (road.rings.size() - 1) - 2;
       if (out.triangulation.triangles.size() != expected) {
-        fill.reset(road, out.triangulation);
+        fill.reset(road, out.triangulation, options.fillVertices);
       } else {
         out.triangulation.area = v.area;
       }
@@ -369,9 +369,9 @@ struct LiveRoad::Impl {
         // Exactly what a valid road fills with (n vertices, n + 2h - 2 triangles), so that the
         // ring-by-ring appends and the triangle list do not grow the vectors to twice that.
         const std::size_t n = road.vertexCount(), h = road.rings.size() - 1;
-        reserveWithRoom(out.triangulation.vertices, n);
+        if (options.fillVertices) reserveWithRoom(out.triangulation.vertices, n);
         if (n + 2 * h >= 2) reserveWithRoom(out.triangulation.triangles, n + 2 * h - 2);
-        fill.reset(road, out.triangulation);
+        fill.reset(road, out.triangulation, options.fillVertices);
         liveFill = fill.ready();
       } else {
         try {
@@ -476,7 +476,7 @@ void LiveRoad::setOptions(const LiveOptions& options, LiveResults& out) {
   Impl& m = *impl_;
   const LiveOptions old = m.options;
   m.options = options;
-  if (old.fill != options.fill) {
+  if (old.fill != options.fill || old.fillVertices != options.fillVertices) {
     m.full(out);
     return;
   }

@@ -22,9 +22,11 @@ class LiveFill {
 
   /// Triangulates a valid road (finite, distinct points, simple rings that do not cross) into
   /// `out`, whose vertices are the road's vertices ring by ring (vertex i of ring k at
-  /// offset(k) + i). Of a road whose edges cross it lists nothing and is not ready()
-  /// (triangulate() fills such roads); other invalid roads are the caller's to avoid.
-  void reset(const Road& road, Triangulation& out);
+  /// offset(k) + i); without `listVertices` out.vertices stays empty (the triangles index the
+  /// road's vertices ring by ring all the same), here and in every later call until the next
+  /// reset. Of a road whose edges cross it lists nothing and is not ready() (triangulate()
+  /// fills such roads); other invalid roads are the caller's to avoid.
+  void reset(const Road& road, Triangulation& out, bool listVertices = true);
 
   /// Vertex `index` of ring `ring` moved; `road` is the road after the move, still valid, and
   /// otherwise the road of the last call; `ringOrientation` the moved ring's orientation now.

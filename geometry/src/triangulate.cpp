@@ -163,15 +163,16 @@ bool lexLess(const glm::dvec2& a, const glm::dvec2& b) {
   return a.x < b.x || (a.x == b.x && a.y < b.y);
 }
 
-/// Sum of the triangles' areas, compensated.
-double areaOf(const Triangulation& t) {
+/// Sum of the triangles' areas, compensated; `at(i)` is vertex i.
+template <class PointAt>
+double areaOfTriangles(const std::vector<std::array<std::uint32_t, 3>>& triangles, PointAt&& at) {
   // Each triangle as a fan from its corner nearest the origin: its differences, and so the
   // products, are then at most a few times those of any other way of writing its area (a
   // sliver with one corner at 1e15 and two near 0 loses everything from the far corner).
   const auto size = [](const glm::dvec2& p) { return std::max(std::abs(p.x), std::abs(p.y)); };
   detail::CrossSum sum;
-  for (const auto& tri : t.triangles) {
-    const glm::dvec2 &a = t.vertices[tri[0]], &b = t.vertices[tri[1]], &c = t.vertices[tri[2]];
+  for (const auto& tri : triangles) {
+    const glm::dvec2 a = at(tri[0]), b = at(tri[1]), c = at(tri[2]);
     const double sa = size(a), sb = size(b), sc = size(c);
     if (sa <= sb && sa <= sc) {
       sum.add(a, b, c);
@@ -186,8 +187,8 @@ double areaOf(const Triangulation& t) {
   // exact sum of every triangle's shoelace terms instead (rare; lost only below 2^-1074).
   if (!(std::abs(sum.value()) > 0x1p-40 * sum.magnitude())) {
     detail::ExactSum exact;
-    for (const auto& tri : t.triangles) {
-      const glm::dvec2 &a = t.vertices[tri[0]], &b = t.vertices[tri[1]], &c = t.vertices[tri[2]];
+    for (const auto& tri : triangles) {
+      const glm::dvec2 a = at(tri[0]), b = at(tri[1]), c = at(tri[2]);
       exact.addCross(a, b, 1.0);
       exact.addCross(b, c, 1.0);
       exact.addCross(c, a, 1.0);
@@ -195,6 +196,10 @@ double areaOf(const Triangulation& t) {
     if (std::isfinite(exact.value())) return 0.5 * exact.value();
   }
   return 0.5 * sum.value();
+}
+
+double areaOf(const Triangulation& t) {
+  return areaOfTriangles(t.triangles, [&](std::uint32_t i) { return t.vertices[i]; });
 }
 
 /// Flood fill from the infinite face: crossing a constrained edge goes one level deeper.
@@ -352,6 +357,7 @@ struct LiveFill::Impl {
   std::uint32_t epoch = 0;
   bool anyShared = false;
   bool ready = false;
+  bool listVertices = true;  // out.vertices holds the road's vertices (else it stays empty)
 
   static constexpr std::uint32_t kGone = ~0u;
 
@@ -368,6 +374,15 @@ struct LiveFill::Impl {
   std::uint32_t ringOf(std::uint32_t flat) const {
     return static_cast<std::uint32_t>(std::upper_bound(offsets.begin(), offsets.end(), flat) -
                                       offsets.begin() - 1);
+  }
+
+  /// The road's vertex at a flat index.
+  static glm::dvec2 pointAt(const Road& road, const std::vector<std::uint32_t>& offsets,
+                            std::uint32_t ring, std::uint32_t flat) {
+    return road.rings[ring][flat - offsets[ring]];
+  }
+  glm::dvec2 pointAt(const Road& road, std::uint32_t flat) const {
+    return pointAt(road, offsets, ringOf(flat), flat);
   }
 
   std::uint32_t next(std::uint32_t flat) const {
@@ -681,18 +696,18 @@ struct LiveFill::Impl {
 
   /// After a vertex went in or out of ring k: the faces around `seeds` marked again and the
   /// list patched (every index moved, so no triangle counts as unchanged).
-  void afterResize(std::size_t k, Orientation ringOrientation,
+  void afterResize(const Road& road, std::size_t k, Orientation ringOrientation,
                    const std::array<Cdt::Vertex_handle, 3>& seeds, Triangulation& out) {
     const char turn = ringOrientation == Orientation::CounterClockwise;
     if (turn != ccw[k] || !markAround(seeds) || !patchInside(out, /*resized=*/true)) {
       ccw[k] = turn;
-      extract(out);
+      extract(road, out);
     }
     changed.clear();
     allChanged = true;
   }
 
-  void extract(Triangulation& out) {
+  void extract(const Road& road, Triangulation& out) {
     if (anyShared || !markFromRingEdges(out)) {
       markNesting(cdt);
       out.triangles.clear();
@@ -704,7 +719,9 @@ struct LiveFill::Impl {
         out.triangles.push_back(flats(idsOf(f)));
       }
     }
-    out.area = areaOf(out);
+    out.area = listVertices ? areaOf(out) : areaOfTriangles(out.triangles, [&](std::uint32_t i) {
+      return pointAt(road, i);
+    });
     changed.clear();
     allChanged = true;
   }
@@ -719,8 +736,9 @@ bool LiveFill::ready() const {
   return impl_->ready;
 }
 
-void LiveFill::reset(const Road& road, Triangulation& out) {
+void LiveFill::reset(const Road& road, Triangulation& out, bool listVertices) {
   Impl& m = *impl_;
+  m.listVertices = listVertices;
   m.allChanged = true;
   m.changed.clear();
   m.cdt.clear();
@@ -730,40 +748,46 @@ void LiveFill::reset(const Road& road, Triangulation& out) {
   out.vertices.clear();
   out.triangles.clear();
   out.area = 0.0;
+  std::uint32_t count = 0;  // vertices
   for (const Ring& ring : road.rings) {
-    m.offsets.push_back(static_cast<std::uint32_t>(out.vertices.size()));
-    out.vertices.insert(out.vertices.end(), ring.begin(), ring.end());
+    m.offsets.push_back(count);
+    count += static_cast<std::uint32_t>(ring.size());
+    if (listVertices) out.vertices.insert(out.vertices.end(), ring.begin(), ring.end());
   }
-  m.offsets.push_back(static_cast<std::uint32_t>(out.vertices.size()));
+  m.offsets.push_back(count);
   // The per-vertex arrays with room for inserts (as LiveRoad's: moved, not copied to fresh
   // pages, until a sixty-fourth more vertices came).
-  reserveWithRoom(m.handles, out.vertices.size());
-  reserveWithRoom(m.shared, out.vertices.size());
+  reserveWithRoom(m.handles, count);
+  reserveWithRoom(m.shared, count);
   m.ccw.assign(road.rings.size(), 1);
   for (std::size_t k = 0; k < road.rings.size(); ++k) {
     if (road.rings[k].size() >= 3)
       m.ccw[k] = simpleRingOrientation(road.rings[k]) == Orientation::CounterClockwise;
   }
   std::vector<Keyed> batch;
-  batch.reserve(out.vertices.size());
-  for (std::uint32_t i = 0; i < out.vertices.size(); ++i)
-    batch.emplace_back(K::Point_2(out.vertices[i].x, out.vertices[i].y), i);
+  batch.reserve(count);
+  for (std::uint32_t k = 0; k < road.rings.size(); ++k)
+    for (std::uint32_t i = m.offsets[k]; i < m.offsets[k + 1]; ++i) {
+      const glm::dvec2 p = Impl::pointAt(road, m.offsets, k, i);
+      batch.emplace_back(K::Point_2(p.x, p.y), i);
+    }
   insertSorted(m.cdt, batch);
   if (m.cdt.dimension() < 2) {
     out.vertices.clear();
     return;  // collinear: nothing to fill
   }
-  m.handles.assign(out.vertices.size(), {});
+  m.handles.assign(count, {});
   for (auto v = m.cdt.finite_vertices_begin(); v != m.cdt.finite_vertices_end(); ++v)
     m.handles[v->info()] = v;
   // A point shared by two rings (a touch, which a valid road may have) is one vertex; moving
   // either copy rebuilds the fill.
-  m.shared.assign(out.vertices.size(), 0);
-  m.anyShared = m.cdt.number_of_vertices() != out.vertices.size();
+  m.shared.assign(count, 0);
+  m.anyShared = m.cdt.number_of_vertices() != count;
   if (m.anyShared) {
-    for (std::uint32_t i = 0; i < out.vertices.size(); ++i) {
+    for (std::uint32_t i = 0; i < count; ++i) {
       if (m.handles[i] != Cdt::Vertex_handle()) continue;
-      m.handles[i] = m.cdt.insert(K::Point_2(out.vertices[i].x, out.vertices[i].y));
+      const glm::dvec2 p = m.pointAt(road, i);
+      m.handles[i] = m.cdt.insert(K::Point_2(p.x, p.y));
       m.shared[i] = 1;
       m.shared[m.handles[i]->info()] = 1;
     }
@@ -780,7 +804,7 @@ void LiveFill::reset(const Road& road, Triangulation& out) {
     out.triangles.clear();
     return;
   }
-  m.extract(out);
+  m.extract(road, out);
   m.ready = true;
 }
 
@@ -794,13 +818,13 @@ void LiveFill::moveVertex(const Road& road, int ring, int index, Orientation rin
   const std::uint32_t base = m.offsets[k];
   const std::uint32_t flat = base + i;
   const glm::dvec2 p = r[i];
-  out.vertices[flat] = p;
+  if (m.listVertices) out.vertices[flat] = p;
 
   Cdt::Vertex_handle v = m.handles[flat];
   const Cdt::Vertex_handle prev = m.handles[base + (i + n - 1) % n];
   const Cdt::Vertex_handle next = m.handles[base + (i + 1) % n];
   if (!m.ownConstraintsOnly(flat, prev, next)) {
-    reset(road, out);
+    reset(road, out, m.listVertices);
     return;
   }
   const std::uint32_t id = v->info();
@@ -809,7 +833,7 @@ void LiveFill::moveVertex(const Road& road, int ring, int index, Orientation rin
     const Journal journal(m.freed);
     if (!m.removeVertex(v)) {
       freedSlots = nullptr;  // the reset deletes every face
-      reset(road, out);
+      reset(road, out, m.listVertices);
       return;
     }
     const std::size_t points = m.cdt.number_of_vertices() + 1;
@@ -820,7 +844,7 @@ void LiveFill::moveVertex(const Road& road, int ring, int index, Orientation rin
     m.cdt.insert_constraint(v, next);
     if (m.cdt.number_of_vertices() != points) {  // p was a vertex, or the new edges cross one
       freedSlots = nullptr;
-      reset(road, out);
+      reset(road, out, m.listVertices);
       return;
     }
   }
@@ -829,7 +853,7 @@ void LiveFill::moveVertex(const Road& road, int ring, int index, Orientation rin
   const char ccw = ringOrientation == Orientation::CounterClockwise;
   if (ccw != m.ccw[k] || m.anyShared || !m.markAround({v, prev, next})) {
     m.ccw[k] = ccw;
-    m.extract(out);
+    m.extract(road, out);
     return;
   }
   if (!m.patchInside(out)) m.listInside(out);
@@ -852,7 +876,7 @@ void LiveFill::insertVertex(const Road& road, int ring, int index, Orientation r
   Cdt::Face_handle f;
   int e = 0;
   if (m.anyShared || !m.cdt.is_edge(prev, next, f, e) || !f->is_constrained(e)) {
-    reset(road, out);
+    reset(road, out, m.listVertices);
     return;
   }
   m.startJournal();
@@ -864,7 +888,7 @@ void LiveFill::insertVertex(const Road& road, int ring, int index, Orientation r
     v = m.cdt.insert(K::Point_2(p.x, p.y), prev->face());
     if (m.cdt.number_of_vertices() != before + 1) {  // p was a vertex already
       freedSlots = nullptr;
-      reset(road, out);
+      reset(road, out, m.listVertices);
       return;
     }
     m.leaveIdentity();
@@ -873,7 +897,7 @@ void LiveFill::insertVertex(const Road& road, int ring, int index, Orientation r
     m.cdt.insert_constraint(v, next);
     if (m.cdt.number_of_vertices() != before + 1) {  // the new edges cross another one
       freedSlots = nullptr;
-      reset(road, out);
+      reset(road, out, m.listVertices);
       return;
     }
   }
@@ -883,8 +907,8 @@ void LiveFill::insertVertex(const Road& road, int ring, int index, Orientation r
   m.handles.insert(at(m.handles), v);
   m.shared.insert(at(m.shared), 0);
   for (std::size_t j = k + 1; j < m.offsets.size(); ++j) ++m.offsets[j];
-  out.vertices.insert(at(out.vertices), p);
-  m.afterResize(k, ringOrientation, {v, prev, next}, out);
+  if (m.listVertices) out.vertices.insert(at(out.vertices), p);
+  m.afterResize(road, k, ringOrientation, {v, prev, next}, out);
 }
 
 void LiveFill::deleteVertex(const Road& road, int ring, int index, Orientation ringOrientation,
@@ -899,7 +923,7 @@ void LiveFill::deleteVertex(const Road& road, int ring, int index, Orientation r
   const Cdt::Vertex_handle prev = m.handles[base + (i + oldN - 1) % oldN];
   const Cdt::Vertex_handle next = m.handles[base + (i + 1) % oldN];
   if (m.anyShared || oldN < 4 || !m.ownConstraintsOnly(flat, prev, next)) {
-    reset(road, out);
+    reset(road, out, m.listVertices);
     return;
   }
   m.startJournal();
@@ -910,13 +934,13 @@ void LiveFill::deleteVertex(const Road& road, int ring, int index, Orientation r
     const std::size_t points = m.cdt.number_of_vertices() - 1;
     if (!m.removeVertex(v)) {
       freedSlots = nullptr;  // the reset deletes every face
-      reset(road, out);
+      reset(road, out, m.listVertices);
       return;
     }
     m.cdt.insert_constraint(prev, next);
     if (m.cdt.number_of_vertices() != points) {  // the new edge crosses another one
       freedSlots = nullptr;
-      reset(road, out);
+      reset(road, out, m.listVertices);
       return;
     }
   }
@@ -925,8 +949,8 @@ void LiveFill::deleteVertex(const Road& road, int ring, int index, Orientation r
   m.handles.erase(at(m.handles));
   m.shared.erase(at(m.shared));
   for (std::size_t j = k + 1; j < m.offsets.size(); ++j) --m.offsets[j];
-  out.vertices.erase(at(out.vertices));
-  m.afterResize(k, ringOrientation, {prev, next, next}, out);
+  if (m.listVertices) out.vertices.erase(at(out.vertices));
+  m.afterResize(road, k, ringOrientation, {prev, next, next}, out);
 }
 
 const std::vector<std::uint32_t>* LiveFill::changedTriangles() const {

@@ -81,14 +81,21 @@ void ringPolyline(const Points& ring, float widthPx, Color color, bool dashed, P
   line.part = part;
 }
 
+/// The number of the fill's vertices: its own, or (LiveOptions::fillVertices off) the road's,
+/// which its triangles then index ring by ring.
+std::size_t fillVertexCount(const geometry::Triangulation& tri, const geometry::Road& road) {
+  return tri.vertices.empty() ? road.vertexCount() : tri.vertices.size();
+}
+
 /// The fill's indices: the triangles whose corners are all vertices (none left out from
 /// LiveRoad or triangulate(); a defensive skip). With `share`, when none is left out, the
 /// triangles themselves (TriangleBatch::shared), the batch's own storage let go.
-void fillIndices(const geometry::Triangulation& tri, TriangleBatch& fill, bool share) {
+void fillIndices(const geometry::Triangulation& tri, std::size_t vertexCount, TriangleBatch& fill,
+                 bool share) {
   if (share && !tri.triangles.empty()) {
     std::uint32_t largest = 0;
     for (const auto& t : tri.triangles) largest = std::max({largest, t[0], t[1], t[2]});
-    if (largest < tri.vertices.size()) {
+    if (largest < vertexCount) {
       std::vector<std::uint32_t>().swap(fill.indices);
       fill.shared = &tri.triangles;
       return;
@@ -108,11 +115,10 @@ void fillIndices(const geometry::Triangulation& tri, TriangleBatch& fill, bool s
     }
     out += 3;
   }
-  if (tri.triangles.empty() || largest < tri.vertices.size()) return;
+  if (tri.triangles.empty() || largest < vertexCount) return;
   fill.indices.clear();
   for (const auto& t : tri.triangles) {
-    if (t[0] >= tri.vertices.size() || t[1] >= tri.vertices.size() || t[2] >= tri.vertices.size())
-      continue;
+    if (t[0] >= vertexCount || t[1] >= vertexCount || t[2] >= vertexCount) continue;
     fill.indices.insert(fill.indices.end(), t.begin(), t.end());
   }
 }
@@ -428,11 +434,22 @@ void buildDrawList(const scene::Scene& scene, const Derived& derived, const Draw
       // Indexed: each vertex once, shared by its triangles (about 20 bytes a road vertex, not
       // 24), and the GL backend uploads these arrays as they are, with no 32-byte vertex per
       // corner of its own.
-      geometry::reserveWithRoom(fill.vertices, tri.vertices.size());
-      fill.vertices.resize(tri.vertices.size());
-      std::transform(tri.vertices.begin(), tri.vertices.end(), fill.vertices.begin(),
-                     [](glm::dvec2 p) { return toFloat(p); });
-      fillIndices(tri, fill, options.shareDerived);
+      const std::size_t count = fillVertexCount(tri, road);
+      geometry::reserveWithRoom(fill.vertices, count);
+      fill.vertices.resize(count);
+      const auto toFloats = [&](const std::vector<glm::dvec2>& from, glm::vec2* to) {
+        std::transform(from.begin(), from.end(), to, [](glm::dvec2 p) { return toFloat(p); });
+      };
+      if (!tri.vertices.empty()) {
+        toFloats(tri.vertices, fill.vertices.data());
+      } else {
+        glm::vec2* to = fill.vertices.data();
+        for (const geometry::Ring& ring : road.rings) {
+          toFloats(ring, to);
+          to += ring.size();
+        }
+      }
+      fillIndices(tri, count, fill, options.shareDerived);
     }
 
     // Trajectories under the road's lines: thin, in the car's colour.
@@ -636,9 +653,9 @@ std::optional<PatchTargets> patchTargets(const scene::Scene& scene, const Derive
   if (t.fill && t.fill->shared && t.fill->shared != &tri.triangles) return std::nullopt;
   t.flat = i;
   for (std::size_t k = 0; k < r; ++k) t.flat += road.rings[k].size();
-  if (t.fill && (t.fill->vertices.size() != before(tri.vertices.size()) ||
-                 tri.vertices.size() != road.vertexCount() ||
-                 (delta >= 0 && tri.vertices[t.flat] != ring[i])))
+  if (t.fill && (t.fill->vertices.size() != before(fillVertexCount(tri, road)) ||
+                 fillVertexCount(tri, road) != road.vertexCount() ||
+                 (delta >= 0 && !tri.vertices.empty() && tri.vertices[t.flat] != ring[i])))
     return std::nullopt;
   std::size_t controls = 0, previews = 0;
   for (Polyline& line : list.polylines) {
@@ -703,7 +720,7 @@ bool patchMovedVertex(const scene::Scene& scene, const Derived& derived, const D
   // Only the changed triangles, where the list holds every triangle at its place (none of
   // them left out) and the changed ones have their corners in range.
   const geometry::Triangulation& tri = derived.triangulation;
-  const std::size_t vertexCount = tri.vertices.size();
+  const std::size_t vertexCount = fillVertexCount(tri, scene.road);
   TriangleBatch* fill = t->fill;
   bool onlyChanged =
       fill && changedTriangles && fill->indexList().size() == 3 * tri.triangles.size();
@@ -711,7 +728,7 @@ bool patchMovedVertex(const scene::Scene& scene, const Derived& derived, const D
     for (const std::uint32_t c : *changedTriangles)
       onlyChanged &= c < tri.triangles.size() && tri.triangles[c][0] < vertexCount &&
                      tri.triangles[c][1] < vertexCount && tri.triangles[c][2] < vertexCount;
-  if (fill) fill->vertices[t->flat] = toFloat(tri.vertices[t->flat]);
+  if (fill) fill->vertices[t->flat] = toFloat(moved[i]);  // the fill's vertex (patchTargets)
   if (onlyChanged) {
     if (!fill->shared)  // shared ones are changed already
       for (const std::uint32_t c : *changedTriangles)
@@ -723,7 +740,7 @@ bool patchMovedVertex(const scene::Scene& scene, const Derived& derived, const D
       changedFill->triangles = *changedTriangles;
     }
   } else if (fill) {
-    fillIndices(tri, *fill, options.shareDerived);
+    fillIndices(tri, vertexCount, *fill, options.shareDerived);
   }
   t->control->points[i] = toFloat(moved[i]);
   if (t->withPreview && !t->preview->shared)
@@ -774,11 +791,12 @@ bool patchVertexPresence(const scene::Scene& scene, const Derived& derived,
     if (inserted) {
       geometry::roomFor(fill->vertices, 1);
       fill->vertices.insert(at(fill->vertices, t->flat),
-                            toFloat(derived.triangulation.vertices[t->flat]));
+                            toFloat(now[i]));  // the fill's vertex (patchTargets)
     } else {
       fill->vertices.erase(at(fill->vertices, t->flat));
     }
-    fillIndices(derived.triangulation, *fill, options.shareDerived);
+    fillIndices(derived.triangulation, fillVertexCount(derived.triangulation, scene.road), *fill,
+                options.shareDerived);
   }
   std::vector<glm::vec2>& control = t->control->points;
   if (inserted) {

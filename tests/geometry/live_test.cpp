@@ -100,8 +100,15 @@ void expectSameAsFresh(const LiveRoad& live, const LiveResults& out, bool exactF
 
   const Triangulation fresh = roadloop::geometry::triangulate(road);
   if (v.valid) {
+    // Without LiveOptions::fillVertices the fill lists none: its triangles index the road's.
+    Triangulation fill = out.triangulation;
+    if (!live.options().fillVertices) {
+      ASSERT_TRUE(fill.vertices.empty());
+      for (const Ring& ring : road.rings)
+        fill.vertices.insert(fill.vertices.end(), ring.begin(), ring.end());
+    }
     if (exactFill) {
-      ASSERT_EQ(canonical(out.triangulation), canonical(fresh));
+      ASSERT_EQ(canonical(fill), canonical(fresh));
     } else {
       EXPECT_EQ(out.triangulation.triangles.size(), fresh.triangles.size());
     }
@@ -149,14 +156,17 @@ TEST(LiveRoad, ResetEqualsFreshFunctions) {
 
 }  // namespace
 
-/// The random edit tests run with the preview kept in doubles and in floats (the viewer's).
+/// The random edit tests run with LiveOptions' defaults and with the viewer's options (the
+/// preview kept in floats, the fill listing no vertices of its own).
 /// (Outside the anonymous namespace: the tests deriving from it are not all inside it.)
 class LiveRoadEdits : public ::testing::TestWithParam<bool> {};
 
 namespace {
 
-INSTANTIATE_TEST_SUITE_P(PreviewInDoublesOrFloats, LiveRoadEdits, ::testing::Bool(),
-                         [](const auto& test) { return test.param ? "Floats" : "Doubles"; });
+INSTANTIATE_TEST_SUITE_P(DefaultOrViewerOptions, LiveRoadEdits, ::testing::Bool(),
+                         [](const auto& test) {
+                           return test.param ? "ViewersOptions" : "Defaults";
+                         });
 
 TEST_P(LiveRoadEdits, RandomDragsMatchFreshFunctions) {
   std::mt19937 rng(42);
@@ -167,6 +177,7 @@ TEST_P(LiveRoadEdits, RandomDragsMatchFreshFunctions) {
   LiveOptions options;
   options.previewLevel = 2;
   options.previewInFloat = GetParam();
+  options.fillVertices = !GetParam();
   live.reset(road, options, out);
   ASSERT_TRUE(out.validation.valid);
 
@@ -488,6 +499,7 @@ TEST_P(LiveRoadEdits, RandomCornerEditsUndoAndRedoMatchFreshFunctions) {
   LiveOptions options;
   options.previewLevel = 3;
   options.previewInFloat = GetParam();
+  options.fillVertices = !GetParam();
   LiveRoad live;
   LiveResults out;
   live.reset(road, options, out);
@@ -716,6 +728,7 @@ TEST_P(LiveRoadEdits, RandomInsertsDeletesAndMovesMatchFreshFunctions) {
   LiveOptions options;
   options.previewLevel = 2;
   options.previewInFloat = GetParam();
+  options.fillVertices = !GetParam();
   LiveRoad live;
   LiveResults out;
   live.reset(road, options, out);
@@ -849,9 +862,10 @@ TEST_P(LiveRoadEdits, RandomInsertsDeletesAndMovesMatchFreshFunctions) {
       ASSERT_EQ(keptPreview(out, options.previewInFloat),
                 asKept(roadloop::geometry::preview(road, {options.previewLevel}),
                        options.previewInFloat));
-      // The fill's vertices are the road's, ring by ring.
+      // The fill's vertices are the road's, ring by ring (or not listed at all).
       std::vector<glm::dvec2> flat;
-      for (const Ring& ring : road.rings) flat.insert(flat.end(), ring.begin(), ring.end());
+      if (options.fillVertices)
+        for (const Ring& ring : road.rings) flat.insert(flat.end(), ring.begin(), ring.end());
       ASSERT_EQ(out.triangulation.vertices, flat);
     }
     if (HasFatalFailure()) return;

@@ -473,10 +473,11 @@ TEST(DrawList, CombTeethAreTheCurvatureTimesOneScale) {
 
 }  // namespace
 
-// The viewer keeps its preview in floats (LiveOptions::previewInFloat) and its layer shows that
-// preview and the fill's triangles themselves (DrawOptions::shareDerived): a list built or
-// patched from that preview, sharing or not, is the list the preview in doubles gives, bit for
-// bit (each float is the double rounded, as the list rounds it).
+// The viewer keeps its preview in floats (LiveOptions::previewInFloat), its fill without vertices
+// of its own (fillVertices off) and its layer shows that preview and the fill's triangles
+// themselves (DrawOptions::shareDerived): a list built or patched from those, sharing or not, is
+// the list the defaults give, bit for bit (each float is the double rounded, as the list rounds
+// it; the fill's vertices are the road's).
 TEST(DrawList, APreviewInFloatsDrawsAsTheOneInDoubles) {
   for (const char* name : {"oval.json", "ring_road.json", "plaza_corners.json"}) {
     SCOPED_TRACE(name);
@@ -484,6 +485,7 @@ TEST(DrawList, APreviewInFloatsDrawsAsTheOneInDoubles) {
     const int level = scene::previewLevel(s);
     geometry::LiveOptions inDoubles = scene::liveOptions(level, true), inFloats = inDoubles;
     inFloats.previewInFloat = true;
+    inFloats.fillVertices = false;  // as the viewer: the fill's vertices drawn from the road
     scene::Derived d, f;
     geometry::LiveRoad liveD, liveF;
     liveD.reset(s.road, inDoubles, d);
@@ -493,6 +495,8 @@ TEST(DrawList, APreviewInFloatsDrawsAsTheOneInDoubles) {
     ASSERT_FALSE(d.preview.rings.empty());
     ASSERT_TRUE(d.floatPreview.rings.empty());
     ASSERT_TRUE(f.preview.rings.empty());
+    ASSERT_TRUE(f.triangulation.vertices.empty());
+    ASSERT_FALSE(d.triangulation.vertices.empty());
     ASSERT_EQ(f.floatPreview.rings.size(), d.preview.rings.size());
     render::DrawOptions o;
     o.showVertices = false;  // markers would make the patch below refuse

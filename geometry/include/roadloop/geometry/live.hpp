@@ -29,6 +29,8 @@ struct LiveResults {
   Validation validation;
   /// The filled road; empty when not wanted or the loop cannot be filled. Invalid roads are
   /// filled too (as triangulate() does), so the fill follows a drag that makes the road cross.
+  /// Without LiveOptions::fillVertices, a valid road's fill lists no vertices: its triangles
+  /// index the road's vertices ring by ring (LiveRoad::road()), which its vertices would be.
   Triangulation triangulation;
   /// Empty rings when not wanted, the road is invalid, or it would exceed maxPreviewPoints;
   /// also when LiveOptions::previewInFloat (then floatPreview holds it).
@@ -40,7 +42,11 @@ struct LiveResults {
 
 /// What a LiveRoad computes.
 struct LiveOptions {
-  bool fill = true;                           ///< triangulate (default on)
+  bool fill = true;  ///< triangulate (default on)
+  /// List the fill's vertices in triangulation.vertices (default on). Off: a valid road's fill
+  /// leaves them out, its triangles indexing the road's own vertices ring by ring (the viewer:
+  /// 16 bytes a vertex less); an invalid road's fill (triangulate()'s) still lists them.
+  bool fillVertices = true;
   bool preview = true;                        ///< evaluate the preview (default on)
   int previewLevel = 3;                       ///< 0..kMaxPreviewLevel; others: no preview
   std::size_t maxPreviewPoints = 10'000'000;  ///< larger previews are left empty
