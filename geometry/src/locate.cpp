@@ -186,25 +186,30 @@ bool counterClockwise(const Ring& ring) {
 
 RoadLocator::RoadLocator(const Road& road) {
   if (!finiteRoad(road)) return;
-  edges_.reserve(road.vertexCount());  // exactly: one edge per vertex (no doubling's slack)
-  forEachEdge(road, [&](const glm::dvec2& a, const glm::dvec2& b) { edges_.push_back({a, b}); });
-  if (edges_.empty()) return;
-  // The side the road lies on, per edge in forEachEdge's order: left of each ring's own
-  // direction when the loop turns counter-clockwise and the holes clockwise (a valid road).
-  leftIn_.reserve(edges_.size());
+  // Exactly one edge per vertex (no doubling's slack), in forEachEdge's order.
+  points_.reserve(road.vertexCount());
+  edgeBits_.reserve(road.vertexCount());
+  ringStarts_.reserve(road.rings.size() + 1);
   for (std::size_t r = 0; r < road.rings.size(); ++r) {
     const Ring& ring = road.rings[r];
+    ringStarts_.push_back(static_cast<std::uint32_t>(points_.size()));
+    points_.insert(points_.end(), ring.begin(), ring.end());
+    // The side the road lies on: left of each ring's own direction when the loop turns
+    // counter-clockwise and the holes clockwise (a valid road).
     const bool left = counterClockwise(ring) == (r == 0);
     for (std::size_t i = 0, prev = ring.size() - 1; i < ring.size(); prev = i++)
-      leftIn_.push_back(static_cast<std::uint8_t>((ring[prev].y <= ring[i].y) == left));
+      edgeBits_.push_back(static_cast<std::uint8_t>(
+          ((ring[prev].y <= ring[i].y) == left ? kLeftIn : 0) | (i == 0 ? kFirstOfRing : 0)));
   }
-  lo_ = hi_ = edges_[0].a;
-  for (const Edge& e : edges_) {
-    lo_ = glm::min(lo_, glm::min(e.a, e.b));
-    hi_ = glm::max(hi_, glm::max(e.a, e.b));
+  ringStarts_.push_back(static_cast<std::uint32_t>(points_.size()));
+  if (points_.empty()) return;
+  lo_ = hi_ = points_[0];
+  for (const glm::dvec2& p : points_) {
+    lo_ = glm::min(lo_, p);
+    hi_ = glm::max(hi_, p);
   }
   // About one cell per edge, never more columns or rows than edges (a thin road stays O(n)).
-  const double n = static_cast<double>(edges_.size());
+  const double n = static_cast<double>(edgeCount());
   const double w = hi_.x - lo_.x, h = hi_.y - lo_.y;
   double cell = std::max(std::sqrt(w * h / n), std::max(w, h) / n);
   // A subnormal cell (a road of about 1e-308 and less) would have an infinite 1 / cell, and
@@ -218,15 +223,19 @@ RoadLocator::RoadLocator(const Road& road) {
   const double far = std::max({std::abs(lo_.x), std::abs(lo_.y), std::abs(hi_.x), std::abs(hi_.y)});
   squares_ = extent > 1e-100 && far < 1e100;
   far_ = far;
-  tree_.reserve(treeNodes(static_cast<std::uint32_t>(edges_.size())));
-  buildTree(0, static_cast<std::uint32_t>(edges_.size()));
+  tree_.reserve(treeNodes(static_cast<std::uint32_t>(edgeCount())));
+  buildTree(0, static_cast<std::uint32_t>(edgeCount()));
+}
+
+std::uint32_t RoadLocator::lastOfRing(std::uint32_t first) const {
+  return *std::upper_bound(ringStarts_.begin(), ringStarts_.end(), first) - 1;
 }
 
 std::uint32_t RoadLocator::buildTree(std::uint32_t begin, std::uint32_t end) {
   const auto k = static_cast<std::uint32_t>(tree_.size());
-  tree_.push_back({edges_[begin].a, edges_[begin].a, 0.0, begin, end, 0, 0});
+  tree_.push_back({edge(begin).a, edge(begin).a, 0.0, begin, end, 0, 0});
   {
-    const Edge &first = edges_[begin], &last = edges_[end - 1];
+    const Edge first = edge(begin), last = edge(end - 1);
     double farthest = -1.0;
     for (std::uint8_t ends = 0; ends < 4; ++ends) {
       const glm::dvec2 d = (ends & 2 ? last.b : last.a) - (ends & 1 ? first.b : first.a);
@@ -241,11 +250,12 @@ std::uint32_t RoadLocator::buildTree(std::uint32_t begin, std::uint32_t end) {
   // distances bound the edges', and a child's chord ends' bound its chord's.
   if (end - begin <= kLeafEdges) {
     Node& leaf = tree_[k];
-    for (std::uint32_t e = begin; e < end; ++e) {
-      leaf.lo = glm::min(leaf.lo, glm::min(edges_[e].a, edges_[e].b));
-      leaf.hi = glm::max(leaf.hi, glm::max(edges_[e].a, edges_[e].b));
-      leaf.deviation = std::max({leaf.deviation, segmentDistance(ca, cb, edges_[e].a),
-                                 segmentDistance(ca, cb, edges_[e].b)});
+    for (std::uint32_t id = begin; id < end; ++id) {
+      const Edge e = edge(id);
+      leaf.lo = glm::min(leaf.lo, glm::min(e.a, e.b));
+      leaf.hi = glm::max(leaf.hi, glm::max(e.a, e.b));
+      leaf.deviation =
+          std::max({leaf.deviation, segmentDistance(ca, cb, e.a), segmentDistance(ca, cb, e.b)});
     }
     return k;
   }
@@ -322,20 +332,22 @@ void RoadLocator::forEachCell(const Edge& e, F&& f) const {
 
 std::uint64_t RoadLocator::countEntries() const {
   std::uint64_t count = 0;
-  for (const Edge& e : edges_) forEachCell(e, [&](std::size_t) { ++count; });
+  for (std::uint32_t id = 0; id < edgeCount(); ++id)
+    forEachCell(edge(id), [&](std::size_t) { ++count; });
   return count;
 }
 
 void RoadLocator::build() {
   const std::size_t cellCount = nx_ * ny_;
   std::vector<std::uint64_t> offsets(cellCount + 1, 0);
-  for (const Edge& e : edges_) forEachCell(e, [&](std::size_t c) { ++offsets[c + 1]; });
+  for (std::uint32_t id = 0; id < edgeCount(); ++id)
+    forEachCell(edge(id), [&](std::size_t c) { ++offsets[c + 1]; });
   for (std::size_t c = 0; c < cellCount; ++c) offsets[c + 1] += offsets[c];
   std::vector<std::uint32_t> ids(offsets[cellCount]);
   {
     std::vector<std::uint64_t> fill(offsets.begin(), offsets.end() - 1);
-    for (std::uint32_t id = 0; id < edges_.size(); ++id)
-      forEachCell(edges_[id], [&](std::size_t c) { ids[fill[c]++] = id; });
+    for (std::uint32_t id = 0; id < edgeCount(); ++id)
+      forEachCell(edge(id), [&](std::size_t c) { ids[fill[c]++] = id; });
   }
   cells_.assign(cellCount + 1, Cell{});
   base_.assign(cellCount + 1, 0);
@@ -345,8 +357,8 @@ void RoadLocator::build() {
   // Scanline: N(r) at every reference point r = (xs_[j + 1], ymid_[i]). An edge crossing row i's
   // line counts for the cells j < k whose r lies strictly left of it; toggle a difference row.
   std::vector<std::vector<std::uint32_t>> rowEdges(ny_);
-  for (std::uint32_t id = 0; id < edges_.size(); ++id) {
-    const Edge& e = edges_[id];
+  for (std::uint32_t id = 0; id < edgeCount(); ++id) {
+    const Edge e = edge(id);
     std::size_t i = row(e.a.y);
     while (i > 0 && ymid_[i - 1] >= e.a.y) --i;
     while (i < ny_ && ymid_[i] < e.a.y) ++i;
@@ -357,7 +369,7 @@ void RoadLocator::build() {
     std::fill(diff.begin(), diff.end(), std::uint8_t{0});
     const double y = ymid_[i];
     for (std::uint32_t id : rowEdges[i]) {
-      const Edge& e = edges_[id];
+      const Edge e = edge(id);
       const auto left = [&](std::size_t j) { return orient(e.a, e.b, {xs_[j + 1], y}) > 0; };
       const double x = e.a.x + (y - e.a.y) / (e.b.y - e.a.y) * (e.b.x - e.a.x);
       const double estimate = std::floor((x - lo_.x) * inv_);
@@ -392,7 +404,7 @@ void RoadLocator::finishCell(std::size_t i, std::size_t j, std::vector<std::uint
   // Take out the cell's own edges' crossings at r, which the query adds back for p.
   right.clear();
   for (std::uint32_t k = cell.first; k < end; ++k) {
-    const Edge& e = edges_[ids[k]];
+    const Edge e = edge(ids[k]);
     if (crosses(e.a, e.b, r)) base_[i * nx_ + j] ^= 1;
     if (e.a.x > r.x) right.push_back(e.a.y);
     if (e.b.x > r.x) right.push_back(e.b.y);
@@ -411,14 +423,17 @@ void RoadLocator::finishCell(std::size_t i, std::size_t j, std::vector<std::uint
   // Tall edges first, scanned in full; short ones by lower y, so a query scans only those
   // whose y-range may hold its y.
   const double tall = 0.25 * cell_;
-  const auto isTall = [&](std::uint32_t id) { return edges_[id].b.y - edges_[id].a.y > tall; };
+  const auto isTall = [&](std::uint32_t id) {
+    const Edge e = edge(id);
+    return e.b.y - e.a.y > tall;
+  };
   const auto mid = std::partition(ids.begin() + cell.first, ids.begin() + end, isTall);
   std::sort(mid, ids.begin() + end,
-            [&](std::uint32_t x, std::uint32_t y) { return edges_[x].a.y < edges_[y].a.y; });
+            [&](std::uint32_t x, std::uint32_t y) { return edge(x).a.y < edge(y).a.y; });
   cell.shortFirst = static_cast<std::uint32_t>(mid - ids.begin());
   double height = 0.0;
   for (std::uint32_t k = cell.first; k < end; ++k) {
-    const Edge& e = edges_[ids[k]];
+    const Edge e = edge(ids[k]);
     lowY_[k] = e.a.y;
     if (k >= cell.shortFirst) height = std::max(height, e.b.y - e.a.y);
   }
@@ -438,14 +453,16 @@ RoadLocator::Where RoadLocator::where(glm::dvec2 p) const {
   bool inside = base_[i * nx_ + j] != 0;
   for (std::uint32_t k = cell.oddFirst; k < next.oddFirst; ++k)
     inside ^= oddY_[k] > bandLo && oddY_[k] <= bandHi;
-  for (std::uint32_t k = cell.first; k < cell.shortFirst; ++k)
-    if (visit(edges_[ids_[k]].a, edges_[ids_[k]].b, p, inside)) return Where::Boundary;
+  for (std::uint32_t k = cell.first; k < cell.shortFirst; ++k) {
+    const Edge e = edge(ids_[k]);
+    if (visit(e.a, e.b, p, inside)) return Where::Boundary;
+  }
   // Short edges with lower y <= p.y, down to those too low to reach p.y.
   const double* begin = lowY_.data() + cell.shortFirst;
   const double* it = std::upper_bound(begin, lowY_.data() + next.first, p.y);
   const double stop = p.y - static_cast<double>(cell.shortHeight);
   while (it != begin && *--it >= stop) {
-    const Edge& e = edges_[ids_[static_cast<std::size_t>(it - lowY_.data())]];
+    const Edge e = edge(ids_[static_cast<std::size_t>(it - lowY_.data())]);
     if (visit(e.a, e.b, p, inside)) return Where::Boundary;
   }
   return inside ? Where::Inside : Where::Off;
@@ -542,7 +559,7 @@ bool RoadLocator::containsQuad(const Quad& q) const {
       for (std::size_t j = j0; j <= j1; ++j) {
         const std::size_t c = i * nx_ + j;
         for (std::uint32_t k = cells_[c].first; k < cells_[c + 1].first; ++k) {
-          const Edge& e = edges_[ids_[k]];
+          const Edge e = edge(ids_[k]);
           if (meetsInterior(e.a, e.b, q)) return false;
         }
       }
@@ -558,8 +575,10 @@ bool RoadLocator::containsQuad(const Quad& q) const {
       const Node& node = tree_[k];
       if (node.hi.x < lo.x || node.lo.x > hi.x || node.hi.y < lo.y || node.lo.y > hi.y) continue;
       if (node.right == 0) {
-        for (std::uint32_t e = node.begin; e < node.end; ++e)
-          if (meetsInterior(edges_[e].a, edges_[e].b, q)) return false;
+        for (std::uint32_t id = node.begin; id < node.end; ++id) {
+          const Edge e = edge(id);
+          if (meetsInterior(e.a, e.b, q)) return false;
+        }
         continue;
       }
       stack[top++] = node.right;
@@ -594,11 +613,12 @@ std::optional<bool> RoadLocator::toward(glm::dvec2 p, glm::dvec2 q) const {
   bool held = false, on = true;
   for (std::uint32_t k = cells_[c].first; k < cells_[c + 1].first; ++k) {
     const std::uint32_t id = ids_[k];
-    const Edge& e = edges_[id];
+    const Edge e = edge(id);
     if (e.a == e.b || p.y < e.a.y || p.y > e.b.y || p.x < std::min(e.a.x, e.b.x) ||
         p.x > std::max(e.a.x, e.b.x) || orient(e.a, e.b, p) != 0)
       continue;
-    const glm::dvec2 s = leftIn_[id] ? e.a : e.b, t = leftIn_[id] ? e.b : e.a;  // road on the left
+    const bool left = (edgeBits_[id] & kLeftIn) != 0;
+    const glm::dvec2 s = left ? e.a : e.b, t = left ? e.b : e.a;  // road on the left
     if (p == t) {
       from = s;
       ++in;
@@ -642,7 +662,7 @@ bool RoadLocator::segmentOnRoad(glm::dvec2 a, glm::dvec2 b) const {
     for (std::size_t j = j0; j <= j1; ++j) {
       const std::size_t c = i * nx_ + j;
       for (std::uint32_t k = cells_[c].first; k < cells_[c + 1].first; ++k) {
-        const Edge& e = edges_[ids_[k]];
+        const Edge e = edge(ids_[k]);
         const int oa = orient(e.a, e.b, a), ob = orient(e.a, e.b, b);
         if (oa * ob < 0 && orient(a, b, e.a) * orient(a, b, e.b) < 0) return false;
         if (between(e.a)) stops.push_back(e.a);
@@ -809,7 +829,7 @@ RoadLocator::Nearest RoadLocator::nearestBoundary(const Quad& q, double cutoff,
     const Node& node = tree_[entry.node];
     if (node.right == 0) {
       for (std::uint32_t e = node.begin; e < node.end && best.distance > 0.0; ++e)
-        consider(edges_[e]);
+        consider(edge(e));
       continue;
     }
     const Entry a{entry.node + 1, nodeBound(tree_[entry.node + 1])};

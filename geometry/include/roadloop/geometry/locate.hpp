@@ -22,7 +22,7 @@ namespace roadloop::geometry {
 /// right border; a query counts crossings of its own cell's edges only. Verdicts come from exact
 /// orientation predicates (no tolerance). Build O(n + cells the edges cross); a query visits the
 /// edges of its cell that may reach its y, allocation-free (a spiky road whose long edges crowd
-/// the cells costs more per query). Copyable; holds its own copy of the edges.
+/// the cells costs more per query). Copyable; holds its own copy of the vertices.
 class RoadLocator {
  public:
   /// An empty locator: every point is off road.
@@ -103,9 +103,9 @@ class RoadLocator {
   // clearance of 10^5 bodies on a 10^5-vertex road 0.66-0.75 s against 10.6-15.0 s and
   // 105-116 s; the bound in the body's own frame is what prunes.
   // The bounding-box tree of nearestBoundary: node k's children are k + 1 and `right` (0 for
-  // a leaf, which holds edges_[begin, end)); nodes in depth-first order, the root first.
-  // Beside its box, a node bounds its edges by its chord (an end of edges_[begin] to an end of
-  // edges_[end - 1], the farther pair: on a chain of the ring its first and last vertex)
+  // a leaf, which holds edges [begin, end)); nodes in depth-first order, the root first.
+  // Beside its box, a node bounds its edges by its chord (an end of edge(begin) to an end of
+  // edge(end - 1), the farther pair: on a chain of the ring its first and last vertex)
   // widened by `deviation` (every point of its edges lies that near the chord): on a smooth
   // ring the chord is a far tighter bound than the box where the boundary runs nearly
   // tangent to the distance circle.
@@ -116,17 +116,29 @@ class RoadLocator {
     std::uint32_t begin = 0;
     std::uint32_t end = 0;
     std::uint32_t right = 0;
-    std::uint8_t chordEnds = 0;  // bit 0: the chord starts at edges_[begin].b, not .a; bit 1:
-                                 // it ends at edges_[end - 1].b, not .a
+    std::uint8_t chordEnds = 0;  // bit 0: the chord starts at edge(begin).b, not .a; bit 1:
+                                 // it ends at edge(end - 1).b, not .a
   };
   std::array<glm::dvec2, 2> chord(const Node& node) const {
-    const Edge &first = edges_[node.begin], &last = edges_[node.end - 1];
+    const Edge first = edge(node.begin), last = edge(node.end - 1);
     return {node.chordEnds & 1 ? first.b : first.a, node.chordEnds & 2 ? last.b : last.a};
   }
   std::uint32_t buildTree(std::uint32_t begin, std::uint32_t end);
 
-  std::vector<Edge> edges_;
-  std::vector<std::uint8_t> leftIn_;  // per edge: 1 when the road lies left of a -> b
+  // Edge e of ring k runs from the ring's vertex before points_[e] to points_[e] (its first
+  // edge from the ring's last vertex): the rings' vertices once, 16 bytes an edge, not 32.
+  static constexpr std::uint8_t kLeftIn = 1;       // the road lies left of a -> b
+  static constexpr std::uint8_t kFirstOfRing = 2;  // the edge starts at its ring's last vertex
+  Edge edge(std::uint32_t id) const {
+    const glm::dvec2& q = points_[id];
+    const glm::dvec2& p = points_[(edgeBits_[id] & kFirstOfRing) != 0 ? lastOfRing(id) : id - 1];
+    return p.y <= q.y ? Edge{p, q} : Edge{q, p};
+  }
+  std::uint32_t lastOfRing(std::uint32_t first) const;  // the last vertex of the ring it starts
+  std::size_t edgeCount() const { return points_.size(); }
+  std::vector<glm::dvec2> points_;         // the rings' vertices, ring by ring
+  std::vector<std::uint8_t> edgeBits_;     // per edge: kLeftIn, kFirstOfRing
+  std::vector<std::uint32_t> ringStarts_;  // each ring's first edge, then the edge count
   std::vector<Node> tree_;
   glm::dvec2 lo_{1.0, 1.0};  // bounds of all vertices; empty when lo_ > hi_
   glm::dvec2 hi_{-1.0, -1.0};
