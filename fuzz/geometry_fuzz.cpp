@@ -231,12 +231,16 @@ void checkPreview(const Road& road, int level) {
 
 /// LiveRoad from a valid road, then up to 4 edits read from the input (vertex moves, inserts
 /// and deletes): after each, its road must be the edited one and its results those of
-/// validate() / triangulate() / preview() on it.
+/// validate() / triangulate() / preview() on it. At odd levels with the viewer's options: the
+/// preview in floats, the fill listing no vertices of its own.
 void checkLive(const Road& road, int level, Bytes& in) {
   roadloop::geometry::LiveRoad live;
   roadloop::geometry::LiveResults out;
   roadloop::geometry::LiveOptions options;
   options.previewLevel = level;
+  const bool viewer = level % 2 == 1;
+  options.previewInFloat = viewer;
+  options.fillVertices = !viewer;
   live.reset(road, options, out);
   const auto same = [](double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)); };
   for (int move = 0; move < 4 && !in.empty(); ++move) {
@@ -313,7 +317,7 @@ void checkLive(const Road& road, int level, Bytes& in) {
         near(out.validation.perimeter, v.perimeter, 2.3e-16 * (edges + 1.0) * lengths + 1e-300));
     ROADLOOP_FUZZ_CHECK(out.validation.orientation == v.orientation);
     if (!v.valid) {
-      ROADLOOP_FUZZ_CHECK(out.preview.rings.empty());
+      ROADLOOP_FUZZ_CHECK(out.preview.rings.empty() && out.floatPreview.rings.empty());
       continue;
     }
     const auto box = roadloop::geometry::bounds(moved);
@@ -327,11 +331,34 @@ void checkLive(const Road& road, int level, Bytes& in) {
     // area can be far below that).
     ROADLOOP_FUZZ_CHECK(close(Quad(out.triangulation.area), Quad(v.area), 1e-9,
                               1e-28 * quadArea(moved).magnitude + 1e-290));
+    // Without its own vertices the fill indexes the road's, ring by ring.
+    const std::size_t fillVertices =
+        viewer ? moved.vertexCount() : out.triangulation.vertices.size();
+    if (viewer) ROADLOOP_FUZZ_CHECK(out.triangulation.vertices.empty());
     for (const auto& t : out.triangulation.triangles)
-      for (const auto i : t) ROADLOOP_FUZZ_CHECK(i < out.triangulation.vertices.size());
+      for (const auto i : t) ROADLOOP_FUZZ_CHECK(i < fillVertices);
     const auto fresh = roadloop::geometry::preview(moved, {level});
-    ROADLOOP_FUZZ_CHECK(out.preview.rings.size() == fresh.rings.size());
     const double tolerance = 1e-12 * std::max(1.0, largest);
+    if (viewer) {
+      // The preview in floats: each point the double one rounded (beyond the float range,
+      // infinite), so within the tolerance plus a float's ulp of it.
+      ROADLOOP_FUZZ_CHECK(out.preview.rings.empty());
+      ROADLOOP_FUZZ_CHECK(out.floatPreview.rings.size() == fresh.rings.size());
+      const auto within = [&](float f, double d) {
+        if (std::fabs(d) > 3.0e38) return std::isinf(f) || std::fabs(f) >= 3.0e38f;
+        return std::fabs(static_cast<double>(f) - d) <= tolerance + std::fabs(d) * 0x1p-23;
+      };
+      for (std::size_t k = 0; k < fresh.rings.size(); ++k) {
+        ROADLOOP_FUZZ_CHECK(out.floatPreview.rings[k].size() == fresh.rings[k].size());
+        for (std::size_t j = 0; j < fresh.rings[k].size(); ++j) {
+          ROADLOOP_FUZZ_CHECK(within(out.floatPreview.rings[k][j].x, fresh.rings[k][j].x));
+          ROADLOOP_FUZZ_CHECK(within(out.floatPreview.rings[k][j].y, fresh.rings[k][j].y));
+        }
+      }
+      continue;
+    }
+    ROADLOOP_FUZZ_CHECK(out.floatPreview.rings.empty());
+    ROADLOOP_FUZZ_CHECK(out.preview.rings.size() == fresh.rings.size());
     for (std::size_t k = 0; k < fresh.rings.size(); ++k) {
       ROADLOOP_FUZZ_CHECK(out.preview.rings[k].size() == fresh.rings[k].size());
       for (std::size_t j = 0; j < fresh.rings[k].size(); ++j) {
