@@ -236,6 +236,7 @@ int main(int argc, char** argv) {
         "LiveRoad: validate only", [&] { live.reset(doc.road, o, out); },
         "its road copy, the segment grid, edge ids, exact sums"));
   }
+  const double validateKept = parts.back().kept;
   double fillKept = 0.0, triangulationBytes = 0.0;
   {
     geometry::LiveRoad live;
@@ -312,8 +313,10 @@ int main(int argc, char** argv) {
                 r.kept / vertices, r.peak / kMiB, r.sec, r.note.c_str());
   std::printf(
       "\nof LiveRoad + fill: the triangulation (LiveResults) %.1f MiB, so CDT + index "
-      "%.1f MiB; of the viewer's LiveRoad: the preview rings %.1f MiB\n",
-      triangulationBytes / kMiB, (fillKept - triangulationBytes) / kMiB, previewBytes / kMiB);
+      "%.1f MiB (less the validate-only part); of the viewer's LiveRoad: the preview rings "
+      "%.1f MiB\n",
+      triangulationBytes / kMiB, (fillKept - validateKept - triangulationBytes) / kMiB,
+      previewBytes / kMiB);
 
   // --- 3. undo: 1 000 single-vertex edits --------------------------------------------------
   // Every edit moves a different vertex of the loop outwards by a tenth of its edge (the road
