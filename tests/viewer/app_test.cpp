@@ -711,6 +711,63 @@ TEST_F(AppTest, InsertsAndDeletesPatchTheSceneLayerToWhatABuildGives) {
   expectPatched("delete on a small road", false);
 }
 
+// The scene layer's preview lines and fill show the pipeline's arrays (shareDerived): each
+// time those are made again (the comb switching the preview to doubles and back, a new level,
+// the preview off and on, a drag step on a big road) the layer is built or patched to what a
+// build gives, reading through what it shares (under ASan: never through a freed array).
+TEST_F(AppTest, TheSceneLayerFollowsWhereThePreviewIsKept) {
+  app_.setDocument(scene::Document(bigStar(24000, 1200)));
+  app_.setWindowSize(900, 680, 900);
+  app_.fitView();
+  key(GLFW_KEY_R);
+  const auto previewLines = [&](bool shared) {
+    std::size_t lines = 0;
+    for (const render::Polyline& line : app_.sceneLayer().polylines) {
+      if (line.part != render::Part::Preview) continue;
+      ++lines;
+      EXPECT_EQ(line.shared != nullptr, shared);
+      EXPECT_EQ(line.points.empty(), shared);
+    }
+    return lines;
+  };
+  expectLayerFresh(app_, "opened");
+  EXPECT_EQ(previewLines(true), 2u);
+  ASSERT_EQ(app_.sceneLayer().triangles.size(), 1u);
+  EXPECT_EQ(app_.sceneLayer().triangles[0].shared,
+            &app_.pipeline().derived().triangulation.triangles);
+  key(GLFW_KEY_K);  // the comb: the preview in doubles, the layer's lines copies
+  expectLayerFresh(app_, "comb on");
+  EXPECT_EQ(previewLines(false), 2u);
+  key(GLFW_KEY_RIGHT_BRACKET);
+  expectLayerFresh(app_, "comb on, level up");
+  key(GLFW_KEY_K);
+  expectLayerFresh(app_, "comb off");
+  EXPECT_EQ(previewLines(true), 2u);
+  key(GLFW_KEY_LEFT_BRACKET);
+  expectLayerFresh(app_, "level down");
+  key(GLFW_KEY_P);
+  expectLayerFresh(app_, "preview off");
+  EXPECT_EQ(previewLines(true), 0u);
+  key(GLFW_KEY_P);
+  expectLayerFresh(app_, "preview on");
+  EXPECT_EQ(previewLines(true), 2u);
+  // A drag step patches the layer; the shared rings were changed in place.
+  const std::uint64_t patches = app_.sceneLayerPatches();
+  const geometry::Ring& loop = app_.doc().scene().road.rings[0];
+  const glm::dvec2 v = loop[100];
+  press(pixel(v));
+  ASSERT_EQ(app_.drag().kind, Drag::Kind::Vertex);
+  app_.onCursor(pixel(v) + glm::dvec2(2.0, 1.0));
+  expectLayerFresh(app_, "drag step");
+  EXPECT_EQ(app_.sceneLayerPatches(), patches + 1);
+  release();
+  expectLayerFresh(app_, "released");
+  // A copy for outside the viewer owns its arrays.
+  const render::DrawList copy = app_.drawList();
+  for (const render::Polyline& line : copy.polylines) EXPECT_EQ(line.shared, nullptr);
+  for (const render::TriangleBatch& batch : copy.triangles) EXPECT_EQ(batch.shared, nullptr);
+}
+
 TEST_F(AppTest, LayersAreKeptUntilSomethingChanges) {
   // Nothing changed: the same picture. A vertex moved: the kept layer shows it.
   const render::DrawList before = app_.sceneLayer();
