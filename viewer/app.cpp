@@ -175,7 +175,7 @@ render::DrawOptions App::sceneLayerOptions() const {
   options.selectedCar = selectedCar_;
   options.selectedKeyframe = selectedKeyframe_;
   options.showCurvatureComb = showComb_;
-  options.shareDerived = true;  // the preview held once: the pipeline's, in floats
+  options.shareDerived = true;  // the pipeline's preview (in floats) and fill, held once
   if (pipeline_.checks()) options.checks = &*pipeline_.checks();
   return options;
 }

@@ -104,8 +104,8 @@ class App {
   double period() const;
   /// The picture without the posed cars: rebuilt only when derived data or what it shows
   /// changed (kept between frames, so a still scene costs nothing to rebuild). Its preview lines
-  /// show the pipeline's preview rings themselves (DrawOptions::shareDerived): valid until the
-  /// next updateDerived().
+  /// and fill show the pipeline's preview rings and triangles themselves
+  /// (DrawOptions::shareDerived): valid until the next updateDerived().
   const render::DrawList& sceneLayer();
   /// The options sceneLayer() builds its list with.
   render::DrawOptions sceneLayerOptions() const;

@@ -379,14 +379,13 @@ void Pipeline::update(const scene::Scene& s, std::uint64_t revision, const Pipel
   const bool big = s.road.vertexCount() > kLargeRoadVertices;
   const bool waiting = big && inputs.draggingVertex;
   const bool stale = revision != revision_ || inputs.showPreview != withPreview_ ||
-                     inputs.showCurvatureComb != withComb_ ||
+                     inputs.showCurvatureComb == live_.options().previewInFloat ||
                      scene::previewLevel(s) != live_.options().previewLevel;
   if (stale) {
     const std::uint64_t before = sceneVersion_;
     vertexPatch_ = updateRoadAndCars(s, revision, inputs);
     revision_ = revision;
     withPreview_ = inputs.showPreview;
-    withComb_ = inputs.showCurvatureComb;
     ++version_, ++sceneVersion_;
     if (vertexPatch_) vertexPatch_->before = before, vertexPatch_->after = sceneVersion_;
   }

@@ -159,7 +159,6 @@ class Pipeline {
   bool carsValid_ = false;
   std::uint64_t revision_ = ~std::uint64_t{0};
   bool withPreview_ = true;
-  bool withComb_ = false;  ///< the preview is in doubles for the curvature comb
   std::uint64_t version_ = 0;
   std::uint64_t sceneVersion_ = 0;
   std::optional<VertexPatch> vertexPatch_;

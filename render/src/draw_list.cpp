@@ -322,9 +322,10 @@ std::array<std::uint8_t, 4> toRgba8(const Color& color) {
 
 std::optional<std::array<glm::vec2, 3>> TriangleBatch::triangle(std::size_t t) const {
   std::array<glm::vec2, 3> corners;
+  const std::span<const std::uint32_t> listed = indexList();
+  const bool indexed = shared || !indices.empty();
   for (std::size_t k = 0; k < 3; ++k) {
-    const std::span<const std::uint32_t> listed = indexList();
-    const std::size_t i = !shared && indices.empty() ? 3 * t + k : listed[3 * t + k];
+    const std::size_t i = indexed ? listed[3 * t + k] : 3 * t + k;
     if (i >= vertices.size()) return std::nullopt;
     corners[k] = vertices[i];
   }
