@@ -174,7 +174,7 @@ int main(int argc, char** argv) {
   stage("scene built (the file's arrays)", t);
   t = std::chrono::steady_clock::now();
   auto app = std::make_unique<Viewer>(std::move(scene));
-  stage("Document (scene + asLoaded copy)", t);
+  stage("Document (the scene, with room in its rings)", t);
   t = std::chrono::steady_clock::now();
   app->updateDerived();
   stage("Pipeline::update (LiveRoad, derived, locator, warnings)", t);
@@ -217,14 +217,14 @@ int main(int argc, char** argv) {
     scene::Scene copy;
     parts.push_back(measurePart(
         "a copy of the road (Scene)", [&] { copy = doc; },
-        "what the document's scene, its asLoaded copy and LiveRoad's "
-        "road each hold"));
+        "what the document's scene and LiveRoad's road each hold"));
   }
   {
     scene::Document d;
     parts.push_back(measurePart(
         "Document(scene)", [&] { d = scene::Document(doc); },
-        "the scene and its asLoaded copy (the argument's copy moved in)"));
+        "the scene (the argument's copy freed; the as-loaded scene is reached through "
+        "the history)"));
   }
   {
     geometry::LiveRoad live;
@@ -419,8 +419,21 @@ int main(int argc, char** argv) {
       "| an insertVertex as the viewer does it (the road's part incremental) | %.0f ms | "
       "%+.2f MiB kept, resident set %+.1f MiB at its peak | |\n",
       1e3 * insert.sec, insert.kept / kMiB, insert.peak / kMiB);
+  const double insertPeak = static_cast<double>(statusKb("VmHWM")) / 1024.0;
+  // `h` after all of these: the document keeps no copy of the loaded scene, it walks the
+  // history back to it (the steps dropped beyond kMaxUndoSteps kept aside for that).
+  const std::size_t wayBack = a.doc.historyBytes();
+  const PartRow reset = measurePart("", [&] {
+    if (!a.doc.resetToLoaded()) std::fprintf(stderr, "memory_bench: reset changed nothing\n");
+  });
+  std::printf(
+      "| then `h` (resetToLoaded) after those %d edits: the history walked back (%.0f KiB with "
+      "the dropped steps), the step keeps the scene before it | %.0f ms | %+.2f MiB kept, "
+      "resident set %+.1f MiB at its peak | |\n",
+      kEdits + kViewerEdits + 3, static_cast<double>(wayBack) / 1024.0, 1e3 * reset.sec,
+      reset.kept / kMiB, reset.peak / kMiB);
   std::printf("\nprocess peak resident during the insertVertex (everything alive): %.1f MiB\n",
-              static_cast<double>(statusKb("VmHWM")) / 1024.0);
+              insertPeak);
 
   // --- 4. the same road without cars --------------------------------------------------------
   app.reset();

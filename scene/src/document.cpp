@@ -146,6 +146,71 @@ Car shiftedCopy(const Car& car, std::size_t shift, const std::vector<Car>& cars)
   return copy;
 }
 
+// road.corners is sorted by (ring, vertex): the first entry at or after (ring, i).
+template <typename Corners>
+auto cornerFrom(Corners& corners, std::size_t ring, std::size_t i) {
+  return std::lower_bound(
+      corners.begin(), corners.end(), std::make_pair(ring, i),
+      [](const geometry::Corner& c, const std::pair<std::size_t, std::size_t>& k) {
+        return std::make_pair(c.ring, c.vertex) < k;
+      });
+}
+
+// The road's corner entry of vertex i of ring, and the edits that keep road.corners sorted and
+// on their vertices: a vertex in or out of a ring renumbers the entries after it.
+std::optional<double> cornerAt(const geometry::Road& road, int ring, int i) {
+  const std::vector<geometry::Corner>& corners = road.corners;
+  const auto it = cornerFrom(corners, static_cast<std::size_t>(ring), static_cast<std::size_t>(i));
+  if (it == corners.end() || it->ring != static_cast<std::size_t>(ring) ||
+      it->vertex != static_cast<std::size_t>(i)) {
+    return std::nullopt;
+  }
+  return it->sharpness;
+}
+
+void setCornerAt(geometry::Road& road, int ring, int i, std::optional<double> sharpness) {
+  std::vector<geometry::Corner>& corners = road.corners;
+  const auto r = static_cast<std::size_t>(ring), v = static_cast<std::size_t>(i);
+  const auto it = cornerFrom(corners, r, v);
+  const bool has = it != corners.end() && it->ring == r && it->vertex == v;
+  if (!sharpness) {
+    if (has) corners.erase(it);
+  } else if (has) {
+    it->sharpness = *sharpness;
+  } else {
+    corners.insert(it, geometry::Corner{r, v, *sharpness});
+  }
+}
+
+void insertVertexAt(geometry::Road& road, int ring, int i, glm::dvec2 p,
+                    std::optional<double> sharpness) {
+  geometry::Ring& r = road.rings[static_cast<std::size_t>(ring)];
+  // A full ring grows by a sixty-fourth, not twofold (16 MB unused at 10^6 vertices): the copy
+  // every n/64 inserts adds about 64 element moves an insert to the n/2 the insertion makes.
+  geometry::roomFor(r, 1);
+  r.insert(r.begin() + i, p);
+  std::vector<geometry::Corner>& corners = road.corners;
+  for (auto it = cornerFrom(corners, static_cast<std::size_t>(ring), static_cast<std::size_t>(i));
+       it != corners.end() && it->ring == static_cast<std::size_t>(ring); ++it) {
+    ++it->vertex;
+  }
+  if (sharpness) setCornerAt(road, ring, i, sharpness);
+}
+
+std::pair<glm::dvec2, std::optional<double>> eraseVertexAt(geometry::Road& road, int ring, int i) {
+  geometry::Ring& r = road.rings[static_cast<std::size_t>(ring)];
+  const glm::dvec2 p = r[static_cast<std::size_t>(i)];
+  r.erase(r.begin() + i);
+  const std::optional<double> sharpness = cornerAt(road, ring, i);
+  setCornerAt(road, ring, i, std::nullopt);
+  std::vector<geometry::Corner>& corners = road.corners;
+  for (auto it = cornerFrom(corners, static_cast<std::size_t>(ring), static_cast<std::size_t>(i));
+       it != corners.end() && it->ring == static_cast<std::size_t>(ring); ++it) {
+    --it->vertex;
+  }
+  return {p, sharpness};
+}
+
 }  // namespace
 
 Car withKeyframeCount(const Car& car, int n) {
@@ -187,20 +252,19 @@ Car withKeyframeCount(const Car& car, int n) {
   return out;
 }
 
-Document::Document(Scene scene, std::string path)
-    : asLoaded_(std::move(scene)), path_(std::move(path)) {
-  // The copy that is edited keeps room in each ring for a sixty-fourth more vertices: the
+Document::Document(Scene scene, std::string path) : path_(std::move(path)) {
+  // The scene that is edited keeps room in each ring for a sixty-fourth more vertices: the
   // first insert then moves the ring's tail instead of copying it to fresh pages (40 ms for
-  // a 10^6-vertex ring here). The as-loaded copy stays at its size.
-  std::vector<geometry::Ring> rings = std::move(asLoaded_.road.rings);
-  scene_ = asLoaded_;  // all but the rings
-  asLoaded_.road.rings = std::move(rings);
-  scene_.road.rings.resize(asLoaded_.road.rings.size());
-  for (std::size_t k = 0; k < asLoaded_.road.rings.size(); ++k) {
-    const geometry::Ring& from = asLoaded_.road.rings[k];
+  // a 10^6-vertex ring here). The argument's rings are freed: the as-loaded scene is this one
+  // until it changes, and then reached through the history (asLoaded()).
+  std::vector<geometry::Ring> rings = std::move(scene.road.rings);
+  scene_ = std::move(scene);  // all but the rings
+  scene_.road.rings.resize(rings.size());
+  for (std::size_t k = 0; k < rings.size(); ++k) {
     geometry::Ring& r = scene_.road.rings[k];
-    geometry::reserveWithRoom(r, from.size());
-    r.assign(from.begin(), from.end());
+    geometry::reserveWithRoom(r, rings[k].size());
+    r.assign(rings[k].begin(), rings[k].end());
+    geometry::Ring().swap(rings[k]);
   }
 }
 
@@ -216,6 +280,7 @@ bool Document::undo() {
   for (auto it = step.exchanges.rbegin(); it != step.exchanges.rend(); ++it) apply(*it);
   std::swap(stateId_, step.stateId);
   ++revision_;
+  ++loadedSteps_;
   noteVertex(step, /*forwards=*/false);
   redo_.push_back(std::move(step));
   return true;
@@ -229,43 +294,47 @@ bool Document::redo() {
   for (Exchange& exchange : step.exchanges) apply(exchange);
   std::swap(stateId_, step.stateId);
   ++revision_;
+  --loadedSteps_;
   noteVertex(step, /*forwards=*/true);
   undo_.push_back(std::move(step));
   return true;
 }
 
 void Document::apply(Exchange& e) {
+  swapInto(scene_, e);
+}
+
+void Document::swapInto(Scene& s, Exchange& e) {
   using Kind = Exchange::Kind;
   switch (e.kind) {
     case Kind::Vertex:
-      std::swap(
-          scene_.road.rings[static_cast<std::size_t>(e.ring)][static_cast<std::size_t>(e.index)],
-          e.point);
+      std::swap(s.road.rings[static_cast<std::size_t>(e.ring)][static_cast<std::size_t>(e.index)],
+                e.point);
       return;
     case Kind::VertexPresence: {
       if (e.present) {
-        std::tie(e.point, e.sharpness) = eraseVertexAt(e.ring, e.index);
+        std::tie(e.point, e.sharpness) = eraseVertexAt(s.road, e.ring, e.index);
       } else {
-        insertVertexAt(e.ring, e.index, e.point, e.sharpness);
+        insertVertexAt(s.road, e.ring, e.index, e.point, e.sharpness);
         e.sharpness.reset();
       }
       e.present = !e.present;
       return;
     }
     case Kind::Sharpness: {
-      const std::optional<double> now = cornerAt(e.ring, e.index);
-      setCornerAt(e.ring, e.index, e.sharpness);
+      const std::optional<double> now = cornerAt(s.road, e.ring, e.index);
+      setCornerAt(s.road, e.ring, e.index, e.sharpness);
       e.sharpness = now;
       return;
     }
     case Kind::Cars:
-      std::swap(scene_.cars, e.cars);
+      std::swap(s.cars, e.cars);
       return;
     case Kind::Settings:
-      std::swap(scene_.settings, e.settings);
+      std::swap(s.settings, e.settings);
       return;
     case Kind::Scene:
-      std::swap(scene_, *e.scene);
+      std::swap(s, *e.scene);
       return;
   }
 }
@@ -280,7 +349,7 @@ bool Document::isNoChange(const Exchange& e) const {
     case Kind::VertexPresence:
       return false;
     case Kind::Sharpness:
-      return cornerAt(e.ring, e.index) == e.sharpness;
+      return cornerAt(scene_.road, e.ring, e.index) == e.sharpness;
     case Kind::Cars:
       return scene_.cars == e.cars;
     case Kind::Settings:
@@ -291,26 +360,108 @@ bool Document::isNoChange(const Exchange& e) const {
   return false;
 }
 
-std::size_t Document::historyBytes() const {
-  std::size_t bytes = 0;
-  const auto carBytes = [](const std::vector<Car>& cars) {
-    std::size_t n = cars.size() * sizeof(Car);
-    for (const Car& car : cars) n += car.track.keyframes.size() * sizeof(anim::Keyframe);
-    return n;
-  };
-  for (const std::vector<Step>* steps : {&undo_, &redo_}) {
-    for (const Step& step : *steps) {
-      bytes += sizeof(Step) + step.exchanges.size() * sizeof(Exchange);
-      for (const Exchange& e : step.exchanges) {
-        bytes += carBytes(e.cars);
-        if (e.scene) {
-          bytes += sizeof(Scene) + carBytes(e.scene->cars) +
-                   e.scene->road.vertexCount() * sizeof(glm::dvec2);
-        }
-      }
-    }
+namespace {
+
+std::size_t carBytes(const std::vector<Car>& cars) {
+  std::size_t n = cars.size() * sizeof(Car);
+  for (const Car& car : cars) n += car.track.keyframes.size() * sizeof(anim::Keyframe);
+  return n;
+}
+
+std::size_t sceneBytes(const Scene& scene) {
+  return sizeof(Scene) + carBytes(scene.cars) + scene.road.vertexCount() * sizeof(glm::dvec2) +
+         scene.road.corners.size() * sizeof(geometry::Corner);
+}
+
+}  // namespace
+
+std::size_t Document::stepBytes(const Step& step) {
+  std::size_t bytes = sizeof(Step) + step.exchanges.size() * sizeof(Exchange);
+  for (const Exchange& e : step.exchanges) {
+    bytes += carBytes(e.cars);
+    if (e.scene) bytes += sceneBytes(*e.scene);
   }
   return bytes;
+}
+
+std::size_t Document::historyBytes() const {
+  std::size_t bytes = 0;
+  for (const std::vector<Step>* steps : {&undo_, &redo_, &beforeHistory_}) {
+    for (const Step& step : *steps) bytes += stepBytes(step);
+  }
+  return bytes;
+}
+
+Scene Document::asLoaded() const {
+  return loadedScene(inGesture_ ? &gesture_ : nullptr);
+}
+
+Scene Document::loadedScene(const Step* pending) const {
+  if (asLoaded_) return *asLoaded_;
+  // Walks from a copy of the scene: each exchange on the way is applied to the copy as the
+  // history holds it (a copy of it swapped in, the history left as it is).
+  Scene s = scene_;
+  const auto cross = [&s](const Exchange& e) {
+    if (e.kind == Exchange::Kind::Scene) {
+      s = *e.scene;
+      return;
+    }
+    Exchange c = e;
+    swapInto(s, c);
+  };
+  const auto back = [&](const Step& step) {
+    for (auto it = step.exchanges.rbegin(); it != step.exchanges.rend(); ++it) cross(*it);
+  };
+  if (pending != nullptr) back(*pending);
+  if (loadedSteps_ > 0) {
+    for (std::size_t k = 0; k < static_cast<std::size_t>(loadedSteps_); ++k) {
+      for (const Exchange& e : redo_[redo_.size() - 1 - k].exchanges) cross(e);
+    }
+  } else {
+    const auto depth = static_cast<std::size_t>(-loadedSteps_);
+    for (std::size_t k = 0; k < depth; ++k) {
+      back(k < undo_.size() ? undo_[undo_.size() - 1 - k]
+                            : beforeHistory_[beforeHistory_.size() - 1 - (k - undo_.size())]);
+    }
+  }
+  return s;
+}
+
+void Document::keepLoaded(const Step* pending) {
+  if (asLoaded_) return;
+  asLoaded_ = loadedScene(pending);
+  beforeHistory_.clear();
+  beforeHistory_.shrink_to_fit();
+  beforeHistoryBytes_ = 0;
+}
+
+void Document::loadedIsCurrent() {
+  asLoaded_.reset();
+  beforeHistory_.clear();
+  beforeHistory_.shrink_to_fit();
+  beforeHistoryBytes_ = 0;
+  loadedSteps_ = 0;
+}
+
+Document::Step& Document::pushStep(Step step) {
+  // A new step clears redo: an as-loaded scene ahead in it (after a reload or a reset was
+  // undone) is kept as a copy first, while the way to it is still there. The step's own
+  // exchanges (a gesture's) are already applied.
+  if (!asLoaded_ && loadedSteps_ > 0) keepLoaded(&step);
+  undo_.push_back(std::move(step));
+  --loadedSteps_;
+  redo_.clear();
+  if (undo_.size() > kMaxUndoSteps) {
+    // The oldest step goes. When the as-loaded scene lies before it, the step is kept aside
+    // as the way back to it, until that way holds more than a copy of the scene would.
+    if (!asLoaded_ && static_cast<std::size_t>(-loadedSteps_) >= undo_.size()) {
+      beforeHistoryBytes_ += stepBytes(undo_.front());
+      beforeHistory_.push_back(std::move(undo_.front()));
+    }
+    undo_.erase(undo_.begin());
+    if (beforeHistoryBytes_ > sceneBytes(scene_)) keepLoaded(nullptr);
+  }
+  return undo_.back();
 }
 
 void Document::beginGesture() {
@@ -347,9 +498,7 @@ void Document::endGesture() {
     ++revision_;
     noteVertex(gesture_, true);  // nothing changed at all: the road differs in no vertex
   } else {
-    undo_.push_back(std::move(gesture_));
-    if (undo_.size() > kMaxUndoSteps) undo_.erase(undo_.begin());
-    redo_.clear();
+    pushStep(std::move(gesture_));
   }
   gesture_ = {};
 }
@@ -359,10 +508,7 @@ Document::Step& Document::willChange() {
     gestureChanged_ = true;
     return gesture_;
   }
-  undo_.push_back(Step{{}, stateId_});
-  if (undo_.size() > kMaxUndoSteps) undo_.erase(undo_.begin());
-  redo_.clear();
-  return undo_.back();
+  return pushStep(Step{{}, stateId_});
 }
 
 void Document::recordVertex(Step& step, int ring, int i) {
@@ -388,7 +534,7 @@ void Document::recordPresence(Step& step, int ring, int i, bool presentAfter) {
   e.present = presentAfter;
   if (!presentAfter) {
     e.point = scene_.road.rings[static_cast<std::size_t>(ring)][static_cast<std::size_t>(i)];
-    e.sharpness = cornerAt(ring, i);
+    e.sharpness = cornerAt(scene_.road, ring, i);
   }
   step.exchanges.push_back(std::move(e));
 }
@@ -403,74 +549,8 @@ void Document::recordSharpness(Step& step, int ring, int i) {
   e.kind = Exchange::Kind::Sharpness;
   e.ring = ring;
   e.index = i;
-  e.sharpness = cornerAt(ring, i);
+  e.sharpness = cornerAt(scene_.road, ring, i);
   step.exchanges.push_back(std::move(e));
-}
-
-namespace {
-
-// road.corners is sorted by (ring, vertex): the first entry at or after (ring, i).
-template <typename Corners>
-auto cornerFrom(Corners& corners, std::size_t ring, std::size_t i) {
-  return std::lower_bound(
-      corners.begin(), corners.end(), std::make_pair(ring, i),
-      [](const geometry::Corner& c, const std::pair<std::size_t, std::size_t>& k) {
-        return std::make_pair(c.ring, c.vertex) < k;
-      });
-}
-
-}  // namespace
-
-std::optional<double> Document::cornerAt(int ring, int i) const {
-  const std::vector<geometry::Corner>& corners = scene_.road.corners;
-  const auto it = cornerFrom(corners, static_cast<std::size_t>(ring), static_cast<std::size_t>(i));
-  if (it == corners.end() || it->ring != static_cast<std::size_t>(ring) ||
-      it->vertex != static_cast<std::size_t>(i)) {
-    return std::nullopt;
-  }
-  return it->sharpness;
-}
-
-void Document::setCornerAt(int ring, int i, std::optional<double> sharpness) {
-  std::vector<geometry::Corner>& corners = scene_.road.corners;
-  const auto r = static_cast<std::size_t>(ring), v = static_cast<std::size_t>(i);
-  const auto it = cornerFrom(corners, r, v);
-  const bool has = it != corners.end() && it->ring == r && it->vertex == v;
-  if (!sharpness) {
-    if (has) corners.erase(it);
-  } else if (has) {
-    it->sharpness = *sharpness;
-  } else {
-    corners.insert(it, geometry::Corner{r, v, *sharpness});
-  }
-}
-
-void Document::insertVertexAt(int ring, int i, glm::dvec2 p, std::optional<double> sharpness) {
-  geometry::Ring& r = scene_.road.rings[static_cast<std::size_t>(ring)];
-  // A full ring grows by a sixty-fourth, not twofold (16 MB unused at 10^6 vertices): the copy
-  // every n/64 inserts adds about 64 element moves an insert to the n/2 the insertion makes.
-  geometry::roomFor(r, 1);
-  r.insert(r.begin() + i, p);
-  std::vector<geometry::Corner>& corners = scene_.road.corners;
-  for (auto it = cornerFrom(corners, static_cast<std::size_t>(ring), static_cast<std::size_t>(i));
-       it != corners.end() && it->ring == static_cast<std::size_t>(ring); ++it) {
-    ++it->vertex;
-  }
-  if (sharpness) setCornerAt(ring, i, sharpness);
-}
-
-std::pair<glm::dvec2, std::optional<double>> Document::eraseVertexAt(int ring, int i) {
-  geometry::Ring& r = scene_.road.rings[static_cast<std::size_t>(ring)];
-  const glm::dvec2 p = r[static_cast<std::size_t>(i)];
-  r.erase(r.begin() + i);
-  const std::optional<double> sharpness = cornerAt(ring, i);
-  setCornerAt(ring, i, std::nullopt);
-  std::vector<geometry::Corner>& corners = scene_.road.corners;
-  for (auto it = cornerFrom(corners, static_cast<std::size_t>(ring), static_cast<std::size_t>(i));
-       it != corners.end() && it->ring == static_cast<std::size_t>(ring); ++it) {
-    --it->vertex;
-  }
-  return {p, sharpness};
 }
 
 // The cars (settings) as they were before the step: once per step, unless a whole-scene
@@ -585,7 +665,7 @@ bool Document::insertVertex(int ring, int edge, glm::dvec2 p) {
   geometry::Ring& r = scene_.road.rings[static_cast<std::size_t>(ring)];
   if (edge < 0 || static_cast<std::size_t>(edge) >= r.size()) return false;
   recordPresence(willChange(), ring, edge + 1, /*presentAfter=*/true);
-  insertVertexAt(ring, edge + 1, p, std::nullopt);
+  insertVertexAt(scene_.road, ring, edge + 1, p, std::nullopt);
   changed();
   presence_ = {revision_, {ring, edge + 1, true}};
   return true;
@@ -596,7 +676,7 @@ bool Document::deleteVertex(int ring, int i) {
   geometry::Ring& r = scene_.road.rings[static_cast<std::size_t>(ring)];
   if (i < 0 || static_cast<std::size_t>(i) >= r.size() || r.size() <= 3) return false;
   recordPresence(willChange(), ring, i, /*presentAfter=*/false);
-  eraseVertexAt(ring, i);
+  eraseVertexAt(scene_.road, ring, i);
   changed();
   presence_ = {revision_, {ring, i, false}};
   return true;
@@ -609,9 +689,9 @@ bool Document::setSharpness(int ring, int i, double sharpness) {
   if (!(sharpness >= 0.0 && sharpness <= 10.0)) return false;
   const std::optional<double> want =
       sharpness == 0.0 ? std::nullopt : std::optional<double>(sharpness);
-  if (cornerAt(ring, i) == want) return false;
+  if (cornerAt(scene_.road, ring, i) == want) return false;
   recordSharpness(willChange(), ring, i);
-  setCornerAt(ring, i, want);
+  setCornerAt(scene_.road, ring, i, want);
   changed();
   moved_ = {revision_, ring, i};
   return true;
@@ -619,7 +699,7 @@ bool Document::setSharpness(int ring, int i, double sharpness) {
 
 double Document::sharpness(int ring, int i) const {
   if (ring < 0 || static_cast<std::size_t>(ring) >= scene_.road.rings.size() || i < 0) return 0.0;
-  return cornerAt(ring, i).value_or(0.0);
+  return cornerAt(scene_.road, ring, i).value_or(0.0);
 }
 
 bool Document::moveKeyframe(int car, int k, glm::dvec2 p) {
@@ -736,8 +816,8 @@ void Document::reload() {
   Scene loaded = loadScene(path_);
   if (inGesture_) endGesture();
   recordScene(willChange());
-  scene_ = loaded;
-  asLoaded_ = std::move(loaded);
+  scene_ = std::move(loaded);
+  loadedIsCurrent();
   changed();
   savedStateId_ = stateId_;
   loadedStateId_ = stateId_;
@@ -745,9 +825,11 @@ void Document::reload() {
 
 bool Document::resetToLoaded() {
   if (inGesture_) endGesture();
-  if (scene_ == asLoaded_) return false;
+  Scene loaded = loadedScene(nullptr);
+  if (scene_ == loaded) return false;
   recordScene(willChange());
-  scene_ = asLoaded_;
+  scene_ = std::move(loaded);
+  loadedIsCurrent();
   ++revision_;
   stateId_ = loadedStateId_;
   return true;

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 
 #include <cmath>
@@ -590,6 +591,136 @@ TEST(Document, RandomEditsUndoAndRedoLikeWholeSnapshots) {
       redo.clear();
       if (undo.size() > Document::kMaxUndoSteps) undo.erase(undo.begin());
     }
+  }
+}
+
+TEST(Document, TheSceneAsLoadedIsReachedWithoutACopyUntilTheWayIsLonger) {
+  // No copy of the loaded scene is kept while the history leads back to it in fewer bytes than
+  // a copy: 1 000 vertex moves of a 10^5-vertex road (800 past kMaxUndoSteps) keep a few
+  // hundred bytes each; well past a copy's worth, the copy is kept and the way dropped.
+  Scene big;
+  geometry::Ring ring;
+  for (int i = 0; i < 100000; ++i) {
+    const double a = 2.0 * std::numbers::pi * i / 100000.0;
+    ring.push_back({1000.0 * std::cos(a), 1000.0 * std::sin(a)});
+  }
+  big.road.rings.push_back(ring);
+  big.road.corners.push_back({0, 7, 2.5});
+  const std::size_t roadBytes = 100000 * sizeof(glm::dvec2);
+  Document doc(big);
+  std::size_t most = 0;
+  for (int i = 0; i < 1000; ++i) {
+    ASSERT_TRUE(doc.moveVertex(0, (i * 37) % 100000, {0.5 * i, 0.25 * i}));
+    most = std::max(most, doc.historyBytes());
+  }
+  EXPECT_LT(doc.historyBytes(), roadBytes / 2) << "the way back: 1 000 moves, not a copy";
+  EXPECT_EQ(doc.asLoaded(), big);
+  for (int i = 0; i < 20000; ++i) {
+    ASSERT_TRUE(doc.moveVertex(0, (i * 101) % 100000, {-0.5 * i - 1.0, 0.125 * i}));
+    most = std::max(most, doc.historyBytes());
+  }
+  EXPECT_LE(most, roadBytes + Document::kMaxUndoSteps * 512u) << "never more than a copy";
+  EXPECT_LT(doc.historyBytes(), Document::kMaxUndoSteps * 512u) << "the copy kept instead";
+  EXPECT_EQ(doc.asLoaded(), big);
+  ASSERT_TRUE(doc.resetToLoaded());
+  EXPECT_EQ(doc.scene(), big);
+  EXPECT_FALSE(doc.dirty());
+}
+
+TEST_F(DocumentFile, RandomEditsReloadsAndResetsReachTheSceneAsLoaded) {
+  // The reference keeps the loaded scene itself; the document walks its history to it. Reset
+  // must give it back after any mix of edits, undo, redo, gestures, saves and reloads (with
+  // undo past a reload and an edit that then clears the way ahead), on a road small enough to
+  // keep a copy at once and on one whose way back stays shorter than a copy.
+  for (const int n : {4, 300}) {
+    SCOPED_TRACE(n);
+    Scene start = square();
+    start.road.rings[0].clear();
+    for (int i = 0; i < n; ++i) {
+      const double a = 2.0 * std::numbers::pi * i / n;
+      start.road.rings[0].push_back({10.0 * std::cos(a), 10.0 * std::sin(a)});
+    }
+    start.road.corners.push_back({0, 1, 3.0});
+    const std::string path = (dir_ / ("road" + std::to_string(n) + ".json")).string();
+    saveScene(start, path);
+    Document doc = Document::load(path);
+    Scene loaded = doc.scene();
+    ASSERT_EQ(doc.asLoaded(), loaded);
+    std::mt19937 rng(11 + n);
+    const auto pick = [&](int k) { return std::uniform_int_distribution<int>(0, k - 1)(rng); };
+    int resets = 0, reloads = 0, undoneReloads = 0;
+    for (int step = 0; step < 4000; ++step) {
+      const int nv = static_cast<int>(doc.scene().road.rings[0].size());
+      const glm::dvec2 p{pick(21) - 10.0, pick(21) - 10.0};
+      switch (pick(16)) {
+        case 0:
+        case 1:
+        case 2:
+          doc.moveVertex(0, pick(nv), p);
+          break;
+        case 3:
+          doc.insertVertex(0, pick(nv), p);
+          break;
+        case 4:
+          doc.deleteVertex(0, pick(nv));
+          break;
+        case 5:
+          doc.setSharpness(0, pick(nv), pick(3));
+          break;
+        case 6:
+          doc.moveKeyframe(0, pick(3), p);
+          break;
+        case 7:
+          doc.setPreviewLevel(pick(7));
+          break;
+        case 8:
+          if (pick(8) == 0) doc.replaceScene(pick(2) ? square() : loaded);
+          break;
+        case 9:
+          if (doc.inGesture()) {
+            doc.endGesture();
+          } else {
+            doc.beginGesture();
+          }
+          break;
+        case 10:
+        case 11:
+          doc.undo();
+          break;
+        case 12:
+          doc.redo();
+          break;
+        case 13: {
+          const bool differed = !(doc.scene() == loaded);
+          ASSERT_EQ(doc.resetToLoaded(), differed) << step;
+          resets += differed;
+          ASSERT_EQ(doc.scene(), loaded) << step;
+          break;
+        }
+        case 14:
+          if (pick(10) == 0) {
+            doc.save();
+            doc.reload();
+            loaded = doc.scene();
+            ++reloads;
+            // Sometimes straight back past it, and on with an edit (redo is cleared).
+            if (pick(2) == 0 && doc.undo()) {
+              ++undoneReloads;
+              doc.moveKeyframe(0, 0, p);
+            }
+          }
+          break;
+        case 15:
+          ASSERT_EQ(doc.asLoaded(), loaded) << step;
+          break;
+      }
+    }
+    if (doc.inGesture()) doc.endGesture();
+    EXPECT_EQ(doc.asLoaded(), loaded);
+    std::printf("n %d: %d resets, %d reloads (%d undone), history %zu bytes\n", n, resets, reloads,
+                undoneReloads, doc.historyBytes());
+    EXPECT_GT(resets, 100);
+    EXPECT_GT(undoneReloads, 5);
   }
 }
 

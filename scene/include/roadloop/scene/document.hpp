@@ -1,7 +1,7 @@
 #pragma once
 // The viewer's document: a scene plus its edit commands, undo/redo of what each one changed, the
-// file it came from, and the "as loaded" copy that `h` returns to. Pure: no GL, no window;
-// the viewer turns input into these commands and redraws when revision() changes.
+// file it came from, and the way back to the "as loaded" scene that `h` returns to. Pure: no GL, no
+// window; the viewer turns input into these commands and redraws when revision() changes.
 
 #include "roadloop/anim/keyframe.hpp"
 #include "roadloop/scene/scene.hpp"
@@ -35,9 +35,12 @@ class Document {
   /// Reads `path` with loadScene. Throws FileError as loadScene does.
   static Document load(const std::string& path);
 
-  const Scene& scene() const { return scene_; }        ///< the scene as it is now
-  const Scene& asLoaded() const { return asLoaded_; }  ///< the scene as last loaded
-  const std::string& path() const { return path_; }    ///< the file; empty when none
+  const Scene& scene() const { return scene_; }  ///< the scene as it is now
+  /// The scene as last loaded (or reset to), made now: a copy. The document keeps no copy of
+  /// it while the history leads back to it in fewer bytes than a copy: through the undo steps,
+  /// the steps dropped from undo beyond kMaxUndoSteps, or the redo steps.
+  Scene asLoaded() const;
+  const std::string& path() const { return path_; }  ///< the file; empty when none
   /// Increases on every change (edits, undo, redo, load, reset): recompute derived data when it
   /// differs from the one last seen.
   std::uint64_t revision() const { return revision_; }
@@ -87,9 +90,10 @@ class Document {
   bool inGesture() const { return inGesture_; }  ///< between beginGesture and endGesture
   /// Most undo steps kept (default 200); older ones are dropped.
   static constexpr std::size_t kMaxUndoSteps = 200;
-  /// About how many bytes the undo and redo history hold. Each step keeps only what it changed
-  /// (SPEC section 10): a moved, inserted or deleted vertex, the cars or the settings it
-  /// edited; the whole scene only for reload, reset and replaceScene.
+  /// About how many bytes the undo and redo history hold, with the dropped steps kept as the way
+  /// back to the as-loaded scene. Each step keeps only what it changed (SPEC section 10): a
+  /// moved, inserted or deleted vertex, the cars or the settings it edited; the whole scene
+  /// only for reload, reset and replaceScene.
   std::size_t historyBytes() const;
 
   // --- road edits (ring 0 is the loop, ring k hole k-1) ----------------------------------
@@ -174,6 +178,18 @@ class Document {
     std::uint64_t stateId = 0;  // the state on the other side of the step
   };
   void apply(Exchange& exchange);
+  // Applies `exchange` to `s`: the two swap what the exchange holds.
+  static void swapInto(Scene& s, Exchange& exchange);
+  static std::size_t stepBytes(const Step& step);
+  // The as-loaded scene, walked to from a copy of scene_ (`pending`: applied exchanges that are
+  // not a step yet, undone first), or asLoaded_ when kept.
+  Scene loadedScene(const Step* pending) const;
+  // Keeps the as-loaded scene as a copy (asLoaded_) instead of the way to it.
+  void keepLoaded(const Step* pending);
+  // The scene now is the as-loaded one (a load, a reset).
+  void loadedIsCurrent();
+  // Pushes a new undo step (clearing redo, dropping the oldest step beyond kMaxUndoSteps).
+  Step& pushStep(Step step);
   bool isNoChange(const Exchange& exchange) const;
   Car* carAt(int car);
   anim::Keyframe* keyframeAt(int car, int k);
@@ -183,12 +199,6 @@ class Document {
   void recordVertex(Step& step, int ring, int i);
   void recordPresence(Step& step, int ring, int i, bool presentAfter);
   void recordSharpness(Step& step, int ring, int i);
-  // The road's corner entry of vertex i of ring, and the edits that keep road.corners sorted
-  // and on their vertices: a vertex in or out of a ring renumbers the entries after it.
-  std::optional<double> cornerAt(int ring, int i) const;
-  void setCornerAt(int ring, int i, std::optional<double> sharpness);
-  void insertVertexAt(int ring, int i, glm::dvec2 p, std::optional<double> sharpness);
-  std::pair<glm::dvec2, std::optional<double>> eraseVertexAt(int ring, int i);
   void recordCars(Step& step);
   void recordSettings(Step& step);
   void recordScene(Step& step);
@@ -201,7 +211,14 @@ class Document {
   void noteVertex(const Step& step, bool forwards);
 
   Scene scene_;
-  Scene asLoaded_;
+  // The as-loaded scene: kept as a copy, or (none) where the history leads to it:
+  // loadedSteps_ undo steps back from the state before an open gesture when negative (through
+  // undo_ from its back, then beforeHistory_ from its back), that many redo steps ahead (redo_
+  // from its back) when positive, that state itself at 0.
+  std::optional<Scene> asLoaded_;
+  std::int64_t loadedSteps_ = 0;
+  std::vector<Step> beforeHistory_;  // steps dropped from undo_ on the way back, oldest first
+  std::size_t beforeHistoryBytes_ = 0;
   std::string path_;
   std::uint64_t revision_ = 0;
   struct Moved {
