@@ -31,7 +31,8 @@ namespace roadloop::geometry {
 namespace {
 
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
-constexpr std::uint32_t kNoSlot = ~0u;
+/// FaceInfo::slot of a face without a place in the list (it holds 29 bits).
+constexpr std::uint32_t kNoSlot = (std::uint32_t{1} << 29) - 1;
 /// Inside faces one vertex move may delete before the list is patched, not re-listed.
 constexpr std::size_t kFreedSlots = 4096;
 
@@ -43,28 +44,29 @@ struct FreedSlots {
 };
 thread_local FreedSlots* freedSlots = nullptr;
 
-/// The passes a face's `visit` counts before it wraps (it shares 32 bits with `nesting`).
-constexpr std::uint32_t kVisitWrap = std::uint32_t{1} << 24;
-
+/// One 32-bit word, which fits the 4 bytes CGAL's constrained face leaves before its 8-byte
+/// alignment: a face is 56 bytes (at 10^6 vertices, 2.1 M faces).
 struct FaceInfo {
   // LiveFill only: the face's place in the list of inside triangles (kNoSlot: outside, or not
-  // listed yet) and the pass that last visited it (below kVisitWrap).
-  std::uint32_t slot = kNoSlot;
-  std::uint32_t visit : 24 = 0;
-  // The nesting depth (triangulate(), saturated: see nestingLevel) or LiveFill's mark (-1 not
-  // known, 0 outside, 1 inside). A face whose vertices CGAL sets (a flip, a new face) is -1
-  // again (MarkedFaceBase), which is how LiveFill finds the faces an edit changed. Sharing a
-  // word with `visit`: at 10^6 vertices, 2.1 M faces of 64 bytes.
-  std::int32_t nesting : 8 = -1;
+  // listed yet), and whether LiveFill::markAround's pass has reached it (cleared after it).
+  std::uint32_t slot : 29 = kNoSlot;
+  std::uint32_t visited : 1 = 0;
+  // The parity of the nesting depth (triangulate(): odd is inside; see nestingLevel) or
+  // LiveFill's mark (0 outside, 1 inside); -1: not known. A face whose vertices CGAL sets (a
+  // flip, a new face) is -1 again (MarkedFaceBase), which is how LiveFill finds the faces an
+  // edit changed.
+  std::int32_t nesting : 2 = -1;
 
-  void setNesting(int n) { nesting = static_cast<std::int8_t>(n); }
-  void setVisit(std::uint32_t pass) { visit = pass & (kVisitWrap - 1); }
+  /// A nesting depth's parity, a mark, or -1.
+  void setNesting(int n) { nesting = n < 0 ? -1 : (n & 1); }
+  /// A place below kNoSlot (LiveFill::reset keeps every road's below it), or kNoSlot.
+  void setSlot(std::size_t s) { slot = static_cast<std::uint32_t>(s) & kNoSlot; }
 
   FaceInfo() = default;
   // A copy of a face is another face: it holds no place of its own yet.
-  FaceInfo(const FaceInfo& o) : visit(o.visit), nesting(o.nesting) {}
+  FaceInfo(const FaceInfo& o) : visited(o.visited), nesting(o.nesting) {}
   FaceInfo& operator=(const FaceInfo& o) {
-    slot = kNoSlot, visit = o.visit, nesting = o.nesting;
+    slot = kNoSlot, visited = o.visited, nesting = o.nesting;
     return *this;
   }
   ~FaceInfo() {
@@ -75,13 +77,7 @@ struct FaceInfo {
       freedSlots->overflow = true;
   }
 };
-static_assert(sizeof(FaceInfo) == 8, "slot, and visit with nesting in one word");
-
-/// A nesting depth as FaceInfo::nesting holds it: itself up to 126, beyond that 126 or 127 by
-/// its parity (only the parity and -1 are ever read).
-int nestingLevel(int level) {
-  return level <= 126 ? level : 126 + (level & 1);
-}
+static_assert(sizeof(FaceInfo) == 4, "slot, visited and nesting in one word");
 
 using Vb = CGAL::Triangulation_vertex_base_with_info_2<std::uint32_t, K>;
 /// CGAL's face with FaceInfo, whose mark is forgotten (-1) whenever CGAL sets or permutes the
@@ -134,7 +130,7 @@ using Cdt = CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::Exact_predi
 // Three vertex and three neighbour handles, the TDS's byte, the three constraint flags, then
 // the info (the info outermost: inside the constraint flags it would leave 8 bytes of padding).
 using Dt = CGAL::Delaunay_triangulation_2<K, Tds>;
-static_assert(sizeof(Cdt::Face) == 64, "a face of CGAL 5.5's layout with FaceInfo");
+static_assert(sizeof(Cdt::Face) == 56, "a face of CGAL 5.5's layout with FaceInfo");
 
 using Keyed = std::pair<K::Point_2, std::uint32_t>;
 
@@ -219,7 +215,7 @@ void markNesting(Cdt& cdt) {
         if (cdt.is_constrained(Cdt::Edge(f, i))) {
           border.push_back(n);
         } else {
-          n->info().setNesting(nestingLevel(level));
+          n->info().setNesting(level);
           frontier.push_back(n);
         }
       }
@@ -227,7 +223,7 @@ void markNesting(Cdt& cdt) {
     ++level;
     for (const Cdt::Face_handle& f : border) {
       if (f->info().nesting != -1) continue;
-      f->info().setNesting(nestingLevel(level));
+      f->info().setNesting(level);
       frontier.push_back(f);
     }
     border.clear();
@@ -354,7 +350,6 @@ struct LiveFill::Impl {
   FreedSlots freed;
   std::vector<std::uint32_t> changed;  // the slots the last move rewrote
   bool allChanged = true;              // or: the last call listed every triangle anew
-  std::uint32_t epoch = 0;
   bool anyShared = false;
   bool ready = false;
   bool listVertices = true;  // out.vertices holds the road's vertices (else it stays empty)
@@ -407,7 +402,7 @@ struct LiveFill::Impl {
       if (mark < 0) {
         pending.push_back(f);
       } else if (mark == 1) {
-        f->info().slot = static_cast<std::uint32_t>(out.triangles.size());
+        f->info().setSlot(out.triangles.size());
         out.triangles.push_back(flats(idsOf(f)));
       }
     }
@@ -435,7 +430,7 @@ struct LiveFill::Impl {
     for (const Cdt::Face_handle& f : pending) {
       if (f->info().nesting < 0) f->info().setNesting(0);  // unreachable: not in the road
       if (f->info().nesting != 1) continue;
-      f->info().slot = static_cast<std::uint32_t>(out.triangles.size());
+      f->info().setSlot(out.triangles.size());
       out.triangles.push_back(flats(idsOf(f)));
     }
     return true;
@@ -475,14 +470,20 @@ struct LiveFill::Impl {
   /// before, so a wrong region borders a changed face. False when this cannot decide (a touch,
   /// a changed face cut off from every ring edge): the caller marks everything.
   bool markAround(const std::array<Cdt::Vertex_handle, 3>& seeds) {
-    if (++epoch == kVisitWrap) {
-      for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) f->info().setVisit(0);
-      epoch = 1;
-    }
     touched.clear();
+    remarked.clear();
+    // The faces reached are those in touched and remarked; their flags are cleared on the way
+    // out, so that every face is unvisited between passes.
+    struct Unvisit {
+      Impl& m;
+      ~Unvisit() {
+        for (const std::vector<Cdt::Face_handle>* faces : {&m.touched, &m.remarked})
+          for (const Cdt::Face_handle& f : *faces) f->info().visited = 0;
+      }
+    } const unvisit{*this};
     auto take = [&](const Cdt::Face_handle& f) {
-      if (cdt.is_infinite(f) || f->info().visit == epoch) return;
-      f->info().setVisit(epoch);
+      if (cdt.is_infinite(f) || f->info().visited) return;
+      f->info().visited = 1;
       touched.push_back(f);
     };
     for (const Cdt::Vertex_handle& s : seeds) {
@@ -495,12 +496,11 @@ struct LiveFill::Impl {
       const Cdt::Face_handle f = touched[j];
       for (int i = 0; i < 3; ++i) {
         const Cdt::Face_handle n = f->neighbor(i);
-        if (cdt.is_infinite(n) || n->info().visit == epoch) continue;
+        if (cdt.is_infinite(n) || n->info().visited) continue;
         if (n->info().nesting < 0) take(n);
       }
     }
     pending.clear();
-    remarked.clear();
     for (const Cdt::Face_handle& f : touched) {
       const int mark = ruleMark(f);
       if (mark == -2) return false;
@@ -515,7 +515,7 @@ struct LiveFill::Impl {
         if (f->is_constrained(i)) continue;
         const Cdt::Face_handle n = f->neighbor(i);
         const bool infinite = cdt.is_infinite(n);
-        if (!infinite && (n->info().visit != epoch || n->info().nesting < 0)) continue;
+        if (!infinite && (!n->info().visited || n->info().nesting < 0)) continue;
         f->info().setNesting(infinite ? 0 : n->info().nesting);
         queue.push_back(f);
         break;
@@ -526,7 +526,7 @@ struct LiveFill::Impl {
       for (int i = 0; i < 3; ++i) {
         if (f->is_constrained(i)) continue;
         const Cdt::Face_handle n = f->neighbor(i);
-        if (cdt.is_infinite(n) || n->info().visit != epoch || n->info().nesting >= 0) continue;
+        if (cdt.is_infinite(n) || !n->info().visited || n->info().nesting >= 0) continue;
         n->info().setNesting(f->info().nesting);
         queue.push_back(n);
       }
@@ -541,10 +541,10 @@ struct LiveFill::Impl {
       for (int i = 0; i < 3; ++i) {
         if (f->is_constrained(i)) continue;
         const Cdt::Face_handle n = f->neighbor(i);
-        if (cdt.is_infinite(n) || n->info().visit == epoch) continue;
+        if (cdt.is_infinite(n) || n->info().visited) continue;
         if (n->info().nesting == f->info().nesting) continue;
         n->info().setNesting(f->info().nesting);
-        n->info().setVisit(epoch);
+        n->info().visited = 1;
         queue.push_back(n);
         remarked.push_back(n);
       }
@@ -559,7 +559,7 @@ struct LiveFill::Impl {
     for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
       f->info().slot = kNoSlot;
       if (f->info().nesting != 1) continue;
-      f->info().slot = static_cast<std::uint32_t>(out.triangles.size());
+      f->info().setSlot(out.triangles.size());
       out.triangles.push_back(flats(idsOf(f)));
     }
     changed.clear();
@@ -599,14 +599,14 @@ struct LiveFill::Impl {
     if (fresh.size() != free.size() && !resized) return false;
     const std::size_t pairs = std::min(fresh.size(), free.size());
     for (std::size_t k = 0; k < pairs; ++k) {
-      fresh[k]->info().slot = free[k];
+      fresh[k]->info().setSlot(free[k]);
       out.triangles[free[k]] = flats(idsOf(fresh[k]));
       changed.push_back(free[k]);
     }
     // A vertex in or out: one inside face more (appended) or fewer (the last triangle moves
     // into the place left over; the largest places first, so that the last is never free).
     for (std::size_t k = pairs; k < fresh.size(); ++k) {
-      fresh[k]->info().slot = static_cast<std::uint32_t>(out.triangles.size());
+      fresh[k]->info().setSlot(out.triangles.size());
       out.triangles.push_back(flats(idsOf(fresh[k])));
     }
     if (free.size() > pairs) {
@@ -617,7 +617,7 @@ struct LiveFill::Impl {
         if (s != last) {
           const Cdt::Face_handle f = faceAtSlot(out, last);
           if (f == Cdt::Face_handle()) return false;
-          f->info().slot = s;
+          f->info().setSlot(s);
           out.triangles[s] = out.triangles[last];
         }
         out.triangles.pop_back();
@@ -712,10 +712,10 @@ struct LiveFill::Impl {
       markNesting(cdt);
       out.triangles.clear();
       for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
-        f->info().nesting %= 2;  // a mark, as markAround keeps them
+        // The depth's parity is a mark, as markAround keeps them.
         f->info().slot = kNoSlot;
         if (f->info().nesting != 1) continue;
-        f->info().slot = static_cast<std::uint32_t>(out.triangles.size());
+        f->info().setSlot(out.triangles.size());
         out.triangles.push_back(flats(idsOf(f)));
       }
     }
@@ -755,6 +755,12 @@ void LiveFill::reset(const Road& road, Triangulation& out, bool listVertices) {
     if (listVertices) out.vertices.insert(out.vertices.end(), ring.begin(), ring.end());
   }
   m.offsets.push_back(count);
+  if (std::size_t{count} + 2 * road.rings.size() >= kNoSlot) {
+    // Its n + 2h - 2 inside triangles would not all have a place below kNoSlot: nothing is
+    // listed, as for crossing edges (over 5 * 10^8 vertices, 100 GB of fill).
+    out.vertices.clear();
+    return;
+  }
   // The per-vertex arrays with room for inserts (as LiveRoad's: moved, not copied to fresh
   // pages, until a sixty-fourth more vertices came).
   reserveWithRoom(m.handles, count);
@@ -875,7 +881,9 @@ void LiveFill::insertVertex(const Road& road, int ring, int index, Orientation r
   const Cdt::Vertex_handle next = m.handles[base + i % oldN];
   Cdt::Face_handle f;
   int e = 0;
-  if (m.anyShared || !m.cdt.is_edge(prev, next, f, e) || !f->is_constrained(e)) {
+  // One more inside triangle must still have a place below kNoSlot (reset lists nothing then).
+  if (m.anyShared || out.triangles.size() + 2 >= kNoSlot || !m.cdt.is_edge(prev, next, f, e) ||
+      !f->is_constrained(e)) {
     reset(road, out, m.listVertices);
     return;
   }
