@@ -88,6 +88,7 @@ struct LiveRoad::Impl {
   std::vector<std::uint32_t> candidates;  // one query's edge ids, sorted to visit each once
   detail::LiveFill fill;
   bool liveFill = false;        // the fill is LiveFill's (valid road), updatable in place
+  bool fillTooBig = false;      // a valid road's fill LiveFill did not take: made whole
   bool trianglesKnown = false;  // the last call was an incremental move: changedTriangles()
   std::optional<PreviewEvaluator> evaluator;
   // The figures as area() and perimeter() sum them, exactly, kept by each move's four terms:
@@ -332,6 +333,9 @@ struct LiveRoad::Impl {
         out.triangulation.area = v.area;
       }
       liveFill = fill.ready();  // false once an edit found crossing edges
+      if (!liveFill) fillWhole(out);
+    } else if (options.fill && fillTooBig) {
+      fillWhole(out);
     }
     const bool had = hasPreview(out) && evaluator;
     if (had && (!resized || previewWanted())) {
@@ -354,11 +358,25 @@ struct LiveRoad::Impl {
     movedList.push_back(id);
   }
 
+  /// The road triangulated in one go: an invalid road's fill, and a valid road's that
+  /// LiveFill does not take (fillTooBig).
+  void fillWhole(LiveResults& out) {
+    fillTooBig = valid;
+    try {
+      out.triangulation = triangulate(road);
+    } catch (const std::bad_alloc&) {
+      throw;
+    } catch (const std::exception&) {
+      out.triangulation = {};
+    }
+  }
+
   void full(LiveResults& out) {
     out.validation = validate(road);
     valid = out.validation.valid;
     gridReady = false;
     liveFill = false;
+    fillTooBig = false;
 
     const bool nonFinite =
         std::any_of(out.validation.problems.begin(), out.validation.problems.end(),
@@ -373,14 +391,9 @@ struct LiveRoad::Impl {
         if (n + 2 * h >= 2) reserveWithRoom(out.triangulation.triangles, n + 2 * h - 2);
         fill.reset(road, out.triangulation, options.fillVertices);
         liveFill = fill.ready();
+        if (!liveFill) fillWhole(out);
       } else {
-        try {
-          out.triangulation = triangulate(road);
-        } catch (const std::bad_alloc&) {
-          throw;
-        } catch (const std::exception&) {
-          out.triangulation = {};
-        }
+        fillWhole(out);
       }
     }
 

@@ -22,6 +22,7 @@
 #include <CGAL/spatial_sort.h>
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <functional>
 #include <numeric>
@@ -51,7 +52,7 @@ struct FaceInfo {
   // listed yet), and whether LiveFill::markAround's pass has reached it (cleared after it).
   std::uint32_t slot : 29 = kNoSlot;
   std::uint32_t visited : 1 = 0;
-  // The parity of the nesting depth (triangulate(): odd is inside; see nestingLevel) or
+  // The parity of the nesting depth (triangulate(): odd is inside) or
   // LiveFill's mark (0 outside, 1 inside); -1: not known. A face whose vertices CGAL sets (a
   // flip, a new face) is -1 again (MarkedFaceBase), which is how LiveFill finds the faces an
   // edit changed.
@@ -60,7 +61,10 @@ struct FaceInfo {
   /// A nesting depth's parity, a mark, or -1.
   void setNesting(int n) { nesting = n < 0 ? -1 : (n & 1); }
   /// A place below kNoSlot (LiveFill::reset keeps every road's below it), or kNoSlot.
-  void setSlot(std::size_t s) { slot = static_cast<std::uint32_t>(s) & kNoSlot; }
+  void setSlot(std::size_t s) {
+    assert(s <= kNoSlot);
+    slot = static_cast<std::uint32_t>(s) & kNoSlot;
+  }
 
   FaceInfo() = default;
   // A copy of a face is another face: it holds no place of its own yet.
@@ -481,10 +485,11 @@ struct LiveFill::Impl {
           for (const Cdt::Face_handle& f : *faces) f->info().visited = 0;
       }
     } const unvisit{*this};
+    // Listed first, then flagged: a push that throws leaves no flag the guard cannot see.
     auto take = [&](const Cdt::Face_handle& f) {
       if (cdt.is_infinite(f) || f->info().visited) return;
-      f->info().visited = 1;
       touched.push_back(f);
+      f->info().visited = 1;
     };
     for (const Cdt::Vertex_handle& s : seeds) {
       auto fc = cdt.incident_faces(s);
@@ -543,10 +548,10 @@ struct LiveFill::Impl {
         const Cdt::Face_handle n = f->neighbor(i);
         if (cdt.is_infinite(n) || n->info().visited) continue;
         if (n->info().nesting == f->info().nesting) continue;
-        n->info().setNesting(f->info().nesting);
-        n->info().visited = 1;
-        queue.push_back(n);
         remarked.push_back(n);
+        n->info().visited = 1;
+        n->info().setNesting(f->info().nesting);
+        queue.push_back(n);
       }
     }
     return true;
@@ -757,7 +762,8 @@ void LiveFill::reset(const Road& road, Triangulation& out, bool listVertices) {
   m.offsets.push_back(count);
   if (std::size_t{count} + 2 * road.rings.size() >= kNoSlot) {
     // Its n + 2h - 2 inside triangles would not all have a place below kNoSlot: nothing is
-    // listed, as for crossing edges (over 5 * 10^8 vertices, 100 GB of fill).
+    // listed and the fill is not ready(), as for crossing edges (over 5 * 10^8 vertices, some
+    // 180 GB in the viewer); LiveRoad then triangulates the road in one go.
     out.vertices.clear();
     return;
   }

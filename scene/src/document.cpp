@@ -275,6 +275,7 @@ Document Document::load(const std::string& path) {
 bool Document::undo() {
   if (inGesture_) endGesture();
   if (undo_.empty()) return false;
+  roomForOneMore(redo_);  // before anything changes: the step cannot be lost once applied
   Step step = std::move(undo_.back());
   undo_.pop_back();
   for (auto it = step.exchanges.rbegin(); it != step.exchanges.rend(); ++it) apply(*it);
@@ -289,6 +290,7 @@ bool Document::undo() {
 bool Document::redo() {
   if (inGesture_) endGesture();
   if (redo_.empty()) return false;
+  roomForOneMore(undo_);
   Step step = std::move(redo_.back());
   redo_.pop_back();
   for (Exchange& exchange : step.exchanges) apply(exchange);
@@ -392,6 +394,10 @@ std::size_t Document::historyBytes() const {
   return bytes;
 }
 
+std::size_t Document::loadedCopyBytes() const {
+  return asLoaded_ ? sceneBytes(*asLoaded_) : 0;
+}
+
 Scene Document::asLoaded() const {
   return loadedScene(inGesture_ ? &gesture_ : nullptr);
 }
@@ -443,11 +449,18 @@ void Document::loadedIsCurrent() {
   loadedSteps_ = 0;
 }
 
-Document::Step& Document::pushStep(Step step) {
-  // A new step clears redo: an as-loaded scene ahead in it (after a reload or a reset was
-  // undone) is kept as a copy first, while the way to it is still there. The step's own
-  // exchanges (a gesture's) are already applied.
-  if (!asLoaded_ && loadedSteps_ > 0) keepLoaded(&step);
+void Document::roomForOneMore(std::vector<Step>& steps) {
+  if (steps.size() == steps.capacity()) steps.reserve(std::max<std::size_t>(8, 2 * steps.size()));
+}
+
+Document::Step& Document::pushStep(Step&& step, bool loadedFollows) {
+  // What may throw (bad_alloc) comes before anything changes. A new step clears redo: an
+  // as-loaded scene ahead in it (after a reload or a reset was undone) is kept as a copy
+  // first, while the way to it is still there, unless the step makes the current scene the
+  // loaded one. The step's own exchanges (a gesture's) are already applied.
+  if (!loadedFollows && !asLoaded_ && loadedSteps_ > 0) keepLoaded(&step);
+  roomForOneMore(undo_);
+  roomForOneMore(beforeHistory_);
   undo_.push_back(std::move(step));
   --loadedSteps_;
   redo_.clear();
@@ -459,7 +472,13 @@ Document::Step& Document::pushStep(Step step) {
       beforeHistory_.push_back(std::move(undo_.front()));
     }
     undo_.erase(undo_.begin());
-    if (beforeHistoryBytes_ > sceneBytes(scene_)) keepLoaded(nullptr);
+    if (!loadedFollows && beforeHistoryBytes_ > sceneBytes(scene_)) {
+      try {
+        keepLoaded(nullptr);
+      } catch (const std::bad_alloc&) {
+        // Without room for the copy the way back stays, longer than a copy.
+      }
+    }
   }
   return undo_.back();
 }
@@ -498,17 +517,22 @@ void Document::endGesture() {
     ++revision_;
     noteVertex(gesture_, true);  // nothing changed at all: the road differs in no vertex
   } else {
-    pushStep(std::move(gesture_));
+    try {
+      pushStep(std::move(gesture_));
+    } catch (...) {
+      inGesture_ = true;  // nothing was taken from the gesture: it stays open
+      throw;
+    }
   }
   gesture_ = {};
 }
 
-Document::Step& Document::willChange() {
+Document::Step& Document::willChange(bool loadedFollows) {
   if (inGesture_) {
     gestureChanged_ = true;
     return gesture_;
   }
-  return pushStep(Step{{}, stateId_});
+  return pushStep(Step{{}, stateId_}, loadedFollows);
 }
 
 void Document::recordVertex(Step& step, int ring, int i) {
@@ -803,7 +827,12 @@ bool Document::setPreviewLevel(int level) {
 void Document::save() {
   if (path_.empty()) throw std::logic_error("the document has no file to save to");
   // SPEC section 6: `s` writes settings.cars_shown and settings.preview_level always. They get
-  // the values in effect, so the scene means the same: no undo step, no new revision.
+  // the values in effect, so the scene means the same: no undo step, no new revision. That
+  // change is in no step, so a way back to the as-loaded scene through it would keep it: the
+  // as-loaded scene is kept as a copy first.
+  const bool fills =
+      !scene_.settings || !scene_.settings->carsShown || !scene_.settings->previewLevel;
+  if (fills && !asLoaded_) keepLoaded(inGesture_ ? &gesture_ : nullptr);
   if (!scene_.settings) scene_.settings = Settings{};
   if (!scene_.settings->carsShown) scene_.settings->carsShown = static_cast<int>(carsShown(scene_));
   if (!scene_.settings->previewLevel) scene_.settings->previewLevel = previewLevel(scene_);
@@ -827,7 +856,12 @@ bool Document::resetToLoaded() {
   if (inGesture_) endGesture();
   Scene loaded = loadedScene(nullptr);
   if (scene_ == loaded) return false;
-  recordScene(willChange());
+  try {
+    recordScene(willChange(/*loadedFollows=*/true));  // not kept again on the way
+  } catch (...) {
+    if (!asLoaded_) asLoaded_ = std::move(loaded);  // the way to it may be gone: kept
+    throw;
+  }
   scene_ = std::move(loaded);
   loadedIsCurrent();
   ++revision_;

@@ -613,26 +613,60 @@ TEST(Document, TheSceneAsLoadedIsReachedWithoutACopyUntilTheWayIsLonger) {
     ASSERT_TRUE(doc.moveVertex(0, (i * 37) % 100000, {0.5 * i, 0.25 * i}));
     most = std::max(most, doc.historyBytes());
   }
-  EXPECT_LT(doc.historyBytes(), roadBytes / 2) << "the way back: 1 000 moves, not a copy";
+  EXPECT_LT(doc.historyBytes(), roadBytes / 2) << "the way back: 1 000 moves";
+  EXPECT_EQ(doc.loadedCopyBytes(), 0u) << "no copy";
   EXPECT_EQ(doc.asLoaded(), big);
   for (int i = 0; i < 20000; ++i) {
     ASSERT_TRUE(doc.moveVertex(0, (i * 101) % 100000, {-0.5 * i - 1.0, 0.125 * i}));
     most = std::max(most, doc.historyBytes());
   }
   EXPECT_LE(most, roadBytes + Document::kMaxUndoSteps * 512u) << "never more than a copy";
-  EXPECT_LT(doc.historyBytes(), Document::kMaxUndoSteps * 512u) << "the copy kept instead";
+  EXPECT_LT(doc.historyBytes(), Document::kMaxUndoSteps * 512u) << "the way dropped";
+  EXPECT_GE(doc.loadedCopyBytes(), roadBytes) << "the copy kept instead";
   EXPECT_EQ(doc.asLoaded(), big);
   ASSERT_TRUE(doc.resetToLoaded());
   EXPECT_EQ(doc.scene(), big);
   EXPECT_FALSE(doc.dirty());
+  EXPECT_EQ(doc.loadedCopyBytes(), 0u) << "the scene is the loaded one again";
+}
+
+TEST_F(DocumentFile, SavingFillsTheSettingsButNotTheSceneAsLoaded) {
+  // save() writes the settings in effect into the scene without an undo step: the scene as
+  // loaded keeps none (the way back through the history would not see the fill).
+  const std::string path = (dir_ / "square.json").string();
+  Document doc(square(), path);
+  ASSERT_TRUE(doc.moveVertex(0, 1, {11, 0}));
+  doc.save();
+  ASSERT_TRUE(doc.scene().settings);
+  EXPECT_EQ(doc.asLoaded(), square());
+  ASSERT_TRUE(doc.resetToLoaded());
+  EXPECT_EQ(doc.scene(), square());
+  EXPECT_FALSE(doc.scene().settings);
+  // Saved straight after loading: `h` gives back the scene without them.
+  Document again(square(), path);
+  again.save();
+  ASSERT_TRUE(again.resetToLoaded());
+  EXPECT_EQ(again.scene(), square());
+  // A scene whose settings are complete is saved without a copy of the loaded one.
+  Scene set = square();
+  set.settings = Settings{};
+  set.settings->carsShown = 1;
+  set.settings->previewLevel = 3;
+  Document full(set, path);
+  ASSERT_TRUE(full.moveVertex(0, 1, {11, 0}));
+  full.save();
+  EXPECT_EQ(full.loadedCopyBytes(), 0u);
+  EXPECT_EQ(full.asLoaded(), set);
 }
 
 TEST_F(DocumentFile, RandomEditsReloadsAndResetsReachTheSceneAsLoaded) {
   // The reference keeps the loaded scene itself; the document walks its history to it. Reset
   // must give it back after any mix of edits, undo, redo, gestures, saves and reloads (with
-  // undo past a reload and an edit that then clears the way ahead), on a road small enough to
-  // keep a copy at once and on one whose way back stays shorter than a copy.
-  for (const int n : {4, 300}) {
+  // undo past a reload and an edit that then clears the way ahead). On a road small enough to
+  // keep a copy at once, and on one whose way back is kept through more than a hundred steps
+  // dropped beyond kMaxUndoSteps before a copy outweighs it (resets and reloads are rare, so
+  // the loaded scene gets that far behind).
+  for (const int n : {4, 3000}) {
     SCOPED_TRACE(n);
     Scene start = square();
     start.road.rings[0].clear();
@@ -645,36 +679,37 @@ TEST_F(DocumentFile, RandomEditsReloadsAndResetsReachTheSceneAsLoaded) {
     saveScene(start, path);
     Document doc = Document::load(path);
     Scene loaded = doc.scene();
-    ASSERT_EQ(doc.asLoaded(), loaded);
     std::mt19937 rng(11 + n);
     const auto pick = [&](int k) { return std::uniform_int_distribution<int>(0, k - 1)(rng); };
-    int resets = 0, reloads = 0, undoneReloads = 0;
-    for (int step = 0; step < 4000; ++step) {
+    int resets = 0, reloads = 0, undoneReloads = 0, saves = 0, deepWalks = 0;
+    int changes = 0;  // commands that changed the scene since it was loaded or reset
+    for (int step = 0; step < 12000; ++step) {
       const int nv = static_cast<int>(doc.scene().road.rings[0].size());
       const glm::dvec2 p{pick(21) - 10.0, pick(21) - 10.0};
+      bool changed = false;
       switch (pick(16)) {
         case 0:
         case 1:
         case 2:
-          doc.moveVertex(0, pick(nv), p);
+          changed = doc.moveVertex(0, pick(nv), p);
           break;
         case 3:
-          doc.insertVertex(0, pick(nv), p);
+          changed = doc.insertVertex(0, pick(nv), p);
           break;
         case 4:
-          doc.deleteVertex(0, pick(nv));
+          changed = doc.deleteVertex(0, pick(nv));
           break;
         case 5:
-          doc.setSharpness(0, pick(nv), pick(3));
+          changed = doc.setSharpness(0, pick(nv), pick(3));
           break;
         case 6:
-          doc.moveKeyframe(0, pick(3), p);
+          changed = doc.moveKeyframe(0, pick(3), p);
           break;
         case 7:
-          doc.setPreviewLevel(pick(7));
+          changed = doc.setPreviewLevel(pick(7));
           break;
         case 8:
-          if (pick(8) == 0) doc.replaceScene(pick(2) ? square() : loaded);
+          if (pick(8) == 0) changed = doc.replaceScene(pick(2) ? square() : loaded);
           break;
         case 9:
           if (doc.inGesture()) {
@@ -690,37 +725,51 @@ TEST_F(DocumentFile, RandomEditsReloadsAndResetsReachTheSceneAsLoaded) {
         case 12:
           doc.redo();
           break;
-        case 13: {
-          const bool differed = !(doc.scene() == loaded);
-          ASSERT_EQ(doc.resetToLoaded(), differed) << step;
-          resets += differed;
-          ASSERT_EQ(doc.scene(), loaded) << step;
+        case 13:
+          if (pick(25) == 0) {
+            const bool differed = !(doc.scene() == loaded);
+            ASSERT_EQ(doc.resetToLoaded(), differed) << step;
+            resets += differed;
+            changes = 0;
+            ASSERT_EQ(doc.scene(), loaded) << step;
+          }
           break;
-        }
         case 14:
-          if (pick(10) == 0) {
+          if (pick(40) == 0) {
             doc.save();
             doc.reload();
             loaded = doc.scene();
+            changes = 0;
             ++reloads;
             // Sometimes straight back past it, and on with an edit (redo is cleared).
             if (pick(2) == 0 && doc.undo()) {
               ++undoneReloads;
               doc.moveKeyframe(0, 0, p);
             }
+          } else if (pick(40) == 0) {
+            doc.save();  // the loaded scene stays
+            ++saves;
           }
           break;
         case 15:
+          deepWalks += changes > static_cast<int>(Document::kMaxUndoSteps) + 20 &&
+                       doc.loadedCopyBytes() == 0;
           ASSERT_EQ(doc.asLoaded(), loaded) << step;
           break;
       }
+      changes += changed;
     }
     if (doc.inGesture()) doc.endGesture();
     EXPECT_EQ(doc.asLoaded(), loaded);
-    std::printf("n %d: %d resets, %d reloads (%d undone), history %zu bytes\n", n, resets, reloads,
-                undoneReloads, doc.historyBytes());
-    EXPECT_GT(resets, 100);
-    EXPECT_GT(undoneReloads, 5);
+    std::printf(
+        "n %d: %d resets, %d reloads (%d undone), %d saves, %d walks past the undo limit; "
+        "history %zu bytes\n",
+        n, resets, reloads, undoneReloads, saves, deepWalks, doc.historyBytes());
+    EXPECT_GT(resets, 8);
+    EXPECT_GT(undoneReloads, 3);
+    if (n > 1000) {
+      EXPECT_GT(deepWalks, 20);
+    }
   }
 }
 

@@ -95,6 +95,9 @@ class Document {
   /// moved, inserted or deleted vertex, the cars or the settings it edited; the whole scene
   /// only for reload, reset and replaceScene.
   std::size_t historyBytes() const;
+  /// About how many bytes the copy of the as-loaded scene holds: 0 while the history leads
+  /// back to it (asLoaded()).
+  std::size_t loadedCopyBytes() const;
 
   // --- road edits (ring 0 is the loop, ring k hole k-1) ----------------------------------
   /// Moves vertex i of ring to p. False for an index out of range or a non-finite p.
@@ -188,14 +191,18 @@ class Document {
   void keepLoaded(const Step* pending);
   // The scene now is the as-loaded one (a load, a reset).
   void loadedIsCurrent();
-  // Pushes a new undo step (clearing redo, dropping the oldest step beyond kMaxUndoSteps).
-  Step& pushStep(Step step);
+  // Pushes a new undo step (clearing redo, dropping the oldest step beyond kMaxUndoSteps);
+  // `loadedFollows`: the step makes the current scene the as-loaded one (a reset), which is
+  // then not kept as a copy on the way. Throws (bad_alloc) only before anything changed.
+  Step& pushStep(Step&& step, bool loadedFollows = false);
+  // Grows `steps` (twofold) when full, so that the next push_back cannot throw.
+  static void roomForOneMore(std::vector<Step>& steps);
   bool isNoChange(const Exchange& exchange) const;
   Car* carAt(int car);
   anim::Keyframe* keyframeAt(int car, int k);
   // Call before mutating scene_: the step the change belongs to (a new undo step outside a
   // gesture, the gesture's inside one); then record what will change in it.
-  Step& willChange();
+  Step& willChange(bool loadedFollows = false);
   void recordVertex(Step& step, int ring, int i);
   void recordPresence(Step& step, int ring, int i, bool presentAfter);
   void recordSharpness(Step& step, int ring, int i);
