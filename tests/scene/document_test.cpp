@@ -43,6 +43,16 @@ Scene square() {
   return s;
 }
 
+/// n points evenly round a circle of radius r about the origin.
+geometry::Ring circle(int n, double r) {
+  geometry::Ring ring;
+  for (int i = 0; i < n; ++i) {
+    const double a = 2.0 * std::numbers::pi * i / n;
+    ring.push_back({r * std::cos(a), r * std::sin(a)});
+  }
+  return ring;
+}
+
 std::string ovalPath() {
   return std::string(ROADLOOP_SOURCE_DIR) + "/scenes/oval.json";
 }
@@ -470,12 +480,7 @@ TEST(Document, UndoHistoryIsBounded) {
 TEST(Document, UndoHistoryHoldsWhatEachStepChanged) {
   // SPEC section 10: 200 vertex moves on a 10^5-vertex road keep 200 vertices, not 200 roads.
   Scene big;
-  geometry::Ring ring;
-  for (int i = 0; i < 100000; ++i) {
-    const double a = 2.0 * std::numbers::pi * i / 100000.0;
-    ring.push_back({1000.0 * std::cos(a), 1000.0 * std::sin(a)});
-  }
-  big.road.rings.push_back(ring);
+  big.road.rings.push_back(circle(100000, 1000.0));
   Document doc(big);
   for (int i = 0; i < 199; ++i) ASSERT_TRUE(doc.moveVertex(0, i * 37, {0.5 * i, 0.25 * i}));
   const std::size_t roadBytes = 100000 * sizeof(glm::dvec2);
@@ -599,12 +604,7 @@ TEST(Document, TheSceneAsLoadedIsReachedWithoutACopyUntilTheWayIsLonger) {
   // a copy: 1 000 vertex moves of a 10^5-vertex road (800 past kMaxUndoSteps) keep a few
   // hundred bytes each; well past a copy's worth, the copy is kept and the way dropped.
   Scene big;
-  geometry::Ring ring;
-  for (int i = 0; i < 100000; ++i) {
-    const double a = 2.0 * std::numbers::pi * i / 100000.0;
-    ring.push_back({1000.0 * std::cos(a), 1000.0 * std::sin(a)});
-  }
-  big.road.rings.push_back(ring);
+  big.road.rings.push_back(circle(100000, 1000.0));
   big.road.corners.push_back({0, 7, 2.5});
   const std::size_t roadBytes = 100000 * sizeof(glm::dvec2);
   Document doc(big);
@@ -669,11 +669,7 @@ TEST_F(DocumentFile, RandomEditsReloadsAndResetsReachTheSceneAsLoaded) {
   for (const int n : {4, 3000}) {
     SCOPED_TRACE(n);
     Scene start = square();
-    start.road.rings[0].clear();
-    for (int i = 0; i < n; ++i) {
-      const double a = 2.0 * std::numbers::pi * i / n;
-      start.road.rings[0].push_back({10.0 * std::cos(a), 10.0 * std::sin(a)});
-    }
+    start.road.rings[0] = circle(n, 10.0);
     start.road.corners.push_back({0, 1, 3.0});
     const std::string path = (dir_ / ("road" + std::to_string(n) + ".json")).string();
     saveScene(start, path);
