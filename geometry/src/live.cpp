@@ -88,7 +88,6 @@ struct LiveRoad::Impl {
   std::vector<std::uint32_t> candidates;  // one query's edge ids, sorted to visit each once
   detail::LiveFill fill;
   bool liveFill = false;        // the fill is LiveFill's (valid road), updatable in place
-  bool fillTooBig = false;      // a valid road's fill LiveFill did not take: made whole
   bool trianglesKnown = false;  // the last call was an incremental move: changedTriangles()
   std::optional<PreviewEvaluator> evaluator;
   // The figures as area() and perimeter() sum them, exactly, kept by each move's four terms:
@@ -334,8 +333,8 @@ struct LiveRoad::Impl {
       }
       liveFill = fill.ready();  // false once an edit found crossing edges
       if (!liveFill) fillWhole(out);
-    } else if (options.fill && fillTooBig) {
-      fillWhole(out);
+    } else if (options.fill) {
+      fillWhole(out);  // a valid road LiveFill did not take (LiveFill::reset)
     }
     const bool had = hasPreview(out) && evaluator;
     if (had && (!resized || previewWanted())) {
@@ -359,9 +358,8 @@ struct LiveRoad::Impl {
   }
 
   /// The road triangulated in one go: an invalid road's fill, and a valid road's that
-  /// LiveFill does not take (fillTooBig).
+  /// LiveFill does not take (too many triangles for its places; then after every change).
   void fillWhole(LiveResults& out) {
-    fillTooBig = valid;
     try {
       out.triangulation = triangulate(road);
     } catch (const std::bad_alloc&) {
@@ -376,7 +374,6 @@ struct LiveRoad::Impl {
     valid = out.validation.valid;
     gridReady = false;
     liveFill = false;
-    fillTooBig = false;
 
     const bool nonFinite =
         std::any_of(out.validation.problems.begin(), out.validation.problems.end(),

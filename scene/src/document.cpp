@@ -436,15 +436,13 @@ Scene Document::loadedScene(const Step* pending) const {
 void Document::keepLoaded(const Step* pending) {
   if (asLoaded_) return;
   asLoaded_ = loadedScene(pending);
-  beforeHistory_.clear();
-  beforeHistory_.shrink_to_fit();
+  std::vector<Step>().swap(beforeHistory_);
   beforeHistoryBytes_ = 0;
 }
 
 void Document::loadedIsCurrent() {
   asLoaded_.reset();
-  beforeHistory_.clear();
-  beforeHistory_.shrink_to_fit();
+  std::vector<Step>().swap(beforeHistory_);
   beforeHistoryBytes_ = 0;
   loadedSteps_ = 0;
 }
@@ -453,12 +451,12 @@ void Document::roomForOneMore(std::vector<Step>& steps) {
   if (steps.size() == steps.capacity()) steps.reserve(std::max<std::size_t>(8, 2 * steps.size()));
 }
 
-Document::Step& Document::pushStep(Step&& step, bool loadedFollows) {
+Document::Step& Document::pushStep(Step&& step) {
   // What may throw (bad_alloc) comes before anything changes. A new step clears redo: an
   // as-loaded scene ahead in it (after a reload or a reset was undone) is kept as a copy
-  // first, while the way to it is still there, unless the step makes the current scene the
-  // loaded one. The step's own exchanges (a gesture's) are already applied.
-  if (!loadedFollows && !asLoaded_ && loadedSteps_ > 0) keepLoaded(&step);
+  // first, while the way to it is still there. The step's own exchanges (a gesture's) are
+  // already applied.
+  if (!asLoaded_ && loadedSteps_ > 0) keepLoaded(&step);
   roomForOneMore(undo_);
   roomForOneMore(beforeHistory_);
   undo_.push_back(std::move(step));
@@ -472,7 +470,7 @@ Document::Step& Document::pushStep(Step&& step, bool loadedFollows) {
       beforeHistory_.push_back(std::move(undo_.front()));
     }
     undo_.erase(undo_.begin());
-    if (!loadedFollows && beforeHistoryBytes_ > sceneBytes(scene_)) {
+    if (beforeHistoryBytes_ > sceneBytes(scene_)) {
       try {
         keepLoaded(nullptr);
       } catch (const std::bad_alloc&) {
@@ -527,12 +525,12 @@ void Document::endGesture() {
   gesture_ = {};
 }
 
-Document::Step& Document::willChange(bool loadedFollows) {
+Document::Step& Document::willChange() {
   if (inGesture_) {
     gestureChanged_ = true;
     return gesture_;
   }
-  return pushStep(Step{{}, stateId_}, loadedFollows);
+  return pushStep(Step{{}, stateId_});
 }
 
 void Document::recordVertex(Step& step, int ring, int i) {
@@ -856,13 +854,11 @@ bool Document::resetToLoaded() {
   if (inGesture_) endGesture();
   Scene loaded = loadedScene(nullptr);
   if (scene_ == loaded) return false;
-  try {
-    recordScene(willChange(/*loadedFollows=*/true));  // not kept again on the way
-  } catch (...) {
-    if (!asLoaded_) asLoaded_ = std::move(loaded);  // the way to it may be gone: kept
-    throw;
-  }
-  scene_ = std::move(loaded);
+  // Held as the copy while the step is made: the way to it is not walked again, and it stays
+  // reachable if that throws.
+  asLoaded_ = std::move(loaded);
+  recordScene(willChange());
+  scene_ = std::move(*asLoaded_);
   loadedIsCurrent();
   ++revision_;
   stateId_ = loadedStateId_;

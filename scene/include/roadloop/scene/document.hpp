@@ -191,10 +191,9 @@ class Document {
   void keepLoaded(const Step* pending);
   // The scene now is the as-loaded one (a load, a reset).
   void loadedIsCurrent();
-  // Pushes a new undo step (clearing redo, dropping the oldest step beyond kMaxUndoSteps);
-  // `loadedFollows`: the step makes the current scene the as-loaded one (a reset), which is
-  // then not kept as a copy on the way. Throws (bad_alloc) only before anything changed.
-  Step& pushStep(Step&& step, bool loadedFollows = false);
+  // Pushes a new undo step (clearing redo, dropping the oldest step beyond kMaxUndoSteps).
+  // Throws (bad_alloc) only before anything changed.
+  Step& pushStep(Step&& step);
   // Grows `steps` (twofold) when full, so that the next push_back cannot throw.
   static void roomForOneMore(std::vector<Step>& steps);
   bool isNoChange(const Exchange& exchange) const;
@@ -202,7 +201,7 @@ class Document {
   anim::Keyframe* keyframeAt(int car, int k);
   // Call before mutating scene_: the step the change belongs to (a new undo step outside a
   // gesture, the gesture's inside one); then record what will change in it.
-  Step& willChange(bool loadedFollows = false);
+  Step& willChange();
   void recordVertex(Step& step, int ring, int i);
   void recordPresence(Step& step, int ring, int i, bool presentAfter);
   void recordSharpness(Step& step, int ring, int i);
